@@ -1,0 +1,366 @@
+//! The design document: everything the user decides, nothing the engine derives.
+//!
+//! Units everywhere inside curvefold: lengths in **mm**, curvatures and torsion in **1/mm**,
+//! angles in **radians**. The sheet's coordinate system is the original system's and SVG's:
+//! origin at the top-left corner, x to the right, **y downwards**.
+//!
+//! The document is data only; reading and writing it as JSON (with its format name and
+//! version) lives in `curvefold-formats`.
+
+use serde::{Deserialize, Serialize};
+
+/// The format name written into every design file.
+pub const FORMAT_NAME: &str = "curvefold-design";
+/// The current version of the design document.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Hard limits that keep a hostile or mistaken document from exhausting memory or time.
+pub mod limits {
+    /// Most control points on the primary crease.
+    pub const MAX_CONTROL_POINTS: usize = 1000;
+    /// Most crease vertices the sampling may produce.
+    pub const MAX_CREASE_VERTICES: usize = 20_000;
+    /// Finest sampling spacing, mm.
+    pub const MIN_SPACING_MM: f64 = 0.01;
+    /// Largest sheet side, mm (100 m).
+    pub const MAX_SHEET_MM: f64 = 100_000.0;
+    /// Largest |curvature| or |torsion|, 1/mm (a radius of 1 µm).
+    pub const MAX_CURVATURE: f64 = 1000.0;
+}
+
+/// A complete curved-fold design.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    /// Always [`FORMAT_NAME`].
+    pub format: String,
+    /// Document version, [`FORMAT_VERSION`] when written by this build.
+    pub version: u32,
+    /// The paper sheet.
+    #[serde(default)]
+    pub sheet: Sheet,
+    /// The primary crease (paper §3.2.1).
+    #[serde(default)]
+    pub primary: PrimaryCrease,
+    /// How finely the creases are sampled.
+    #[serde(default)]
+    pub sampling: Sampling,
+}
+
+/// A rectangular sheet `[0, width] × [0, height]`, mm, origin top-left, y down.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sheet {
+    /// Width along x, mm.
+    pub width: f64,
+    /// Height along y (downwards), mm.
+    pub height: f64,
+}
+
+impl Default for Sheet {
+    fn default() -> Self {
+        Self {
+            width: 200.0,
+            height: 200.0,
+        }
+    }
+}
+
+/// Which of k, k2D, α is derived from the other two by eq. 3.3 (`k2D = k cos α`): the
+/// paper's "CONTROL MODE". τ is always given.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControlMode {
+    /// k, τ, α given → k2D = k cos α ("3D + ANGLE → 2D", the original's mode 0).
+    #[default]
+    DeriveK2d,
+    /// k2D, τ, α given → k = k2D / cos α ("2D + ANGLE → 3D", mode 1).
+    DeriveK,
+    /// k, k2D, τ given → α = acos(k2D / k) ("2D + 3D → ANGLE", mode 2).
+    DeriveAlpha,
+}
+
+impl ControlMode {
+    /// All modes, in the original's numbering order.
+    pub const ALL: [ControlMode; 3] = [Self::DeriveK2d, Self::DeriveK, Self::DeriveAlpha];
+
+    /// The parameter this mode derives.
+    pub fn derived(self) -> Param {
+        match self {
+            Self::DeriveK2d => Param::K2d,
+            Self::DeriveK => Param::K,
+            Self::DeriveAlpha => Param::Alpha,
+        }
+    }
+}
+
+/// One of the four control values of a primary-crease control point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Param {
+    /// 3D curvature k, 1/mm.
+    K,
+    /// 2D (crease-pattern) curvature k2D, 1/mm.
+    K2d,
+    /// Torsion τ, 1/mm.
+    Tau,
+    /// Fold angle α, radians.
+    Alpha,
+}
+
+impl Param {
+    /// All parameters.
+    pub const ALL: [Param; 4] = [Self::K, Self::K2d, Self::Tau, Self::Alpha];
+}
+
+/// Control values at one control point. All four are stored; the one the control mode
+/// derives is informative and is recomputed by [`PrimaryCrease::normalize`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControlPoint {
+    /// 3D curvature, 1/mm (eq. 3.1: `|X''|`).
+    pub k: f64,
+    /// Curvature of the crease in the crease pattern, 1/mm; positive bends towards +N2d
+    /// (the start direction turned +90°, i.e. towards +y for a crease heading +x).
+    pub k2d: f64,
+    /// Torsion τ of the folded crease, 1/mm (eq. 3.2).
+    pub tau: f64,
+    /// Fold angle α, radians (angle between the osculating plane and the rulings projected
+    /// onto the normal plane, Fig. 4).
+    pub alpha: f64,
+}
+
+impl ControlPoint {
+    /// Value of one parameter.
+    pub fn get(&self, p: Param) -> f64 {
+        match p {
+            Param::K => self.k,
+            Param::K2d => self.k2d,
+            Param::Tau => self.tau,
+            Param::Alpha => self.alpha,
+        }
+    }
+
+    /// Sets one parameter.
+    pub fn set(&mut self, p: Param, v: f64) {
+        match p {
+            Param::K => self.k = v,
+            Param::K2d => self.k2d = v,
+            Param::Tau => self.tau = v,
+            Param::Alpha => self.alpha = v,
+        }
+    }
+}
+
+/// The primary crease: a curve of given length leaving `start` in direction `direction`,
+/// described by control values at control points evenly spaced in arc length (the first at
+/// s = 0, the last at s = `length`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PrimaryCrease {
+    /// Start point on the sheet, mm.
+    pub start: [f64; 2],
+    /// Start direction: angle of the 2D tangent from +x towards +y, radians.
+    pub direction: f64,
+    /// Arc length of the crease, mm (the same in 2D and 3D).
+    pub length: f64,
+    /// Which parameter eq. 3.3 derives.
+    pub control_mode: ControlMode,
+    /// Control values, evenly spaced in arc length over `[0, length]`.
+    pub control_points: Vec<ControlPoint>,
+}
+
+impl Default for PrimaryCrease {
+    /// The original system's default-like start: a gentle crease from the top-left corner.
+    fn default() -> Self {
+        let alpha = 0.5_f64;
+        let k = 0.01;
+        Self {
+            start: [0.0, 0.0],
+            direction: 0.0,
+            length: 195.0,
+            control_mode: ControlMode::DeriveK2d,
+            control_points: vec![
+                ControlPoint {
+                    k,
+                    k2d: k * alpha.cos(),
+                    tau: 0.0,
+                    alpha,
+                };
+                7
+            ],
+        }
+    }
+}
+
+impl PrimaryCrease {
+    /// Arc-length position of control point `i`, mm.
+    pub fn control_s(&self, i: usize) -> f64 {
+        let n = self.control_points.len();
+        if n < 2 {
+            0.0
+        } else {
+            self.length * i as f64 / (n - 1) as f64
+        }
+    }
+
+    /// Recomputes the derived parameter of every control point from the other two
+    /// (eq. 3.3), so that the stored values are consistent. Singular cases follow the
+    /// same fallbacks as the engine (see [`crate::crease`]).
+    pub fn normalize(&mut self) {
+        let mode = self.control_mode;
+        for cp in &mut self.control_points {
+            let (k, k2d, alpha) = crate::crease::derive_eq33(mode, cp.k, cp.k2d, cp.alpha);
+            cp.k = k;
+            cp.k2d = k2d;
+            cp.alpha = alpha;
+        }
+    }
+}
+
+/// Sampling of the creases.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sampling {
+    /// Largest distance in arc length between two crease vertices, mm. The original
+    /// system uses 5 mm.
+    pub spacing: f64,
+}
+
+impl Default for Sampling {
+    fn default() -> Self {
+        Self { spacing: 5.0 }
+    }
+}
+
+/// A problem with a design, naming the field (a JSON path such as
+/// `primary.control_points[3].alpha`) and the reason.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignError {
+    /// Path of the offending field.
+    pub field: String,
+    /// Why it is wrong.
+    pub reason: String,
+}
+
+impl std::fmt::Display for DesignError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.field, self.reason)
+    }
+}
+
+impl std::error::Error for DesignError {}
+
+fn err(field: impl Into<String>, reason: impl Into<String>) -> DesignError {
+    DesignError {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), DesignError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(err(field, format!("must be a finite number, got {v}")))
+    }
+}
+
+impl Default for Design {
+    fn default() -> Self {
+        Self {
+            format: FORMAT_NAME.to_string(),
+            version: FORMAT_VERSION,
+            sheet: Sheet::default(),
+            primary: PrimaryCrease::default(),
+            sampling: Sampling::default(),
+        }
+    }
+}
+
+impl Design {
+    /// Checks every field the engine relies on; the first problem is returned.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        let s = &self.sheet;
+        for (name, v) in [("sheet.width", s.width), ("sheet.height", s.height)] {
+            finite(name, v)?;
+            if v <= 0.0 || v > limits::MAX_SHEET_MM {
+                return Err(err(
+                    name,
+                    format!("must be in (0, {}] mm, got {v}", limits::MAX_SHEET_MM),
+                ));
+            }
+        }
+        let p = &self.primary;
+        finite("primary.start[0]", p.start[0])?;
+        finite("primary.start[1]", p.start[1])?;
+        if p.start[0] < -1e-9
+            || p.start[1] < -1e-9
+            || p.start[0] > s.width + 1e-9
+            || p.start[1] > s.height + 1e-9
+        {
+            return Err(err(
+                "primary.start",
+                format!(
+                    "({}, {}) is outside the {} × {} mm sheet",
+                    p.start[0], p.start[1], s.width, s.height
+                ),
+            ));
+        }
+        finite("primary.direction", p.direction)?;
+        finite("primary.length", p.length)?;
+        let diag = (s.width * s.width + s.height * s.height).sqrt();
+        if p.length <= 0.0 || p.length > 100.0 * diag {
+            return Err(err(
+                "primary.length",
+                format!("must be in (0, {:.0}] mm, got {}", 100.0 * diag, p.length),
+            ));
+        }
+        let n = p.control_points.len();
+        if !(2..=limits::MAX_CONTROL_POINTS).contains(&n) {
+            return Err(err(
+                "primary.control_points",
+                format!(
+                    "needs 2 to {} control points, got {n}",
+                    limits::MAX_CONTROL_POINTS
+                ),
+            ));
+        }
+        for (i, cp) in p.control_points.iter().enumerate() {
+            for param in Param::ALL {
+                let name = match param {
+                    Param::K => "k",
+                    Param::K2d => "k2d",
+                    Param::Tau => "tau",
+                    Param::Alpha => "alpha",
+                };
+                let field = format!("primary.control_points[{i}].{name}");
+                let v = cp.get(param);
+                finite(&field, v)?;
+                let bound = if param == Param::Alpha {
+                    std::f64::consts::PI
+                } else {
+                    limits::MAX_CURVATURE
+                };
+                if v.abs() > bound {
+                    return Err(err(field, format!("|{v}| exceeds the limit {bound}")));
+                }
+            }
+        }
+        let sp = self.sampling.spacing;
+        finite("sampling.spacing", sp)?;
+        if sp < limits::MIN_SPACING_MM {
+            return Err(err(
+                "sampling.spacing",
+                format!("must be at least {} mm, got {sp}", limits::MIN_SPACING_MM),
+            ));
+        }
+        let vertices = (p.length / sp).ceil() + 1.0;
+        if vertices > limits::MAX_CREASE_VERTICES as f64 {
+            return Err(err(
+                "sampling.spacing",
+                format!(
+                    "{sp} mm over a {} mm crease gives {vertices:.0} vertices, more than the limit {}",
+                    p.length,
+                    limits::MAX_CREASE_VERTICES
+                ),
+            ));
+        }
+        Ok(())
+    }
+}

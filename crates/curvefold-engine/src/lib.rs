@@ -1,0 +1,26 @@
+//! # curvefold-engine
+//!
+//! The pure geometry engine of curvefold: curved-crease origami after Watanabe & Mitani,
+//! *Interactive Modelling of Curved Folds with Multiple Creases Considering Folding Motions*
+//! (CAD&A 16(3), 2019). No GUI and no file formats live here: a [`Design`] goes in, a
+//! [`Model`] (crease pattern + folded mesh + diagnostics) comes out.
+//!
+//! Units: mm, 1/mm and radians throughout. The sheet's coordinates have their origin at the
+//! top-left corner, x to the right and y downwards.
+
+#![warn(missing_docs)]
+
+pub mod crease;
+pub mod design;
+pub mod metrics;
+pub mod model;
+pub mod overlap;
+pub mod rigid;
+pub mod sheet;
+pub mod spline;
+
+pub use crease::Side;
+pub use design::{ControlMode, ControlPoint, Design, DesignError, Param, PrimaryCrease, Sheet};
+pub use metrics::Metrics;
+pub use model::{BuildError, Model, build};
+pub use glam::{DVec2, DVec3};

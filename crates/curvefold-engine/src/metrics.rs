@@ -1,0 +1,159 @@
+//! Developability and validity measures of a model (paper §4.2 and more).
+
+use crate::crease::{CreaseFunctions, Frame3, integrate_frenet};
+use crate::design::Design;
+use crate::model::{Model, signed_area};
+use crate::overlap::crossed_area;
+use glam::{DVec2, DVec3};
+use std::collections::HashMap;
+use std::f64::consts::TAU;
+
+/// Measures of one model. Lengths mm, areas mm², angles degrees (these are for people).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Metrics {
+    /// Vertices of the model.
+    pub vertices: usize,
+    /// Edges of the model.
+    pub edges: usize,
+    /// Faces of the model.
+    pub faces: usize,
+    /// Interior vertices (not on the sheet's boundary) whose angle sum is measured.
+    pub interior_vertices: usize,
+    /// Largest |Σ corner angles − 2π| over interior vertices in the folded form, degrees
+    /// (paper Table 1, at every interior vertex).
+    pub angle_sum_max_deg: f64,
+    /// Mean of the same, degrees.
+    pub angle_sum_mean_deg: f64,
+    /// Largest distance of a face vertex from the plane through the face's next three
+    /// vertices, mm (paper Table 2).
+    pub flatness_max_mm: f64,
+    /// Mean of the same, mm.
+    pub flatness_mean_mm: f64,
+    /// Largest |distance in the crease pattern − distance folded| between two vertices of
+    /// one face, mm.
+    pub isometry_max_mm: f64,
+    /// Crease-pattern area covered more than once (crossed rulings), mm².
+    pub crossed_area_mm2: f64,
+    /// Sheet area not covered by any face, mm² (sheet area − face area when nothing
+    /// overlaps).
+    pub gap_area_mm2: f64,
+    /// Largest distance between the folded primary crease and the Frenet–Serret
+    /// integration of its k and τ (eq. 3.2), mm.
+    pub crease_deviation_mm: f64,
+    /// Largest angle between a folded ruling and the ruling of eqs 3.6–3.7 on the
+    /// Frenet–Serret crease, degrees.
+    pub ruling_deviation_deg: f64,
+    /// Largest miss of the degree-4 vertex solve, radians (0 when the folded form exists).
+    pub closure_miss_rad: f64,
+}
+
+fn angle(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
+}
+
+fn plane_distance(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
+    let n = (b - a).cross(c - a);
+    let l = n.length();
+    if l == 0.0 { 0.0 } else { (p - a).dot(n).abs() / l }
+}
+
+/// Measures `model`, built from `design`.
+pub fn evaluate(design: &Design, model: &Model) -> Metrics {
+    let v2 = &model.vertices_2d;
+    let v3 = &model.vertices_3d;
+    // Interior vertices: not on an edge that only one face uses.
+    let mut edge_use: HashMap<(u32, u32), u32> = HashMap::new();
+    for f in &model.faces {
+        let m = f.vertices.len();
+        for i in 0..m {
+            let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
+            *edge_use.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let mut on_boundary = vec![false; v2.len()];
+    for (&(a, b), &c) in &edge_use {
+        if c == 1 {
+            on_boundary[a as usize] = true;
+            on_boundary[b as usize] = true;
+        }
+    }
+    let mut corner_sum = vec![0.0; v2.len()];
+    let (mut iso, mut flat_max, mut flat_sum, mut nflat) = (0.0_f64, 0.0_f64, 0.0, 0usize);
+    let mut face_area = 0.0;
+    for f in &model.faces {
+        let p2: Vec<DVec3> = f.vertices.iter().map(|&v| v2[v as usize].extend(0.0)).collect();
+        let p3: Vec<DVec3> = f.vertices.iter().map(|&v| v3[v as usize]).collect();
+        let m = p2.len();
+        for i in 0..m {
+            for j in i + 1..m {
+                iso = iso.max(((p2[i] - p2[j]).length() - (p3[i] - p3[j]).length()).abs());
+            }
+            if m >= 4 {
+                let d = plane_distance(p3[i], p3[(i + 1) % m], p3[(i + 2) % m], p3[(i + 3) % m]);
+                flat_max = flat_max.max(d);
+                flat_sum += d;
+                nflat += 1;
+            }
+            let v = f.vertices[i] as usize;
+            if !on_boundary[v] {
+                corner_sum[v] += angle(p3[(i + m - 1) % m] - p3[i], p3[(i + 1) % m] - p3[i]);
+            }
+        }
+        let poly: Vec<DVec2> = f.vertices.iter().map(|&v| v2[v as usize]).collect();
+        face_area += signed_area(&poly);
+    }
+    let devs: Vec<f64> = (0..v2.len())
+        .filter(|&v| !on_boundary[v] && corner_sum[v] > 0.0)
+        .map(|v| (corner_sum[v] - TAU).abs().to_degrees())
+        .collect();
+    let polys: Vec<Vec<DVec2>> = model
+        .faces
+        .iter()
+        .map(|f| f.vertices.iter().map(|&v| v2[v as usize]).collect())
+        .collect();
+    let crossed = crossed_area(polys.iter().map(Vec::as_slice));
+    let sheet_area = model.sheet.w * model.sheet.h;
+
+    // Reference: the Frenet–Serret crease from the same start frame (the build starts its
+    // rigid folding from this integration where the crease enters the sheet late) and the
+    // rulings of eqs 3.6–3.7 on it.
+    let f = CreaseFunctions::new(&design.primary);
+    let c = &model.primary;
+    let start = Frame3::start(DVec2::from(design.primary.start), design.primary.direction);
+    let frames = integrate_frenet(&f, model.fold, start, &c.s);
+    let mut crease_dev = 0.0_f64;
+    let mut ruling_dev = 0.0_f64;
+    for (i, fr) in frames.iter().enumerate() {
+        crease_dev = crease_dev.max((fr.x - c.points_3d[i]).length());
+        for side in crate::crease::Side::BOTH {
+            let si = crate::model::side_index(side);
+            let b = c.beta[i].get(side);
+            let r = c.samples[i].ruling_3d(side, b, fr.t, fr.n, fr.b);
+            ruling_dev = ruling_dev.max(angle(r, c.rulings_3d[si][i]).to_degrees());
+        }
+    }
+    Metrics {
+        vertices: v2.len(),
+        edges: model.edges.len(),
+        faces: model.faces.len(),
+        interior_vertices: devs.len(),
+        angle_sum_max_deg: devs.iter().copied().fold(0.0, f64::max),
+        angle_sum_mean_deg: if devs.is_empty() {
+            0.0
+        } else {
+            devs.iter().sum::<f64>() / devs.len() as f64
+        },
+        flatness_max_mm: flat_max,
+        flatness_mean_mm: if nflat == 0 { 0.0 } else { flat_sum / nflat as f64 },
+        isometry_max_mm: iso,
+        crossed_area_mm2: crossed,
+        gap_area_mm2: if crossed == 0.0 {
+            (sheet_area - face_area).max(0.0)
+        } else {
+            0.0
+        },
+        crease_deviation_mm: crease_dev,
+        ruling_deviation_deg: ruling_dev,
+        closure_miss_rad: model.closure_miss,
+    }
+}

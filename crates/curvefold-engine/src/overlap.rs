@@ -1,0 +1,212 @@
+//! Crossed area: the part of the crease pattern that the faces cover more than once
+//! (paper §3.3 cost iii, "the total area on the 2D crease pattern where the projection to
+//! the 3D space is non-injective").
+//!
+//! Faces are split into fan triangles (each an affine piece of the flat map). If every
+//! triangle is positively oriented the map has degree one and is injective: the area is 0
+//! (the fast path). Otherwise the area covered by two or more triangles is computed
+//! **exactly** by a slab decomposition: between consecutive x-coordinates of all triangle
+//! vertices and edge–edge intersections, the coverage count along a vertical line changes
+//! only at edges whose order is fixed, so the covered-twice length is linear in x and its
+//! integral over the slab is the slab width times its value at the slab's middle.
+
+use glam::DVec2;
+
+/// A triangle of the flat map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tri(pub [DVec2; 3]);
+
+impl Tri {
+    /// Signed area, mm².
+    pub fn signed_area(&self) -> f64 {
+        let [a, b, c] = self.0;
+        0.5 * (b - a).perp_dot(c - a)
+    }
+}
+
+/// Fan triangulation of a polygon from its first vertex.
+pub fn fan(poly: &[DVec2]) -> impl Iterator<Item = Tri> + '_ {
+    (1..poly.len().saturating_sub(1)).map(move |i| Tri([poly[0], poly[i], poly[i + 1]]))
+}
+
+/// Area (mm²) covered by at least two of `tris` (of either orientation).
+pub fn covered_twice(tris: &[Tri]) -> f64 {
+    let tris: Vec<Tri> = tris
+        .iter()
+        .copied()
+        .filter(|t| t.signed_area().abs() > 1e-12)
+        .collect();
+    if tris.len() < 2 {
+        return 0.0;
+    }
+    let mut xs: Vec<f64> = tris.iter().flat_map(|t| t.0.iter().map(|p| p.x)).collect();
+    let edges: Vec<(DVec2, DVec2)> = tris
+        .iter()
+        .flat_map(|t| [(t.0[0], t.0[1]), (t.0[1], t.0[2]), (t.0[2], t.0[0])])
+        .collect();
+    let bbox: Vec<(f64, f64, f64, f64)> = edges
+        .iter()
+        .map(|(a, b)| (a.x.min(b.x), a.x.max(b.x), a.y.min(b.y), a.y.max(b.y)))
+        .collect();
+    let mut order: Vec<usize> = (0..edges.len()).collect();
+    order.sort_by(|&a, &b| bbox[a].0.total_cmp(&bbox[b].0));
+    for (oi, &i) in order.iter().enumerate() {
+        for &j in &order[oi + 1..] {
+            if bbox[j].0 > bbox[i].1 {
+                break;
+            }
+            if bbox[j].3 < bbox[i].2 || bbox[j].2 > bbox[i].3 {
+                continue;
+            }
+            if let Some(x) = segment_intersection_x(edges[i], edges[j]) {
+                xs.push(x);
+            }
+        }
+    }
+    xs.sort_by(f64::total_cmp);
+    xs.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    let txr: Vec<(f64, f64)> = tris
+        .iter()
+        .map(|t| {
+            let lo = t.0.iter().map(|p| p.x).fold(f64::INFINITY, f64::min);
+            let hi = t.0.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi)
+        })
+        .collect();
+    let mut tri_order: Vec<usize> = (0..tris.len()).collect();
+    tri_order.sort_by(|&a, &b| txr[a].0.total_cmp(&txr[b].0));
+    let mut area = 0.0;
+    let mut ev: Vec<(f64, i32)> = Vec::new();
+    let mut first = 0;
+    for w in xs.windows(2) {
+        let (x0, x1) = (w[0], w[1]);
+        let width = x1 - x0;
+        if width <= 0.0 {
+            continue;
+        }
+        let xm = 0.5 * (x0 + x1);
+        while first < tri_order.len() && txr[tri_order[first]].1 < x0 {
+            first += 1;
+        }
+        ev.clear();
+        for &ti in &tri_order {
+            let (lo, hi) = txr[ti];
+            if lo > xm {
+                break;
+            }
+            if hi < xm {
+                continue;
+            }
+            if let Some((a, b)) = vertical_section(&tris[ti], xm) {
+                ev.push((a, 1));
+                ev.push((b, -1));
+            }
+        }
+        if ev.len() < 4 {
+            continue;
+        }
+        ev.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
+        let mut count = 0;
+        let mut len = 0.0;
+        let mut prev = 0.0;
+        for &(y, d) in &ev {
+            if count >= 2 {
+                len += y - prev;
+            }
+            count += d;
+            prev = y;
+        }
+        area += len * width;
+    }
+    area
+}
+
+/// The y-interval of a triangle on the vertical line x = `x`.
+fn vertical_section(t: &Tri, x: f64) -> Option<(f64, f64)> {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for k in 0..3 {
+        let (a, b) = (t.0[k], t.0[(k + 1) % 3]);
+        if (a.x <= x && x <= b.x) || (b.x <= x && x <= a.x) {
+            if a.x == b.x {
+                lo = lo.min(a.y.min(b.y));
+                hi = hi.max(a.y.max(b.y));
+            } else {
+                let y = a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
+                lo = lo.min(y);
+                hi = hi.max(y);
+            }
+        }
+    }
+    (hi > lo).then_some((lo, hi))
+}
+
+/// x of the proper intersection of two segments, if they cross.
+fn segment_intersection_x((a, b): (DVec2, DVec2), (c, d): (DVec2, DVec2)) -> Option<f64> {
+    let r = b - a;
+    let s = d - c;
+    let den = r.perp_dot(s);
+    if den.abs() < 1e-300 {
+        return None;
+    }
+    let t = (c - a).perp_dot(s) / den;
+    let u = (c - a).perp_dot(r) / den;
+    (t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0).then(|| a.x + t * r.x)
+}
+
+/// Crossed area of a set of flat faces (polygons), mm²: 0 when every fan triangle is
+/// positively oriented, else [`covered_twice`] of the triangles.
+pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
+    let tris: Vec<Tri> = faces.into_iter().flat_map(fan).collect();
+    if tris.iter().all(|t| t.signed_area() > -1e-12) {
+        return 0.0;
+    }
+    covered_twice(&tris)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sq(x: f64, y: f64, s: f64) -> Vec<Tri> {
+        let p = [
+            DVec2::new(x, y),
+            DVec2::new(x + s, y),
+            DVec2::new(x + s, y + s),
+            DVec2::new(x, y + s),
+        ];
+        fan(&p).collect()
+    }
+
+    #[test]
+    fn overlapping_squares() {
+        let mut t = sq(0.0, 0.0, 2.0);
+        t.extend(sq(1.0, 1.0, 2.0));
+        assert!((covered_twice(&t) - 1.0).abs() < 1e-12);
+        let mut t = sq(0.0, 0.0, 1.0);
+        t.extend(sq(1.0, 0.0, 1.0));
+        assert!(covered_twice(&t).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bowtie_quad_between_crossing_rulings() {
+        // Crease from (0,0) to (1,0); rulings from (0,0) to (1,2) and from (1,0) to (0,2)
+        // cross at (0.5, 1). The face (P0, P1, Q1, Q0) is a bowtie; its far triangle is
+        // folded over: covered twice = area of triangle (Q1, Q0, X) = 0.5.
+        let face = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.0, 2.0),
+            DVec2::new(1.0, 2.0),
+        ];
+        let a = crossed_area([&face[..]]);
+        assert!(a > 0.0, "{a}");
+        let ok = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(1.0, 2.0),
+            DVec2::new(0.0, 2.0),
+        ];
+        assert_eq!(crossed_area([&ok[..]]), 0.0);
+    }
+}

@@ -1,0 +1,160 @@
+//! Analytic cases and exactness checks of the engine.
+
+use curvefold_engine::crease::Side;
+use curvefold_engine::design::{ControlPoint, Design};
+use curvefold_engine::metrics::evaluate;
+use curvefold_engine::{DVec2, DVec3, build};
+use std::f64::consts::FRAC_PI_2;
+
+fn constant_design(k: f64, tau: f64, alpha: f64, spacing: f64) -> Design {
+    let mut d = Design::default();
+    d.primary.start = [0.0, 20.0];
+    d.primary.length = 150.0;
+    d.primary.control_points = vec![
+        ControlPoint {
+            k,
+            k2d: k * alpha.cos(),
+            tau,
+            alpha,
+        };
+        7
+    ];
+    d.sampling.spacing = spacing;
+    d
+}
+
+#[test]
+fn circular_crease_at_constant_alpha_is_a_cone_pair() {
+    let (k, alpha) = (0.01, 0.6_f64);
+    let d = constant_design(k, 0.0, alpha, 5.0);
+    let m = build(&d, 0.0).unwrap();
+    let c = &m.primary;
+    // β = π/2 on both sides.
+    for b in &c.beta {
+        assert!((b.left - FRAC_PI_2).abs() < 1e-15 && (b.right - FRAC_PI_2).abs() < 1e-15);
+    }
+    // The 2D crease is a circle of radius 1/(k cos α) around (0, 20 + r).
+    let r2 = 1.0 / (k * alpha.cos());
+    let centre = DVec2::new(0.0, 20.0 + r2);
+    for p in &c.points_2d {
+        assert!(((*p - centre).length() - r2).abs() < 1e-8);
+    }
+    // The folded crease is a planar polygon inscribed in a circle of radius 1/k (the
+    // polygon with the 2D chord lengths), within the second-order discretisation error.
+    let x = &c.points_3d;
+    let n = (x[1] - x[0]).cross(x[2] - x[1]).normalize();
+    for p in x {
+        assert!((*p - x[0]).dot(n).abs() < 1e-9, "crease not planar");
+    }
+    let r3 = 1.0 / k;
+    let chord = (c.points_2d[1] - c.points_2d[0]).length();
+    let turn = 2.0 * (chord / (2.0 * r3)).asin();
+    for i in 1..x.len() - 1 {
+        let a = (x[i] - x[i - 1]).normalize().dot((x[i + 1] - x[i]).normalize());
+        assert!((a.acos() - turn).abs() < 1e-4, "vertex {i}: {} vs {turn}", a.acos());
+    }
+    // Rulings in space are perpendicular to the crease (the cone's generators).
+    for i in 1..x.len() - 1 {
+        let t = (x[i + 1] - x[i - 1]).normalize();
+        for s in 0..2 {
+            assert!(c.rulings_3d[s][i].dot(t).abs() < 1e-4);
+        }
+    }
+}
+
+#[test]
+fn zero_torsion_obeys_the_reflection_principle() {
+    // τ = 0 with varying α: the crease is planar and each ruling on one side is the mirror
+    // image, through the crease's plane, of the ruling on the other side.
+    let mut d = constant_design(0.012, 0.0, 0.5, 2.0);
+    for (i, cp) in d.primary.control_points.iter_mut().enumerate() {
+        cp.alpha = 0.45 + 0.04 * i as f64;
+        cp.k2d = cp.k * cp.alpha.cos();
+    }
+    let m = build(&d, 0.0).unwrap();
+    let c = &m.primary;
+    let x = &c.points_3d;
+    let n = (x[1] - x[0]).cross(x[5] - x[1]).normalize();
+    let dev = x.iter().map(|p| (*p - x[0]).dot(n).abs()).fold(0.0, f64::max);
+    assert!(dev < 1e-9, "crease leaves its plane by {dev}");
+    let mut worst = 0.0_f64;
+    for i in 2..x.len() - 2 {
+        let rl = c.rulings_3d[0][i];
+        let rr = c.rulings_3d[1][i];
+        // The ruling line continued through the crease: −r_R, mirrored, is r_L.
+        let mirrored = -(rr - 2.0 * rr.dot(n) * n);
+        worst = worst.max(mirrored.angle_between(rl));
+    }
+    assert!(worst.to_degrees() < 0.2, "reflection violated by {} deg", worst.to_degrees());
+}
+
+#[test]
+fn k2d_equals_k_cos_alpha_everywhere() {
+    let mut d = Design::default();
+    for (i, cp) in d.primary.control_points.iter_mut().enumerate() {
+        cp.k = 0.008 + 0.001 * i as f64;
+        cp.alpha = 0.7 - 0.08 * i as f64;
+        cp.tau = 0.001 * i as f64;
+    }
+    let m = build(&d, 0.0).unwrap();
+    for smp in &m.primary.samples {
+        assert!((smp.k2d - smp.k * smp.alpha.cos()).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn model_is_exactly_developable_and_covers_the_sheet() {
+    let mut d = Design::default();
+    for (i, cp) in d.primary.control_points.iter_mut().enumerate() {
+        cp.k = 0.01;
+        cp.alpha = 0.698 - 0.087 * i as f64;
+        cp.tau = 0.001 * (i + 1) as f64;
+        cp.k2d = cp.k * cp.alpha.cos();
+    }
+    let m = build(&d, 0.0).unwrap();
+    let mt = evaluate(&d, &m);
+    assert!(mt.flatness_max_mm < 1e-10, "{mt:?}");
+    assert!(mt.isometry_max_mm < 1e-10, "{mt:?}");
+    assert!(mt.angle_sum_max_deg < 1e-8, "{mt:?}");
+    assert!(mt.gap_area_mm2 < 1e-6, "{mt:?}");
+    assert_eq!(mt.crossed_area_mm2, 0.0);
+    assert!(mt.crease_deviation_mm < 0.05, "{mt:?}");
+}
+
+#[test]
+fn folded_crease_converges_to_frenet_at_second_order() {
+    let mut d = Design::default();
+    for (i, cp) in d.primary.control_points.iter_mut().enumerate() {
+        cp.k = 0.01;
+        cp.alpha = 0.698 - 0.087 * i as f64;
+        cp.tau = 0.001 * (i + 1) as f64;
+        cp.k2d = cp.k * cp.alpha.cos();
+    }
+    let mut crease = Vec::new();
+    let mut ruling = Vec::new();
+    for h in [5.0, 2.5, 1.25] {
+        d.sampling.spacing = h;
+        let m = build(&d, 0.0).unwrap();
+        let mt = evaluate(&d, &m);
+        crease.push(mt.crease_deviation_mm);
+        ruling.push(mt.ruling_deviation_deg);
+    }
+    let order = |e: &[f64]| ((e[0] / e[1]).log2() + (e[1] / e[2]).log2()) / 2.0;
+    let (oc, or) = (order(&crease), order(&ruling));
+    assert!(oc > 1.8, "crease order {oc}: {crease:?}");
+    assert!(or > 0.9, "ruling order {or}: {ruling:?}");
+    eprintln!("crease deviation {crease:?} (order {oc:.2}), ruling {ruling:?} deg (order {or:.2})");
+}
+
+#[test]
+fn flat_state_coincides_with_the_crease_pattern() {
+    let mut d = Design::default();
+    for cp in &mut d.primary.control_points {
+        cp.tau = 0.003;
+    }
+    let m = build(&d, -1.0).unwrap();
+    for (p2, p3) in m.vertices_2d.iter().zip(&m.vertices_3d) {
+        assert!((p2.extend(0.0) - *p3).length() < 1e-6, "{p2} vs {p3}");
+    }
+    let _ = (Side::Left, DVec3::ZERO);
+}
