@@ -1,1 +1,289 @@
-fn main(){}
+//! `curvefold`: the command-line tool. Every subcommand reads a design (or the original
+//! system's files), builds the model with `curvefold-engine` and writes or prints a result.
+//! Exit status 0 on success, 2 on bad input (one line on stderr: file, line or field,
+//! reason), 1 on any other failure.
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use curvefold_engine::design::Design;
+use curvefold_engine::metrics::{Metrics, evaluate};
+use curvefold_engine::{Model, build};
+use curvefold_formats::{FormatError, design_json, fold, mesh, original, svg, write_atomic};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(name = "curvefold", version, about = "Design curved-crease origami with several creases and simulate its folding", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Convert the original system's P.txt [bspline.txt], or a curvefold FOLD file, into a design JSON.
+    Import {
+        /// P.txt (primary crease control values) or MODEL.fold written by curvefold.
+        input: PathBuf,
+        /// bspline.txt (additional creases) of the original system.
+        bspline: Option<PathBuf>,
+        /// Output design file (.json).
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Build the model and write it; the format follows the extension: .fold, .svg, .obj, .stl.
+    Export {
+        /// Design file (.json, or a .fold written by curvefold).
+        design: PathBuf,
+        /// Output file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        fold: f64,
+        /// SVG: leave out the rulings layer.
+        #[arg(long)]
+        no_rulings: bool,
+        /// SVG: dashed creases, "DASH,GAP" in mm.
+        #[arg(long, value_parser = parse_dash)]
+        dash: Option<(f64, f64)>,
+    },
+    /// Print developability and validity measures of the model.
+    Metrics {
+        /// Design file.
+        design: PathBuf,
+        /// Folding-motion position T in [-1, 1].
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        fold: f64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time a full recompute of the model (median of many runs).
+    Bench {
+        /// Design file.
+        design: PathBuf,
+        /// Number of timed recomputes.
+        #[arg(long, default_value_t = 2000)]
+        runs: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn parse_dash(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s.split_once(',').ok_or("expected DASH,GAP in mm, e.g. 3,2")?;
+    let a: f64 = a.trim().parse().map_err(|_| format!("dash {a:?} is not a number"))?;
+    let b: f64 = b.trim().parse().map_err(|_| format!("gap {b:?} is not a number"))?;
+    if !(a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()) {
+        return Err("dash and gap must be positive".into());
+    }
+    Ok((a, b))
+}
+
+/// A bad-input error: reported on one line with exit status 2.
+#[derive(Debug)]
+struct BadInput(String);
+
+impl std::fmt::Display for BadInput {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadInput {}
+
+impl From<FormatError> for BadInput {
+    fn from(e: FormatError) -> Self {
+        BadInput(e.to_string())
+    }
+}
+
+fn read_design(path: &Path) -> Result<Design, BadInput> {
+    let is_fold = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("fold"));
+    if is_fold {
+        let text = curvefold_formats::read_text(path)?;
+        Ok(fold::design_from_str(&path.display().to_string(), &text)?)
+    } else {
+        Ok(design_json::read(path)?)
+    }
+}
+
+fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> {
+    if !(-1.0..=1.0).contains(&t) || !t.is_finite() {
+        return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
+    }
+    build(design, t).map_err(|e| BadInput(format!("{}: {e}", path.display())))
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic(path, bytes).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Import {
+            input,
+            bspline,
+            output,
+        } => {
+            let name = input.display().to_string();
+            let text = curvefold_formats::read_text(&input).map_err(BadInput::from)?;
+            let design = if input.extension().is_some_and(|e| e.eq_ignore_ascii_case("fold")) {
+                fold::design_from_str(&name, &text).map_err(BadInput::from)?
+            } else {
+                original::parse_p_txt(&name, &text).map_err(BadInput::from)?
+            };
+            if let Some(b) = bspline {
+                let t = curvefold_formats::read_text(&b).map_err(BadInput::from)?;
+                original::check_bspline_txt(&b.display().to_string(), &t).map_err(BadInput::from)?;
+            }
+            build_model(&input, &design, 0.0)?;
+            write(&output, design_json::to_string(&design).as_bytes())?;
+            eprintln!("wrote {}", output.display());
+        }
+        Command::Export {
+            design,
+            output,
+            fold: t,
+            no_rulings,
+            dash,
+        } => {
+            let d = read_design(&design)?;
+            let model = build_model(&design, &d, t)?;
+            let ext = output
+                .extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                .unwrap_or_default();
+            let bytes = match ext.as_str() {
+                "fold" => fold::to_string(&d, &model).into_bytes(),
+                "svg" => svg::to_string(
+                    &model,
+                    &svg::SvgOptions {
+                        rulings: !no_rulings,
+                        dash,
+                        ..Default::default()
+                    },
+                )
+                .into_bytes(),
+                "obj" => mesh::obj(&model).into_bytes(),
+                "stl" => mesh::stl(&model),
+                other => {
+                    return Err(BadInput(format!(
+                        "{}: unknown output format {other:?} (use .fold, .svg, .obj or .stl)",
+                        output.display()
+                    ))
+                    .into());
+                }
+            };
+            write(&output, &bytes)?;
+            for d in &model.diagnostics {
+                eprintln!("note: {}", d.message);
+            }
+            eprintln!("wrote {}", output.display());
+        }
+        Command::Metrics {
+            design,
+            fold: t,
+            json,
+        } => {
+            let d = read_design(&design)?;
+            let model = build_model(&design, &d, t)?;
+            let m = evaluate(&d, &model);
+            if json {
+                let mut v = serde_json::to_value(&m)?;
+                v["diagnostics"] = model
+                    .diagnostics
+                    .iter()
+                    .map(|d| serde_json::json!({"code": d.code, "message": d.message}))
+                    .collect();
+                println!("{}", serde_json::to_string_pretty(&v)?);
+            } else {
+                print_metrics(&m);
+                for d in &model.diagnostics {
+                    println!("note: {}", d.message);
+                }
+            }
+        }
+        Command::Bench { design, runs, json } => {
+            let d = read_design(&design)?;
+            build_model(&design, &d, 0.0)?;
+            if runs == 0 {
+                bail!(BadInput("--runs must be at least 1".into()));
+            }
+            let mut times = Vec::with_capacity(runs);
+            for _ in 0..runs.min(50) {
+                let _ = std::hint::black_box(recompute(&d));
+            }
+            for _ in 0..runs {
+                let t0 = Instant::now();
+                let _ = std::hint::black_box(recompute(&d));
+                times.push(t0.elapsed().as_secs_f64() * 1e6);
+            }
+            times.sort_by(f64::total_cmp);
+            let q = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
+            let median = q(0.5);
+            if json {
+                println!(
+                    "{}",
+                    serde_json::json!({
+                        "recompute_median_us": median,
+                        "recompute_p10_us": q(0.1),
+                        "recompute_p90_us": q(0.9),
+                        "runs": runs,
+                        "what": "build (2D crease, rulings, rigid folding, mesh) + crossed area"
+                    })
+                );
+            } else {
+                println!(
+                    "full recompute: median {median:.2} µs (p10 {:.2}, p90 {:.2}) over {runs} runs",
+                    q(0.1),
+                    q(0.9)
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One full recompute: the model and its crossed area.
+fn recompute(d: &Design) -> Option<f64> {
+    build(d, 0.0).ok().map(|m| m.crossed_area())
+}
+
+fn print_metrics(m: &Metrics) {
+    println!("vertices {}, edges {}, faces {}", m.vertices, m.edges, m.faces);
+    println!(
+        "angle sum |Σ − 2π|: max {:.3e}°, mean {:.3e}° over {} interior vertices",
+        m.angle_sum_max_deg, m.angle_sum_mean_deg, m.interior_vertices
+    );
+    println!(
+        "flatness: max {:.3e} mm, mean {:.3e} mm",
+        m.flatness_max_mm, m.flatness_mean_mm
+    );
+    println!("isometry |2D − 3D|: max {:.3e} mm", m.isometry_max_mm);
+    println!("crossed area: {:.6} mm²", m.crossed_area_mm2);
+    println!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
+    println!(
+        "folded crease vs Frenet–Serret: {:.4} mm; rulings vs eqs 3.6–3.7: {:.4}°",
+        m.crease_deviation_mm, m.ruling_deviation_deg
+    );
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            if let Some(b) = e.downcast_ref::<BadInput>() {
+                eprintln!("curvefold: {b}");
+                ExitCode::from(2)
+            } else {
+                eprintln!("curvefold: {e:#}");
+                ExitCode::from(1)
+            }
+        }
+    }
+}

@@ -3,7 +3,6 @@
 use crate::crease::{CreaseFunctions, Frame3, integrate_frenet};
 use crate::design::Design;
 use crate::model::{Model, signed_area};
-use crate::overlap::crossed_area;
 use glam::{DVec2, DVec3};
 use std::collections::HashMap;
 use std::f64::consts::TAU;
@@ -106,12 +105,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         .filter(|&v| !on_boundary[v] && corner_sum[v] > 0.0)
         .map(|v| (corner_sum[v] - TAU).abs().to_degrees())
         .collect();
-    let polys: Vec<Vec<DVec2>> = model
-        .faces
-        .iter()
-        .map(|f| f.vertices.iter().map(|&v| v2[v as usize]).collect())
-        .collect();
-    let crossed = crossed_area(polys.iter().map(Vec::as_slice));
+    let crossed = model.crossed_area();
     let sheet_area = model.sheet.w * model.sheet.h;
 
     // Reference: the Frenet–Serret crease from the same start frame (the build starts its

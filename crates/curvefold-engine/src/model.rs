@@ -576,6 +576,23 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     })
 }
 
+impl Model {
+    /// The flat polygon of face `i`.
+    pub fn face_polygon(&self, i: usize) -> Vec<DVec2> {
+        self.faces[i]
+            .vertices
+            .iter()
+            .map(|&v| self.vertices_2d[v as usize])
+            .collect()
+    }
+
+    /// Crease-pattern area covered more than once (crossed rulings), mm² (§3.3 cost iii).
+    pub fn crossed_area(&self) -> f64 {
+        let polys: Vec<Vec<DVec2>> = (0..self.faces.len()).map(|i| self.face_polygon(i)).collect();
+        crate::overlap::crossed_area(polys.iter().map(Vec::as_slice))
+    }
+}
+
 /// Signed area of a polygon, mm² (positive counter-clockwise in the sheet's coordinates).
 pub fn signed_area(poly: &[DVec2]) -> f64 {
     let n = poly.len();

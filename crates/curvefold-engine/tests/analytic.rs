@@ -142,7 +142,7 @@ fn folded_crease_converges_to_frenet_at_second_order() {
     let order = |e: &[f64]| ((e[0] / e[1]).log2() + (e[1] / e[2]).log2()) / 2.0;
     let (oc, or) = (order(&crease), order(&ruling));
     assert!(oc > 1.8, "crease order {oc}: {crease:?}");
-    assert!(or > 0.9, "ruling order {or}: {ruling:?}");
+    assert!(or > 1.8, "ruling order {or}: {ruling:?}");
     eprintln!("crease deviation {crease:?} (order {oc:.2}), ruling {ruling:?} deg (order {or:.2})");
 }
 

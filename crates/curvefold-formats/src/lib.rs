@@ -1,1 +1,117 @@
+//! # curvefold-formats
+//!
+//! Reading and writing curvefold's files: the design document (JSON), the original
+//! system's `P.txt` / `bspline.txt`, and the exports (FOLD 1.2, SVG, OBJ, STL). Every reader
+//! reports a bad file as one [`FormatError`] naming the file, the line or field, and the
+//! reason; nothing here panics on input. Every writer writes atomically ([`write_atomic`]).
 
+#![warn(missing_docs)]
+
+pub mod design_json;
+pub mod fold;
+pub mod mesh;
+pub mod original;
+pub mod svg;
+
+use std::path::{Path, PathBuf};
+
+/// Largest input file any reader accepts, bytes (64 MiB).
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// A bad input: which file, where in it, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FormatError {
+    /// The file (or `-` / a label when not read from a file).
+    pub file: String,
+    /// Where: `line 3`, `field primary.length`, … (empty when the whole file is at fault).
+    pub location: String,
+    /// Why.
+    pub reason: String,
+}
+
+impl FormatError {
+    /// A new error.
+    pub fn new(file: impl Into<String>, location: impl Into<String>, reason: impl Into<String>) -> Self {
+        Self {
+            file: file.into(),
+            location: location.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for FormatError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.location.is_empty() {
+            write!(f, "{}: {}", self.file, self.reason)
+        } else {
+            write!(f, "{}: {}: {}", self.file, self.location, self.reason)
+        }
+    }
+}
+
+impl std::error::Error for FormatError {}
+
+/// Reads a text file with the size limit, as one error line on failure.
+pub fn read_text(path: &Path) -> Result<String, FormatError> {
+    let name = path.display().to_string();
+    let meta = std::fs::metadata(path).map_err(|e| FormatError::new(&name, "", e.to_string()))?;
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(FormatError::new(
+            &name,
+            "",
+            format!(
+                "file is {} bytes, larger than the {} byte limit",
+                meta.len(),
+                MAX_INPUT_BYTES
+            ),
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| FormatError::new(&name, "", e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        FormatError::new(&name, "", format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()))
+    })
+}
+
+/// Writes `bytes` to `path` atomically: into a temporary file in the same folder, flushed
+/// to disk, then renamed over `path`. An interrupted write leaves the old file intact.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("cf-atomic-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("a.json");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert_eq!(left.len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,106 @@
+//! The design document as JSON: `{"format": "curvefold-design", "version": 1, ...}`.
+//!
+//! Schema (units: mm, 1/mm, radians):
+//! ```json
+//! {
+//!   "format": "curvefold-design", "version": 1,
+//!   "sheet": {"width": 200.0, "height": 200.0},
+//!   "primary": {
+//!     "start": [0.0, 0.0],          // mm, origin top-left, y down
+//!     "direction": 0.0,             // radians from +x towards +y
+//!     "length": 195.0,              // mm
+//!     "control_mode": "derive_k2d", // or "derive_k", "derive_alpha" (eq. 3.3)
+//!     "control_points": [{"k": 0.01, "k2d": 0.0079, "tau": 0.001, "alpha": 0.698}, ...]
+//!   },
+//!   "sampling": {"spacing": 5.0}    // mm between crease vertices
+//! }
+//! ```
+
+use crate::FormatError;
+use curvefold_engine::design::{Design, FORMAT_NAME, FORMAT_VERSION};
+
+/// Parses and validates a design. `file` names the source in errors.
+pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        FormatError::new(file, format!("line {} column {}", e.line(), e.column()), e.to_string())
+    })?;
+    let obj = value
+        .as_object()
+        .ok_or_else(|| FormatError::new(file, "", "the top level is not a JSON object"))?;
+    match obj.get("format").and_then(|v| v.as_str()) {
+        Some(FORMAT_NAME) => {}
+        Some(other) => {
+            return Err(FormatError::new(
+                file,
+                "field format",
+                format!("is {other:?}, expected {FORMAT_NAME:?}"),
+            ));
+        }
+        None => {
+            return Err(FormatError::new(
+                file,
+                "field format",
+                format!("missing; a design file starts with \"format\": \"{FORMAT_NAME}\""),
+            ));
+        }
+    }
+    match obj.get("version").and_then(|v| v.as_u64()) {
+        Some(v) if v as u32 == FORMAT_VERSION => {}
+        Some(v) => {
+            return Err(FormatError::new(
+                file,
+                "field version",
+                format!("version {v} is not supported (this build reads version {FORMAT_VERSION})"),
+            ));
+        }
+        None => return Err(FormatError::new(file, "field version", "missing or not a whole number")),
+    }
+    let design: Design = serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner().to_string();
+        FormatError::new(file, format!("field {path}"), inner)
+    })?;
+    design
+        .validate()
+        .map_err(|e| FormatError::new(file, format!("field {}", e.field), e.reason))?;
+    Ok(design)
+}
+
+/// Reads a design file.
+pub fn read(path: &std::path::Path) -> Result<Design, FormatError> {
+    let text = crate::read_text(path)?;
+    from_str(&path.display().to_string(), &text)
+}
+
+/// Serialises a design, pretty-printed.
+pub fn to_string(design: &Design) -> String {
+    let mut s = serde_json::to_string_pretty(design).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trips() {
+        let d = Design::default();
+        let back = from_str("x.json", &to_string(&d)).unwrap();
+        assert_eq!(d, back);
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let mut v: serde_json::Value = serde_json::from_str(&to_string(&Design::default())).unwrap();
+        v["primary"]["control_points"][2]["alpha"] = serde_json::json!(9.0);
+        let e = from_str("d.json", &v.to_string()).unwrap_err();
+        assert_eq!(e.location, "field primary.control_points[2].alpha");
+        let e = from_str("d.json", "{\"format\": \"curvefold-design\", \"version\": 7}").unwrap_err();
+        assert!(e.to_string().contains("version 7 is not supported"), "{e}");
+        let e = from_str("d.json", "{\n\"format\": ").unwrap_err();
+        assert!(e.location.starts_with("line 2"), "{e}");
+        let e = from_str("d.json", "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": \"wide\"}}").unwrap_err();
+        assert!(e.reason.contains("invalid type"), "{e}");
+    }
+}

@@ -1,0 +1,133 @@
+//! FOLD 1.2 export: frame 0 is the crease pattern (2D, mm), `file_frames[0]` the folded
+//! form (3D) over the same vertices, edges and faces.
+//!
+//! Edges: `B` the sheet's boundary, `M` / `V` crease segments (from the sign of their fold
+//! angle; `edges_foldAngle` is in degrees, + valley, − mountain, relative to the side the
+//! counter-clockwise faces face), `F` rulings (their small bend is kept in
+//! `edges_foldAngle`). Faces are counter-clockwise in the crease pattern. curvefold's own
+//! data lives under `curvefold:` keys: the design that made the model (so the file re-opens
+//! as the same editable design), the folding position, each edge's crease or ruling id and
+//! the per-vertex crease values.
+
+use crate::FormatError;
+use curvefold_engine::crease::Side;
+use curvefold_engine::design::Design;
+use curvefold_engine::model::{EdgeKind, Model};
+use serde_json::{Value, json};
+
+/// Angles below this many degrees count as unfolded.
+const FLAT_DEG: f64 = 1e-9;
+
+fn round(v: f64) -> f64 {
+    // Keep files stable and readable: 1e-12 mm is far below any meaningful length.
+    let r = (v * 1e12).round() / 1e12;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+/// The FOLD assignment letter of an edge.
+pub fn assignment(kind: EdgeKind, fold_angle_deg: f64) -> &'static str {
+    match kind {
+        EdgeKind::Boundary => "B",
+        EdgeKind::Ruling(_) => "F",
+        EdgeKind::Crease if fold_angle_deg > FLAT_DEG => "V",
+        EdgeKind::Crease if fold_angle_deg < -FLAT_DEG => "M",
+        EdgeKind::Crease => "F",
+    }
+}
+
+/// The FOLD document of `model` (built from `design`).
+pub fn to_value(design: &Design, model: &Model) -> Value {
+    let coords2: Vec<Value> = model
+        .vertices_2d
+        .iter()
+        .map(|p| json!([round(p.x), round(p.y)]))
+        .collect();
+    let coords3: Vec<Value> = model
+        .vertices_3d
+        .iter()
+        .map(|p| json!([p.x, p.y, p.z]))
+        .collect();
+    let mut ev = Vec::new();
+    let mut ea = Vec::new();
+    let mut fa = Vec::new();
+    let mut ids = Vec::new();
+    for e in &model.edges {
+        let deg = e.fold_angle.to_degrees();
+        ev.push(json!([e.v[0], e.v[1]]));
+        ea.push(json!(assignment(e.kind, deg)));
+        fa.push(json!(if deg.abs() < FLAT_DEG { 0.0 } else { deg }));
+        ids.push(match e.kind {
+            EdgeKind::Boundary => Value::Null,
+            EdgeKind::Crease => json!("P"),
+            EdgeKind::Ruling(Side::Left) => json!("P:L"),
+            EdgeKind::Ruling(Side::Right) => json!("P:R"),
+        });
+    }
+    let faces: Vec<Value> = model.faces.iter().map(|f| json!(f.vertices)).collect();
+    let c = &model.primary;
+    let col = |g: fn(&curvefold_engine::crease::Sample) -> f64| -> Vec<f64> {
+        c.samples.iter().map(g).collect()
+    };
+    let creases = json!({
+        "P": {
+            "s": c.s,
+            "vertices": c.vertex_ids,
+            "k": col(|s| s.k),
+            "k2d": col(|s| s.k2d),
+            "tau": col(|s| s.tau),
+            "alpha": col(|s| s.alpha),
+            "dalpha": col(|s| s.dalpha),
+            "beta_left": c.beta.iter().map(|b| b.left).collect::<Vec<_>>(),
+            "beta_right": c.beta.iter().map(|b| b.right).collect::<Vec<_>>(),
+        }
+    });
+    json!({
+        "file_spec": 1.2,
+        "file_creator": concat!("curvefold ", env!("CARGO_PKG_VERSION")),
+        "file_classes": ["singleModel"],
+        "frame_title": "crease pattern",
+        "frame_classes": ["creasePattern"],
+        "frame_attributes": ["2D"],
+        "frame_unit": "mm",
+        "vertices_coords": coords2,
+        "edges_vertices": ev,
+        "edges_assignment": ea,
+        "edges_foldAngle": fa,
+        "faces_vertices": faces,
+        "file_frames": [{
+            "frame_title": "folded form",
+            "frame_classes": ["foldedForm"],
+            "frame_attributes": ["3D"],
+            "frame_unit": "mm",
+            "frame_parent": 0,
+            "frame_inherit": true,
+            "vertices_coords": coords3,
+        }],
+        "curvefold:fold": model.fold,
+        "curvefold:edges_crease": ids,
+        "curvefold:creases": creases,
+        "curvefold:design": serde_json::to_value(design).unwrap_or(Value::Null),
+    })
+}
+
+/// The FOLD file text.
+pub fn to_string(design: &Design, model: &Model) -> String {
+    let mut s = serde_json::to_string(&to_value(design, model)).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
+/// Reads the editable design back from a FOLD file that curvefold wrote.
+pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
+    let v: Value = serde_json::from_str(text).map_err(|e| {
+        FormatError::new(file, format!("line {} column {}", e.line(), e.column()), e.to_string())
+    })?;
+    let d = v.get("curvefold:design").ok_or_else(|| {
+        FormatError::new(
+            file,
+            "field curvefold:design",
+            "missing: this FOLD file was not written by curvefold, so it holds no editable design",
+        )
+    })?;
+    crate::design_json::from_str(file, &d.to_string())
+}

@@ -1,0 +1,60 @@
+//! Folded-mesh exports: Wavefront OBJ (with UVs = crease-pattern coordinates divided by
+//! the sheet size, so a texture of the sheet maps without distortion) and binary STL.
+
+use curvefold_engine::model::Model;
+use std::fmt::Write;
+
+/// OBJ text: one `v` per model vertex (folded, mm), one `vt` per vertex (u = x / width,
+/// v = 1 − y / height), one polygon `f` per face.
+pub fn obj(model: &Model) -> String {
+    let mut s = String::from("# curvefold folded form, mm\n");
+    for p in &model.vertices_3d {
+        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for p in &model.vertices_2d {
+        let _ = writeln!(s, "vt {} {}", p.x / model.sheet.w, 1.0 - p.y / model.sheet.h);
+    }
+    for f in &model.faces {
+        s.push('f');
+        for &v in &f.vertices {
+            let _ = write!(s, " {0}/{0}", v + 1);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Binary STL: every face fanned into triangles, normals from the face placement.
+pub fn stl(model: &Model) -> Vec<u8> {
+    let tris: Vec<[u32; 3]> = model
+        .faces
+        .iter()
+        .flat_map(|f| {
+            (1..f.vertices.len() - 1).map(move |i| [f.vertices[0], f.vertices[i], f.vertices[i + 1]])
+        })
+        .collect();
+    let normals: Vec<_> = model
+        .faces
+        .iter()
+        .flat_map(|f| std::iter::repeat_n(f.placement.normal(), f.vertices.len() - 2))
+        .collect();
+    let mut out = Vec::with_capacity(84 + 50 * tris.len());
+    let mut header = [0u8; 80];
+    let title = b"curvefold folded form (mm)";
+    header[..title.len()].copy_from_slice(title);
+    out.extend_from_slice(&header);
+    out.extend_from_slice(&(tris.len() as u32).to_le_bytes());
+    for (t, n) in tris.iter().zip(normals) {
+        for c in [n.x, n.y, n.z] {
+            out.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+        for &v in t {
+            let p = model.vertices_3d[v as usize];
+            for c in [p.x, p.y, p.z] {
+                out.extend_from_slice(&(c as f32).to_le_bytes());
+            }
+        }
+        out.extend_from_slice(&[0, 0]);
+    }
+    out
+}
