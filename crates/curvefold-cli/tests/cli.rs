@@ -1,0 +1,260 @@
+//! End-to-end tests of the `curvefold` binary: the CLI contract, parity with the original
+//! system on its fig10d sample, bad input, and the FOLD golden file.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_curvefold"))
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("curvefold-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+const FIG10D_P: &str = "10 0 # file type, mode\n7 # plot count\n0.010000\t0.001000\t0.698132\t0.007906\n0.010000\t0.002000\t0.610865\t0.008216\n0.010000\t0.003000\t0.523599\t0.008637\n0.010000\t0.004000\t0.436332\t0.009062\n0.010000\t0.005000\t0.349066\t0.009410\n0.010000\t0.006000\t0.261799\t0.009645\n0.010000\t0.007000\t0.174533\t0.009741\n";
+
+fn import_fig10d() -> PathBuf {
+    let p = tmp("P.txt");
+    std::fs::write(&p, FIG10D_P).unwrap();
+    let out = tmp("fig10d.json");
+    let st = bin().arg("import").arg(&p).arg("-o").arg(&out).status().unwrap();
+    assert!(st.success());
+    out
+}
+
+fn export(design: &Path, name: &str, extra: &[&str]) -> PathBuf {
+    let out = tmp(name);
+    let o = bin()
+        .arg("export")
+        .arg(design)
+        .arg("-o")
+        .arg(&out)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
+#[test]
+fn imported_fig10d_sits_where_the_original_put_it() {
+    let d = import_fig10d();
+    let fold: Value = serde_json::from_str(&std::fs::read_to_string(export(&d, "p.fold", &[])).unwrap()).unwrap();
+    let c = &fold["curvefold:creases"]["P"];
+    let ids: Vec<usize> = c["vertices"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as usize).collect();
+    let xy = fold["vertices_coords"].as_array().unwrap();
+    let pts: Vec<(f64, f64)> = ids
+        .iter()
+        .map(|&i| (xy[i][0].as_f64().unwrap(), xy[i][1].as_f64().unwrap()))
+        .collect();
+    let dist_to_polyline = |q: (f64, f64)| -> f64 {
+        pts.windows(2)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+                let t = (((q.0 - a.0) * dx + (q.1 - a.1) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                ((a.0 + t * dx - q.0).powi(2) + (a.1 + t * dy - q.1).powi(2)).sqrt()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    for q in [(14.97, 0.88), (48.69, 9.82), (89.05, 38.65), (112.72, 82.19), (116.26, 111.87)] {
+        let d = dist_to_polyline(q);
+        assert!(d < 1.5, "original's crease point {q:?} is {d:.3} mm from ours");
+    }
+    assert_eq!(pts[0], (0.0, 0.0));
+    let end = *pts.last().unwrap();
+    let e = ((end.0 - 114.77).powi(2) + (end.1 - 126.79).powi(2)).sqrt();
+    assert!(e < 1.5, "195 mm end {end:?} is {e:.3} mm from the original's");
+    // The straight continuation meets the bottom edge near (101.5, 200).
+    let s = c["s"].as_array().unwrap();
+    assert_eq!(s.last().unwrap().as_f64().unwrap(), 195.0);
+    let ev = fold["edges_vertices"].as_array().unwrap();
+    let last = *ids.last().unwrap();
+    let ext = ev
+        .iter()
+        .zip(fold["curvefold:edges_crease"].as_array().unwrap())
+        .find(|(e, id)| id.as_str() == Some("P") && e[0].as_u64() == Some(last as u64))
+        .map(|(e, _)| e[1].as_u64().unwrap() as usize)
+        .unwrap();
+    let (x, y) = (xy[ext][0].as_f64().unwrap(), xy[ext][1].as_f64().unwrap());
+    assert_eq!(y, 200.0);
+    assert!((x - 101.5).abs() < 1.0, "continuation meets the bottom edge at x = {x}");
+}
+
+#[test]
+fn exported_fold_is_exact_and_complete() {
+    let d = import_fig10d();
+    let f = export(&d, "d.fold", &[]);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
+    assert_eq!(v["file_spec"], 1.2);
+    assert_eq!(v["frame_classes"][0], "creasePattern");
+    assert_eq!(v["frame_unit"], "mm");
+    assert_eq!(v["file_frames"][0]["frame_classes"][0], "foldedForm");
+    let n = v["vertices_coords"].as_array().unwrap().len();
+    assert_eq!(v["file_frames"][0]["vertices_coords"].as_array().unwrap().len(), n);
+    let assign: Vec<&str> = v["edges_assignment"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
+    let angles: Vec<f64> = v["edges_foldAngle"].as_array().unwrap().iter().map(|a| a.as_f64().unwrap()).collect();
+    for (a, ang) in assign.iter().zip(&angles) {
+        match *a {
+            "V" => assert!(*ang > 0.0),
+            "M" => assert!(*ang < 0.0),
+            "B" => assert_eq!(*ang, 0.0),
+            "F" => assert!(ang.abs() < 5.0),
+            other => panic!("unexpected assignment {other}"),
+        }
+    }
+    assert!(assign.iter().filter(|a| **a == "M" || **a == "V").count() >= 40);
+    // Faces counter-clockwise (positive signed area, y down as written).
+    let xy = v["vertices_coords"].as_array().unwrap();
+    let mut total = 0.0;
+    for face in v["faces_vertices"].as_array().unwrap() {
+        let f: Vec<(f64, f64)> = face.as_array().unwrap().iter().map(|i| {
+            let p = &xy[i.as_u64().unwrap() as usize];
+            (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())
+        }).collect();
+        let a: f64 = (0..f.len()).map(|i| { let (p, q) = (f[i], f[(i + 1) % f.len()]); p.0 * q.1 - q.0 * p.1 }).sum::<f64>() / 2.0;
+        assert!(a > 0.0);
+        total += a;
+    }
+    assert!((total - 40000.0).abs() < 1e-6, "faces cover {total} mm² of the 40000 mm² sheet");
+    // The independent checker, when it is there (it is beside the repository here and in CI).
+    let checker = repo().join("../shared/tools/fold-check");
+    if checker.exists() {
+        let o = Command::new("python3")
+            .arg(&checker)
+            .arg(&f)
+            .args(["--max-flat", "1e-9", "--max-iso", "1e-9", "--max-angle", "1e-6", "--max-gap", "0.001"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "fold-check: {}", String::from_utf8_lossy(&o.stdout));
+    }
+}
+
+#[test]
+fn fold_export_matches_the_golden_file() {
+    let design = repo().join("examples/fig10d.json");
+    let f = export(&design, "golden.fold", &[]);
+    let got: Value = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+    let golden_path = repo().join("crates/curvefold-cli/tests/golden/fig10d.fold");
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&golden_path, serde_json::to_string(&got).unwrap() + "\n").unwrap();
+    }
+    let want: Value = serde_json::from_str(&std::fs::read_to_string(&golden_path).unwrap()).unwrap();
+    compare(&want, &got, "$");
+}
+
+/// Equal structure, strings and integers; floats within 1e-9 (libm may differ in the last bits).
+fn compare(a: &Value, b: &Value, path: &str) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let kx: Vec<_> = x.keys().collect();
+            let ky: Vec<_> = y.keys().collect();
+            assert_eq!(kx, ky, "keys differ at {path}");
+            for (k, v) in x {
+                if k == "file_creator" {
+                    continue;
+                }
+                compare(v, &y[k], &format!("{path}.{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "lengths differ at {path}");
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                compare(p, q, &format!("{path}[{i}]"));
+            }
+        }
+        (Value::Number(x), Value::Number(y)) if x.is_f64() || y.is_f64() => {
+            let (p, q) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!((p - q).abs() <= 1e-9 * (1.0 + p.abs()), "{path}: {p} vs {q}");
+        }
+        _ => assert_eq!(a, b, "at {path}"),
+    }
+}
+
+#[test]
+fn metrics_and_bench_print_real_figures() {
+    let d = import_fig10d();
+    let o = bin().arg("metrics").arg(&d).arg("--json").output().unwrap();
+    assert!(o.status.success());
+    let m: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(m["flatness_max_mm"].as_f64().unwrap() < 1e-9);
+    assert!(m["isometry_max_mm"].as_f64().unwrap() < 1e-9);
+    assert!(m["angle_sum_max_deg"].as_f64().unwrap() < 1e-6);
+    assert_eq!(m["crossed_area_mm2"].as_f64().unwrap(), 0.0);
+    assert_eq!(m["interior_vertices"].as_u64().unwrap(), 39);
+    let o = bin().arg("bench").arg(&d).args(["--json", "--runs", "50"]).output().unwrap();
+    assert!(o.status.success());
+    let b: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let us = b["recompute_median_us"].as_f64().unwrap();
+    assert!(us > 0.0 && us.is_finite());
+}
+
+#[test]
+fn bad_input_gets_one_line_and_status_2() {
+    let cases: Vec<(&str, &str, &str)> = vec![
+        ("bad.json", "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": -5, \"height\": 200}}", "field sheet.width"),
+        ("bad2.json", "{\"format\": \"other\"}", "field format"),
+        ("bad3.json", "not json", "line 1 column"),
+        ("bad4.json", "{\"format\": \"curvefold-design\", \"version\": 1, \"sampling\": {\"spacing\": 1e-9}}", "field sampling.spacing"),
+    ];
+    for (name, text, want) in cases {
+        let p = tmp(name);
+        std::fs::write(&p, text).unwrap();
+        for sub in ["metrics", "export"] {
+            let mut c = bin();
+            c.arg(sub).arg(&p);
+            if sub == "export" {
+                c.arg("-o").arg(tmp("never.fold"));
+            }
+            let o = c.output().unwrap();
+            assert_eq!(o.status.code(), Some(2), "{name}");
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+            assert!(err.contains(name) && err.contains(want), "{err}");
+        }
+    }
+    let p = tmp("bad.txt");
+    std::fs::write(&p, "10 0\n2\n0.01 0 0.5\n").unwrap();
+    let o = bin().arg("import").arg(&p).arg("-o").arg(tmp("x.json")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.txt: line 3: missing k2D"), "{err}");
+    let o = bin().arg("metrics").arg(tmp("missing.json")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    // An existing output is never damaged by a failed export.
+    let keep = tmp("keep.fold");
+    std::fs::write(&keep, "precious").unwrap();
+    let o = bin().arg("export").arg(tmp("bad.json")).arg("-o").arg(&keep).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&keep).unwrap(), "precious");
+}
+
+#[test]
+fn fold_file_round_trips_to_the_same_design() {
+    let d = import_fig10d();
+    let f = export(&d, "rt.fold", &[]);
+    let back = tmp("back.json");
+    let st = bin().arg("import").arg(&f).arg("-o").arg(&back).status().unwrap();
+    assert!(st.success());
+    assert_eq!(std::fs::read_to_string(&d).unwrap(), std::fs::read_to_string(&back).unwrap());
+}
+
+#[test]
+fn other_formats_are_written() {
+    let d = import_fig10d();
+    let svg = std::fs::read_to_string(export(&d, "d.svg", &["--dash", "3,2"])).unwrap();
+    assert!(svg.contains("width=\"200mm\"") && svg.contains("id=\"valley\"") && svg.contains("stroke-dasharray=\"3 2\""));
+    let obj = std::fs::read_to_string(export(&d, "d.obj", &[])).unwrap();
+    assert!(obj.lines().filter(|l| l.starts_with("f ")).count() > 50);
+    let stl = std::fs::read(export(&d, "d.stl", &[])).unwrap();
+    let n = u32::from_le_bytes(stl[80..84].try_into().unwrap()) as usize;
+    assert_eq!(stl.len(), 84 + 50 * n);
+}
