@@ -1,0 +1,829 @@
+//! The app: menus, panels, prompts, files, autosave and the screenshot mode, around an
+//! [`AppState`].
+
+use crate::files::{self, Autosave, ExportKind};
+use crate::state::{
+    AppState, PendingAction, ViewPreset, mode_label, param_label, param_range, param_unit,
+};
+use curvefold_engine::{ControlMode, Design, Param};
+use egui::{Color32, RichText};
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+/// Label of the control-mode combo box.
+pub const CONTROL_MODE: &str = "CONTROL MODE";
+/// Label of the control-point slider.
+pub const CONTROL_POINT_INDEX: &str = "CONTROL POINT INDEX";
+/// Label of the parameter-value slider.
+pub const PARAMETER_VALUE: &str = "PARAMETER VALUE";
+/// Label of the folding-motion slider.
+pub const FOLDING_MOTION: &str = "FOLDING MOTION";
+/// Seconds between autosaves while the design is dirty.
+pub const AUTOSAVE_INTERVAL: Duration = Duration::from_secs(5);
+
+/// Screenshot mode: render, save a PNG of the window, close.
+#[derive(Debug)]
+struct ScreenshotJob {
+    path: PathBuf,
+    frames: u32,
+    requested: bool,
+    done: Arc<Mutex<Option<Result<(), String>>>>,
+}
+
+/// A PNG export waiting for its screenshot.
+type PngResult = Arc<Mutex<Option<Result<PathBuf, String>>>>;
+
+/// The curvefold app. Construct with [`CurvefoldApp::new`] and call [`CurvefoldApp::ui`]
+/// every frame (eframe does this through [`eframe::App`]; tests through egui_kittest).
+pub struct CurvefoldApp {
+    /// The document and view state.
+    pub state: AppState,
+    autosave: Option<Autosave>,
+    last_autosave: Option<f64>,
+    autosaved: Option<Design>,
+    recover: Option<PathBuf>,
+    screenshot: Option<ScreenshotJob>,
+    png_export: PngResult,
+    png_pending: Option<PathBuf>,
+    allow_close: bool,
+    quit_ctx_pending: bool,
+    /// Use native file dialogs (off in tests).
+    pub dialogs: bool,
+}
+
+impl CurvefoldApp {
+    /// An app editing `design`, without autosave, dialogs or screenshot mode.
+    pub fn new(design: Design) -> Self {
+        Self {
+            state: AppState::new(design),
+            autosave: None,
+            last_autosave: None,
+            autosaved: None,
+            recover: None,
+            screenshot: None,
+            png_export: Arc::new(Mutex::new(None)),
+            png_pending: None,
+            allow_close: false,
+            quit_ctx_pending: false,
+            dialogs: false,
+        }
+    }
+
+    /// Enables autosave into `dir`; if an autosave newer than the last clean exit is there,
+    /// the app offers to recover it.
+    pub fn with_autosave(mut self, dir: PathBuf) -> Self {
+        let a = Autosave { dir };
+        self.recover = a.recoverable();
+        self.autosave = Some(a);
+        self
+    }
+
+    /// Screenshot mode: after the window settles, save a PNG of it to `path` and close.
+    pub fn with_screenshot(mut self, path: PathBuf) -> Self {
+        self.screenshot = Some(ScreenshotJob {
+            path,
+            frames: 0,
+            requested: false,
+            done: Arc::new(Mutex::new(None)),
+        });
+        self.recover = None;
+        self
+    }
+
+    /// Records a clean exit (the autosave is then not offered for recovery).
+    pub fn on_clean_exit(&mut self) {
+        if let Some(a) = &self.autosave
+            && let Err(e) = a.mark_clean_exit()
+        {
+            eprintln!("curvefold-gui: {e:#}");
+        }
+    }
+
+    /// Draws the whole app into `ui` (the root ui of the window) and handles its input.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.shortcuts(&ctx);
+        self.close_request(&ctx);
+        self.state
+            .animate(ctx.input(|i| i.stable_dt).min(0.1) as f64);
+        if self.state.playing {
+            ctx.request_repaint();
+        }
+        self.state.refresh();
+
+        egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
+        self.banners(ui);
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(300.0)
+            .min_size(250.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+            });
+        self.state.refresh();
+        egui::Panel::bottom("graphs")
+            .resizable(true)
+            .default_size(230.0)
+            .min_size(120.0)
+            .show(ui, |ui| crate::plots::show(ui, &self.state));
+        egui::CentralPanel::default().show(ui, |ui| {
+            let w = ui.available_width();
+            let h = ui.available_height();
+            let gap = ui.spacing().item_spacing.x;
+            let half = ((w - gap) / 2.0).max(10.0);
+            ui.horizontal(|ui| {
+                ui.allocate_ui(egui::vec2(half, h), |ui| {
+                    crate::view3d::show(ui, &mut self.state)
+                });
+                ui.allocate_ui(egui::vec2(half, h), |ui| {
+                    crate::view2d::show(ui, &mut self.state)
+                });
+            });
+        });
+        self.state.refresh();
+
+        self.prompts(&ctx);
+
+        let editing = ctx.input(|i| i.pointer.any_down()) || ctx.dragged_id().is_some();
+        if !editing {
+            self.state.commit();
+        }
+        self.autosave_tick(&ctx);
+        self.png_tick(&ctx);
+        self.screenshot_tick(&ctx);
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let redo = KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+        let redo_y = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
+        let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+        let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+        let open = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+        if ctx.input_mut(|i| i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y)) {
+            self.state.redo();
+        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
+            self.state.undo();
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&save)) {
+            self.save(false);
+        }
+        if ctx.input_mut(|i| i.consume_shortcut(&open)) {
+            self.request(PendingAction::Open);
+        }
+    }
+
+    fn close_request(&mut self, ctx: &egui::Context) {
+        if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close {
+            if self.state.dirty && self.screenshot.is_none() {
+                ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+                self.state.pending = Some(PendingAction::Quit);
+            } else {
+                self.allow_close = true;
+            }
+        }
+    }
+
+    /// Asks before discarding unsaved changes, then does `action`.
+    pub fn request(&mut self, action: PendingAction) {
+        if self.state.dirty {
+            self.state.pending = Some(action);
+        } else {
+            self.perform(action);
+        }
+    }
+
+    fn perform(&mut self, action: PendingAction) {
+        match action {
+            PendingAction::New => {
+                self.state.load(Design::default(), None);
+                self.state.last_info = Some("New design".into());
+            }
+            PendingAction::Open => {
+                if let Some(p) = self.pick_open(&[("curvefold design", &["json"])]) {
+                    self.open_path(p);
+                }
+            }
+            PendingAction::OpenPath(p) => self.open_path(p),
+            PendingAction::Quit => {
+                self.allow_close = true;
+                self.quit_ctx_pending = true;
+            }
+        }
+    }
+
+    /// Opens a design (JSON or P.txt) from `path`, reporting errors in the banner.
+    pub fn open_path(&mut self, path: PathBuf) {
+        match files::load_design(&path) {
+            Ok(d) => {
+                let is_json = !path
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("txt"));
+                self.state
+                    .load(d, if is_json { Some(path.clone()) } else { None });
+                self.state.last_info = Some(format!("Opened {}", path.display()));
+            }
+            Err(e) => self.state.last_error = Some(format!("{e:#}")),
+        }
+    }
+
+    fn pick_open(&self, filters: &[(&str, &[&str])]) -> Option<PathBuf> {
+        if !self.dialogs {
+            return None;
+        }
+        let mut d = rfd::FileDialog::new();
+        for (name, ext) in filters {
+            d = d.add_filter(*name, ext);
+        }
+        d.pick_file()
+    }
+
+    fn pick_save(&self, name: &str, ext: &str) -> Option<PathBuf> {
+        if !self.dialogs {
+            return None;
+        }
+        let stem = self
+            .state
+            .path
+            .as_ref()
+            .and_then(|p| p.file_stem())
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "design".into());
+        rfd::FileDialog::new()
+            .add_filter(name, &[ext])
+            .set_file_name(format!("{stem}.{ext}"))
+            .save_file()
+    }
+
+    /// Saves the design (to its file, or asks where if `as_new` or it has none).
+    /// Returns whether it was saved.
+    pub fn save(&mut self, as_new: bool) -> bool {
+        let path = match (&self.state.path, as_new) {
+            (Some(p), false) => Some(p.clone()),
+            _ => self.pick_save("curvefold design", "json"),
+        };
+        let Some(path) = path else {
+            return false;
+        };
+        self.save_to(path)
+    }
+
+    /// Saves the design to `path`; returns whether it worked.
+    pub fn save_to(&mut self, path: PathBuf) -> bool {
+        match files::save_design(&path, &self.state.design) {
+            Ok(()) => {
+                self.state.last_info = Some(format!("Saved {}", path.display()));
+                self.state.mark_saved(path);
+                true
+            }
+            Err(e) => {
+                self.state.last_error = Some(format!("{e:#}"));
+                false
+            }
+        }
+    }
+
+    fn export(&mut self, kind: ExportKind, ctx: &egui::Context) {
+        let Some(path) = self.pick_save(kind.label(), kind.extension()) else {
+            return;
+        };
+        if kind == ExportKind::Png {
+            self.png_pending = Some(path);
+            ctx.request_repaint();
+            return;
+        }
+        let Some(model) = &self.state.model else {
+            self.state.last_error = Some("There is no model to export".into());
+            return;
+        };
+        match files::export(kind, &path, &self.state.design, model) {
+            Ok(()) => self.state.last_info = Some(format!("Exported {}", path.display())),
+            Err(e) => self.state.last_error = Some(format!("{e:#}")),
+        }
+    }
+
+    fn import_p_txt(&mut self) {
+        if let Some(p) = self.pick_open(&[("original system P.txt", &["txt"])]) {
+            self.request(PendingAction::OpenPath(p));
+        }
+    }
+
+    fn menu_bar(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New").clicked() {
+                    self.request(PendingAction::New);
+                }
+                if ui.button("Open…").clicked() {
+                    self.request(PendingAction::Open);
+                }
+                if ui.button("Save").clicked() {
+                    self.save(false);
+                }
+                if ui.button("Save As…").clicked() {
+                    self.save(true);
+                }
+                ui.separator();
+                if ui.button("Import P.txt…").clicked() {
+                    self.import_p_txt();
+                }
+                ui.menu_button("Export", |ui| {
+                    for kind in [
+                        ExportKind::Fold,
+                        ExportKind::Svg,
+                        ExportKind::Obj,
+                        ExportKind::Stl,
+                        ExportKind::Png,
+                    ] {
+                        if ui.button(kind.label()).clicked() {
+                            self.export(kind, &ctx);
+                        }
+                    }
+                });
+                ui.separator();
+                if ui.button("Quit").clicked() {
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui
+                    .add_enabled(self.state.can_undo(), egui::Button::new("Undo"))
+                    .clicked()
+                {
+                    self.state.undo();
+                }
+                if ui
+                    .add_enabled(self.state.can_redo(), egui::Button::new("Redo"))
+                    .clicked()
+                {
+                    self.state.redo();
+                }
+            });
+            ui.menu_button("View", |ui| {
+                for (name, p) in [
+                    ("Top", ViewPreset::Top),
+                    ("Front", ViewPreset::Front),
+                    ("Iso", ViewPreset::Iso),
+                ] {
+                    if ui.button(name).clicked() {
+                        self.set_preset(p);
+                    }
+                }
+                if ui.button("Fit").clicked() {
+                    self.state.view.fit_pending = true;
+                }
+                ui.checkbox(&mut self.state.view.show_rulings, "Show rulings");
+            });
+            ui.separator();
+            let name = self
+                .state
+                .path
+                .as_ref()
+                .and_then(|p| p.file_name())
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "untitled".into());
+            let dirty = if self.state.dirty { " •" } else { "" };
+            ui.label(RichText::new(format!("{name}{dirty}")).strong());
+        });
+    }
+
+    fn set_preset(&mut self, p: ViewPreset) {
+        let (yaw, pitch) = p.angles();
+        self.state.view.yaw = yaw;
+        self.state.view.pitch = pitch;
+        self.state.view.fit_pending = true;
+    }
+
+    fn banners(&mut self, ui: &mut egui::Ui) {
+        if self.state.last_error.is_none() && self.state.last_info.is_none() {
+            return;
+        }
+        egui::Panel::top("banner").show(ui, |ui| {
+            if let Some(err) = self.state.last_error.clone() {
+                ui.horizontal(|ui| {
+                    ui.colored_label(Color32::from_rgb(255, 110, 110), format!("Error: {err}"));
+                    if ui.small_button("Dismiss error").clicked() {
+                        self.state.last_error = None;
+                    }
+                });
+            }
+            if let Some(info) = self.state.last_info.clone() {
+                ui.horizontal(|ui| {
+                    ui.label(info);
+                    if ui.small_button("Dismiss").clicked() {
+                        self.state.last_info = None;
+                    }
+                });
+            }
+        });
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        let st = &mut self.state;
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(st.can_undo(), egui::Button::new("Undo"))
+                .clicked()
+            {
+                st.undo();
+            }
+            if ui
+                .add_enabled(st.can_redo(), egui::Button::new("Redo"))
+                .clicked()
+            {
+                st.redo();
+            }
+        });
+        ui.separator();
+        ui.heading("Primary crease");
+
+        let mut mode = st.design.primary.control_mode;
+        egui::ComboBox::from_label(CONTROL_MODE)
+            .selected_text(mode_label(mode))
+            .show_ui(ui, |ui| {
+                for m in ControlMode::ALL {
+                    ui.selectable_value(&mut mode, m, mode_label(m));
+                }
+            });
+        if mode != st.design.primary.control_mode {
+            st.set_control_mode(mode);
+        }
+
+        ui.label("PARAMETER");
+        ui.horizontal(|ui| {
+            let derived = st.design.primary.control_mode.derived();
+            for p in Param::ALL {
+                let enabled = p != derived;
+                let text = if enabled {
+                    param_label(p).to_string()
+                } else {
+                    format!("{} (derived)", param_label(p))
+                };
+                let r = ui.add_enabled(
+                    enabled,
+                    egui::Button::selectable(st.selected_param == p, text),
+                );
+                if r.clicked() {
+                    st.selected_param = p;
+                }
+            }
+        });
+
+        let n = st.design.primary.control_points.len();
+        let mut idx = st.selected_cp;
+        ui.add(egui::Slider::new(&mut idx, 0..=n.saturating_sub(1)).text(CONTROL_POINT_INDEX));
+        st.selected_cp = idx.min(n.saturating_sub(1));
+
+        let p = st.selected_param;
+        let mut v = st.param_ui_value();
+        let before = v;
+        let (speed, decimals) = if p == Param::Alpha {
+            (0.1, 2)
+        } else {
+            (0.0001, 5)
+        };
+        ui.add(
+            egui::Slider::new(&mut v, param_range(p))
+                .text(PARAMETER_VALUE)
+                .clamping(egui::SliderClamping::Never)
+                .fixed_decimals(decimals),
+        );
+        ui.horizontal(|ui| {
+            let l = ui.label(format!("{} =", param_label(p)));
+            ui.add(
+                egui::DragValue::new(&mut v)
+                    .speed(speed)
+                    .max_decimals(6)
+                    .suffix(format!(" {}", param_unit(p))),
+            )
+            .labelled_by(l.id);
+        });
+        if v != before && v.is_finite() {
+            st.set_param_ui_value(v);
+        }
+        if let Some(cp) = st.design.primary.control_points.get(st.selected_cp) {
+            ui.label(
+                RichText::new(format!(
+                    "k {:.5}  k2D {:.5}  τ {:.5}  α {:.2}°",
+                    cp.k,
+                    cp.k2d,
+                    cp.tau,
+                    cp.alpha.to_degrees()
+                ))
+                .small()
+                .monospace(),
+            );
+        }
+
+        ui.separator();
+        ui.heading("Folding motion");
+        ui.horizontal(|ui| {
+            let label = if st.playing { "Pause" } else { "Play" };
+            if ui.button(label).clicked() {
+                st.playing = !st.playing;
+            }
+            if ui.button("Reset T").clicked() {
+                st.fold_t = 0.0;
+                st.playing = false;
+            }
+        });
+        ui.add(egui::Slider::new(&mut st.fold_t, -1.0..=1.0).text(FOLDING_MOTION));
+
+        ui.separator();
+        egui::CollapsingHeader::new("Sheet, start and sampling")
+            .default_open(true)
+            .show(ui, |ui| {
+                let d = &mut st.design;
+                egui::Grid::new("geometry").num_columns(2).show(ui, |ui| {
+                    drag_row(
+                        ui,
+                        "sampling spacing",
+                        &mut d.sampling.spacing,
+                        0.05,
+                        " mm",
+                        0.1..=50.0,
+                    );
+                    drag_row(
+                        ui,
+                        "crease length",
+                        &mut d.primary.length,
+                        0.5,
+                        " mm",
+                        1.0..=5000.0,
+                    );
+                    let (w, h) = (d.sheet.width, d.sheet.height);
+                    drag_row(ui, "start x", &mut d.primary.start[0], 0.5, " mm", 0.0..=w);
+                    drag_row(ui, "start y", &mut d.primary.start[1], 0.5, " mm", 0.0..=h);
+                    let mut deg = d.primary.direction.to_degrees();
+                    let before = deg;
+                    drag_row(ui, "start direction", &mut deg, 0.5, "°", -360.0..=360.0);
+                    if deg != before {
+                        d.primary.direction = deg.to_radians();
+                    }
+                    drag_row(
+                        ui,
+                        "sheet width",
+                        &mut d.sheet.width,
+                        1.0,
+                        " mm",
+                        1.0..=10_000.0,
+                    );
+                    drag_row(
+                        ui,
+                        "sheet height",
+                        &mut d.sheet.height,
+                        1.0,
+                        " mm",
+                        1.0..=10_000.0,
+                    );
+                });
+                let (w, h) = (d.sheet.width, d.sheet.height);
+                d.primary.start[0] = d.primary.start[0].clamp(0.0, w);
+                d.primary.start[1] = d.primary.start[1].clamp(0.0, h);
+            });
+
+        ui.separator();
+        ui.heading("Metrics");
+        if let Some(m) = &st.metrics {
+            egui::Grid::new("metrics")
+                .num_columns(2)
+                .striped(true)
+                .show(ui, |ui| {
+                    let rows = [
+                        ("angle-sum max", format!("{:.3e}°", m.angle_sum_max_deg)),
+                        ("flatness max", format!("{:.3e} mm", m.flatness_max_mm)),
+                        ("isometry max", format!("{:.3e} mm", m.isometry_max_mm)),
+                        ("crossed area", format!("{:.2} mm²", m.crossed_area_mm2)),
+                        ("gap area", format!("{:.2} mm²", m.gap_area_mm2)),
+                        (
+                            "crease deviation",
+                            format!("{:.3e} mm", m.crease_deviation_mm),
+                        ),
+                        ("closure miss", format!("{:.3e} rad", m.closure_miss_rad)),
+                        (
+                            "mesh",
+                            format!("{} V, {} E, {} F", m.vertices, m.edges, m.faces),
+                        ),
+                    ];
+                    for (k, v) in rows {
+                        ui.label(k);
+                        let warn = k == "crossed area" && m.crossed_area_mm2 > 1e-3;
+                        if warn {
+                            ui.colored_label(Color32::from_rgb(255, 140, 60), v);
+                        } else {
+                            ui.monospace(v);
+                        }
+                        ui.end_row();
+                    }
+                });
+        }
+        if let Some(e) = &st.build_error {
+            ui.colored_label(Color32::from_rgb(255, 110, 110), e);
+        }
+        if let Some(model) = &st.model {
+            if model.diagnostics.is_empty() {
+                ui.label(RichText::new("No diagnostics.").small());
+            } else {
+                egui::CollapsingHeader::new(format!("Diagnostics ({})", model.diagnostics.len()))
+                    .default_open(true)
+                    .show(ui, |ui| {
+                        for d in &model.diagnostics {
+                            ui.label(RichText::new(format!("{}: {}", d.code, d.message)).small());
+                        }
+                    });
+            }
+        }
+        ui.label(
+            RichText::new(format!("model rebuilt {} times", st.rebuild_count))
+                .small()
+                .weak(),
+        );
+    }
+
+    fn prompts(&mut self, ctx: &egui::Context) {
+        if let Some(path) = self.recover.clone() {
+            let mut choice = None;
+            egui::Modal::new(egui::Id::unique("recover")).show(ctx, |ui| {
+                ui.heading("Recover unsaved work?");
+                ui.label(format!(
+                    "An autosave newer than the last clean exit exists:\n{}",
+                    path.display()
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Recover").clicked() {
+                        choice = Some(true);
+                    }
+                    if ui.button("Discard autosave").clicked() {
+                        choice = Some(false);
+                    }
+                });
+            });
+            match choice {
+                Some(true) => {
+                    self.recover = None;
+                    match files::load_design(&path) {
+                        Ok(d) => {
+                            self.state.load(d, None);
+                            // Recovered work is unsaved.
+                            self.state.dirty = true;
+                            self.state.last_info = Some("Recovered the autosave".into());
+                        }
+                        Err(e) => self.state.last_error = Some(format!("{e:#}")),
+                    }
+                }
+                Some(false) => {
+                    self.recover = None;
+                    self.on_clean_exit();
+                }
+                None => {}
+            }
+        }
+
+        let Some(action) = self.state.pending.clone() else {
+            return;
+        };
+        let mut choice = None;
+        egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label("The design has changes that are not saved.");
+            ui.horizontal(|ui| {
+                if ui.button("Save").clicked() {
+                    choice = Some(0);
+                }
+                if ui.button("Discard changes").clicked() {
+                    choice = Some(1);
+                }
+                if ui.button("Cancel").clicked() {
+                    choice = Some(2);
+                }
+            });
+        });
+        match choice {
+            Some(0) => {
+                self.state.pending = None;
+                if self.save(false) {
+                    self.perform(action);
+                }
+            }
+            Some(1) => {
+                self.state.pending = None;
+                self.perform(action);
+            }
+            Some(2) => self.state.pending = None,
+            _ => {}
+        }
+        if self.quit_ctx_pending {
+            self.quit_ctx_pending = false;
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    fn autosave_tick(&mut self, ctx: &egui::Context) {
+        let Some(a) = &self.autosave else {
+            return;
+        };
+        if self.screenshot.is_some() {
+            return;
+        }
+        let now = ctx.input(|i| i.time);
+        if !self.state.dirty || self.autosaved.as_ref() == Some(&self.state.design) {
+            return;
+        }
+        let due = self
+            .last_autosave
+            .is_none_or(|t| now - t >= AUTOSAVE_INTERVAL.as_secs_f64());
+        if due {
+            self.last_autosave = Some(now);
+            match a.write(&self.state.design) {
+                Ok(()) => self.autosaved = Some(self.state.design.clone()),
+                Err(e) => self.state.last_error = Some(format!("autosave failed: {e:#}")),
+            }
+        } else {
+            ctx.request_repaint_after(AUTOSAVE_INTERVAL);
+        }
+    }
+
+    fn png_tick(&mut self, ctx: &egui::Context) {
+        if let Some(path) = self.png_pending.take() {
+            let slot = self.png_export.clone();
+            let c = ctx.clone();
+            ctx.request_screenshot(move |img| {
+                let r = files::save_png(&path, &img)
+                    .map(|()| path.clone())
+                    .map_err(|e| format!("{e:#}"));
+                if let Ok(mut s) = slot.lock() {
+                    *s = Some(r);
+                }
+                c.request_repaint();
+            });
+        }
+        let done = self.png_export.lock().ok().and_then(|mut s| s.take());
+        match done {
+            Some(Ok(p)) => self.state.last_info = Some(format!("Exported {}", p.display())),
+            Some(Err(e)) => self.state.last_error = Some(e),
+            None => {}
+        }
+    }
+
+    fn screenshot_tick(&mut self, ctx: &egui::Context) {
+        let Some(job) = &mut self.screenshot else {
+            return;
+        };
+        ctx.request_repaint();
+        job.frames += 1;
+        if !job.requested && job.frames >= 10 && ctx.input(|i| i.time) > 0.5 {
+            job.requested = true;
+            let slot = job.done.clone();
+            let path = job.path.clone();
+            let c = ctx.clone();
+            ctx.request_screenshot(move |img| {
+                let r = files::save_png(&path, &img).map_err(|e| format!("{e:#}"));
+                if let Ok(mut s) = slot.lock() {
+                    *s = Some(r);
+                }
+                c.request_repaint();
+            });
+        }
+        let done = job.done.lock().ok().and_then(|mut s| s.take());
+        if let Some(r) = done {
+            match r {
+                Ok(()) => eprintln!("curvefold-gui: saved screenshot {}", job.path.display()),
+                Err(e) => eprintln!("curvefold-gui: screenshot failed: {e}"),
+            }
+            self.allow_close = true;
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+}
+
+fn drag_row(
+    ui: &mut egui::Ui,
+    label: &str,
+    v: &mut f64,
+    speed: f64,
+    suffix: &str,
+    range: std::ops::RangeInclusive<f64>,
+) {
+    let l = ui.label(label);
+    ui.add(
+        egui::DragValue::new(v)
+            .speed(speed)
+            .range(range)
+            .max_decimals(4)
+            .suffix(suffix),
+    )
+    .labelled_by(l.id);
+    ui.end_row();
+}
+
+impl eframe::App for CurvefoldApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        CurvefoldApp::ui(self, ui);
+    }
+
+    fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
+        self.on_clean_exit();
+    }
+}

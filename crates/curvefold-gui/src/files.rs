@@ -1,0 +1,156 @@
+//! File operations: loading designs, exports, autosave and the clean-exit marker.
+
+use anyhow::{Context as _, Result};
+use curvefold_engine::{Design, Model};
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+/// Reads a design from a design JSON file, or from the original system's `P.txt` if the
+/// file name ends in `.txt`.
+pub fn load_design(path: &Path) -> Result<Design> {
+    let is_txt = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("txt"));
+    if is_txt {
+        let text = curvefold_formats::read_text(path)?;
+        Ok(curvefold_formats::original::parse_p_txt(
+            &path.display().to_string(),
+            &text,
+        )?)
+    } else {
+        Ok(curvefold_formats::design_json::read(path)?)
+    }
+}
+
+/// Writes a design as JSON, atomically.
+pub fn save_design(path: &Path, design: &Design) -> Result<()> {
+    let text = curvefold_formats::design_json::to_string(design);
+    curvefold_formats::write_atomic(path, text.as_bytes())
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// The export formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportKind {
+    /// FOLD 1.2 (crease pattern + folded form).
+    Fold,
+    /// SVG crease pattern at true size.
+    Svg,
+    /// Wavefront OBJ of the folded form.
+    Obj,
+    /// Binary STL of the folded form.
+    Stl,
+    /// PNG screenshot of the window.
+    Png,
+}
+
+impl ExportKind {
+    /// File-name extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ExportKind::Fold => "fold",
+            ExportKind::Svg => "svg",
+            ExportKind::Obj => "obj",
+            ExportKind::Stl => "stl",
+            ExportKind::Png => "png",
+        }
+    }
+
+    /// Menu label.
+    pub fn label(self) -> &'static str {
+        match self {
+            ExportKind::Fold => "FOLD…",
+            ExportKind::Svg => "SVG crease pattern…",
+            ExportKind::Obj => "OBJ mesh…",
+            ExportKind::Stl => "STL mesh…",
+            ExportKind::Png => "PNG screenshot…",
+        }
+    }
+}
+
+/// Writes a model export (not PNG, which needs the window).
+pub fn export(kind: ExportKind, path: &Path, design: &Design, model: &Model) -> Result<()> {
+    let bytes: Vec<u8> = match kind {
+        ExportKind::Fold => curvefold_formats::fold::to_string(design, model).into_bytes(),
+        ExportKind::Svg => {
+            curvefold_formats::svg::to_string(model, &curvefold_formats::svg::SvgOptions::default())
+                .into_bytes()
+        }
+        ExportKind::Obj => curvefold_formats::mesh::obj(model).into_bytes(),
+        ExportKind::Stl => curvefold_formats::mesh::stl(model),
+        ExportKind::Png => anyhow::bail!("PNG export goes through a window screenshot"),
+    };
+    curvefold_formats::write_atomic(path, &bytes)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Saves an RGBA screenshot as PNG.
+pub fn save_png(path: &Path, image: &egui::ColorImage) -> Result<()> {
+    let [w, h] = image.size;
+    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let img = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
+        .context("screenshot has an inconsistent size")?;
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .context("cannot encode the PNG")?;
+    curvefold_formats::write_atomic(path, &png)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Where autosaves live: `$XDG_STATE_HOME/curvefold`, else `~/.local/state/curvefold`.
+pub fn state_dir() -> Option<PathBuf> {
+    if let Some(d) = std::env::var_os("XDG_STATE_HOME").filter(|d| !d.is_empty()) {
+        return Some(PathBuf::from(d).join("curvefold"));
+    }
+    std::env::var_os("HOME")
+        .filter(|d| !d.is_empty())
+        .map(|h| PathBuf::from(h).join(".local/state/curvefold"))
+}
+
+/// Autosave file and clean-exit marker in a state directory.
+#[derive(Clone, Debug)]
+pub struct Autosave {
+    /// The directory.
+    pub dir: PathBuf,
+}
+
+impl Autosave {
+    /// The autosave file.
+    pub fn file(&self) -> PathBuf {
+        self.dir.join("autosave.json")
+    }
+
+    /// The marker touched on every clean exit.
+    pub fn marker(&self) -> PathBuf {
+        self.dir.join("clean-exit")
+    }
+
+    /// Writes the design to the autosave file (atomically).
+    pub fn write(&self, design: &Design) -> Result<()> {
+        std::fs::create_dir_all(&self.dir)
+            .with_context(|| format!("cannot create {}", self.dir.display()))?;
+        save_design(&self.file(), design)
+    }
+
+    /// Records a clean exit.
+    pub fn mark_clean_exit(&self) -> Result<()> {
+        std::fs::create_dir_all(&self.dir)
+            .with_context(|| format!("cannot create {}", self.dir.display()))?;
+        curvefold_formats::write_atomic(&self.marker(), b"clean exit\n")
+            .with_context(|| format!("cannot write {}", self.marker().display()))
+    }
+
+    /// The autosave file if it is newer than the last clean exit.
+    pub fn recoverable(&self) -> Option<PathBuf> {
+        let file = self.file();
+        let saved = mtime(&file)?;
+        match mtime(&self.marker()) {
+            Some(clean) if clean >= saved => None,
+            _ => Some(file),
+        }
+    }
+}
+
+fn mtime(p: &Path) -> Option<SystemTime> {
+    std::fs::metadata(p).and_then(|m| m.modified()).ok()
+}

@@ -1,0 +1,87 @@
+//! `curvefold-gui [DESIGN] [--fold T] [--screenshot PATH]`: the curvefold desktop app.
+
+use anyhow::{Context as _, Result, bail};
+use curvefold_gui::{CurvefoldApp, files, state};
+use std::path::PathBuf;
+
+/// Parsed command line.
+#[derive(Debug, Default)]
+struct Args {
+    design: Option<PathBuf>,
+    fold: Option<f64>,
+    screenshot: Option<PathBuf>,
+}
+
+const USAGE: &str = "usage: curvefold-gui [DESIGN.json | P.txt] [--fold T] [--screenshot PATH.png]";
+
+fn parse_args() -> Result<Args> {
+    let mut args = Args::default();
+    let mut it = std::env::args_os().skip(1);
+    while let Some(a) = it.next() {
+        match a.to_str() {
+            Some("--help" | "-h") => {
+                println!("{USAGE}");
+                std::process::exit(0);
+            }
+            Some("--fold") => {
+                let v = it.next().context("--fold needs a value T in [-1, 1]")?;
+                let t: f64 = v
+                    .to_string_lossy()
+                    .parse()
+                    .with_context(|| format!("--fold {:?} is not a number", v))?;
+                if !(-1.0..=1.0).contains(&t) {
+                    bail!("--fold {t} is outside [-1, 1]");
+                }
+                args.fold = Some(t);
+            }
+            Some("--screenshot") => {
+                let v = it.next().context("--screenshot needs a PNG path")?;
+                args.screenshot = Some(PathBuf::from(v));
+            }
+            Some(s) if s.starts_with('-') => bail!("unknown option {s}\n{USAGE}"),
+            _ => {
+                if args.design.is_some() {
+                    bail!("more than one design file given\n{USAGE}");
+                }
+                args.design = Some(PathBuf::from(a));
+            }
+        }
+    }
+    Ok(args)
+}
+
+fn main() -> Result<()> {
+    let args = parse_args()?;
+    let mut app = CurvefoldApp::new(state::default_design());
+    app.dialogs = true;
+    if let Some(p) = &args.design {
+        match files::load_design(p) {
+            Ok(d) => {
+                let json = !p.extension().is_some_and(|e| e.eq_ignore_ascii_case("txt"));
+                app.state.load(d, json.then(|| p.clone()));
+            }
+            Err(e) if args.screenshot.is_some() => return Err(e),
+            Err(e) => app.state.last_error = Some(format!("{e:#}")),
+        }
+    }
+    if let Some(t) = args.fold {
+        app.state.fold_t = t;
+        app.state.refresh();
+    }
+    app = match args.screenshot {
+        Some(p) => app.with_screenshot(p),
+        None => match files::state_dir() {
+            Some(dir) => app.with_autosave(dir),
+            None => app,
+        },
+    };
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("curvefold")
+            .with_inner_size([1280.0, 800.0])
+            .with_min_inner_size([800.0, 500.0]),
+        ..Default::default()
+    };
+    eframe::run_native("curvefold", options, Box::new(move |_cc| Ok(Box::new(app))))
+        .map_err(|e| anyhow::anyhow!("cannot start the window: {e}"))
+}

@@ -1,0 +1,401 @@
+//! The application state: the design document, its history, the built model and the view
+//! settings. No drawing happens here, so the state can be driven and inspected in tests.
+
+use curvefold_engine::{ControlMode, Design, Metrics, Model, Param};
+use std::path::PathBuf;
+
+/// The design the app opens with when no file is given: the paper's Fig. 10(d).
+pub const DEFAULT_DESIGN_JSON: &str = include_str!("../../../examples/fig10d.json");
+
+/// Parses [`DEFAULT_DESIGN_JSON`]; falls back to the engine's default design if the
+/// embedded file is ever unreadable.
+pub fn default_design() -> Design {
+    curvefold_formats::design_json::from_str("fig10d.json", DEFAULT_DESIGN_JSON).unwrap_or_default()
+}
+
+/// Most undo steps kept.
+pub const MAX_UNDO: usize = 500;
+
+/// Orbit camera and display options of the views.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewSettings {
+    /// Rotation about the world z axis (the sheet's normal), radians.
+    pub yaw: f32,
+    /// Rotation about the camera's x axis, radians (0 = looking at the sheet from above).
+    pub pitch: f32,
+    /// Screen points per mm in the 3D view.
+    pub zoom: f32,
+    /// World point at the centre of the 3D view, mm.
+    pub target: [f64; 3],
+    /// Screen-space pan of the 3D view, points.
+    pub pan: [f32; 2],
+    /// Refit the 3D view on the next frame.
+    pub fit_pending: bool,
+    /// Draw the rulings (both views).
+    pub show_rulings: bool,
+}
+
+impl Default for ViewSettings {
+    fn default() -> Self {
+        let (yaw, pitch) = ViewPreset::Iso.angles();
+        Self {
+            yaw,
+            pitch,
+            zoom: 1.0,
+            target: [0.0; 3],
+            pan: [0.0; 2],
+            fit_pending: true,
+            show_rulings: true,
+        }
+    }
+}
+
+/// Named camera orientations of the 3D view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ViewPreset {
+    /// Looking at the sheet from above, laid out as in the crease pattern.
+    Top,
+    /// Looking along the sheet from its bottom edge.
+    Front,
+    /// An isometric-like oblique view.
+    Iso,
+}
+
+impl ViewPreset {
+    /// (yaw, pitch) of the preset, radians.
+    pub fn angles(self) -> (f32, f32) {
+        match self {
+            ViewPreset::Top => (0.0, 0.0),
+            ViewPreset::Front => (0.0, std::f32::consts::FRAC_PI_2),
+            ViewPreset::Iso => (-0.6, 0.95),
+        }
+    }
+}
+
+/// What the unsaved-changes prompt is asking about.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PendingAction {
+    /// Start a new design.
+    New,
+    /// Open a design file (a dialog is shown after the prompt).
+    Open,
+    /// Open this file (given on the command line or recovered).
+    OpenPath(PathBuf),
+    /// Quit the app.
+    Quit,
+}
+
+/// Everything the app knows, apart from widgets' own state.
+#[derive(Debug)]
+pub struct AppState {
+    /// The design being edited.
+    pub design: Design,
+    /// The design as of the last undo step (edits in progress differ from it).
+    committed: Design,
+    /// The design as last saved or opened (for the dirty flag).
+    saved: Design,
+    /// Earlier designs, oldest first.
+    pub undo_stack: Vec<Design>,
+    /// Undone designs, most recently undone last.
+    pub redo_stack: Vec<Design>,
+    /// The file the design was opened from or saved to.
+    pub path: Option<PathBuf>,
+    /// The design differs from the saved one.
+    pub dirty: bool,
+    /// Folding-motion position T ∈ [−1, 1].
+    pub fold_t: f64,
+    /// Play the folding motion.
+    pub playing: bool,
+    /// Direction of the animation (+1 or −1).
+    pub play_dir: f64,
+    /// Selected control point.
+    pub selected_cp: usize,
+    /// Parameter edited by the PARAMETER VALUE slider.
+    pub selected_param: Param,
+    /// Camera and display options.
+    pub view: ViewSettings,
+    /// The last error, shown in a banner until dismissed.
+    pub last_error: Option<String>,
+    /// The last informational message (saved, exported …).
+    pub last_info: Option<String>,
+    /// The model of `design` at `fold_t` (None if it could not be built).
+    pub model: Option<Model>,
+    /// Why the model could not be built.
+    pub build_error: Option<String>,
+    /// Metrics of `model`.
+    pub metrics: Option<Metrics>,
+    /// How many times the model has been rebuilt (for tests and the status line).
+    pub rebuild_count: u64,
+    built_for: Option<(Design, f64)>,
+    /// A question waiting for an answer in the unsaved-changes prompt.
+    pub pending: Option<PendingAction>,
+}
+
+impl AppState {
+    /// A state editing `design`, considered saved (not dirty).
+    pub fn new(design: Design) -> Self {
+        let mut s = Self {
+            committed: design.clone(),
+            saved: design.clone(),
+            design,
+            undo_stack: Vec::new(),
+            redo_stack: Vec::new(),
+            path: None,
+            dirty: false,
+            fold_t: 0.0,
+            playing: false,
+            play_dir: 1.0,
+            selected_cp: 0,
+            selected_param: Param::K,
+            view: ViewSettings::default(),
+            last_error: None,
+            last_info: None,
+            model: None,
+            build_error: None,
+            metrics: None,
+            rebuild_count: 0,
+            built_for: None,
+            pending: None,
+        };
+        s.fix_selection();
+        s.refresh();
+        s
+    }
+
+    /// Replaces the whole document (New, Open, Import, Recover): clears the history.
+    pub fn load(&mut self, design: Design, path: Option<PathBuf>) {
+        self.design = design.clone();
+        self.committed = design.clone();
+        self.saved = design;
+        self.undo_stack.clear();
+        self.redo_stack.clear();
+        self.path = path;
+        self.view.fit_pending = true;
+        self.fix_selection();
+        self.refresh();
+    }
+
+    /// Marks the current design as saved (to `path`).
+    pub fn mark_saved(&mut self, path: PathBuf) {
+        self.path = Some(path);
+        self.saved = self.design.clone();
+        self.dirty = false;
+    }
+
+    /// Rebuilds the model if the design or T changed since the last build; updates the
+    /// dirty flag. Cheap when nothing changed.
+    pub fn refresh(&mut self) {
+        self.dirty = self.design != self.saved;
+        let fresh =
+            matches!(&self.built_for, Some((d, t)) if *t == self.fold_t && *d == self.design);
+        if fresh {
+            return;
+        }
+        self.rebuild_count += 1;
+        match curvefold_engine::build(&self.design, self.fold_t) {
+            Ok(model) => {
+                self.metrics = Some(curvefold_engine::metrics::evaluate(&self.design, &model));
+                self.model = Some(model);
+                self.build_error = None;
+            }
+            Err(e) => {
+                self.model = None;
+                self.metrics = None;
+                self.build_error = Some(e.to_string());
+            }
+        }
+        self.built_for = Some((self.design.clone(), self.fold_t));
+    }
+
+    /// Closes the current undo step if the design changed: call when no edit is in
+    /// progress (no drag, no pointer button down), so that a drag is one step.
+    pub fn commit(&mut self) {
+        if self.design != self.committed {
+            let prev = std::mem::replace(&mut self.committed, self.design.clone());
+            self.undo_stack.push(prev);
+            if self.undo_stack.len() > MAX_UNDO {
+                self.undo_stack.remove(0);
+            }
+            self.redo_stack.clear();
+        }
+    }
+
+    /// Whether there is an edit to undo.
+    pub fn can_undo(&self) -> bool {
+        !self.undo_stack.is_empty() || self.design != self.committed
+    }
+
+    /// Whether there is an undone edit to redo.
+    pub fn can_redo(&self) -> bool {
+        !self.redo_stack.is_empty()
+    }
+
+    /// Restores the design before the last edit.
+    pub fn undo(&mut self) {
+        self.commit();
+        if let Some(prev) = self.undo_stack.pop() {
+            let cur = std::mem::replace(&mut self.design, prev);
+            self.redo_stack.push(cur);
+            self.committed = self.design.clone();
+            self.fix_selection();
+            self.refresh();
+        }
+    }
+
+    /// Re-applies the last undone edit.
+    pub fn redo(&mut self) {
+        self.commit();
+        if let Some(next) = self.redo_stack.pop() {
+            let cur = std::mem::replace(&mut self.design, next);
+            self.undo_stack.push(cur);
+            self.committed = self.design.clone();
+            self.fix_selection();
+            self.refresh();
+        }
+    }
+
+    /// Keeps the selected control point and parameter valid.
+    pub fn fix_selection(&mut self) {
+        let n = self.design.primary.control_points.len();
+        self.selected_cp = self.selected_cp.min(n.saturating_sub(1));
+        if self.selected_param == self.design.primary.control_mode.derived() {
+            self.selected_param = editable_params(self.design.primary.control_mode)[0];
+        }
+    }
+
+    /// Changes the control mode, re-deriving the dependent parameter.
+    pub fn set_control_mode(&mut self, mode: ControlMode) {
+        self.design.primary.control_mode = mode;
+        self.design.primary.normalize();
+        self.fix_selection();
+    }
+
+    /// The selected parameter's value at the selected control point, in UI units
+    /// (degrees for α, 1/mm otherwise).
+    pub fn param_ui_value(&self) -> f64 {
+        let cp = self.design.primary.control_points.get(self.selected_cp);
+        let v = cp.map(|c| c.get(self.selected_param)).unwrap_or(0.0);
+        to_ui(self.selected_param, v)
+    }
+
+    /// Sets the selected parameter at the selected control point from a UI value and
+    /// normalises the crease.
+    pub fn set_param_ui_value(&mut self, ui_value: f64) {
+        let p = self.selected_param;
+        if let Some(cp) = self.design.primary.control_points.get_mut(self.selected_cp) {
+            cp.set(p, from_ui(p, ui_value));
+            self.design.primary.normalize();
+        }
+    }
+
+    /// Advances the folding animation by `dt` seconds (a full sweep −1 → 1 takes 4 s).
+    pub fn animate(&mut self, dt: f64) {
+        if !self.playing {
+            return;
+        }
+        let mut t = self.fold_t + self.play_dir * dt * 0.5;
+        if t > 1.0 {
+            t = 2.0 - t;
+            self.play_dir = -1.0;
+        } else if t < -1.0 {
+            t = -2.0 - t;
+            self.play_dir = 1.0;
+        }
+        self.fold_t = t.clamp(-1.0, 1.0);
+    }
+
+    /// Arc length of control point `i` along the crease, mm.
+    pub fn control_s(&self, i: usize) -> f64 {
+        self.design.primary.control_s(i)
+    }
+}
+
+/// The three parameters the user edits in `mode` (all but the derived one).
+pub fn editable_params(mode: ControlMode) -> Vec<Param> {
+    Param::ALL
+        .into_iter()
+        .filter(|&p| p != mode.derived())
+        .collect()
+}
+
+/// A parameter's value in UI units (α in degrees).
+pub fn to_ui(p: Param, v: f64) -> f64 {
+    if p == Param::Alpha { v.to_degrees() } else { v }
+}
+
+/// A parameter's value from UI units to the engine's (α to radians).
+pub fn from_ui(p: Param, v: f64) -> f64 {
+    if p == Param::Alpha { v.to_radians() } else { v }
+}
+
+/// Label of a parameter in the UI.
+pub fn param_label(p: Param) -> &'static str {
+    match p {
+        Param::K => "k",
+        Param::K2d => "k2D",
+        Param::Tau => "τ",
+        Param::Alpha => "α",
+    }
+}
+
+/// Unit of a parameter in the UI.
+pub fn param_unit(p: Param) -> &'static str {
+    if p == Param::Alpha { "°" } else { "1/mm" }
+}
+
+/// Slider range of a parameter in UI units.
+pub fn param_range(p: Param) -> std::ops::RangeInclusive<f64> {
+    match p {
+        Param::K => 0.0..=0.05,
+        Param::K2d => -0.05..=0.05,
+        Param::Tau => -0.02..=0.02,
+        Param::Alpha => -89.0..=89.0,
+    }
+}
+
+/// Label of a control mode in the UI.
+pub fn mode_label(m: ControlMode) -> &'static str {
+    match m {
+        ControlMode::DeriveK2d => "derive k2D",
+        ControlMode::DeriveK => "derive k",
+        ControlMode::DeriveAlpha => "derive α",
+    }
+}
+
+/// Position along the built crease at arc length `s` (linear interpolation of the crease
+/// vertices, clamped to the built range), mm.
+pub fn crease_point_at(model: &Model, s: f64) -> Option<[f64; 2]> {
+    let ss = &model.primary.s;
+    let pts = &model.primary.points_2d;
+    if ss.is_empty() || pts.len() != ss.len() {
+        return None;
+    }
+    let i = ss.partition_point(|&x| x < s);
+    let p = if i == 0 {
+        pts[0]
+    } else if i >= ss.len() {
+        pts[ss.len() - 1]
+    } else {
+        let (s0, s1) = (ss[i - 1], ss[i]);
+        let u = if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+        pts[i - 1].lerp(pts[i], u)
+    };
+    Some([p.x, p.y])
+}
+
+/// Linear interpolation of `ys` sampled at `xs` (increasing) at `x`, clamped.
+pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    if xs.is_empty() || ys.len() != xs.len() {
+        return 0.0;
+    }
+    let i = xs.partition_point(|&v| v < x);
+    if i == 0 {
+        ys[0]
+    } else if i >= xs.len() {
+        ys[xs.len() - 1]
+    } else {
+        let (x0, x1) = (xs[i - 1], xs[i]);
+        let u = if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.0 };
+        ys[i - 1] + (ys[i] - ys[i - 1]) * u
+    }
+}

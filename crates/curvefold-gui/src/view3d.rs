@@ -1,0 +1,238 @@
+//! The 3D view: a CPU-projected, depth-sorted (painter's algorithm) mesh of the folded
+//! paper with Lambert shading, and an orbit camera.
+
+use crate::state::{AppState, ViewSettings};
+use crate::view2d::{MOUNTAIN, RULING_LEFT, RULING_RIGHT, VALLEY};
+use curvefold_engine::model::{EdgeKind, Model};
+use curvefold_engine::{DVec3, Side};
+use egui::{Color32, Mesh, Pos2, Rect, Role, Sense, Vec2, WidgetInfo};
+
+/// Accessible label of the 3D canvas.
+pub const CANVAS_3D: &str = "3D view";
+
+/// Colour of the paper's front side (the side facing +z of the sheet).
+pub const FRONT: Color32 = Color32::from_rgb(245, 236, 210);
+/// Colour of the paper's back side.
+pub const BACK: Color32 = Color32::from_rgb(150, 190, 230);
+
+/// World → camera rotation for `view`: camera x right, y down, z into the screen.
+pub fn rotation(view: &ViewSettings) -> [[f64; 3]; 3] {
+    let (sy, cy) = (view.yaw as f64).sin_cos();
+    let (sp, cp) = (view.pitch as f64).sin_cos();
+    // Rx(pitch) · Rz(yaw)
+    let rz = [[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]];
+    let rx = [[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]];
+    let mut m = [[0.0; 3]; 3];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = (0..3).map(|k| rx[i][k] * rz[k][j]).sum();
+        }
+    }
+    m
+}
+
+fn apply(m: &[[f64; 3]; 3], p: DVec3) -> DVec3 {
+    DVec3::new(
+        m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z,
+        m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z,
+        m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z,
+    )
+}
+
+/// Centres the model in the view and picks a zoom that fits it into `rect`.
+pub fn fit(view: &mut ViewSettings, model: &Model, rect: Rect) {
+    let Some(first) = model.vertices_3d.first() else {
+        return;
+    };
+    let (mut lo, mut hi) = (*first, *first);
+    for p in &model.vertices_3d {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let c = (lo + hi) * 0.5;
+    view.target = [c.x, c.y, c.z];
+    let diag = (hi - lo).length().max(1e-6) as f32;
+    view.zoom = 0.92 * rect.width().min(rect.height()) / diag;
+    view.pan = [0.0, 0.0];
+}
+
+enum Prim {
+    Face(usize),
+    Line([DVec3; 2], Color32, f32),
+}
+
+/// Draws the 3D view into the remaining space of `ui` and handles the camera.
+pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
+    let (rect, resp) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+    resp.widget_info(|| WidgetInfo::labeled(Role::Canvas, true, CANVAS_3D));
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 0.0, Color32::from_gray(28));
+
+    // Camera input.
+    let shift = ui.input(|i| i.modifiers.shift);
+    let view = &mut st.view;
+    if resp.dragged_by(egui::PointerButton::Secondary)
+        || resp.dragged_by(egui::PointerButton::Middle)
+        || (resp.dragged_by(egui::PointerButton::Primary) && shift)
+    {
+        let d = resp.drag_delta();
+        view.pan[0] += d.x;
+        view.pan[1] += d.y;
+    } else if resp.dragged_by(egui::PointerButton::Primary) {
+        let d = resp.drag_delta();
+        view.yaw -= d.x * 0.01;
+        view.pitch = (view.pitch + d.y * 0.01).clamp(-3.1, 3.1);
+    }
+    if resp.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            view.zoom = (view.zoom * (scroll * 0.002).exp()).clamp(1e-3, 1e3);
+        }
+    }
+    if resp.double_clicked() {
+        view.fit_pending = true;
+    }
+
+    let Some(model) = &st.model else {
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "No folded form (see the error)",
+            egui::FontId::proportional(14.0),
+            Color32::from_rgb(255, 90, 90),
+        );
+        return;
+    };
+    if view.fit_pending {
+        fit(view, model, rect);
+        view.fit_pending = false;
+    }
+
+    let rot = rotation(view);
+    let target = DVec3::from(view.target);
+    let center = rect.center() + Vec2::new(view.pan[0], view.pan[1]);
+    let zoom = view.zoom;
+    let cam: Vec<DVec3> = model
+        .vertices_3d
+        .iter()
+        .map(|&p| apply(&rot, p - target))
+        .collect();
+    let screen = |c: DVec3| center + Vec2::new(c.x as f32, c.y as f32) * zoom;
+
+    // Primitives with their depth (camera z, larger = farther).
+    let mut prims: Vec<(f64, Prim)> = Vec::with_capacity(model.faces.len() + model.edges.len());
+    for (i, f) in model.faces.iter().enumerate() {
+        if f.vertices.len() < 3 {
+            continue;
+        }
+        let z =
+            f.vertices.iter().map(|&v| cam[v as usize].z).sum::<f64>() / f.vertices.len() as f64;
+        prims.push((z, Prim::Face(i)));
+    }
+    for e in &model.edges {
+        let (color, width) = match e.kind {
+            EdgeKind::Ruling(side) => {
+                if !view.show_rulings {
+                    continue;
+                }
+                let c = if side == Side::Left {
+                    RULING_LEFT
+                } else {
+                    RULING_RIGHT
+                };
+                (c, 1.0)
+            }
+            EdgeKind::Crease => (
+                if e.fold_angle >= 0.0 {
+                    VALLEY
+                } else {
+                    MOUNTAIN
+                },
+                2.2,
+            ),
+            EdgeKind::Boundary => (Color32::from_gray(20), 1.2),
+        };
+        let (a, b) = (cam[e.v[0] as usize], cam[e.v[1] as usize]);
+        // A small bias towards the viewer so an edge draws over the faces it borders.
+        let z = 0.5 * (a.z + b.z) - 1e-3 * (1.0 + a.z.abs().max(b.z.abs()));
+        prims.push((z, Prim::Line([a, b], color, width)));
+    }
+    prims.sort_by(|a, b| b.0.total_cmp(&a.0));
+
+    let light = DVec3::new(-0.35, -0.5, -0.8).normalize();
+    let mut mesh = Mesh::default();
+    for (_, prim) in &prims {
+        match prim {
+            Prim::Face(i) => {
+                let vs = &model.faces[*i].vertices;
+                let pts: Vec<DVec3> = vs.iter().map(|&v| cam[v as usize]).collect();
+                // Newell normal in camera space.
+                let mut n = DVec3::ZERO;
+                for k in 0..pts.len() {
+                    let (p, q) = (pts[k], pts[(k + 1) % pts.len()]);
+                    n.x += (p.y - q.y) * (p.z + q.z);
+                    n.y += (p.z - q.z) * (p.x + q.x);
+                    n.z += (p.x - q.x) * (p.y + q.y);
+                }
+                let len = n.length();
+                if len <= 0.0 || !len.is_finite() {
+                    continue;
+                }
+                let n = n / len;
+                // The faces are counter-clockwise in the sheet's (y-down) coordinates;
+                // seen on screen (also y down) the front side keeps that orientation,
+                // which makes the Newell normal point away from the viewer (+z).
+                let base = if n.z > 0.0 { FRONT } else { BACK };
+                let lambert = n.dot(light).abs() as f32;
+                let shade = 0.35 + 0.65 * lambert;
+                let col = Color32::from_rgb(
+                    (base.r() as f32 * shade) as u8,
+                    (base.g() as f32 * shade) as u8,
+                    (base.b() as f32 * shade) as u8,
+                );
+                let i0 = mesh.vertices.len() as u32;
+                for p in &pts {
+                    mesh.colored_vertex(screen(*p), col);
+                }
+                for k in 1..pts.len() as u32 - 1 {
+                    mesh.add_triangle(i0, i0 + k, i0 + k + 1);
+                }
+            }
+            Prim::Line([a, b], color, width) => {
+                add_line(&mut mesh, screen(*a), screen(*b), *width, *color);
+            }
+        }
+    }
+    painter.add(egui::Shape::mesh(mesh));
+    painter.text(
+        rect.left_top() + Vec2::new(6.0, 4.0),
+        egui::Align2::LEFT_TOP,
+        format!("Folded form  T = {:+.2}", st.fold_t),
+        egui::FontId::proportional(13.0),
+        Color32::from_gray(200),
+    );
+    painter.text(
+        rect.left_bottom() + Vec2::new(6.0, -4.0),
+        egui::Align2::LEFT_BOTTOM,
+        "drag: orbit · right/shift-drag: pan · scroll: zoom · double-click: fit",
+        egui::FontId::proportional(11.0),
+        Color32::from_gray(150),
+    );
+}
+
+/// Appends a line of `width` points from `a` to `b` as a quad.
+fn add_line(mesh: &mut Mesh, a: Pos2, b: Pos2, width: f32, color: Color32) {
+    let d = b - a;
+    let len = d.length();
+    if len < 1e-3 || !len.is_finite() {
+        return;
+    }
+    let n = Vec2::new(-d.y, d.x) / len * (width * 0.5);
+    let i0 = mesh.vertices.len() as u32;
+    mesh.colored_vertex(a + n, color);
+    mesh.colored_vertex(a - n, color);
+    mesh.colored_vertex(b - n, color);
+    mesh.colored_vertex(b + n, color);
+    mesh.add_triangle(i0, i0 + 1, i0 + 2);
+    mesh.add_triangle(i0, i0 + 2, i0 + 3);
+}

@@ -1,0 +1,255 @@
+//! Behaviour tests: drive the real widgets of the app headlessly with egui_kittest.
+
+use curvefold_engine::{ControlMode, Param};
+use curvefold_gui::app::{CONTROL_MODE, CONTROL_POINT_INDEX, FOLDING_MOTION, PARAMETER_VALUE};
+use curvefold_gui::view2d::START_HANDLE;
+use curvefold_gui::{CurvefoldApp, state};
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+fn harness() -> Harness<'static, CurvefoldApp> {
+    let app = CurvefoldApp::new(state::default_design());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+    h.run();
+    h
+}
+
+fn slider<'a>(h: &'a Harness<'static, CurvefoldApp>, label: &'a str) -> egui_kittest::Node<'a> {
+    h.get_by_role_and_label(Role::Slider, label)
+}
+
+#[test]
+fn default_design_builds() {
+    let h = harness();
+    let st = &h.state().state;
+    assert!(st.model.is_some(), "build error: {:?}", st.build_error);
+    assert_eq!(st.design.primary.control_points.len(), 7);
+    assert!(st.metrics.as_ref().is_some_and(|m| m.faces > 10));
+}
+
+#[test]
+fn control_point_and_parameter_value_edit_the_design() {
+    let mut h = harness();
+    let before = h.state().state.design.clone();
+    let rebuilt = h.state().state.rebuild_count;
+    assert_eq!(h.state().state.selected_param, Param::K);
+
+    slider(&h, CONTROL_POINT_INDEX).set_value_accesskit(3.0);
+    h.run();
+    assert_eq!(h.state().state.selected_cp, 3);
+    assert_eq!(h.state().state.design, before, "selecting must not edit");
+
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.02);
+    h.run();
+    let st = &h.state().state;
+    let cp = st.design.primary.control_points[3];
+    assert!((cp.k - 0.02).abs() < 1e-12, "k = {}", cp.k);
+    // derive_k2d: k2D follows k cos α.
+    assert!((cp.k2d - 0.02 * cp.alpha.cos()).abs() < 1e-12);
+    assert_eq!(
+        st.design.primary.control_points[2],
+        before.primary.control_points[2]
+    );
+    assert!(st.rebuild_count > rebuilt, "model not rebuilt");
+    let model = st.model.as_ref().expect("model");
+    let mid = model.primary.s.partition_point(|&s| s < st.control_s(3));
+    assert!((model.primary.samples[mid].k - 0.02).abs() < 2e-3);
+    assert!(st.dirty);
+}
+
+#[test]
+fn alpha_is_edited_in_degrees() {
+    let mut h = harness();
+    h.state_mut().state.selected_param = Param::Alpha;
+    h.run();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(30.0);
+    h.run();
+    let cp = h.state().state.design.primary.control_points[0];
+    assert!(
+        (cp.alpha - 30f64.to_radians()).abs() < 1e-12,
+        "α = {}",
+        cp.alpha
+    );
+}
+
+#[test]
+fn undo_restores_exactly_and_redo_reapplies() {
+    let mut h = harness();
+    let original = h.state().state.design.clone();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.03);
+    h.run();
+    let edited = h.state().state.design.clone();
+    assert_ne!(edited, original);
+    assert_eq!(h.state().state.undo_stack.len(), 1);
+
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().state.design, original);
+    assert!(!h.state().state.dirty);
+
+    h.get_by_label("Redo").click();
+    h.run();
+    assert_eq!(h.state().state.design, edited);
+
+    // Keyboard: Ctrl+Z / Ctrl+Shift+Z.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().state.design, original);
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.run();
+    assert_eq!(h.state().state.design, edited);
+}
+
+#[test]
+fn switching_control_mode_keeps_eq_3_3() {
+    let mut h = harness();
+    h.get_by_label(CONTROL_MODE).click();
+    h.run();
+    h.get_by_label("derive α").click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design.primary.control_mode, ControlMode::DeriveAlpha);
+    assert_ne!(
+        st.selected_param,
+        Param::Alpha,
+        "derived parameter is not editable"
+    );
+    for cp in &st.design.primary.control_points {
+        assert!((cp.k2d - cp.k * cp.alpha.cos()).abs() < 1e-9, "{cp:?}");
+    }
+    // Edit k2D in derive-α mode: α follows.
+    h.state_mut().state.selected_param = Param::K2d;
+    h.run();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.005);
+    h.run();
+    let cp = h.state().state.design.primary.control_points[0];
+    assert!((cp.k2d - 0.005).abs() < 1e-12);
+    assert!((cp.k2d - cp.k * cp.alpha.cos()).abs() < 1e-9, "{cp:?}");
+
+    h.get_by_label(CONTROL_MODE).click();
+    h.run();
+    h.get_by_label("derive k").click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design.primary.control_mode, ControlMode::DeriveK);
+    for cp in &st.design.primary.control_points {
+        assert!((cp.k2d - cp.k * cp.alpha.cos()).abs() < 1e-9, "{cp:?}");
+    }
+}
+
+#[test]
+fn folding_slider_and_play_advance_t() {
+    let mut h = harness();
+    slider(&h, FOLDING_MOTION).set_value_accesskit(-0.5);
+    h.run();
+    assert!((h.state().state.fold_t + 0.5).abs() < 1e-9);
+    assert_eq!(h.state().state.model.as_ref().map(|m| m.fold), Some(-0.5));
+    // The motion is not an edit of the design.
+    assert!(!h.state().state.dirty);
+
+    h.get_by_label("Play").click();
+    h.run_steps(30);
+    let st = &h.state().state;
+    assert!(st.playing);
+    assert!(st.fold_t > -0.5 + 1e-3, "T did not advance: {}", st.fold_t);
+    assert_eq!(st.model.as_ref().map(|m| m.fold), Some(st.fold_t));
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    let t = h.state().state.fold_t;
+    h.run_steps(10);
+    assert_eq!(h.state().state.fold_t, t);
+}
+
+#[test]
+fn dragging_the_start_point_moves_the_crease_start_and_is_one_undo_step() {
+    let mut h = harness();
+    let original = h.state().state.design.clone();
+    assert_eq!(original.primary.start, [0.0, 0.0]);
+    let c = h.get_by_label(START_HANDLE).rect().center();
+    h.drag_at(c);
+    h.run_steps(2);
+    for k in 1..=5 {
+        h.hover_at(c + egui::vec2(8.0 * k as f32, 12.0 * k as f32));
+        h.run_steps(1);
+    }
+    h.drop_at(c + egui::vec2(40.0, 60.0));
+    h.run();
+    let st = &h.state().state;
+    let s = st.design.primary.start;
+    assert!(s[0] > 1.0 && s[1] > 1.0, "start = {s:?}");
+    assert!(s[0] <= st.design.sheet.width && s[1] <= st.design.sheet.height);
+    // The drag is one undo step.
+    assert_eq!(st.undo_stack.len(), 1);
+    let model = st.model.as_ref().expect("model");
+    let p0 = model.primary.points_2d[0];
+    assert!((p0.x - s[0]).abs() < 1e-6 && (p0.y - s[1]).abs() < 1e-6);
+    h.state_mut().state.undo();
+    assert_eq!(h.state().state.design, original);
+}
+
+#[test]
+fn start_point_is_clamped_to_the_sheet() {
+    let mut h = harness();
+    let c = h.get_by_label(START_HANDLE).rect().center();
+    h.drag_at(c);
+    h.run_steps(2);
+    h.hover_at(c + egui::vec2(-30.0, -30.0));
+    h.run_steps(1);
+    h.hover_at(c + egui::vec2(-200.0, -200.0));
+    h.run_steps(1);
+    h.drop_at(c + egui::vec2(-200.0, -200.0));
+    h.run();
+    assert_eq!(h.state().state.design.primary.start, [0.0, 0.0]);
+}
+
+#[test]
+fn unsaved_changes_prompt_before_new() {
+    let mut h = harness();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.03);
+    h.run();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("New").click();
+    h.run();
+    assert!(h.state().state.pending.is_some());
+    h.get_by_label("Cancel").click();
+    h.run();
+    assert!(h.state().state.pending.is_none());
+    assert!(h.state().state.dirty, "cancel keeps the edit");
+
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("New").click();
+    h.run();
+    h.get_by_label("Discard changes").click();
+    h.run();
+    let st = &h.state().state;
+    assert!(!st.dirty);
+    assert_eq!(st.design, curvefold_engine::Design::default());
+    assert!(st.undo_stack.is_empty());
+}
+
+#[test]
+fn save_and_reopen_roundtrip() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("d.json");
+    let mut h = harness();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.015);
+    h.run();
+    assert!(h.state_mut().save_to(path.clone()));
+    assert!(!h.state().state.dirty);
+    let saved = h.state().state.design.clone();
+    let mut app = CurvefoldApp::new(curvefold_engine::Design::default());
+    app.open_path(path.clone());
+    assert_eq!(app.state.design, saved);
+    app.open_path(dir.join("missing.json"));
+    assert!(app.state.last_error.is_some());
+    let _ = std::fs::remove_dir_all(&dir);
+}
