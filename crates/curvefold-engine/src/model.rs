@@ -428,7 +428,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         faces.push((end_v, FaceKind::EndCap(side), end_caps[si]));
     }
 
-    let vertices_2d = mesh.points;
+    let mut vertices_2d = mesh.points;
     let mut vertices_3d = vec![DVec3::NAN; vertices_2d.len()];
     for (i, &id) in crease_ids.iter().enumerate() {
         vertices_3d[id as usize] = points_3d[i];
@@ -446,10 +446,19 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         if signed_area(&poly).abs() < 1e-9 {
             continue;
         }
-        for &id in &v {
-            let slot = &mut vertices_3d[id as usize];
+        for id in &mut v {
+            let p2 = vertices_2d[*id as usize];
+            let p3 = placement.apply(p2);
+            let slot = &mut vertices_3d[*id as usize];
             if slot.is_nan() {
-                *slot = placement.apply(vertices_2d[id as usize]);
+                *slot = p3;
+            } else if (*slot - p3).length() > 1e-9 {
+                // Only where rulings cross (or the folded form does not exist) can two
+                // faces disagree about a shared sheet corner: give this face its own copy,
+                // so that every face stays a rigid copy of its flat polygon.
+                vertices_2d.push(p2);
+                vertices_3d.push(p3);
+                *id = (vertices_2d.len() - 1) as VertexId;
             }
         }
         out_faces.push(Face {

@@ -2,9 +2,12 @@
 //! (paper §3.3 cost iii, "the total area on the 2D crease pattern where the projection to
 //! the 3D space is non-injective").
 //!
-//! Faces are split into fan triangles (each an affine piece of the flat map). If every
-//! triangle is positively oriented the map has degree one and is injective: the area is 0
-//! (the fast path). Otherwise the area covered by two or more triangles is computed
+//! Faces are split into fan triangles (each an affine piece of the flat map from the
+//! abstract sheet, a disk whose boundary runs once around the sheet's edge, so the map has
+//! degree one). At every point the number of positive minus negative triangles covering it
+//! is therefore 1: a point is covered more than once exactly when a *negatively* oriented
+//! (flipped) triangle covers it. So the crossed area is 0 when no triangle is flipped (the
+//! fast path), and otherwise the area of the union of the flipped triangles, computed
 //! **exactly** by a slab decomposition: between consecutive x-coordinates of all triangle
 //! vertices and edge–edge intersections, the coverage count along a vertical line changes
 //! only at edges whose order is fixed, so the covered-twice length is linear in x and its
@@ -31,12 +34,17 @@ pub fn fan(poly: &[DVec2]) -> impl Iterator<Item = Tri> + '_ {
 
 /// Area (mm²) covered by at least two of `tris` (of either orientation).
 pub fn covered_twice(tris: &[Tri]) -> f64 {
+    covered_at_least(tris, 2)
+}
+
+/// Area (mm²) covered by at least `min` of `tris` (of either orientation).
+pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
     let tris: Vec<Tri> = tris
         .iter()
         .copied()
         .filter(|t| t.signed_area().abs() > 1e-12)
         .collect();
-    if tris.len() < 2 {
+    if tris.len() < min as usize || min < 1 {
         return 0.0;
     }
     let mut xs: Vec<f64> = tris.iter().flat_map(|t| t.0.iter().map(|p| p.x)).collect();
@@ -102,7 +110,7 @@ pub fn covered_twice(tris: &[Tri]) -> f64 {
                 ev.push((b, -1));
             }
         }
-        if ev.len() < 4 {
+        if ev.len() < 2 * min as usize {
             continue;
         }
         ev.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
@@ -110,7 +118,7 @@ pub fn covered_twice(tris: &[Tri]) -> f64 {
         let mut len = 0.0;
         let mut prev = 0.0;
         for &(y, d) in &ev {
-            if count >= 2 {
+            if count >= min {
                 len += y - prev;
             }
             count += d;
@@ -154,14 +162,18 @@ fn segment_intersection_x((a, b): (DVec2, DVec2), (c, d): (DVec2, DVec2)) -> Opt
     (t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0).then(|| a.x + t * r.x)
 }
 
-/// Crossed area of a set of flat faces (polygons), mm²: 0 when every fan triangle is
-/// positively oriented, else [`covered_twice`] of the triangles.
+/// Crossed area of flat faces that together are a disk mapped with degree one onto the
+/// sheet (a model's faces), mm²: the area of the union of the flipped fan triangles.
 pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
-    let tris: Vec<Tri> = faces.into_iter().flat_map(fan).collect();
-    if tris.iter().all(|t| t.signed_area() > -1e-12) {
+    let flipped: Vec<Tri> = faces
+        .into_iter()
+        .flat_map(fan)
+        .filter(|t| t.signed_area() < -1e-12)
+        .collect();
+    if flipped.is_empty() {
         return 0.0;
     }
-    covered_twice(&tris)
+    covered_at_least(&flipped, 1)
 }
 
 #[cfg(test)]
@@ -199,8 +211,9 @@ mod tests {
             DVec2::new(0.0, 2.0),
             DVec2::new(1.0, 2.0),
         ];
-        let a = crossed_area([&face[..]]);
-        assert!(a > 0.0, "{a}");
+        let tris: Vec<Tri> = fan(&face).collect();
+        assert!((covered_twice(&tris) - 0.5).abs() < 1e-12);
+        assert!(crossed_area([&face[..]]) > 0.0);
         let ok = [
             DVec2::new(0.0, 0.0),
             DVec2::new(1.0, 0.0),

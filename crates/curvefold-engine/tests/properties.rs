@@ -1,0 +1,80 @@
+//! Property tests over random designs: no panic, no NaN, exactly developable, the sheet
+//! covered, wherever the model exists.
+
+use curvefold_engine::design::{ControlMode, ControlPoint, Design};
+use curvefold_engine::metrics::evaluate;
+use curvefold_engine::{BuildError, build};
+use proptest::prelude::*;
+
+fn design() -> impl Strategy<Value = Design> {
+    let cp = (0.002..0.03f64, -0.01..0.01f64, 0.1..1.2f64);
+    (
+        prop::collection::vec(cp, 2..9),
+        0usize..3,
+        (0.0..1.0f64, 0.0..1.0f64, -0.5..0.5f64),
+        60.0..260.0f64,
+        1.0..8.0f64,
+        any::<bool>(),
+    )
+        .prop_map(|(cps, mode, (sx, sy, dir), length, spacing, on_edge)| {
+            let mut d = Design::default();
+            d.primary.control_mode = ControlMode::ALL[mode];
+            d.primary.control_points = cps
+                .into_iter()
+                .map(|(k, tau, alpha)| ControlPoint {
+                    k,
+                    k2d: k * alpha.cos(),
+                    tau,
+                    alpha,
+                })
+                .collect();
+            d.primary.start = if on_edge {
+                [0.0, 200.0 * sy]
+            } else {
+                [40.0 * sx, 40.0 + 120.0 * sy]
+            };
+            d.primary.direction = dir;
+            d.primary.length = length;
+            d.sampling.spacing = spacing;
+            d
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 192, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_designs_are_exact_where_they_exist(d in design()) {
+        match build(&d, 0.0) {
+            Err(BuildError::Geometry(_)) => {}
+            Err(e) => prop_assert!(false, "valid design rejected: {e}"),
+            Ok(m) => {
+                prop_assert!(m.vertices_2d.iter().all(|p| p.is_finite()));
+                prop_assert!(m.vertices_3d.iter().all(|p| p.is_finite()));
+                let mt = evaluate(&d, &m);
+                prop_assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
+                // Where rulings cross, faces are flipped: the corner angles no longer add up
+                // and sliver faces make the plane-distance measure ill-conditioned; the
+                // isometry above still holds for every face.
+                if m.closure_miss == 0.0 && mt.crossed_area_mm2 == 0.0 {
+                    prop_assert!(mt.flatness_max_mm < 1e-9, "{mt:?}");
+                    prop_assert!(mt.angle_sum_max_deg < 1e-6, "{mt:?}");
+                }
+                if mt.crossed_area_mm2 == 0.0 {
+                    prop_assert!(mt.gap_area_mm2 < 1e-6, "{mt:?}");
+                }
+                prop_assert!(mt.crossed_area_mm2.is_finite() && mt.crossed_area_mm2 >= 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn folding_positions_never_produce_nan(d in design(), t in -1.0..=1.0f64) {
+        if let Ok(m) = build(&d, t) {
+            prop_assert!(m.vertices_3d.iter().all(|p| p.is_finite()));
+            prop_assert!(m.edges.iter().all(|e| e.fold_angle.is_finite()));
+            let mt = evaluate(&d, &m);
+            prop_assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
+        }
+    }
+}
