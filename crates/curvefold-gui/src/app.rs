@@ -19,6 +19,8 @@ pub const CONTROL_POINT_INDEX: &str = "CONTROL POINT INDEX";
 pub const PARAMETER_VALUE: &str = "PARAMETER VALUE";
 /// Label of the folding-motion slider.
 pub const FOLDING_MOTION: &str = "FOLDING MOTION";
+/// Height of the graphs panel, points.
+pub const GRAPHS_HEIGHT: f32 = 240.0;
 /// Seconds between autosaves while the design is dirty.
 pub const AUTOSAVE_INTERVAL: Duration = Duration::from_secs(5);
 
@@ -123,9 +125,8 @@ impl CurvefoldApp {
             });
         self.state.refresh();
         egui::Panel::bottom("graphs")
-            .resizable(true)
-            .default_size(230.0)
-            .min_size(120.0)
+            .resizable(false)
+            .exact_size(GRAPHS_HEIGHT)
             .show(ui, |ui| crate::plots::show(ui, &self.state));
         egui::CentralPanel::default().show(ui, |ui| {
             let w = ui.available_width();
@@ -506,7 +507,7 @@ impl CurvefoldApp {
         if let Some(cp) = st.design.primary.control_points.get(st.selected_cp) {
             ui.label(
                 RichText::new(format!(
-                    "k {:.5}  k2D {:.5}  τ {:.5}  α {:.2}°",
+                    "k {:.5}  k2D {:.5}\nτ {:.5}  α {:.2}°",
                     cp.k,
                     cp.k2d,
                     cp.tau,
@@ -666,8 +667,7 @@ impl CurvefoldApp {
                     match files::load_design(&path) {
                         Ok(d) => {
                             self.state.load(d, None);
-                            // Recovered work is unsaved.
-                            self.state.dirty = true;
+                            self.state.mark_unsaved();
                             self.state.last_info = Some("Recovered the autosave".into());
                         }
                         Err(e) => self.state.last_error = Some(format!("{e:#}")),
@@ -685,7 +685,7 @@ impl CurvefoldApp {
             return;
         };
         let mut choice = None;
-        egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
+        let modal = egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
             ui.heading("Unsaved changes");
             ui.label("The design has changes that are not saved.");
             ui.horizontal(|ui| {
@@ -700,6 +700,9 @@ impl CurvefoldApp {
                 }
             });
         });
+        if choice.is_none() && modal.should_close() {
+            choice = Some(2);
+        }
         match choice {
             Some(0) => {
                 self.state.pending = None;

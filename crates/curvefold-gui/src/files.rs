@@ -154,3 +154,45 @@ impl Autosave {
 fn mtime(p: &Path) -> Option<SystemTime> {
     std::fs::metadata(p).and_then(|m| m.modified()).ok()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn autosave_recovery_follows_the_clean_exit_marker() {
+        let dir = std::env::temp_dir().join(format!("cf-gui-files-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let a = Autosave { dir: dir.clone() };
+        assert!(a.recoverable().is_none(), "nothing saved yet");
+        a.write(&Design::default()).expect("write");
+        assert_eq!(a.recoverable(), Some(a.file()));
+        a.mark_clean_exit().expect("marker");
+        assert!(a.recoverable().is_none());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn exports_write_files() {
+        let dir = std::env::temp_dir().join(format!("cf-gui-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let d = crate::state::default_design();
+        let m = curvefold_engine::build(&d, 0.3).expect("model");
+        for kind in [
+            ExportKind::Fold,
+            ExportKind::Svg,
+            ExportKind::Obj,
+            ExportKind::Stl,
+        ] {
+            let p = dir.join(format!("x.{}", kind.extension()));
+            export(kind, &p, &d, &m).expect("export");
+            assert!(std::fs::metadata(&p).expect("file").len() > 100);
+        }
+        assert!(export(ExportKind::Png, &dir.join("x.png"), &d, &m).is_err());
+        let img = egui::ColorImage::new([4, 3], vec![egui::Color32::RED; 12]);
+        save_png(&dir.join("x.png"), &img).expect("png");
+        let back = image::open(dir.join("x.png")).expect("decode").to_rgba8();
+        assert_eq!(back.dimensions(), (4, 3));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

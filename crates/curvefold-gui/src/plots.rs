@@ -2,7 +2,7 @@
 
 use crate::state::{AppState, interp};
 use egui::Color32;
-use egui_plot::{Legend, Line, MarkerShape, Plot, PlotPoints, Points, VLine};
+use egui_plot::{Line, MarkerShape, Plot, PlotPoints, Points, VLine};
 
 /// One plotted series: name, colour and values at the crease vertices.
 struct Series {
@@ -31,7 +31,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
     let graphs: [(&str, &str, Vec<Series>); 4] = [
         (
             "plot_k",
-            "curvature (1/mm)",
+            "curvature (1/mm):",
             vec![
                 Series {
                     name: "k",
@@ -47,7 +47,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
         ),
         (
             "plot_tau",
-            "torsion (1/mm), dα/ds (rad/mm)",
+            "torsion (1/mm), rate (rad/mm):",
             vec![
                 Series {
                     name: "τ",
@@ -63,7 +63,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
         ),
         (
             "plot_alpha",
-            "fold angle α (°)",
+            "fold angle (°):",
             vec![Series {
                 name: "α",
                 color: Color32::from_rgb(240, 200, 60),
@@ -72,7 +72,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
         ),
         (
             "plot_beta",
-            "ruling angle β (°)",
+            "ruling angle (°):",
             vec![
                 Series {
                     name: "β left",
@@ -98,16 +98,25 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
         for (id, title, series) in graphs {
             ui.vertical(|ui| {
                 ui.set_width(width);
-                ui.label(egui::RichText::new(title).small().strong());
+                ui.horizontal(|ui| {
+                    ui.label(egui::RichText::new(title).small().strong());
+                    for ser in &series {
+                        ui.label(
+                            egui::RichText::new(ser.name)
+                                .small()
+                                .strong()
+                                .color(ser.color),
+                        );
+                    }
+                });
                 Plot::new(id)
                     .height((height - 20.0).max(40.0))
                     .width(width)
-                    .legend(Legend::default())
                     .link_axis(group, [true, false])
                     .x_axis_label("s (mm)")
                     .show(ui, |pui| {
                         pui.vline(
-                            VLine::new("selected", sel_s)
+                            VLine::new("", sel_s)
                                 .color(Color32::from_rgba_unmultiplied(255, 210, 0, 120)),
                         );
                         for ser in series {
@@ -117,7 +126,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                             let marks: PlotPoints =
                                 cps.iter().map(|&x| [x, interp(s, &ser.ys, x)]).collect();
                             pui.points(
-                                Points::new(format!("{} control points", ser.name), marks)
+                                Points::new("", marks)
                                     .shape(MarkerShape::Circle)
                                     .radius(3.0)
                                     .color(ser.color),

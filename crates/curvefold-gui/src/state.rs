@@ -92,8 +92,9 @@ pub struct AppState {
     pub design: Design,
     /// The design as of the last undo step (edits in progress differ from it).
     committed: Design,
-    /// The design as last saved or opened (for the dirty flag).
-    saved: Design,
+    /// The design as last saved or opened (for the dirty flag); None when the design
+    /// was never saved (recovered work).
+    saved: Option<Design>,
     /// Earlier designs, oldest first.
     pub undo_stack: Vec<Design>,
     /// Undone designs, most recently undone last.
@@ -136,7 +137,7 @@ impl AppState {
     pub fn new(design: Design) -> Self {
         let mut s = Self {
             committed: design.clone(),
-            saved: design.clone(),
+            saved: Some(design.clone()),
             design,
             undo_stack: Vec::new(),
             redo_stack: Vec::new(),
@@ -166,7 +167,7 @@ impl AppState {
     pub fn load(&mut self, design: Design, path: Option<PathBuf>) {
         self.design = design.clone();
         self.committed = design.clone();
-        self.saved = design;
+        self.saved = Some(design);
         self.undo_stack.clear();
         self.redo_stack.clear();
         self.path = path;
@@ -175,17 +176,24 @@ impl AppState {
         self.refresh();
     }
 
+    /// Marks the current design as never saved (recovered work): it stays dirty until
+    /// saved.
+    pub fn mark_unsaved(&mut self) {
+        self.saved = None;
+        self.dirty = true;
+    }
+
     /// Marks the current design as saved (to `path`).
     pub fn mark_saved(&mut self, path: PathBuf) {
         self.path = Some(path);
-        self.saved = self.design.clone();
+        self.saved = Some(self.design.clone());
         self.dirty = false;
     }
 
     /// Rebuilds the model if the design or T changed since the last build; updates the
     /// dirty flag. Cheap when nothing changed.
     pub fn refresh(&mut self) {
-        self.dirty = self.design != self.saved;
+        self.dirty = self.saved.as_ref() != Some(&self.design);
         let fresh =
             matches!(&self.built_for, Some((d, t)) if *t == self.fold_t && *d == self.design);
         if fresh {
@@ -397,5 +405,74 @@ pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
         let (x0, x1) = (xs[i - 1], xs[i]);
         let u = if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.0 };
         ys[i - 1] + (ys[i] - ys[i - 1]) * u
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_default_is_fig10d() {
+        let d = default_design();
+        assert_eq!(d.primary.control_points.len(), 7);
+        assert_ne!(d, Design::default());
+    }
+
+    #[test]
+    fn animation_bounces_inside_the_range() {
+        let mut s = AppState::new(default_design());
+        s.playing = true;
+        s.fold_t = 0.9;
+        s.animate(0.4); // +0.2 → bounces off 1 to 0.9
+        assert!((s.fold_t - 0.9).abs() < 1e-12);
+        assert_eq!(s.play_dir, -1.0);
+        for _ in 0..1000 {
+            s.animate(0.1);
+            assert!((-1.0..=1.0).contains(&s.fold_t));
+        }
+    }
+
+    #[test]
+    fn ui_units_are_degrees_for_alpha_only() {
+        assert!((to_ui(Param::Alpha, std::f64::consts::PI) - 180.0).abs() < 1e-12);
+        assert_eq!(to_ui(Param::K, 0.01), 0.01);
+        assert!((from_ui(Param::Alpha, 90.0) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn interpolation_clamps_and_interpolates() {
+        let xs = [0.0, 1.0, 2.0];
+        let ys = [0.0, 10.0, 30.0];
+        assert_eq!(interp(&xs, &ys, -1.0), 0.0);
+        assert_eq!(interp(&xs, &ys, 1.5), 20.0);
+        assert_eq!(interp(&xs, &ys, 5.0), 30.0);
+    }
+
+    #[test]
+    fn control_points_lie_on_the_built_crease() {
+        let s = AppState::new(default_design());
+        let m = s.model.as_ref().expect("model");
+        let p0 = crease_point_at(m, 0.0).expect("point");
+        assert_eq!(p0, s.design.primary.start);
+        let last = crease_point_at(m, s.design.primary.length).expect("point");
+        let d = ((last[0] - p0[0]).powi(2) + (last[1] - p0[1]).powi(2)).sqrt();
+        assert!(d > 50.0, "end point {last:?}");
+    }
+
+    #[test]
+    fn commit_makes_one_step_per_edit_and_new_edits_clear_redo() {
+        let mut s = AppState::new(default_design());
+        let d0 = s.design.clone();
+        s.design.primary.start = [1.0, 1.0];
+        s.design.primary.start = [2.0, 2.0];
+        s.commit();
+        assert_eq!(s.undo_stack.len(), 1);
+        s.undo();
+        assert_eq!(s.design, d0);
+        assert!(s.can_redo());
+        s.design.primary.direction = 0.1;
+        s.commit();
+        assert!(!s.can_redo());
     }
 }

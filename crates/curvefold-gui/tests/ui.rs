@@ -253,3 +253,119 @@ fn save_and_reopen_roundtrip() {
     assert!(app.state.last_error.is_some());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn parameter_buttons_select_and_the_derived_one_is_disabled() {
+    let mut h = harness();
+    h.get_by_role_and_label(Role::Button, "α").click();
+    h.run();
+    assert_eq!(h.state().state.selected_param, Param::Alpha);
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(30.0);
+    h.run();
+    let cp = h.state().state.design.primary.control_points[0];
+    assert!((cp.alpha - 30f64.to_radians()).abs() < 1e-12);
+    // k2D is derived in the default mode: its button does nothing.
+    h.get_by_role_and_label(Role::Button, "k2D (derived)")
+        .click();
+    h.run();
+    assert_eq!(h.state().state.selected_param, Param::Alpha);
+}
+
+#[test]
+fn clicking_a_control_point_in_the_crease_pattern_selects_it() {
+    let mut h = harness();
+    h.get_by_label("Control point 4").click();
+    h.run();
+    assert_eq!(h.state().state.selected_cp, 4);
+    h.get_by_label("Control point 1").click();
+    h.run();
+    assert_eq!(h.state().state.selected_cp, 1);
+}
+
+#[test]
+fn dragging_the_direction_handle_rotates_the_start_direction() {
+    let mut h = harness();
+    assert_eq!(h.state().state.design.primary.direction, 0.0);
+    let start = h.get_by_label(START_HANDLE).rect().center();
+    let c = h
+        .get_by_label(curvefold_gui::view2d::DIRECTION_HANDLE)
+        .rect()
+        .center();
+    h.drag_at(c);
+    h.run_steps(2);
+    // Swing the arm down to point straight along +y (downwards on the sheet).
+    let target = start + egui::vec2(0.0, 45.0);
+    for k in 1..=4 {
+        h.hover_at(c + (target - c) * (k as f32 / 4.0));
+        h.run_steps(1);
+    }
+    h.drop_at(target);
+    h.run();
+    let dir = h.state().state.design.primary.direction;
+    assert!(
+        (dir - std::f64::consts::FRAC_PI_2).abs() < 0.05,
+        "direction = {dir}"
+    );
+    assert_eq!(h.state().state.undo_stack.len(), 1);
+}
+
+#[test]
+fn orbit_drag_in_the_3d_view_changes_the_camera_not_the_design() {
+    let mut h = harness();
+    let design = h.state().state.design.clone();
+    let yaw = h.state().state.view.yaw;
+    let c = h
+        .get_by_label(curvefold_gui::view3d::CANVAS_3D)
+        .rect()
+        .center();
+    h.drag_at(c);
+    h.run_steps(2);
+    h.hover_at(c + egui::vec2(30.0, 0.0));
+    h.run_steps(1);
+    h.hover_at(c + egui::vec2(60.0, 0.0));
+    h.run_steps(1);
+    h.drop_at(c + egui::vec2(60.0, 0.0));
+    h.run();
+    assert!((h.state().state.view.yaw - yaw).abs() > 0.1);
+    assert_eq!(h.state().state.design, design);
+    assert!(h.state().state.undo_stack.is_empty());
+}
+
+#[test]
+fn autosave_is_written_and_offered_for_recovery() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-autosave-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let app = CurvefoldApp::new(state::default_design()).with_autosave(dir.clone());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+    h.run();
+    assert!(
+        !dir.join("autosave.json").exists(),
+        "clean design is not autosaved"
+    );
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.025);
+    h.run();
+    let edited = h.state().state.design.clone();
+    let saved = curvefold_gui::files::load_design(&dir.join("autosave.json")).expect("autosave");
+    assert_eq!(saved, edited);
+
+    // A crash (no clean exit): the next start offers the autosave.
+    drop(h);
+    let app = CurvefoldApp::new(state::default_design()).with_autosave(dir.clone());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+    h.run();
+    h.get_by_label("Recover").click();
+    h.run();
+    assert_eq!(h.state().state.design, edited);
+    assert!(h.state().state.dirty);
+
+    // After a clean exit nothing is offered.
+    h.state_mut().on_clean_exit();
+    drop(h);
+    let autosave = curvefold_gui::files::Autosave { dir: dir.clone() };
+    assert!(autosave.recoverable().is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
