@@ -133,11 +133,12 @@ impl CurvefoldApp {
             let h = ui.available_height();
             let gap = ui.spacing().item_spacing.x;
             let half = ((w - gap) / 2.0).max(10.0);
+            let down = egui::Layout::top_down(egui::Align::Min);
             ui.horizontal(|ui| {
-                ui.allocate_ui(egui::vec2(half, h), |ui| {
+                ui.allocate_ui_with_layout(egui::vec2(half, h), down, |ui| {
                     crate::view3d::show(ui, &mut self.state)
                 });
-                ui.allocate_ui(egui::vec2(half, h), |ui| {
+                ui.allocate_ui_with_layout(egui::vec2(half, h), down, |ui| {
                     crate::view2d::show(ui, &mut self.state)
                 });
             });
@@ -364,15 +365,15 @@ impl CurvefoldApp {
             });
             ui.menu_button("View", |ui| {
                 for (name, p) in [
-                    ("Top", ViewPreset::Top),
-                    ("Front", ViewPreset::Front),
-                    ("Iso", ViewPreset::Iso),
+                    ("Top view", ViewPreset::Top),
+                    ("Front view", ViewPreset::Front),
+                    ("Iso view", ViewPreset::Iso),
                 ] {
                     if ui.button(name).clicked() {
                         self.set_preset(p);
                     }
                 }
-                if ui.button("Fit").clicked() {
+                if ui.button("Fit 3D view").clicked() {
                     self.state.view.fit_pending = true;
                 }
                 ui.checkbox(&mut self.state.view.show_rulings, "Show rulings");

@@ -1,6 +1,7 @@
 //! `curvefold-gui [DESIGN] [--fold T] [--screenshot PATH]`: the curvefold desktop app.
 
 use anyhow::{Context as _, Result, bail};
+use curvefold_gui::state::ViewPreset;
 use curvefold_gui::{CurvefoldApp, files, state};
 use std::path::PathBuf;
 
@@ -10,9 +11,10 @@ struct Args {
     design: Option<PathBuf>,
     fold: Option<f64>,
     screenshot: Option<PathBuf>,
+    view: Option<ViewPreset>,
 }
 
-const USAGE: &str = "usage: curvefold-gui [DESIGN.json | P.txt] [--fold T] [--screenshot PATH.png]";
+const USAGE: &str = "usage: curvefold-gui [DESIGN.json | P.txt] [--fold T] [--view top|front|iso] [--screenshot PATH.png]";
 
 fn parse_args() -> Result<Args> {
     let mut args = Args::default();
@@ -33,6 +35,15 @@ fn parse_args() -> Result<Args> {
                     bail!("--fold {t} is outside [-1, 1]");
                 }
                 args.fold = Some(t);
+            }
+            Some("--view") => {
+                let v = it.next().context("--view needs top, front or iso")?;
+                args.view = Some(match v.to_str() {
+                    Some("top") => ViewPreset::Top,
+                    Some("front") => ViewPreset::Front,
+                    Some("iso") => ViewPreset::Iso,
+                    _ => bail!("--view {v:?}: expected top, front or iso"),
+                });
             }
             Some("--screenshot") => {
                 let v = it.next().context("--screenshot needs a PNG path")?;
@@ -67,6 +78,9 @@ fn main() -> Result<()> {
     if let Some(t) = args.fold {
         app.state.fold_t = t;
         app.state.refresh();
+    }
+    if let Some(v) = args.view {
+        (app.state.view.yaw, app.state.view.pitch) = v.angles();
     }
     app = match args.screenshot {
         Some(p) => app.with_screenshot(p),

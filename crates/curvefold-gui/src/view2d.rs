@@ -61,17 +61,21 @@ impl SheetTransform {
 
 /// Draws the crease-pattern view into the remaining space of `ui` and handles its drags.
 pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
+    ui.horizontal(|ui| {
+        ui.label("Crease pattern:");
+        for (name, c) in [
+            ("mountain", MOUNTAIN),
+            ("valley", VALLEY),
+            ("rulings left", RULING_LEFT),
+            ("rulings right", RULING_RIGHT),
+        ] {
+            ui.label(egui::RichText::new(name).color(c).strong());
+        }
+    });
     let (rect, canvas) = ui.allocate_exact_size(ui.available_size(), Sense::click());
     canvas.widget_info(|| WidgetInfo::labeled(Role::Canvas, true, CANVAS_2D));
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, Color32::from_gray(40));
-    painter.text(
-        rect.left_top() + Vec2::new(6.0, 4.0),
-        egui::Align2::LEFT_TOP,
-        "Crease pattern",
-        egui::FontId::proportional(13.0),
-        Color32::from_gray(200),
-    );
     let sheet = st.design.sheet;
     let tf = SheetTransform::fit(rect, sheet.width, sheet.height);
     let sheet_rect = Rect::from_two_pos(
@@ -222,10 +226,11 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     };
     painter.line_segment([sp, arm_end], Stroke::new(2.0, handle_col(&dir_resp)));
     painter.circle_filled(arm_end, 5.0, handle_col(&dir_resp));
-    painter.rect_filled(
-        Rect::from_center_size(sp, Vec2::splat(10.0)),
-        1.0,
-        handle_col(&start_resp),
+    painter.rect_stroke(
+        Rect::from_center_size(sp, Vec2::splat(17.0)),
+        2.0,
+        Stroke::new(2.5, handle_col(&start_resp)),
+        egui::StrokeKind::Middle,
     );
     if start_resp.hovered() || dir_resp.hovered() {
         ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);

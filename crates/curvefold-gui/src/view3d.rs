@@ -1,7 +1,7 @@
 //! The 3D view: a CPU-projected, depth-sorted (painter's algorithm) mesh of the folded
 //! paper with Lambert shading, and an orbit camera.
 
-use crate::state::{AppState, ViewSettings};
+use crate::state::{AppState, ViewPreset, ViewSettings};
 use crate::view2d::{MOUNTAIN, RULING_LEFT, RULING_RIGHT, VALLEY};
 use curvefold_engine::model::{EdgeKind, Model};
 use curvefold_engine::{DVec3, Side};
@@ -39,21 +39,56 @@ fn apply(m: &[[f64; 3]; 3], p: DVec3) -> DVec3 {
     )
 }
 
-/// Centres the model in the view and picks a zoom that fits it into `rect`.
+/// Centres the model in the view and picks a zoom that fits its projection (under the
+/// current rotation) into `rect`.
 pub fn fit(view: &mut ViewSettings, model: &Model, rect: Rect) {
-    let Some(first) = model.vertices_3d.first() else {
+    if model.vertices_3d.is_empty() {
         return;
-    };
-    let (mut lo, mut hi) = (*first, *first);
+    }
+    let rot = rotation(view);
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     for p in &model.vertices_3d {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
+        let c = apply(&rot, *p);
+        lo = lo.min(c);
+        hi = hi.max(c);
     }
     let c = (lo + hi) * 0.5;
-    view.target = [c.x, c.y, c.z];
-    let diag = (hi - lo).length().max(1e-6) as f32;
-    view.zoom = 0.92 * rect.width().min(rect.height()) / diag;
+    // Back to world coordinates: the rotation is orthonormal, its inverse its transpose.
+    let t = [
+        [rot[0][0], rot[1][0], rot[2][0]],
+        [rot[0][1], rot[1][1], rot[2][1]],
+        [rot[0][2], rot[1][2], rot[2][2]],
+    ];
+    let w = apply(&t, c);
+    view.target = [w.x, w.y, w.z];
+    let size = (hi - lo).max(DVec3::splat(1e-6));
+    let zx = (rect.width() - 40.0).max(10.0) / size.x as f32;
+    let zy = (rect.height() - 60.0).max(10.0) / size.y as f32;
+    view.zoom = zx.min(zy);
     view.pan = [0.0, 0.0];
+}
+
+/// The preset and fit buttons above the 3D view.
+pub fn toolbar(ui: &mut egui::Ui, view: &mut ViewSettings) {
+    ui.horizontal(|ui| {
+        ui.label("View:");
+        for (name, p) in [
+            ("Top", ViewPreset::Top),
+            ("Front", ViewPreset::Front),
+            ("Iso", ViewPreset::Iso),
+        ] {
+            if ui.small_button(name).clicked() {
+                let (yaw, pitch) = p.angles();
+                view.yaw = yaw;
+                view.pitch = pitch;
+                view.fit_pending = true;
+            }
+        }
+        if ui.small_button("Fit").clicked() {
+            view.fit_pending = true;
+        }
+        ui.checkbox(&mut view.show_rulings, "Rulings");
+    });
 }
 
 enum Prim {
@@ -63,6 +98,7 @@ enum Prim {
 
 /// Draws the 3D view into the remaining space of `ui` and handles the camera.
 pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
+    toolbar(ui, &mut st.view);
     let (rect, resp) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
     resp.widget_info(|| WidgetInfo::labeled(Role::Canvas, true, CANVAS_3D));
     let painter = ui.painter_at(rect);
