@@ -50,6 +50,7 @@ pub struct CurvefoldApp {
     png_pending: Option<PathBuf>,
     allow_close: bool,
     quit_ctx_pending: bool,
+    title: String,
     /// Use native file dialogs (off in tests).
     pub dialogs: bool,
 }
@@ -68,6 +69,7 @@ impl CurvefoldApp {
             png_pending: None,
             allow_close: false,
             quit_ctx_pending: false,
+            title: String::new(),
             dialogs: false,
         }
     }
@@ -151,9 +153,29 @@ impl CurvefoldApp {
         if !editing {
             self.state.commit();
         }
+        self.update_title(&ctx);
         self.autosave_tick(&ctx);
         self.png_tick(&ctx);
         self.screenshot_tick(&ctx);
+    }
+
+    /// The file name shown in the title and menu bar.
+    pub fn document_name(&self) -> String {
+        self.state
+            .path
+            .as_ref()
+            .and_then(|p| p.file_name())
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "untitled".into())
+    }
+
+    fn update_title(&mut self, ctx: &egui::Context) {
+        let dirty = if self.state.dirty { "*" } else { "" };
+        let title = format!("{}{dirty} - curvefold", self.document_name());
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
     }
 
     fn shortcuts(&mut self, ctx: &egui::Context) {
@@ -379,13 +401,7 @@ impl CurvefoldApp {
                 ui.checkbox(&mut self.state.view.show_rulings, "Show rulings");
             });
             ui.separator();
-            let name = self
-                .state
-                .path
-                .as_ref()
-                .and_then(|p| p.file_name())
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "untitled".into());
+            let name = self.document_name();
             let dirty = if self.state.dirty { " •" } else { "" };
             ui.label(RichText::new(format!("{name}{dirty}")).strong());
         });

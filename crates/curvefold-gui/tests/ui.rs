@@ -369,3 +369,60 @@ fn autosave_is_written_and_offered_for_recovery() {
     assert!(autosave.recoverable().is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn close_window(h: &mut Harness<'static, CurvefoldApp>) {
+    h.input_mut()
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .events
+        .push(egui::ViewportEvent::Close);
+}
+
+fn sent(h: &Harness<'static, CurvefoldApp>, f: impl Fn(&egui::ViewportCommand) -> bool) -> bool {
+    h.output()
+        .viewport_output
+        .get(&egui::ViewportId::ROOT)
+        .is_some_and(|v| v.commands.iter().any(f))
+}
+
+#[test]
+fn quitting_with_unsaved_changes_asks_first() {
+    let mut h = harness();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.03);
+    h.run();
+    close_window(&mut h);
+    h.step();
+    assert_eq!(
+        h.state().state.pending,
+        Some(curvefold_gui::state::PendingAction::Quit)
+    );
+    assert!(sent(&h, |c| matches!(
+        c,
+        egui::ViewportCommand::CancelClose
+    )));
+    h.run();
+    h.get_by_label("Discard changes").click();
+    h.step();
+    assert!(h.state().state.pending.is_none());
+    assert!(sent(&h, |c| matches!(c, egui::ViewportCommand::Close)));
+    // The window now closes without asking again.
+    close_window(&mut h);
+    h.step();
+    assert!(!sent(&h, |c| matches!(
+        c,
+        egui::ViewportCommand::CancelClose
+    )));
+}
+
+#[test]
+fn quitting_a_saved_design_does_not_ask() {
+    let mut h = harness();
+    close_window(&mut h);
+    h.step();
+    assert!(h.state().state.pending.is_none());
+    assert!(!sent(&h, |c| matches!(
+        c,
+        egui::ViewportCommand::CancelClose
+    )));
+}
