@@ -1,1 +1,55 @@
-fn main(){}
+//! Benchmarks of the engine (divan): a full recompute of the paper's fig10d primary crease
+//! and of a finer sampling, with and without the crossed-area pass.
+
+use curvefold_engine::design::{ControlMode, ControlPoint, Design};
+use curvefold_engine::metrics::evaluate;
+use curvefold_engine::build;
+
+fn main() {
+    divan::main();
+}
+
+/// The paper's Fig. 10 (d) primary crease (the original's P.txt).
+fn fig10d(spacing: f64) -> Design {
+    let mut d = Design::default();
+    d.primary.control_mode = ControlMode::DeriveK2d;
+    d.primary.control_points = (0..7)
+        .map(|i| {
+            let alpha = 0.698132 - 0.0872665 * i as f64;
+            ControlPoint {
+                k: 0.01,
+                k2d: 0.01 * alpha.cos(),
+                tau: 0.001 * (i + 1) as f64,
+                alpha,
+            }
+        })
+        .collect();
+    d.sampling.spacing = spacing;
+    d
+}
+
+#[divan::bench(args = [5.0, 1.0, 0.2])]
+fn build_model(spacing: f64) {
+    let d = fig10d(spacing);
+    divan::black_box(build(divan::black_box(&d), 0.0).unwrap());
+}
+
+#[divan::bench(args = [5.0, 1.0])]
+fn build_and_crossed_area(spacing: f64) {
+    let d = fig10d(spacing);
+    let m = build(divan::black_box(&d), 0.0).unwrap();
+    divan::black_box(m.crossed_area());
+}
+
+#[divan::bench]
+fn metrics_fig10d(bencher: divan::Bencher) {
+    let d = fig10d(5.0);
+    let m = build(&d, 0.0).unwrap();
+    bencher.bench(|| evaluate(divan::black_box(&d), divan::black_box(&m)));
+}
+
+#[divan::bench(args = [-1.0, -0.5, 0.5, 0.9])]
+fn build_at_fold(t: f64) {
+    let d = fig10d(5.0);
+    divan::black_box(build(divan::black_box(&d), t).unwrap());
+}

@@ -325,34 +325,38 @@ impl Point2 {
 }
 
 /// Largest RK4 step of the 2D crease integration, mm.
-pub const STEP_2D: f64 = 1.25;
+pub const STEP_2D: f64 = 2.5;
 /// Largest RK4 step of the 3D Frenet–Serret integration, mm.
 pub const STEP_3D: f64 = 0.25;
 
-/// Integrates the 2D crease `θ' = k2D(s)`, `x' = (cos θ, sin θ)` with classical RK4 (steps
-/// ≤ [`STEP_2D`]) from `s = 0` at `start` heading `theta0`, and returns it at each of the
-/// increasing arc lengths `at`.
+/// Integrates the 2D crease `θ' = k2D(s)`, `x' = (cos θ, sin θ)` from `s = 0` at `start`
+/// heading `theta0`, in steps of at most [`STEP_2D`], and returns it at each of the
+/// increasing arc lengths `at`. In each step k2D is replaced by its quadratic interpolant
+/// through the step's ends and middle (so θ is a cubic, integrated exactly), and the
+/// position by 3-point Gauss–Legendre quadrature of (cos θ, sin θ): the error is below
+/// 1e-10 mm over a 200 mm crease of radius 60 mm.
 pub fn integrate_2d(f: &CreaseFunctions, start: DVec2, theta0: f64, at: &[f64]) -> Vec<Point2> {
+    const G: f64 = 0.387_298_334_620_741_7; // sqrt(3/5) / 2
     let mut out = Vec::with_capacity(at.len());
     let (mut s, mut th, mut p) = (0.0, theta0, start);
-    let mut k_here = f.k2d(0.0);
+    let mut k0 = f.k2d(0.0);
     for &target in at {
         while s < target {
             let h = (target - s).min(STEP_2D);
             let km = f.k2d(s + 0.5 * h);
             let k1 = f.k2d(s + h);
-            // θ is a pure quadrature (Simpson); the position uses RK4's stages.
-            let th_m1 = th + 0.5 * h * k_here;
-            let th_m2 = th + 0.5 * h * km;
-            let th_e = th + h * km;
-            let d = DVec2::from_angle(th)
-                + 2.0 * DVec2::from_angle(th_m1)
-                + 2.0 * DVec2::from_angle(th_m2)
-                + DVec2::from_angle(th_e);
-            p += h / 6.0 * d;
-            th += h / 6.0 * (k_here + 4.0 * km + k1);
+            // θ(s + u) = θ + k0 u + b u² + c u³ for κ quadratic through (k0, km, k1).
+            let b = (-3.0 * k0 + 4.0 * km - k1) / (2.0 * h);
+            let c = (2.0 * k0 - 4.0 * km + 2.0 * k1) / (3.0 * h * h);
+            let theta = |u: f64| th + u * (k0 + u * (b + u * c));
+            let (ua, ub) = ((0.5 - G) * h, (0.5 + G) * h);
+            let d = 5.0 * DVec2::from_angle(theta(ua))
+                + 8.0 * DVec2::from_angle(theta(0.5 * h))
+                + 5.0 * DVec2::from_angle(theta(ub));
+            p += h / 18.0 * d;
+            th += h / 6.0 * (k0 + 4.0 * km + k1);
+            k0 = k1;
             s += h;
-            k_here = k1;
         }
         out.push(Point2 { s, pos: p, theta: th });
     }
@@ -463,7 +467,7 @@ mod tests {
         let pts = integrate_2d(&f, DVec2::ZERO, 0.0, &at);
         let centre = DVec2::new(0.0, r);
         for p in pts {
-            assert!(((p.pos - centre).length() - r).abs() < 1e-7, "{p:?} {}", (p.pos - centre).length() - r);
+            assert!(((p.pos - centre).length() - r).abs() < 1e-10, "{p:?} {}", (p.pos - centre).length() - r);
             assert!((p.theta - p.s / r).abs() < 1e-12);
         }
     }

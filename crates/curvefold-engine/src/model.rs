@@ -194,7 +194,8 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let mut diagnostics = Vec::new();
 
     // 1. The in-sheet part of the 2D crease.
-    let (s_a, s_b) = in_sheet_interval(&f, &sheet, start, p.direction, design.sampling.spacing)?;
+    let (s_a, s_b, whole) =
+        in_sheet_interval(&f, &sheet, start, p.direction, design.sampling.spacing)?;
     if s_a > 0.0 || s_b < p.length {
         diagnostics.push(Diagnostic {
             code: "crease_clipped",
@@ -214,7 +215,10 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             }
         })
         .collect();
-    let pts: Vec<Point2> = integrate_2d(&f, start, p.direction, &s);
+    let pts: Vec<Point2> = match whole {
+        Some(pts) => pts,
+        None => integrate_2d(&f, start, p.direction, &s),
+    };
     let n = pts.len();
     let points_2d: Vec<DVec2> = pts
         .iter()
@@ -350,8 +354,11 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             tags.push((Tag::Crease(i), q));
         }
     }
+    let idx_es = tags.len();
     tags.push((Tag::ExtStart, ext_start));
+    let idx_ee = tags.len();
     tags.push((Tag::ExtEnd, ext_end));
+    let idx_rulings = tags.len();
     for side in Side::BOTH {
         let si = side_index(side);
         for i in 0..n {
@@ -378,12 +385,13 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         }
         (a, len)
     };
-    let ruling_end = |si: usize, i: usize| bnd.id(Tag::Ruling(si, i));
+    let ruling_end = |si: usize, i: usize| bnd.ids[idx_rulings + si * n + i];
     let mut faces = Vec::new();
     for side in Side::BOTH {
         let si = side_index(side);
         let (a0, alen) = arc(side);
         let walk = |from: VertexId, to: VertexId| bnd.walk(from, to, a0, alen, per);
+        let (es, ee) = (bnd.ids[idx_es], bnd.ids[idx_ee]);
         for i in 0..n - 1 {
             let (p0, p1) = (crease_ids[i], crease_ids[i + 1]);
             let (q0, q1) = (ruling_end(si, i), ruling_end(si, i + 1));
@@ -402,8 +410,6 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             }
             faces.push((v, FaceKind::Strip(side, i as u32), strip_maps[si][i]));
         }
-        let es = bnd.id(Tag::ExtStart);
-        let ee = bnd.id(Tag::ExtEnd);
         let (p0, pn) = (crease_ids[0], crease_ids[n - 1]);
         let (q0, qn) = (ruling_end(si, 0), ruling_end(si, n - 1));
         let (start_v, end_v) = match side {
@@ -497,8 +503,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             });
         }
     };
-    let es = bnd.id(Tag::ExtStart);
-    let ee = bnd.id(Tag::ExtEnd);
+    let (es, ee) = (bnd.ids[idx_es], bnd.ids[idx_ee]);
     let x_es = vertices_3d[es as usize];
     let x_ee = vertices_3d[ee as usize];
     push_edge(
@@ -613,24 +618,27 @@ pub fn signed_area(poly: &[DVec2]) -> f64 {
 }
 
 /// The arc-length interval of the crease that lies on the sheet: the longest run of sample
-/// vertices inside, extended to where the curve crosses the edge.
+/// vertices inside, extended to where the curve crosses the edge. When the whole crease is
+/// on the sheet, its sample points (at the model's own sampling) come back too.
 fn in_sheet_interval(
     f: &CreaseFunctions,
     sheet: &Rect,
     start: DVec2,
     theta0: f64,
     spacing: f64,
-) -> Result<(f64, f64), BuildError> {
+) -> Result<(f64, f64, Option<Vec<Point2>>), BuildError> {
     let l = f.length();
     let n_int = ((l / spacing).ceil() as usize).max(1);
-    let s: Vec<f64> = (0..=n_int).map(|i| l * i as f64 / n_int as f64).collect();
+    let s: Vec<f64> = (0..=n_int)
+        .map(|i| if i == n_int { l } else { l * i as f64 / n_int as f64 })
+        .collect();
     let pts = integrate_2d(f, start, theta0, &s);
     let inside: Vec<bool> = pts
         .iter()
         .map(|q| sheet.contains(q.pos, ON_BOUNDARY_TOL))
         .collect();
     if inside.iter().all(|&b| b) {
-        return Ok((0.0, l));
+        return Ok((0.0, l, Some(pts)));
     }
     let (mut best, mut cur) = ((0usize, 0usize), None::<usize>);
     for (i, &b) in inside.iter().enumerate() {
@@ -680,10 +688,10 @@ fn in_sheet_interval(
     } else {
         crossing(s[jb - 1], s[jb], true)
     };
-    Ok((s_a, s_b))
+    Ok((s_a, s_b, None))
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Tag {
     Crease(usize),
     ExtStart,
@@ -697,44 +705,39 @@ struct MeshBuilder {
     points: Vec<DVec2>,
 }
 
-/// The boundary vertices in perimeter order, with the tags that map onto them.
+/// The boundary vertices in perimeter order, and the vertex each tagged point became.
 struct Boundary {
     /// Vertex ids in increasing perimeter coordinate.
     order: Vec<VertexId>,
-    /// Perimeter coordinate of each entry of `order`.
-    u: Vec<f64>,
-    /// Which entries are sheet corners.
-    corner: Vec<bool>,
-    tag_ids: std::collections::HashMap<Tag, VertexId>,
+    /// Vertex of each tagged point, in the order the tags were given.
+    ids: Vec<VertexId>,
+    /// Perimeter coordinate of each boundary vertex (indexed by vertex id; NaN inside).
+    u_of: Vec<f64>,
+    /// The sheet corners: perimeter coordinate and vertex.
+    corners: Vec<(f64, VertexId)>,
 }
 
 impl Boundary {
-    fn id(&self, t: Tag) -> VertexId {
-        self.tag_ids[&t]
-    }
-
     /// The sheet corners met walking along the arc `[a0, a0 + alen]` (perimeter
     /// coordinates) from vertex `from` to vertex `to`, excluding both.
     fn walk(&self, from: VertexId, to: VertexId, a0: f64, alen: f64, per: f64) -> Vec<VertexId> {
-        let pos = |v: VertexId| self.order.iter().position(|&x| x == v);
-        let (Some(i), Some(j)) = (pos(from), pos(to)) else {
-            return Vec::new();
-        };
-        let w = |k: usize| -> f64 {
-            let x = (self.u[k] - a0).rem_euclid(per);
+        let w = |u: f64| -> f64 {
+            let x = (u - a0).rem_euclid(per);
             if x > alen + 1e-9 { x - per } else { x }
         };
-        let (wi, wj) = (w(i), w(j));
-        let mut out: Vec<(f64, VertexId)> = (0..self.order.len())
-            .filter(|&k| self.corner[k] && k != i && k != j)
-            .filter_map(|k| {
-                let wk = w(k);
+        let (wi, wj) = (w(self.u_of[from as usize]), w(self.u_of[to as usize]));
+        let mut out: Vec<(f64, VertexId)> = self
+            .corners
+            .iter()
+            .filter(|&&(_, v)| v != from && v != to)
+            .filter_map(|&(u, v)| {
+                let wk = w(u);
                 let between = if wi <= wj {
                     wk > wi && wk < wj
                 } else {
                     wk < wi && wk > wj
                 };
-                between.then_some((wk, self.order[k]))
+                between.then_some((wk, v))
             })
             .collect();
         out.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -762,9 +765,10 @@ impl MeshBuilder {
     /// vertex (crease vertices keep theirs) and orders them along the perimeter.
     fn boundary(&mut self, tags: &[(Tag, DVec2)], crease_ids: &[VertexId]) -> Boundary {
         let per = self.sheet.perimeter();
-        let mut items: Vec<(f64, Tag, DVec2)> = tags
+        let mut items: Vec<(f64, Tag, DVec2, usize)> = tags
             .iter()
-            .map(|&(t, p)| (self.sheet.perimeter_u(p), t, p))
+            .enumerate()
+            .map(|(k, &(t, p))| (self.sheet.perimeter_u(p), t, p, k))
             .collect();
         items.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Group coincident points (consecutive in u; also across the wrap at u = 0).
@@ -784,11 +788,12 @@ impl MeshBuilder {
             }
         }
         let mut b = Boundary {
-            order: Vec::new(),
-            u: Vec::new(),
-            corner: Vec::new(),
-            tag_ids: Default::default(),
+            order: Vec::with_capacity(groups.len()),
+            ids: vec![0; tags.len()],
+            u_of: Vec::new(),
+            corners: Vec::with_capacity(4),
         };
+        let mut u_list = Vec::with_capacity(groups.len());
         for g in &groups {
             let crease = g.iter().find_map(|&k| match items[k].1 {
                 Tag::Crease(i) => Some(crease_ids[i]),
@@ -803,11 +808,18 @@ impl MeshBuilder {
                 }
             };
             for &k in g {
-                b.tag_ids.insert(items[k].1, id);
+                b.ids[items[k].3] = id;
             }
+            let u = items[g[0]].0.rem_euclid(per);
             b.order.push(id);
-            b.u.push(items[g[0]].0.rem_euclid(per));
-            b.corner.push(corner.is_some());
+            u_list.push((id, u));
+            if corner.is_some() {
+                b.corners.push((u, id));
+            }
+        }
+        b.u_of = vec![f64::NAN; self.points.len()];
+        for (id, u) in u_list {
+            b.u_of[id as usize] = u;
         }
         b
     }
