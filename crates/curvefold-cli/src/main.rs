@@ -74,9 +74,17 @@ enum Command {
 }
 
 fn parse_dash(s: &str) -> Result<(f64, f64), String> {
-    let (a, b) = s.split_once(',').ok_or("expected DASH,GAP in mm, e.g. 3,2")?;
-    let a: f64 = a.trim().parse().map_err(|_| format!("dash {a:?} is not a number"))?;
-    let b: f64 = b.trim().parse().map_err(|_| format!("gap {b:?} is not a number"))?;
+    let (a, b) = s
+        .split_once(',')
+        .ok_or("expected DASH,GAP in mm, e.g. 3,2")?;
+    let a: f64 = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("dash {a:?} is not a number"))?;
+    let b: f64 = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("gap {b:?} is not a number"))?;
     if !(a > 0.0 && b > 0.0 && a.is_finite() && b.is_finite()) {
         return Err("dash and gap must be positive".into());
     }
@@ -102,7 +110,9 @@ impl From<FormatError> for BadInput {
 }
 
 fn read_design(path: &Path) -> Result<Design, BadInput> {
-    let is_fold = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("fold"));
+    let is_fold = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fold"));
     if is_fold {
         let text = curvefold_formats::read_text(path)?;
         Ok(fold::design_from_str(&path.display().to_string(), &text)?)
@@ -131,14 +141,18 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let name = input.display().to_string();
             let text = curvefold_formats::read_text(&input).map_err(BadInput::from)?;
-            let design = if input.extension().is_some_and(|e| e.eq_ignore_ascii_case("fold")) {
+            let design = if input
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
+            {
                 fold::design_from_str(&name, &text).map_err(BadInput::from)?
             } else {
                 original::parse_p_txt(&name, &text).map_err(BadInput::from)?
             };
             if let Some(b) = bspline {
                 let t = curvefold_formats::read_text(&b).map_err(BadInput::from)?;
-                original::check_bspline_txt(&b.display().to_string(), &t).map_err(BadInput::from)?;
+                original::check_bspline_txt(&b.display().to_string(), &t)
+                    .map_err(BadInput::from)?;
             }
             build_model(&input, &design, 0.0)?;
             write(&output, design_json::to_string(&design).as_bytes())?;
@@ -254,7 +268,10 @@ fn recompute(d: &Design) -> Option<f64> {
 }
 
 fn print_metrics(m: &Metrics) {
-    println!("vertices {}, edges {}, faces {}", m.vertices, m.edges, m.faces);
+    println!(
+        "vertices {}, edges {}, faces {}",
+        m.vertices, m.edges, m.faces
+    );
     println!(
         "angle sum |Σ − 2π|: max {:.3e}°, mean {:.3e}° over {} interior vertices",
         m.angle_sum_max_deg, m.angle_sum_mean_deg, m.interior_vertices

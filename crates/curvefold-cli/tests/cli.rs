@@ -25,7 +25,13 @@ fn import_fig10d() -> PathBuf {
     let p = tmp("P.txt");
     std::fs::write(&p, FIG10D_P).unwrap();
     let out = tmp("fig10d.json");
-    let st = bin().arg("import").arg(&p).arg("-o").arg(&out).status().unwrap();
+    let st = bin()
+        .arg("import")
+        .arg(&p)
+        .arg("-o")
+        .arg(&out)
+        .status()
+        .unwrap();
     assert!(st.success());
     out
 }
@@ -47,9 +53,15 @@ fn export(design: &Path, name: &str, extra: &[&str]) -> PathBuf {
 #[test]
 fn imported_fig10d_sits_where_the_original_put_it() {
     let d = import_fig10d();
-    let fold: Value = serde_json::from_str(&std::fs::read_to_string(export(&d, "p.fold", &[])).unwrap()).unwrap();
+    let fold: Value =
+        serde_json::from_str(&std::fs::read_to_string(export(&d, "p.fold", &[])).unwrap()).unwrap();
     let c = &fold["curvefold:creases"]["P"];
-    let ids: Vec<usize> = c["vertices"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as usize).collect();
+    let ids: Vec<usize> = c["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap() as usize)
+        .collect();
     let xy = fold["vertices_coords"].as_array().unwrap();
     let pts: Vec<(f64, f64)> = ids
         .iter()
@@ -60,19 +72,32 @@ fn imported_fig10d_sits_where_the_original_put_it() {
             .map(|w| {
                 let (a, b) = (w[0], w[1]);
                 let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-                let t = (((q.0 - a.0) * dx + (q.1 - a.1) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                let t =
+                    (((q.0 - a.0) * dx + (q.1 - a.1) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
                 ((a.0 + t * dx - q.0).powi(2) + (a.1 + t * dy - q.1).powi(2)).sqrt()
             })
             .fold(f64::INFINITY, f64::min)
     };
-    for q in [(14.97, 0.88), (48.69, 9.82), (89.05, 38.65), (112.72, 82.19), (116.26, 111.87)] {
+    for q in [
+        (14.97, 0.88),
+        (48.69, 9.82),
+        (89.05, 38.65),
+        (112.72, 82.19),
+        (116.26, 111.87),
+    ] {
         let d = dist_to_polyline(q);
-        assert!(d < 1.5, "original's crease point {q:?} is {d:.3} mm from ours");
+        assert!(
+            d < 1.5,
+            "original's crease point {q:?} is {d:.3} mm from ours"
+        );
     }
     assert_eq!(pts[0], (0.0, 0.0));
     let end = *pts.last().unwrap();
     let e = ((end.0 - 114.77).powi(2) + (end.1 - 126.79).powi(2)).sqrt();
-    assert!(e < 1.5, "195 mm end {end:?} is {e:.3} mm from the original's");
+    assert!(
+        e < 1.5,
+        "195 mm end {end:?} is {e:.3} mm from the original's"
+    );
     // The straight continuation meets the bottom edge near (101.5, 200).
     let s = c["s"].as_array().unwrap();
     assert_eq!(s.last().unwrap().as_f64().unwrap(), 195.0);
@@ -86,7 +111,10 @@ fn imported_fig10d_sits_where_the_original_put_it() {
         .unwrap();
     let (x, y) = (xy[ext][0].as_f64().unwrap(), xy[ext][1].as_f64().unwrap());
     assert_eq!(y, 200.0);
-    assert!((x - 101.5).abs() < 1.0, "continuation meets the bottom edge at x = {x}");
+    assert!(
+        (x - 101.5).abs() < 1.0,
+        "continuation meets the bottom edge at x = {x}"
+    );
 }
 
 #[test]
@@ -99,9 +127,25 @@ fn exported_fold_is_exact_and_complete() {
     assert_eq!(v["frame_unit"], "mm");
     assert_eq!(v["file_frames"][0]["frame_classes"][0], "foldedForm");
     let n = v["vertices_coords"].as_array().unwrap().len();
-    assert_eq!(v["file_frames"][0]["vertices_coords"].as_array().unwrap().len(), n);
-    let assign: Vec<&str> = v["edges_assignment"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
-    let angles: Vec<f64> = v["edges_foldAngle"].as_array().unwrap().iter().map(|a| a.as_f64().unwrap()).collect();
+    assert_eq!(
+        v["file_frames"][0]["vertices_coords"]
+            .as_array()
+            .unwrap()
+            .len(),
+        n
+    );
+    let assign: Vec<&str> = v["edges_assignment"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_str().unwrap())
+        .collect();
+    let angles: Vec<f64> = v["edges_foldAngle"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_f64().unwrap())
+        .collect();
     for (a, ang) in assign.iter().zip(&angles) {
         match *a {
             "V" => assert!(*ang > 0.0),
@@ -116,25 +160,52 @@ fn exported_fold_is_exact_and_complete() {
     let xy = v["vertices_coords"].as_array().unwrap();
     let mut total = 0.0;
     for face in v["faces_vertices"].as_array().unwrap() {
-        let f: Vec<(f64, f64)> = face.as_array().unwrap().iter().map(|i| {
-            let p = &xy[i.as_u64().unwrap() as usize];
-            (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())
-        }).collect();
-        let a: f64 = (0..f.len()).map(|i| { let (p, q) = (f[i], f[(i + 1) % f.len()]); p.0 * q.1 - q.0 * p.1 }).sum::<f64>() / 2.0;
+        let f: Vec<(f64, f64)> = face
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|i| {
+                let p = &xy[i.as_u64().unwrap() as usize];
+                (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())
+            })
+            .collect();
+        let a: f64 = (0..f.len())
+            .map(|i| {
+                let (p, q) = (f[i], f[(i + 1) % f.len()]);
+                p.0 * q.1 - q.0 * p.1
+            })
+            .sum::<f64>()
+            / 2.0;
         assert!(a > 0.0);
         total += a;
     }
-    assert!((total - 40000.0).abs() < 1e-6, "faces cover {total} mm² of the 40000 mm² sheet");
+    assert!(
+        (total - 40000.0).abs() < 1e-6,
+        "faces cover {total} mm² of the 40000 mm² sheet"
+    );
     // The independent checker, when it is there (it is beside the repository here and in CI).
     let checker = repo().join("../shared/tools/fold-check");
     if checker.exists() {
         let o = Command::new("python3")
             .arg(&checker)
             .arg(&f)
-            .args(["--max-flat", "1e-9", "--max-iso", "1e-9", "--max-angle", "1e-6", "--max-gap", "0.001"])
+            .args([
+                "--max-flat",
+                "1e-9",
+                "--max-iso",
+                "1e-9",
+                "--max-angle",
+                "1e-6",
+                "--max-gap",
+                "0.001",
+            ])
             .output()
             .unwrap();
-        assert!(o.status.success(), "fold-check: {}", String::from_utf8_lossy(&o.stdout));
+        assert!(
+            o.status.success(),
+            "fold-check: {}",
+            String::from_utf8_lossy(&o.stdout)
+        );
     }
 }
 
@@ -147,7 +218,8 @@ fn fold_export_matches_the_golden_file() {
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
         std::fs::write(&golden_path, serde_json::to_string(&got).unwrap() + "\n").unwrap();
     }
-    let want: Value = serde_json::from_str(&std::fs::read_to_string(&golden_path).unwrap()).unwrap();
+    let want: Value =
+        serde_json::from_str(&std::fs::read_to_string(&golden_path).unwrap()).unwrap();
     compare(&want, &got, "$");
 }
 
@@ -173,7 +245,10 @@ fn compare(a: &Value, b: &Value, path: &str) {
         }
         (Value::Number(x), Value::Number(y)) if x.is_f64() || y.is_f64() => {
             let (p, q) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-            assert!((p - q).abs() <= 1e-9 * (1.0 + p.abs()), "{path}: {p} vs {q}");
+            assert!(
+                (p - q).abs() <= 1e-9 * (1.0 + p.abs()),
+                "{path}: {p} vs {q}"
+            );
         }
         _ => assert_eq!(a, b, "at {path}"),
     }
@@ -190,7 +265,12 @@ fn metrics_and_bench_print_real_figures() {
     assert!(m["angle_sum_max_deg"].as_f64().unwrap() < 1e-6);
     assert_eq!(m["crossed_area_mm2"].as_f64().unwrap(), 0.0);
     assert_eq!(m["interior_vertices"].as_u64().unwrap(), 39);
-    let o = bin().arg("bench").arg(&d).args(["--json", "--runs", "50"]).output().unwrap();
+    let o = bin()
+        .arg("bench")
+        .arg(&d)
+        .args(["--json", "--runs", "50"])
+        .output()
+        .unwrap();
     assert!(o.status.success());
     let b: Value = serde_json::from_slice(&o.stdout).unwrap();
     let us = b["recompute_median_us"].as_f64().unwrap();
@@ -200,10 +280,18 @@ fn metrics_and_bench_print_real_figures() {
 #[test]
 fn bad_input_gets_one_line_and_status_2() {
     let cases: Vec<(&str, &str, &str)> = vec![
-        ("bad.json", "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": -5, \"height\": 200}}", "field sheet.width"),
+        (
+            "bad.json",
+            "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": -5, \"height\": 200}}",
+            "field sheet.width",
+        ),
         ("bad2.json", "{\"format\": \"other\"}", "field format"),
         ("bad3.json", "not json", "line 1 column"),
-        ("bad4.json", "{\"format\": \"curvefold-design\", \"version\": 1, \"sampling\": {\"spacing\": 1e-9}}", "field sampling.spacing"),
+        (
+            "bad4.json",
+            "{\"format\": \"curvefold-design\", \"version\": 1, \"sampling\": {\"spacing\": 1e-9}}",
+            "field sampling.spacing",
+        ),
     ];
     for (name, text, want) in cases {
         let p = tmp(name);
@@ -223,16 +311,32 @@ fn bad_input_gets_one_line_and_status_2() {
     }
     let p = tmp("bad.txt");
     std::fs::write(&p, "10 0\n2\n0.01 0 0.5\n").unwrap();
-    let o = bin().arg("import").arg(&p).arg("-o").arg(tmp("x.json")).output().unwrap();
+    let o = bin()
+        .arg("import")
+        .arg(&p)
+        .arg("-o")
+        .arg(tmp("x.json"))
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.txt: line 3: missing k2D"), "{err}");
-    let o = bin().arg("metrics").arg(tmp("missing.json")).output().unwrap();
+    let o = bin()
+        .arg("metrics")
+        .arg(tmp("missing.json"))
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     // An existing output is never damaged by a failed export.
     let keep = tmp("keep.fold");
     std::fs::write(&keep, "precious").unwrap();
-    let o = bin().arg("export").arg(tmp("bad.json")).arg("-o").arg(&keep).output().unwrap();
+    let o = bin()
+        .arg("export")
+        .arg(tmp("bad.json"))
+        .arg("-o")
+        .arg(&keep)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(std::fs::read_to_string(&keep).unwrap(), "precious");
 }
@@ -242,16 +346,29 @@ fn fold_file_round_trips_to_the_same_design() {
     let d = import_fig10d();
     let f = export(&d, "rt.fold", &[]);
     let back = tmp("back.json");
-    let st = bin().arg("import").arg(&f).arg("-o").arg(&back).status().unwrap();
+    let st = bin()
+        .arg("import")
+        .arg(&f)
+        .arg("-o")
+        .arg(&back)
+        .status()
+        .unwrap();
     assert!(st.success());
-    assert_eq!(std::fs::read_to_string(&d).unwrap(), std::fs::read_to_string(&back).unwrap());
+    assert_eq!(
+        std::fs::read_to_string(&d).unwrap(),
+        std::fs::read_to_string(&back).unwrap()
+    );
 }
 
 #[test]
 fn other_formats_are_written() {
     let d = import_fig10d();
     let svg = std::fs::read_to_string(export(&d, "d.svg", &["--dash", "3,2"])).unwrap();
-    assert!(svg.contains("width=\"200mm\"") && svg.contains("id=\"valley\"") && svg.contains("stroke-dasharray=\"3 2\""));
+    assert!(
+        svg.contains("width=\"200mm\"")
+            && svg.contains("id=\"valley\"")
+            && svg.contains("stroke-dasharray=\"3 2\"")
+    );
     let obj = std::fs::read_to_string(export(&d, "d.obj", &[])).unwrap();
     assert!(obj.lines().filter(|l| l.starts_with("f ")).count() > 50);
     let stl = std::fs::read(export(&d, "d.stl", &[])).unwrap();

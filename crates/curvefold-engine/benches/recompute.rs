@@ -1,9 +1,9 @@
 //! Benchmarks of the engine (divan): a full recompute of the paper's fig10d primary crease
 //! and of a finer sampling, with and without the crossed-area pass.
 
+use curvefold_engine::build;
 use curvefold_engine::design::{ControlMode, ControlPoint, Design};
 use curvefold_engine::metrics::evaluate;
-use curvefold_engine::build;
 
 fn main() {
     divan::main();

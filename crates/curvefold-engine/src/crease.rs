@@ -195,7 +195,9 @@ impl CreaseFunctions {
     /// Interpolates the two given parameters and τ with natural cubic splines over the
     /// control points' arc-length positions (§3.2.1).
     pub fn new(p: &PrimaryCrease) -> Self {
-        let knots: Vec<f64> = (0..p.control_points.len()).map(|i| p.control_s(i)).collect();
+        let knots: Vec<f64> = (0..p.control_points.len())
+            .map(|i| p.control_s(i))
+            .collect();
         let col = |f: fn(&crate::design::ControlPoint) -> f64| -> Vec<f64> {
             p.control_points.iter().map(f).collect()
         };
@@ -358,7 +360,11 @@ pub fn integrate_2d(f: &CreaseFunctions, start: DVec2, theta0: f64, at: &[f64]) 
             k0 = k1;
             s += h;
         }
-        out.push(Point2 { s, pos: p, theta: th });
+        out.push(Point2 {
+            s,
+            pos: p,
+            theta: th,
+        });
     }
     out
 }
@@ -405,7 +411,12 @@ pub fn integrate_frenet(f: &CreaseFunctions, fold: f64, frame0: Frame3, at: &[f6
         [y[1], p.k * y[2], -p.k * y[1] + p.tau * y[3], -p.tau * y[2]]
     };
     let add = |y: &State, d: &State, h: f64| -> State {
-        [y[0] + h * d[0], y[1] + h * d[1], y[2] + h * d[2], y[3] + h * d[3]]
+        [
+            y[0] + h * d[0],
+            y[1] + h * d[1],
+            y[2] + h * d[2],
+            y[3] + h * d[3],
+        ]
     };
     let mut out = Vec::with_capacity(at.len());
     let mut s = 0.0;
@@ -467,7 +478,11 @@ mod tests {
         let pts = integrate_2d(&f, DVec2::ZERO, 0.0, &at);
         let centre = DVec2::new(0.0, r);
         for p in pts {
-            assert!(((p.pos - centre).length() - r).abs() < 1e-10, "{p:?} {}", (p.pos - centre).length() - r);
+            assert!(
+                ((p.pos - centre).length() - r).abs() < 1e-10,
+                "{p:?} {}",
+                (p.pos - centre).length() - r
+            );
             assert!((p.theta - p.s / r).abs() < 1e-12);
         }
     }
@@ -498,7 +513,10 @@ mod tests {
             let f = CreaseFunctions::new(&p);
             for i in 0..50 {
                 let smp = f.design_sample(i as f64 * 3.9);
-                assert!((smp.k2d - smp.k * smp.alpha.cos()).abs() < 1e-12, "{mode:?}");
+                assert!(
+                    (smp.k2d - smp.k * smp.alpha.cos()).abs() < 1e-12,
+                    "{mode:?}"
+                );
             }
         }
     }

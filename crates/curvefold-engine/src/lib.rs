@@ -21,6 +21,6 @@ pub mod spline;
 
 pub use crease::Side;
 pub use design::{ControlMode, ControlPoint, Design, DesignError, Param, PrimaryCrease, Sheet};
+pub use glam::{DVec2, DVec3};
 pub use metrics::Metrics;
 pub use model::{BuildError, Model, build};
-pub use glam::{DVec2, DVec3};

@@ -53,7 +53,11 @@ fn angle(a: DVec3, b: DVec3) -> f64 {
 fn plane_distance(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
     let n = (b - a).cross(c - a);
     let l = n.length();
-    if l == 0.0 { 0.0 } else { (p - a).dot(n).abs() / l }
+    if l == 0.0 {
+        0.0
+    } else {
+        (p - a).dot(n).abs() / l
+    }
 }
 
 /// Measures `model`, built from `design`.
@@ -80,7 +84,11 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
     let (mut iso, mut flat_max, mut flat_sum, mut nflat) = (0.0_f64, 0.0_f64, 0.0, 0usize);
     let mut face_area = 0.0;
     for f in &model.faces {
-        let p2: Vec<DVec3> = f.vertices.iter().map(|&v| v2[v as usize].extend(0.0)).collect();
+        let p2: Vec<DVec3> = f
+            .vertices
+            .iter()
+            .map(|&v| v2[v as usize].extend(0.0))
+            .collect();
         let p3: Vec<DVec3> = f.vertices.iter().map(|&v| v3[v as usize]).collect();
         let m = p2.len();
         for i in 0..m {
@@ -138,7 +146,11 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
             devs.iter().sum::<f64>() / devs.len() as f64
         },
         flatness_max_mm: flat_max,
-        flatness_mean_mm: if nflat == 0 { 0.0 } else { flat_sum / nflat as f64 },
+        flatness_mean_mm: if nflat == 0 {
+            0.0
+        } else {
+            flat_sum / nflat as f64
+        },
         isometry_max_mm: iso,
         crossed_area_mm2: crossed,
         gap_area_mm2: if crossed == 0.0 {

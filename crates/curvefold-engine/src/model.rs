@@ -277,9 +277,8 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let mut rulings_3d = [Vec::with_capacity(n), Vec::with_capacity(n)];
     for side in Side::BOTH {
         let b = beta[0].get(side);
-        rulings_3d[side_index(side)].push(samples[0].ruling_3d(
-            side, b, frame0.t, frame0.n, frame0.b,
-        ));
+        rulings_3d[side_index(side)]
+            .push(samples[0].ruling_3d(side, b, frame0.t, frame0.n, frame0.b));
     }
     points_3d.push(frame0.x);
     let mut strip_maps: [Vec<Rigid>; 2] = [Vec::with_capacity(n), Vec::with_capacity(n)];
@@ -309,19 +308,20 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     // The caps: planes through the first / last rulings that meet along the crease's
     // straight continuation (another degree-4 vertex), or the first / last strip's plane
     // when the crease ends on the sheet's edge.
-    let cap = |i: usize, c: DVec2, hint: DVec3, fallback: [Rigid; 2], miss: &mut f64| -> [Rigid; 2] {
-        let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
-        let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
-        let sol = meet_cones(rl, c.dot(dl), rr, c.dot(dr), hint);
-        if sol.miss > 0.0 {
-            *miss = miss.max(sol.miss);
-            return fallback;
-        }
-        [
-            Rigid::from_frame(points_2d[i], c, dl, points_3d[i], sol.dir, rl),
-            Rigid::from_frame(points_2d[i], c, dr, points_3d[i], sol.dir, rr),
-        ]
-    };
+    let cap =
+        |i: usize, c: DVec2, hint: DVec3, fallback: [Rigid; 2], miss: &mut f64| -> [Rigid; 2] {
+            let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
+            let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
+            let sol = meet_cones(rl, c.dot(dl), rr, c.dot(dr), hint);
+            if sol.miss > 0.0 {
+                *miss = miss.max(sol.miss);
+                return fallback;
+            }
+            [
+                Rigid::from_frame(points_2d[i], c, dl, points_3d[i], sol.dir, rl),
+                Rigid::from_frame(points_2d[i], c, dr, points_3d[i], sol.dir, rr),
+            ]
+        };
     let first = [strip_maps[0][0], strip_maps[1][0]];
     let last = [strip_maps[0][n - 2], strip_maps[1][n - 2]];
     let start_caps = if ext_start == points_2d[0] {
@@ -332,7 +332,13 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let end_caps = if ext_end == points_2d[n - 1] {
         last
     } else {
-        cap(n - 1, tangents_2d[n - 1], edge_dirs[n - 2], last, &mut closure_miss)
+        cap(
+            n - 1,
+            tangents_2d[n - 1],
+            edge_dirs[n - 2],
+            last,
+            &mut closure_miss,
+        )
     };
     if closure_miss > 1e-9 {
         diagnostics.push(Diagnostic {
@@ -602,7 +608,9 @@ impl Model {
 
     /// Crease-pattern area covered more than once (crossed rulings), mm² (§3.3 cost iii).
     pub fn crossed_area(&self) -> f64 {
-        let polys: Vec<Vec<DVec2>> = (0..self.faces.len()).map(|i| self.face_polygon(i)).collect();
+        let polys: Vec<Vec<DVec2>> = (0..self.faces.len())
+            .map(|i| self.face_polygon(i))
+            .collect();
         crate::overlap::crossed_area(polys.iter().map(Vec::as_slice))
     }
 }
@@ -630,7 +638,13 @@ fn in_sheet_interval(
     let l = f.length();
     let n_int = ((l / spacing).ceil() as usize).max(1);
     let s: Vec<f64> = (0..=n_int)
-        .map(|i| if i == n_int { l } else { l * i as f64 / n_int as f64 })
+        .map(|i| {
+            if i == n_int {
+                l
+            } else {
+                l * i as f64 / n_int as f64
+            }
+        })
         .collect();
     let pts = integrate_2d(f, start, theta0, &s);
     let inside: Vec<bool> = pts

@@ -159,7 +159,7 @@ fn segment_intersection_x((a, b): (DVec2, DVec2), (c, d): (DVec2, DVec2)) -> Opt
     }
     let t = (c - a).perp_dot(s) / den;
     let u = (c - a).perp_dot(r) / den;
-    (t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0).then(|| a.x + t * r.x)
+    (t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0).then_some(a.x + t * r.x)
 }
 
 /// Crossed area of flat faces that together are a disk mapped with degree one onto the

@@ -129,7 +129,11 @@ mod tests {
         let a3 = DVec3::new(0.0, 0.0, 1.0);
         let d3 = DVec3::new(1.0, 1.0, 0.3);
         let m = Rigid::from_frame(DVec2::new(1.0, 2.0), a, d, DVec3::ONE, a3, d3);
-        let p = [DVec2::new(3.0, -1.0), DVec2::new(-2.0, 5.0), DVec2::new(0.5, 0.5)];
+        let p = [
+            DVec2::new(3.0, -1.0),
+            DVec2::new(-2.0, 5.0),
+            DVec2::new(0.5, 0.5),
+        ];
         for i in 0..3 {
             for j in 0..3 {
                 let l2 = (p[i] - p[j]).length();

@@ -80,7 +80,11 @@ impl Rect {
             2 => w + h + (w - q.x),
             _ => 2.0 * w + h + (h - q.y),
         };
-        if u >= self.perimeter() - 1e-12 { 0.0 } else { u }
+        if u >= self.perimeter() - 1e-12 {
+            0.0
+        } else {
+            u
+        }
     }
 
     /// The four corners with their perimeter coordinates, in perimeter order.

@@ -19,7 +19,11 @@ impl CubicSpline {
     /// Builds the natural spline. `knots` must be strictly increasing and as long as
     /// `values`, with at least one point (checked by the design validation before this).
     pub fn natural(knots: &[f64], values: &[f64]) -> Self {
-        assert_eq!(knots.len(), values.len(), "spline: knots and values differ in length");
+        assert_eq!(
+            knots.len(),
+            values.len(),
+            "spline: knots and values differ in length"
+        );
         assert!(!knots.is_empty(), "spline: no knots");
         let n = knots.len();
         let mut second = vec![0.0; n];
@@ -34,8 +38,8 @@ impl CubicSpline {
                 let h1 = knots[i + 2] - knots[i + 1];
                 diag[i] = 2.0 * (h0 + h1);
                 upper[i] = h1;
-                rhs[i] = 6.0
-                    * ((values[i + 2] - values[i + 1]) / h1 - (values[i + 1] - values[i]) / h0);
+                rhs[i] =
+                    6.0 * ((values[i + 2] - values[i + 1]) / h1 - (values[i + 1] - values[i]) / h0);
             }
             // Forward sweep (the sub-diagonal entry of row i is h0 of row i, = upper[i-1]).
             for i in 1..m {

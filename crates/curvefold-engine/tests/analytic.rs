@@ -50,8 +50,14 @@ fn circular_crease_at_constant_alpha_is_a_cone_pair() {
     let chord = (c.points_2d[1] - c.points_2d[0]).length();
     let turn = 2.0 * (chord / (2.0 * r3)).asin();
     for i in 1..x.len() - 1 {
-        let a = (x[i] - x[i - 1]).normalize().dot((x[i + 1] - x[i]).normalize());
-        assert!((a.acos() - turn).abs() < 1e-4, "vertex {i}: {} vs {turn}", a.acos());
+        let a = (x[i] - x[i - 1])
+            .normalize()
+            .dot((x[i + 1] - x[i]).normalize());
+        assert!(
+            (a.acos() - turn).abs() < 1e-4,
+            "vertex {i}: {} vs {turn}",
+            a.acos()
+        );
     }
     // Rulings in space are perpendicular to the crease (the cone's generators).
     for i in 1..x.len() - 1 {
@@ -75,7 +81,10 @@ fn zero_torsion_obeys_the_reflection_principle() {
     let c = &m.primary;
     let x = &c.points_3d;
     let n = (x[1] - x[0]).cross(x[5] - x[1]).normalize();
-    let dev = x.iter().map(|p| (*p - x[0]).dot(n).abs()).fold(0.0, f64::max);
+    let dev = x
+        .iter()
+        .map(|p| (*p - x[0]).dot(n).abs())
+        .fold(0.0, f64::max);
     assert!(dev < 1e-9, "crease leaves its plane by {dev}");
     let mut worst = 0.0_f64;
     for i in 2..x.len() - 2 {
@@ -85,7 +94,11 @@ fn zero_torsion_obeys_the_reflection_principle() {
         let mirrored = -(rr - 2.0 * rr.dot(n) * n);
         worst = worst.max(mirrored.angle_between(rl));
     }
-    assert!(worst.to_degrees() < 0.2, "reflection violated by {} deg", worst.to_degrees());
+    assert!(
+        worst.to_degrees() < 0.2,
+        "reflection violated by {} deg",
+        worst.to_degrees()
+    );
 }
 
 #[test]

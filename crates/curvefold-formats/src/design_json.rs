@@ -22,7 +22,11 @@ use curvefold_engine::design::{Design, FORMAT_NAME, FORMAT_VERSION};
 /// Parses and validates a design. `file` names the source in errors.
 pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
-        FormatError::new(file, format!("line {} column {}", e.line(), e.column()), e.to_string())
+        FormatError::new(
+            file,
+            format!("line {} column {}", e.line(), e.column()),
+            e.to_string(),
+        )
     })?;
     let obj = value
         .as_object()
@@ -53,7 +57,13 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
                 format!("version {v} is not supported (this build reads version {FORMAT_VERSION})"),
             ));
         }
-        None => return Err(FormatError::new(file, "field version", "missing or not a whole number")),
+        None => {
+            return Err(FormatError::new(
+                file,
+                "field version",
+                "missing or not a whole number",
+            ));
+        }
     }
     let design: Design = serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
@@ -92,15 +102,24 @@ mod tests {
 
     #[test]
     fn errors_name_the_field() {
-        let mut v: serde_json::Value = serde_json::from_str(&to_string(&Design::default())).unwrap();
+        let mut v: serde_json::Value =
+            serde_json::from_str(&to_string(&Design::default())).unwrap();
         v["primary"]["control_points"][2]["alpha"] = serde_json::json!(9.0);
         let e = from_str("d.json", &v.to_string()).unwrap_err();
         assert_eq!(e.location, "field primary.control_points[2].alpha");
-        let e = from_str("d.json", "{\"format\": \"curvefold-design\", \"version\": 7}").unwrap_err();
+        let e = from_str(
+            "d.json",
+            "{\"format\": \"curvefold-design\", \"version\": 7}",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("version 7 is not supported"), "{e}");
         let e = from_str("d.json", "{\n\"format\": ").unwrap_err();
         assert!(e.location.starts_with("line 2"), "{e}");
-        let e = from_str("d.json", "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": \"wide\"}}").unwrap_err();
+        let e = from_str(
+            "d.json",
+            "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": \"wide\"}}",
+        )
+        .unwrap_err();
         assert!(e.reason.contains("invalid type"), "{e}");
     }
 }

@@ -120,7 +120,11 @@ pub fn to_string(design: &Design, model: &Model) -> String {
 /// Reads the editable design back from a FOLD file that curvefold wrote.
 pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
     let v: Value = serde_json::from_str(text).map_err(|e| {
-        FormatError::new(file, format!("line {} column {}", e.line(), e.column()), e.to_string())
+        FormatError::new(
+            file,
+            format!("line {} column {}", e.line(), e.column()),
+            e.to_string(),
+        )
     })?;
     let d = v.get("curvefold:design").ok_or_else(|| {
         FormatError::new(

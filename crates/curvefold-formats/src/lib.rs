@@ -31,7 +31,11 @@ pub struct FormatError {
 
 impl FormatError {
     /// A new error.
-    pub fn new(file: impl Into<String>, location: impl Into<String>, reason: impl Into<String>) -> Self {
+    pub fn new(
+        file: impl Into<String>,
+        location: impl Into<String>,
+        reason: impl Into<String>,
+    ) -> Self {
         Self {
             file: file.into(),
             location: location.into(),
@@ -69,7 +73,11 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
     }
     let bytes = std::fs::read(path).map_err(|e| FormatError::new(&name, "", e.to_string()))?;
     String::from_utf8(bytes).map_err(|e| {
-        FormatError::new(&name, "", format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()))
+        FormatError::new(
+            &name,
+            "",
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
     })
 }
 

@@ -12,7 +12,12 @@ pub fn obj(model: &Model) -> String {
         let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
     }
     for p in &model.vertices_2d {
-        let _ = writeln!(s, "vt {} {}", p.x / model.sheet.w, 1.0 - p.y / model.sheet.h);
+        let _ = writeln!(
+            s,
+            "vt {} {}",
+            p.x / model.sheet.w,
+            1.0 - p.y / model.sheet.h
+        );
     }
     for f in &model.faces {
         s.push('f');
@@ -30,7 +35,8 @@ pub fn stl(model: &Model) -> Vec<u8> {
         .faces
         .iter()
         .flat_map(|f| {
-            (1..f.vertices.len() - 1).map(move |i| [f.vertices[0], f.vertices[i], f.vertices[i + 1]])
+            (1..f.vertices.len() - 1)
+                .map(move |i| [f.vertices[0], f.vertices[i], f.vertices[i + 1]])
         })
         .collect();
     let normals: Vec<_> = model

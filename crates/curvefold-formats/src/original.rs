@@ -23,14 +23,22 @@ fn number(file: &str, line: usize, what: &str, tok: Option<&&str>) -> Result<f64
         .parse()
         .map_err(|_| FormatError::new(file, &loc, format!("{what} {t:?} is not a number")))?;
     if !v.is_finite() {
-        return Err(FormatError::new(file, &loc, format!("{what} is {v}, not a finite number")));
+        return Err(FormatError::new(
+            file,
+            &loc,
+            format!("{what} is {v}, not a finite number"),
+        ));
     }
     Ok(v)
 }
 
 /// Parses a `P.txt` into a design with the original's sheet, start and length.
 pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(_, l)| !tokens(l).is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| !tokens(l).is_empty());
     let (ln, l1) = lines
         .next()
         .ok_or_else(|| FormatError::new(file, "", "empty file; expected `10 MODE` on line 1"))?;
@@ -106,9 +114,9 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
         primary,
         ..Design::default()
     };
-    design.validate().map_err(|e| {
-        FormatError::new(file, format!("control point ({})", e.field), e.reason)
-    })?;
+    design
+        .validate()
+        .map_err(|e| FormatError::new(file, format!("control point ({})", e.field), e.reason))?;
     Ok(design)
 }
 
@@ -120,7 +128,9 @@ pub fn check_bspline_txt(file: &str, text: &str) -> Result<(), FormatError> {
         .enumerate()
         .map(|(i, l)| (i + 1, l))
         .find(|(_, l)| !tokens(l).is_empty())
-        .ok_or_else(|| FormatError::new(file, "", "empty file; expected the crease counts on line 1"))?;
+        .ok_or_else(|| {
+            FormatError::new(file, "", "empty file; expected the crease counts on line 1")
+        })?;
     let t = tokens(first);
     let left = number(file, ln, "left crease count", t.first())?;
     let right = number(file, ln, "right crease count", t.get(1))?;
@@ -159,10 +169,22 @@ mod tests {
             ("11 0\n", "file type 11"),
             ("10 5\n", "control mode 5"),
             ("10 0\n1\n", "control-point count 1"),
-            ("10 0\n3\n0.01 0 0.5 0.008\n", "ends after 1 control-point rows"),
-            ("10 0\n2\n0.01 0 0.5 0.008\n0.01 x 0.5 0.008\n", "line 4: tau \"x\" is not a number"),
-            ("10 0\n2\n0.01 0 0.5 0.008\n0.01 0 NaN 0.008\n", "line 4: alpha is NaN"),
-            ("10 0\n2\n0.01 0 0.5 0.008\n0.01 0 0.5 0.008\n1 2 3 4\n", "line 5: unexpected content"),
+            (
+                "10 0\n3\n0.01 0 0.5 0.008\n",
+                "ends after 1 control-point rows",
+            ),
+            (
+                "10 0\n2\n0.01 0 0.5 0.008\n0.01 x 0.5 0.008\n",
+                "line 4: tau \"x\" is not a number",
+            ),
+            (
+                "10 0\n2\n0.01 0 0.5 0.008\n0.01 0 NaN 0.008\n",
+                "line 4: alpha is NaN",
+            ),
+            (
+                "10 0\n2\n0.01 0 0.5 0.008\n0.01 0 0.5 0.008\n1 2 3 4\n",
+                "line 5: unexpected content",
+            ),
             ("10 0\n1e9\n", "control-point count 1000000000"),
         ];
         for (text, want) in cases {

@@ -35,10 +35,17 @@ pub fn to_string(model: &Model, opt: &SvgOptions) -> String {
         s,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}mm\" height=\"{h}mm\" viewBox=\"0 0 {w} {h}\">"
     );
-    let layers: [(&str, &str, fn(EdgeKind, &str) -> bool); 4] = [
-        ("rulings", "#999999", |k, _| matches!(k, EdgeKind::Ruling(_))),
-        ("valley", "#0000ff", |k, a| k == EdgeKind::Crease && a == "V"),
-        ("mountain", "#ff0000", |k, a| k == EdgeKind::Crease && a != "V"),
+    type Pick = fn(EdgeKind, &str) -> bool;
+    let layers: [(&str, &str, Pick); 4] = [
+        ("rulings", "#999999", |k, _| {
+            matches!(k, EdgeKind::Ruling(_))
+        }),
+        ("valley", "#0000ff", |k, a| {
+            k == EdgeKind::Crease && a == "V"
+        }),
+        ("mountain", "#ff0000", |k, a| {
+            k == EdgeKind::Crease && a != "V"
+        }),
         ("cut", "#000000", |k, _| k == EdgeKind::Boundary),
     ];
     for (name, colour, pick) in layers {
