@@ -185,6 +185,10 @@ impl CurvefoldApp {
         let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
         let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
         let open = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+        if ctx.egui_wants_keyboard_input() {
+            // A text field has the keyboard: its own Ctrl+Z etc. win.
+            return;
+        }
         if ctx.input_mut(|i| i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y)) {
             self.state.redo();
         } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
@@ -340,10 +344,16 @@ impl CurvefoldApp {
                 if ui.button("New").clicked() {
                     self.request(PendingAction::New);
                 }
-                if ui.button("Open…").clicked() {
+                if ui
+                    .add(egui::Button::new("Open…").shortcut_text("Ctrl+O"))
+                    .clicked()
+                {
                     self.request(PendingAction::Open);
                 }
-                if ui.button("Save").clicked() {
+                if ui
+                    .add(egui::Button::new("Save").shortcut_text("Ctrl+S"))
+                    .clicked()
+                {
                     self.save(false);
                 }
                 if ui.button("Save As…").clicked() {
@@ -373,13 +383,19 @@ impl CurvefoldApp {
             });
             ui.menu_button("Edit", |ui| {
                 if ui
-                    .add_enabled(self.state.can_undo(), egui::Button::new("Undo"))
+                    .add_enabled(
+                        self.state.can_undo(),
+                        egui::Button::new("Undo").shortcut_text("Ctrl+Z"),
+                    )
                     .clicked()
                 {
                     self.state.undo();
                 }
                 if ui
-                    .add_enabled(self.state.can_redo(), egui::Button::new("Redo"))
+                    .add_enabled(
+                        self.state.can_redo(),
+                        egui::Button::new("Redo").shortcut_text("Ctrl+Shift+Z"),
+                    )
                     .clicked()
                 {
                     self.state.redo();
@@ -514,6 +530,7 @@ impl CurvefoldApp {
                 egui::DragValue::new(&mut v)
                     .speed(speed)
                     .max_decimals(6)
+                    .update_while_editing(false)
                     .suffix(format!(" {}", param_unit(p))),
             )
             .labelled_by(l.id);
@@ -832,6 +849,7 @@ fn drag_row(
             .speed(speed)
             .range(range)
             .max_decimals(4)
+            .update_while_editing(false)
             .suffix(suffix),
     )
     .labelled_by(l.id);
