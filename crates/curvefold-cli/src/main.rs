@@ -151,8 +151,16 @@ fn run(cli: Cli) -> Result<()> {
             };
             if let Some(b) = bspline {
                 let t = curvefold_formats::read_text(&b).map_err(BadInput::from)?;
-                original::check_bspline_txt(&b.display().to_string(), &t)
-                    .map_err(BadInput::from)?;
+                let name = b.display().to_string();
+                let creases = original::parse_bspline_txt(&name, &t).map_err(BadInput::from)?;
+                if let Some(c) = creases.first() {
+                    return Err(BadInput(format!(
+                        "{name}: line 1: lists {} additional crease(s) ({} first); additional creases are not built by this version yet — import P.txt alone",
+                        creases.len(),
+                        c.id
+                    ))
+                    .into());
+                }
             }
             build_model(&input, &design, 0.0)?;
             write(&output, design_json::to_string(&design).as_bytes())?;

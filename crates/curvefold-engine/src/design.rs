@@ -26,6 +26,8 @@ pub mod limits {
     pub const MAX_SHEET_MM: f64 = 100_000.0;
     /// Largest |curvature| or |torsion|, 1/mm (a radius of 1 µm).
     pub const MAX_CURVATURE: f64 = 1000.0;
+    /// Most additional creases.
+    pub const MAX_CREASES: usize = 32;
 }
 
 /// A complete curved-fold design.
@@ -44,6 +46,23 @@ pub struct Design {
     /// How finely the creases are sampled.
     #[serde(default)]
     pub sampling: Sampling,
+    /// Additional creases (§3.1.2), processed per side in this order, from the primary
+    /// crease outwards.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub creases: Vec<AdditionalCrease>,
+}
+
+/// An additional crease drawn on the sheet: a clamped cubic B-spline with six control
+/// points and knots {0,0,0,0,1,2,3,3,3,3} ([`crate::bspline`]), running from the sheet's
+/// edge to its edge on one side of the primary crease.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdditionalCrease {
+    /// Identifier: `L1`, `L2`, … on the left, `R1`, … on the right, by convention.
+    pub id: String,
+    /// Side of the primary crease it lies on.
+    pub side: crate::crease::Side,
+    /// Control points, mm (they may lie outside the sheet; the ends are the curve's ends).
+    pub control_points: [[f64; 2]; crate::bspline::CONTROL_POINTS],
 }
 
 /// A rectangular sheet `[0, width] × [0, height]`, mm, origin top-left, y down.
@@ -269,6 +288,7 @@ impl Default for Design {
             sheet: Sheet::default(),
             primary: PrimaryCrease::default(),
             sampling: Sampling::default(),
+            creases: Vec::new(),
         }
     }
 }
@@ -340,6 +360,51 @@ impl Design {
                 if v.abs() > bound {
                     return Err(err(field, format!("|{v}| exceeds the limit {bound}")));
                 }
+            }
+        }
+        if self.creases.len() > limits::MAX_CREASES {
+            return Err(err(
+                "creases",
+                format!(
+                    "{} additional creases, more than the limit {}",
+                    self.creases.len(),
+                    limits::MAX_CREASES
+                ),
+            ));
+        }
+        let reach = 10.0 * s.width.max(s.height);
+        for (i, c) in self.creases.iter().enumerate() {
+            if c.id.is_empty() || c.id.len() > 32 || c.id == "P" {
+                return Err(err(
+                    format!("creases[{i}].id"),
+                    format!(
+                        "{:?} is not a valid crease id (1 to 32 characters, not \"P\")",
+                        c.id
+                    ),
+                ));
+            }
+            if self.creases[..i].iter().any(|o| o.id == c.id) {
+                return Err(err(
+                    format!("creases[{i}].id"),
+                    format!("{:?} is used twice", c.id),
+                ));
+            }
+            for (k, p) in c.control_points.iter().enumerate() {
+                for (a, v) in p.iter().enumerate() {
+                    let f = format!("creases[{i}].control_points[{k}][{a}]");
+                    finite(&f, *v)?;
+                    if v.abs() > reach {
+                        return Err(err(f, format!("{v} mm is too far from the sheet")));
+                    }
+                }
+            }
+            let a = c.control_points[0];
+            let b = c.control_points[crate::bspline::CONTROL_POINTS - 1];
+            if (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-6 {
+                return Err(err(
+                    format!("creases[{i}].control_points"),
+                    "the crease starts and ends at the same point",
+                ));
             }
         }
         let sp = self.sampling.spacing;

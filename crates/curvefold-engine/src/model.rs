@@ -179,6 +179,12 @@ impl From<DesignError> for BuildError {
 /// Builds the model of `design` at folding-motion position `fold` ∈ [−1, 1] (0 = the design).
 pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     design.validate()?;
+    if let Some(c) = design.creases.first() {
+        return Err(BuildError::Geometry(format!(
+            "creases[0] ({}): additional creases are stored in the design but not built by this version yet",
+            c.id
+        )));
+    }
     if !(-1.0..=1.0).contains(&fold) {
         return Err(BuildError::Geometry(format!(
             "fold position {fold} is outside [-1, 1]"

@@ -8,7 +8,11 @@
 //! sampled every 5 mm on a 200 × 200 mm sheet; the imported design says the same.
 
 use crate::FormatError;
-use curvefold_engine::design::{ControlMode, ControlPoint, Design, PrimaryCrease, limits};
+use curvefold_engine::bspline::CONTROL_POINTS;
+use curvefold_engine::crease::Side;
+use curvefold_engine::design::{
+    AdditionalCrease, ControlMode, ControlPoint, Design, PrimaryCrease, limits,
+};
 
 fn tokens(line: &str) -> Vec<&str> {
     let body = line.split('#').next().unwrap_or("");
@@ -120,30 +124,113 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
     Ok(design)
 }
 
-/// Parses a `bspline.txt`. This build supports no additional creases yet: a file listing
-/// creases is an error that says so; `0 0` is accepted.
-pub fn check_bspline_txt(file: &str, text: &str) -> Result<(), FormatError> {
-    let (ln, first) = text
+/// Parses a `bspline.txt`: line 1 the number of creases on the original's left and right
+/// sides, then per crease a header line (`flag side index`) and six `x y` control-point
+/// lines, left creases first, each side ordered from the primary crease outwards.
+///
+/// The original's "left" is the side towards +N2d, which curvefold also calls
+/// [`Side::Left`]; the creases get the ids `L1`, `L2`, … and `R1`, `R2`, … in file order.
+pub fn parse_bspline_txt(file: &str, text: &str) -> Result<Vec<AdditionalCrease>, FormatError> {
+    let mut lines = text
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l))
-        .find(|(_, l)| !tokens(l).is_empty())
-        .ok_or_else(|| {
-            FormatError::new(file, "", "empty file; expected the crease counts on line 1")
-        })?;
+        .filter(|(_, l)| !tokens(l).is_empty());
+    let (ln, first) = lines.next().ok_or_else(|| {
+        FormatError::new(file, "", "empty file; expected the crease counts on line 1")
+    })?;
     let t = tokens(first);
-    let left = number(file, ln, "left crease count", t.first())?;
-    let right = number(file, ln, "right crease count", t.get(1))?;
-    if left != 0.0 || right != 0.0 {
+    let count = |v: f64, what: &str| -> Result<usize, FormatError> {
+        if v.fract() != 0.0 || !(0.0..=limits::MAX_CREASES as f64).contains(&v) {
+            return Err(FormatError::new(
+                file,
+                format!("line {ln}"),
+                format!(
+                    "{what} {v} must be a whole number from 0 to {}",
+                    limits::MAX_CREASES
+                ),
+            ));
+        }
+        Ok(v as usize)
+    };
+    let left = count(
+        number(file, ln, "left crease count", t.first())?,
+        "left crease count",
+    )?;
+    let right = count(
+        number(file, ln, "right crease count", t.get(1))?,
+        "right crease count",
+    )?;
+    if left + right > limits::MAX_CREASES {
         return Err(FormatError::new(
             file,
             format!("line {ln}"),
             format!(
-                "lists {left} + {right} additional creases; additional creases are not supported by this build yet (import P.txt alone)"
+                "{} creases, more than the limit {}",
+                left + right,
+                limits::MAX_CREASES
             ),
         ));
     }
-    Ok(())
+    let mut out = Vec::with_capacity(left + right);
+    for k in 0..left + right {
+        let (side, n) = if k < left {
+            (Side::Left, k + 1)
+        } else {
+            (Side::Right, k - left + 1)
+        };
+        let id = format!("{}{n}", side.letter());
+        let (hl, header) = lines.next().ok_or_else(|| {
+            FormatError::new(
+                file,
+                "",
+                format!("ends before crease {id}; line 1 announced {left} + {right}"),
+            )
+        })?;
+        let h = tokens(header);
+        if h.len() < 2 {
+            return Err(FormatError::new(
+                file,
+                format!("line {hl}"),
+                format!("crease {id}: expected a header `flag side index`, got {header:?}"),
+            ));
+        }
+        let mut pts = [[0.0; 2]; CONTROL_POINTS];
+        for (i, p) in pts.iter_mut().enumerate() {
+            let (pl, l) = lines.next().ok_or_else(|| {
+                FormatError::new(
+                    file,
+                    "",
+                    format!("crease {id} has {i} control points; a crease needs {CONTROL_POINTS}"),
+                )
+            })?;
+            let t = tokens(l);
+            if t.len() != 2 {
+                return Err(FormatError::new(
+                    file,
+                    format!("line {pl}"),
+                    format!(
+                        "crease {id} control point {i}: expected `x y`, got {l:?} (a crease needs {CONTROL_POINTS} control points)"
+                    ),
+                ));
+            }
+            p[0] = number(file, pl, "x", t.first())?;
+            p[1] = number(file, pl, "y", t.get(1))?;
+        }
+        out.push(AdditionalCrease {
+            id,
+            side,
+            control_points: pts,
+        });
+    }
+    if let Some((ln, _)) = lines.next() {
+        return Err(FormatError::new(
+            file,
+            format!("line {ln}"),
+            format!("unexpected content after the {} creases", left + right),
+        ));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -160,6 +247,16 @@ mod tests {
         let cp = d.primary.control_points[3];
         assert_eq!((cp.k, cp.tau, cp.alpha), (0.01, 0.004, 0.436332));
         assert!((cp.k2d - 0.01 * 0.436332f64.cos()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn reads_fig10d_creases_with_the_original_side_names() {
+        let text = "1 1// lcrcnt rcrcnt\n1 -1 0 // c0/CP rl org_c0_idx\n68.235258 200.000000\n72.797919 181.046499\n77.710633 138.565608\n59.553091 91.717353\n22.724742 86.290662\n-5.691032 93.744955\n1 1 1 // c0/CP rl org_c0_idx\n122.153337 -10.645766\n134.534020 10.472560\n152.259426 57.069233\n155.409092 131.062085\n140.904226 178.225447\n129.738726 200.000000\n";
+        let c = parse_bspline_txt("bspline.txt", text).unwrap();
+        assert_eq!(c.len(), 2);
+        assert_eq!((c[0].id.as_str(), c[0].side), ("L1", Side::Left));
+        assert_eq!((c[1].id.as_str(), c[1].side), ("R1", Side::Right));
+        assert_eq!(c[1].control_points[5], [129.738726, 200.0]);
     }
 
     #[test]
@@ -193,8 +290,28 @@ mod tests {
             assert!(!e.contains('\n'));
             assert!(e.starts_with("P.txt"));
         }
-        let e = check_bspline_txt("b.txt", "1 1// lcrcnt rcrcnt\n").unwrap_err();
-        assert!(e.to_string().contains("not supported"));
-        check_bspline_txt("b.txt", "0 0\n").unwrap();
+        let bad = [
+            ("", "empty file"),
+            (
+                "1 0\n1 -1 0\n1 2\n3 4\n5 6\n7 8\n9 10\n",
+                "crease L1 has 5 control points",
+            ),
+            (
+                "0 1\n1 1 1\n1 2\n3 4\n5 6\n7 nan\n9 10\n11 12\n",
+                "line 6: y is NaN",
+            ),
+            (
+                "0 1\n1 1 1\n1 2\n3 4\n5\n7 8\n9 10\n11 12\n",
+                "line 5: crease R1 control point 2",
+            ),
+            ("-1 0\n", "left crease count -1"),
+            ("0 0\n5\n", "line 2: unexpected content"),
+        ];
+        for (text, want) in bad {
+            let e = parse_bspline_txt("b.txt", text).unwrap_err().to_string();
+            assert!(e.contains(want), "{text:?}: {e}");
+            assert!(!e.contains('\n'));
+        }
+        assert!(parse_bspline_txt("b.txt", "0 0\n").unwrap().is_empty());
     }
 }

@@ -1,0 +1,375 @@
+//! Additional creases as clamped cubic B-splines (paper §3.2.2): six control points and the
+//! knot vector {0,0,0,0,1,2,3,3,3,3} (the paper's "degree four" is the order), parameter
+//! t ∈ [0, 3]; the curve starts at the first control point and ends at the last.
+//!
+//! Each of the three knot spans is converted to a cubic polynomial in power form, so that
+//! intersections with lines are found exactly as roots of cubics.
+
+use glam::DVec2;
+
+/// Number of control points of an additional crease.
+pub const CONTROL_POINTS: usize = 6;
+const KNOTS: [f64; 10] = [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 3.0, 3.0, 3.0];
+
+/// A clamped cubic B-spline curve with six control points (mm).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BSpline {
+    /// Control points, mm.
+    pub points: [DVec2; CONTROL_POINTS],
+    /// Power-form coefficients of span `i` (t ∈ [i, i+1], u = t − i): `c0 + c1 u + c2 u² + c3 u³`.
+    spans: [[DVec2; 4]; 3],
+}
+
+/// Cox–de Boor basis value N_{i,3}(t).
+fn basis(i: usize, t: f64) -> f64 {
+    fn n(i: usize, p: usize, t: f64) -> f64 {
+        if p == 0 {
+            let (a, b) = (KNOTS[i], KNOTS[i + 1]);
+            // Closed at the right end so that t = 3 is on the last span.
+            return if (a <= t && t < b) || (t == 3.0 && b == 3.0 && a < b) {
+                1.0
+            } else {
+                0.0
+            };
+        }
+        let mut v = 0.0;
+        let d1 = KNOTS[i + p] - KNOTS[i];
+        if d1 > 0.0 {
+            v += (t - KNOTS[i]) / d1 * n(i, p - 1, t);
+        }
+        let d2 = KNOTS[i + p + 1] - KNOTS[i + 1];
+        if d2 > 0.0 {
+            v += (KNOTS[i + p + 1] - t) / d2 * n(i + 1, p - 1, t);
+        }
+        v
+    }
+    n(i, 3, t)
+}
+
+impl BSpline {
+    /// The spline with these control points.
+    pub fn new(points: [DVec2; CONTROL_POINTS]) -> Self {
+        // Sample each span at 4 points and solve the 4×4 Vandermonde system for power form.
+        let mut spans = [[DVec2::ZERO; 4]; 3];
+        let us = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
+        for (si, span) in spans.iter_mut().enumerate() {
+            let vals: Vec<DVec2> = us
+                .iter()
+                .map(|&u| {
+                    let t = si as f64 + u;
+                    (0..CONTROL_POINTS).map(|k| basis(k, t) * points[k]).sum()
+                })
+                .collect();
+            // Newton divided differences on equally spaced nodes, then expand.
+            let h = 1.0 / 3.0;
+            let d1: Vec<DVec2> = (0..3).map(|k| (vals[k + 1] - vals[k]) / h).collect();
+            let d2: Vec<DVec2> = (0..2).map(|k| (d1[k + 1] - d1[k]) / (2.0 * h)).collect();
+            let d3 = (d2[1] - d2[0]) / (3.0 * h);
+            // p(u) = v0 + d1 u + d2 u (u − h) + d3 u (u − h)(u − 2h)
+            let c0 = vals[0];
+            let c1 = d1[0] - d2[0] * h + d3 * 2.0 * h * h;
+            let c2 = d2[0] - d3 * 3.0 * h;
+            let c3 = d3;
+            *span = [c0, c1, c2, c3];
+        }
+        Self { points, spans }
+    }
+
+    /// Point at parameter t ∈ [0, 3] (clamped).
+    pub fn point(&self, t: f64) -> DVec2 {
+        let (i, u) = Self::span_of(t);
+        let c = &self.spans[i];
+        c[0] + u * (c[1] + u * (c[2] + u * c[3]))
+    }
+
+    /// First derivative dB/dt.
+    pub fn derivative(&self, t: f64) -> DVec2 {
+        let (i, u) = Self::span_of(t);
+        let c = &self.spans[i];
+        c[1] + u * (2.0 * c[2] + u * 3.0 * c[3])
+    }
+
+    /// Second derivative d²B/dt².
+    pub fn second_derivative(&self, t: f64) -> DVec2 {
+        let (i, u) = Self::span_of(t);
+        let c = &self.spans[i];
+        2.0 * c[2] + 6.0 * u * c[3]
+    }
+
+    fn span_of(t: f64) -> (usize, f64) {
+        let t = t.clamp(0.0, 3.0);
+        let i = (t.floor() as usize).min(2);
+        (i, t - i as f64)
+    }
+
+    /// All parameters t ∈ [0, 3] where the curve meets the line through `p` with direction
+    /// `d` (exact roots of the span cubics), increasing.
+    pub fn line_hits(&self, p: DVec2, d: DVec2) -> Vec<f64> {
+        let n = d.perp();
+        let mut out = Vec::new();
+        for (si, c) in self.spans.iter().enumerate() {
+            let coef = [n.dot(c[0] - p), n.dot(c[1]), n.dot(c[2]), n.dot(c[3])];
+            for u in cubic_roots_in_unit(coef) {
+                let t = si as f64 + u;
+                if out.last().is_none_or(|&l: &f64| (t - l).abs() > 1e-12) {
+                    out.push(t);
+                }
+            }
+        }
+        out
+    }
+
+    /// Arc length from t = 0 to t = 3 by 8-point Gauss–Legendre per quarter span, mm.
+    pub fn length(&self) -> f64 {
+        let mut l = 0.0;
+        let n = 12;
+        for k in 0..n {
+            let (a, b) = (3.0 * k as f64 / n as f64, 3.0 * (k + 1) as f64 / n as f64);
+            l += gauss5(|t| self.derivative(t).length(), a, b);
+        }
+        l
+    }
+
+    /// Least-squares fit of a free-hand stroke (mm), end points fixed at the stroke's ends,
+    /// chord-length parametrisation, a few rounds of parameter correction. `None` when the
+    /// stroke has fewer than two distinct points.
+    pub fn fit(stroke: &[DVec2]) -> Option<Self> {
+        let pts: Vec<DVec2> = stroke.iter().copied().filter(|p| p.is_finite()).collect();
+        if pts.len() < 2 {
+            return None;
+        }
+        let (a, b) = (pts[0], pts[pts.len() - 1]);
+        let total: f64 = pts.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+        if total <= 1e-9 || (b - a).length() <= 1e-9 {
+            return None;
+        }
+        let mut ts = Vec::with_capacity(pts.len());
+        let mut acc = 0.0;
+        ts.push(0.0);
+        for w in pts.windows(2) {
+            acc += (w[1] - w[0]).length();
+            ts.push(3.0 * acc / total);
+        }
+        let mut ctrl = [DVec2::ZERO; CONTROL_POINTS];
+        for (k, c) in ctrl.iter_mut().enumerate() {
+            *c = a.lerp(b, k as f64 / 5.0);
+        }
+        let mut curve = Self::new(ctrl);
+        for _round in 0..4 {
+            // Normal equations for the 4 interior points (ends fixed).
+            let mut m = [[0.0f64; 4]; 4];
+            let mut rx = [0.0f64; 4];
+            let mut ry = [0.0f64; 4];
+            for (p, &t) in pts.iter().zip(&ts) {
+                let nb: Vec<f64> = (0..CONTROL_POINTS).map(|k| basis(k, t)).collect();
+                let r = *p - nb[0] * a - nb[5] * b;
+                for i in 0..4 {
+                    for j in 0..4 {
+                        m[i][j] += nb[i + 1] * nb[j + 1];
+                    }
+                    rx[i] += nb[i + 1] * r.x;
+                    ry[i] += nb[i + 1] * r.y;
+                }
+            }
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] += 1e-9; // keeps short strokes solvable
+            }
+            let sx = solve4(m, rx)?;
+            let sy = solve4(m, ry)?;
+            ctrl = [
+                a,
+                DVec2::new(sx[0], sy[0]),
+                DVec2::new(sx[1], sy[1]),
+                DVec2::new(sx[2], sy[2]),
+                DVec2::new(sx[3], sy[3]),
+                b,
+            ];
+            curve = Self::new(ctrl);
+            // Parameter correction: one Newton step towards the nearest curve point.
+            for (p, t) in pts.iter().zip(ts.iter_mut()) {
+                let q = curve.point(*t) - *p;
+                let d1 = curve.derivative(*t);
+                let d2 = curve.second_derivative(*t);
+                let den = d1.length_squared() + q.dot(d2);
+                if den.abs() > 1e-12 {
+                    *t = (*t - q.dot(d1) / den).clamp(0.0, 3.0);
+                }
+            }
+        }
+        curve.points.iter().all(|p| p.is_finite()).then_some(curve)
+    }
+}
+
+fn gauss5(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    const X: [f64; 5] = [
+        0.0,
+        0.538_469_310_105_683,
+        -0.538_469_310_105_683,
+        0.906_179_845_938_664,
+        -0.906_179_845_938_664,
+    ];
+    const W: [f64; 5] = [
+        0.568_888_888_888_889,
+        0.478_628_670_499_366,
+        0.478_628_670_499_366,
+        0.236_926_885_056_189,
+        0.236_926_885_056_189,
+    ];
+    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+    X.iter().zip(W).map(|(x, w)| w * f(m + h * x)).sum::<f64>() * h
+}
+
+fn solve4(mut m: [[f64; 4]; 4], mut r: [f64; 4]) -> Option<[f64; 4]> {
+    for c in 0..4 {
+        let piv = (c..4).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+        if m[piv][c].abs() < 1e-300 {
+            return None;
+        }
+        m.swap(c, piv);
+        r.swap(c, piv);
+        for row in c + 1..4 {
+            let f = m[row][c] / m[c][c];
+            for k in c..4 {
+                m[row][k] -= f * m[c][k];
+            }
+            r[row] -= f * r[c];
+        }
+    }
+    let mut x = [0.0; 4];
+    for c in (0..4).rev() {
+        let s: f64 = (c + 1..4).map(|k| m[c][k] * x[k]).sum();
+        x[c] = (r[c] - s) / m[c][c];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Real roots in [0, 1] of `c0 + c1 u + c2 u² + c3 u³`, by sign changes on a fine grid of
+/// the cubic's monotone pieces and bisection polished with Newton steps.
+fn cubic_roots_in_unit(c: [f64; 4]) -> Vec<f64> {
+    let f = |u: f64| c[0] + u * (c[1] + u * (c[2] + u * c[3]));
+    let df = |u: f64| c[1] + u * (2.0 * c[2] + u * 3.0 * c[3]);
+    // Split [0, 1] at the critical points, so each piece is monotone.
+    let mut cuts = vec![0.0, 1.0];
+    let (a, b, cc) = (3.0 * c[3], 2.0 * c[2], c[1]);
+    if a.abs() > 1e-300 {
+        let disc = b * b - 4.0 * a * cc;
+        if disc >= 0.0 {
+            let s = disc.sqrt();
+            for u in [(-b - s) / (2.0 * a), (-b + s) / (2.0 * a)] {
+                if u > 0.0 && u < 1.0 {
+                    cuts.push(u);
+                }
+            }
+        }
+    } else if b.abs() > 1e-300 {
+        let u = -cc / b;
+        if u > 0.0 && u < 1.0 {
+            cuts.push(u);
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+    let mut out = Vec::new();
+    for w in cuts.windows(2) {
+        let (mut lo, mut hi) = (w[0], w[1]);
+        let (flo, fhi) = (f(lo), f(hi));
+        if flo == 0.0 {
+            out.push(lo);
+            continue;
+        }
+        if flo.signum() == fhi.signum() {
+            continue;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if f(mid).signum() == flo.signum() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let mut u = 0.5 * (lo + hi);
+        let d = df(u);
+        if d.abs() > 1e-300 {
+            let v = u - f(u) / d;
+            if v >= w[0] && v <= w[1] {
+                u = v;
+            }
+        }
+        out.push(u);
+    }
+    if f(1.0) == 0.0 {
+        out.push(1.0);
+    }
+    out.sort_by(f64::total_cmp);
+    out.dedup_by(|a, b| (*a - *b).abs() < 1e-13);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> BSpline {
+        BSpline::new([
+            DVec2::new(122.15, -10.65),
+            DVec2::new(134.53, 10.47),
+            DVec2::new(152.26, 57.07),
+            DVec2::new(155.41, 131.06),
+            DVec2::new(140.90, 178.23),
+            DVec2::new(129.74, 200.0),
+        ])
+    }
+
+    #[test]
+    fn clamped_ends_and_partition_of_unity() {
+        let b = sample();
+        assert!((b.point(0.0) - b.points[0]).length() < 1e-12);
+        assert!((b.point(3.0) - b.points[5]).length() < 1e-12);
+        for k in 0..=30 {
+            let t = k as f64 * 0.1;
+            let s: f64 = (0..6).map(|i| basis(i, t)).sum();
+            assert!((s - 1.0).abs() < 1e-12, "t = {t}: {s}");
+            let direct: DVec2 = (0..6).map(|i| basis(i, t) * b.points[i]).sum();
+            assert!((direct - b.point(t)).length() < 1e-10);
+        }
+        // C2 at the inner knots.
+        for t in [1.0, 2.0] {
+            let l = b.second_derivative(t - 1e-12);
+            let r = b.second_derivative(t + 1e-12);
+            assert!((l - r).length() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn line_hits_are_on_the_curve_and_the_line() {
+        let b = sample();
+        let p = DVec2::new(0.0, 100.0);
+        let d = DVec2::new(1.0, 0.05).normalize();
+        let hits = b.line_hits(p, d);
+        assert_eq!(hits.len(), 1);
+        let q = b.point(hits[0]);
+        assert!((q - p).perp_dot(d).abs() < 1e-10, "{q}");
+    }
+
+    #[test]
+    fn fit_reproduces_a_spline() {
+        let b = sample();
+        let stroke: Vec<DVec2> = (0..=3000).map(|k| b.point(k as f64 * 0.001)).collect();
+        let f = BSpline::fit(&stroke).unwrap();
+        let worst = (0..=300)
+            .map(|k| {
+                let q = f.point(k as f64 * 0.01);
+                stroke
+                    .iter()
+                    .map(|p| (*p - q).length())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 0.05, "fit is {worst} mm off the stroke");
+        assert!(BSpline::fit(&[DVec2::ONE]).is_none());
+        assert!(BSpline::fit(&[DVec2::ONE, DVec2::ONE]).is_none());
+    }
+}
