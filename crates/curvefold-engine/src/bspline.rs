@@ -229,8 +229,9 @@ fn solve4(mut m: [[f64; 4]; 4], mut r: [f64; 4]) -> Option<[f64; 4]> {
         r.swap(c, piv);
         for row in c + 1..4 {
             let f = m[row][c] / m[c][c];
-            for k in c..4 {
-                m[row][k] -= f * m[c][k];
+            let pivot_row = m[c];
+            for (x, p) in m[row][c..].iter_mut().zip(&pivot_row[c..]) {
+                *x -= f * p;
             }
             r[row] -= f * r[c];
         }
