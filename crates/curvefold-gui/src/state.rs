@@ -67,7 +67,7 @@ impl ViewPreset {
         match self {
             ViewPreset::Top => (0.0, 0.0),
             ViewPreset::Front => (0.0, std::f32::consts::FRAC_PI_2),
-            ViewPreset::Iso => (-0.6, 0.95),
+            ViewPreset::Iso => (-2.4, 1.0),
         }
     }
 }
