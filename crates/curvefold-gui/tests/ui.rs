@@ -454,3 +454,32 @@ fn typing_a_value_is_one_undo_step() {
     h.state_mut().state.undo();
     assert_eq!(h.state().state.design, original);
 }
+
+#[test]
+fn importing_a_p_txt_replaces_the_design_without_a_file_path() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-ptxt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let p = dir.join("P.txt");
+    let rows: String = (0..5)
+        .map(|i| format!("0.01 0.001 {} 0\n", 0.5 + 0.05 * i as f64))
+        .collect();
+    std::fs::write(&p, format!("10 0 # test\n5\n{rows}")).expect("write");
+    let mut h = harness();
+    h.state_mut().open_path(p);
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(st.design.primary.control_points.len(), 5);
+    assert!(st.path.is_none(), "an import is not the document's file");
+    let cp = st.design.primary.control_points[2];
+    assert!((cp.k2d - 0.01 * 0.6f64.cos()).abs() < 1e-9, "{cp:?}");
+    assert!(st.model.is_some());
+    // A broken file is reported, not fatal.
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "11 0\n").expect("write");
+    h.state_mut().open_path(bad);
+    h.run();
+    assert!(h.state().state.last_error.is_some());
+    assert_eq!(h.state().state.design.primary.control_points.len(), 5);
+    let _ = std::fs::remove_dir_all(&dir);
+}
