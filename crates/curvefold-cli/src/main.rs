@@ -60,6 +60,29 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The folding motion: the foldable range, or frames exported as FOLD files.
+    Motion {
+        /// Design file.
+        design: PathBuf,
+        /// Find the largest interval of T around 0 where the model exists and no rulings cross.
+        #[arg(long)]
+        range: bool,
+        /// Number of frames to export.
+        #[arg(long)]
+        frames: Option<usize>,
+        /// First frame's T (default -1, the flat sheet).
+        #[arg(long, default_value_t = -1.0, allow_hyphen_values = true)]
+        from: f64,
+        /// Last frame's T (default: the end of the foldable range).
+        #[arg(long, allow_hyphen_values = true)]
+        to: Option<f64>,
+        /// Output: a directory (one FOLD file per frame) or a .fold file (one animation).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Time a full recompute of the model (median of many runs).
     Bench {
         /// Design file.
@@ -227,6 +250,81 @@ fn run(cli: Cli) -> Result<()> {
                 for d in &model.diagnostics {
                     println!("note: {}", d.message);
                 }
+            }
+        }
+        Command::Motion {
+            design,
+            range,
+            frames,
+            from,
+            to,
+            output,
+            json,
+        } => {
+            let d = read_design(&design)?;
+            build_model(&design, &d, 0.0)?;
+            let r = curvefold_engine::motion::foldable_range(&d, 1e-4);
+            if range || frames.is_none() {
+                if json {
+                    println!(
+                        "{}",
+                        serde_json::json!({
+                            "fold_min": r.fold_min,
+                            "fold_max": r.fold_max,
+                            "limited_by": r.limited_max,
+                            "limited_by_min": r.limited_min,
+                        })
+                    );
+                } else {
+                    let say = |l: &curvefold_engine::motion::Limit| match (&l.reason[..], l.at) {
+                        ("end", _) => "the end of the motion".to_string(),
+                        (why, Some([x, y])) => format!(
+                            "{why} on crease {} near ({x:.1}, {y:.1}) mm at T = {:.4}",
+                            l.crease, l.fold
+                        ),
+                        (why, None) => format!("{why} on crease {} at T = {:.4}", l.crease, l.fold),
+                    };
+                    println!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
+                    println!("  unfolding ends at {}", say(&r.limited_min));
+                    println!("  folding ends at {}", say(&r.limited_max));
+                }
+            }
+            if let Some(n) = frames {
+                let out = output
+                    .ok_or_else(|| BadInput("--frames needs -o DIR or -o FILE.fold".into()))?;
+                if n == 0 || n > 10_000 {
+                    return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
+                }
+                let t1 = to.unwrap_or(r.fold_max);
+                for (name, t) in [("--from", from), ("--to", t1)] {
+                    if !(-1.0..=1.0).contains(&t) {
+                        return Err(BadInput(format!("{name} {t} is outside [-1, 1]")).into());
+                    }
+                }
+                let ts = curvefold_engine::motion::frames(from, t1, n);
+                let models: Vec<Model> = ts
+                    .iter()
+                    .map(|&t| build_model(&design, &d, t))
+                    .collect::<Result<_, _>>()?;
+                let is_file = out
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("fold"));
+                if is_file {
+                    let v = fold::animation(&d, &models);
+                    write(&out, (serde_json::to_string(&v)? + "\n").as_bytes())?;
+                } else {
+                    std::fs::create_dir_all(&out)
+                        .with_context(|| format!("{}: cannot create", out.display()))?;
+                    for (k, m) in models.iter().enumerate() {
+                        let p = out.join(format!("frame_{k:03}.fold"));
+                        write(&p, fold::to_string(&d, m).as_bytes())?;
+                    }
+                }
+                eprintln!(
+                    "wrote {} frame(s), T = {from:.4} .. {t1:.4}, to {}",
+                    models.len(),
+                    out.display()
+                );
             }
         }
         Command::Bench { design, runs, json } => {

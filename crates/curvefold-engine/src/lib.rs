@@ -15,6 +15,7 @@ pub mod crease;
 pub mod design;
 pub mod metrics;
 pub mod model;
+pub mod motion;
 pub mod overlap;
 pub mod rigid;
 pub mod sheet;

@@ -32,6 +32,15 @@ use crate::rigid::{Rigid, meet_cones};
 use crate::sheet::{ON_BOUNDARY_TOL, Rect};
 use glam::{DVec2, DVec3};
 
+/// How close to T = −1 the ruling angles are taken from the limit of eqs 3.4–3.5.
+const FLAT_END: f64 = 1e-9;
+
+/// Ruling ends closer than this (mm) to a sheet corner or to the previous ruling's end are
+/// aimed exactly at it.
+const SNAP_DIST: f64 = 1e-3;
+/// Largest turn (radians) of a ruling by that snap.
+const SNAP_ANGLE: f64 = 1e-5;
+
 /// Index of a vertex of a model.
 pub type VertexId = u32;
 
@@ -148,6 +157,8 @@ pub struct Model {
     /// Largest gap between two cones at a degree-4 vertex, radians: 0 when the folded
     /// form exists everywhere.
     pub closure_miss: f64,
+    /// Where on the sheet the largest miss is (a crease vertex), when there is one.
+    pub closure_miss_at: Option<DVec2>,
 }
 
 /// Why a model could not be built.
@@ -240,7 +251,15 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
 
     // 2. Parameters, ruling angles and flat rulings.
     let samples: Vec<Sample> = s.iter().map(|&si| f.sample(si, fold)).collect();
-    let beta: Vec<RulingAngles> = samples.iter().map(Sample::ruling_angles).collect();
+    // At the flat end of the motion (T = −1) eqs 3.4–3.5 are 0/0; their limit as T → −1
+    // (α, τ and α′ all scale with 1 + T) is finite, and is what the rulings slide to.
+    let beta: Vec<RulingAngles> = if fold < -1.0 + FLAT_END {
+        s.iter()
+            .map(|&si| f.sample(si, -1.0 + FLAT_END).ruling_angles())
+            .collect()
+    } else {
+        samples.iter().map(Sample::ruling_angles).collect()
+    };
     let clamped: u32 = beta.iter().map(|b| b.clamped as u32).sum();
     if clamped > 0 {
         diagnostics.push(Diagnostic {
@@ -256,8 +275,27 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         let si = side_index(side);
         for i in 0..n {
             let d = ruling_2d(side, beta[i].get(side), tangents_2d[i]);
+            let mut d = d;
+            let mut len = sheet.ray_exit(points_2d[i], d);
+            // A ruling ending a hair's breadth from a sheet corner or from the previous
+            // ruling's end would make a sliver face; aim it exactly at that point instead
+            // (a turn of at most SNAP_ANGLE), so the sliver becomes a clean triangle.
+            let end = points_2d[i] + len * d;
+            let mut anchors: Vec<DVec2> = sheet.corners().iter().map(|c| c.1).collect();
+            if i > 0 {
+                anchors.push(points_2d[i - 1] + ruling_len[si][i - 1] * rulings_2d[si][i - 1]);
+            }
+            for a in anchors {
+                let gap = (a - end).length();
+                if gap > 0.0 && gap < SNAP_DIST && len > 0.0 && gap / len < SNAP_ANGLE {
+                    let v = a - points_2d[i];
+                    d = v / v.length();
+                    len = v.length();
+                    break;
+                }
+            }
             rulings_2d[si].push(d);
-            ruling_len[si].push(sheet.ray_exit(points_2d[i], d));
+            ruling_len[si].push(len);
         }
     }
     let ext_start = if sheet.on_boundary(points_2d[0]) {
@@ -291,6 +329,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let mut edge_dirs = Vec::with_capacity(n);
     let mut hint = frame0.t;
     let mut closure_miss = 0.0_f64;
+    let mut miss_at: Option<DVec2> = None;
     for i in 0..n - 1 {
         let chord = points_2d[i + 1] - points_2d[i];
         let len = chord.length();
@@ -298,7 +337,10 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
         let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
         let sol = meet_cones(rl, a.dot(dl), rr, a.dot(dr), hint);
-        closure_miss = closure_miss.max(sol.miss);
+        if sol.miss > closure_miss {
+            closure_miss = sol.miss;
+            miss_at = Some(points_2d[i]);
+        }
         let e = sol.dir;
         let x = points_3d[i];
         let ml = Rigid::from_frame(points_2d[i], a, dl, x, e, rl);
@@ -599,6 +641,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         },
         diagnostics,
         closure_miss,
+        closure_miss_at: miss_at,
     })
 }
 
@@ -610,6 +653,23 @@ impl Model {
             .iter()
             .map(|&v| self.vertices_2d[v as usize])
             .collect()
+    }
+
+    /// Centroid of the flipped (crossed) fan triangles of the crease pattern, weighted by
+    /// area: where on the sheet the rulings cross, if they do.
+    pub fn crossing_location(&self) -> Option<DVec2> {
+        let (mut a, mut c) = (0.0, DVec2::ZERO);
+        for i in 0..self.faces.len() {
+            let poly = self.face_polygon(i);
+            for t in crate::overlap::fan(&poly) {
+                let ar = t.signed_area();
+                if ar < -1e-12 {
+                    a += -ar;
+                    c += -ar * (t.0[0] + t.0[1] + t.0[2]) / 3.0;
+                }
+            }
+        }
+        (a > 0.0).then(|| c / a)
     }
 
     /// Crease-pattern area covered more than once (crossed rulings), mm² (§3.3 cost iii).

@@ -135,3 +135,55 @@ pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
     })?;
     crate::design_json::from_str(file, &d.to_string())
 }
+
+/// A FOLD animation (`file_classes: ["animation"]`) of the models at successive folding
+/// positions: the top level is the crease pattern of the first model, and each model is one
+/// `foldedForm` frame. A frame over the same vertices, edges and faces as the first model
+/// inherits them (`frame_inherit`) and carries its own flat coordinates under
+/// `curvefold:vertices_coords_2d` (the rulings slide across the sheet as T changes); a frame
+/// whose mesh differs carries its whole mesh.
+pub fn animation(design: &Design, models: &[Model]) -> Value {
+    let Some(first) = models.first() else {
+        return Value::Null;
+    };
+    let mut top = to_value(design, first);
+    let same_mesh = |m: &Model| {
+        m.vertices_2d.len() == first.vertices_2d.len()
+            && m.faces.len() == first.faces.len()
+            && m.faces
+                .iter()
+                .zip(&first.faces)
+                .all(|(a, b)| a.vertices == b.vertices)
+            && m.edges.len() == first.edges.len()
+            && m.edges.iter().zip(&first.edges).all(|(a, b)| a.v == b.v)
+    };
+    let frames: Vec<Value> = models
+        .iter()
+        .map(|m| {
+            let v = to_value(design, m);
+            let coords3 = v["file_frames"][0]["vertices_coords"].clone();
+            let mut f = json!({
+                "frame_title": format!("T = {:.4}", m.fold),
+                "frame_classes": ["foldedForm"],
+                "frame_attributes": ["3D"],
+                "frame_unit": "mm",
+                "vertices_coords": coords3,
+                "edges_foldAngle": v["edges_foldAngle"],
+                "curvefold:fold": m.fold,
+                "curvefold:vertices_coords_2d": v["vertices_coords"],
+            });
+            if same_mesh(m) {
+                f["frame_parent"] = json!(0);
+                f["frame_inherit"] = json!(true);
+            } else {
+                for key in ["edges_vertices", "edges_assignment", "faces_vertices"] {
+                    f[key] = v[key].clone();
+                }
+            }
+            f
+        })
+        .collect();
+    top["file_classes"] = json!(["animation"]);
+    top["file_frames"] = Value::Array(frames);
+    top
+}

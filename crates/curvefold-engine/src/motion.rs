@@ -1,0 +1,204 @@
+//! The folding motion (§3.2.4) and its foldable range.
+//!
+//! The motion parameter T ∈ [−1, 1]: T = 0 is the design; T > 0 moves the primary crease's
+//! α linearly to π/2 at T = 1 (τ kept); T < 0 moves α and τ linearly to 0 at T = −1 (flat).
+//! k2D is kept, so the creases stay where they are on the sheet while the rulings are
+//! recomputed at every T ([`crate::crease::CreaseFunctions::sample`]).
+
+use crate::design::Design;
+use crate::model::{BuildError, Model, build};
+use glam::DVec2;
+
+/// Why a folding position is not valid.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Limit {
+    /// The crease whose geometry fails (`P` for the primary).
+    pub crease: String,
+    /// `crossing` (rulings cross: crossed area > 0), `no_folded_form` (the degree-4
+    /// vertices cannot close in space), `no_geometry` (the model cannot be built) or
+    /// `end` (the motion's end, T = ±1, is reached and valid).
+    pub reason: String,
+    /// Where on the sheet (mm), when known.
+    pub at: Option<[f64; 2]>,
+    /// The first invalid T found (or ±1 for `end`).
+    pub fold: f64,
+}
+
+/// The largest interval around T = 0 where the model exists and no rulings cross.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FoldRange {
+    /// Smallest valid T (≥ −1).
+    pub fold_min: f64,
+    /// Largest valid T (≤ 1).
+    pub fold_max: f64,
+    /// What ends the range on the unfolding side.
+    pub limited_min: Limit,
+    /// What ends the range on the folding side.
+    pub limited_max: Limit,
+}
+
+/// Whether the model at `t` is valid; the limit when not.
+pub fn check(design: &Design, t: f64) -> Result<Model, Limit> {
+    let at = |p: Option<DVec2>| p.map(|p| [p.x, p.y]);
+    match build(design, t) {
+        Err(BuildError::Design(e)) => Err(Limit {
+            crease: "P".into(),
+            reason: "no_geometry".into(),
+            at: None,
+            fold: t,
+        })
+        .map_err(|l| Limit {
+            reason: format!("no_geometry: {e}"),
+            ..l
+        }),
+        Err(BuildError::Geometry(_)) => Err(Limit {
+            crease: "P".into(),
+            reason: "no_geometry".into(),
+            at: None,
+            fold: t,
+        }),
+        Ok(m) => {
+            if m.closure_miss > 1e-12 {
+                return Err(Limit {
+                    crease: "P".into(),
+                    reason: "no_folded_form".into(),
+                    at: at(m.closure_miss_at),
+                    fold: t,
+                });
+            }
+            if m.crossed_area() > 0.0 {
+                return Err(Limit {
+                    crease: "P".into(),
+                    reason: "crossing".into(),
+                    at: at(m.crossing_location()),
+                    fold: t,
+                });
+            }
+            Ok(m)
+        }
+    }
+}
+
+/// Finds the foldable range to within `tol` in T: scans outwards from 0 in steps of 1/128
+/// and bisects the first change from valid to invalid. If the design itself (T = 0) is
+/// invalid the range is empty (`fold_min = fold_max = 0`) and both limits say why.
+pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
+    if let Err(l) = check(design, 0.0) {
+        return FoldRange {
+            fold_min: 0.0,
+            fold_max: 0.0,
+            limited_min: l.clone(),
+            limited_max: l,
+        };
+    }
+    let search = |dir: f64| -> (f64, Limit) {
+        let steps = 128;
+        let mut good = 0.0;
+        for k in 1..=steps {
+            let t = dir * k as f64 / steps as f64;
+            if let Err(mut bad_limit) = check(design, t) {
+                let (mut lo, mut hi) = (good, t);
+                while (hi - lo).abs() > tol {
+                    let mid = 0.5 * (lo + hi);
+                    match check(design, mid) {
+                        Ok(_) => lo = mid,
+                        Err(l) => {
+                            hi = mid;
+                            bad_limit = l;
+                        }
+                    }
+                }
+                return (lo, bad_limit);
+            }
+            good = t;
+        }
+        (
+            dir,
+            Limit {
+                crease: "P".into(),
+                reason: "end".into(),
+                at: None,
+                fold: dir,
+            },
+        )
+    };
+    let (fold_max, limited_max) = search(1.0);
+    let (fold_min, limited_min) = search(-1.0);
+    FoldRange {
+        fold_min,
+        fold_max,
+        limited_min,
+        limited_max,
+    }
+}
+
+/// `n` evenly spaced positions from `t0` to `t1` (both included; one position when n = 1).
+pub fn frames(t0: f64, t1: f64, n: usize) -> Vec<f64> {
+    match n {
+        0 => Vec::new(),
+        1 => vec![t0],
+        _ => (0..n)
+            .map(|k| {
+                if k == n - 1 {
+                    t1
+                } else {
+                    t0 + (t1 - t0) * k as f64 / (n - 1) as f64
+                }
+            })
+            .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::ControlPoint;
+
+    fn fig10d() -> Design {
+        let mut d = Design::default();
+        d.primary.control_points = (0..7)
+            .map(|i| {
+                let alpha = 0.698132 - 0.0872665 * i as f64;
+                ControlPoint {
+                    k: 0.01,
+                    k2d: 0.01 * alpha.cos(),
+                    tau: 0.001 * (i + 1) as f64,
+                    alpha,
+                }
+            })
+            .collect();
+        d
+    }
+
+    #[test]
+    fn range_is_tight_on_both_sides() {
+        let d = fig10d();
+        let r = foldable_range(&d, 1e-4);
+        eprintln!("{r:?}");
+        assert!(r.fold_min < 0.0 && r.fold_max > 0.0, "{r:?}");
+        for (edge, lim, dir) in [
+            (r.fold_max, &r.limited_max, 1.0),
+            (r.fold_min, &r.limited_min, -1.0),
+        ] {
+            assert!(check(&d, edge).is_ok(), "just inside {edge} must be valid");
+            if lim.reason != "end" {
+                let out = (edge + dir * 1.5e-4).clamp(-1.0, 1.0);
+                let bad = check(&d, out);
+                assert!(bad.is_err(), "just outside {out} must be invalid: {r:?}");
+                if lim.reason == "crossing" {
+                    let m = build(&d, out).unwrap();
+                    assert!(m.crossed_area() > 0.0);
+                    assert!(lim.at.is_some());
+                }
+            } else {
+                assert_eq!(edge, dir);
+            }
+        }
+    }
+
+    #[test]
+    fn frames_are_evenly_spaced_and_hit_the_ends() {
+        assert_eq!(frames(-1.0, 0.5, 4), vec![-1.0, -0.5, 0.0, 0.5]);
+        assert_eq!(frames(0.2, 0.9, 1), vec![0.2]);
+    }
+}
