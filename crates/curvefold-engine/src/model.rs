@@ -28,7 +28,7 @@ use crate::crease::{
     ruling_2d,
 };
 use crate::design::{Design, DesignError};
-use crate::rigid::{Rigid, meet_cones};
+use crate::rigid::{ConeSolution, Rigid, meet_cones};
 use crate::sheet::{ON_BOUNDARY_TOL, Rect};
 use glam::{DVec2, DVec3};
 
@@ -328,6 +328,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let mut strip_maps: [Vec<Rigid>; 2] = [Vec::with_capacity(n), Vec::with_capacity(n)];
     let mut edge_dirs = Vec::with_capacity(n);
     let mut hint = frame0.t;
+    let flat = fold <= -1.0;
     let mut closure_miss = 0.0_f64;
     let mut miss_at: Option<DVec2> = None;
     for i in 0..n - 1 {
@@ -336,7 +337,16 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         let a = chord / len;
         let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
         let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
-        let sol = meet_cones(rl, a.dot(dl), rr, a.dot(dr), hint);
+        let sol = if flat {
+            // The flat end of the motion: every edge stays in the sheet's plane exactly
+            // (the cone solve is ill-conditioned there, √ of a rounding error).
+            ConeSolution {
+                dir: a.extend(0.0),
+                miss: 0.0,
+            }
+        } else {
+            meet_cones(rl, a.dot(dl), rr, a.dot(dr), hint)
+        };
         if sol.miss > closure_miss {
             closure_miss = sol.miss;
             miss_at = Some(points_2d[i]);
@@ -356,38 +366,47 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     // The caps: planes through the first / last rulings that meet along the crease's
     // straight continuation (another degree-4 vertex), or the first / last strip's plane
     // when the crease ends on the sheet's edge.
-    let cap =
-        |i: usize, c: DVec2, hint: DVec3, fallback: [Rigid; 2], miss: &mut f64| -> [Rigid; 2] {
-            let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
-            let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
-            let sol = meet_cones(rl, c.dot(dl), rr, c.dot(dr), hint);
-            if sol.miss > 0.0 {
-                *miss = miss.max(sol.miss);
-                return fallback;
+    let cap = |i: usize,
+               c: DVec2,
+               hint: DVec3,
+               fallback: [Rigid; 2],
+               miss: &mut (f64, Option<DVec2>)|
+     -> [Rigid; 2] {
+        let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
+        let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
+        let sol = if flat {
+            ConeSolution {
+                dir: c.extend(0.0),
+                miss: 0.0,
             }
-            [
-                Rigid::from_frame(points_2d[i], c, dl, points_3d[i], sol.dir, rl),
-                Rigid::from_frame(points_2d[i], c, dr, points_3d[i], sol.dir, rr),
-            ]
+        } else {
+            meet_cones(rl, c.dot(dl), rr, c.dot(dr), hint)
         };
+        if sol.miss > 0.0 {
+            if sol.miss > miss.0 {
+                *miss = (sol.miss, Some(points_2d[i]));
+            }
+            return fallback;
+        }
+        [
+            Rigid::from_frame(points_2d[i], c, dl, points_3d[i], sol.dir, rl),
+            Rigid::from_frame(points_2d[i], c, dr, points_3d[i], sol.dir, rr),
+        ]
+    };
     let first = [strip_maps[0][0], strip_maps[1][0]];
     let last = [strip_maps[0][n - 2], strip_maps[1][n - 2]];
+    let mut miss = (closure_miss, miss_at);
     let start_caps = if ext_start == points_2d[0] {
         first
     } else {
-        cap(0, -tangents_2d[0], -edge_dirs[0], first, &mut closure_miss)
+        cap(0, -tangents_2d[0], -edge_dirs[0], first, &mut miss)
     };
     let end_caps = if ext_end == points_2d[n - 1] {
         last
     } else {
-        cap(
-            n - 1,
-            tangents_2d[n - 1],
-            edge_dirs[n - 2],
-            last,
-            &mut closure_miss,
-        )
+        cap(n - 1, tangents_2d[n - 1], edge_dirs[n - 2], last, &mut miss)
     };
+    let (closure_miss, miss_at) = miss;
     if closure_miss > 1e-9 {
         diagnostics.push(Diagnostic {
             code: "no_folded_form",

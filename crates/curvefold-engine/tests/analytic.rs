@@ -167,7 +167,10 @@ fn flat_state_coincides_with_the_crease_pattern() {
     }
     let m = build(&d, -1.0).unwrap();
     for (p2, p3) in m.vertices_2d.iter().zip(&m.vertices_3d) {
-        assert!((p2.extend(0.0) - *p3).length() < 1e-6, "{p2} vs {p3}");
+        assert!(
+            p3.z == 0.0 && (p2.extend(0.0) - *p3).length() < 1e-9,
+            "{p2} vs {p3}"
+        );
     }
     let _ = (Side::Left, DVec3::ZERO);
 }
