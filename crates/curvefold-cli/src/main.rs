@@ -345,11 +345,26 @@ fn run(cli: Cli) -> Result<()> {
             times.sort_by(f64::total_cmp);
             let q = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
             let median = q(0.5);
+            // The folding motion: 100 frames from the flat sheet to the design's range end.
+            let range = curvefold_engine::motion::foldable_range(&d, 1e-4);
+            let ts = curvefold_engine::motion::frames(-1.0, range.fold_max, 100);
+            let mut frame_times = Vec::with_capacity(ts.len() * 5);
+            for _ in 0..5 {
+                for &t in &ts {
+                    let t0 = Instant::now();
+                    let _ = std::hint::black_box(build(&d, t).ok().map(|m| m.crossed_area()));
+                    frame_times.push(t0.elapsed().as_secs_f64() * 1e6);
+                }
+            }
+            frame_times.sort_by(f64::total_cmp);
+            let frame_median = frame_times[frame_times.len() / 2];
             if json {
                 println!(
                     "{}",
                     serde_json::json!({
                         "recompute_median_us": median,
+                        "motion_frame_median_us": frame_median,
+                        "motion_100_frames_ms": frame_median * 100.0 / 1000.0,
                         "recompute_p10_us": q(0.1),
                         "recompute_p90_us": q(0.9),
                         "runs": runs,
@@ -361,6 +376,10 @@ fn run(cli: Cli) -> Result<()> {
                     "full recompute: median {median:.2} µs (p10 {:.2}, p90 {:.2}) over {runs} runs",
                     q(0.1),
                     q(0.9)
+                );
+                println!(
+                    "motion frame: median {frame_median:.2} µs (100 frames ≈ {:.2} ms)",
+                    frame_median * 0.1
                 );
             }
         }

@@ -375,3 +375,102 @@ fn other_formats_are_written() {
     let n = u32::from_le_bytes(stl[80..84].try_into().unwrap()) as usize;
     assert_eq!(stl.len(), 84 + 50 * n);
 }
+
+#[test]
+fn motion_range_and_frames() {
+    let d = repo().join("examples/fig10d.json");
+    let o = bin()
+        .args(["motion"])
+        .arg(&d)
+        .args(["--range", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (lo, hi) = (
+        r["fold_min"].as_f64().unwrap(),
+        r["fold_max"].as_f64().unwrap(),
+    );
+    assert!(
+        (-1.0..=0.0).contains(&lo) && (0.0..=1.0).contains(&hi) && hi > 0.1,
+        "{r}"
+    );
+    assert_eq!(r["limited_by"]["reason"], "crossing");
+    assert_eq!(r["limited_by"]["crease"], "P");
+    // Frames from -0.5 to 0.5: the middle one is the design, identical to `export`.
+    let dir = tmp("frames");
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "3", "--from", "-0.5", "--to", "0.5", "-o"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mid = std::fs::read_to_string(dir.join("frame_001.fold")).unwrap();
+    let exported = std::fs::read_to_string(export(&d, "design.fold", &[])).unwrap();
+    assert_eq!(mid, exported);
+    let first: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("frame_000.fold")).unwrap())
+            .unwrap();
+    assert_eq!(first["curvefold:fold"], -0.5);
+    // The rulings slide: the flat coordinates of the ruling ends differ between frames.
+    let m: Value = serde_json::from_str(&mid).unwrap();
+    assert_ne!(first["vertices_coords"], m["vertices_coords"]);
+    // One animation file.
+    let anim = tmp("anim.fold");
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "4", "-o"])
+        .arg(&anim)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let a: Value = serde_json::from_str(&std::fs::read_to_string(&anim).unwrap()).unwrap();
+    assert_eq!(a["file_classes"][0], "animation");
+    let frames = a["file_frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 4);
+    assert_eq!(frames[0]["curvefold:fold"], -1.0);
+    assert!((frames[3]["curvefold:fold"].as_f64().unwrap() - hi).abs() < 1e-12);
+    for f in frames {
+        assert_eq!(f["frame_classes"][0], "foldedForm");
+        assert!(f["curvefold:vertices_coords_2d"].is_array());
+    }
+    // Every frame file passes the independent checker.
+    let checker = repo().join("../shared/tools/fold-check");
+    if checker.exists() {
+        let dir = tmp("range-frames");
+        let o = bin()
+            .arg("motion")
+            .arg(&d)
+            .args(["--frames", "9", "-o"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        for k in 0..9 {
+            let f = dir.join(format!("frame_{k:03}.fold"));
+            let o = Command::new("python3")
+                .arg(&checker)
+                .arg(&f)
+                .args([
+                    "--max-flat",
+                    "1e-9",
+                    "--max-iso",
+                    "1e-9",
+                    "--max-angle",
+                    "1e-6",
+                    "--max-gap",
+                    "0.001",
+                ])
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success(),
+                "frame {k}: {}",
+                String::from_utf8_lossy(&o.stdout)
+            );
+        }
+    }
+}
