@@ -247,6 +247,17 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             }
         })
         .collect();
+    // Crease vertices closer together than the boundary tolerance (a crease, or its part
+    // on the sheet, shorter than that, or two vertices snapped onto the same edge point)
+    // give no direction to fold along.
+    if points_2d.windows(2).any(|w| {
+        let l = (w[1] - w[0]).length();
+        l.is_nan() || l < ON_BOUNDARY_TOL
+    }) {
+        return Err(BuildError::Geometry(format!(
+            "the primary crease's part on the sheet (s = {s_a:.3e}..{s_b:.3e} mm) is too short to sample: lengthen it or move its start point"
+        )));
+    }
     let tangents_2d: Vec<DVec2> = pts.iter().map(Point2::tangent).collect();
 
     // 2. Parameters, ruling angles and flat rulings.

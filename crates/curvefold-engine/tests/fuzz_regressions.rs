@@ -1,0 +1,56 @@
+//! Regression tests for inputs found by fuzzing (`fuzz/`, cargo-fuzz): each once built a
+//! model with NaN in it or panicked. The minimised inputs are also in `fuzz/corpus/`.
+
+use curvefold_engine::design::{ControlMode, ControlPoint, Design, PrimaryCrease, Sampling, Sheet};
+use curvefold_engine::{BuildError, Model, build};
+
+fn finite_model(m: &Model) -> bool {
+    m.vertices_2d.iter().all(|p| p.is_finite())
+        && m.vertices_3d.iter().all(|p| p.is_finite())
+        && m.edges.iter().all(|e| e.fold_angle.is_finite())
+}
+
+fn cp(k: f64, tau: f64) -> ControlPoint {
+    ControlPoint {
+        k,
+        k2d: k,
+        tau,
+        alpha: 0.0,
+    }
+}
+
+/// A 1e-9 mm crease on a 1e-6 mm high sheet: both crease vertices snapped to the same
+/// corner, and the zero-length chord between them made the folded form NaN.
+#[test]
+fn a_crease_shorter_than_the_boundary_tolerance_is_an_error_not_nan() {
+    let d = Design {
+        sheet: Sheet {
+            width: 49803.921569129416,
+            height: 1e-6,
+        },
+        primary: PrimaryCrease {
+            start: [-1e-9, -1e-9],
+            direction: -1000.0,
+            length: 1e-9,
+            control_mode: ControlMode::DeriveAlpha,
+            control_points: vec![cp(-1000.0, -1000.0), cp(-0.05, -0.02)],
+        },
+        sampling: Sampling { spacing: 0.01 },
+        ..Design::default()
+    };
+    for t in [-1.0, 0.0, 0.5] {
+        match build(&d, t) {
+            Err(BuildError::Geometry(m)) => assert!(m.contains("too short"), "{m}"),
+            Ok(m) => assert!(finite_model(&m), "T = {t}: non-finite model"),
+            Err(e) => panic!("T = {t}: unexpected {e}"),
+        }
+    }
+    // A short crease well inside the sheet still builds.
+    let mut ok = d.clone();
+    ok.sheet = Sheet::default();
+    ok.primary.start = [100.0, 100.0];
+    ok.primary.length = 1e-3;
+    ok.primary.control_points = vec![cp(0.01, 0.0), cp(0.01, 0.0)];
+    let m = build(&ok, 0.0).unwrap();
+    assert!(finite_model(&m));
+}
