@@ -164,7 +164,7 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let name = input.display().to_string();
             let text = curvefold_formats::read_text(&input).map_err(BadInput::from)?;
-            let design = if input
+            let mut design = if input
                 .extension()
                 .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
             {
@@ -174,16 +174,11 @@ fn run(cli: Cli) -> Result<()> {
             };
             if let Some(b) = bspline {
                 let t = curvefold_formats::read_text(&b).map_err(BadInput::from)?;
-                let name = b.display().to_string();
-                let creases = original::parse_bspline_txt(&name, &t).map_err(BadInput::from)?;
-                if let Some(c) = creases.first() {
-                    return Err(BadInput(format!(
-                        "{name}: line 1: lists {} additional crease(s) ({} first); additional creases are not built by this version yet — import P.txt alone",
-                        creases.len(),
-                        c.id
-                    ))
-                    .into());
-                }
+                let bname = b.display().to_string();
+                design.creases = original::parse_bspline_txt(&bname, &t).map_err(BadInput::from)?;
+                design
+                    .validate()
+                    .map_err(|e| BadInput(format!("{bname}: field {}: {}", e.field, e.reason)))?;
             }
             build_model(&input, &design, 0.0)?;
             write(&output, design_json::to_string(&design).as_bytes())?;
@@ -407,6 +402,10 @@ fn print_metrics(m: &Metrics) {
     );
     println!("isometry |2D − 3D|: max {:.3e} mm", m.isometry_max_mm);
     println!("crossed area: {:.6} mm²", m.crossed_area_mm2);
+    println!(
+        "mesh tear (faces disagreeing about a shared vertex): {:.3e} mm",
+        m.tear_mm
+    );
     println!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
     println!(
         "folded crease vs Frenet–Serret: {:.4} mm; rulings vs eqs 3.6–3.7: {:.4}°",

@@ -211,7 +211,7 @@ fn exported_fold_is_exact_and_complete() {
 
 #[test]
 fn fold_export_matches_the_golden_file() {
-    let design = repo().join("examples/fig10d.json");
+    let design = repo().join("examples/fig10d-primary.json");
     let f = export(&design, "golden.fold", &[]);
     let got: Value = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
     let golden_path = repo().join("crates/curvefold-cli/tests/golden/fig10d.fold");
@@ -378,7 +378,7 @@ fn other_formats_are_written() {
 
 #[test]
 fn motion_range_and_frames() {
-    let d = repo().join("examples/fig10d.json");
+    let d = repo().join("examples/fig10d-primary.json");
     let o = bin()
         .args(["motion"])
         .arg(&d)
@@ -473,4 +473,132 @@ fn motion_range_and_frames() {
             );
         }
     }
+}
+
+#[test]
+fn additional_creases_of_fig10d_import_and_build() {
+    let d = repo().join("examples/fig10d.json");
+    let f = export(&d, "creases.fold", &[]);
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
+    let xy = v["vertices_coords"].as_array().unwrap();
+    let at = |i: &Value| {
+        let p = &xy[i.as_u64().unwrap() as usize];
+        (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())
+    };
+    let on_edge = |p: (f64, f64)| p.0 == 0.0 || p.1 == 0.0 || p.0 == 200.0 || p.1 == 200.0;
+    // The original's L1 runs (0, 92.4) → (68.2, 200), R1 (128.0, 0) → (129.7, 200).
+    for (id, want) in [
+        ("L1", [(0.0, 92.4), (68.2, 200.0)]),
+        ("R1", [(128.0, 0.0), (129.7, 200.0)]),
+    ] {
+        let mut ends = Vec::new();
+        let mut segments = 0;
+        for (e, c) in v["edges_vertices"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(v["curvefold:edges_crease"].as_array().unwrap())
+        {
+            if c.as_str() == Some(id) {
+                segments += 1;
+                for i in e.as_array().unwrap() {
+                    if on_edge(at(i)) {
+                        ends.push(at(i));
+                    }
+                }
+            }
+        }
+        assert!(segments > 20, "{id}: only {segments} crease segments");
+        for w in want {
+            let d = ends
+                .iter()
+                .map(|p| ((p.0 - w.0).powi(2) + (p.1 - w.1).powi(2)).sqrt())
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 3.0, "{id}: no end within 3 mm of {w:?}: {ends:?}");
+        }
+    }
+    // Every face is a rigid copy of its flat polygon, also beyond the additional creases.
+    let checker = repo().join("../shared/tools/fold-check");
+    if checker.exists() {
+        let o = Command::new("python3")
+            .arg(&checker)
+            .arg(&f)
+            .args([
+                "--max-flat",
+                "1e-9",
+                "--max-iso",
+                "1e-9",
+                "--max-angle",
+                "1e-6",
+                "--allow-overlap",
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    }
+    // The far sides' rulings cross as drawn: the crossed area and the mesh tear are reported.
+    let o = bin().arg("metrics").arg(&d).arg("--json").output().unwrap();
+    let m: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(m["crossed_area_mm2"].as_f64().unwrap() > 100.0, "{m}");
+    assert!(m["tear_mm"].as_f64().unwrap() > 0.0);
+    assert!(
+        m["diagnostics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|d| d["code"] == "torn")
+    );
+}
+
+#[test]
+fn bad_additional_creases_get_clear_errors() {
+    let p = tmp("P2.txt");
+    std::fs::write(&p, FIG10D_P).unwrap();
+    let cases = [
+        (
+            "five.txt",
+            "1 0\n1 -1 0\n1 2\n3 4\n5 6\n7 8\n9 10\n",
+            "crease L1 has 5 control points",
+        ),
+        (
+            "nan.txt",
+            "0 1\n1 1 1\n1 2\n3 4\n5 6\n7 nan\n9 10\n11 12\n",
+            "line 6: y is NaN",
+        ),
+    ];
+    for (name, text, want) in cases {
+        let b = tmp(name);
+        std::fs::write(&b, text).unwrap();
+        let o = bin()
+            .arg("import")
+            .arg(&p)
+            .arg(&b)
+            .arg("-o")
+            .arg(tmp("x.json"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(name) && err.contains(want), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1);
+    }
+    // A crease cutting only a corner of the sheet meets fewer than two rulings.
+    let mut d: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("examples/fig10d.json")).unwrap(),
+    )
+    .unwrap();
+    d["creases"] = serde_json::json!([{"id": "L1", "side": "Left", "control_points": [[-1.0, 199.0], [0.0, 199.5], [0.2, 199.8], [0.4, 200.1], [0.7, 200.4], [1.0, 201.0]]}]);
+    let f = tmp("corner.json");
+    std::fs::write(&f, d.to_string()).unwrap();
+    let o = bin().arg("metrics").arg(&f).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("creases[0]") && err.contains("L1"), "{err}");
+    // A crease that ends inside the sheet.
+    d["creases"] = serde_json::json!([{"id": "L1", "side": "Left", "control_points": [[0.0, 150.0], [10.0, 160.0], [20.0, 170.0], [30.0, 175.0], [40.0, 180.0], [50.0, 185.0]]}]);
+    std::fs::write(&f, d.to_string()).unwrap();
+    let o = bin().arg("metrics").arg(&f).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("inside the sheet"), "{err}");
 }

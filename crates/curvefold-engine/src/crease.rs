@@ -132,7 +132,9 @@ impl RulingAngles {
     }
 }
 
-fn beta_from_cot(num: f64, den: f64) -> (f64, bool) {
+/// β ∈ [BETA_MIN, π − BETA_MIN] with cot β = num / den (the fallbacks of the module docs);
+/// the flag says whether a fallback or clamp was needed.
+pub fn beta_from_cot(num: f64, den: f64) -> (f64, bool) {
     if !(num.is_finite() && den.is_finite()) {
         return (FRAC_PI_2, true);
     }

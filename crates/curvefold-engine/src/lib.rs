@@ -17,6 +17,7 @@ pub mod metrics;
 pub mod model;
 pub mod motion;
 pub mod overlap;
+pub mod region;
 pub mod rigid;
 pub mod sheet;
 pub mod spline;

@@ -44,6 +44,9 @@ pub struct Metrics {
     pub ruling_deviation_deg: f64,
     /// Largest miss of the degree-4 vertex solve, radians (0 when the folded form exists).
     pub closure_miss_rad: f64,
+    /// Largest gap between two faces' copies of a shared vertex, mm: 0 for an intact mesh;
+    /// positive where rulings cross or an additional crease's far side does not close.
+    pub tear_mm: f64,
 }
 
 fn angle(a: DVec3, b: DVec3) -> f64 {
@@ -161,5 +164,6 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         crease_deviation_mm: crease_dev,
         ruling_deviation_deg: ruling_dev,
         closure_miss_rad: model.closure_miss,
+        tear_mm: model.tear_mm,
     }
 }

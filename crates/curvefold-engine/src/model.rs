@@ -23,14 +23,17 @@
 //! is refined the folded crease converges to the Frenet–Serret crease and the rulings to
 //! eqs 3.6–3.7 (second order in the spacing; see the tests).
 
+use crate::bspline::BSpline;
 use crate::crease::{
     CreaseFunctions, Frame3, Point2, RulingAngles, Sample, Side, integrate_2d, integrate_frenet,
     ruling_2d,
 };
 use crate::design::{Design, DesignError};
+use crate::region::{Mesh, NextCrease, Source, clip_to_sheet, far_source};
 use crate::rigid::{ConeSolution, Rigid, meet_cones};
 use crate::sheet::{ON_BOUNDARY_TOL, Rect};
 use glam::{DVec2, DVec3};
+use std::collections::HashMap;
 
 /// How close to T = −1 the ruling angles are taken from the limit of eqs 3.4–3.5.
 const FLAT_END: f64 = 1e-9;
@@ -65,6 +68,9 @@ pub struct Edge {
     /// Signed fold angle, radians, in the FOLD convention (positive = valley as seen from
     /// the side the counter-clockwise faces face, +z of the sheet); 0 on the boundary.
     pub fold_angle: f64,
+    /// The crease it belongs to (a crease segment) or comes from (a ruling): an index into
+    /// [`Model::crease_ids`].
+    pub crease: u16,
 }
 
 /// Where a face lies.
@@ -159,6 +165,10 @@ pub struct Model {
     pub closure_miss: f64,
     /// Where on the sheet the largest miss is (a crease vertex), when there is one.
     pub closure_miss_at: Option<DVec2>,
+    /// Crease ids: `P`, then the design's additional creases in order.
+    pub crease_ids: Vec<String>,
+    /// Largest disagreement between faces about a shared vertex, mm (0 for an intact mesh).
+    pub tear_mm: f64,
 }
 
 /// Why a model could not be built.
@@ -190,12 +200,6 @@ impl From<DesignError> for BuildError {
 /// Builds the model of `design` at folding-motion position `fold` ∈ [−1, 1] (0 = the design).
 pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     design.validate()?;
-    if let Some(c) = design.creases.first() {
-        return Err(BuildError::Geometry(format!(
-            "creases[0] ({}): additional creases are stored in the design but not built by this version yet",
-            c.id
-        )));
-    }
     if !(-1.0..=1.0).contains(&fold) {
         return Err(BuildError::Geometry(format!(
             "fold position {fold} is outside [-1, 1]"
@@ -417,245 +421,188 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     } else {
         cap(n - 1, tangents_2d[n - 1], edge_dirs[n - 2], last, &mut miss)
     };
+    // 4. The mesh: per side, the primary's strip, cut by the side's first additional crease,
+    // then that crease's far strip, cut by the next, and so on outwards.
+    let mut mesh = Mesh::new(sheet);
+    let crease_ids: Vec<VertexId> = points_2d
+        .iter()
+        .zip(&points_3d)
+        .map(|(&q, &x)| {
+            if sheet.on_boundary(q) {
+                // Shares the vertex of a sheet corner or another boundary point there.
+                let id = mesh.on_boundary(q);
+                mesh.v3[id as usize] = x;
+                id
+            } else {
+                mesh.inner(q, x)
+            }
+        })
+        .collect();
+    let es = if ext_start == points_2d[0] {
+        crease_ids[0]
+    } else {
+        mesh.on_boundary(ext_start)
+    };
+    let ee = if ext_end == points_2d[n - 1] {
+        crease_ids[n - 1]
+    } else {
+        mesh.on_boundary(ext_end)
+    };
+    let mut chain = vec![es];
+    chain.extend(&crease_ids);
+    chain.push(ee);
+    mesh.crease_edges("P", &chain);
+    let curves: Vec<BSpline> = design
+        .creases
+        .iter()
+        .map(|c| BSpline::new(c.control_points.map(DVec2::from)))
+        .collect();
+    let mut crease_names = vec!["P".to_string()];
+    crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
+    let mut miss = (closure_miss, miss_at);
+    let mut ruling_len = [Vec::new(), Vec::new()];
+    for side in Side::BOTH {
+        let si = side_index(side);
+        let mut src = Source {
+            crease: 0,
+            id: "P".into(),
+            ids: crease_ids.clone(),
+            p2: points_2d.clone(),
+            p3: points_3d.clone(),
+            dir2: rulings_2d[si].clone(),
+            dir3: rulings_3d[si].clone(),
+            maps: strip_maps[si].clone(),
+            caps: [start_caps[si], end_caps[si]],
+            ends: [(es, ext_start), (ee, ext_end)],
+            region_left: side == Side::Left,
+            ruling_kind: EdgeKind::Ruling(side),
+        };
+        let on_side: Vec<usize> = (0..design.creases.len())
+            .filter(|&k| design.creases[k].side == side)
+            .collect();
+        let mut level = 0;
+        loop {
+            let next = match on_side.get(level) {
+                Some(&k) => {
+                    let t = clip_to_sheet(&curves[k], &sheet).map_err(|e| {
+                        BuildError::Geometry(format!(
+                            "creases[{k}] ({}): {e}",
+                            design.creases[k].id
+                        ))
+                    })?;
+                    Some((
+                        k,
+                        NextCrease {
+                            id: &design.creases[k].id,
+                            curve: &curves[k],
+                            t,
+                        },
+                    ))
+                }
+                None => None,
+            };
+            let ends = mesh.region(&src, next.as_ref().map(|n| &n.1));
+            if level == 0 {
+                ruling_len[si] = ends.iter().map(|e| e.len).collect();
+            }
+            let Some((k, nc)) = next else { break };
+            src = far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
+                .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
+            level += 1;
+        }
+    }
     let (closure_miss, miss_at) = miss;
     if closure_miss > 1e-9 {
         diagnostics.push(Diagnostic {
             code: "no_folded_form",
             message: format!(
-                "the flat sector angles cannot be closed in space (cones miss by up to {:.3e} rad): the folded form does not exist here",
-                closure_miss
+                "the flat sector angles cannot be closed in space (cones miss by up to {closure_miss:.3e} rad): the folded form does not exist here"
             ),
         });
     }
-
-    // 4. Vertices, boundary and faces.
-    let mut mesh = MeshBuilder::new(sheet);
-    let crease_ids: Vec<VertexId> = points_2d.iter().map(|&q| mesh.add_inner(q)).collect();
-    // Crease vertices on the boundary take part in the boundary walk.
-    let mut tags: Vec<(Tag, DVec2)> = Vec::new();
-    for (i, &q) in points_2d.iter().enumerate() {
-        if sheet.on_boundary(q) {
-            tags.push((Tag::Crease(i), q));
-        }
-    }
-    let idx_es = tags.len();
-    tags.push((Tag::ExtStart, ext_start));
-    let idx_ee = tags.len();
-    tags.push((Tag::ExtEnd, ext_end));
-    let idx_rulings = tags.len();
-    for side in Side::BOTH {
-        let si = side_index(side);
-        for i in 0..n {
-            let q = points_2d[i] + ruling_len[si][i] * rulings_2d[si][i];
-            tags.push((Tag::Ruling(si, i), sheet.snap(q)));
-        }
-    }
-    for (c, (_, q)) in sheet.corners().iter().enumerate() {
-        tags.push((Tag::Corner(c), *q));
-    }
-    let bnd = mesh.boundary(&tags, &crease_ids);
-    let u_s = sheet.perimeter_u(ext_start);
-    let u_e = sheet.perimeter_u(ext_end);
-    let per = sheet.perimeter();
-    // Left (+N2d) arc runs from the end to the start in increasing u, right from start to end.
-    let arc = |side: Side| -> (f64, f64) {
-        let (a, b) = match side {
-            Side::Left => (u_e, u_s),
-            Side::Right => (u_s, u_e),
-        };
-        let mut len = (b - a).rem_euclid(per);
-        if len == 0.0 {
-            len = per;
-        }
-        (a, len)
-    };
-    let ruling_end = |si: usize, i: usize| bnd.ids[idx_rulings + si * n + i];
-    let mut faces = Vec::new();
-    for side in Side::BOTH {
-        let si = side_index(side);
-        let (a0, alen) = arc(side);
-        let walk = |from: VertexId, to: VertexId| bnd.walk(from, to, a0, alen, per);
-        let (es, ee) = (bnd.ids[idx_es], bnd.ids[idx_ee]);
-        for i in 0..n - 1 {
-            let (p0, p1) = (crease_ids[i], crease_ids[i + 1]);
-            let (q0, q1) = (ruling_end(si, i), ruling_end(si, i + 1));
-            let mut v = Vec::with_capacity(6);
-            match side {
-                Side::Left => {
-                    v.extend([p0, p1, q1]);
-                    v.extend(walk(q1, q0));
-                    v.push(q0);
-                }
-                Side::Right => {
-                    v.extend([p1, p0, q0]);
-                    v.extend(walk(q0, q1));
-                    v.push(q1);
-                }
-            }
-            faces.push((v, FaceKind::Strip(side, i as u32), strip_maps[si][i]));
-        }
-        let (p0, pn) = (crease_ids[0], crease_ids[n - 1]);
-        let (q0, qn) = (ruling_end(si, 0), ruling_end(si, n - 1));
-        let (start_v, end_v) = match side {
-            Side::Left => {
-                let mut s = vec![es, p0, q0];
-                s.extend(walk(q0, es));
-                let mut e = vec![pn, ee];
-                e.extend(walk(ee, qn));
-                e.push(qn);
-                (s, e)
-            }
-            Side::Right => {
-                let mut s = vec![p0, es];
-                s.extend(walk(es, q0));
-                s.push(q0);
-                let mut e = vec![ee, pn, qn];
-                e.extend(walk(qn, ee));
-                (s, e)
-            }
-        };
-        faces.push((start_v, FaceKind::StartCap(side), start_caps[si]));
-        faces.push((end_v, FaceKind::EndCap(side), end_caps[si]));
-    }
-
-    let mut vertices_2d = mesh.points;
-    let mut vertices_3d = vec![DVec3::NAN; vertices_2d.len()];
-    for (i, &id) in crease_ids.iter().enumerate() {
-        vertices_3d[id as usize] = points_3d[i];
-    }
-    let mut out_faces = Vec::with_capacity(faces.len());
-    for (mut v, kind, placement) in faces {
-        v.dedup();
-        while v.len() > 1 && v.first() == v.last() {
-            v.pop();
-        }
-        if v.len() < 3 {
-            continue;
-        }
-        let poly: Vec<DVec2> = v.iter().map(|&i| vertices_2d[i as usize]).collect();
-        if signed_area(&poly).abs() < 1e-9 {
-            continue;
-        }
-        for id in &mut v {
-            let p2 = vertices_2d[*id as usize];
-            let p3 = placement.apply(p2);
-            let slot = &mut vertices_3d[*id as usize];
-            if slot.is_nan() {
-                *slot = p3;
-            } else if (*slot - p3).length() > 1e-9 {
-                // Only where rulings cross (or the folded form does not exist) can two
-                // faces disagree about a shared sheet corner: give this face its own copy,
-                // so that every face stays a rigid copy of its flat polygon.
-                vertices_2d.push(p2);
-                vertices_3d.push(p3);
-                *id = (vertices_2d.len() - 1) as VertexId;
-            }
-        }
-        out_faces.push(Face {
-            vertices: v,
-            kind,
-            placement,
+    if mesh.tear > 1e-9 {
+        diagnostics.push(Diagnostic {
+            code: "torn",
+            message: format!(
+                "faces disagree about shared vertices by up to {:.3e} mm (crossed rulings or an open far side)",
+                mesh.tear
+            ),
         });
     }
-    // Vertices no face uses (ruling ends of zero-area faces) are placed by the nearest map.
-    for (id, slot) in vertices_3d.iter_mut().enumerate() {
+    // Vertices no face uses are placed flat by the first strip.
+    for (id, slot) in mesh.v3.iter_mut().enumerate() {
         if slot.is_nan() {
-            *slot = strip_maps[0][0].apply(vertices_2d[id]);
+            *slot = strip_maps[0][0].apply(mesh.v2[id]);
         }
     }
 
-    // 5. Edges with fold angles from the faces on their two sides.
-    let placement_of = |kind: FaceKind| -> Rigid {
-        match kind {
-            FaceKind::Strip(side, i) => strip_maps[side_index(side)][i as usize],
-            FaceKind::StartCap(side) => start_caps[side_index(side)],
-            FaceKind::EndCap(side) => end_caps[side_index(side)],
+    // 5. Edges from the faces: one face → the sheet's boundary; two → a crease or a ruling,
+    // with the fold angle between the two faces' placements.
+    let mut directed: HashMap<(VertexId, VertexId), usize> = HashMap::new();
+    for (fi, f) in mesh.faces.iter().enumerate() {
+        let m = f.vertices.len();
+        for i in 0..m {
+            directed.insert((f.vertices[i], f.vertices[(i + 1) % m]), fi);
         }
-    };
-    let fold_between = |left: FaceKind, right: FaceKind, dir: DVec3| -> f64 {
-        let n1 = placement_of(left).normal();
-        let n2 = placement_of(right).normal();
-        -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2))
-    };
+    }
     let mut edges = Vec::new();
-    let mut push_edge = |a: VertexId, b: VertexId, kind: EdgeKind, fold_angle: f64| {
-        if a != b {
-            edges.push(Edge {
-                v: [a, b],
-                kind,
-                fold_angle,
-            });
+    let mut seen = std::collections::HashSet::new();
+    for f in &mesh.faces {
+        let m = f.vertices.len();
+        for i in 0..m {
+            let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
+            let k = (a.min(b), a.max(b));
+            if !seen.insert(k) {
+                continue;
+            }
+            let crease = mesh
+                .crease_of
+                .get(&k)
+                .and_then(|id| crease_names.iter().position(|c| c == id))
+                .unwrap_or(0) as u16;
+            match (directed.get(&(a, b)), directed.get(&(b, a))) {
+                (Some(&f1), Some(&f2)) => {
+                    let n1 = mesh.faces[f1].placement.normal();
+                    let n2 = mesh.faces[f2].placement.normal();
+                    let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
+                    let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
+                    let kind = mesh.kinds.get(&k).copied().unwrap_or(EdgeKind::Crease);
+                    edges.push(Edge {
+                        v: [a, b],
+                        kind,
+                        fold_angle,
+                        crease,
+                    });
+                }
+                _ => {
+                    let kind = match mesh.kinds.get(&k) {
+                        Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
+                        Some(k) => *k,
+                    };
+                    edges.push(Edge {
+                        v: [a, b],
+                        kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
+                            && mesh.sheet.on_boundary(mesh.v2[b as usize])
+                        {
+                            EdgeKind::Boundary
+                        } else {
+                            kind
+                        },
+                        fold_angle: 0.0,
+                        crease,
+                    });
+                }
+            }
         }
-    };
-    let (es, ee) = (bnd.ids[idx_es], bnd.ids[idx_ee]);
-    let x_es = vertices_3d[es as usize];
-    let x_ee = vertices_3d[ee as usize];
-    push_edge(
-        es,
-        crease_ids[0],
-        EdgeKind::Crease,
-        fold_between(
-            FaceKind::StartCap(Side::Left),
-            FaceKind::StartCap(Side::Right),
-            points_3d[0] - x_es,
-        ),
-    );
-    for i in 0..n - 1 {
-        push_edge(
-            crease_ids[i],
-            crease_ids[i + 1],
-            EdgeKind::Crease,
-            fold_between(
-                FaceKind::Strip(Side::Left, i as u32),
-                FaceKind::Strip(Side::Right, i as u32),
-                edge_dirs[i],
-            ),
-        );
-    }
-    push_edge(
-        crease_ids[n - 1],
-        ee,
-        EdgeKind::Crease,
-        fold_between(
-            FaceKind::EndCap(Side::Left),
-            FaceKind::EndCap(Side::Right),
-            x_ee - points_3d[n - 1],
-        ),
-    );
-    for side in Side::BOTH {
-        let si = side_index(side);
-        for i in 0..n {
-            let before = if i == 0 {
-                FaceKind::StartCap(side)
-            } else {
-                FaceKind::Strip(side, i as u32 - 1)
-            };
-            let after = if i == n - 1 {
-                FaceKind::EndCap(side)
-            } else {
-                FaceKind::Strip(side, i as u32)
-            };
-            let (l, r) = match side {
-                Side::Left => (before, after),
-                Side::Right => (after, before),
-            };
-            let fa = fold_between(l, r, rulings_3d[si][i]);
-            push_edge(crease_ids[i], ruling_end(si, i), EdgeKind::Ruling(side), fa);
-        }
-    }
-    for w in 0..bnd.order.len() {
-        let a = bnd.order[w];
-        let b = bnd.order[(w + 1) % bnd.order.len()];
-        push_edge(a, b, EdgeKind::Boundary, 0.0);
     }
 
     Ok(Model {
         sheet,
         fold,
-        vertices_2d,
-        vertices_3d,
+        vertices_2d: mesh.v2,
+        vertices_3d: mesh.v3,
         edges,
-        faces: out_faces,
+        faces: mesh.faces,
         primary: CreaseData {
             s,
             samples,
@@ -669,9 +616,11 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             vertex_ids: crease_ids,
             ends_2d: [ext_start, ext_end],
         },
+        crease_ids: crease_names,
         diagnostics,
         closure_miss,
         closure_miss_at: miss_at,
+        tear_mm: mesh.tear,
     })
 }
 
@@ -799,138 +748,4 @@ fn in_sheet_interval(
         crossing(s[jb - 1], s[jb], true)
     };
     Ok((s_a, s_b, None))
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Tag {
-    Crease(usize),
-    ExtStart,
-    ExtEnd,
-    Ruling(usize, usize),
-    Corner(usize),
-}
-
-struct MeshBuilder {
-    sheet: Rect,
-    points: Vec<DVec2>,
-}
-
-/// The boundary vertices in perimeter order, and the vertex each tagged point became.
-struct Boundary {
-    /// Vertex ids in increasing perimeter coordinate.
-    order: Vec<VertexId>,
-    /// Vertex of each tagged point, in the order the tags were given.
-    ids: Vec<VertexId>,
-    /// Perimeter coordinate of each boundary vertex (indexed by vertex id; NaN inside).
-    u_of: Vec<f64>,
-    /// The sheet corners: perimeter coordinate and vertex.
-    corners: Vec<(f64, VertexId)>,
-}
-
-impl Boundary {
-    /// The sheet corners met walking along the arc `[a0, a0 + alen]` (perimeter
-    /// coordinates) from vertex `from` to vertex `to`, excluding both.
-    fn walk(&self, from: VertexId, to: VertexId, a0: f64, alen: f64, per: f64) -> Vec<VertexId> {
-        let w = |u: f64| -> f64 {
-            let x = (u - a0).rem_euclid(per);
-            if x > alen + 1e-9 { x - per } else { x }
-        };
-        let (wi, wj) = (w(self.u_of[from as usize]), w(self.u_of[to as usize]));
-        let mut out: Vec<(f64, VertexId)> = self
-            .corners
-            .iter()
-            .filter(|&&(_, v)| v != from && v != to)
-            .filter_map(|&(u, v)| {
-                let wk = w(u);
-                let between = if wi <= wj {
-                    wk > wi && wk < wj
-                } else {
-                    wk < wi && wk > wj
-                };
-                between.then_some((wk, v))
-            })
-            .collect();
-        out.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if wi > wj {
-            out.reverse();
-        }
-        out.into_iter().map(|x| x.1).collect()
-    }
-}
-
-impl MeshBuilder {
-    fn new(sheet: Rect) -> Self {
-        Self {
-            sheet,
-            points: Vec::new(),
-        }
-    }
-
-    fn add_inner(&mut self, p: DVec2) -> VertexId {
-        self.points.push(p);
-        (self.points.len() - 1) as VertexId
-    }
-
-    /// Merges the tagged boundary points that coincide (within 1e-9 mm), gives each a
-    /// vertex (crease vertices keep theirs) and orders them along the perimeter.
-    fn boundary(&mut self, tags: &[(Tag, DVec2)], crease_ids: &[VertexId]) -> Boundary {
-        let per = self.sheet.perimeter();
-        let mut items: Vec<(f64, Tag, DVec2, usize)> = tags
-            .iter()
-            .enumerate()
-            .map(|(k, &(t, p))| (self.sheet.perimeter_u(p), t, p, k))
-            .collect();
-        items.sort_by(|a, b| a.0.total_cmp(&b.0));
-        // Group coincident points (consecutive in u; also across the wrap at u = 0).
-        let mut groups: Vec<Vec<usize>> = Vec::new();
-        for k in 0..items.len() {
-            match groups.last_mut() {
-                Some(g) if (items[g[0]].2 - items[k].2).length() < 1e-9 => g.push(k),
-                _ => groups.push(vec![k]),
-            }
-        }
-        if groups.len() > 1 {
-            let first = items[groups[0][0]].2;
-            let last_g = groups.last().map(|g| items[g[0]].2).unwrap_or(first);
-            if (first - last_g).length() < 1e-9 {
-                let g = groups.pop().unwrap_or_default();
-                groups[0].extend(g);
-            }
-        }
-        let mut b = Boundary {
-            order: Vec::with_capacity(groups.len()),
-            ids: vec![0; tags.len()],
-            u_of: Vec::new(),
-            corners: Vec::with_capacity(4),
-        };
-        let mut u_list = Vec::with_capacity(groups.len());
-        for g in &groups {
-            let crease = g.iter().find_map(|&k| match items[k].1 {
-                Tag::Crease(i) => Some(crease_ids[i]),
-                _ => None,
-            });
-            let corner = g.iter().find(|&&k| matches!(items[k].1, Tag::Corner(_)));
-            let id = match crease {
-                Some(id) => id,
-                None => {
-                    let p = items[corner.copied().unwrap_or(g[0])].2;
-                    self.add_inner(p)
-                }
-            };
-            for &k in g {
-                b.ids[items[k].3] = id;
-            }
-            let u = items[g[0]].0.rem_euclid(per);
-            b.order.push(id);
-            u_list.push((id, u));
-            if corner.is_some() {
-                b.corners.push((u, id));
-            }
-        }
-        b.u_of = vec![f64::NAN; self.points.len()];
-        for (id, u) in u_list {
-            b.u_of[id as usize] = u;
-        }
-        b
-    }
 }

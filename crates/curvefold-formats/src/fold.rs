@@ -56,11 +56,16 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
         ev.push(json!([e.v[0], e.v[1]]));
         ea.push(json!(assignment(e.kind, deg)));
         fa.push(json!(if deg.abs() < FLAT_DEG { 0.0 } else { deg }));
+        let crease = model
+            .crease_ids
+            .get(e.crease as usize)
+            .map(String::as_str)
+            .unwrap_or("P");
         ids.push(match e.kind {
             EdgeKind::Boundary => Value::Null,
-            EdgeKind::Crease => json!("P"),
-            EdgeKind::Ruling(Side::Left) => json!("P:L"),
-            EdgeKind::Ruling(Side::Right) => json!("P:R"),
+            EdgeKind::Crease => json!(crease),
+            EdgeKind::Ruling(Side::Left) => json!(format!("{crease}:L")),
+            EdgeKind::Ruling(Side::Right) => json!(format!("{crease}:R")),
         });
     }
     let faces: Vec<Value> = model.faces.iter().map(|f| json!(f.vertices)).collect();

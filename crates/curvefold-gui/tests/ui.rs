@@ -8,8 +8,16 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
+/// The app on the paper's primary crease alone (fig10d without its additional creases), so
+/// that large parameter edits keep a buildable model.
 fn harness() -> Harness<'static, CurvefoldApp> {
-    let app = CurvefoldApp::new(state::default_design());
+    let mut design = state::default_design();
+    design.creases.clear();
+    harness_with(design)
+}
+
+fn harness_with(design: curvefold_engine::Design) -> Harness<'static, CurvefoldApp> {
+    let app = CurvefoldApp::new(design);
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
@@ -23,7 +31,12 @@ fn slider<'a>(h: &'a Harness<'static, CurvefoldApp>, label: &'a str) -> egui_kit
 
 #[test]
 fn default_design_builds() {
-    let h = harness();
+    let h = harness_with(state::default_design());
+    assert_eq!(
+        h.state().state.design.creases.len(),
+        2,
+        "fig10d has L1 and R1"
+    );
     let st = &h.state().state;
     assert!(st.model.is_some(), "build error: {:?}", st.build_error);
     assert_eq!(st.design.primary.control_points.len(), 7);

@@ -1,0 +1,642 @@
+//! Meshing of the strips between creases, and the far side of additional creases.
+//!
+//! A *source* is a crease polyline whose vertices each send one ruling into a *region* of
+//! the sheet (one side of the primary crease, or the far side of an additional crease). The
+//! region is bounded by the source, the sheet's edge and, possibly, the next crease outwards,
+//! where the rulings end. [`Mesh::region`] cuts the rulings, walks the region's outer
+//! boundary and makes its faces, each a polygon with the rigid placement of the strip it
+//! belongs to; the next crease's vertices are where the rulings hit it.
+
+use crate::bspline::BSpline;
+use crate::model::{EdgeKind, Face, FaceKind, VertexId, signed_area};
+use crate::rigid::Rigid;
+use crate::sheet::Rect;
+use glam::{DVec2, DVec3};
+use std::collections::{BTreeMap, HashMap};
+
+/// Merge distance for points on the sheet's boundary, mm.
+const MERGE: f64 = 1e-9;
+
+/// A crease polyline with one ruling per vertex into a region.
+#[derive(Clone, Debug)]
+pub struct Source {
+    /// Index of the crease (0 = primary, k = `design.creases[k - 1]`).
+    pub crease: u16,
+    /// Crease id (`P`, `L1`, …).
+    pub id: String,
+    /// Vertex ids of the polyline's vertices that carry rulings.
+    pub ids: Vec<VertexId>,
+    /// Their flat positions, mm.
+    pub p2: Vec<DVec2>,
+    /// Their folded positions, mm.
+    pub p3: Vec<DVec3>,
+    /// Unit flat ruling directions, into the region.
+    pub dir2: Vec<DVec2>,
+    /// Unit folded ruling directions.
+    pub dir3: Vec<DVec3>,
+    /// Placement of the strip between rulings j and j + 1.
+    pub maps: Vec<Rigid>,
+    /// Placement of the caps before the first and after the last ruling.
+    pub caps: [Rigid; 2],
+    /// The polyline's end points on the sheet's edge (vertex, flat point); equal to the
+    /// first / last vertex when the polyline itself ends on the edge.
+    pub ends: [(VertexId, DVec2); 2],
+    /// Whether the region lies on the left (+90° from the polyline's direction).
+    pub region_left: bool,
+    /// Kind of the ruling edges.
+    pub ruling_kind: EdgeKind,
+}
+
+/// Where a ruling ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RulingEnd {
+    /// Flat end point, mm.
+    pub p2: DVec2,
+    /// Length, mm.
+    pub len: f64,
+    /// Spline parameter on the next crease, when it ends there.
+    pub on_crease: Option<f64>,
+    /// Vertex id.
+    pub id: VertexId,
+}
+
+/// The next crease outwards, clipped to the sheet.
+#[derive(Clone, Debug)]
+pub struct NextCrease<'a> {
+    /// Its id.
+    pub id: &'a str,
+    /// Its curve.
+    pub curve: &'a BSpline,
+    /// The in-sheet parameter interval (both ends on the sheet's edge).
+    pub t: (f64, f64),
+}
+
+/// The mesh under construction.
+pub struct Mesh {
+    /// The sheet.
+    pub sheet: Rect,
+    /// Flat coordinates.
+    pub v2: Vec<DVec2>,
+    /// Folded coordinates (NaN until placed).
+    pub v3: Vec<DVec3>,
+    /// Faces.
+    pub faces: Vec<Face>,
+    /// Kinds of the crease and ruling edges, by unordered vertex pair.
+    pub kinds: HashMap<(VertexId, VertexId), EdgeKind>,
+    /// Crease id of the crease edges.
+    pub crease_of: HashMap<(VertexId, VertexId), String>,
+    boundary: BTreeMap<u64, VertexId>,
+    /// Largest disagreement between two faces about a shared vertex, mm (a tear).
+    pub tear: f64,
+}
+
+fn key(a: VertexId, b: VertexId) -> (VertexId, VertexId) {
+    (a.min(b), a.max(b))
+}
+
+impl Mesh {
+    /// An empty mesh on `sheet`, with its four corners.
+    pub fn new(sheet: Rect) -> Self {
+        let mut m = Self {
+            sheet,
+            v2: Vec::new(),
+            v3: Vec::new(),
+            faces: Vec::new(),
+            kinds: HashMap::new(),
+            crease_of: HashMap::new(),
+            boundary: BTreeMap::new(),
+            tear: 0.0,
+        };
+        for (_, c) in sheet.corners() {
+            m.on_boundary(c);
+        }
+        m
+    }
+
+    /// A new vertex inside the sheet.
+    pub fn inner(&mut self, p2: DVec2, p3: DVec3) -> VertexId {
+        self.v2.push(p2);
+        self.v3.push(p3);
+        (self.v2.len() - 1) as VertexId
+    }
+
+    fn u_key(&self, p: DVec2) -> u64 {
+        (self.sheet.perimeter_u(p) * 1e9).round() as u64
+    }
+
+    /// The boundary vertex at `p` (snapped onto the edge), merging points closer than 1e-9 mm.
+    pub fn on_boundary(&mut self, p: DVec2) -> VertexId {
+        let p = self.sheet.snap(p);
+        let k = self.u_key(p);
+        let per = (self.sheet.perimeter() * 1e9).round() as u64;
+        let lo = k.saturating_sub(2);
+        for (_, &id) in self.boundary.range(lo..=k + 2) {
+            if (self.v2[id as usize] - p).length() < MERGE {
+                return id;
+            }
+        }
+        for (_, &id) in self
+            .boundary
+            .range(per.saturating_sub(2)..)
+            .chain(self.boundary.range(..3))
+        {
+            if (self.v2[id as usize] - p).length() < MERGE {
+                return id;
+            }
+        }
+        let id = self.inner(p, DVec3::NAN);
+        self.boundary.insert(k, id);
+        id
+    }
+
+    /// The four sheet corners' vertices.
+    fn corner_ids(&self) -> Vec<VertexId> {
+        vec![0, 1, 2, 3]
+    }
+
+    /// Boundary vertices in perimeter order with their perimeter coordinate, mm.
+    fn boundary_list(&self) -> Vec<(f64, VertexId)> {
+        self.boundary
+            .values()
+            .map(|&id| (self.sheet.perimeter_u(self.v2[id as usize]), id))
+            .collect()
+    }
+
+    /// Adds a face: its vertices are placed by `placement` where not placed yet; where a
+    /// vertex was placed differently by another face (only where rulings cross or a far
+    /// side is not closed) the face gets its own copy and the gap is recorded as a tear.
+    pub fn face(&mut self, mut v: Vec<VertexId>, kind: FaceKind, placement: Rigid) {
+        v.dedup();
+        while v.len() > 1 && v.first() == v.last() {
+            v.pop();
+        }
+        if v.len() < 3 {
+            return;
+        }
+        let poly: Vec<DVec2> = v.iter().map(|&i| self.v2[i as usize]).collect();
+        if signed_area(&poly).abs() < 1e-9 {
+            return;
+        }
+        for id in &mut v {
+            let p2 = self.v2[*id as usize];
+            let p3 = placement.apply(p2);
+            let slot = self.v3[*id as usize];
+            if slot.is_nan() {
+                self.v3[*id as usize] = p3;
+            } else {
+                let gap = (slot - p3).length();
+                if gap > MERGE {
+                    self.tear = self.tear.max(gap);
+                    *id = self.inner(p2, p3);
+                }
+            }
+        }
+        self.faces.push(Face {
+            vertices: v,
+            kind,
+            placement,
+        });
+    }
+
+    /// Cuts the source's rulings at `next` (or the sheet's edge), makes the region's faces,
+    /// and returns where each ruling ended.
+    pub fn region(&mut self, src: &Source, next: Option<&NextCrease>) -> Vec<RulingEnd> {
+        let m = src.ids.len();
+        // Ruling ends.
+        let mut ends: Vec<RulingEnd> = Vec::with_capacity(m);
+        for j in 0..m {
+            let (p, d) = (src.p2[j], src.dir2[j]);
+            let mut len = self.sheet.ray_exit(p, d);
+            let mut on = None;
+            if let Some(nc) = next {
+                for t in nc.curve.line_hits(p, d) {
+                    if t < nc.t.0 - 1e-12 || t > nc.t.1 + 1e-12 {
+                        continue;
+                    }
+                    let q = nc.curve.point(t);
+                    let lam = (q - p).dot(d);
+                    if lam > 1e-9 && lam < len + 1e-9 {
+                        len = lam;
+                        on = Some(t);
+                    }
+                }
+            }
+            let p2 = match on {
+                Some(t) => nc_point(next, t),
+                None => p + len * d,
+            };
+            let id = match on {
+                Some(_) if self.sheet.on_boundary(p2) => self.on_boundary(p2),
+                Some(_) => self.inner(p2, src.p3[j] + len * src.dir3[j]),
+                None => self.on_boundary(p2),
+            };
+            if on.is_some() && self.v3[id as usize].is_nan() {
+                self.v3[id as usize] = src.p3[j] + len * src.dir3[j];
+            }
+            ends.push(RulingEnd {
+                p2,
+                len,
+                on_crease: on,
+                id,
+            });
+            self.kinds.insert(key(src.ids[j], id), src.ruling_kind);
+        }
+        // The next crease's end points are boundary vertices too.
+        let crease_ends = next.map(|nc| {
+            let a = nc.curve.point(nc.t.0);
+            let b = nc.curve.point(nc.t.1);
+            (self.on_boundary(a), self.on_boundary(b))
+        });
+        // The outer path, counter-clockwise around the region, from one source end to the
+        // other.
+        let (from, to) = if src.region_left {
+            (src.ends[1], src.ends[0])
+        } else {
+            (src.ends[0], src.ends[1])
+        };
+        let per = self.sheet.perimeter();
+        let u0 = self.sheet.perimeter_u(from.1);
+        let mut alen = (self.sheet.perimeter_u(to.1) - u0).rem_euclid(per);
+        if alen == 0.0 {
+            alen = per;
+        }
+        let w = |u: f64| -> f64 {
+            let x = (u - u0).rem_euclid(per);
+            if x > alen + 1e-9 {
+                if per - x < 1e-9 { 0.0 } else { x - per }
+            } else {
+                x
+            }
+        };
+        let mut outer: Vec<(f64, VertexId)> = Vec::new();
+        let crease_span = crease_ends.map(|(a, b)| {
+            let (wa, wb) = (
+                w(self.sheet.perimeter_u(self.v2[a as usize])),
+                w(self.sheet.perimeter_u(self.v2[b as usize])),
+            );
+            (wa, wb, a, b)
+        });
+        // Boundary vertices on the arc, outside the crease's span.
+        let (cut_lo, cut_hi) = match crease_span {
+            Some((wa, wb, _, _)) => (wa.min(wb), wa.max(wb)),
+            None => (f64::INFINITY, f64::NEG_INFINITY),
+        };
+        for (u, id) in self.boundary_list() {
+            let x = w(u);
+            if !(0.0..=alen + 1e-9).contains(&x) {
+                continue;
+            }
+            if x > cut_lo + 1e-9 && x < cut_hi - 1e-9 {
+                continue;
+            }
+            outer.push((x, id));
+        }
+        // Vertices along the crease between its two ends: the ruling ends on it.
+        if let (Some((wa, wb, a, b)), Some(nc)) = (crease_span, next) {
+            let forward = wa <= wb; // walk the crease from t.0 (at a) to t.1 (at b)
+            let mut on: Vec<(f64, VertexId)> = ends
+                .iter()
+                .filter_map(|e| e.on_crease.map(|t| (t, e.id)))
+                .filter(|(_, id)| *id != a && *id != b)
+                .collect();
+            on.sort_by(|x, y| x.0.total_cmp(&y.0));
+            if !forward {
+                on.reverse();
+            }
+            let (lo, hi) = (cut_lo, cut_hi);
+            let span = (hi - lo).max(1e-12);
+            let t_span = (nc.t.1 - nc.t.0).max(1e-12);
+            for (t, id) in on {
+                let f = (t - nc.t.0) / t_span;
+                let f = if forward { f } else { 1.0 - f };
+                outer.push((lo + f.clamp(1e-9, 1.0 - 1e-9) * span, id));
+            }
+        }
+        outer.sort_by(|a, b| a.0.total_cmp(&b.0));
+        outer.dedup_by(|a, b| a.1 == b.1);
+        let pos: HashMap<VertexId, usize> = outer
+            .iter()
+            .enumerate()
+            .map(|(k, &(_, id))| (id, k))
+            .collect();
+        // Between two ruling ends a face follows the outer path through the sheet's corners
+        // and the next crease's ends only: where rulings do not cross nothing else lies
+        // between them, and where they do, skipping the other rulings' ends keeps faces free
+        // of runs of collinear vertices.
+        let structural: std::collections::HashSet<VertexId> = self
+            .corner_ids()
+            .into_iter()
+            .chain(crease_ends.map(|(a, b)| [a, b]).into_iter().flatten())
+            .collect();
+        let walk = |a: VertexId, b: VertexId| -> Vec<VertexId> {
+            let (Some(&i), Some(&j)) = (pos.get(&a), pos.get(&b)) else {
+                return Vec::new();
+            };
+            let keep = |x: &&(f64, VertexId)| structural.contains(&x.1);
+            if i == j {
+                Vec::new()
+            } else if i < j {
+                outer[i + 1..j].iter().filter(keep).map(|x| x.1).collect()
+            } else {
+                outer[j + 1..i]
+                    .iter()
+                    .rev()
+                    .filter(keep)
+                    .map(|x| x.1)
+                    .collect()
+            }
+        };
+        let q: Vec<VertexId> = ends.iter().map(|e| e.id).collect();
+        let side = match src.ruling_kind {
+            EdgeKind::Ruling(s) => s,
+            _ => crate::crease::Side::Left,
+        };
+        let (es, ee) = (src.ends[0].0, src.ends[1].0);
+        for j in 0..m.saturating_sub(1) {
+            let mut v = Vec::with_capacity(6);
+            if src.region_left {
+                v.extend([src.ids[j], src.ids[j + 1], q[j + 1]]);
+                v.extend(walk(q[j + 1], q[j]));
+                v.push(q[j]);
+            } else {
+                v.extend([src.ids[j + 1], src.ids[j], q[j]]);
+                v.extend(walk(q[j], q[j + 1]));
+                v.push(q[j + 1]);
+            }
+            self.face(v, FaceKind::Strip(side, j as u32), src.maps[j]);
+        }
+        let (start, end) = if src.region_left {
+            let mut s = vec![es, src.ids[0], q[0]];
+            s.extend(walk(q[0], es));
+            let mut e = vec![src.ids[m - 1], ee];
+            e.extend(walk(ee, q[m - 1]));
+            e.push(q[m - 1]);
+            (s, e)
+        } else {
+            let mut s = vec![src.ids[0], es];
+            s.extend(walk(es, q[0]));
+            s.push(q[0]);
+            let mut e = vec![ee, src.ids[m - 1], q[m - 1]];
+            e.extend(walk(q[m - 1], ee));
+            (s, e)
+        };
+        self.face(start, FaceKind::StartCap(side), src.caps[0]);
+        self.face(end, FaceKind::EndCap(side), src.caps[1]);
+        ends
+    }
+
+    /// Registers a crease polyline's edges.
+    pub fn crease_edges(&mut self, id: &str, chain: &[VertexId]) {
+        for w in chain.windows(2) {
+            if w[0] != w[1] {
+                self.kinds.insert(key(w[0], w[1]), EdgeKind::Crease);
+                self.crease_of.insert(key(w[0], w[1]), id.to_string());
+            }
+        }
+    }
+}
+
+fn nc_point(next: Option<&NextCrease>, t: f64) -> DVec2 {
+    next.map(|nc| nc.curve.point(t)).unwrap_or(DVec2::NAN)
+}
+
+/// The parameter interval of `curve` that lies on the sheet, both ends on its edge;
+/// `Err` with the reason otherwise.
+pub fn clip_to_sheet(curve: &BSpline, sheet: &Rect) -> Result<(f64, f64), String> {
+    let mut ts = vec![0.0, 3.0];
+    let edges = [
+        (DVec2::ZERO, DVec2::X),
+        (DVec2::new(sheet.w, 0.0), DVec2::Y),
+        (DVec2::new(0.0, sheet.h), DVec2::X),
+        (DVec2::ZERO, DVec2::Y),
+    ];
+    for (p, d) in edges {
+        ts.extend(curve.line_hits(p, d));
+    }
+    ts.sort_by(f64::total_cmp);
+    ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    // Runs of consecutive inside windows; the longest is the crease.
+    let mut runs: Vec<(f64, f64)> = Vec::new();
+    for w in ts.windows(2) {
+        let mid = curve.point(0.5 * (w[0] + w[1]));
+        if sheet.contains(mid, 1e-9) && sheet.inset(mid) > 1e-9 {
+            match runs.last_mut() {
+                Some(r) if (r.1 - w[0]).abs() < 1e-12 => r.1 = w[1],
+                _ => runs.push((w[0], w[1])),
+            }
+        }
+    }
+    let best = runs
+        .into_iter()
+        .max_by(|x, y| (x.1 - x.0).total_cmp(&(y.1 - y.0)));
+    let (a, b) = best.ok_or("it does not cross the sheet")?;
+    for (t, which) in [(a, "starts"), (b, "ends")] {
+        let p = curve.point(t);
+        if !sheet.on_boundary(p) {
+            return Err(format!(
+                "it {which} inside the sheet at ({:.2}, {:.2}) mm; an additional crease must run from edge to edge",
+                p.x, p.y
+            ));
+        }
+    }
+    Ok((a, b))
+}
+
+/// Builds the far side of an additional crease from where the near rulings hit it: the
+/// crease's vertices (lifted exactly through the near faces), its fold angle from the near
+/// surface, the far rulings at the paper's angle (eqs 3.4–3.7 on the discrete curve,
+/// eqs 3.8–3.12), placed in space as the degree-4 vertex solve, and the far strips' placements.
+pub fn far_source(
+    mesh: &mut Mesh,
+    near: &Source,
+    ends: &[RulingEnd],
+    nc: &NextCrease,
+    crease: u16,
+    side: crate::crease::Side,
+    miss: &mut (f64, Option<DVec2>),
+) -> Result<Source, String> {
+    use crate::rigid::meet_cones;
+    let mut hits: Vec<(f64, usize)> = ends
+        .iter()
+        .enumerate()
+        .filter_map(|(j, e)| e.on_crease.map(|t| (t, j)))
+        .collect();
+    hits.sort_by(|a, b| a.0.total_cmp(&b.0));
+    hits.dedup_by(|a, b| ends[a.1].id == ends[b.1].id);
+    let m = hits.len();
+    if m < 2 {
+        return Err(format!(
+            "crease {}: meets {m} ruling(s); it needs at least two to be folded (move it across the rulings)",
+            nc.id
+        ));
+    }
+    let a_id = mesh.on_boundary(nc.curve.point(nc.t.0));
+    let b_id = mesh.on_boundary(nc.curve.point(nc.t.1));
+    let a2 = mesh.v2[a_id as usize];
+    let b2 = mesh.v2[b_id as usize];
+    let (a3, b3) = (mesh.v3[a_id as usize], mesh.v3[b_id as usize]);
+    if !(a3.is_finite() && b3.is_finite()) {
+        return Err(format!(
+            "crease {}: its ends could not be placed in space",
+            nc.id
+        ));
+    }
+    let ids: Vec<VertexId> = hits.iter().map(|&(_, j)| ends[j].id).collect();
+    let p2: Vec<DVec2> = ids.iter().map(|&i| mesh.v2[i as usize]).collect();
+    let p3: Vec<DVec3> = ids.iter().map(|&i| mesh.v3[i as usize]).collect();
+    let ts: Vec<f64> = hits.iter().map(|h| h.0).collect();
+    let mut chain = vec![a_id];
+    chain.extend(&ids);
+    chain.push(b_id);
+    mesh.crease_edges(nc.id, &chain);
+    // Discrete Frenet frame of the folded crease (eqs 3.8–3.12), with A and B as ends.
+    let mut x3 = vec![a3];
+    x3.extend(&p3);
+    x3.push(b3);
+    let nn = x3.len();
+    let seg: Vec<f64> = x3
+        .windows(2)
+        .map(|w| (w[1] - w[0]).length().max(1e-12))
+        .collect();
+    let t3: Vec<DVec3> = (0..nn)
+        .map(|i| {
+            let back = if i > 0 {
+                (x3[i] - x3[i - 1]) / seg[i - 1]
+            } else {
+                DVec3::ZERO
+            };
+            let fwd = if i + 1 < nn {
+                (x3[i + 1] - x3[i]) / seg[i]
+            } else {
+                DVec3::ZERO
+            };
+            (back + fwd).normalize_or(DVec3::X)
+        })
+        .collect();
+    let deriv = |v: &[DVec3], i: usize| -> DVec3 {
+        let back = if i > 0 {
+            (v[i] - v[i - 1]) / seg[i - 1]
+        } else {
+            DVec3::ZERO
+        };
+        let fwd = if i + 1 < nn {
+            (v[i + 1] - v[i]) / seg[i]
+        } else {
+            DVec3::ZERO
+        };
+        let c = if i > 0 && i + 1 < nn { 0.5 } else { 1.0 };
+        c * (back + fwd)
+    };
+    let mut n3 = Vec::with_capacity(nn);
+    let mut kk = Vec::with_capacity(nn);
+    for i in 0..nn {
+        let dt = deriv(&t3, i);
+        let k = dt.length();
+        kk.push(k);
+        n3.push(if k > 1e-12 { dt / k } else { DVec3::NAN });
+    }
+    // Where the curvature vanishes, take the normal from the near surface.
+    let near_dir: Vec<DVec3> = hits.iter().map(|&(_, j)| -near.dir3[j]).collect();
+    for i in 1..nn - 1 {
+        if !n3[i].is_finite() {
+            let u = near_dir[i - 1] - near_dir[i - 1].dot(t3[i]) * t3[i];
+            n3[i] = u.normalize_or(t3[i].any_orthonormal_vector());
+        }
+    }
+    n3[0] = n3[1];
+    n3[nn - 1] = n3[nn - 2];
+    let b3v: Vec<DVec3> = (0..nn).map(|i| t3[i].cross(n3[i])).collect();
+    let mut alpha = Vec::with_capacity(m);
+    let mut frames = Vec::with_capacity(m);
+    for (jj, nd) in near_dir.iter().enumerate() {
+        let i = jj + 1;
+        let (t, mut n, mut b, mut k) = (t3[i], n3[i], b3v[i], kk[i]);
+        let tau = -deriv(&b3v, i).dot(n);
+        let u = (*nd - nd.dot(t) * t).normalize_or(n);
+        if b.dot(u) < 0.0 {
+            n = -n;
+            b = -b;
+            k = -k;
+        }
+        alpha.push(b.dot(u).atan2(n.dot(u).abs()));
+        frames.push((t, n, b, k, tau, u));
+    }
+    let s_cum: Vec<f64> = std::iter::once(0.0)
+        .chain(seg.iter().scan(0.0, |acc, l| {
+            *acc += l;
+            Some(*acc)
+        }))
+        .collect();
+    let mut dir2 = Vec::with_capacity(m);
+    let mut dir3 = Vec::with_capacity(m);
+    let mut far_left = None;
+    for jj in 0..m {
+        let (t, n, _b, k, tau, u) = frames[jj];
+        let (lo, hi) = (jj.saturating_sub(1), (jj + 1).min(m - 1));
+        let ds = s_cum[hi + 1] - s_cum[lo + 1];
+        let dalpha = if ds > 1e-12 {
+            (alpha[hi] - alpha[lo]) / ds
+        } else {
+            0.0
+        };
+        let u_far = u - 2.0 * u.dot(n) * n;
+        let left_form = u_far.dot(n) > 0.0;
+        let num = if left_form {
+            dalpha + tau
+        } else {
+            tau - dalpha
+        };
+        let (beta, _) = crate::crease::beta_from_cot(num, k * alpha[jj].sin());
+        let hint = beta.cos() * t + beta.sin() * u_far;
+        let t2 = nc.curve.derivative(ts[jj]).normalize_or(DVec2::X);
+        let near2 = -near.dir2[hits[jj].1];
+        let left = t2.perp().dot(near2) < 0.0;
+        far_left.get_or_insert(left);
+        let nf = if left { t2.perp() } else { -t2.perp() };
+        let d2 = beta.cos() * t2 + beta.sin() * nf;
+        // Flat sector angles to the two crease edges at this vertex, placed as two cones.
+        let (prev2, next2) = (
+            if jj == 0 { a2 } else { p2[jj - 1] },
+            if jj + 1 == m { b2 } else { p2[jj + 1] },
+        );
+        let (prev3, next3) = (x3[jj], x3[jj + 2]);
+        let (ea2, eb2) = ((next2 - p2[jj]).normalize(), (prev2 - p2[jj]).normalize());
+        let (ea3, eb3) = ((next3 - p3[jj]).normalize(), (prev3 - p3[jj]).normalize());
+        let sol = meet_cones(ea3, d2.dot(ea2), eb3, d2.dot(eb2), hint);
+        if sol.miss > miss.0 {
+            *miss = (sol.miss, Some(p2[jj]));
+        }
+        dir2.push(d2);
+        dir3.push(sol.dir);
+    }
+    let region_left = far_left.unwrap_or(true);
+    let edge = |j: usize, to2: DVec2, to3: DVec3| -> (DVec2, DVec3) {
+        ((to2 - p2[j]).normalize(), (to3 - p3[j]).normalize())
+    };
+    let maps: Vec<Rigid> = (0..m - 1)
+        .map(|j| {
+            let (e2, e3) = edge(j, p2[j + 1], p3[j + 1]);
+            Rigid::from_frame(p2[j], e2, dir2[j], p3[j], e3, dir3[j])
+        })
+        .collect();
+    let (s2, s3) = edge(0, a2, a3);
+    let (f2, f3) = edge(m - 1, b2, b3);
+    let caps = [
+        Rigid::from_frame(p2[0], s2, dir2[0], p3[0], s3, dir3[0]),
+        Rigid::from_frame(p2[m - 1], f2, dir2[m - 1], p3[m - 1], f3, dir3[m - 1]),
+    ];
+    Ok(Source {
+        crease,
+        id: nc.id.to_string(),
+        ids,
+        p2,
+        p3,
+        dir2,
+        dir3,
+        maps,
+        caps,
+        ends: [(a_id, a2), (b_id, b2)],
+        region_left,
+        ruling_kind: EdgeKind::Ruling(side),
+    })
+}
