@@ -158,7 +158,10 @@ fuzz_target!(|data: &[u8]| {
     let t = inp.fold.get((-1.0, 1.0), (-1.0, 1.0));
     if std::env::var_os("CURVEFOLD_FUZZ_SHOW").is_some() {
         // `CURVEFOLD_FUZZ_SHOW=1 cargo fuzz run engine <input>` prints the decoded design.
-        eprintln!("T = {t:?}, extra T = {:?}", inp.extra_folds.map(|f| f.get((-1.0, 1.0), (-1.0, 1.0))));
+        eprintln!(
+            "T = {t:?}, extra T = {:?}",
+            inp.extra_folds.map(|f| f.get((-1.0, 1.0), (-1.0, 1.0)))
+        );
         eprintln!("{}", curvefold_formats::design_json::to_string(&d));
     }
     let valid = d.validate().is_ok();

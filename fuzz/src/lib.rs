@@ -6,8 +6,10 @@ use curvefold_engine::model::Model;
 use curvefold_engine::{DVec2, DVec3};
 
 /// Designs whose primary crease would be sampled into more crease vertices than this are
-/// skipped by the build-running targets, so that one execution stays in the milliseconds.
-pub const MAX_FUZZ_VERTICES: f64 = 5_000.0;
+/// skipped by the build-running targets, so that one execution stays in the milliseconds
+/// (the crossed area of a design whose rulings cross everywhere grows about as the cube of
+/// the vertex count: 2,000 vertices of k = 1000 on a 10 mm sheet took over 5 s).
+pub const MAX_FUZZ_VERTICES: f64 = 1_000.0;
 
 /// Panics with `what` when `v` is NaN or infinite.
 #[track_caller]
@@ -60,7 +62,11 @@ pub fn small_enough(d: &Design) -> bool {
 /// consistency (indices in range).
 pub fn check_model(m: &Model) {
     finite("model.fold", m.fold);
-    assert_eq!(m.vertices_2d.len(), m.vertices_3d.len(), "2D / 3D vertex counts");
+    assert_eq!(
+        m.vertices_2d.len(),
+        m.vertices_3d.len(),
+        "2D / 3D vertex counts"
+    );
     let nv = m.vertices_2d.len();
     for &p in &m.vertices_2d {
         v2("vertices_2d", p);
@@ -70,7 +76,10 @@ pub fn check_model(m: &Model) {
     }
     for e in &m.edges {
         finite("edges[].fold_angle", e.fold_angle);
-        assert!((e.v[0] as usize) < nv && (e.v[1] as usize) < nv, "edge index");
+        assert!(
+            (e.v[0] as usize) < nv && (e.v[1] as usize) < nv,
+            "edge index"
+        );
     }
     for f in &m.faces {
         assert!(f.vertices.len() >= 3, "face with fewer than 3 vertices");
