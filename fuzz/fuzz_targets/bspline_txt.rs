@@ -19,6 +19,12 @@ fuzz_target!(|data: &[u8]| {
             finite("x", p[0]);
             finite("y", p[1]);
         }
+        // The reader accepts any finite coordinate (1e259 too); a design's validation
+        // bounds them by 10 sheet sides, within which the curve must be finite.
+        let reach = 10.0 * curvefold_engine::design::limits::MAX_SHEET_MM;
+        if c.control_points.iter().flatten().any(|v| v.abs() > reach) {
+            continue;
+        }
         let b = BSpline::new(c.control_points.map(DVec2::from));
         for i in 0..=6 {
             let t = 3.0 * i as f64 / 6.0;
