@@ -241,10 +241,15 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         None => integrate_2d(&f, start, p.direction, &s),
     };
     let n = pts.len();
+    let last = pts.len() - 1;
     let points_2d: Vec<DVec2> = pts
         .iter()
-        .map(|q| {
-            if sheet.inset(q.pos) < ON_BOUNDARY_TOL {
+        .enumerate()
+        .map(|(i, q)| {
+            // Where the crease was clipped it ends on the edge exactly (the bisection found
+            // the crossing; the resampled integration may land a hair's breadth away).
+            let clipped = (i == 0 && s_a > 0.0) || (i == last && s_b < p.length);
+            if clipped || sheet.inset(q.pos) < ON_BOUNDARY_TOL {
                 sheet.snap(q.pos)
             } else {
                 q.pos
@@ -299,6 +304,12 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             let mut anchors: Vec<DVec2> = sheet.corners().iter().map(|c| c.1).collect();
             if i > 0 {
                 anchors.push(points_2d[i - 1] + ruling_len[si][i - 1] * rulings_2d[si][i - 1]);
+            }
+            // Crease vertices on the sheet's edge (where the crease is clipped).
+            for q in [points_2d[0], points_2d[n - 1]] {
+                if sheet.on_boundary(q) {
+                    anchors.push(q);
+                }
             }
             for a in anchors {
                 let gap = (a - end).length();
@@ -476,6 +487,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             ends: [(es, ext_start), (ee, ext_end)],
             region_left: side == Side::Left,
             ruling_kind: EdgeKind::Ruling(side),
+            far: None,
         };
         let on_side: Vec<usize> = (0..design.creases.len())
             .filter(|&k| design.creases[k].side == side)
@@ -508,6 +520,25 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             let Some((k, nc)) = next else { break };
             src = far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
                 .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
+            match &src.far {
+                Some(st) => diagnostics.push(Diagnostic {
+                    code: "far_side_closed",
+                    message: format!(
+                        "crease {}: far side closed exactly in {} Gauss–Newton step(s), vertices slid ≤ {:.2e} mm along their rulings, far rulings turned ≤ {:.3}° from eqs 3.4–3.7",
+                        src.id,
+                        st.iterations,
+                        st.max_slide,
+                        st.max_turn.to_degrees()
+                    ),
+                }),
+                None => diagnostics.push(Diagnostic {
+                    code: "far_side_open",
+                    message: format!(
+                        "crease {}: its far side could not be closed exactly; the far rulings follow eqs 3.4–3.7 and the mesh tears",
+                        src.id
+                    ),
+                }),
+            }
             level += 1;
         }
     }

@@ -173,8 +173,23 @@ pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
     if flipped.is_empty() {
         return 0.0;
     }
+    if flipped.len() > MAX_EXACT_TRIANGLES {
+        // Rulings cross nearly everywhere: the exact union would cost O(n²) edge
+        // intersections and slabs; the summed area of the flipped triangles bounds it from
+        // above (and the sheet's area does too).
+        let sum: f64 = flipped.iter().map(|t| t.signed_area().abs()).sum();
+        let (lo, hi) = flipped.iter().flat_map(|t| t.0).fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(p), hi.max(p)),
+        );
+        let bbox = (hi - lo).x * (hi - lo).y;
+        return sum.min(bbox);
+    }
     covered_at_least(&flipped, 1)
 }
+
+/// Above this many flipped triangles the crossed area is an upper bound, not exact.
+pub const MAX_EXACT_TRIANGLES: usize = 150;
 
 #[cfg(test)]
 mod tests {

@@ -45,6 +45,8 @@ pub struct Source {
     pub region_left: bool,
     /// Kind of the ruling edges.
     pub ruling_kind: EdgeKind,
+    /// For an additional crease: how its far side was closed (`None`: it could not be).
+    pub far: Option<FarStats>,
 }
 
 /// Where a ruling ended.
@@ -567,8 +569,8 @@ pub fn far_source(
             Some(*acc)
         }))
         .collect();
-    let mut dir2 = Vec::with_capacity(m);
-    let mut dir3 = Vec::with_capacity(m);
+    let mut dir2: Vec<DVec2> = Vec::with_capacity(m);
+    let mut dir3: Vec<DVec3> = Vec::with_capacity(m);
     let mut far_left = None;
     for jj in 0..m {
         let (t, n, _b, k, tau, u) = frames[jj];
@@ -609,6 +611,32 @@ pub fn far_source(
         dir2.push(d2);
         dir3.push(sol.dir);
     }
+    // Close the far side exactly: slide the crease's vertices a little along their incoming
+    // rulings and turn the far rulings a little, so that every far strip is planar.
+    let problem = FarProblem {
+        s2: hits.iter().map(|h| near.p2[h.1]).collect(),
+        d2: hits.iter().map(|h| near.dir2[h.1]).collect(),
+        s3: hits.iter().map(|h| near.p3[h.1]).collect(),
+        d3: hits.iter().map(|h| near.dir3[h.1]).collect(),
+        ends2: [a2, b2],
+        ends3: [a3, b3],
+    };
+    let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
+    let psi0: Vec<f64> = dir2.iter().map(|d| d.y.atan2(d.x)).collect();
+    let stats = problem.solve(&lam0, &psi0, &dir3);
+    let mut p2 = p2;
+    let mut p3 = p3;
+    if let Some(sol) = &stats {
+        for jj in 0..m {
+            let (c2, c3) = problem.vertex(jj, sol.lam[jj]);
+            p2[jj] = c2;
+            p3[jj] = c3;
+            mesh.v2[ids[jj] as usize] = c2;
+            mesh.v3[ids[jj] as usize] = c3;
+            dir2[jj] = DVec2::from_angle(sol.psi[jj]);
+            dir3[jj] = sol.f[jj];
+        }
+    }
     let region_left = far_left.unwrap_or(true);
     let edge = |j: usize, to2: DVec2, to3: DVec3| -> (DVec2, DVec3) {
         ((to2 - p2[j]).normalize(), (to3 - p3[j]).normalize())
@@ -638,5 +666,290 @@ pub fn far_source(
         ends: [(a_id, a2), (b_id, b2)],
         region_left,
         ruling_kind: EdgeKind::Ruling(side),
+        far: stats.map(|s| FarStats {
+            max_slide: s.max_slide,
+            max_turn: s.max_turn,
+            residual: s.residual,
+            iterations: s.iterations,
+        }),
     })
+}
+
+/// How the far side of an additional crease was closed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FarStats {
+    /// Largest slide of a crease vertex along its incoming ruling, mm.
+    pub max_slide: f64,
+    /// Largest turn of a far ruling from the paper's angle, radians.
+    pub max_turn: f64,
+    /// Largest remaining non-planarity (|(f_j × f_{j+1}) · e_j|).
+    pub residual: f64,
+    /// Gauss–Newton iterations.
+    pub iterations: usize,
+}
+
+struct FarProblem {
+    s2: Vec<DVec2>,
+    d2: Vec<DVec2>,
+    s3: Vec<DVec3>,
+    d3: Vec<DVec3>,
+    ends2: [DVec2; 2],
+    ends3: [DVec3; 2],
+}
+
+struct FarSolution {
+    lam: Vec<f64>,
+    psi: Vec<f64>,
+    f: Vec<DVec3>,
+    max_slide: f64,
+    max_turn: f64,
+    residual: f64,
+    iterations: usize,
+}
+
+/// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
+const SIGMA_SLIDE: f64 = 0.01;
+const SIGMA_TURN: f64 = 0.017_453_292_519_943_295;
+
+impl FarProblem {
+    fn vertex(&self, j: usize, lam: f64) -> (DVec2, DVec3) {
+        (self.s2[j] + lam * self.d2[j], self.s3[j] + lam * self.d3[j])
+    }
+
+    /// The far ruling at vertex `j` (the degree-4 vertex solve) given the vertices `v`.
+    fn cone(&self, v: &[(DVec2, DVec3)], j: usize, psi: f64, hint: DVec3) -> (DVec3, f64) {
+        let m = v.len();
+        let (prev2, prev3) = if j == 0 {
+            (self.ends2[0], self.ends3[0])
+        } else {
+            v[j - 1]
+        };
+        let (next2, next3) = if j + 1 == m {
+            (self.ends2[1], self.ends3[1])
+        } else {
+            v[j + 1]
+        };
+        let (c2, c3) = v[j];
+        let d = DVec2::from_angle(psi);
+        let (ea2, eb2) = ((next2 - c2).normalize(), (prev2 - c2).normalize());
+        let (ea3, eb3) = ((next3 - c3).normalize(), (prev3 - c3).normalize());
+        let sol = crate::rigid::meet_cones(ea3, d.dot(ea2), eb3, d.dot(eb2), hint);
+        (sol.dir, sol.miss)
+    }
+
+    /// Planarity of far strip j: (f_j × f_{j+1}) · e_j.
+    fn resid(v: &[(DVec2, DVec3)], f: &[DVec3], j: usize) -> f64 {
+        let e = (v[j + 1].1 - v[j].1).normalize();
+        f[j].cross(f[j + 1]).dot(e)
+    }
+
+    /// Far rulings and planarity residuals for slides `lam` and flat angles `psi`.
+    fn eval(&self, lam: &[f64], psi: &[f64], hints: &[DVec3]) -> (Vec<DVec3>, Vec<f64>, f64) {
+        let m = lam.len();
+        let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        let mut miss = 0.0_f64;
+        let f: Vec<DVec3> = (0..m)
+            .map(|j| {
+                let (d, ms) = self.cone(&v, j, psi[j], hints[j]);
+                miss = miss.max(ms);
+                d
+            })
+            .collect();
+        let g = (0..m - 1).map(|j| Self::resid(&v, &f, j)).collect();
+        (f, g, miss)
+    }
+
+    /// ∂g/∂x by central differences, x = (ψ, λ), as a band: `jac[i]` holds the columns
+    /// ψ_i, ψ_{i+1}, λ_{i−1}, λ_i, λ_{i+1}, λ_{i+2} (the only unknowns residual i depends on).
+    fn jacobian(&self, lam: &[f64], psi: &[f64], f: &[DVec3]) -> Vec<[f64; 6]> {
+        let m = lam.len();
+        let h = 1e-6;
+        let mut v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        let mut jac = vec![[0.0; 6]; m - 1];
+        let mut fl = f.to_vec();
+        // ψ_j moves f_j: residuals j − 1 (column 1) and j (column 0).
+        for j in 0..m {
+            for (sgn, slot) in [(1.0, 0), (-1.0, 1)] {
+                fl[j] = self.cone(&v, j, psi[j] + sgn * h, f[j]).0;
+                let a = if j > 0 {
+                    Self::resid(&v, &fl, j - 1)
+                } else {
+                    0.0
+                };
+                let b = if j + 1 < m {
+                    Self::resid(&v, &fl, j)
+                } else {
+                    0.0
+                };
+                if slot == 0 {
+                    if j > 0 {
+                        jac[j - 1][1] = a;
+                    }
+                    if j + 1 < m {
+                        jac[j][0] = b;
+                    }
+                } else {
+                    if j > 0 {
+                        jac[j - 1][1] = (jac[j - 1][1] - a) / (2.0 * h);
+                    }
+                    if j + 1 < m {
+                        jac[j][0] = (jac[j][0] - b) / (2.0 * h);
+                    }
+                }
+            }
+            fl[j] = f[j];
+        }
+        // λ_j moves vertex j, hence f_{j−1}, f_j, f_{j+1}: residuals j − 2 … j + 1.
+        for j in 0..m {
+            let keep = v[j];
+            let lo = j.saturating_sub(1);
+            let hi = (j + 1).min(m - 1);
+            let mut plus = [0.0; 4];
+            for (pass, sgn) in [(0, 1.0), (1, -1.0)] {
+                v[j] = self.vertex(j, lam[j] + sgn * h);
+                for i in lo..=hi {
+                    fl[i] = self.cone(&v, i, psi[i], f[i]).0;
+                }
+                for (slot, r) in (j as isize - 2..=j as isize + 1).enumerate() {
+                    if r < 0 || r as usize >= m - 1 {
+                        continue;
+                    }
+                    let g = Self::resid(&v, &fl, r as usize);
+                    if pass == 0 {
+                        plus[slot] = g;
+                    } else {
+                        // Column of λ_j in row r: λ_{r−1} → 2, λ_r → 3, λ_{r+1} → 4, λ_{r+2} → 5.
+                        let col = (j as isize - r + 3) as usize;
+                        jac[r as usize][col] = (plus[slot] - g) / (2.0 * h);
+                    }
+                }
+            }
+            v[j] = keep;
+            fl[lo..=hi].copy_from_slice(&f[lo..=hi]);
+        }
+        jac
+    }
+
+    /// Projects the paper's far side onto the planar ones: Gauss–Newton steps of least
+    /// weighted norm, `Δ = W⁻¹Jᵀ (J W⁻¹ Jᵀ)⁻¹ (−g)`, with slides of 0.01 mm weighed like
+    /// turns of 1°. `None` when it does not converge.
+    fn solve(&self, lam0: &[f64], psi0: &[f64], hints0: &[DVec3]) -> Option<FarSolution> {
+        let m = lam0.len();
+        if m < 2 {
+            return None;
+        }
+        let (mut lam, mut psi) = (lam0.to_vec(), psi0.to_vec());
+        let (mut f, mut g, _) = self.eval(&lam, &psi, hints0);
+        let norm = |g: &[f64]| g.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
+        let mut iterations = 0;
+        let mut best = f64::INFINITY;
+        while iterations < 12 {
+            let r = norm(&g);
+            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-12) {
+                break;
+            }
+            best = best.min(r);
+            iterations += 1;
+            let jac = self.jacobian(&lam, &psi, &f);
+            // Column index of band entry c in row i.
+            let col = |i: usize, c: usize| -> Option<(bool, usize)> {
+                match c {
+                    0 => Some((true, i)),
+                    1 => Some((true, i + 1)),
+                    _ => {
+                        let j = i as isize + c as isize - 3;
+                        (j >= 0 && (j as usize) < m).then_some((false, j as usize))
+                    }
+                }
+            };
+            // A = J W⁻¹ Jᵀ, banded (|i − k| ≤ 3).
+            let nr = m - 1;
+            let mut a = vec![vec![0.0; nr]; nr];
+            for i in 0..nr {
+                for k in i.saturating_sub(3)..(i + 4).min(nr) {
+                    let mut sum = 0.0;
+                    for ci in 0..6 {
+                        let Some((pi, ji)) = col(i, ci) else { continue };
+                        for ck in 0..6 {
+                            let Some((pk, jk)) = col(k, ck) else { continue };
+                            if pi == pk && ji == jk {
+                                sum += jac[i][ci] * jac[k][ck] * if pi { wp } else { wl };
+                            }
+                        }
+                    }
+                    a[i][k] = sum;
+                }
+            }
+            let rhs: Vec<f64> = g.iter().map(|v| -v).collect();
+            let mu = solve_dense(a, rhs)?;
+            for (i, (row, mu_i)) in jac.iter().zip(&mu).enumerate() {
+                for (c, jv) in row.iter().enumerate() {
+                    if let Some((is_psi, j)) = col(i, c) {
+                        if is_psi {
+                            psi[j] += wp * jv * mu_i;
+                        } else {
+                            lam[j] += wl * jv * mu_i;
+                        }
+                    }
+                }
+            }
+            let (f2, g2, _) = self.eval(&lam, &psi, &f);
+            f = f2;
+            g = g2;
+        }
+        let residual = norm(&g);
+        let (_, _, miss) = self.eval(&lam, &psi, &f);
+        if residual > 1e-11 || miss > 0.0 || !lam.iter().chain(&psi).all(|v| v.is_finite()) {
+            return None;
+        }
+        let max_slide = lam
+            .iter()
+            .zip(lam0)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let max_turn = psi
+            .iter()
+            .zip(psi0)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        Some(FarSolution {
+            lam,
+            psi,
+            f,
+            max_slide,
+            max_turn,
+            residual,
+            iterations,
+        })
+    }
+}
+
+/// Solves a small dense system by Gaussian elimination with partial pivoting.
+fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for c in 0..n {
+        let piv = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[piv][c].abs() < 1e-300 {
+            return None;
+        }
+        a.swap(c, piv);
+        b.swap(c, piv);
+        let pivot_row = a[c].clone();
+        for r in c + 1..n {
+            let fct = a[r][c] / pivot_row[c];
+            if fct != 0.0 {
+                for (x, p) in a[r][c..].iter_mut().zip(&pivot_row[c..]) {
+                    *x -= fct * p;
+                }
+                b[r] -= fct * b[c];
+            }
+        }
+    }
+    let mut x = vec![0.0; n];
+    for c in (0..n).rev() {
+        let s: f64 = (c + 1..n).map(|k| a[c][k] * x[k]).sum();
+        x[c] = (b[c] - s) / a[c][c];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }

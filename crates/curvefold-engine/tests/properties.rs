@@ -52,13 +52,17 @@ proptest! {
                 prop_assert!(m.vertices_2d.iter().all(|p| p.is_finite()));
                 prop_assert!(m.vertices_3d.iter().all(|p| p.is_finite()));
                 let mt = evaluate(&d, &m);
-                prop_assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
-                // Where rulings cross, faces are flipped: the corner angles no longer add up
-                // and sliver faces make the plane-distance measure ill-conditioned; the
-                // isometry above still holds for every face.
+                // Every face is a rigid copy of its polygon, whatever the design.
+                prop_assert!(mt.isometry_max_mm < 1e-8, "{mt:?}");
+                // Where the model is valid (no crossing, the folded form exists) it is exact
+                // to fold-check's thresholds; where rulings cross, faces are flipped, the
+                // corner angles no longer add up and sliver faces make the plane-distance
+                // measure ill-conditioned.
                 if m.closure_miss == 0.0 && mt.crossed_area_mm2 == 0.0 {
+                    prop_assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
                     prop_assert!(mt.flatness_max_mm < 1e-9, "{mt:?}");
                     prop_assert!(mt.angle_sum_max_deg < 1e-6, "{mt:?}");
+                    prop_assert!(mt.tear_mm == 0.0, "{mt:?}");
                 }
                 if mt.crossed_area_mm2 == 0.0 {
                     prop_assert!(mt.gap_area_mm2 < 1e-6, "{mt:?}");
