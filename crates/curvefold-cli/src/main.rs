@@ -83,6 +83,26 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// OPTIMIZE an additional crease: move its control points to lower a cost.
+    Optimize {
+        /// Design file.
+        design: PathBuf,
+        /// Crease id (L1, R1, …).
+        #[arg(long)]
+        crease: String,
+        /// Cost to lower.
+        #[arg(long, value_enum, default_value = "area")]
+        cost: CostArg,
+        /// search: the paper's search to convergence; best: pattern search on all coordinates.
+        #[arg(long, value_enum, default_value = "search")]
+        method: MethodArg,
+        /// Most model evaluations.
+        #[arg(long, default_value_t = 4000)]
+        max_evals: usize,
+        /// Output design.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Time a full recompute of the model (median of many runs).
     Bench {
         /// Design file.
@@ -94,6 +114,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum CostArg {
+    Torsion,
+    Angle,
+    Area,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum MethodArg {
+    Search,
+    Best,
 }
 
 fn parse_dash(s: &str) -> Result<(f64, f64), String> {
@@ -232,8 +265,21 @@ fn run(cli: Cli) -> Result<()> {
             let d = read_design(&design)?;
             let model = build_model(&design, &d, t)?;
             let m = evaluate(&d, &model);
+            let per_crease: Vec<serde_json::Value> = (0..d.creases.len())
+                .filter_map(|k| {
+                    curvefold_engine::adjust::costs(&model, k).map(|c| {
+                        serde_json::json!({
+                            "id": d.creases[k].id,
+                            "cost_torsion": c.torsion,
+                            "cost_angle_deg": c.angle.to_degrees(),
+                            "crossed_area_mm2": c.area,
+                        })
+                    })
+                })
+                .collect();
             if json {
                 let mut v = serde_json::to_value(&m)?;
+                v["creases"] = serde_json::Value::Array(per_crease.clone());
                 v["diagnostics"] = model
                     .diagnostics
                     .iter()
@@ -242,6 +288,15 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 print_metrics(&m);
+                for c in &per_crease {
+                    println!(
+                        "crease {}: cost torsion {:.6} 1/mm, angle {:.4}°, crossed area {:.4} mm²",
+                        c["id"].as_str().unwrap_or("?"),
+                        c["cost_torsion"].as_f64().unwrap_or(f64::NAN),
+                        c["cost_angle_deg"].as_f64().unwrap_or(f64::NAN),
+                        c["crossed_area_mm2"].as_f64().unwrap_or(f64::NAN)
+                    );
+                }
                 for d in &model.diagnostics {
                     println!("note: {}", d.message);
                 }
@@ -321,6 +376,59 @@ fn run(cli: Cli) -> Result<()> {
                     out.display()
                 );
             }
+        }
+        Command::Optimize {
+            design,
+            crease,
+            cost,
+            method,
+            max_evals,
+            output,
+        } => {
+            use curvefold_engine::adjust::{CostKind, Method, optimize};
+            let d = read_design(&design)?;
+            build_model(&design, &d, 0.0)?;
+            let k = d
+                .creases
+                .iter()
+                .position(|c| c.id == crease)
+                .ok_or_else(|| {
+                    BadInput(format!(
+                        "--crease {crease}: the design has no such additional crease (it has: {})",
+                        d.creases
+                            .iter()
+                            .map(|c| c.id.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ))
+                })?;
+            let kind = match cost {
+                CostArg::Torsion => CostKind::Torsion,
+                CostArg::Angle => CostKind::Angle,
+                CostArg::Area => CostKind::Area,
+            };
+            let m = match method {
+                MethodArg::Search => Method::Search,
+                MethodArg::Best => Method::Best,
+            };
+            let (out, report) = optimize(&d, k, kind, m, max_evals);
+            let show = |c: &Option<curvefold_engine::adjust::Costs>| match c {
+                Some(c) => format!(
+                    "torsion {:.6} 1/mm, angle {:.4}°, area {:.4} mm²",
+                    c.torsion,
+                    c.angle.to_degrees(),
+                    c.area
+                ),
+                None => "no model".into(),
+            };
+            println!("before: {}", show(&report.before));
+            println!("after:  {}", show(&report.after));
+            println!(
+                "{} evaluations, {} accepted moves, {:.1} ms",
+                report.evaluations, report.moves, report.millis
+            );
+            write(&output, design_json::to_string(&out).as_bytes())?;
+            eprintln!("wrote {}", output.display());
         }
         Command::Bench { design, runs, json } => {
             let d = read_design(&design)?;

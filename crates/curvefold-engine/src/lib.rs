@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+pub mod adjust;
 pub mod bspline;
 pub mod crease;
 pub mod design;

@@ -94,6 +94,37 @@ pub struct Face {
     pub kind: FaceKind,
     /// The isometry that folds it.
     pub placement: Rigid,
+    /// The crease whose rulings bound it (an index into [`Model::crease_ids`]).
+    pub crease: u16,
+}
+
+/// Per-vertex data of an additional crease, as built (paper §3.2.2, §3.3).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AdditionalCreaseData {
+    /// Its id.
+    pub id: String,
+    /// Index into [`Model::crease_ids`].
+    pub index: u16,
+    /// Crease vertices (where the incoming rulings meet it), flat, mm.
+    pub points_2d: Vec<DVec2>,
+    /// The same, folded, mm.
+    pub points_3d: Vec<DVec3>,
+    /// Vertex ids.
+    pub vertex_ids: Vec<VertexId>,
+    /// Discrete torsion of the folded crease (eqs 3.8–3.12), 1/mm.
+    pub tau: Vec<f64>,
+    /// Torsion of the crease the incoming rulings come from, at the ruling that meets
+    /// each vertex, 1/mm (the first term of eq. 3.13).
+    pub tau_near: Vec<f64>,
+    /// Fold angle α at each vertex, radians.
+    pub alpha: Vec<f64>,
+    /// Angle between the crease tangent and the incoming ruling, radians (β on the near
+    /// side).
+    pub beta_near: Vec<f64>,
+    /// Angle between the crease tangent and the far ruling, radians.
+    pub beta_far: Vec<f64>,
+    /// Arc length along the flat crease, mm.
+    pub s: Vec<f64>,
 }
 
 /// Per-vertex data of the primary crease, as built.
@@ -169,6 +200,8 @@ pub struct Model {
     pub crease_ids: Vec<String>,
     /// Largest disagreement between faces about a shared vertex, mm (0 for an intact mesh).
     pub tear_mm: f64,
+    /// The additional creases, as built, in design order.
+    pub creases: Vec<AdditionalCreaseData>,
 }
 
 /// Why a model could not be built.
@@ -472,6 +505,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
     let mut miss = (closure_miss, miss_at);
     let mut ruling_len = [Vec::new(), Vec::new()];
+    let mut crease_data: Vec<AdditionalCreaseData> = Vec::new();
     for side in Side::BOTH {
         let si = side_index(side);
         let mut src = Source {
@@ -488,6 +522,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             region_left: side == Side::Left,
             ruling_kind: EdgeKind::Ruling(side),
             far: None,
+            tau: samples.iter().map(|q| q.tau).collect(),
         };
         let on_side: Vec<usize> = (0..design.creases.len())
             .filter(|&k| design.creases[k].side == side)
@@ -518,8 +553,11 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
                 ruling_len[si] = ends.iter().map(|e| e.len).collect();
             }
             let Some((k, nc)) = next else { break };
-            src = far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
-                .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
+            let (next_src, data) =
+                far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
+                    .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
+            src = next_src;
+            crease_data.push(data);
             match &src.far {
                 Some(st) => diagnostics.push(Diagnostic {
                     code: "far_side_closed",
@@ -652,6 +690,11 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         closure_miss,
         closure_miss_at: miss_at,
         tear_mm: mesh.tear,
+        creases: {
+            let mut c = crease_data;
+            c.sort_by_key(|c| c.index);
+            c
+        },
     })
 }
 

@@ -47,6 +47,8 @@ pub struct Source {
     pub ruling_kind: EdgeKind,
     /// For an additional crease: how its far side was closed (`None`: it could not be).
     pub far: Option<FarStats>,
+    /// Torsion of the crease at each vertex, 1/mm.
+    pub tau: Vec<f64>,
 }
 
 /// Where a ruling ended.
@@ -90,6 +92,8 @@ pub struct Mesh {
     boundary: BTreeMap<u64, VertexId>,
     /// Largest disagreement between two faces about a shared vertex, mm (a tear).
     pub tear: f64,
+    /// The crease whose region is being meshed.
+    current_crease: u16,
 }
 
 fn key(a: VertexId, b: VertexId) -> (VertexId, VertexId) {
@@ -108,6 +112,7 @@ impl Mesh {
             crease_of: HashMap::new(),
             boundary: BTreeMap::new(),
             tear: 0.0,
+            current_crease: 0,
         };
         for (_, c) in sheet.corners() {
             m.on_boundary(c);
@@ -197,12 +202,14 @@ impl Mesh {
             vertices: v,
             kind,
             placement,
+            crease: self.current_crease,
         });
     }
 
     /// Cuts the source's rulings at `next` (or the sheet's edge), makes the region's faces,
     /// and returns where each ruling ended.
     pub fn region(&mut self, src: &Source, next: Option<&NextCrease>) -> Vec<RulingEnd> {
+        self.current_crease = src.crease;
         let m = src.ids.len();
         // Ruling ends.
         let mut ends: Vec<RulingEnd> = Vec::with_capacity(m);
@@ -456,7 +463,7 @@ pub fn far_source(
     crease: u16,
     side: crate::crease::Side,
     miss: &mut (f64, Option<DVec2>),
-) -> Result<Source, String> {
+) -> Result<(Source, crate::model::AdditionalCreaseData), String> {
     use crate::rigid::meet_cones;
     let mut hits: Vec<(f64, usize)> = ends
         .iter()
@@ -569,11 +576,14 @@ pub fn far_source(
             Some(*acc)
         }))
         .collect();
+    let mut taus = Vec::with_capacity(m);
+    let mut t2s = Vec::with_capacity(m);
     let mut dir2: Vec<DVec2> = Vec::with_capacity(m);
     let mut dir3: Vec<DVec3> = Vec::with_capacity(m);
     let mut far_left = None;
     for jj in 0..m {
         let (t, n, _b, k, tau, u) = frames[jj];
+        taus.push(tau);
         let (lo, hi) = (jj.saturating_sub(1), (jj + 1).min(m - 1));
         let ds = s_cum[hi + 1] - s_cum[lo + 1];
         let dalpha = if ds > 1e-12 {
@@ -591,6 +601,7 @@ pub fn far_source(
         let (beta, _) = crate::crease::beta_from_cot(num, k * alpha[jj].sin());
         let hint = beta.cos() * t + beta.sin() * u_far;
         let t2 = nc.curve.derivative(ts[jj]).normalize_or(DVec2::X);
+        t2s.push(t2);
         let near2 = -near.dir2[hits[jj].1];
         let left = t2.perp().dot(near2) < 0.0;
         far_left.get_or_insert(left);
@@ -653,7 +664,27 @@ pub fn far_source(
         Rigid::from_frame(p2[0], s2, dir2[0], p3[0], s3, dir3[0]),
         Rigid::from_frame(p2[m - 1], f2, dir2[m - 1], p3[m - 1], f3, dir3[m - 1]),
     ];
-    Ok(Source {
+    let mut s_flat = vec![0.0; m];
+    for j in 1..m {
+        s_flat[j] = s_flat[j - 1] + (p2[j] - p2[j - 1]).length();
+    }
+    let data = crate::model::AdditionalCreaseData {
+        id: nc.id.to_string(),
+        index: crease,
+        points_2d: p2.clone(),
+        points_3d: p3.clone(),
+        vertex_ids: ids.clone(),
+        tau: taus.clone(),
+        tau_near: hits.iter().map(|h| near.tau[h.1]).collect(),
+        alpha: alpha.clone(),
+        beta_near: (0..m)
+            .map(|j| t2s[j].angle_to(-near.dir2[hits[j].1]).abs())
+            .collect(),
+        beta_far: (0..m).map(|j| t2s[j].angle_to(dir2[j]).abs()).collect(),
+        s: s_flat,
+    };
+    let source = Source {
+        tau: taus,
         crease,
         id: nc.id.to_string(),
         ids,
@@ -672,7 +703,8 @@ pub fn far_source(
             residual: s.residual,
             iterations: s.iterations,
         }),
-    })
+    };
+    Ok((source, data))
 }
 
 /// How the far side of an additional crease was closed.
