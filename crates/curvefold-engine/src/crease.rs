@@ -340,10 +340,23 @@ pub const STEP_3D: f64 = 0.25;
 /// position by 3-point Gauss–Legendre quadrature of (cos θ, sin θ): the error is below
 /// 1e-10 mm over a 200 mm crease of radius 60 mm.
 pub fn integrate_2d(f: &CreaseFunctions, start: DVec2, theta0: f64, at: &[f64]) -> Vec<Point2> {
+    integrate_2d_from(
+        f,
+        Point2 {
+            s: 0.0,
+            pos: start,
+            theta: theta0,
+        },
+        at,
+    )
+}
+
+/// [`integrate_2d`] from a known point of the crease (arc lengths in `at` at or after it).
+pub fn integrate_2d_from(f: &CreaseFunctions, from: Point2, at: &[f64]) -> Vec<Point2> {
     const G: f64 = 0.387_298_334_620_741_7; // sqrt(3/5) / 2
     let mut out = Vec::with_capacity(at.len());
-    let (mut s, mut th, mut p) = (0.0, theta0, start);
-    let mut k0 = f.k2d(0.0);
+    let (mut s, mut th, mut p) = (from.s, from.theta, from.pos);
+    let mut k0 = f.k2d(s);
     for &target in at {
         while s < target {
             let h = (target - s).min(STEP_2D);
@@ -403,7 +416,8 @@ impl Frame3 {
     }
 }
 
-/// Integrates the Frenet–Serret equations (eq. 3.2) with RK4 (steps ≤ [`STEP_3D`],
+/// Integrates the Frenet–Serret equations (eq. 3.2) with RK4 (steps ≤ [`STEP_3D`], or
+/// 1/40 000 of the crease's length when that is longer,
 /// re-orthonormalised every step) from `frame0` at s = 0, with k and τ of the folding
 /// position `fold`, and returns the frames at the increasing arc lengths `at`.
 pub fn integrate_frenet(f: &CreaseFunctions, fold: f64, frame0: Frame3, at: &[f64]) -> Vec<Frame3> {
@@ -423,9 +437,11 @@ pub fn integrate_frenet(f: &CreaseFunctions, fold: f64, frame0: Frame3, at: &[f6
     let mut out = Vec::with_capacity(at.len());
     let mut s = 0.0;
     let mut y: State = [frame0.x, frame0.t, frame0.n, frame0.b];
+    // At most ~40 000 steps, however long the crease (a reference, not the model).
+    let step = STEP_3D.max(f.length() / 40_000.0);
     for &target in at {
         while s < target {
-            let h = (target - s).min(STEP_3D);
+            let h = (target - s).min(step);
             let k1 = deriv(s, &y);
             let k2 = deriv(s + 0.5 * h, &add(&y, &k1, 0.5 * h));
             let k3 = deriv(s + 0.5 * h, &add(&y, &k2, 0.5 * h));

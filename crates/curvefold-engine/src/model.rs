@@ -798,11 +798,11 @@ fn in_sheet_interval(
                 .into(),
         ));
     }
-    let crossing = |lo: f64, hi: f64, lo_inside: bool| -> f64 {
-        let (mut a, mut b) = (lo, hi);
+    let crossing = |from: Point2, hi: f64, lo_inside: bool| -> f64 {
+        let (mut a, mut b) = (from.s, hi);
         for _ in 0..60 {
             let m = 0.5 * (a + b);
-            let q = integrate_2d(f, start, theta0, &[m])[0];
+            let q = crate::crease::integrate_2d_from(f, from, &[m])[0];
             if sheet.contains(q.pos, 0.0) == lo_inside {
                 a = m;
             } else {
@@ -814,12 +814,12 @@ fn in_sheet_interval(
     let s_a = if ja == 0 {
         0.0
     } else {
-        crossing(s[ja - 1], s[ja], false)
+        crossing(pts[ja - 1], s[ja], false)
     };
     let s_b = if jb == inside.len() {
         l
     } else {
-        crossing(s[jb - 1], s[jb], true)
+        crossing(pts[jb - 1], s[jb], true)
     };
     Ok((s_a, s_b, None))
 }
