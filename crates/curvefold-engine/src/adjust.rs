@@ -67,10 +67,23 @@ pub fn costs(model: &Model, k: usize) -> Option<Costs> {
     })
 }
 
-/// The chosen cost of `design.creases[k]` (infinite where the model cannot be built).
+/// Added to a cost while the crease's far side cannot be closed exactly, so that
+/// RESTRICT and OPTIMIZE never trade exactness for a lower cost.
+pub const OPEN_PENALTY: f64 = 1e4;
+
+/// The chosen cost of `design.creases[k]` (infinite where the model cannot be built;
+/// [`OPEN_PENALTY`] more where its far side is not closed).
 pub fn cost(design: &Design, k: usize, kind: CostKind) -> f64 {
     match build(design, 0.0) {
-        Ok(m) => costs(&m, k).map_or(f64::INFINITY, |c| c.get(kind)),
+        Ok(m) => {
+            let open = m
+                .creases
+                .iter()
+                .any(|c| c.index as usize == k + 1 && !c.closed);
+            costs(&m, k).map_or(f64::INFINITY, |c| {
+                c.get(kind) + if open { OPEN_PENALTY } else { 0.0 }
+            })
+        }
         Err(_) => f64::INFINITY,
     }
 }

@@ -125,6 +125,8 @@ pub struct AdditionalCreaseData {
     pub beta_far: Vec<f64>,
     /// Arc length along the flat crease, mm.
     pub s: Vec<f64>,
+    /// Whether its far side was closed exactly (planar far strips, no tear).
+    pub closed: bool,
 }
 
 /// Per-vertex data of the primary crease, as built.

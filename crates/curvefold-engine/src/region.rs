@@ -682,6 +682,7 @@ pub fn far_source(
             .collect(),
         beta_far: (0..m).map(|j| t2s[j].angle_to(dir2[j]).abs()).collect(),
         s: s_flat,
+        closed: stats.is_some(),
     };
     let source = Source {
         tau: taus,

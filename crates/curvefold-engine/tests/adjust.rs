@@ -1,0 +1,87 @@
+//! RESTRICT and OPTIMIZE on the paper's Fig. 10 (d) with its two additional creases.
+
+use curvefold_engine::adjust::{CostKind, Method, cost, costs, optimize, restrict_move};
+use curvefold_engine::metrics::evaluate;
+use curvefold_engine::{Design, build};
+
+fn fig10d() -> Design {
+    let text = include_str!("../../../examples/fig10d.json");
+    serde_json::from_str(text).unwrap()
+}
+
+/// fig10d with R1's control point 3 moved −20 mm in x (the original cycles at crossing
+/// cost 0.154 from here).
+fn perturbed() -> Design {
+    let mut d = fig10d();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    d.creases[r1].control_points[3][0] -= 20.0;
+    d
+}
+
+#[test]
+fn costs_are_reported_along_each_crease() {
+    let d = fig10d();
+    let m = build(&d, 0.0).unwrap();
+    for k in 0..d.creases.len() {
+        let c = costs(&m, k).unwrap();
+        assert!(c.along.len() > 10);
+        let mean_dtau = c.along.iter().map(|a| a[1]).sum::<f64>() / c.along.len() as f64;
+        assert!((mean_dtau - c.torsion).abs() < 1e-15);
+        assert!(c.torsion.is_finite() && c.angle.is_finite() && c.area >= 0.0);
+        // Arc length increases along the crease.
+        assert!(c.along.windows(2).all(|w| w[1][0] > w[0][0]));
+    }
+}
+
+#[test]
+fn restrict_refuses_a_move_that_raises_the_cost() {
+    let d = fig10d();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let p = d.creases[r1].control_points[3];
+    let to = [p[0] - 20.0, p[1]];
+    let mut moved = d.clone();
+    moved.creases[r1].control_points[3] = to;
+    let (before, after) = (
+        cost(&d, r1, CostKind::Torsion),
+        cost(&moved, r1, CostKind::Torsion),
+    );
+    assert!(
+        after > before,
+        "test premise: the move raises the torsion cost ({before} → {after})"
+    );
+    let (out, ok) = restrict_move(&d, r1, 3, to, CostKind::Torsion).unwrap();
+    assert!(!ok);
+    assert_eq!(out, d);
+    // The reverse move lowers it and is applied.
+    let back = d.creases[r1].control_points[3];
+    let (out, ok) = restrict_move(&moved, r1, 3, back, CostKind::Torsion).unwrap();
+    assert!(ok);
+    assert_eq!(out, d);
+}
+
+#[test]
+fn optimize_removes_the_crossings_of_the_perturbed_design() {
+    let d = perturbed();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    for method in [Method::Search, Method::Best] {
+        let (out, report) = optimize(&d, r1, CostKind::Area, method, 3000);
+        let before = report.before.as_ref().unwrap().area;
+        let after = report.after.as_ref().unwrap().area;
+        assert!(before > 1000.0, "{method:?}: premise {before}");
+        assert_eq!(
+            after, 0.0,
+            "{method:?}: {before} → {after} in {} evaluations",
+            report.evaluations
+        );
+        // The result is an intact, exact model.
+        let m = build(&out, 0.0).unwrap();
+        let mt = evaluate(&out, &m);
+        assert_eq!(mt.crossed_area_mm2, 0.0);
+        assert_eq!(mt.tear_mm, 0.0);
+        assert!(
+            mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9,
+            "{mt:?}"
+        );
+        assert!(m.creases.iter().all(|c| c.closed));
+    }
+}
