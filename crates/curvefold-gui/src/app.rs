@@ -19,6 +19,24 @@ pub const CONTROL_POINT_INDEX: &str = "CONTROL POINT INDEX";
 pub const PARAMETER_VALUE: &str = "PARAMETER VALUE";
 /// Label of the folding-motion slider.
 pub const FOLDING_MOTION: &str = "FOLDING MOTION";
+/// Label of the FOLD mode toggle.
+pub const FOLD: &str = "FOLD";
+/// Label of the RESTRICT toggle.
+pub const RESTRICT: &str = "RESTRICT";
+/// Label of the crease combo box.
+pub const CREASE_INDEX: &str = "CREASE INDEX";
+/// Label of the cost combo box.
+pub const COST_FUNCTION: &str = "COST FUNCTION";
+/// Label of the OPTIMIZE button.
+pub const OPTIMIZE: &str = "OPTIMIZE";
+/// Label of the button that stops OPTIMIZE.
+pub const STOP: &str = "STOP";
+/// Label of the button that enters FOLD mode.
+pub const ADD: &str = "ADD";
+/// Label of the button that removes the selected crease.
+pub const REMOVE: &str = "REMOVE";
+/// Label of the button that resets the selected crease.
+pub const RESET: &str = "RESET";
 /// Height of the graphs panel, points.
 pub const GRAPHS_HEIGHT: f32 = 240.0;
 /// Seconds between autosaves while the design is dirty.
@@ -152,6 +170,9 @@ impl CurvefoldApp {
         let editing = ctx.input(|i| i.pointer.any_down()) || ctx.dragged_id().is_some();
         if !editing {
             self.state.commit();
+        }
+        if self.state.poll_jobs(editing) {
+            ctx.request_repaint_after(Duration::from_millis(30));
         }
         self.update_title(&ctx);
         self.autosave_tick(&ctx);
@@ -565,6 +586,10 @@ impl CurvefoldApp {
             }
         });
         ui.add(egui::Slider::new(&mut st.fold_t, -1.0..=1.0).text(FOLDING_MOTION));
+        foldable_range_bar(ui, st);
+
+        ui.separator();
+        crease_controls(ui, st);
 
         ui.separator();
         egui::CollapsingHeader::new("Sheet, start and sampling")
@@ -832,6 +857,212 @@ impl CurvefoldApp {
             self.allow_close = true;
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
+    }
+}
+
+/// The foldable range under the FOLDING MOTION slider: the valid interval of T in green
+/// on a bar as wide as the slider's rail, the current T, and its bounds as text.
+fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
+    let w = ui.spacing().slider_width;
+    let h = ui.spacing().interact_size.y;
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(w, 8.0), egui::Sense::hover());
+    // Same inset as the slider's handle travel.
+    let inset = h / 2.5;
+    let x = |t: f64| {
+        let u = ((t.clamp(-1.0, 1.0) + 1.0) / 2.0) as f32;
+        rect.left() + inset + u * (rect.width() - 2.0 * inset)
+    };
+    let p = ui.painter();
+    p.rect_filled(rect, 2.0, Color32::from_rgb(120, 50, 50));
+    let current = st.crease_ui.range_for(&st.design);
+    if let Some(r) = current.or(st.crease_ui.last_range()) {
+        let col = if current.is_some() {
+            Color32::from_rgb(60, 190, 90)
+        } else {
+            Color32::from_rgb(90, 120, 95)
+        };
+        let band = egui::Rect::from_x_y_ranges(x(r.fold_min)..=x(r.fold_max), rect.y_range());
+        p.rect_filled(band, 2.0, col);
+    }
+    p.line_segment(
+        [
+            egui::pos2(x(st.fold_t), rect.top() - 2.0),
+            egui::pos2(x(st.fold_t), rect.bottom() + 2.0),
+        ],
+        egui::Stroke::new(2.0, Color32::WHITE),
+    );
+    let text = match current {
+        Some(r) if r.fold_min == r.fold_max => format!(
+            "foldable T: none, the design is not valid at T = 0 ({})",
+            r.limited_max.reason
+        ),
+        Some(r) => format!("foldable T = {:.3} .. {:.3}", r.fold_min, r.fold_max),
+        None if st.crease_ui.range_running() => "foldable T: computing…".to_string(),
+        None => "foldable T: not computed".to_string(),
+    };
+    let label = ui.label(RichText::new(text).small());
+    if let Some(r) = current {
+        label.on_hover_text(format!(
+            "below {:.3}: {} ({}); above {:.3}: {} ({})",
+            r.fold_min,
+            r.limited_min.reason,
+            r.limited_min.crease,
+            r.fold_max,
+            r.limited_max.reason,
+            r.limited_max.crease
+        ));
+    }
+}
+
+/// The "Additional creases" section of the control panel.
+fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
+    use crate::creases::{cost_label, cost_ui, method_label};
+    use curvefold_engine::adjust::{CostKind, Method};
+    ui.heading("Additional creases");
+    let running = st.crease_ui.optimizing();
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut st.crease_ui.fold_mode, FOLD)
+            .on_hover_text("Drag on the crease pattern to draw a new crease");
+        ui.checkbox(&mut st.crease_ui.restrict, RESTRICT)
+            .on_hover_text("Refuse control-point moves that raise the selected cost");
+    });
+    let n = st.design.creases.len();
+    let sel = st.crease_ui.selected;
+    let name = |k: usize| {
+        st.design
+            .creases
+            .get(k)
+            .map_or("none".to_string(), |c| format!("{k}: {}", c.id))
+    };
+    let mut new_sel = sel;
+    ui.add_enabled_ui(n > 0, |ui| {
+        egui::ComboBox::from_label(CREASE_INDEX)
+            .selected_text(name(sel))
+            .show_ui(ui, |ui| {
+                for k in 0..n {
+                    ui.selectable_value(&mut new_sel, k, name(k));
+                }
+            });
+    });
+    st.crease_ui.selected = new_sel.min(n.saturating_sub(1));
+    let mut kind = st.crease_ui.cost_kind;
+    egui::ComboBox::from_label(COST_FUNCTION)
+        .selected_text(cost_label(kind))
+        .show_ui(ui, |ui| {
+            for k in [CostKind::Torsion, CostKind::Angle, CostKind::Area] {
+                ui.selectable_value(&mut kind, k, cost_label(k));
+            }
+        });
+    st.crease_ui.cost_kind = kind;
+
+    let k = st.crease_ui.selected;
+    if let Some(c) = st.crease_ui.costs_of(k) {
+        egui::Grid::new("crease_costs")
+            .num_columns(2)
+            .striped(true)
+            .show(ui, |ui| {
+                for ck in [CostKind::Torsion, CostKind::Angle, CostKind::Area] {
+                    let name = match ck {
+                        CostKind::Torsion => "torsion cost (3.13)",
+                        CostKind::Angle => "angle cost (3.14)",
+                        CostKind::Area => "crossed area (strip)",
+                    };
+                    let text = RichText::new(cost_ui(ck, c.get(ck))).monospace();
+                    if ck == kind {
+                        ui.label(RichText::new(name).strong());
+                        ui.label(text.strong());
+                    } else {
+                        ui.label(name);
+                        ui.label(text);
+                    }
+                    ui.end_row();
+                }
+            });
+    } else if n > 0 {
+        ui.label(RichText::new("costs: not available (the model does not build)").small());
+    } else {
+        ui.label(RichText::new("No additional crease: ADD, then draw one.").small());
+    }
+
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(!running, egui::Button::new(ADD))
+            .on_hover_text("FOLD mode: draw a crease on the sheet")
+            .clicked()
+        {
+            st.crease_ui.fold_mode = true;
+        }
+        if ui
+            .add_enabled(!running && n > 0, egui::Button::new(REMOVE))
+            .clicked()
+        {
+            st.remove_selected_crease();
+        }
+        let can_reset = st
+            .design
+            .creases
+            .get(k)
+            .and_then(|c| {
+                st.crease_ui
+                    .originals
+                    .get(&c.id)
+                    .map(|o| *o != c.control_points)
+            })
+            .unwrap_or(false);
+        if ui
+            .add_enabled(!running && can_reset, egui::Button::new(RESET))
+            .on_hover_text("Restore the control points as drawn or loaded")
+            .clicked()
+        {
+            st.reset_selected_crease();
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(!running && n > 0, egui::Button::new(OPTIMIZE))
+            .clicked()
+        {
+            st.start_optimize();
+        }
+        let mut m = st.crease_ui.method;
+        ui.add_enabled_ui(!running, |ui| {
+            egui::ComboBox::from_label("method")
+                .selected_text(method_label(m))
+                .show_ui(ui, |ui| {
+                    for mm in [Method::Search, Method::Best] {
+                        ui.selectable_value(&mut m, mm, method_label(mm));
+                    }
+                });
+        });
+        st.crease_ui.method = m;
+    });
+    ui.horizontal(|ui| {
+        let l = ui.label("max evaluations");
+        ui.add_enabled(
+            !running,
+            egui::DragValue::new(&mut st.crease_ui.max_evals).range(1..=100_000),
+        )
+        .labelled_by(l.id);
+    });
+    if let Some(job) = &st.crease_ui.optimize {
+        let (evals, best) = job.progress();
+        let mut stop = false;
+        ui.horizontal(|ui| {
+            ui.spinner();
+            let best = if best.is_finite() {
+                cost_ui(job.kind, best)
+            } else {
+                "—".into()
+            };
+            ui.label(format!("{evals} evaluations, best {best}"));
+            stop = ui.button(STOP).clicked();
+        });
+        if stop {
+            st.stop_optimize();
+        }
+    }
+    if let Some(note) = &st.crease_ui.note {
+        ui.colored_label(Color32::from_rgb(255, 170, 60), note);
     }
 }
 

@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod creases;
 pub mod files;
 pub mod plots;
 pub mod state;

@@ -93,7 +93,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
     let sel_s = st.control_s(st.selected_cp);
     let group = egui::Id::unique("plots_s_axis");
     let height = ui.available_height() - 4.0;
-    let width = (ui.available_width() - 3.0 * ui.spacing().item_spacing.x) / 4.0;
+    let width = (ui.available_width() - 4.0 * ui.spacing().item_spacing.x) / 5.0;
     ui.horizontal(|ui| {
         for (id, title, series) in graphs {
             ui.vertical(|ui| {
@@ -135,5 +135,54 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                     });
             });
         }
+        ui.vertical(|ui| {
+            ui.set_width(width);
+            crease_cost_plot(ui, st, width, height);
+        });
     });
+}
+
+/// Colour of |Δτ| in the crease-cost graph.
+pub const DTAU_COLOR: Color32 = Color32::from_rgb(200, 120, 230);
+/// Colour of |Δβ| in the crease-cost graph.
+pub const DBETA_COLOR: Color32 = Color32::from_rgb(240, 160, 40);
+
+/// The cost along the selected additional crease (paper Fig. 7): |Δτ| (×1000, in 1/mm, so
+/// that it shares the axis with the angle) and |Δβ| (degrees) against its arc length.
+fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
+    let k = st.crease_ui.selected;
+    let id = st.design.creases.get(k).map(|c| c.id.as_str());
+    ui.horizontal(|ui| {
+        let title = match id {
+            Some(id) => format!("cost along {id}:"),
+            None => "cost along a crease:".to_string(),
+        };
+        ui.label(egui::RichText::new(title).small().strong());
+        ui.label(
+            egui::RichText::new("|Δτ| ×1000 (1/mm)")
+                .small()
+                .strong()
+                .color(DTAU_COLOR),
+        );
+        ui.label(
+            egui::RichText::new("|Δβ| (°)")
+                .small()
+                .strong()
+                .color(DBETA_COLOR),
+        );
+    });
+    let along = st.crease_ui.costs_of(k).map(|c| c.along.as_slice());
+    Plot::new("plot_crease_cost")
+        .height((height - 20.0).max(40.0))
+        .width(width)
+        .x_axis_label("s along the crease (mm)")
+        .show(ui, |pui| {
+            let Some(along) = along else {
+                return;
+            };
+            let dtau: PlotPoints = along.iter().map(|a| [a[0], a[1] * 1e3]).collect();
+            let dbeta: PlotPoints = along.iter().map(|a| [a[0], a[2].to_degrees()]).collect();
+            pui.line(Line::new("|Δτ|", dtau).color(DTAU_COLOR).width(1.5));
+            pui.line(Line::new("|Δβ|", dbeta).color(DBETA_COLOR).width(1.5));
+        });
 }

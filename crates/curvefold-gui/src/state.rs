@@ -1,6 +1,7 @@
 //! The application state: the design document, its history, the built model and the view
 //! settings. No drawing happens here, so the state can be driven and inspected in tests.
 
+use crate::creases::CreaseTools;
 use curvefold_engine::{ControlMode, Design, Metrics, Model, Param};
 use std::path::PathBuf;
 
@@ -130,6 +131,8 @@ pub struct AppState {
     built_for: Option<(Design, f64)>,
     /// A question waiting for an answer in the unsaved-changes prompt.
     pub pending: Option<PendingAction>,
+    /// The additional-crease tools (FOLD, RESTRICT, OPTIMIZE …).
+    pub crease_ui: CreaseTools,
 }
 
 impl AppState {
@@ -157,7 +160,9 @@ impl AppState {
             rebuild_count: 0,
             built_for: None,
             pending: None,
+            crease_ui: CreaseTools::default(),
         };
+        s.crease_ui.remember(&s.design);
         s.fix_selection();
         s.refresh();
         s
@@ -172,6 +177,11 @@ impl AppState {
         self.redo_stack.clear();
         self.path = path;
         self.view.fit_pending = true;
+        self.crease_ui.originals.clear();
+        self.crease_ui.remember(&self.design);
+        self.crease_ui.selected = 0;
+        self.crease_ui.stroke.clear();
+        self.crease_ui.note = None;
         self.fix_selection();
         self.refresh();
     }
@@ -197,6 +207,7 @@ impl AppState {
         let fresh =
             matches!(&self.built_for, Some((d, t)) if *t == self.fold_t && *d == self.design);
         if fresh {
+            self.refresh_costs();
             return;
         }
         self.rebuild_count += 1;
@@ -213,6 +224,7 @@ impl AppState {
             }
         }
         self.built_for = Some((self.design.clone(), self.fold_t));
+        self.refresh_costs();
     }
 
     /// Closes the current undo step if the design changed: call when no edit is in
@@ -269,6 +281,7 @@ impl AppState {
         if self.selected_param == self.design.primary.control_mode.derived() {
             self.selected_param = editable_params(self.design.primary.control_mode)[0];
         }
+        self.fix_crease_selection();
     }
 
     /// Changes the control mode, re-deriving the dependent parameter.

@@ -72,7 +72,13 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             ui.label(egui::RichText::new(name).color(c).strong());
         }
     });
-    let (rect, canvas) = ui.allocate_exact_size(ui.available_size(), Sense::click());
+    let fold_mode = st.crease_ui.fold_mode;
+    let canvas_sense = if fold_mode {
+        Sense::click_and_drag()
+    } else {
+        Sense::click()
+    };
+    let (rect, canvas) = ui.allocate_exact_size(ui.available_size(), canvas_sense);
     canvas.widget_info(|| WidgetInfo::labeled(Role::Canvas, true, CANVAS_2D));
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, Color32::from_gray(40));
@@ -152,6 +158,28 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         );
     }
 
+    additional_creases(ui, st, &painter, &tf);
+    if fold_mode {
+        fold_stroke(ui, st, &canvas, &tf);
+    }
+    let mut y = rect.top() + 6.0;
+    for note in [
+        fold_mode.then_some("FOLD: drag on the sheet to draw a crease"),
+        st.crease_ui.note.as_deref(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        painter.text(
+            egui::pos2(rect.left() + 6.0, y),
+            egui::Align2::LEFT_TOP,
+            note,
+            egui::FontId::proportional(14.0),
+            Color32::from_rgb(255, 200, 60),
+        );
+        y += 18.0;
+    }
+
     // Control points: select by click.
     let n = st.design.primary.control_points.len();
     if let Some(model) = &st.model {
@@ -190,16 +218,22 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     let dir = st.design.primary.direction as f32;
     let arm_end = sp + Vec2::new(dir.cos(), dir.sin()) * ARM;
 
+    // In FOLD mode the handles do not take drags: the stroke may start on them.
+    let handle_sense = if fold_mode {
+        Sense::hover()
+    } else {
+        Sense::drag()
+    };
     let dir_resp = ui.interact(
         Rect::from_center_size(arm_end, Vec2::splat(16.0)),
         ui.scope_id().with("direction_handle"),
-        Sense::drag(),
+        handle_sense,
     );
     dir_resp.widget_info(|| WidgetInfo::labeled(Role::Button, true, DIRECTION_HANDLE));
     let start_resp = ui.interact(
         Rect::from_center_size(sp, Vec2::splat(18.0)),
         ui.scope_id().with("start_handle"),
-        Sense::drag(),
+        handle_sense,
     );
     start_resp.widget_info(|| WidgetInfo::labeled(Role::Button, true, START_HANDLE));
 
@@ -234,5 +268,165 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     );
     if start_resp.hovered() || dir_resp.hovered() {
         ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
+    }
+}
+
+/// Colour of an additional crease's control polygon.
+pub const CREASE_CONTROL: Color32 = Color32::from_rgb(0, 170, 170);
+/// Colour of the selected additional crease's control polygon.
+pub const CREASE_SELECTED: Color32 = Color32::from_rgb(255, 170, 0);
+/// Colour of the FOLD stroke being drawn.
+pub const STROKE_COLOR: Color32 = Color32::from_rgb(230, 0, 160);
+
+/// Accessible label of control point `i` of the crease `id`.
+pub fn crease_point_label(id: &str, i: usize) -> String {
+    format!("Crease {id} point {i}")
+}
+
+/// Draws every additional crease's control polygon and points (the selected one
+/// highlighted with its B-spline) and handles clicks (select) and drags (move) on them.
+fn additional_creases(
+    ui: &mut egui::Ui,
+    st: &mut AppState,
+    painter: &egui::Painter,
+    tf: &SheetTransform,
+) {
+    use curvefold_engine::bspline::BSpline;
+    let fold_mode = st.crease_ui.fold_mode;
+    let sense = if fold_mode {
+        Sense::hover()
+    } else {
+        Sense::click_and_drag()
+    };
+    let mut select = None;
+    let mut moved = None;
+    let selected = st.crease_ui.selected;
+    // The selected crease last, so that it is on top.
+    let n = st.design.creases.len();
+    let order: Vec<usize> = (0..n)
+        .filter(|&k| k != selected)
+        .chain((selected < n).then_some(selected))
+        .collect();
+    for k in order {
+        let c = &st.design.creases[k];
+        let is_sel = k == selected;
+        let col = if is_sel {
+            CREASE_SELECTED
+        } else {
+            CREASE_CONTROL
+        };
+        let pts: Vec<Pos2> = c.control_points.iter().map(|&p| tf.to_screen(p)).collect();
+        if is_sel {
+            let curve = BSpline::new(
+                c.control_points
+                    .map(|p| curvefold_engine::DVec2::new(p[0], p[1])),
+            );
+            let line: Vec<Pos2> = (0..=90)
+                .map(|i| {
+                    let q = curve.point(3.0 * i as f64 / 90.0);
+                    tf.to_screen([q.x, q.y])
+                })
+                .collect();
+            painter.add(egui::Shape::line(
+                line,
+                Stroke::new(6.0, Color32::from_rgba_unmultiplied(255, 200, 0, 90)),
+            ));
+        }
+        painter.add(egui::Shape::dashed_line(
+            &pts,
+            Stroke::new(if is_sel { 1.5 } else { 1.0 }, col),
+            6.0,
+            4.0,
+        ));
+        for (i, &p) in pts.iter().enumerate() {
+            let resp = ui.interact(
+                Rect::from_center_size(p, Vec2::splat(12.0)),
+                ui.scope_id().with(("crease_cp", &c.id, i)),
+                sense,
+            );
+            resp.widget_info(|| {
+                WidgetInfo::labeled(Role::Button, true, crease_point_label(&c.id, i))
+            });
+            if resp.clicked() || resp.drag_started() {
+                select = Some(k);
+            }
+            if resp.dragged()
+                && let Some(pp) = resp.interact_pointer_pos()
+            {
+                moved = Some((k, i, tf.to_sheet(pp)));
+            }
+            let active = resp.dragged() || resp.hovered();
+            let r = if active {
+                5.5
+            } else if is_sel {
+                4.5
+            } else {
+                3.5
+            };
+            painter.rect(
+                Rect::from_center_size(p, Vec2::splat(2.0 * r)),
+                1.0,
+                if active { Color32::WHITE } else { col },
+                Stroke::new(1.0, Color32::BLACK),
+                egui::StrokeKind::Middle,
+            );
+            if active {
+                ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
+            }
+        }
+        if let Some(&p) = pts.first() {
+            painter.text(
+                p + Vec2::new(6.0, -6.0),
+                egui::Align2::LEFT_BOTTOM,
+                &c.id,
+                egui::FontId::proportional(12.0),
+                col,
+            );
+        }
+    }
+    if let Some(k) = select {
+        st.crease_ui.selected = k;
+    }
+    if let Some((k, i, to)) = moved
+        && st.design.creases[k].control_points[i] != to
+    {
+        st.move_crease_point(k, i, to);
+    }
+}
+
+/// FOLD mode: records the stroke while the canvas is dragged, shows it, and adds the
+/// crease on release.
+fn fold_stroke(ui: &egui::Ui, st: &mut AppState, canvas: &egui::Response, tf: &SheetTransform) {
+    if canvas.drag_started() {
+        st.crease_ui.stroke.clear();
+        if let Some(p) = ui.ctx().input(|i| i.pointer.press_origin()) {
+            st.crease_ui.stroke.push(tf.to_sheet(p));
+        }
+    }
+    if (canvas.dragged() || canvas.drag_stopped())
+        && let Some(p) = canvas.interact_pointer_pos()
+    {
+        let q = tf.to_sheet(p);
+        let far = st.crease_ui.stroke.last().is_none_or(|l| {
+            let (dx, dy) = (l[0] - q[0], l[1] - q[1]);
+            (dx * dx + dy * dy).sqrt() * tf.scale as f64 > 1.0
+        });
+        if far {
+            st.crease_ui.stroke.push(q);
+        }
+    }
+    let pts: Vec<Pos2> = st
+        .crease_ui
+        .stroke
+        .iter()
+        .map(|&p| tf.to_screen(p))
+        .collect();
+    if pts.len() >= 2 {
+        ui.painter()
+            .add(egui::Shape::line(pts, Stroke::new(2.5, STROKE_COLOR)));
+    }
+    if canvas.drag_stopped() {
+        let stroke = std::mem::take(&mut st.crease_ui.stroke);
+        st.finish_stroke(&stroke);
     }
 }

@@ -1,0 +1,482 @@
+//! Additional creases (paper §3.2.2–3.2.3): drawing them in FOLD mode, moving their
+//! B-spline control points (optionally under RESTRICT), REMOVE / RESET, OPTIMIZE on a
+//! background thread, their costs, and the foldable range of the design (also computed
+//! on a background thread).
+
+use crate::state::AppState;
+use curvefold_engine::adjust::{self, CostKind, Costs, Method, Report};
+use curvefold_engine::bspline::{BSpline, CONTROL_POINTS};
+use curvefold_engine::design::AdditionalCrease;
+use curvefold_engine::motion::{self, FoldRange};
+use curvefold_engine::{DVec2, Design, Model, Side};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+
+/// The 6 control points of an additional crease, mm.
+pub type ControlPolygon = [[f64; 2]; CONTROL_POINTS];
+
+/// Note shown when RESTRICT refuses a move.
+pub const RESTRICT_REFUSED: &str = "RESTRICT: move refused (cost would rise)";
+
+/// Default evaluation budget of OPTIMIZE.
+pub const DEFAULT_MAX_EVALS: usize = 600;
+
+/// Tolerance in T of the foldable range.
+pub const RANGE_TOL: f64 = 1e-4;
+
+/// Label of a cost in the UI.
+pub fn cost_label(k: CostKind) -> &'static str {
+    match k {
+        CostKind::Torsion => "torsion",
+        CostKind::Angle => "angle",
+        CostKind::Area => "area",
+    }
+}
+
+/// A cost's value in UI units (angle in degrees) with its unit.
+pub fn cost_ui(k: CostKind, v: f64) -> String {
+    match k {
+        CostKind::Torsion => format!("{v:.3e} 1/mm"),
+        CostKind::Angle => format!("{:.3}°", v.to_degrees()),
+        CostKind::Area => format!("{v:.2} mm²"),
+    }
+}
+
+/// Label of an optimiser in the UI.
+pub fn method_label(m: Method) -> &'static str {
+    match m {
+        Method::Search => "search (paper)",
+        Method::Best => "pattern search",
+    }
+}
+
+/// A running OPTIMIZE.
+#[derive(Debug)]
+pub struct OptimizeJob {
+    /// The design it started from.
+    pub start: Design,
+    /// Crease index being optimised.
+    pub crease: usize,
+    /// Cost being lowered.
+    pub kind: CostKind,
+    /// (evaluations, best cost) so far.
+    pub progress: Arc<Mutex<(usize, f64)>>,
+    /// Set to stop the search (the callback then returns false).
+    pub stop: Arc<AtomicBool>,
+    handle: Option<JoinHandle<(Design, Report)>>,
+}
+
+impl OptimizeJob {
+    /// (evaluations, best cost) so far.
+    pub fn progress(&self) -> (usize, f64) {
+        self.progress
+            .lock()
+            .map(|p| *p)
+            .unwrap_or((0, f64::INFINITY))
+    }
+
+    /// Whether the thread has finished.
+    pub fn is_finished(&self) -> bool {
+        self.handle.as_ref().is_none_or(|h| h.is_finished())
+    }
+}
+
+/// A foldable-range computation running for `design`.
+#[derive(Debug)]
+struct RangeJob {
+    design: Design,
+    handle: JoinHandle<FoldRange>,
+}
+
+/// The additional-crease tools' state (a part of [`AppState`]).
+#[derive(Debug)]
+pub struct CreaseTools {
+    /// FOLD mode: a drag on the crease pattern draws a new crease.
+    pub fold_mode: bool,
+    /// RESTRICT: control-point moves that would raise the cost are refused.
+    pub restrict: bool,
+    /// Selected crease (index into `design.creases`).
+    pub selected: usize,
+    /// Cost used by RESTRICT, OPTIMIZE and the graph.
+    pub cost_kind: CostKind,
+    /// Optimiser used by OPTIMIZE.
+    pub method: Method,
+    /// Evaluation budget of OPTIMIZE.
+    pub max_evals: usize,
+    /// The free-hand stroke being drawn, mm.
+    pub stroke: Vec<[f64; 2]>,
+    /// Control points of each crease as drawn or loaded (for RESET), by id.
+    pub originals: BTreeMap<String, ControlPolygon>,
+    /// A short note about the last crease edit (RESTRICT refusals).
+    pub note: Option<String>,
+    /// Costs of each crease of the design at T = 0 (None where not built).
+    pub costs: Vec<Option<Costs>>,
+    costs_for: Option<Design>,
+    /// The running OPTIMIZE.
+    pub optimize: Option<OptimizeJob>,
+    /// The last foldable range computed, and the design it is for.
+    pub range: Option<(Design, FoldRange)>,
+    range_job: Option<RangeJob>,
+    /// Compute the foldable range in the background (off in tests that do not need it).
+    pub range_enabled: bool,
+}
+
+impl Default for CreaseTools {
+    fn default() -> Self {
+        Self {
+            fold_mode: false,
+            restrict: false,
+            selected: 0,
+            cost_kind: CostKind::Torsion,
+            method: Method::Search,
+            max_evals: DEFAULT_MAX_EVALS,
+            stroke: Vec::new(),
+            originals: BTreeMap::new(),
+            note: None,
+            costs: Vec::new(),
+            costs_for: None,
+            optimize: None,
+            range: None,
+            range_job: None,
+            range_enabled: true,
+        }
+    }
+}
+
+impl CreaseTools {
+    /// Remembers the control points of every crease of `design` not yet known (for RESET).
+    pub fn remember(&mut self, design: &Design) {
+        for c in &design.creases {
+            self.originals
+                .entry(c.id.clone())
+                .or_insert(c.control_points);
+        }
+    }
+
+    /// The foldable range of `design` if it has been computed.
+    pub fn range_for(&self, design: &Design) -> Option<&FoldRange> {
+        self.range
+            .as_ref()
+            .filter(|(d, _)| d == design)
+            .map(|(_, r)| r)
+    }
+
+    /// The last foldable range computed (maybe for an earlier design).
+    pub fn last_range(&self) -> Option<&FoldRange> {
+        self.range.as_ref().map(|(_, r)| r)
+    }
+
+    /// Whether the foldable range is being computed.
+    pub fn range_running(&self) -> bool {
+        self.range_job.is_some()
+    }
+
+    /// Whether OPTIMIZE is running.
+    pub fn optimizing(&self) -> bool {
+        self.optimize.is_some()
+    }
+
+    /// Costs of crease `k` at T = 0.
+    pub fn costs_of(&self, k: usize) -> Option<&Costs> {
+        self.costs.get(k).and_then(Option::as_ref)
+    }
+}
+
+/// Side of the primary crease a stroke lies on: the sign of perp_dot(tangent, midpoint −
+/// nearest crease point); None without a built primary crease.
+pub fn stroke_side(model: &Model, mid: DVec2) -> Option<Side> {
+    let pts = &model.primary.points_2d;
+    let (i, p) = pts.iter().enumerate().min_by(|a, b| {
+        a.1.distance_squared(mid)
+            .total_cmp(&b.1.distance_squared(mid))
+    })?;
+    let tangent = model
+        .primary
+        .tangents_2d
+        .get(i)
+        .copied()
+        .or_else(|| {
+            let a = pts[i.saturating_sub(1)];
+            let b = pts[(i + 1).min(pts.len() - 1)];
+            Some((b - a).normalize_or_zero())
+        })
+        .unwrap_or(DVec2::X);
+    Some(if tangent.perp_dot(mid - *p) >= 0.0 {
+        Side::Left
+    } else {
+        Side::Right
+    })
+}
+
+/// A fresh crease id for `side` (`L1`, `L2`… / `R1`…) that clashes neither with the
+/// design's creases nor with any id seen before.
+pub fn fresh_id(design: &Design, known: &BTreeMap<String, ControlPolygon>, side: Side) -> String {
+    let prefix = if side == Side::Left { "L" } else { "R" };
+    (1..)
+        .map(|n| format!("{prefix}{n}"))
+        .find(|id| !known.contains_key(id) && design.creases.iter().all(|c| &c.id != id))
+        .unwrap_or_else(|| format!("{prefix}?"))
+}
+
+impl AppState {
+    /// Keeps the selected crease valid.
+    pub fn fix_crease_selection(&mut self) {
+        let n = self.design.creases.len();
+        let t = &mut self.crease_ui;
+        t.selected = t.selected.min(n.saturating_sub(1));
+    }
+
+    /// Recomputes the per-crease costs (at T = 0) if the design changed.
+    pub(crate) fn refresh_costs(&mut self) {
+        if self.crease_ui.costs_for.as_ref() == Some(&self.design) {
+            return;
+        }
+        let n = self.design.creases.len();
+        let costs = if n == 0 {
+            Vec::new()
+        } else if self.fold_t == 0.0 && self.model.is_some() {
+            let m = self.model.as_ref();
+            (0..n)
+                .map(|k| m.and_then(|m| adjust::costs(m, k)))
+                .collect()
+        } else {
+            match curvefold_engine::build(&self.design, 0.0) {
+                Ok(m) => (0..n).map(|k| adjust::costs(&m, k)).collect(),
+                Err(_) => vec![None; n],
+            }
+        };
+        self.crease_ui.costs = costs;
+        self.crease_ui.costs_for = Some(self.design.clone());
+    }
+
+    /// Finishes a FOLD stroke (mm): fits a B-spline and adds it as a new crease (one undo
+    /// step) on the side of the primary crease where the stroke lies. Returns the new
+    /// crease's id, or None if the stroke could not be fitted.
+    pub fn finish_stroke(&mut self, stroke: &[[f64; 2]]) -> Option<String> {
+        let pts: Vec<DVec2> = stroke.iter().map(|p| DVec2::new(p[0], p[1])).collect();
+        let Some(curve) = BSpline::fit(&pts) else {
+            self.crease_ui.note = Some("FOLD: stroke too short to fit a crease".into());
+            return None;
+        };
+        let Some(model) = &self.model else {
+            self.last_error =
+                Some("FOLD: the primary crease must build before a crease can be added".into());
+            return None;
+        };
+        let side = stroke_side(model, curve.point(1.5))?;
+        let id = fresh_id(&self.design, &self.crease_ui.originals, side);
+        let control_points = curve.points.map(|p| [p.x, p.y]);
+        self.commit();
+        self.design.creases.push(AdditionalCrease {
+            id: id.clone(),
+            side,
+            control_points,
+        });
+        self.commit();
+        self.crease_ui.originals.insert(id.clone(), control_points);
+        self.crease_ui.selected = self.design.creases.len() - 1;
+        self.crease_ui.note = None;
+        self.refresh();
+        if let Some(e) = &self.build_error {
+            self.last_error = Some(format!("The new crease {id} does not build: {e}"));
+        }
+        Some(id)
+    }
+
+    /// Moves control point `cp` of crease `k` to `to` (mm). With RESTRICT on the move goes
+    /// through `restrict_move` and is refused when the selected cost would rise. Returns
+    /// whether the point moved.
+    pub fn move_crease_point(&mut self, k: usize, cp: usize, to: [f64; 2]) -> bool {
+        if k >= self.design.creases.len() || cp >= CONTROL_POINTS {
+            return false;
+        }
+        if !(to[0].is_finite() && to[1].is_finite()) {
+            return false;
+        }
+        if !self.crease_ui.restrict {
+            self.design.creases[k].control_points[cp] = to;
+            self.crease_ui.note = None;
+            return true;
+        }
+        match adjust::restrict_move(&self.design, k, cp, to, self.crease_ui.cost_kind) {
+            Ok((d, true)) => {
+                self.design = d;
+                self.crease_ui.note = None;
+                true
+            }
+            Ok((_, false)) => {
+                self.crease_ui.note = Some(RESTRICT_REFUSED.into());
+                false
+            }
+            Err(e) => {
+                self.crease_ui.note = Some(format!("RESTRICT: {e}"));
+                false
+            }
+        }
+    }
+
+    /// REMOVE: deletes the selected crease (one undo step).
+    pub fn remove_selected_crease(&mut self) {
+        let k = self.crease_ui.selected;
+        if k < self.design.creases.len() {
+            self.commit();
+            self.design.creases.remove(k);
+            self.commit();
+            self.fix_crease_selection();
+        }
+    }
+
+    /// RESET: restores the selected crease's control points as drawn or loaded (one undo
+    /// step).
+    pub fn reset_selected_crease(&mut self) {
+        let k = self.crease_ui.selected;
+        let Some(c) = self.design.creases.get(k) else {
+            return;
+        };
+        if let Some(orig) = self.crease_ui.originals.get(&c.id).copied() {
+            self.commit();
+            self.design.creases[k].control_points = orig;
+            self.commit();
+        }
+    }
+
+    /// OPTIMIZE: starts `optimize_with` on a background thread on a copy of the design.
+    pub fn start_optimize(&mut self) {
+        if self.crease_ui.optimize.is_some() {
+            return;
+        }
+        let k = self.crease_ui.selected;
+        if k >= self.design.creases.len() {
+            return;
+        }
+        self.commit();
+        let start = self.design.clone();
+        let d = start.clone();
+        let kind = self.crease_ui.cost_kind;
+        let method = self.crease_ui.method;
+        let max_evals = self.crease_ui.max_evals;
+        let progress = Arc::new(Mutex::new((0usize, f64::INFINITY)));
+        let stop = Arc::new(AtomicBool::new(false));
+        let (p, s) = (progress.clone(), stop.clone());
+        let spawned = std::thread::Builder::new()
+            .name("curvefold-optimize".into())
+            .spawn(move || {
+                adjust::optimize_with(&d, k, kind, method, max_evals, &mut |evals, best| {
+                    if let Ok(mut g) = p.lock() {
+                        *g = (evals, best);
+                    }
+                    !s.load(Ordering::Relaxed)
+                })
+            });
+        match spawned {
+            Ok(handle) => {
+                self.crease_ui.optimize = Some(OptimizeJob {
+                    start,
+                    crease: k,
+                    kind,
+                    progress,
+                    stop,
+                    handle: Some(handle),
+                })
+            }
+            Err(e) => self.last_error = Some(format!("OPTIMIZE could not start: {e}")),
+        }
+    }
+
+    /// STOP: asks the running OPTIMIZE to stop (it returns its best design so far).
+    pub fn stop_optimize(&mut self) {
+        if let Some(j) = &self.crease_ui.optimize {
+            j.stop.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// Takes the result of a finished OPTIMIZE (one undo step), and of a finished
+    /// foldable-range computation; starts the latter when the design changed and no edit
+    /// is in progress. Returns whether a background job is still running.
+    pub fn poll_jobs(&mut self, editing: bool) -> bool {
+        if self
+            .crease_ui
+            .optimize
+            .as_ref()
+            .is_some_and(OptimizeJob::is_finished)
+            && let Some(mut job) = self.crease_ui.optimize.take()
+            && let Some(h) = job.handle.take()
+        {
+            match h.join() {
+                Ok((d, report)) => self.apply_optimized(&job, d, &report),
+                Err(_) => self.last_error = Some("OPTIMIZE failed (the search panicked)".into()),
+            }
+        }
+
+        if let Some(j) = &self.crease_ui.range_job
+            && j.handle.is_finished()
+            && let Some(j) = self.crease_ui.range_job.take()
+        {
+            match j.handle.join() {
+                Ok(r) => self.crease_ui.range = Some((j.design, r)),
+                Err(_) => self.last_error = Some("The foldable range could not be found".into()),
+            }
+        }
+        let stale = self.crease_ui.range_for(&self.design).is_none();
+        if self.crease_ui.range_enabled && stale && !editing && self.crease_ui.range_job.is_none() {
+            let design = self.design.clone();
+            let d = design.clone();
+            if let Ok(handle) = std::thread::Builder::new()
+                .name("curvefold-range".into())
+                .spawn(move || motion::foldable_range(&d, RANGE_TOL))
+            {
+                self.crease_ui.range_job = Some(RangeJob { design, handle });
+            }
+        }
+        self.crease_ui.optimize.is_some() || self.crease_ui.range_job.is_some()
+    }
+
+    fn apply_optimized(&mut self, job: &OptimizeJob, d: Design, report: &Report) {
+        if self.design != job.start {
+            self.last_info =
+                Some("OPTIMIZE result discarded: the design changed while it ran".into());
+            return;
+        }
+        let kind = job.kind;
+        let before = report.before.as_ref().map(|c| c.get(kind));
+        let after = report.after.as_ref().map(|c| c.get(kind));
+        self.commit();
+        self.design = d;
+        self.commit();
+        self.crease_ui.selected = job.crease;
+        self.fix_crease_selection();
+        self.refresh();
+        let fmt = |v: Option<f64>| v.map_or("—".to_string(), |v| cost_ui(kind, v));
+        self.last_info = Some(format!(
+            "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves",
+            cost_label(kind),
+            fmt(before),
+            fmt(after),
+            report.evaluations,
+            report.moves
+        ));
+    }
+
+    /// Blocks until OPTIMIZE finishes and applies its result (for tests and the CLI-like
+    /// screenshot mode). Returns whether a job was run.
+    pub fn wait_optimize(&mut self) -> bool {
+        if self.crease_ui.optimize.is_none() {
+            return false;
+        }
+        while self
+            .crease_ui
+            .optimize
+            .as_ref()
+            .is_some_and(|j| !j.is_finished())
+        {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        let range = self.crease_ui.range_enabled;
+        self.crease_ui.range_enabled = false;
+        self.poll_jobs(true);
+        self.crease_ui.range_enabled = range;
+        true
+    }
+}

@@ -1,0 +1,342 @@
+//! Additional creases in the GUI (paper §3.2.2–3.2.3): FOLD strokes, control-point drags,
+//! RESTRICT, REMOVE / undo, OPTIMIZE and the foldable range, driven through the widgets
+//! with egui_kittest.
+
+use curvefold_engine::adjust::{self, CostKind};
+use curvefold_engine::bspline::BSpline;
+use curvefold_engine::{DVec2, Design, Side};
+use curvefold_gui::app::{ADD, COST_FUNCTION, CREASE_INDEX, FOLD, OPTIMIZE, REMOVE, RESTRICT};
+use curvefold_gui::creases::RESTRICT_REFUSED;
+use curvefold_gui::view2d::{CANVAS_2D, START_HANDLE, SheetTransform, crease_point_label};
+use curvefold_gui::{CurvefoldApp, state};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use std::time::{Duration, Instant};
+
+fn harness_with(design: Design, range: bool) -> Harness<'static, CurvefoldApp> {
+    let mut app = CurvefoldApp::new(design);
+    app.state.crease_ui.range_enabled = range;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+    h.run();
+    h
+}
+
+/// The sheet ↔ screen mapping of the crease-pattern view, as the view computes it.
+fn sheet_transform(h: &Harness<'static, CurvefoldApp>) -> SheetTransform {
+    let rect = h.get_by_label(CANVAS_2D).rect();
+    let sheet = h.state().state.design.sheet;
+    SheetTransform::fit(rect, sheet.width, sheet.height)
+}
+
+/// Drags the pointer through `pts` (screen).
+fn drag_through(h: &mut Harness<'static, CurvefoldApp>, pts: &[egui::Pos2]) {
+    h.drag_at(pts[0]);
+    h.run_steps(2);
+    for &p in &pts[1..] {
+        h.hover_at(p);
+        h.run_steps(1);
+    }
+    h.drop_at(pts[pts.len() - 1]);
+    h.run();
+}
+
+/// Points along a crease's B-spline, mm.
+fn along(control_points: [[f64; 2]; 6], n: usize) -> Vec<[f64; 2]> {
+    let c = BSpline::new(control_points.map(|p| DVec2::new(p[0], p[1])));
+    (0..=n)
+        .map(|i| {
+            let q = c.point(3.0 * i as f64 / n as f64);
+            [q.x, q.y]
+        })
+        .collect()
+}
+
+fn without(id: &str) -> (Design, [[f64; 2]; 6]) {
+    let mut d = state::default_design();
+    let k = d
+        .creases
+        .iter()
+        .position(|c| c.id == id)
+        .expect("fig10d crease");
+    let c = d.creases.remove(k);
+    (d, c.control_points)
+}
+
+fn draw(h: &mut Harness<'static, CurvefoldApp>, stroke_mm: &[[f64; 2]]) {
+    let tf = sheet_transform(h);
+    let pts: Vec<egui::Pos2> = stroke_mm.iter().map(|&p| tf.to_screen(p)).collect();
+    drag_through(h, &pts);
+}
+
+#[test]
+fn a_fold_stroke_adds_a_crease_on_the_side_it_is_drawn_as_one_undo_step() {
+    let (design, l1) = without("L1");
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(FOLD).click();
+    h.run();
+    assert!(h.state().state.crease_ui.fold_mode);
+    draw(&mut h, &along(l1, 40));
+    let st = &h.state().state;
+    assert_eq!(st.design.creases.len(), 2, "one crease added");
+    let c = &st.design.creases[1];
+    assert_eq!(c.id, "L1", "L1 is free again in this design");
+    assert_eq!(c.side, Side::Left);
+    // The fit follows the stroke: its ends are the stroke's ends.
+    let tf = sheet_transform(&h);
+    let tol = 1.5 / tf.scale as f64;
+    let end = along(l1, 1)[1];
+    assert!((c.control_points[5][0] - end[0]).abs() < tol, "{c:?}");
+    assert_eq!(st.crease_ui.selected, 1);
+    assert!(st.model.is_some(), "build error: {:?}", st.build_error);
+    assert_eq!(st.undo_stack.len(), 1);
+    assert_eq!(
+        st.design.primary, design.primary,
+        "the primary is untouched"
+    );
+    assert!(st.crease_ui.stroke.is_empty());
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().state.design, design);
+}
+
+#[test]
+fn a_stroke_on_the_other_side_is_a_right_crease() {
+    let (design, r1) = without("R1");
+    let mut h = harness_with(design, false);
+    h.get_by_label(ADD).click();
+    h.run();
+    draw(&mut h, &along(r1, 40));
+    let st = &h.state().state;
+    assert_eq!(st.design.creases.len(), 2);
+    assert_eq!(st.design.creases[1].id, "R1");
+    assert_eq!(st.design.creases[1].side, Side::Right);
+}
+
+#[test]
+fn a_fold_stroke_from_the_start_handle_does_not_move_the_start() {
+    let mut design = state::default_design();
+    design.creases.clear();
+    let mut h = harness_with(design, false);
+    h.get_by_label(FOLD).click();
+    h.run();
+    let c = h.get_by_label(START_HANDLE).rect().center();
+    let pts: Vec<egui::Pos2> = (0..=10)
+        .map(|k| c + egui::vec2(4.0 * k as f32, 25.0 * k as f32))
+        .collect();
+    drag_through(&mut h, &pts);
+    let st = &h.state().state;
+    assert_eq!(st.design.primary.start, [0.0, 0.0]);
+    assert_eq!(st.design.creases.len(), 1, "the stroke drew a crease");
+    // Whether it builds or not, the design keeps it (an error is shown if not).
+    assert_eq!(st.build_error.is_some(), st.last_error.is_some());
+}
+
+#[test]
+fn dragging_a_crease_control_point_moves_it_as_one_undo_step() {
+    let mut h = harness_with(state::default_design(), false);
+    let original = h.state().state.design.clone();
+    let label = crease_point_label("R1", 2);
+    let c = h.get_by_label(&label).rect().center();
+    let tf = sheet_transform(&h);
+    let steps: Vec<egui::Pos2> = (0..=4)
+        .map(|k| c + egui::vec2(5.0 * k as f32, -3.0 * k as f32))
+        .collect();
+    drag_through(&mut h, &steps);
+    let st = &h.state().state;
+    assert_eq!(st.crease_ui.selected, 1, "dragging selects R1");
+    let before = original.creases[1].control_points[2];
+    let after = st.design.creases[1].control_points[2];
+    let want = tf.to_sheet(steps[4]);
+    assert!(
+        (after[0] - want[0]).abs() < 0.05 && (after[1] - want[1]).abs() < 0.05,
+        "{after:?} vs {want:?}"
+    );
+    assert!(after[0] > before[0] + 5.0 / tf.scale as f64, "{after:?}");
+    assert_eq!(st.design.creases[0], original.creases[0]);
+    assert_eq!(st.undo_stack.len(), 1);
+    h.state_mut().state.undo();
+    assert_eq!(h.state().state.design, original);
+}
+
+/// A screen offset (points) of R1's point 2 that raises its torsion cost (checked with the
+/// engine), and the position it moves the point to.
+fn rising_move(
+    h: &Harness<'static, CurvefoldApp>,
+    design: &Design,
+    kind: CostKind,
+) -> (egui::Vec2, [f64; 2]) {
+    let tf = sheet_transform(h);
+    let before = adjust::cost(design, 1, kind);
+    assert!(before.is_finite());
+    let c = tf.to_screen(design.creases[1].control_points[2]);
+    let mut worst = None::<(f64, egui::Vec2, [f64; 2])>;
+    for i in 0..8 {
+        let a = i as f32 * std::f32::consts::FRAC_PI_4;
+        let off = egui::vec2(a.cos(), a.sin()) * 25.0;
+        let to = tf.to_sheet(c + off);
+        let mut moved = design.clone();
+        moved.creases[1].control_points[2] = to;
+        let after = adjust::cost(&moved, 1, kind);
+        if after.is_finite() && after > before * 1.05 && worst.is_none_or(|w| after > w.0) {
+            worst = Some((after, off, to));
+        }
+    }
+    let (_, off, to) = worst.expect("some move raises the cost");
+    (off, to)
+}
+
+#[test]
+fn restrict_refuses_a_move_that_raises_the_cost() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(RESTRICT).click();
+    h.run();
+    assert!(h.state().state.crease_ui.restrict);
+    assert_eq!(h.state().state.crease_ui.cost_kind, CostKind::Torsion);
+    let (off, to) = rising_move(&h, &design, CostKind::Torsion);
+    let c = h.get_by_label(&crease_point_label("R1", 2)).rect().center();
+    drag_through(&mut h, &[c, c + off]);
+    let st = &h.state().state;
+    assert_eq!(st.design, design, "the point stays");
+    assert_eq!(st.crease_ui.note.as_deref(), Some(RESTRICT_REFUSED));
+    assert!(st.undo_stack.is_empty());
+    h.get_by_label(RESTRICT_REFUSED); // shown in the panel
+
+    // The same move without RESTRICT goes through.
+    h.get_by_label(RESTRICT).click();
+    h.run();
+    drag_through(&mut h, &[c, c + off]);
+    let p = h.state().state.design.creases[1].control_points[2];
+    assert!(
+        (p[0] - to[0]).abs() < 0.05 && (p[1] - to[1]).abs() < 0.05,
+        "{p:?} vs {to:?}"
+    );
+    assert!(h.state().state.crease_ui.note.is_none());
+}
+
+#[test]
+fn remove_then_undo_restores_the_crease_exactly() {
+    let mut h = harness_with(state::default_design(), false);
+    let original = h.state().state.design.clone();
+    h.get_by_label(CREASE_INDEX).click();
+    h.run();
+    h.get_by_label("1: R1").click();
+    h.run();
+    assert_eq!(h.state().state.crease_ui.selected, 1);
+    h.get_by_label(REMOVE).click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design.creases.len(), 1);
+    assert_eq!(st.design.creases[0], original.creases[0]);
+    assert_eq!(st.crease_ui.selected, 0);
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().state.design, original);
+    h.get_by_label("Redo").click();
+    h.run();
+    assert_eq!(h.state().state.design.creases.len(), 1);
+}
+
+#[test]
+fn reset_restores_the_crease_as_loaded() {
+    let mut h = harness_with(state::default_design(), false);
+    let original = h.state().state.design.clone();
+    let c = h.get_by_label(&crease_point_label("L1", 3)).rect().center();
+    drag_through(
+        &mut h,
+        &[c, c + egui::vec2(10.0, 0.0), c + egui::vec2(20.0, 0.0)],
+    );
+    assert_ne!(h.state().state.design, original);
+    assert_eq!(h.state().state.crease_ui.selected, 0);
+    h.get_by_label(curvefold_gui::app::RESET).click();
+    h.run();
+    assert_eq!(h.state().state.design, original);
+    assert_eq!(h.state().state.undo_stack.len(), 2, "drag, reset");
+}
+
+fn wait_for(h: &mut Harness<'static, CurvefoldApp>, done: impl Fn(&CurvefoldApp) -> bool) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(t0.elapsed() < Duration::from_secs(300), "timed out");
+        std::thread::sleep(Duration::from_millis(10));
+        h.step();
+    }
+    h.run();
+}
+
+#[test]
+fn optimize_runs_in_the_background_lowers_the_cost_and_is_one_undo_step() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.state_mut().state.crease_ui.max_evals = 60;
+    h.get_by_label(COST_FUNCTION).click();
+    h.run();
+    h.get_by_label("angle").click();
+    h.run();
+    assert_eq!(h.state().state.crease_ui.cost_kind, CostKind::Angle);
+    let before = adjust::cost(&design, 0, CostKind::Angle);
+    h.get_by_label(OPTIMIZE).click();
+    h.step();
+    assert!(h.state().state.crease_ui.optimizing(), "OPTIMIZE started");
+    wait_for(&mut h, |a| !a.state.crease_ui.optimizing());
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    let after = adjust::cost(&st.design, 0, CostKind::Angle);
+    assert!(after <= before, "{after} > {before}");
+    assert_ne!(st.design, design, "60 evaluations find a better L1");
+    assert_eq!(st.design.creases[1], design.creases[1], "only L1 moves");
+    assert_eq!(st.undo_stack.len(), 1);
+    assert!(
+        st.last_info
+            .as_deref()
+            .is_some_and(|i| i.starts_with("OPTIMIZE"))
+    );
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().state.design, design);
+}
+
+#[test]
+fn stop_ends_optimize_early_with_its_best_design() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    h.get_by_label(OPTIMIZE).click();
+    h.step();
+    h.step();
+    assert!(h.state().state.crease_ui.optimizing());
+    h.get_by_label(curvefold_gui::app::STOP).click();
+    wait_for(&mut h, |a| !a.state.crease_ui.optimizing());
+    let st = &h.state().state;
+    let after = adjust::cost(&st.design, 0, CostKind::Torsion);
+    assert!(after <= adjust::cost(&design, 0, CostKind::Torsion));
+    assert!(st.undo_stack.len() <= 1);
+}
+
+#[test]
+fn the_foldable_range_is_computed_in_the_background_and_shown() {
+    // fig10d's creases cross at T = 0 already (so its range is empty): the primary alone.
+    let mut design = state::default_design();
+    design.creases.truncate(1);
+    let mut h = harness_with(design, true);
+    wait_for(&mut h, |a| {
+        a.state.crease_ui.range_for(&a.state.design).is_some()
+    });
+    let st = &h.state().state;
+    let r = st.crease_ui.range_for(&st.design).expect("range").clone();
+    assert!(r.fold_min <= 0.0 && 0.0 <= r.fold_max, "{r:?}");
+    assert!(r.fold_max - r.fold_min > 0.1, "{r:?}");
+    h.get_by_label(&format!(
+        "foldable T = {:.3} .. {:.3}",
+        r.fold_min, r.fold_max
+    ));
+    // An edit makes it stale and it is recomputed.
+    h.state_mut().state.design.creases.pop();
+    h.step();
+    assert!(h.state().state.crease_ui.range_running());
+    wait_for(&mut h, |a| {
+        a.state.crease_ui.range_for(&a.state.design).is_some()
+    });
+}
