@@ -14,6 +14,7 @@ pub mod adjust;
 pub mod bspline;
 pub mod crease;
 pub mod design;
+pub mod fasthash;
 pub mod metrics;
 pub mod model;
 pub mod motion;

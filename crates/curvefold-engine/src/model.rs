@@ -29,11 +29,11 @@ use crate::crease::{
     ruling_2d,
 };
 use crate::design::{Design, DesignError};
+use crate::fasthash::{FastMap, FastSet};
 use crate::region::{Mesh, NextCrease, Source, clip_to_sheet, far_source};
 use crate::rigid::{ConeSolution, Rigid, meet_cones};
 use crate::sheet::{ON_BOUNDARY_TOL, Rect};
 use glam::{DVec2, DVec3};
-use std::collections::HashMap;
 
 /// How close to T = −1 the ruling angles are taken from the limit of eqs 3.4–3.5.
 const FLAT_END: f64 = 1e-9;
@@ -497,7 +497,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let mut chain = vec![es];
     chain.extend(&crease_ids);
     chain.push(ee);
-    mesh.crease_edges("P", &chain);
+    mesh.crease_edges(0, &chain);
     let curves: Vec<BSpline> = design
         .creases
         .iter()
@@ -609,7 +609,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
 
     // 5. Edges from the faces: one face → the sheet's boundary; two → a crease or a ruling,
     // with the fold angle between the two faces' placements.
-    let mut directed: HashMap<(VertexId, VertexId), usize> = HashMap::new();
+    let mut directed: FastMap<(VertexId, VertexId), usize> = FastMap::default();
     for (fi, f) in mesh.faces.iter().enumerate() {
         let m = f.vertices.len();
         for i in 0..m {
@@ -617,7 +617,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         }
     }
     let mut edges = Vec::new();
-    let mut seen = std::collections::HashSet::new();
+    let mut seen: FastSet<(VertexId, VertexId)> = FastSet::default();
     for f in &mesh.faces {
         let m = f.vertices.len();
         for i in 0..m {
@@ -626,11 +626,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             if !seen.insert(k) {
                 continue;
             }
-            let crease = mesh
-                .crease_of
-                .get(&k)
-                .and_then(|id| crease_names.iter().position(|c| c == id))
-                .unwrap_or(0) as u16;
+            let crease = mesh.crease_of.get(&k).copied().unwrap_or(0);
             match (directed.get(&(a, b)), directed.get(&(b, a))) {
                 (Some(&f1), Some(&f2)) => {
                     let n1 = mesh.faces[f1].placement.normal();

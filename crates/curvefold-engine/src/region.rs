@@ -8,11 +8,12 @@
 //! belongs to; the next crease's vertices are where the rulings hit it.
 
 use crate::bspline::BSpline;
+use crate::fasthash::{FastMap, FastSet};
 use crate::model::{EdgeKind, Face, FaceKind, VertexId, signed_area};
 use crate::rigid::Rigid;
 use crate::sheet::Rect;
 use glam::{DVec2, DVec3};
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
 /// Merge distance for points on the sheet's boundary, mm.
 const MERGE: f64 = 1e-9;
@@ -86,9 +87,9 @@ pub struct Mesh {
     /// Faces.
     pub faces: Vec<Face>,
     /// Kinds of the crease and ruling edges, by unordered vertex pair.
-    pub kinds: HashMap<(VertexId, VertexId), EdgeKind>,
+    pub kinds: FastMap<(VertexId, VertexId), EdgeKind>,
     /// Crease id of the crease edges.
-    pub crease_of: HashMap<(VertexId, VertexId), String>,
+    pub crease_of: FastMap<(VertexId, VertexId), u16>,
     boundary: BTreeMap<u64, VertexId>,
     /// Largest disagreement between two faces about a shared vertex, mm (a tear).
     pub tear: f64,
@@ -108,8 +109,8 @@ impl Mesh {
             v2: Vec::new(),
             v3: Vec::new(),
             faces: Vec::new(),
-            kinds: HashMap::new(),
-            crease_of: HashMap::new(),
+            kinds: FastMap::default(),
+            crease_of: FastMap::default(),
             boundary: BTreeMap::new(),
             tear: 0.0,
             current_crease: 0,
@@ -249,6 +250,7 @@ impl Mesh {
                 id,
             });
             self.kinds.insert(key(src.ids[j], id), src.ruling_kind);
+            self.crease_of.insert(key(src.ids[j], id), src.crease);
         }
         // The next crease's end points are boundary vertices too.
         let crease_ends = next.map(|nc| {
@@ -323,7 +325,7 @@ impl Mesh {
         }
         outer.sort_by(|a, b| a.0.total_cmp(&b.0));
         outer.dedup_by(|a, b| a.1 == b.1);
-        let pos: HashMap<VertexId, usize> = outer
+        let pos: FastMap<VertexId, usize> = outer
             .iter()
             .enumerate()
             .map(|(k, &(_, id))| (id, k))
@@ -332,7 +334,7 @@ impl Mesh {
         // and the next crease's ends only: where rulings do not cross nothing else lies
         // between them, and where they do, skipping the other rulings' ends keeps faces free
         // of runs of collinear vertices.
-        let structural: std::collections::HashSet<VertexId> = self
+        let structural: FastSet<VertexId> = self
             .corner_ids()
             .into_iter()
             .chain(crease_ends.map(|(a, b)| [a, b]).into_iter().flatten())
@@ -395,11 +397,11 @@ impl Mesh {
     }
 
     /// Registers a crease polyline's edges.
-    pub fn crease_edges(&mut self, id: &str, chain: &[VertexId]) {
+    pub fn crease_edges(&mut self, crease: u16, chain: &[VertexId]) {
         for w in chain.windows(2) {
             if w[0] != w[1] {
                 self.kinds.insert(key(w[0], w[1]), EdgeKind::Crease);
-                self.crease_of.insert(key(w[0], w[1]), id.to_string());
+                self.crease_of.insert(key(w[0], w[1]), crease);
             }
         }
     }
@@ -497,7 +499,7 @@ pub fn far_source(
     let mut chain = vec![a_id];
     chain.extend(&ids);
     chain.push(b_id);
-    mesh.crease_edges(nc.id, &chain);
+    mesh.crease_edges(crease, &chain);
     // Discrete Frenet frame of the folded crease (eqs 3.8–3.12), with A and B as ends.
     let mut x3 = vec![a3];
     x3.extend(&p3);
@@ -792,43 +794,23 @@ impl FarProblem {
         (f, g, miss)
     }
 
-    /// ∂g/∂x by central differences, x = (ψ, λ), as a band: `jac[i]` holds the columns
-    /// ψ_i, ψ_{i+1}, λ_{i−1}, λ_i, λ_{i+1}, λ_{i+2} (the only unknowns residual i depends on).
-    fn jacobian(&self, lam: &[f64], psi: &[f64], f: &[DVec3]) -> Vec<[f64; 6]> {
+    /// ∂g/∂x by forward differences from the residuals `g` at (`lam`, `psi`), x = (ψ, λ),
+    /// as a band: `jac[i]` holds the columns ψ_i, ψ_{i+1}, λ_{i−1}, λ_i, λ_{i+1}, λ_{i+2}
+    /// (the only unknowns residual i depends on).
+    fn jacobian(&self, lam: &[f64], psi: &[f64], f: &[DVec3], g: &[f64]) -> Vec<[f64; 6]> {
         let m = lam.len();
-        let h = 1e-6;
+        let h = 1e-7;
         let mut v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
         let mut jac = vec![[0.0; 6]; m - 1];
         let mut fl = f.to_vec();
         // ψ_j moves f_j: residuals j − 1 (column 1) and j (column 0).
         for j in 0..m {
-            for (sgn, slot) in [(1.0, 0), (-1.0, 1)] {
-                fl[j] = self.cone(&v, j, psi[j] + sgn * h, f[j]).0;
-                let a = if j > 0 {
-                    Self::resid(&v, &fl, j - 1)
-                } else {
-                    0.0
-                };
-                let b = if j + 1 < m {
-                    Self::resid(&v, &fl, j)
-                } else {
-                    0.0
-                };
-                if slot == 0 {
-                    if j > 0 {
-                        jac[j - 1][1] = a;
-                    }
-                    if j + 1 < m {
-                        jac[j][0] = b;
-                    }
-                } else {
-                    if j > 0 {
-                        jac[j - 1][1] = (jac[j - 1][1] - a) / (2.0 * h);
-                    }
-                    if j + 1 < m {
-                        jac[j][0] = (jac[j][0] - b) / (2.0 * h);
-                    }
-                }
+            fl[j] = self.cone(&v, j, psi[j] + h, f[j]).0;
+            if j > 0 {
+                jac[j - 1][1] = (Self::resid(&v, &fl, j - 1) - g[j - 1]) / h;
+            }
+            if j + 1 < m {
+                jac[j][0] = (Self::resid(&v, &fl, j) - g[j]) / h;
             }
             fl[j] = f[j];
         }
@@ -837,24 +819,15 @@ impl FarProblem {
             let keep = v[j];
             let lo = j.saturating_sub(1);
             let hi = (j + 1).min(m - 1);
-            let mut plus = [0.0; 4];
-            for (pass, sgn) in [(0, 1.0), (1, -1.0)] {
-                v[j] = self.vertex(j, lam[j] + sgn * h);
-                for i in lo..=hi {
-                    fl[i] = self.cone(&v, i, psi[i], f[i]).0;
-                }
-                for (slot, r) in (j as isize - 2..=j as isize + 1).enumerate() {
-                    if r < 0 || r as usize >= m - 1 {
-                        continue;
-                    }
-                    let g = Self::resid(&v, &fl, r as usize);
-                    if pass == 0 {
-                        plus[slot] = g;
-                    } else {
-                        // Column of λ_j in row r: λ_{r−1} → 2, λ_r → 3, λ_{r+1} → 4, λ_{r+2} → 5.
-                        let col = (j as isize - r + 3) as usize;
-                        jac[r as usize][col] = (plus[slot] - g) / (2.0 * h);
-                    }
+            v[j] = self.vertex(j, lam[j] + h);
+            for i in lo..=hi {
+                fl[i] = self.cone(&v, i, psi[i], f[i]).0;
+            }
+            for r in j.saturating_sub(2)..(j + 2).min(m - 1) {
+                // Column of λ_j in row r: λ_{r−1} → 2, λ_r → 3, λ_{r+1} → 4, λ_{r+2} → 5.
+                let col = j + 3 - r;
+                if col < 6 {
+                    jac[r][col] = (Self::resid(&v, &fl, r) - g[r]) / h;
                 }
             }
             v[j] = keep;
@@ -877,6 +850,7 @@ impl FarProblem {
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
+        let mut jac: Vec<[f64; 6]> = Vec::new();
         while iterations < 12 {
             let r = norm(&g);
             if r <= 1e-15 || (r >= best * 0.5 && r < 1e-12) {
@@ -884,7 +858,9 @@ impl FarProblem {
             }
             best = best.min(r);
             iterations += 1;
-            let jac = self.jacobian(&lam, &psi, &f);
+            if iterations % 2 == 1 || jac.is_empty() {
+                jac = self.jacobian(&lam, &psi, &f, &g);
+            }
             // Column index of band entry c in row i.
             let col = |i: usize, c: usize| -> Option<(bool, usize)> {
                 match c {
@@ -896,26 +872,27 @@ impl FarProblem {
                     }
                 }
             };
-            // A = J W⁻¹ Jᵀ, banded (|i − k| ≤ 3).
+            // A = J W⁻¹ Jᵀ, banded (|i − k| ≤ 3): rows i and k = i + d share ψ_{i+1} (d = 1),
+            // ψ_i, ψ_{i+1} (d = 0) and λ_{i−1+a} = λ_{k−1+(a−d)}.
             let nr = m - 1;
-            let mut a = vec![vec![0.0; nr]; nr];
+            let mut band = vec![[0.0f64; 4]; nr];
             for i in 0..nr {
-                for k in i.saturating_sub(3)..(i + 4).min(nr) {
-                    let mut sum = 0.0;
-                    for ci in 0..6 {
-                        let Some((pi, ji)) = col(i, ci) else { continue };
-                        for ck in 0..6 {
-                            let Some((pk, jk)) = col(k, ck) else { continue };
-                            if pi == pk && ji == jk {
-                                sum += jac[i][ci] * jac[k][ck] * if pi { wp } else { wl };
-                            }
-                        }
+                for d in 0..4usize.min(nr - i) {
+                    let k = i + d;
+                    let (ji, jk) = (&jac[i], &jac[k]);
+                    let mut sum = match d {
+                        0 => (ji[0] * ji[0] + ji[1] * ji[1]) * wp,
+                        1 => ji[1] * jk[0] * wp,
+                        _ => 0.0,
+                    };
+                    for a in d..4 {
+                        sum += ji[2 + a] * jk[2 + a - d] * wl;
                     }
-                    a[i][k] = sum;
+                    band[i][d] = sum;
                 }
             }
             let rhs: Vec<f64> = g.iter().map(|v| -v).collect();
-            let mu = solve_dense(a, rhs)?;
+            let mu = solve_band(band, rhs)?;
             for (i, (row, mu_i)) in jac.iter().zip(&mu).enumerate() {
                 for (c, jv) in row.iter().enumerate() {
                     if let Some((is_psi, j)) = col(i, c) {
@@ -958,31 +935,53 @@ impl FarProblem {
     }
 }
 
-/// Solves a small dense system by Gaussian elimination with partial pivoting.
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+/// Solves `A x = b` for a symmetric positive definite band matrix given by its upper band
+/// (`band[i][d] = A[i][i + d]`, d < 4), by Cholesky factorisation in the band.
+fn solve_band(mut band: Vec<[f64; 4]>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();
-    for c in 0..n {
-        let piv = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if a[piv][c].abs() < 1e-300 {
-            return None;
-        }
-        a.swap(c, piv);
-        b.swap(c, piv);
-        let pivot_row = a[c].clone();
-        for r in c + 1..n {
-            let fct = a[r][c] / pivot_row[c];
-            if fct != 0.0 {
-                for (x, p) in a[r][c..].iter_mut().zip(&pivot_row[c..]) {
-                    *x -= fct * p;
+    // Factor A = Uᵀ U in place (U upper, bandwidth 3).
+    for i in 0..n {
+        for d in 0..4 {
+            let k = i + d;
+            if k >= n {
+                break;
+            }
+            let mut sum = band[i][d];
+            for p in 1..4 {
+                if p > i || d + p >= 4 {
+                    continue;
                 }
-                b[r] -= fct * b[c];
+                sum -= band[i - p][p] * band[i - p][p + d];
+            }
+            if d == 0 {
+                if sum <= 0.0 || !sum.is_finite() {
+                    return None;
+                }
+                band[i][0] = sum.sqrt();
+            } else {
+                band[i][d] = sum / band[i][0];
             }
         }
     }
-    let mut x = vec![0.0; n];
-    for c in (0..n).rev() {
-        let s: f64 = (c + 1..n).map(|k| a[c][k] * x[k]).sum();
-        x[c] = (b[c] - s) / a[c][c];
+    // Uᵀ y = b.
+    for i in 0..n {
+        let mut sum = b[i];
+        for p in 1..4 {
+            if p <= i {
+                sum -= band[i - p][p] * b[i - p];
+            }
+        }
+        b[i] = sum / band[i][0];
     }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    // U x = y.
+    for i in (0..n).rev() {
+        let mut sum = b[i];
+        for d in 1..4 {
+            if i + d < n {
+                sum -= band[i][d] * b[i + d];
+            }
+        }
+        b[i] = sum / band[i][0];
+    }
+    b.iter().all(|v| v.is_finite()).then_some(b)
 }
