@@ -707,9 +707,11 @@ impl Model {
     }
 
     /// Centroid of the flipped (crossed) fan triangles of the crease pattern, weighted by
-    /// area: where on the sheet the rulings cross, if they do.
-    pub fn crossing_location(&self) -> Option<DVec2> {
+    /// area, and the crease whose strip holds most of them: where on the sheet the rulings
+    /// cross, if they do.
+    pub fn crossing_location(&self) -> Option<(DVec2, u16)> {
         let (mut a, mut c) = (0.0, DVec2::ZERO);
+        let mut per_crease = vec![0.0; self.crease_ids.len().max(1)];
         for i in 0..self.faces.len() {
             let poly = self.face_polygon(i);
             for t in crate::overlap::fan(&poly) {
@@ -717,10 +719,16 @@ impl Model {
                 if ar < -1e-12 {
                     a += -ar;
                     c += -ar * (t.0[0] + t.0[1] + t.0[2]) / 3.0;
+                    if let Some(slot) = per_crease.get_mut(self.faces[i].crease as usize) {
+                        *slot += -ar;
+                    }
                 }
             }
         }
-        (a > 0.0).then(|| c / a)
+        let worst = (0..per_crease.len())
+            .max_by(|&x, &y| per_crease[x].total_cmp(&per_crease[y]))
+            .unwrap_or(0) as u16;
+        (a > 0.0).then(|| (c / a, worst))
     }
 
     /// Crease-pattern area covered more than once (crossed rulings), mm² (§3.3 cost iii).

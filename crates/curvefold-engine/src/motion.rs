@@ -15,8 +15,9 @@ pub struct Limit {
     /// The crease whose geometry fails (`P` for the primary).
     pub crease: String,
     /// `crossing` (rulings cross: crossed area > 0), `no_folded_form` (the degree-4
-    /// vertices cannot close in space), `no_geometry` (the model cannot be built) or
-    /// `end` (the motion's end, T = ±1, is reached and valid).
+    /// vertices cannot close in space), `open_far_side` (an additional crease's far side
+    /// cannot be closed exactly), `no_geometry` (the model cannot be built) or `end` (the
+    /// motion's end, T = ±1, is reached and valid).
     pub reason: String,
     /// Where on the sheet (mm), when known.
     pub at: Option<[f64; 2]>,
@@ -51,8 +52,12 @@ pub fn check(design: &Design, t: f64) -> Result<Model, Limit> {
             reason: format!("no_geometry: {e}"),
             ..l
         }),
-        Err(BuildError::Geometry(_)) => Err(Limit {
-            crease: "P".into(),
+        Err(BuildError::Geometry(e)) => Err(Limit {
+            crease: design
+                .creases
+                .iter()
+                .find(|c| e.contains(&format!("({})", c.id)))
+                .map_or_else(|| "P".to_string(), |c| c.id.clone()),
             reason: "no_geometry".into(),
             at: None,
             fold: t,
@@ -66,11 +71,22 @@ pub fn check(design: &Design, t: f64) -> Result<Model, Limit> {
                     fold: t,
                 });
             }
-            if m.crossed_area() > 0.0 {
+            if let Some(c) = m.creases.iter().find(|c| !c.closed) {
                 return Err(Limit {
-                    crease: "P".into(),
+                    crease: c.id.clone(),
+                    reason: "open_far_side".into(),
+                    at: c.points_2d.first().map(|p| [p.x, p.y]),
+                    fold: t,
+                });
+            }
+            if m.crossed_area() > 0.0 {
+                let loc = m.crossing_location();
+                return Err(Limit {
+                    crease: loc
+                        .and_then(|(_, k)| m.crease_ids.get(k as usize).cloned())
+                        .unwrap_or_else(|| "P".into()),
                     reason: "crossing".into(),
-                    at: at(m.crossing_location()),
+                    at: at(loc.map(|l| l.0)),
                     fold: t,
                 });
             }
