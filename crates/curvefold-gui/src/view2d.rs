@@ -293,7 +293,8 @@ fn additional_creases(
 ) {
     use curvefold_engine::bspline::BSpline;
     let fold_mode = st.crease_ui.fold_mode;
-    let sense = if fold_mode {
+    // While OPTIMIZE runs the creases are not edited (its result would be discarded).
+    let sense = if fold_mode || st.crease_ui.optimizing() {
         Sense::hover()
     } else {
         Sense::click_and_drag()
@@ -374,7 +375,13 @@ fn additional_creases(
                 ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
             }
         }
-        if let Some(&p) = pts.first() {
+        let mid = BSpline::new(
+            c.control_points
+                .map(|p| curvefold_engine::DVec2::new(p[0], p[1])),
+        )
+        .point(1.5);
+        {
+            let p = tf.to_screen([mid.x, mid.y]);
             painter.text(
                 p + Vec2::new(6.0, -6.0),
                 egui::Align2::LEFT_BOTTOM,
