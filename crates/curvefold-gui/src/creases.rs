@@ -459,8 +459,8 @@ impl AppState {
         ));
     }
 
-    /// Blocks until OPTIMIZE finishes and applies its result (for tests and the CLI-like
-    /// screenshot mode). Returns whether a job was run.
+    /// Blocks until OPTIMIZE finishes and applies its result (for tests and scripts; the
+    /// app itself polls with [`AppState::poll_jobs`]). Returns whether a job was run.
     pub fn wait_optimize(&mut self) -> bool {
         if self.crease_ui.optimize.is_none() {
             return false;
