@@ -28,6 +28,8 @@ pub mod limits {
     pub const MAX_CURVATURE: f64 = 1000.0;
     /// Most additional creases.
     pub const MAX_CREASES: usize = 32;
+    /// Most trim curves.
+    pub const MAX_TRIMS: usize = 8;
 }
 
 /// A complete curved-fold design.
@@ -50,6 +52,17 @@ pub struct Design {
     /// crease outwards.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub creases: Vec<AdditionalCrease>,
+    /// Trim curves (§3.2.3, Fig. 8), applied in order: each removes the part of the sheet on
+    /// the far side of the curve from the primary crease's middle.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trims: Vec<Trim>,
+}
+
+/// A trim curve: a clamped cubic B-spline like an additional crease, from edge to edge.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Trim {
+    /// Control points, mm.
+    pub control_points: [[f64; 2]; crate::bspline::CONTROL_POINTS],
 }
 
 /// An additional crease drawn on the sheet: a clamped cubic B-spline with six control
@@ -289,6 +302,7 @@ impl Default for Design {
             primary: PrimaryCrease::default(),
             sampling: Sampling::default(),
             creases: Vec::new(),
+            trims: Vec::new(),
         }
     }
 }
@@ -405,6 +419,27 @@ impl Design {
                     format!("creases[{i}].control_points"),
                     "the crease starts and ends at the same point",
                 ));
+            }
+        }
+        if self.trims.len() > limits::MAX_TRIMS {
+            return Err(err(
+                "trims",
+                format!(
+                    "{} trims, more than the limit {}",
+                    self.trims.len(),
+                    limits::MAX_TRIMS
+                ),
+            ));
+        }
+        for (i, t) in self.trims.iter().enumerate() {
+            for (k, p) in t.control_points.iter().enumerate() {
+                for (a, v) in p.iter().enumerate() {
+                    let f = format!("trims[{i}].control_points[{k}][{a}]");
+                    finite(&f, *v)?;
+                    if v.abs() > reach {
+                        return Err(err(f, format!("{v} mm is too far from the sheet")));
+                    }
+                }
             }
         }
         let sp = self.sampling.spacing;

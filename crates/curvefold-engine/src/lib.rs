@@ -23,6 +23,7 @@ pub mod region;
 pub mod rigid;
 pub mod sheet;
 pub mod spline;
+pub mod trim;
 
 pub use crease::Side;
 pub use design::{ControlMode, ControlPoint, Design, DesignError, Param, PrimaryCrease, Sheet};

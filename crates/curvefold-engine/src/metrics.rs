@@ -117,7 +117,11 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         .map(|v| (corner_sum[v] - TAU).abs().to_degrees())
         .collect();
     let crossed = model.crossed_area();
-    let sheet_area = model.sheet.w * model.sheet.h;
+    let sheet_area = if model.kept_area.is_finite() {
+        model.kept_area
+    } else {
+        face_area
+    };
 
     // Reference: the Frenet–Serret crease from the same start frame (the build starts its
     // rigid folding from this integration where the crease enters the sheet late) and the

@@ -204,6 +204,9 @@ pub struct Model {
     pub tear_mm: f64,
     /// The additional creases, as built, in design order.
     pub creases: Vec<AdditionalCreaseData>,
+    /// Area of the sheet left after trimming, mm² (NaN when several trims overlap in ways
+    /// not measured).
+    pub kept_area: f64,
 }
 
 /// Why a model could not be built.
@@ -600,6 +603,20 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             ),
         });
     }
+    // Trims: cut the faces to the part of the sheet that holds the primary crease's middle.
+    let mut kept_area = sheet.w * sheet.h;
+    let keep = points_2d[n / 2];
+    for (i, t) in design.trims.iter().enumerate() {
+        let curve = BSpline::new(t.control_points.map(DVec2::from));
+        let (region, line) = crate::trim::kept_region(&curve, &sheet, keep)
+            .map_err(|e| BuildError::Geometry(format!("trims[{i}]: {e}")))?;
+        crate::trim::apply(&mut mesh, &region, &line);
+        kept_area = if design.trims.len() == 1 {
+            signed_area(&region).abs()
+        } else {
+            f64::NAN
+        };
+    }
     // Vertices no face uses are placed flat by the first strip.
     for (id, slot) in mesh.v3.iter_mut().enumerate() {
         if slot.is_nan() {
@@ -688,6 +705,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         closure_miss,
         closure_miss_at: miss_at,
         tear_mm: mesh.tear,
+        kept_area,
         creases: {
             let mut c = crease_data;
             c.sort_by_key(|c| c.index);

@@ -173,7 +173,18 @@ impl Mesh {
     /// Adds a face: its vertices are placed by `placement` where not placed yet; where a
     /// vertex was placed differently by another face (only where rulings cross or a far
     /// side is not closed) the face gets its own copy and the gap is recorded as a tear.
-    pub fn face(&mut self, mut v: Vec<VertexId>, kind: FaceKind, placement: Rigid) {
+    pub fn face(&mut self, v: Vec<VertexId>, kind: FaceKind, placement: Rigid) {
+        self.face_with_crease(v, kind, placement, self.current_crease);
+    }
+
+    /// [`Mesh::face`] for a face of crease `crease`'s strip.
+    pub fn face_with_crease(
+        &mut self,
+        mut v: Vec<VertexId>,
+        kind: FaceKind,
+        placement: Rigid,
+        crease: u16,
+    ) {
         v.dedup();
         while v.len() > 1 && v.first() == v.last() {
             v.pop();
@@ -203,7 +214,7 @@ impl Mesh {
             vertices: v,
             kind,
             placement,
-            crease: self.current_crease,
+            crease,
         });
     }
 
@@ -851,14 +862,14 @@ impl FarProblem {
         let mut iterations = 0;
         let mut best = f64::INFINITY;
         let mut jac: Vec<[f64; 6]> = Vec::new();
-        while iterations < 12 {
+        while iterations < 16 {
             let r = norm(&g);
-            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-12) {
+            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-13) {
                 break;
             }
             best = best.min(r);
             iterations += 1;
-            if iterations % 2 == 1 || jac.is_empty() {
+            if iterations % 2 == 1 || jac.is_empty() || r < 1e-9 {
                 jac = self.jacobian(&lam, &psi, &f, &g);
             }
             // Column index of band entry c in row i.

@@ -1,0 +1,189 @@
+//! Trimming (paper §3.2.3, Fig. 8): cutting the sheet by a drawn curve. The part of the sheet
+//! on the far side of the curve from the primary crease is removed; faces that the curve
+//! crosses are cut along it (each piece keeps its face's rigid placement, so the model stays
+//! exact), and the cut becomes sheet boundary.
+
+use crate::bspline::BSpline;
+use crate::fasthash::FastMap;
+use crate::model::{VertexId, signed_area};
+use crate::region::{Mesh, clip_to_sheet};
+use crate::sheet::Rect;
+use glam::DVec2;
+
+/// Cuts closer than this to a face vertex (mm) go through the vertex.
+const SNAP: f64 = 1e-3;
+
+/// Segments of the polyline that stands for a trim curve.
+const SEGMENTS: usize = 240;
+
+/// The kept region of the sheet: the polygon bounded by the trim curve (clipped to the
+/// sheet) and the sheet's edge on the side of `keep`. `Err` when the curve does not cross
+/// the sheet from edge to edge.
+pub fn kept_region(
+    curve: &BSpline,
+    sheet: &Rect,
+    keep: DVec2,
+) -> Result<(Vec<DVec2>, Vec<DVec2>), String> {
+    let (t0, t1) = clip_to_sheet(curve, sheet)?;
+    let line: Vec<DVec2> = (0..=SEGMENTS)
+        .map(|i| {
+            let t = t0 + (t1 - t0) * i as f64 / SEGMENTS as f64;
+            let p = curve.point(t);
+            if i == 0 || i == SEGMENTS {
+                sheet.snap(p)
+            } else {
+                p
+            }
+        })
+        .collect();
+    let per = sheet.perimeter();
+    let (a, b) = (line[0], line[SEGMENTS]);
+    let (ua, ub) = (sheet.perimeter_u(a), sheet.perimeter_u(b));
+    // Two candidate regions: the curve a → b, then the edge from b around to a, one way or
+    // the other.
+    let walk = |from: f64, to: f64| -> Vec<DVec2> {
+        let len = (to - from).rem_euclid(per);
+        let mut c: Vec<(f64, DVec2)> = sheet
+            .corners()
+            .iter()
+            .map(|&(u, p)| ((u - from).rem_euclid(per), p))
+            .filter(|&(w, _)| w > 1e-9 && w < len - 1e-9)
+            .collect();
+        c.sort_by(|x, y| x.0.total_cmp(&y.0));
+        c.into_iter().map(|x| x.1).collect()
+    };
+    let mut r1 = line.clone();
+    r1.extend(walk(ub, ua));
+    let mut r2 = line.clone();
+    let mut back = walk(ua, ub);
+    back.reverse();
+    r2.extend(back);
+    let region = if point_in(keep, &r1) { r1 } else { r2 };
+    let region = if signed_area(&region) < 0.0 {
+        region.into_iter().rev().collect()
+    } else {
+        region
+    };
+    Ok((region, line))
+}
+
+/// Even-odd point-in-polygon test.
+pub fn point_in(p: DVec2, poly: &[DVec2]) -> bool {
+    let mut c = false;
+    let n = poly.len();
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) {
+            let t = (p.y - a.y) / (b.y - a.y);
+            if p.x < a.x + t * (b.x - a.x) {
+                c = !c;
+            }
+        }
+    }
+    c
+}
+
+/// Where segment a–b crosses the polyline first (parameter along a–b, segment index, point).
+fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<(f64, usize, DVec2)> {
+    let r = b - a;
+    let mut best: Option<(f64, usize, DVec2)> = None;
+    for k in 0..line.len() - 1 {
+        let (c, d) = (line[k], line[k + 1]);
+        let s = d - c;
+        let den = r.perp_dot(s);
+        if den.abs() < 1e-300 {
+            continue;
+        }
+        let t = (c - a).perp_dot(s) / den;
+        let u = (c - a).perp_dot(r) / den;
+        if (-1e-12..=1.0 + 1e-12).contains(&t)
+            && (-1e-12..=1.0 + 1e-12).contains(&u)
+            && best.is_none_or(|x| t < x.0)
+        {
+            best = Some((t, k, a + t * r));
+        }
+    }
+    best
+}
+
+/// Cuts the mesh's faces to `region` (see [`kept_region`]); `line` is the trim polyline.
+pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
+    let faces = std::mem::take(&mut mesh.faces);
+    let mut cross_ids: FastMap<(VertexId, VertexId), VertexId> = FastMap::default();
+    for face in faces {
+        let v = &face.vertices;
+        let n = v.len();
+        let inside: Vec<bool> = v
+            .iter()
+            .map(|&i| {
+                let p = mesh.v2[i as usize];
+                point_in(p, region) || on_polygon(p, region)
+            })
+            .collect();
+        if inside.iter().all(|&x| x) {
+            mesh.faces.push(face);
+            continue;
+        }
+        let Some(start) = inside.iter().position(|&x| x) else {
+            continue; // wholly cut off
+        };
+        let mut out: Vec<VertexId> = Vec::with_capacity(n + 4);
+        let mut exit_seg: Option<usize> = None;
+        let _ = &mut exit_seg;
+        for s in 0..n {
+            let i = (start + s) % n;
+            let j = (i + 1) % n;
+            let (a, b) = (v[i], v[j]);
+            if inside[i] {
+                out.push(a);
+            }
+            if inside[i] != inside[j] {
+                let (pa, pb) = (mesh.v2[a as usize], mesh.v2[b as usize]);
+                let Some((_, k, x)) = crossing(pa, pb, line) else {
+                    continue;
+                };
+                let key = (a.min(b), a.max(b));
+                // A cut within a micrometre of a vertex goes through the vertex: no sliver.
+                let xid = if (x - pa).length() < SNAP {
+                    a
+                } else if (x - pb).length() < SNAP {
+                    b
+                } else {
+                    *cross_ids
+                        .entry(key)
+                        .or_insert_with(|| mesh.inner(x, face.placement.apply(x)))
+                };
+                // The two pieces of a cut crease or ruling keep its kind.
+                if let (Some(&kind), true) = (mesh.kinds.get(&key), xid != a && xid != b) {
+                    let c = mesh.crease_of.get(&key).copied().unwrap_or(0);
+                    for piece in [(a.min(xid), a.max(xid)), (b.min(xid), b.max(xid))] {
+                        mesh.kinds.insert(piece, kind);
+                        mesh.crease_of.insert(piece, c);
+                    }
+                }
+                if inside[i] {
+                    out.push(xid);
+                    exit_seg = Some(k);
+                } else {
+                    // Entering again. The cut runs straight between the face's two crossing
+                    // points: the trim curve is followed at the mesh's own resolution, and no
+                    // runs of nearly collinear points make faces ill-conditioned.
+                    let _ = exit_seg.take();
+                    out.push(xid);
+                }
+            }
+        }
+        // Edges along the cut have no kind, so they become sheet boundary (one face each).
+        mesh.face_with_crease(out, face.kind, face.placement, face.crease);
+    }
+}
+
+fn on_polygon(p: DVec2, poly: &[DVec2]) -> bool {
+    let n = poly.len();
+    (0..n).any(|i| {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+        (a + t * ab - p).length() < 1e-9
+    })
+}
