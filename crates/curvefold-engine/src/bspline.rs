@@ -109,6 +109,16 @@ impl BSpline {
         let mut out = Vec::new();
         for (si, c) in self.spans.iter().enumerate() {
             let coef = [n.dot(c[0] - p), n.dot(c[1]), n.dot(c[2]), n.dot(c[3])];
+            // Bernstein coefficients on [0, 1]: all of one sign means no root in this span.
+            let b = [
+                coef[0],
+                coef[0] + coef[1] / 3.0,
+                coef[0] + (2.0 * coef[1] + coef[2]) / 3.0,
+                coef[0] + coef[1] + coef[2] + coef[3],
+            ];
+            if b.iter().all(|&x| x > 0.0) || b.iter().all(|&x| x < 0.0) {
+                continue;
+            }
             for u in cubic_roots_in_unit(coef) {
                 let t = si as f64 + u;
                 if out.last().is_none_or(|&l: &f64| (t - l).abs() > 1e-12) {
@@ -280,18 +290,34 @@ fn cubic_roots_in_unit(c: [f64; 4]) -> Vec<f64> {
         if flo.signum() == fhi.signum() {
             continue;
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
+        // Safeguarded Newton: a Newton step when it stays inside the bracket, else bisection.
+        let mut u = 0.5 * (lo + hi);
+        for _ in 0..100 {
+            let fu = f(u);
+            if fu == 0.0 {
+                lo = u;
+                hi = u;
                 break;
             }
-            if f(mid).signum() == flo.signum() {
-                lo = mid;
+            if fu.signum() == flo.signum() {
+                lo = u;
             } else {
-                hi = mid;
+                hi = u;
             }
+            let d = df(u);
+            let newton = if d != 0.0 { u - fu / d } else { f64::NAN };
+            let next = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - u).abs() <= 1e-16 * (1.0 + u.abs()) || hi - lo <= f64::EPSILON {
+                u = next;
+                break;
+            }
+            u = next;
         }
-        let mut u = 0.5 * (lo + hi);
+        let _ = (lo, hi);
         let d = df(u);
         if d.abs() > 1e-300 {
             let v = u - f(u) / d;

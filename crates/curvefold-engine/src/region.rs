@@ -743,6 +743,14 @@ struct FarProblem {
     ends3: [DVec3; 2],
 }
 
+/// Unit crease edges at a far-side vertex.
+struct Edges {
+    a2: DVec2,
+    b2: DVec2,
+    a3: DVec3,
+    b3: DVec3,
+}
+
 struct FarSolution {
     lam: Vec<f64>,
     psi: Vec<f64>,
@@ -764,6 +772,12 @@ impl FarProblem {
 
     /// The far ruling at vertex `j` (the degree-4 vertex solve) given the vertices `v`.
     fn cone(&self, v: &[(DVec2, DVec3)], j: usize, psi: f64, hint: DVec3) -> (DVec3, f64) {
+        Self::cone_at(&self.edges(v, j), psi, hint)
+    }
+
+    /// The unit crease edges at vertex `j` (to the next and to the previous vertex), flat
+    /// and folded.
+    fn edges(&self, v: &[(DVec2, DVec3)], j: usize) -> Edges {
         let m = v.len();
         let (prev2, prev3) = if j == 0 {
             (self.ends2[0], self.ends3[0])
@@ -776,10 +790,18 @@ impl FarProblem {
             v[j + 1]
         };
         let (c2, c3) = v[j];
+        Edges {
+            a2: (next2 - c2).normalize(),
+            b2: (prev2 - c2).normalize(),
+            a3: (next3 - c3).normalize(),
+            b3: (prev3 - c3).normalize(),
+        }
+    }
+
+    /// The degree-4 vertex solve for the flat ruling angle `psi`.
+    fn cone_at(e: &Edges, psi: f64, hint: DVec3) -> (DVec3, f64) {
         let d = DVec2::from_angle(psi);
-        let (ea2, eb2) = ((next2 - c2).normalize(), (prev2 - c2).normalize());
-        let (ea3, eb3) = ((next3 - c3).normalize(), (prev3 - c3).normalize());
-        let sol = crate::rigid::meet_cones(ea3, d.dot(ea2), eb3, d.dot(eb2), hint);
+        let sol = crate::rigid::meet_cones(e.a3, d.dot(e.a2), e.b3, d.dot(e.b2), hint);
         (sol.dir, sol.miss)
     }
 
@@ -812,11 +834,12 @@ impl FarProblem {
         let m = lam.len();
         let h = 1e-7;
         let mut v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        let edges: Vec<Edges> = (0..m).map(|j| self.edges(&v, j)).collect();
         let mut jac = vec![[0.0; 6]; m - 1];
         let mut fl = f.to_vec();
         // ψ_j moves f_j: residuals j − 1 (column 1) and j (column 0).
         for j in 0..m {
-            fl[j] = self.cone(&v, j, psi[j] + h, f[j]).0;
+            fl[j] = Self::cone_at(&edges[j], psi[j] + h, f[j]).0;
             if j > 0 {
                 jac[j - 1][1] = (Self::resid(&v, &fl, j - 1) - g[j - 1]) / h;
             }
@@ -832,7 +855,7 @@ impl FarProblem {
             let hi = (j + 1).min(m - 1);
             v[j] = self.vertex(j, lam[j] + h);
             for i in lo..=hi {
-                fl[i] = self.cone(&v, i, psi[i], f[i]).0;
+                fl[i] = Self::cone_at(&self.edges(&v, i), psi[i], f[i]).0;
             }
             for r in j.saturating_sub(2)..(j + 2).min(m - 1) {
                 // Column of λ_j in row r: λ_{r−1} → 2, λ_r → 3, λ_{r+1} → 4, λ_{r+2} → 5.
@@ -864,7 +887,7 @@ impl FarProblem {
         let mut jac: Vec<[f64; 6]> = Vec::new();
         while iterations < 16 {
             let r = norm(&g);
-            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-13) {
+            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-12) {
                 break;
             }
             best = best.min(r);
