@@ -85,3 +85,40 @@ fn optimize_removes_the_crossings_of_the_perturbed_design() {
         assert!(m.creases.iter().all(|c| c.closed));
     }
 }
+
+#[test]
+fn two_creases_on_one_side_build_exactly_and_optimise() {
+    let d: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    let l2 = d.creases.iter().position(|c| c.id == "L2").unwrap();
+    assert_eq!(
+        d.creases
+            .iter()
+            .filter(|c| c.side == d.creases[l2].side)
+            .count(),
+        2
+    );
+    let m = build(&d, 0.0).unwrap();
+    assert!(m.creases.iter().all(|c| c.closed), "every far side closed");
+    let mt = evaluate(&d, &m);
+    assert!(
+        mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9,
+        "{mt:?}"
+    );
+    // L2's vertices come from L1's far rulings: its incoming torsion is L1's.
+    let l1 = m.creases.iter().find(|c| c.id == "L1").unwrap();
+    let c2 = m.creases.iter().find(|c| c.id == "L2").unwrap();
+    assert!(
+        c2.tau_near
+            .iter()
+            .all(|t| l1.tau.iter().any(|u| (u - t).abs() < 1e-15))
+    );
+    let before = costs(&m, l2).unwrap().area;
+    assert!(before > 0.0, "premise: L2's far rulings cross as drawn");
+    let (out, report) = optimize(&d, l2, CostKind::Area, Method::Best, 2000);
+    assert_eq!(report.after.unwrap().area, 0.0);
+    let m = build(&out, 0.0).unwrap();
+    assert_eq!(evaluate(&out, &m).crossed_area_mm2, 0.0);
+}
