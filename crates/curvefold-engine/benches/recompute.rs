@@ -53,3 +53,42 @@ fn build_at_fold(t: f64) {
     let d = fig10d(5.0);
     divan::black_box(build(divan::black_box(&d), t).unwrap());
 }
+
+/// The paper's Fig. 10 (d) with its additional creases L1 and R1.
+fn fig10d_creases() -> Design {
+    serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap()
+}
+
+#[divan::bench]
+fn fig10d_with_creases_recompute(bencher: divan::Bencher) {
+    let d = fig10d_creases();
+    bencher.bench(|| {
+        let m = build(divan::black_box(&d), 0.0).unwrap();
+        divan::black_box(m.crossed_area())
+    });
+}
+
+#[divan::bench]
+fn fig10d_restrict_move(bencher: divan::Bencher) {
+    use curvefold_engine::adjust::{CostKind, restrict_move};
+    let d = fig10d_creases();
+    let p = d.creases[1].control_points[3];
+    bencher.bench(|| {
+        restrict_move(
+            divan::black_box(&d),
+            1,
+            3,
+            [p[0] + 0.5, p[1]],
+            CostKind::Area,
+        )
+        .unwrap()
+    });
+}
+
+#[divan::bench(sample_count = 10)]
+fn optimize_perturbed_fig10d(bencher: divan::Bencher) {
+    use curvefold_engine::adjust::{CostKind, Method, optimize};
+    let mut d = fig10d_creases();
+    d.creases[1].control_points[3][0] -= 20.0;
+    bencher.bench(|| optimize(divan::black_box(&d), 1, CostKind::Area, Method::Best, 3000));
+}
