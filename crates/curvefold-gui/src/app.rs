@@ -21,6 +21,10 @@ pub const PARAMETER_VALUE: &str = "PARAMETER VALUE";
 pub const FOLDING_MOTION: &str = "FOLDING MOTION";
 /// Label of the FOLD mode toggle.
 pub const FOLD: &str = "FOLD";
+/// Label of the TRIM mode toggle (exclusive with FOLD).
+pub const TRIM: &str = "TRIM";
+/// Label of the button that removes the last trim.
+pub const REMOVE_TRIM: &str = "REMOVE TRIM";
 /// Label of the RESTRICT toggle.
 pub const RESTRICT: &str = "RESTRICT";
 /// Label of the crease combo box.
@@ -921,8 +925,22 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
     ui.heading("Additional creases");
     let running = st.crease_ui.optimizing();
     ui.horizontal(|ui| {
-        ui.checkbox(&mut st.crease_ui.fold_mode, FOLD)
-            .on_hover_text("Drag on the crease pattern to draw a new crease");
+        let mut fold = st.crease_ui.fold_mode;
+        if ui
+            .checkbox(&mut fold, FOLD)
+            .on_hover_text("Drag on the crease pattern to draw a new crease")
+            .changed()
+        {
+            st.set_fold_mode(fold);
+        }
+        let mut trim = st.crease_ui.trim_mode;
+        if ui
+            .checkbox(&mut trim, TRIM)
+            .on_hover_text("Drag across the crease pattern to cut the sheet (Fig. 8)")
+            .changed()
+        {
+            st.set_trim_mode(trim);
+        }
         ui.checkbox(&mut st.crease_ui.restrict, RESTRICT)
             .on_hover_text("Refuse control-point moves that raise the selected cost");
     });
@@ -990,7 +1008,7 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             .on_hover_text("FOLD mode: draw a crease on the sheet")
             .clicked()
         {
-            st.crease_ui.fold_mode = true;
+            st.set_fold_mode(true);
         }
         if ui
             .add_enabled(!running && n > 0, egui::Button::new(REMOVE))
@@ -1064,6 +1082,26 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
     if let Some(note) = &st.crease_ui.note {
         ui.colored_label(Color32::from_rgb(255, 170, 60), note);
     }
+    ui.horizontal(|ui| {
+        let n = st.design.trims.len();
+        if ui
+            .add_enabled(!running && n > 0, egui::Button::new(REMOVE_TRIM))
+            .on_hover_text("Remove the last trim curve")
+            .clicked()
+        {
+            st.remove_last_trim();
+        }
+        let text = match (n, &st.model) {
+            (0, _) => "no trim".to_string(),
+            (n, Some(m)) => format!(
+                "{n} trim{}, sheet left {:.0} mm²",
+                if n == 1 { "" } else { "s" },
+                crate::trims::faces_area(m)
+            ),
+            (n, None) => format!("{n} trim{}", if n == 1 { "" } else { "s" }),
+        };
+        ui.label(RichText::new(text).small());
+    });
 }
 
 fn drag_row(

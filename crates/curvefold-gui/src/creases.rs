@@ -95,6 +95,8 @@ struct RangeJob {
 pub struct CreaseTools {
     /// FOLD mode: a drag on the crease pattern draws a new crease.
     pub fold_mode: bool,
+    /// TRIM mode: a drag on the crease pattern draws a trim curve (exclusive with FOLD).
+    pub trim_mode: bool,
     /// RESTRICT: control-point moves that would raise the cost are refused.
     pub restrict: bool,
     /// Selected crease (index into `design.creases`).
@@ -105,7 +107,7 @@ pub struct CreaseTools {
     pub method: Method,
     /// Evaluation budget of OPTIMIZE.
     pub max_evals: usize,
-    /// The free-hand stroke being drawn, mm.
+    /// The free-hand stroke being drawn (FOLD or TRIM), mm.
     pub stroke: Vec<[f64; 2]>,
     /// Control points of each crease as drawn or loaded (for RESET), by id.
     pub originals: BTreeMap<String, ControlPolygon>,
@@ -127,6 +129,7 @@ impl Default for CreaseTools {
     fn default() -> Self {
         Self {
             fold_mode: false,
+            trim_mode: false,
             restrict: false,
             selected: 0,
             cost_kind: CostKind::Torsion,

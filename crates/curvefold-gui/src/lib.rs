@@ -15,6 +15,7 @@ pub mod creases;
 pub mod files;
 pub mod plots;
 pub mod state;
+pub mod trims;
 pub mod view2d;
 pub mod view3d;
 

@@ -1,4 +1,9 @@
 //! `curvefold-gui [DESIGN] [--fold T] [--screenshot PATH]`: the curvefold desktop app.
+//!
+//! Hidden flag for tests: `--test-edit` makes one ordinary, undoable parameter edit right
+//! after start (`AppState::test_edit`: τ of control point 0 := 0.0042), so that the design
+//! is dirty and gets autosaved; the crash-recovery test (tests/crash.rs) uses it. It is not
+//! in the usage text.
 
 use anyhow::{Context as _, Result, bail};
 use curvefold_gui::state::ViewPreset;
@@ -12,6 +17,7 @@ struct Args {
     fold: Option<f64>,
     screenshot: Option<PathBuf>,
     view: Option<ViewPreset>,
+    test_edit: bool,
 }
 
 const USAGE: &str = "usage: curvefold-gui [DESIGN.json | P.txt] [--fold T] [--view top|front|iso] [--screenshot PATH.png]";
@@ -45,6 +51,8 @@ fn parse_args() -> Result<Args> {
                     _ => bail!("--view {v:?}: expected top, front or iso"),
                 });
             }
+            // Hidden, for tests (see the module docs).
+            Some("--test-edit") => args.test_edit = true,
             Some("--screenshot") => {
                 let v = it.next().context("--screenshot needs a PNG path")?;
                 args.screenshot = Some(PathBuf::from(v));
@@ -78,6 +86,9 @@ fn main() -> Result<()> {
     if let Some(t) = args.fold {
         app.state.fold_t = t;
         app.state.refresh();
+    }
+    if args.test_edit {
+        app.state.test_edit();
     }
     if let Some(v) = args.view {
         (app.state.view.yaw, app.state.view.pitch) = v.angles();

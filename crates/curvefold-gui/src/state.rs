@@ -14,6 +14,9 @@ pub fn default_design() -> Design {
     curvefold_formats::design_json::from_str("fig10d.json", DEFAULT_DESIGN_JSON).unwrap_or_default()
 }
 
+/// τ of control point 0 after [`AppState::test_edit`], 1/mm.
+pub const TEST_EDIT_TAU: f64 = 0.0042;
+
 /// Most undo steps kept.
 pub const MAX_UNDO: usize = 500;
 
@@ -307,6 +310,19 @@ impl AppState {
             cp.set(p, from_ui(p, ui_value));
             self.design.primary.normalize();
         }
+    }
+
+    /// The edit made by the hidden `--test-edit` flag (for the crash-recovery test): sets
+    /// τ of control point 0 to [`TEST_EDIT_TAU`] as one undo step, so the design becomes
+    /// dirty and is autosaved. Harmless: an ordinary parameter edit, undoable.
+    pub fn test_edit(&mut self) {
+        self.commit();
+        if let Some(cp) = self.design.primary.control_points.get_mut(0) {
+            cp.set(Param::Tau, TEST_EDIT_TAU);
+            self.design.primary.normalize();
+        }
+        self.commit();
+        self.refresh();
     }
 
     /// Advances the folding animation by `dt` seconds (a full sweep −1 → 1 takes 4 s).

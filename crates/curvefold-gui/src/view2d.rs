@@ -73,7 +73,10 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         }
     });
     let fold_mode = st.crease_ui.fold_mode;
-    let canvas_sense = if fold_mode {
+    let trim_mode = st.crease_ui.trim_mode;
+    // FOLD or TRIM: a drag on the canvas draws a stroke.
+    let drawing = fold_mode || trim_mode;
+    let canvas_sense = if drawing {
         Sense::click_and_drag()
     } else {
         Sense::click()
@@ -158,13 +161,15 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         );
     }
 
+    trims(st, &painter, &tf);
     additional_creases(ui, st, &painter, &tf);
-    if fold_mode {
+    if drawing {
         fold_stroke(ui, st, &canvas, &tf);
     }
     let mut y = rect.top() + 6.0;
     for note in [
         fold_mode.then_some("FOLD: drag on the sheet to draw a crease"),
+        trim_mode.then_some(TRIM_NOTE),
         st.crease_ui.note.as_deref(),
     ]
     .into_iter()
@@ -218,8 +223,8 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     let dir = st.design.primary.direction as f32;
     let arm_end = sp + Vec2::new(dir.cos(), dir.sin()) * ARM;
 
-    // In FOLD mode the handles do not take drags: the stroke may start on them.
-    let handle_sense = if fold_mode {
+    // In FOLD / TRIM mode the handles do not take drags: the stroke may start on them.
+    let handle_sense = if drawing {
         Sense::hover()
     } else {
         Sense::drag()
@@ -277,6 +282,36 @@ pub const CREASE_CONTROL: Color32 = Color32::from_rgb(0, 170, 170);
 pub const CREASE_SELECTED: Color32 = Color32::from_rgb(255, 170, 0);
 /// Colour of the FOLD stroke being drawn.
 pub const STROKE_COLOR: Color32 = Color32::from_rgb(230, 0, 160);
+/// Colour of the TRIM stroke being drawn and of the trim curves.
+pub const TRIM_COLOR: Color32 = Color32::from_rgb(140, 60, 220);
+/// Hint shown in TRIM mode.
+pub const TRIM_NOTE: &str =
+    "TRIM: drag across the sheet, from beyond one edge to beyond another, to cut it";
+
+/// Draws the design's trim curves, dashed (the cut itself is the model's boundary).
+fn trims(st: &AppState, painter: &egui::Painter, tf: &SheetTransform) {
+    for (i, t) in st.design.trims.iter().enumerate() {
+        let pts: Vec<Pos2> = crate::trims::trim_polyline(t, 120)
+            .into_iter()
+            .map(|p| tf.to_screen(p))
+            .collect();
+        painter.add(egui::Shape::dashed_line(
+            &pts,
+            Stroke::new(2.0, TRIM_COLOR),
+            8.0,
+            5.0,
+        ));
+        if let Some(&end) = pts.last() {
+            painter.text(
+                end + Vec2::new(4.0, -4.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!("trim {}", i + 1),
+                egui::FontId::proportional(12.0),
+                TRIM_COLOR,
+            );
+        }
+    }
+}
 
 /// Accessible label of control point `i` of the crease `id`.
 pub fn crease_point_label(id: &str, i: usize) -> String {
@@ -292,7 +327,7 @@ fn additional_creases(
     tf: &SheetTransform,
 ) {
     use curvefold_engine::bspline::BSpline;
-    let fold_mode = st.crease_ui.fold_mode;
+    let fold_mode = st.crease_ui.fold_mode || st.crease_ui.trim_mode;
     // While OPTIMIZE runs the creases are not edited (its result would be discarded).
     let sense = if fold_mode || st.crease_ui.optimizing() {
         Sense::hover()
@@ -401,8 +436,8 @@ fn additional_creases(
     }
 }
 
-/// FOLD mode: records the stroke while the canvas is dragged, shows it, and adds the
-/// crease on release.
+/// FOLD / TRIM mode: records the stroke while the canvas is dragged, shows it, and adds
+/// the crease (FOLD) or the trim (TRIM) on release.
 fn fold_stroke(ui: &egui::Ui, st: &mut AppState, canvas: &egui::Response, tf: &SheetTransform) {
     if canvas.drag_started() {
         st.crease_ui.stroke.clear();
@@ -428,12 +463,18 @@ fn fold_stroke(ui: &egui::Ui, st: &mut AppState, canvas: &egui::Response, tf: &S
         .iter()
         .map(|&p| tf.to_screen(p))
         .collect();
+    let trim = st.crease_ui.trim_mode;
     if pts.len() >= 2 {
+        let col = if trim { TRIM_COLOR } else { STROKE_COLOR };
         ui.painter()
-            .add(egui::Shape::line(pts, Stroke::new(2.5, STROKE_COLOR)));
+            .add(egui::Shape::line(pts, Stroke::new(2.5, col)));
     }
     if canvas.drag_stopped() {
         let stroke = std::mem::take(&mut st.crease_ui.stroke);
-        st.finish_stroke(&stroke);
+        if trim {
+            st.finish_trim(&stroke);
+        } else {
+            st.finish_stroke(&stroke);
+        }
     }
 }

@@ -1,0 +1,94 @@
+//! Trimming (paper §3.2.3, Fig. 8): in TRIM mode a free-hand stroke across the crease
+//! pattern is fitted with a B-spline and added to the design's trims; the engine removes
+//! the part of the sheet on the far side of the curve from the primary crease's middle.
+
+use crate::state::AppState;
+use curvefold_engine::bspline::BSpline;
+use curvefold_engine::design::Trim;
+use curvefold_engine::{DVec2, Model};
+
+/// Note shown when a TRIM stroke is too short to fit.
+pub const TRIM_TOO_SHORT: &str = "TRIM: stroke too short to fit a trim curve";
+
+/// Prefix of the banner shown when a new trim does not build.
+pub const TRIM_FAILED: &str = "The new trim does not build";
+
+/// Area of the model's faces in the crease pattern, mm² (the sheet left after trimming).
+pub fn faces_area(model: &Model) -> f64 {
+    model
+        .faces
+        .iter()
+        .map(|f| {
+            let pts: Vec<DVec2> = f
+                .vertices
+                .iter()
+                .map(|&v| model.vertices_2d[v as usize])
+                .collect();
+            curvefold_engine::model::signed_area(&pts).abs()
+        })
+        .sum()
+}
+
+/// Points along a trim curve (mm), `n + 1` of them, for drawing.
+pub fn trim_polyline(trim: &Trim, n: usize) -> Vec<[f64; 2]> {
+    let c = BSpline::new(trim.control_points.map(DVec2::from));
+    (0..=n)
+        .map(|i| {
+            let q = c.point(3.0 * i as f64 / n.max(1) as f64);
+            [q.x, q.y]
+        })
+        .collect()
+}
+
+impl AppState {
+    /// Switches TRIM mode on or off; TRIM and FOLD exclude each other.
+    pub fn set_trim_mode(&mut self, on: bool) {
+        self.crease_ui.trim_mode = on;
+        if on {
+            self.crease_ui.fold_mode = false;
+        }
+        self.crease_ui.stroke.clear();
+    }
+
+    /// Switches FOLD mode on or off; FOLD and TRIM exclude each other.
+    pub fn set_fold_mode(&mut self, on: bool) {
+        self.crease_ui.fold_mode = on;
+        if on {
+            self.crease_ui.trim_mode = false;
+        }
+        self.crease_ui.stroke.clear();
+    }
+
+    /// Finishes a TRIM stroke (mm): fits a B-spline and appends it to the design's trims
+    /// (one undo step). If the model then does not build (the curve must cross the sheet
+    /// from edge to edge), the engine's error is shown in the banner; undo removes the
+    /// trim. Returns whether a trim was added.
+    pub fn finish_trim(&mut self, stroke: &[[f64; 2]]) -> bool {
+        let pts: Vec<DVec2> = stroke.iter().map(|&p| DVec2::from(p)).collect();
+        let Some(curve) = BSpline::fit(&pts) else {
+            self.crease_ui.note = Some(TRIM_TOO_SHORT.into());
+            return false;
+        };
+        self.commit();
+        self.design.trims.push(Trim {
+            control_points: curve.points.map(|p| [p.x, p.y]),
+        });
+        self.commit();
+        self.crease_ui.note = None;
+        self.refresh();
+        if let Some(e) = &self.build_error {
+            self.last_error = Some(format!("{TRIM_FAILED}: {e} (Undo removes it)"));
+        }
+        true
+    }
+
+    /// REMOVE TRIM: deletes the last trim (one undo step).
+    pub fn remove_last_trim(&mut self) {
+        if !self.design.trims.is_empty() {
+            self.commit();
+            self.design.trims.pop();
+            self.commit();
+            self.refresh();
+        }
+    }
+}
