@@ -8,7 +8,9 @@ use clap::{Parser, Subcommand};
 use curvefold_engine::design::Design;
 use curvefold_engine::metrics::{Metrics, evaluate};
 use curvefold_engine::{Model, build};
-use curvefold_formats::{FormatError, design_json, fold, mesh, original, svg, write_atomic};
+use curvefold_formats::{
+    FormatError, design_json, dxf, fold, gltf, mesh, original, svg, write_atomic,
+};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -32,7 +34,7 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
-    /// Build the model and write it; the format follows the extension: .fold, .svg, .obj, .stl.
+    /// Build the model and write it; the format follows the extension: .fold, .svg, .dxf, .obj, .stl, .gltf.
     Export {
         /// Design file (.json, or a .fold written by curvefold).
         design: PathBuf,
@@ -48,6 +50,10 @@ enum Command {
         /// SVG: dashed creases, "DASH,GAP" in mm.
         #[arg(long, value_parser = parse_dash)]
         dash: Option<(f64, f64)>,
+        /// glTF: paper thickness in mm (0: one double-sided surface; more: the two sides of
+        /// the paper this far apart).
+        #[arg(long, default_value_t = 0.0, value_parser = parse_thickness)]
+        thickness: f64,
     },
     /// Print developability and validity measures of the model.
     Metrics {
@@ -76,9 +82,13 @@ enum Command {
         /// Last frame's T (default: the end of the foldable range).
         #[arg(long, allow_hyphen_values = true)]
         to: Option<f64>,
-        /// Output: a directory (one FOLD file per frame) or a .fold file (one animation).
+        /// Output: a directory (one FOLD file per frame), a .fold file (one FOLD animation) or
+        /// a .gltf file (a glTF animation at 24 frames per second).
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// glTF: paper thickness in mm (as for `export`).
+        #[arg(long, default_value_t = 0.0, value_parser = parse_thickness)]
+        thickness: f64,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -145,6 +155,17 @@ fn parse_dash(s: &str) -> Result<(f64, f64), String> {
         return Err("dash and gap must be positive".into());
     }
     Ok((a, b))
+}
+
+fn parse_thickness(s: &str) -> Result<f64, String> {
+    let t: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number of mm"))?;
+    if !(t >= 0.0 && t.is_finite()) {
+        return Err("the thickness must be 0 or more mm".into());
+    }
+    Ok(t)
 }
 
 /// A bad-input error: reported on one line with exit status 2.
@@ -223,6 +244,7 @@ fn run(cli: Cli) -> Result<()> {
             fold: t,
             no_rulings,
             dash,
+            thickness,
         } => {
             let d = read_design(&design)?;
             let model = build_model(&design, &d, t)?;
@@ -243,9 +265,18 @@ fn run(cli: Cli) -> Result<()> {
                 .into_bytes(),
                 "obj" => mesh::obj(&model).into_bytes(),
                 "stl" => mesh::stl(&model),
+                "dxf" => dxf::to_bytes(&model).map_err(BadInput::from)?,
+                "gltf" => gltf::to_string(
+                    &model,
+                    &gltf::GltfOptions {
+                        thickness_mm: thickness,
+                    },
+                )
+                .map_err(BadInput::from)?
+                .into_bytes(),
                 other => {
                     return Err(BadInput(format!(
-                        "{}: unknown output format {other:?} (use .fold, .svg, .obj or .stl)",
+                        "{}: unknown output format {other:?} (use .fold, .svg, .dxf, .obj, .stl or .gltf)",
                         output.display()
                     ))
                     .into());
@@ -310,6 +341,7 @@ fn run(cli: Cli) -> Result<()> {
             to,
             output,
             json,
+            thickness,
         } => {
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
@@ -340,8 +372,9 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
             if let Some(n) = frames {
-                let out = output
-                    .ok_or_else(|| BadInput("--frames needs -o DIR or -o FILE.fold".into()))?;
+                let out = output.ok_or_else(|| {
+                    BadInput("--frames needs -o DIR, -o FILE.fold or -o FILE.gltf".into())
+                })?;
                 if n == 0 || n > 10_000 {
                     return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
                 }
@@ -359,7 +392,16 @@ fn run(cli: Cli) -> Result<()> {
                 let is_file = out
                     .extension()
                     .is_some_and(|e| e.eq_ignore_ascii_case("fold"));
-                if is_file {
+                let is_gltf = out
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
+                if is_gltf {
+                    let opt = gltf::GltfOptions {
+                        thickness_mm: thickness,
+                    };
+                    let text = gltf::motion(&d, &models, &opt).map_err(BadInput::from)?;
+                    write(&out, text.as_bytes())?;
+                } else if is_file {
                     let v = fold::animation(&d, &models);
                     write(&out, (serde_json::to_string(&v)? + "\n").as_bytes())?;
                 } else {

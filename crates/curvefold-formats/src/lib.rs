@@ -1,14 +1,16 @@
 //! # curvefold-formats
 //!
 //! Reading and writing curvefold's files: the design document (JSON), the original
-//! system's `P.txt` / `bspline.txt`, and the exports (FOLD 1.2, SVG, OBJ, STL). Every reader
+//! system's `P.txt` / `bspline.txt`, and the exports (FOLD 1.2, SVG, DXF, OBJ, STL, glTF). Every reader
 //! reports a bad file as one [`FormatError`] naming the file, the line or field, and the
 //! reason; nothing here panics on input. Every writer writes atomically ([`write_atomic`]).
 
 #![warn(missing_docs)]
 
 pub mod design_json;
+pub mod dxf;
 pub mod fold;
+pub mod gltf;
 pub mod mesh;
 pub mod original;
 pub mod svg;
