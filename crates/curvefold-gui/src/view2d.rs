@@ -10,6 +10,8 @@ use egui::{Color32, Pos2, Rect, Role, Sense, Stroke, Vec2, WidgetInfo};
 pub const MOUNTAIN: Color32 = Color32::from_rgb(220, 40, 40);
 /// Valley crease colour (blue).
 pub const VALLEY: Color32 = Color32::from_rgb(40, 90, 230);
+/// Colour of the paper in the crease pattern.
+pub const PAPER: Color32 = Color32::from_rgb(250, 248, 240);
 /// Left-side ruling colour.
 pub const RULING_LEFT: Color32 = Color32::from_rgb(60, 150, 80);
 /// Right-side ruling colour.
@@ -91,14 +93,24 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         tf.to_screen([0.0, 0.0]),
         tf.to_screen([sheet.width, sheet.height]),
     );
-    painter.rect_filled(sheet_rect, 0.0, Color32::from_rgb(250, 248, 240));
-
     if let Some(model) = &st.model {
         let v = &model.vertices_2d;
         let pos = |i: u32| {
             let p = v[i as usize];
             tf.to_screen([p.x, p.y])
         };
+        // The paper is the model's faces, so a trimmed-off part is not drawn.
+        let mut mesh = egui::Mesh::default();
+        for f in &model.faces {
+            let i0 = mesh.vertices.len() as u32;
+            for &k in &f.vertices {
+                mesh.colored_vertex(pos(k), PAPER);
+            }
+            for k in 1..f.vertices.len().saturating_sub(1) as u32 {
+                mesh.add_triangle(i0, i0 + k, i0 + k + 1);
+            }
+        }
+        painter.add(mesh);
         // Rulings first, creases over them, boundary last.
         for pass in 0..3 {
             for e in &model.edges {
@@ -130,6 +142,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             }
         }
     } else {
+        painter.rect_filled(sheet_rect, 0.0, PAPER);
         painter.rect_stroke(
             sheet_rect,
             0.0,
