@@ -35,14 +35,14 @@ pub fn stl(model: &Model) -> Vec<u8> {
         .faces
         .iter()
         .flat_map(|f| {
-            (1..f.vertices.len() - 1)
+            (1..f.vertices.len().saturating_sub(1))
                 .map(move |i| [f.vertices[0], f.vertices[i], f.vertices[i + 1]])
         })
         .collect();
     let normals: Vec<_> = model
         .faces
         .iter()
-        .flat_map(|f| std::iter::repeat_n(f.placement.normal(), f.vertices.len() - 2))
+        .flat_map(|f| std::iter::repeat_n(f.placement.normal(), f.vertices.len().saturating_sub(2)))
         .collect();
     let mut out = Vec::with_capacity(84 + 50 * tris.len());
     let mut header = [0u8; 80];
@@ -55,7 +55,11 @@ pub fn stl(model: &Model) -> Vec<u8> {
             out.extend_from_slice(&(c as f32).to_le_bytes());
         }
         for &v in t {
-            let p = model.vertices_3d[v as usize];
+            let p = model
+                .vertices_3d
+                .get(v as usize)
+                .copied()
+                .unwrap_or_default();
             for c in [p.x, p.y, p.z] {
                 out.extend_from_slice(&(c as f32).to_le_bytes());
             }
