@@ -150,7 +150,7 @@ pub struct CreaseData {
     pub ruling_len: [Vec<f64>; 2],
     /// 3D ruling directions (unit).
     pub rulings_3d: [Vec<DVec3>; 2],
-    /// Vertex ids of the crease vertices.
+    /// Vertex ids of the crease vertices (`VertexId::MAX` where a trim cut the vertex off).
     pub vertex_ids: Vec<VertexId>,
     /// Where the crease's straight continuations meet the sheet's edge (equal to the first
     /// / last vertex when the crease itself ends on the edge).
@@ -680,13 +680,62 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         }
     }
 
+    // A trim leaves vertices that no face uses any more: drop them (crease vertices that
+    // were cut off get `VertexId::MAX` in the crease data).
+    let mut vertices_2d = mesh.v2;
+    let mut vertices_3d = mesh.v3;
+    let mut faces = mesh.faces;
+    let mut crease_ids = crease_ids;
+    let mut crease_data = crease_data;
+    if !design.trims.is_empty() {
+        let mut used = vec![false; vertices_2d.len()];
+        for f in &faces {
+            for &v in &f.vertices {
+                used[v as usize] = true;
+            }
+        }
+        let mut remap = vec![VertexId::MAX; used.len()];
+        let mut next = 0;
+        for (i, u) in used.iter().enumerate() {
+            if *u {
+                remap[i] = next;
+                next += 1;
+            }
+        }
+        fn keep<T: Copy>(v: &[T], used: &[bool]) -> Vec<T> {
+            v.iter()
+                .zip(used)
+                .filter(|(_, u)| **u)
+                .map(|(p, _)| *p)
+                .collect()
+        }
+        vertices_2d = keep(&vertices_2d, &used);
+        vertices_3d = keep(&vertices_3d, &used);
+        for f in &mut faces {
+            for v in &mut f.vertices {
+                *v = remap[*v as usize];
+            }
+        }
+        for e in &mut edges {
+            e.v = [remap[e.v[0] as usize], remap[e.v[1] as usize]];
+        }
+        for v in crease_ids.iter_mut() {
+            *v = remap[*v as usize];
+        }
+        for c in &mut crease_data {
+            for v in c.vertex_ids.iter_mut() {
+                *v = remap[*v as usize];
+            }
+        }
+    }
+
     Ok(Model {
         sheet,
         fold,
-        vertices_2d: mesh.v2,
-        vertices_3d: mesh.v3,
+        vertices_2d,
+        vertices_3d,
         edges,
-        faces: mesh.faces,
+        faces,
         primary: CreaseData {
             s,
             samples,

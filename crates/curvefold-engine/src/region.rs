@@ -887,7 +887,7 @@ impl FarProblem {
         let mut jac: Vec<[f64; 6]> = Vec::new();
         while iterations < 16 {
             let r = norm(&g);
-            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-12) {
+            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-13) {
                 break;
             }
             best = best.min(r);

@@ -149,9 +149,16 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                 } else if (x - pb).length() < SNAP {
                     b
                 } else {
-                    *cross_ids
-                        .entry(key)
-                        .or_insert_with(|| mesh.inner(x, face.placement.apply(x)))
+                    // On the edge's own segment in space, so that both faces that share the
+                    // edge agree on it exactly.
+                    let (qa, qb) = (mesh.v3[a as usize], mesh.v3[b as usize]);
+                    let t = ((x - pa).length() / (pb - pa).length()).clamp(0.0, 1.0);
+                    let x3 = if qa.is_finite() && qb.is_finite() {
+                        qa + t * (qb - qa)
+                    } else {
+                        face.placement.apply(x)
+                    };
+                    *cross_ids.entry(key).or_insert_with(|| mesh.inner(x, x3))
                 };
                 // The two pieces of a cut crease or ruling keep its kind.
                 if let (Some(&kind), true) = (mesh.kinds.get(&key), xid != a && xid != b) {

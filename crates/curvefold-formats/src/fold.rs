@@ -76,7 +76,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
     let creases = json!({
         "P": {
             "s": c.s,
-            "vertices": c.vertex_ids,
+            "vertices": c.vertex_ids.iter().map(|&v| if v == u32::MAX { Value::Null } else { json!(v) }).collect::<Vec<_>>(),
             "k": col(|s| s.k),
             "k2d": col(|s| s.k2d),
             "tau": col(|s| s.tau),
