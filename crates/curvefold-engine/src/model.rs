@@ -686,7 +686,6 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let mut vertices_3d = mesh.v3;
     let mut faces = mesh.faces;
     let mut crease_ids = crease_ids;
-    let mut crease_data = crease_data;
     if !design.trims.is_empty() {
         let mut used = vec![false; vertices_2d.len()];
         for f in &faces {
