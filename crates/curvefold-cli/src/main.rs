@@ -299,11 +299,24 @@ fn run(cli: Cli) -> Result<()> {
             let per_crease: Vec<serde_json::Value> = (0..d.creases.len())
                 .filter_map(|k| {
                     curvefold_engine::adjust::costs(&model, k).map(|c| {
+                        let data = model.creases.iter().find(|c| c.index as usize == k + 1);
+                        let crossing: Vec<[f64; 2]> = data
+                            .map(|c| {
+                                c.points_2d
+                                    .iter()
+                                    .zip(&c.crossing)
+                                    .filter(|(_, x)| **x)
+                                    .map(|(p, _)| [p.x, p.y])
+                                    .collect()
+                            })
+                            .unwrap_or_default();
                         serde_json::json!({
                             "id": d.creases[k].id,
                             "cost_torsion": c.torsion,
                             "cost_angle_deg": c.angle.to_degrees(),
                             "crossed_area_mm2": c.area,
+                            "crossing_vertices": crossing,
+                            "far_side_closed": data.is_some_and(|c| c.closed),
                         })
                     })
                 })
@@ -321,11 +334,12 @@ fn run(cli: Cli) -> Result<()> {
                 print_metrics(&m);
                 for c in &per_crease {
                     println!(
-                        "crease {}: cost torsion {:.6} 1/mm, angle {:.4}°, crossed area {:.4} mm²",
+                        "crease {}: cost torsion {:.6} 1/mm, angle {:.4}°, crossed area {:.4} mm², {} vertices with crossing far rulings",
                         c["id"].as_str().unwrap_or("?"),
                         c["cost_torsion"].as_f64().unwrap_or(f64::NAN),
                         c["cost_angle_deg"].as_f64().unwrap_or(f64::NAN),
-                        c["crossed_area_mm2"].as_f64().unwrap_or(f64::NAN)
+                        c["crossed_area_mm2"].as_f64().unwrap_or(f64::NAN),
+                        c["crossing_vertices"].as_array().map_or(0, Vec::len)
                     );
                 }
                 for d in &model.diagnostics {

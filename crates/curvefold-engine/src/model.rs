@@ -127,6 +127,9 @@ pub struct AdditionalCreaseData {
     pub s: Vec<f64>,
     /// Whether its far side was closed exactly (planar far strips, no tear).
     pub closed: bool,
+    /// Whether the far ruling at each vertex crosses another far ruling of this crease on
+    /// the sheet (where the crossings are, vertex by vertex).
+    pub crossing: Vec<bool>,
 }
 
 /// Per-vertex data of the primary crease, as built.
@@ -155,6 +158,9 @@ pub struct CreaseData {
     /// Where the crease's straight continuations meet the sheet's edge (equal to the first
     /// / last vertex when the crease itself ends on the edge).
     pub ends_2d: [DVec2; 2],
+    /// Whether the ruling at each vertex crosses another ruling on the same side (left,
+    /// right).
+    pub crossing: [Vec<bool>; 2],
 }
 
 /// Index of a side in `[left, right]` arrays.
@@ -511,6 +517,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let mut miss = (closure_miss, miss_at);
     let mut ruling_len = [Vec::new(), Vec::new()];
     let mut crease_data: Vec<AdditionalCreaseData> = Vec::new();
+    let mut primary_crossing: [Vec<bool>; 2] = [Vec::new(), Vec::new()];
     for side in Side::BOTH {
         let si = side_index(side);
         let mut src = Source {
@@ -554,8 +561,12 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
                 None => None,
             };
             let ends = mesh.region(&src, next.as_ref().map(|n| &n.1));
+            let crossing = rulings_crossing(&src.p2, &ends);
             if level == 0 {
                 ruling_len[si] = ends.iter().map(|e| e.len).collect();
+                primary_crossing[si] = crossing;
+            } else if let Some(c) = crease_data.iter_mut().find(|c| c.index == src.crease) {
+                c.crossing = crossing;
             }
             let Some((k, nc)) = next else { break };
             let (next_src, data) =
@@ -747,6 +758,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             rulings_3d,
             vertex_ids: crease_ids,
             ends_2d: [ext_start, ext_end],
+            crossing: primary_crossing,
         },
         crease_ids: crease_names,
         diagnostics,
@@ -804,6 +816,32 @@ impl Model {
             .collect();
         crate::overlap::crossed_area(polys.iter().map(Vec::as_slice))
     }
+}
+
+/// For each ruling (from `from[j]` to `ends[j]`), whether it properly crosses another one.
+fn rulings_crossing(from: &[DVec2], ends: &[crate::region::RulingEnd]) -> Vec<bool> {
+    let m = from.len().min(ends.len());
+    let mut out = vec![false; m];
+    let seg = |j: usize| (from[j], ends[j].p2);
+    for i in 0..m {
+        let (a, b) = seg(i);
+        for j in i + 1..m {
+            let (c, d) = seg(j);
+            let r = b - a;
+            let q = d - c;
+            let den = r.perp_dot(q);
+            if den.abs() < 1e-300 {
+                continue;
+            }
+            let t = (c - a).perp_dot(q) / den;
+            let u = (c - a).perp_dot(r) / den;
+            if t > 1e-9 && t < 1.0 - 1e-9 && u > 1e-9 && u < 1.0 - 1e-9 {
+                out[i] = true;
+                out[j] = true;
+            }
+        }
+    }
+    out
 }
 
 /// Signed area of a polygon, mm² (positive counter-clockwise in the sheet's coordinates).

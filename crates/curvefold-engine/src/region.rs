@@ -696,6 +696,7 @@ pub fn far_source(
         beta_far: (0..m).map(|j| t2s[j].angle_to(dir2[j]).abs()).collect(),
         s: s_flat,
         closed: stats.is_some(),
+        crossing: Vec::new(),
     };
     let source = Source {
         tau: taus,

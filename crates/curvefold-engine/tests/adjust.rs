@@ -122,3 +122,30 @@ fn two_creases_on_one_side_build_exactly_and_optimise() {
     let m = build(&out, 0.0).unwrap();
     assert_eq!(evaluate(&out, &m).crossed_area_mm2, 0.0);
 }
+
+#[test]
+fn crossings_are_located_vertex_by_vertex() {
+    let d = fig10d();
+    let m = build(&d, 0.0).unwrap();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let data = m.creases.iter().find(|c| c.id == "R1").unwrap();
+    assert_eq!(data.crossing.len(), data.points_2d.len());
+    let area = costs(&m, r1).unwrap().area;
+    assert!(
+        area > 0.0 && data.crossing.iter().any(|&x| x),
+        "R1 crosses as drawn"
+    );
+    let (out, _) = optimize(&perturbed(), r1, CostKind::Area, Method::Best, 3000);
+    let m = build(&out, 0.0).unwrap();
+    let data = m.creases.iter().find(|c| c.id == "R1").unwrap();
+    assert!(
+        data.crossing.iter().all(|&x| !x),
+        "no crossing vertex once the area is 0"
+    );
+    assert!(
+        m.primary
+            .crossing
+            .iter()
+            .all(|side| side.iter().all(|&x| !x))
+    );
+}

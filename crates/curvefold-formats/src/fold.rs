@@ -73,7 +73,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
     let col = |g: fn(&curvefold_engine::crease::Sample) -> f64| -> Vec<f64> {
         c.samples.iter().map(g).collect()
     };
-    let creases = json!({
+    let mut creases = json!({
         "P": {
             "s": c.s,
             "vertices": c.vertex_ids.iter().map(|&v| if v == u32::MAX { Value::Null } else { json!(v) }).collect::<Vec<_>>(),
@@ -84,8 +84,23 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             "dalpha": col(|s| s.dalpha),
             "beta_left": c.beta.iter().map(|b| b.left).collect::<Vec<_>>(),
             "beta_right": c.beta.iter().map(|b| b.right).collect::<Vec<_>>(),
+            "crossing_left": c.crossing[0],
+            "crossing_right": c.crossing[1],
         }
     });
+    for a in &model.creases {
+        creases[a.id.as_str()] = json!({
+            "s": a.s,
+            "vertices": a.vertex_ids.iter().map(|&v| if v == u32::MAX { Value::Null } else { json!(v) }).collect::<Vec<_>>(),
+            "tau": a.tau,
+            "tau_near": a.tau_near,
+            "alpha": a.alpha,
+            "beta_near": a.beta_near,
+            "beta_far": a.beta_far,
+            "crossing": a.crossing,
+            "far_side_closed": a.closed,
+        });
+    }
     json!({
         "file_spec": 1.2,
         "file_creator": concat!("curvefold ", env!("CARGO_PKG_VERSION")),
