@@ -15,6 +15,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+/// `println!` that never panics: a closed stdout (`curvefold … | head`) is not an error.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(name = "curvefold", version, about = "Design curved-crease origami with several creases and simulate its folding", long_about = None)]
 struct Cli {
@@ -329,11 +337,11 @@ fn run(cli: Cli) -> Result<()> {
                     .iter()
                     .map(|d| serde_json::json!({"code": d.code, "message": d.message}))
                     .collect();
-                println!("{}", serde_json::to_string_pretty(&v)?);
+                out!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 print_metrics(&m);
                 for c in &per_crease {
-                    println!(
+                    out!(
                         "crease {}: cost torsion {:.6} 1/mm, angle {:.4}°, crossed area {:.4} mm², {} vertices with crossing far rulings",
                         c["id"].as_str().unwrap_or("?"),
                         c["cost_torsion"].as_f64().unwrap_or(f64::NAN),
@@ -343,7 +351,7 @@ fn run(cli: Cli) -> Result<()> {
                     );
                 }
                 for d in &model.diagnostics {
-                    println!("note: {}", d.message);
+                    out!("note: {}", d.message);
                 }
             }
         }
@@ -362,7 +370,7 @@ fn run(cli: Cli) -> Result<()> {
             let r = curvefold_engine::motion::foldable_range(&d, 1e-4);
             if range || frames.is_none() {
                 if json {
-                    println!(
+                    out!(
                         "{}",
                         serde_json::json!({
                             "fold_min": r.fold_min,
@@ -380,9 +388,9 @@ fn run(cli: Cli) -> Result<()> {
                         ),
                         (why, None) => format!("{why} on crease {} at T = {:.4}", l.crease, l.fold),
                     };
-                    println!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
-                    println!("  unfolding ends at {}", say(&r.limited_min));
-                    println!("  folding ends at {}", say(&r.limited_max));
+                    out!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
+                    out!("  unfolding ends at {}", say(&r.limited_min));
+                    out!("  folding ends at {}", say(&r.limited_max));
                 }
             }
             if let Some(n) = frames {
@@ -477,11 +485,13 @@ fn run(cli: Cli) -> Result<()> {
                 ),
                 None => "no model".into(),
             };
-            println!("before: {}", show(&report.before));
-            println!("after:  {}", show(&report.after));
-            println!(
+            out!("before: {}", show(&report.before));
+            out!("after:  {}", show(&report.after));
+            out!(
                 "{} evaluations, {} accepted moves, {:.1} ms",
-                report.evaluations, report.moves, report.millis
+                report.evaluations,
+                report.moves,
+                report.millis
             );
             write(&output, design_json::to_string(&out).as_bytes())?;
             eprintln!("wrote {}", output.display());
@@ -518,7 +528,7 @@ fn run(cli: Cli) -> Result<()> {
             frame_times.sort_by(f64::total_cmp);
             let frame_median = frame_times[frame_times.len() / 2];
             if json {
-                println!(
+                out!(
                     "{}",
                     serde_json::json!({
                         "recompute_median_us": median,
@@ -531,12 +541,12 @@ fn run(cli: Cli) -> Result<()> {
                     })
                 );
             } else {
-                println!(
+                out!(
                     "full recompute: median {median:.2} µs (p10 {:.2}, p90 {:.2}) over {runs} runs",
                     q(0.1),
                     q(0.9)
                 );
-                println!(
+                out!(
                     "motion frame: median {frame_median:.2} µs (100 frames ≈ {:.2} ms)",
                     frame_median * 0.1
                 );
@@ -552,28 +562,34 @@ fn recompute(d: &Design) -> Option<f64> {
 }
 
 fn print_metrics(m: &Metrics) {
-    println!(
+    out!(
         "vertices {}, edges {}, faces {}",
-        m.vertices, m.edges, m.faces
+        m.vertices,
+        m.edges,
+        m.faces
     );
-    println!(
+    out!(
         "angle sum |Σ − 2π|: max {:.3e}°, mean {:.3e}° over {} interior vertices",
-        m.angle_sum_max_deg, m.angle_sum_mean_deg, m.interior_vertices
+        m.angle_sum_max_deg,
+        m.angle_sum_mean_deg,
+        m.interior_vertices
     );
-    println!(
+    out!(
         "flatness: max {:.3e} mm, mean {:.3e} mm",
-        m.flatness_max_mm, m.flatness_mean_mm
+        m.flatness_max_mm,
+        m.flatness_mean_mm
     );
-    println!("isometry |2D − 3D|: max {:.3e} mm", m.isometry_max_mm);
-    println!("crossed area: {:.6} mm²", m.crossed_area_mm2);
-    println!(
+    out!("isometry |2D − 3D|: max {:.3e} mm", m.isometry_max_mm);
+    out!("crossed area: {:.6} mm²", m.crossed_area_mm2);
+    out!(
         "mesh tear (faces disagreeing about a shared vertex): {:.3e} mm",
         m.tear_mm
     );
-    println!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
-    println!(
+    out!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
+    out!(
         "folded crease vs Frenet–Serret: {:.4} mm; rulings vs eqs 3.6–3.7: {:.4}°",
-        m.crease_deviation_mm, m.ruling_deviation_deg
+        m.crease_deviation_mm,
+        m.ruling_deviation_deg
     );
 }
 

@@ -888,12 +888,12 @@ impl FarProblem {
         let mut jac: Vec<[f64; 6]> = Vec::new();
         while iterations < 16 {
             let r = norm(&g);
-            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-13) {
+            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-12) {
                 break;
             }
             best = best.min(r);
             iterations += 1;
-            if iterations % 2 == 1 || jac.is_empty() || r < 1e-9 {
+            if iterations % 2 == 1 || jac.is_empty() {
                 jac = self.jacobian(&lam, &psi, &f, &g);
             }
             // Column index of band entry c in row i.
