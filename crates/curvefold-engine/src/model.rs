@@ -819,23 +819,31 @@ impl Model {
 }
 
 /// For each ruling (from `from[j]` to `ends[j]`), whether it properly crosses another one.
+/// Rulings run from one crease to the region's outer boundary, so if two cross, some two
+/// consecutive ones cross too (the ruling between them cannot get out otherwise): the
+/// quadratic all-pairs test runs only when a consecutive pair crosses.
 fn rulings_crossing(from: &[DVec2], ends: &[crate::region::RulingEnd]) -> Vec<bool> {
     let m = from.len().min(ends.len());
     let mut out = vec![false; m];
     let seg = |j: usize| (from[j], ends[j].p2);
+    let cross = |i: usize, j: usize| -> bool {
+        let ((a, b), (c, d)) = (seg(i), seg(j));
+        let r = b - a;
+        let q = d - c;
+        let den = r.perp_dot(q);
+        if den.abs() < 1e-300 {
+            return false;
+        }
+        let t = (c - a).perp_dot(q) / den;
+        let u = (c - a).perp_dot(r) / den;
+        t > 1e-9 && t < 1.0 - 1e-9 && u > 1e-9 && u < 1.0 - 1e-9
+    };
+    if !(1..m).any(|j| cross(j - 1, j)) {
+        return out;
+    }
     for i in 0..m {
-        let (a, b) = seg(i);
         for j in i + 1..m {
-            let (c, d) = seg(j);
-            let r = b - a;
-            let q = d - c;
-            let den = r.perp_dot(q);
-            if den.abs() < 1e-300 {
-                continue;
-            }
-            let t = (c - a).perp_dot(q) / den;
-            let u = (c - a).perp_dot(r) / den;
-            if t > 1e-9 && t < 1.0 - 1e-9 && u > 1e-9 && u < 1.0 - 1e-9 {
+            if cross(i, j) {
                 out[i] = true;
                 out[j] = true;
             }
