@@ -121,6 +121,34 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Render the model to a PNG without a window.
+    Render {
+        /// Design file.
+        design: PathBuf,
+        /// Output .png.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// What to show.
+        #[arg(long, value_enum, default_value = "both")]
+        view: ViewArg,
+        /// Folding-motion position T in [-1, 1].
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        fold: f64,
+        /// Image width, pixels.
+        #[arg(long, default_value_t = 1600)]
+        width: u32,
+    },
+    /// Export every design (*.json) in a folder, in parallel.
+    Batch {
+        /// Folder of design files.
+        dir: PathBuf,
+        /// Output folder (default: DIR/export).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Formats to write, comma separated (fold, svg, dxf, obj, stl, gltf, png).
+        #[arg(long, default_value = "fold,svg")]
+        formats: String,
+    },
     /// Time a full recompute of the model (median of many runs).
     Bench {
         /// Design file.
@@ -132,6 +160,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ViewArg {
+    #[value(name = "3d")]
+    Folded,
+    Pattern,
+    Both,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -273,6 +309,12 @@ fn run(cli: Cli) -> Result<()> {
                 .into_bytes(),
                 "obj" => mesh::obj(&model).into_bytes(),
                 "stl" => mesh::stl(&model),
+                "png" => curvefold_formats::render::png(
+                    &model,
+                    curvefold_formats::render::View::Both,
+                    1600,
+                )
+                .map_err(|e| BadInput(format!("{}: cannot render: {e}", output.display())))?,
                 "dxf" => dxf::to_bytes(&model).map_err(BadInput::from)?,
                 "gltf" => gltf::to_string(
                     &model,
@@ -284,7 +326,7 @@ fn run(cli: Cli) -> Result<()> {
                 .into_bytes(),
                 other => {
                     return Err(BadInput(format!(
-                        "{}: unknown output format {other:?} (use .fold, .svg, .dxf, .obj, .stl or .gltf)",
+                        "{}: unknown output format {other:?} (use .fold, .svg, .dxf, .obj, .stl, .gltf or .png)",
                         output.display()
                     ))
                     .into());
@@ -496,6 +538,116 @@ fn run(cli: Cli) -> Result<()> {
             write(&output, design_json::to_string(&out).as_bytes())?;
             eprintln!("wrote {}", output.display());
         }
+        Command::Render {
+            design,
+            output,
+            view,
+            fold: t,
+            width,
+        } => {
+            let d = read_design(&design)?;
+            let model = build_model(&design, &d, t)?;
+            let v = match view {
+                ViewArg::Folded => curvefold_formats::render::View::Folded,
+                ViewArg::Pattern => curvefold_formats::render::View::Pattern,
+                ViewArg::Both => curvefold_formats::render::View::Both,
+            };
+            let bytes = curvefold_formats::render::png(&model, v, width)
+                .map_err(|e| anyhow::anyhow!("{}: cannot render: {e}", output.display()))?;
+            write(&output, &bytes)?;
+            eprintln!("wrote {}", output.display());
+        }
+        Command::Batch {
+            dir,
+            output,
+            formats,
+        } => {
+            use rayon::prelude::*;
+            let out = output.unwrap_or_else(|| dir.join("export"));
+            let formats: Vec<String> = formats
+                .split(',')
+                .map(|f| f.trim().to_ascii_lowercase())
+                .collect();
+            for f in &formats {
+                if !["fold", "svg", "dxf", "obj", "stl", "gltf", "png"].contains(&f.as_str()) {
+                    return Err(BadInput(format!("--formats: unknown format {f:?}")).into());
+                }
+            }
+            let mut designs: Vec<PathBuf> = std::fs::read_dir(&dir)
+                .map_err(|e| BadInput(format!("{}: {e}", dir.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.extension()
+                        .is_some_and(|x| x.eq_ignore_ascii_case("json"))
+                })
+                .collect();
+            designs.sort();
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("{}: cannot create", out.display()))?;
+            let bar = indicatif::ProgressBar::new(designs.len() as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let results: Vec<(PathBuf, Result<(), String>)> = designs
+                .par_iter()
+                .map(|p| {
+                    let r = (|| -> Result<(), String> {
+                        let d = read_design(p).map_err(|e| e.to_string())?;
+                        let m = build(&d, 0.0).map_err(|e| format!("{}: {e}", p.display()))?;
+                        let stem = p
+                            .file_stem()
+                            .map(|s| s.to_string_lossy().into_owned())
+                            .unwrap_or_default();
+                        for f in &formats {
+                            let bytes = match f.as_str() {
+                                "fold" => fold::to_string(&d, &m).into_bytes(),
+                                "svg" => {
+                                    svg::to_string(&m, &svg::SvgOptions::default()).into_bytes()
+                                }
+                                "obj" => mesh::obj(&m).into_bytes(),
+                                "stl" => mesh::stl(&m),
+                                "png" => curvefold_formats::render::png(
+                                    &m,
+                                    curvefold_formats::render::View::Both,
+                                    1600,
+                                )?,
+                                other => batch_other(other, &d, &m)?,
+                            };
+                            let target = out.join(format!("{stem}.{f}"));
+                            write_atomic(&target, &bytes)
+                                .map_err(|e| format!("{}: {e}", target.display()))?;
+                        }
+                        Ok(())
+                    })();
+                    bar.inc(1);
+                    (p.clone(), r)
+                })
+                .collect();
+            bar.finish_and_clear();
+            let failed: Vec<_> = results.iter().filter(|r| r.1.is_err()).collect();
+            for (p, r) in &results {
+                match r {
+                    Ok(()) => out!("ok     {}", p.display()),
+                    Err(e) => out!("FAILED {e}"),
+                }
+            }
+            out!(
+                "{} design(s), {} exported to {}, {} failed",
+                results.len(),
+                results.len() - failed.len(),
+                out.display(),
+                failed.len()
+            );
+            if !failed.is_empty() {
+                return Err(BadInput(format!(
+                    "{} of {} designs failed",
+                    failed.len(),
+                    results.len()
+                ))
+                .into());
+            }
+        }
         Command::Bench { design, runs, json } => {
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
@@ -554,6 +706,17 @@ fn run(cli: Cli) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The batch export of the formats that need more than the model (glTF, DXF).
+fn batch_other(format: &str, _d: &Design, m: &Model) -> Result<Vec<u8>, String> {
+    match format {
+        "dxf" => dxf::to_bytes(m).map_err(|e| e.to_string()),
+        "gltf" => gltf::to_string(m, &gltf::GltfOptions { thickness_mm: 0.0 })
+            .map(String::into_bytes)
+            .map_err(|e| e.to_string()),
+        other => Err(format!("unknown format {other}")),
+    }
 }
 
 /// One full recompute: the model and its crossed area.

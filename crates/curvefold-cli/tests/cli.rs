@@ -602,3 +602,72 @@ fn bad_additional_creases_get_clear_errors() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("inside the sheet"), "{err}");
 }
+
+#[test]
+fn render_writes_a_png_without_a_window() {
+    let d = repo().join("examples/fig10d-primary.json");
+    for (view, w, h) in [
+        ("both", 800u32, 400u32),
+        ("3d", 640, 480),
+        ("pattern", 640, 480),
+    ] {
+        let out = tmp(&format!("render-{view}.png"));
+        let o = bin()
+            .arg("render")
+            .arg(&d)
+            .args(["--view", view, "--width", &w.to_string(), "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let png = std::fs::read(&out).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        let width = u32::from_be_bytes(png[16..20].try_into().unwrap());
+        let height = u32::from_be_bytes(png[20..24].try_into().unwrap());
+        assert_eq!((width, height), (w, h), "{view}");
+        // A real picture compresses far worse than a blank one.
+        assert!(png.len() > 20_000, "{view}: only {} bytes", png.len());
+    }
+}
+
+#[test]
+fn batch_exports_every_example_in_parallel() {
+    let out = tmp("batch");
+    let o = bin()
+        .arg("batch")
+        .arg(repo().join("examples"))
+        .args(["--formats", "fold,svg,stl", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    let n = std::fs::read_dir(repo().join("examples"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "json")
+        })
+        .count();
+    let written = std::fs::read_dir(&out).unwrap().count();
+    assert_eq!(written, 3 * n);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains(&format!("{n} design(s), {n} exported")),
+        "{text}"
+    );
+    // A folder with a bad design: the good ones are still exported, the status is 2.
+    let bad = tmp("batch-in");
+    std::fs::create_dir_all(&bad).unwrap();
+    std::fs::copy(
+        repo().join("examples/fig10d-primary.json"),
+        bad.join("good.json"),
+    )
+    .unwrap();
+    std::fs::write(bad.join("bad.json"), "{").unwrap();
+    let o = bin().arg("batch").arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(bad.join("export/good.fold").exists());
+}

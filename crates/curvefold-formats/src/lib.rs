@@ -13,6 +13,7 @@ pub mod fold;
 pub mod gltf;
 pub mod mesh;
 pub mod original;
+pub mod render;
 pub mod svg;
 
 use std::path::{Path, PathBuf};
