@@ -671,3 +671,41 @@ fn batch_exports_every_example_in_parallel() {
     assert_eq!(o.status.code(), Some(2));
     assert!(bad.join("export/good.fold").exists());
 }
+
+#[test]
+fn every_example_builds_with_its_expected_crossing() {
+    // (example, crosses as drawn?)
+    let expect = [
+        ("fig10d-primary", false),
+        ("fig10d", true),
+        ("fig10e", true),
+        ("fig10d-perturbed", true),
+        ("fig10d-perturbed-optimized", false),
+        ("fig10d-trimmed", false),
+        ("fig12-two-creases-one-side", true),
+    ];
+    let listed = std::fs::read_dir(repo().join("examples")).unwrap().count();
+    assert_eq!(
+        listed,
+        expect.len(),
+        "every example has an expectation here"
+    );
+    for (name, crosses) in expect {
+        let d = repo().join(format!("examples/{name}.json"));
+        let o = bin().arg("metrics").arg(&d).arg("--json").output().unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let m: Value = serde_json::from_slice(&o.stdout).unwrap();
+        let area = m["crossed_area_mm2"].as_f64().unwrap();
+        assert_eq!(area > 0.0, crosses, "{name}: crossed area {area}");
+        assert!(m["flatness_max_mm"].as_f64().unwrap() < 1e-9, "{name}");
+        assert!(m["isometry_max_mm"].as_f64().unwrap() < 1e-9, "{name}");
+        if !crosses {
+            assert_eq!(m["tear_mm"].as_f64().unwrap(), 0.0, "{name}");
+            assert!(m["angle_sum_max_deg"].as_f64().unwrap() < 1e-6, "{name}");
+        }
+    }
+}
