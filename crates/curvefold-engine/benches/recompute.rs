@@ -92,3 +92,22 @@ fn optimize_perturbed_fig10d(bencher: divan::Bencher) {
     d.creases[1].control_points[3][0] -= 20.0;
     bencher.bench(|| optimize(divan::black_box(&d), 1, CostKind::Area, Method::Best, 3000));
 }
+
+#[divan::bench]
+fn fig10d_restrict_move_known_cost(bencher: divan::Bencher) {
+    use curvefold_engine::adjust::{CostKind, cost, restrict_move_from};
+    let d = fig10d_creases();
+    let p = d.creases[1].control_points[3];
+    let c = cost(&d, 1, CostKind::Area);
+    bencher.bench(|| {
+        restrict_move_from(
+            divan::black_box(&d),
+            c,
+            1,
+            3,
+            [p[0] + 0.5, p[1]],
+            CostKind::Area,
+        )
+        .unwrap()
+    });
+}

@@ -103,7 +103,24 @@ pub fn restrict_move(
             "no control point {cp} on crease {k}"
         )));
     }
-    let before = cost(design, k, kind);
+    restrict_move_from(design, cost(design, k, kind), k, cp, to, kind)
+}
+
+/// [`restrict_move`] when the current cost is already known (an interactive drag knows it
+/// from the last accepted step): one model build per move instead of two.
+pub fn restrict_move_from(
+    design: &Design,
+    before: f64,
+    k: usize,
+    cp: usize,
+    to: [f64; 2],
+    kind: CostKind,
+) -> Result<(Design, bool), BuildError> {
+    if k >= design.creases.len() || cp >= crate::bspline::CONTROL_POINTS {
+        return Err(BuildError::Geometry(format!(
+            "no control point {cp} on crease {k}"
+        )));
+    }
     let mut moved = design.clone();
     moved.creases[k].control_points[cp] = to;
     let after = cost(&moved, k, kind);

@@ -52,6 +52,12 @@ fn restrict_refuses_a_move_that_raises_the_cost() {
     let (out, ok) = restrict_move(&d, r1, 3, to, CostKind::Torsion).unwrap();
     assert!(!ok);
     assert_eq!(out, d);
+    // Knowing the current cost gives the same answer with one build.
+    let (out, ok) =
+        curvefold_engine::adjust::restrict_move_from(&d, before, r1, 3, to, CostKind::Torsion)
+            .unwrap();
+    assert!(!ok);
+    assert_eq!(out, d);
     // The reverse move lowers it and is applied.
     let back = d.creases[r1].control_points[3];
     let (out, ok) = restrict_move(&moved, r1, 3, back, CostKind::Torsion).unwrap();

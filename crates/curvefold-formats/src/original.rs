@@ -124,6 +124,9 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
     Ok(design)
 }
 
+/// Largest |coordinate| of a B-spline control point the reader accepts, mm (1 km).
+pub const MAX_COORD_MM: f64 = 1e6;
+
 /// Parses a `bspline.txt`: line 1 the number of creases on the original's left and right
 /// sides, then per crease a header line (`flag side index`) and six `x y` control-point
 /// lines, left creases first, each side ordered from the primary crease outwards.
@@ -216,6 +219,16 @@ pub fn parse_bspline_txt(file: &str, text: &str) -> Result<Vec<AdditionalCrease>
             }
             p[0] = number(file, pl, "x", t.first())?;
             p[1] = number(file, pl, "y", t.get(1))?;
+            if p[0].abs() > MAX_COORD_MM || p[1].abs() > MAX_COORD_MM {
+                return Err(FormatError::new(
+                    file,
+                    format!("line {pl}"),
+                    format!(
+                        "crease {id} control point {i} ({}, {}) is more than {MAX_COORD_MM} mm from the sheet",
+                        p[0], p[1]
+                    ),
+                ));
+            }
         }
         out.push(AdditionalCrease {
             id,
@@ -306,6 +319,10 @@ mod tests {
             ),
             ("-1 0\n", "left crease count -1"),
             ("0 0\n5\n", "line 2: unexpected content"),
+            (
+                "0 1\n1 1 1\n1 2\n3 4\n68.23E258 6\n7 8\n9 10\n11 12\n",
+                "line 5: crease R1 control point 2",
+            ),
         ];
         for (text, want) in bad {
             let e = parse_bspline_txt("b.txt", text).unwrap_err().to_string();
