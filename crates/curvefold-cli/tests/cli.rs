@@ -19,6 +19,36 @@ fn tmp(name: &str) -> PathBuf {
     d.join(name)
 }
 
+/// Runs the independent checker on `fold` at the engine issue's thresholds (plus `extra`
+/// flags) and asserts it passes. `false` when the checker is not beside the repository.
+fn fold_check(fold: &Path, extra: &[&str]) -> bool {
+    let checker = repo().join("../shared/tools/fold-check");
+    if !checker.exists() {
+        return false;
+    }
+    let o = Command::new("python3")
+        .arg(&checker)
+        .arg(fold)
+        .args([
+            "--max-flat",
+            "1e-9",
+            "--max-iso",
+            "1e-9",
+            "--max-angle",
+            "1e-6",
+        ])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "fold-check {}: {}",
+        fold.display(),
+        String::from_utf8_lossy(&o.stdout)
+    );
+    true
+}
+
 const FIG10D_P: &str = "10 0 # file type, mode\n7 # plot count\n0.010000\t0.001000\t0.698132\t0.007906\n0.010000\t0.002000\t0.610865\t0.008216\n0.010000\t0.003000\t0.523599\t0.008637\n0.010000\t0.004000\t0.436332\t0.009062\n0.010000\t0.005000\t0.349066\t0.009410\n0.010000\t0.006000\t0.261799\t0.009645\n0.010000\t0.007000\t0.174533\t0.009741\n";
 
 fn import_fig10d() -> PathBuf {
@@ -184,29 +214,7 @@ fn exported_fold_is_exact_and_complete() {
         "faces cover {total} mm² of the 40000 mm² sheet"
     );
     // The independent checker, when it is there (it is beside the repository here and in CI).
-    let checker = repo().join("../shared/tools/fold-check");
-    if checker.exists() {
-        let o = Command::new("python3")
-            .arg(&checker)
-            .arg(&f)
-            .args([
-                "--max-flat",
-                "1e-9",
-                "--max-iso",
-                "1e-9",
-                "--max-angle",
-                "1e-6",
-                "--max-gap",
-                "0.001",
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "fold-check: {}",
-            String::from_utf8_lossy(&o.stdout)
-        );
-    }
+    fold_check(&f, &["--max-gap", "0.001"]);
 }
 
 #[test]
@@ -438,40 +446,20 @@ fn motion_range_and_frames() {
         assert!(f["curvefold:vertices_coords_2d"].is_array());
     }
     // Every frame file passes the independent checker.
-    let checker = repo().join("../shared/tools/fold-check");
-    if checker.exists() {
-        let dir = tmp("range-frames");
-        let o = bin()
-            .arg("motion")
-            .arg(&d)
-            .args(["--frames", "9", "-o"])
-            .arg(&dir)
-            .output()
-            .unwrap();
-        assert!(o.status.success());
-        for k in 0..9 {
-            let f = dir.join(format!("frame_{k:03}.fold"));
-            let o = Command::new("python3")
-                .arg(&checker)
-                .arg(&f)
-                .args([
-                    "--max-flat",
-                    "1e-9",
-                    "--max-iso",
-                    "1e-9",
-                    "--max-angle",
-                    "1e-6",
-                    "--max-gap",
-                    "0.001",
-                ])
-                .output()
-                .unwrap();
-            assert!(
-                o.status.success(),
-                "frame {k}: {}",
-                String::from_utf8_lossy(&o.stdout)
-            );
-        }
+    let dir = tmp("range-frames");
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "9", "-o"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    for k in 0..9 {
+        fold_check(
+            &dir.join(format!("frame_{k:03}.fold")),
+            &["--max-gap", "0.001"],
+        );
     }
 }
 
@@ -518,24 +506,7 @@ fn additional_creases_of_fig10d_import_and_build() {
         }
     }
     // Every face is a rigid copy of its flat polygon, also beyond the additional creases.
-    let checker = repo().join("../shared/tools/fold-check");
-    if checker.exists() {
-        let o = Command::new("python3")
-            .arg(&checker)
-            .arg(&f)
-            .args([
-                "--max-flat",
-                "1e-9",
-                "--max-iso",
-                "1e-9",
-                "--max-angle",
-                "1e-6",
-                "--allow-overlap",
-            ])
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
-    }
+    fold_check(&f, &["--allow-overlap"]);
     // The far sides' rulings cross as drawn: the crossed area and the mesh tear are reported.
     let o = bin().arg("metrics").arg(&d).arg("--json").output().unwrap();
     let m: Value = serde_json::from_slice(&o.stdout).unwrap();

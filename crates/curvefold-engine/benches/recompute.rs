@@ -2,28 +2,17 @@
 //! and of a finer sampling, with and without the crossed-area pass.
 
 use curvefold_engine::build;
-use curvefold_engine::design::{ControlMode, ControlPoint, Design};
+use curvefold_engine::design::Design;
 use curvefold_engine::metrics::evaluate;
 
 fn main() {
     divan::main();
 }
 
-/// The paper's Fig. 10 (d) primary crease (the original's P.txt).
+/// The paper's Fig. 10 (d) primary crease (the original's P.txt), at `spacing` mm.
 fn fig10d(spacing: f64) -> Design {
-    let mut d = Design::default();
-    d.primary.control_mode = ControlMode::DeriveK2d;
-    d.primary.control_points = (0..7)
-        .map(|i| {
-            let alpha = 0.698132 - 0.0872665 * i as f64;
-            ControlPoint {
-                k: 0.01,
-                k2d: 0.01 * alpha.cos(),
-                tau: 0.001 * (i + 1) as f64,
-                alpha,
-            }
-        })
-        .collect();
+    let mut d: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d-primary.json")).unwrap();
     d.sampling.spacing = spacing;
     d
 }

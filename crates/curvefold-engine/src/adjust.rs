@@ -98,11 +98,6 @@ pub fn restrict_move(
     to: [f64; 2],
     kind: CostKind,
 ) -> Result<(Design, bool), BuildError> {
-    if k >= design.creases.len() || cp >= crate::bspline::CONTROL_POINTS {
-        return Err(BuildError::Geometry(format!(
-            "no control point {cp} on crease {k}"
-        )));
-    }
     restrict_move_from(design, cost(design, k, kind), k, cp, to, kind)
 }
 

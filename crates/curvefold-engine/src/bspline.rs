@@ -295,8 +295,6 @@ fn cubic_roots_in_unit(c: [f64; 4]) -> Vec<f64> {
         for _ in 0..100 {
             let fu = f(u);
             if fu == 0.0 {
-                lo = u;
-                hi = u;
                 break;
             }
             if fu.signum() == flo.signum() {
@@ -317,7 +315,6 @@ fn cubic_roots_in_unit(c: [f64; 4]) -> Vec<f64> {
             }
             u = next;
         }
-        let _ = (lo, hi);
         let d = df(u);
         if d.abs() > 1e-300 {
             let v = u - f(u) / d;

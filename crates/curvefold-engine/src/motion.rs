@@ -168,22 +168,9 @@ pub fn frames(t0: f64, t1: f64, n: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::ControlPoint;
 
     fn fig10d() -> Design {
-        let mut d = Design::default();
-        d.primary.control_points = (0..7)
-            .map(|i| {
-                let alpha = 0.698132 - 0.0872665 * i as f64;
-                ControlPoint {
-                    k: 0.01,
-                    k2d: 0.01 * alpha.cos(),
-                    tau: 0.001 * (i + 1) as f64,
-                    alpha,
-                }
-            })
-            .collect();
-        d
+        serde_json::from_str(include_str!("../../../examples/fig10d-primary.json")).unwrap()
     }
 
     #[test]

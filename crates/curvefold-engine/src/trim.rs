@@ -83,10 +83,10 @@ pub fn point_in(p: DVec2, poly: &[DVec2]) -> bool {
     c
 }
 
-/// Where segment a–b crosses the polyline first (parameter along a–b, segment index, point).
-fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<(f64, usize, DVec2)> {
+/// Where segment a–b first crosses the polyline.
+fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<DVec2> {
     let r = b - a;
-    let mut best: Option<(f64, usize, DVec2)> = None;
+    let mut best: Option<(f64, DVec2)> = None;
     for k in 0..line.len() - 1 {
         let (c, d) = (line[k], line[k + 1]);
         let s = d - c;
@@ -100,10 +100,10 @@ fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<(f64, usize, DVec2)> {
             && (-1e-12..=1.0 + 1e-12).contains(&u)
             && best.is_none_or(|x| t < x.0)
         {
-            best = Some((t, k, a + t * r));
+            best = Some((t, a + t * r));
         }
     }
-    best
+    best.map(|(_, x)| x)
 }
 
 /// Cuts the mesh's faces to `region` (see [`kept_region`]); `line` is the trim polyline.
@@ -128,8 +128,6 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
             continue; // wholly cut off
         };
         let mut out: Vec<VertexId> = Vec::with_capacity(n + 4);
-        let mut exit_seg: Option<usize> = None;
-        let _ = &mut exit_seg;
         for s in 0..n {
             let i = (start + s) % n;
             let j = (i + 1) % n;
@@ -139,7 +137,7 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
             }
             if inside[i] != inside[j] {
                 let (pa, pb) = (mesh.v2[a as usize], mesh.v2[b as usize]);
-                let Some((_, k, x)) = crossing(pa, pb, line) else {
+                let Some(x) = crossing(pa, pb, line) else {
                     continue;
                 };
                 let key = (a.min(b), a.max(b));
@@ -170,12 +168,10 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                 }
                 if inside[i] {
                     out.push(xid);
-                    exit_seg = Some(k);
                 } else {
                     // Entering again. The cut runs straight between the face's two crossing
                     // points: the trim curve is followed at the mesh's own resolution, and no
                     // runs of nearly collinear points make faces ill-conditioned.
-                    let _ = exit_seg.take();
                     out.push(xid);
                 }
             }
