@@ -35,6 +35,36 @@ fn edge_colour(kind: EdgeKind, fold_deg: f64) -> (Paint<'static>, f32) {
     }
 }
 
+/// Fills the closed polygon through `points` (pixels).
+fn fill_polygon(px: &mut Pixmap, points: impl Iterator<Item = (f32, f32)>, fill: &Paint) {
+    let mut pb = PathBuilder::new();
+    for (i, (x, y)) in points.enumerate() {
+        if i == 0 {
+            pb.move_to(x, y)
+        } else {
+            pb.line_to(x, y)
+        }
+    }
+    pb.close();
+    if let Some(path) = pb.finish() {
+        px.fill_path(&path, fill, FillRule::Winding, Transform::identity(), None);
+    }
+}
+
+/// Strokes the segment a–b (pixels) `width` pixels wide.
+fn stroke_line(px: &mut Pixmap, a: (f32, f32), b: (f32, f32), paint: &Paint, width: f32) {
+    let mut pb = PathBuilder::new();
+    pb.move_to(a.0, a.1);
+    pb.line_to(b.0, b.1);
+    if let Some(path) = pb.finish() {
+        let st = Stroke {
+            width,
+            ..Stroke::default()
+        };
+        px.stroke_path(&path, paint, &st, Transform::identity(), None);
+    }
+}
+
 /// Renders `model` into a `width` × `height` pixmap region starting at x = `x0`.
 fn pattern(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
     let margin = 20.0;
@@ -45,19 +75,13 @@ fn pattern(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
     let to = |p: DVec2| (ox + s * p.x as f32, oy + s * p.y as f32);
     let fill = paint(250, 246, 236, 255);
     for f in &model.faces {
-        let mut pb = PathBuilder::new();
-        for (i, &v) in f.vertices.iter().enumerate() {
-            let (x, y) = to(model.vertices_2d[v as usize]);
-            if i == 0 {
-                pb.move_to(x, y)
-            } else {
-                pb.line_to(x, y)
-            }
-        }
-        pb.close();
-        if let Some(path) = pb.finish() {
-            px.fill_path(&path, &fill, FillRule::Winding, Transform::identity(), None);
-        }
+        fill_polygon(
+            px,
+            f.vertices
+                .iter()
+                .map(|&v| to(model.vertices_2d[v as usize])),
+            &fill,
+        );
     }
     let mut edges: Vec<_> = model.edges.iter().collect();
     // Rulings first, creases and boundary on top.
@@ -68,16 +92,7 @@ fn pattern(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
             to(model.vertices_2d[e.v[0] as usize]),
             to(model.vertices_2d[e.v[1] as usize]),
         );
-        let mut pb = PathBuilder::new();
-        pb.move_to(a.0, a.1);
-        pb.line_to(b.0, b.1);
-        if let Some(path) = pb.finish() {
-            let st = Stroke {
-                width: w,
-                ..Stroke::default()
-            };
-            px.stroke_path(&path, &p, &st, Transform::identity(), None);
-        }
+        stroke_line(px, a, b, &p, w);
     }
 }
 
@@ -142,19 +157,7 @@ fn folded(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
             (b * lambert) as u8,
             255,
         );
-        let mut pb = PathBuilder::new();
-        for (i, &v) in f.vertices.iter().enumerate() {
-            let (x, y) = to(pts[v as usize]);
-            if i == 0 {
-                pb.move_to(x, y)
-            } else {
-                pb.line_to(x, y)
-            }
-        }
-        pb.close();
-        if let Some(path) = pb.finish() {
-            px.fill_path(&path, &fill, FillRule::Winding, Transform::identity(), None);
-        }
+        fill_polygon(px, f.vertices.iter().map(|&v| to(pts[v as usize])), &fill);
         // This face's creases and rulings, drawn right after it so nothing shows through.
         let m = f.vertices.len();
         for i in 0..m {
@@ -163,16 +166,7 @@ fn folded(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
                 let e = &model.edges[ei];
                 let (p, w) = edge_colour(e.kind, e.fold_angle.to_degrees());
                 let (pa, pb2) = (to(pts[a as usize]), to(pts[b as usize]));
-                let mut pbd = PathBuilder::new();
-                pbd.move_to(pa.0, pa.1);
-                pbd.line_to(pb2.0, pb2.1);
-                if let Some(path) = pbd.finish() {
-                    let st = Stroke {
-                        width: w,
-                        ..Stroke::default()
-                    };
-                    px.stroke_path(&path, &p, &st, Transform::identity(), None);
-                }
+                stroke_line(px, pa, pb2, &p, w);
             }
         }
     }
