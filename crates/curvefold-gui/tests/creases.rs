@@ -7,40 +7,14 @@ use curvefold_engine::bspline::BSpline;
 use curvefold_engine::{DVec2, Design, Side};
 use curvefold_gui::app::{ADD, COST_FUNCTION, CREASE_INDEX, FOLD, OPTIMIZE, REMOVE, RESTRICT};
 use curvefold_gui::creases::RESTRICT_REFUSED;
-use curvefold_gui::view2d::{CANVAS_2D, START_HANDLE, SheetTransform, crease_point_label};
+use curvefold_gui::view2d::{START_HANDLE, crease_point_label};
 use curvefold_gui::{CurvefoldApp, state};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use std::time::{Duration, Instant};
 
-fn harness_with(design: Design, range: bool) -> Harness<'static, CurvefoldApp> {
-    let mut app = CurvefoldApp::new(design);
-    app.state.crease_ui.range_enabled = range;
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-    h.run();
-    h
-}
-
-/// The sheet ↔ screen mapping of the crease-pattern view, as the view computes it.
-fn sheet_transform(h: &Harness<'static, CurvefoldApp>) -> SheetTransform {
-    let rect = h.get_by_label(CANVAS_2D).rect();
-    let sheet = h.state().state.design.sheet;
-    SheetTransform::fit(rect, sheet.width, sheet.height)
-}
-
-/// Drags the pointer through `pts` (screen).
-fn drag_through(h: &mut Harness<'static, CurvefoldApp>, pts: &[egui::Pos2]) {
-    h.drag_at(pts[0]);
-    h.run_steps(2);
-    for &p in &pts[1..] {
-        h.hover_at(p);
-        h.run_steps(1);
-    }
-    h.drop_at(pts[pts.len() - 1]);
-    h.run();
-}
+mod common;
+use common::{drag_through, draw, harness_with, sheet_transform};
 
 /// Points along a crease's B-spline, mm.
 fn along(control_points: [[f64; 2]; 6], n: usize) -> Vec<[f64; 2]> {
@@ -62,12 +36,6 @@ fn without(id: &str) -> (Design, [[f64; 2]; 6]) {
         .expect("fig10d crease");
     let c = d.creases.remove(k);
     (d, c.control_points)
-}
-
-fn draw(h: &mut Harness<'static, CurvefoldApp>, stroke_mm: &[[f64; 2]]) {
-    let tf = sheet_transform(h);
-    let pts: Vec<egui::Pos2> = stroke_mm.iter().map(|&p| tf.to_screen(p)).collect();
-    drag_through(h, &pts);
 }
 
 #[test]

@@ -5,40 +5,12 @@
 use curvefold_engine::Design;
 use curvefold_gui::app::{FOLD, REMOVE_TRIM, TRIM};
 use curvefold_gui::trims::{TRIM_FAILED, faces_area};
-use curvefold_gui::view2d::{CANVAS_2D, SheetTransform};
 use curvefold_gui::{CurvefoldApp, state};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-fn harness_with(design: Design) -> Harness<'static, CurvefoldApp> {
-    let mut app = CurvefoldApp::new(design);
-    app.state.crease_ui.range_enabled = false;
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-    h.run();
-    h
-}
-
-fn sheet_transform(h: &Harness<'static, CurvefoldApp>) -> SheetTransform {
-    let rect = h.get_by_label(CANVAS_2D).rect();
-    let sheet = h.state().state.design.sheet;
-    SheetTransform::fit(rect, sheet.width, sheet.height)
-}
-
-/// Drags through the sheet points `mm` on the crease-pattern view.
-fn draw(h: &mut Harness<'static, CurvefoldApp>, mm: &[[f64; 2]]) {
-    let tf = sheet_transform(h);
-    let pts: Vec<egui::Pos2> = mm.iter().map(|&p| tf.to_screen(p)).collect();
-    h.drag_at(pts[0]);
-    h.run_steps(2);
-    for &p in &pts[1..] {
-        h.hover_at(p);
-        h.run_steps(1);
-    }
-    h.drop_at(pts[pts.len() - 1]);
-    h.run();
-}
+mod common;
+use common::{draw, harness_with};
 
 /// A straight stroke from `a` to `b` in `n` steps, mm.
 fn line(a: [f64; 2], b: [f64; 2], n: usize) -> Vec<[f64; 2]> {
@@ -63,7 +35,7 @@ fn primary_only() -> Design {
 
 #[test]
 fn trim_and_fold_modes_exclude_each_other() {
-    let mut h = harness_with(primary_only());
+    let mut h = harness_with(primary_only(), false);
     h.get_by_label(FOLD).click();
     h.run();
     assert!(h.state().state.crease_ui.fold_mode);
@@ -80,7 +52,7 @@ fn trim_and_fold_modes_exclude_each_other() {
 #[test]
 fn a_stroke_across_a_corner_cuts_it_off_and_remove_trim_and_undo_restore_it() {
     let design = primary_only();
-    let mut h = harness_with(design.clone());
+    let mut h = harness_with(design.clone(), false);
     let full = area(&h);
     assert!((full - 200.0 * 200.0).abs() < 1.0, "whole sheet: {full}");
 
@@ -145,7 +117,7 @@ fn a_stroke_across_a_corner_cuts_it_off_and_remove_trim_and_undo_restore_it() {
 #[test]
 fn a_stroke_that_does_not_reach_the_edge_shows_the_engines_error_and_undo_removes_it() {
     let design = primary_only();
-    let mut h = harness_with(design.clone());
+    let mut h = harness_with(design.clone(), false);
     h.get_by_label(TRIM).click();
     h.run();
     // Inside the sheet only: the curve does not cross the sheet from edge to edge.
@@ -172,7 +144,7 @@ fn a_trimmed_design_loads_with_its_trim_drawn_and_removable() {
     let text = include_str!("../../../examples/fig10d-trimmed.json");
     let d = curvefold_formats::design_json::from_str("fig10d-trimmed.json", text).expect("load");
     assert_eq!(d.trims.len(), 1);
-    let mut h = harness_with(d.clone());
+    let mut h = harness_with(d.clone(), false);
     let cut = area(&h);
     assert!(cut < 200.0 * 200.0 - 100.0, "{cut}");
     h.get_by_label(REMOVE_TRIM).click();

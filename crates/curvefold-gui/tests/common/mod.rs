@@ -1,0 +1,44 @@
+//! Helpers shared by the GUI's kittest suites.
+
+use curvefold_engine::Design;
+use curvefold_gui::CurvefoldApp;
+use curvefold_gui::view2d::{CANVAS_2D, SheetTransform};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+/// The app on `design` in a 1280 × 800 harness, the foldable-range job on or off.
+pub fn harness_with(design: Design, range: bool) -> Harness<'static, CurvefoldApp> {
+    let mut app = CurvefoldApp::new(design);
+    app.state.crease_ui.range_enabled = range;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+    h.run();
+    h
+}
+
+/// The sheet ↔ screen mapping of the crease-pattern view, as the view computes it.
+pub fn sheet_transform(h: &Harness<'static, CurvefoldApp>) -> SheetTransform {
+    let rect = h.get_by_label(CANVAS_2D).rect();
+    let sheet = h.state().state.design.sheet;
+    SheetTransform::fit(rect, sheet.width, sheet.height)
+}
+
+/// Drags the pointer through `pts` (screen).
+pub fn drag_through(h: &mut Harness<'static, CurvefoldApp>, pts: &[egui::Pos2]) {
+    h.drag_at(pts[0]);
+    h.run_steps(2);
+    for &p in &pts[1..] {
+        h.hover_at(p);
+        h.run_steps(1);
+    }
+    h.drop_at(pts[pts.len() - 1]);
+    h.run();
+}
+
+/// Drags through the sheet points `mm` on the crease-pattern view.
+pub fn draw(h: &mut Harness<'static, CurvefoldApp>, mm: &[[f64; 2]]) {
+    let tf = sheet_transform(h);
+    let pts: Vec<egui::Pos2> = mm.iter().map(|&p| tf.to_screen(p)).collect();
+    drag_through(h, &pts);
+}
