@@ -143,6 +143,7 @@ fn design(inp: &Input) -> Design {
         primary,
         sampling: Sampling {
             spacing: inp.spacing.get((0.5, 20.0), (0.01, 1e4)),
+            ..Sampling::default()
         },
         creases,
         ..Design::default()

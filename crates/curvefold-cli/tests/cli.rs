@@ -505,20 +505,16 @@ fn additional_creases_of_fig10d_import_and_build() {
             assert!(d < 3.0, "{id}: no end within 3 mm of {w:?}: {ends:?}");
         }
     }
-    // Every face is a rigid copy of its flat polygon, also beyond the additional creases.
-    fold_check(&f, &["--allow-overlap"]);
-    // The far sides' rulings cross as drawn: the crossed area and the mesh tear are reported.
+    // Every face is a rigid copy of its flat polygon, also beyond the additional creases,
+    // and no rulings cross: fold-check with no allowance.
+    fold_check(&f, &[]);
     let o = bin().arg("metrics").arg(&d).arg("--json").output().unwrap();
     let m: Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(m["crossed_area_mm2"].as_f64().unwrap() > 100.0, "{m}");
-    assert!(m["tear_mm"].as_f64().unwrap() > 0.0);
-    assert!(
-        m["diagnostics"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .any(|d| d["code"] == "torn")
-    );
+    assert_eq!(m["crossed_area_mm2"].as_f64().unwrap(), 0.0, "{m}");
+    assert_eq!(m["tear_mm"].as_f64().unwrap(), 0.0, "{m}");
+    for c in m["creases"].as_array().unwrap() {
+        assert_eq!(c["far_side_closed"], true, "{c}");
+    }
 }
 
 #[test]
@@ -648,7 +644,7 @@ fn every_example_builds_with_its_expected_crossing() {
     // (example, crosses as drawn?)
     let expect = [
         ("fig10d-primary", false),
-        ("fig10d", true),
+        ("fig10d", false),
         ("fig10e", true),
         ("fig10d-perturbed", true),
         ("fig10d-perturbed-optimized", false),

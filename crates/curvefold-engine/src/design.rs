@@ -22,6 +22,8 @@ pub mod limits {
     pub const MAX_CREASE_VERTICES: usize = 20_000;
     /// Finest sampling spacing, mm.
     pub const MIN_SPACING_MM: f64 = 0.01;
+    /// Widest smoothing window for α′ of additional creases, mm.
+    pub const MAX_SMOOTHING_MM: f64 = 1000.0;
     /// Largest sheet side, mm (100 m).
     pub const MAX_SHEET_MM: f64 = 100_000.0;
     /// Largest |curvature| or |torsion|, 1/mm (a radius of 1 µm).
@@ -252,11 +254,24 @@ pub struct Sampling {
     /// Largest distance in arc length between two crease vertices, mm. The original
     /// system uses 5 mm.
     pub spacing: f64,
+    /// Half-width of the window, mm, over which an additional crease's fold-angle rate α′
+    /// is taken for its far rulings (see [`crate::darboux`]): the creases are cubic
+    /// B-splines whose exact far rulings jump at the knots, which paper spreads over a few
+    /// millimetres. 0 takes the exact derivative.
+    #[serde(default = "default_smoothing")]
+    pub smoothing: f64,
+}
+
+fn default_smoothing() -> f64 {
+    crate::darboux::SMOOTHING_MM
 }
 
 impl Default for Sampling {
     fn default() -> Self {
-        Self { spacing: 5.0 }
+        Self {
+            spacing: 5.0,
+            smoothing: default_smoothing(),
+        }
     }
 }
 
@@ -448,6 +463,17 @@ impl Design {
             return Err(err(
                 "sampling.spacing",
                 format!("must be at least {} mm, got {sp}", limits::MIN_SPACING_MM),
+            ));
+        }
+        let sm = self.sampling.smoothing;
+        finite("sampling.smoothing", sm)?;
+        if !(0.0..=limits::MAX_SMOOTHING_MM).contains(&sm) {
+            return Err(err(
+                "sampling.smoothing",
+                format!(
+                    "must be between 0 and {} mm, got {sm}",
+                    limits::MAX_SMOOTHING_MM
+                ),
             ));
         }
         let vertices = (p.length / sp).ceil() + 1.0;

@@ -13,6 +13,7 @@
 pub mod adjust;
 pub mod bspline;
 pub mod crease;
+pub mod darboux;
 pub mod design;
 pub mod fasthash;
 pub mod metrics;

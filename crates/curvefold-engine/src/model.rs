@@ -111,7 +111,8 @@ pub struct AdditionalCreaseData {
     pub points_3d: Vec<DVec3>,
     /// Vertex ids.
     pub vertex_ids: Vec<VertexId>,
-    /// Discrete torsion of the folded crease (eqs 3.8–3.12), 1/mm.
+    /// Torsion of the folded crease, 1/mm: τ = τ_g + α′ from the near surface's Darboux
+    /// frame (module [`crate::darboux`]; the paper takes it from eqs 3.8–3.12).
     pub tau: Vec<f64>,
     /// Torsion of the crease the incoming rulings come from, at the ruling that meets
     /// each vertex, 1/mm (the first term of eq. 3.13).
@@ -127,6 +128,10 @@ pub struct AdditionalCreaseData {
     pub s: Vec<f64>,
     /// Whether its far side was closed exactly (planar far strips, no tear).
     pub closed: bool,
+    /// When closed: the largest slide of a crease vertex along its incoming ruling, mm.
+    pub far_slide: f64,
+    /// When closed: the largest turn of a far ruling from eqs 3.4–3.7, radians.
+    pub far_turn: f64,
     /// Whether the far ruling at each vertex crosses another far ruling of this crease on
     /// the sheet (where the crossings are, vertex by vertex).
     pub crossing: Vec<bool>,
@@ -555,6 +560,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
                             id: &design.creases[k].id,
                             curve: &curves[k],
                             t,
+                            smoothing: design.sampling.smoothing,
                         },
                     ))
                 }
@@ -573,6 +579,11 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
                 far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
                     .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
             src = next_src;
+            let mut data = data;
+            if let Some(st) = &src.far {
+                data.far_slide = st.max_slide;
+                data.far_turn = st.max_turn;
+            }
             crease_data.push(data);
             match &src.far {
                 Some(st) => diagnostics.push(Diagnostic {

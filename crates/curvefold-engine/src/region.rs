@@ -74,6 +74,8 @@ pub struct NextCrease<'a> {
     pub curve: &'a BSpline,
     /// The in-sheet parameter interval (both ends on the sheet's edge).
     pub t: (f64, f64),
+    /// Window for the fold-angle rate of its far rulings, mm (`Sampling::smoothing`).
+    pub smoothing: f64,
 }
 
 /// The mesh under construction.
@@ -549,12 +551,12 @@ pub fn far_source(
         let c = if i > 0 && i + 1 < nn { 0.5 } else { 1.0 };
         c * (back + fwd)
     };
+    // The discrete principal normals of the folded crease, only to tell the folded branch of
+    // each vertex's two-cone solve from the unfolded one.
     let mut n3 = Vec::with_capacity(nn);
-    let mut kk = Vec::with_capacity(nn);
     for i in 0..nn {
         let dt = deriv(&t3, i);
         let k = dt.length();
-        kk.push(k);
         n3.push(if k > 1e-12 { dt / k } else { DVec3::NAN });
     }
     // Where the curvature vanishes, take the normal from the near surface.
@@ -565,61 +567,34 @@ pub fn far_source(
             n3[i] = u.normalize_or(t3[i].any_orthonormal_vector());
         }
     }
-    n3[0] = n3[1];
-    n3[nn - 1] = n3[nn - 2];
-    let b3v: Vec<DVec3> = (0..nn).map(|i| t3[i].cross(n3[i])).collect();
-    let mut alpha = Vec::with_capacity(m);
-    let mut frames = Vec::with_capacity(m);
-    for (jj, nd) in near_dir.iter().enumerate() {
-        let i = jj + 1;
-        let (t, mut n, mut b, mut k) = (t3[i], n3[i], b3v[i], kk[i]);
-        let tau = -deriv(&b3v, i).dot(n);
-        let u = (*nd - nd.dot(t) * t).normalize_or(n);
-        if b.dot(u) < 0.0 {
-            n = -n;
-            b = -b;
-            k = -k;
-        }
-        alpha.push(b.dot(u).atan2(n.dot(u).abs()));
-        frames.push((t, n, b, k, tau, u));
-    }
-    let s_cum: Vec<f64> = std::iter::once(0.0)
-        .chain(seg.iter().scan(0.0, |acc, l| {
-            *acc += l;
-            Some(*acc)
-        }))
+    let frames: Vec<(DVec3, DVec3, DVec3)> = near_dir
+        .iter()
+        .enumerate()
+        .map(|(jj, nd)| {
+            let (t, n) = (t3[jj + 1], n3[jj + 1]);
+            (t, n, (*nd - nd.dot(t) * t).normalize_or(n))
+        })
         .collect();
-    let mut taus = Vec::with_capacity(m);
+    // Far rulings from the near surface's Darboux frame (module `darboux`): the paper's eqs
+    // 3.4–3.5 without differentiating the folded polyline.
+    let geo = crate::darboux::crease_points(near, &hits, nc.curve, &p2, nc.smoothing);
+    let taus: Vec<f64> = geo.iter().map(|g| g.tau).collect();
+    let alpha: Vec<f64> = geo.iter().map(|g| g.alpha).collect();
     let mut t2s = Vec::with_capacity(m);
     let mut dir2: Vec<DVec2> = Vec::with_capacity(m);
     let mut dir3: Vec<DVec3> = Vec::with_capacity(m);
     let mut far_left = None;
     for jj in 0..m {
-        let (t, n, _b, k, tau, u) = frames[jj];
-        taus.push(tau);
-        let (lo, hi) = (jj.saturating_sub(1), (jj + 1).min(m - 1));
-        let ds = s_cum[hi + 1] - s_cum[lo + 1];
-        let dalpha = if ds > 1e-12 {
-            (alpha[hi] - alpha[lo]) / ds
-        } else {
-            0.0
-        };
+        let (t, n, u) = frames[jj];
         let u_far = u - 2.0 * u.dot(n) * n;
-        let left_form = u_far.dot(n) > 0.0;
-        let num = if left_form {
-            dalpha + tau
-        } else {
-            tau - dalpha
-        };
-        let (beta, _) = crate::crease::beta_from_cot(num, k * alpha[jj].sin());
-        let hint = beta.cos() * t + beta.sin() * u_far;
+        let d2 = geo[jj].far_dir;
         let t2 = nc.curve.derivative(ts[jj]).normalize_or(DVec2::X);
         t2s.push(t2);
         let near2 = -near.dir2[hits[jj].1];
         let left = t2.perp().dot(near2) < 0.0;
         far_left.get_or_insert(left);
-        let nf = if left { t2.perp() } else { -t2.perp() };
-        let d2 = beta.cos() * t2 + beta.sin() * nf;
+        let beta = t2.angle_to(d2).abs();
+        let hint = beta.cos() * t + beta.sin() * u_far;
         // Flat sector angles to the two crease edges at this vertex, placed as two cones.
         let (prev2, next2) = (
             if jj == 0 { a2 } else { p2[jj - 1] },
@@ -697,6 +672,7 @@ pub fn far_source(
         s: s_flat,
         closed: stats.is_some(),
         crossing: Vec::new(),
+        ..Default::default()
     };
     let source = Source {
         tau: taus,
@@ -761,6 +737,12 @@ struct FarSolution {
     residual: f64,
     iterations: usize,
 }
+
+/// Largest planarity residual |(f_j × f_{j+1}) · e_j| accepted as closed. Gauss–Newton
+/// reaches 1e-13 on the default sampling (5 mm) but stalls near 1e-11 with 100–250 vertices
+/// per crease (1.25–0.6 mm sampling); the model's measured flatness is then ~1e-8 mm, and is
+/// reported as such.
+const ACCEPT_RESIDUAL: f64 = 1e-9;
 
 /// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
 const SIGMA_SLIDE: f64 = 0.01;
@@ -945,7 +927,10 @@ impl FarProblem {
         }
         let residual = norm(&g);
         let (_, _, miss) = self.eval(&lam, &psi, &f);
-        if residual > 1e-11 || miss > 0.0 || !lam.iter().chain(&psi).all(|v| v.is_finite()) {
+        if residual > ACCEPT_RESIDUAL
+            || miss > 0.0
+            || !lam.iter().chain(&psi).all(|v| v.is_finite())
+        {
             return None;
         }
         let max_slide = lam

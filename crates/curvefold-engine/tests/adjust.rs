@@ -107,7 +107,6 @@ fn two_creases_on_one_side_build_exactly_and_optimise() {
         2
     );
     let m = build(&d, 0.0).unwrap();
-    assert!(m.creases.iter().all(|c| c.closed), "every far side closed");
     let mt = evaluate(&d, &m);
     assert!(
         mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9,
@@ -126,12 +125,19 @@ fn two_creases_on_one_side_build_exactly_and_optimise() {
     let (out, report) = optimize(&d, l2, CostKind::Area, Method::Best, 2000);
     assert_eq!(report.after.unwrap().area, 0.0);
     let m = build(&out, 0.0).unwrap();
-    assert_eq!(evaluate(&out, &m).crossed_area_mm2, 0.0);
+    let mt = evaluate(&out, &m);
+    assert_eq!(mt.crossed_area_mm2, 0.0);
+    assert_eq!(mt.tear_mm, 0.0);
+    assert!(m.creases.iter().all(|c| c.closed), "every far side closed");
+    assert!(
+        mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9,
+        "{mt:?}"
+    );
 }
 
 #[test]
 fn crossings_are_located_vertex_by_vertex() {
-    let d = fig10d();
+    let d = perturbed();
     let m = build(&d, 0.0).unwrap();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
     let data = m.creases.iter().find(|c| c.id == "R1").unwrap();
@@ -139,9 +145,9 @@ fn crossings_are_located_vertex_by_vertex() {
     let area = costs(&m, r1).unwrap().area;
     assert!(
         area > 0.0 && data.crossing.iter().any(|&x| x),
-        "R1 crosses as drawn"
+        "R1 crosses once perturbed"
     );
-    let (out, _) = optimize(&perturbed(), r1, CostKind::Area, Method::Best, 3000);
+    let (out, _) = optimize(&d, r1, CostKind::Area, Method::Best, 3000);
     let m = build(&out, 0.0).unwrap();
     let data = m.creases.iter().find(|c| c.id == "R1").unwrap();
     assert!(

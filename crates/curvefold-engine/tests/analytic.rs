@@ -174,3 +174,29 @@ fn flat_state_coincides_with_the_crease_pattern() {
     }
     let _ = (Side::Left, DVec3::ZERO);
 }
+
+/// The far rulings of the Darboux construction (module `darboux`, no smoothing) are those of
+/// an exactly developable far side in the limit: the turn that closing it exactly needs
+/// shrinks as the sampling is refined (fig10d's R1: 1.8° at 5 mm, 0.2° at 2.5 mm).
+#[test]
+fn far_side_targets_converge_to_exactly_developable() {
+    let base: Design = serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
+    let turn = |spacing: f64| {
+        let mut d = base.clone();
+        d.sampling.spacing = spacing;
+        d.sampling.smoothing = 0.0;
+        let m = build(&d, 0.0).unwrap();
+        let r1 = m.creases.iter().find(|c| c.id == "R1").unwrap();
+        assert!(r1.closed, "{spacing} mm");
+        (r1.far_turn.to_degrees(), r1.far_slide)
+    };
+    let (t5, s5) = turn(5.0);
+    let (t25, s25) = turn(2.5);
+    let (t125, _) = turn(1.25);
+    assert!(t5 < 3.0 && s5 < 0.2, "{t5}° {s5} mm");
+    assert!(
+        t25 < t5 / 4.0 && s25 < s5 / 2.0,
+        "{t5}° → {t25}°, {s5} → {s25} mm"
+    );
+    assert!(t125 < t25, "{t25}° → {t125}°");
+}

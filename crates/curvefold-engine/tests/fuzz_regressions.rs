@@ -35,7 +35,10 @@ fn a_crease_shorter_than_the_boundary_tolerance_is_an_error_not_nan() {
             control_mode: ControlMode::DeriveAlpha,
             control_points: vec![cp(-1000.0, -1000.0), cp(-0.05, -0.02)],
         },
-        sampling: Sampling { spacing: 0.01 },
+        sampling: Sampling {
+            spacing: 0.01,
+            ..Sampling::default()
+        },
         ..Design::default()
     };
     for t in [-1.0, 0.0, 0.5] {

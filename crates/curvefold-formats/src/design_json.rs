@@ -12,7 +12,8 @@
 //!     "control_mode": "derive_k2d", // or "derive_k", "derive_alpha" (eq. 3.3)
 //!     "control_points": [{"k": 0.01, "k2d": 0.0079, "tau": 0.001, "alpha": 0.698}, ...]
 //!   },
-//!   "sampling": {"spacing": 5.0}    // mm between crease vertices
+//!   "sampling": {"spacing": 5.0,    // mm between crease vertices
+//!                "smoothing": 20.0} // mm window for α′ of additional creases (optional)
 //! }
 //! ```
 

@@ -611,6 +611,14 @@ impl CurvefoldApp {
                     );
                     drag_row(
                         ui,
+                        "fold-angle smoothing",
+                        &mut d.sampling.smoothing,
+                        0.1,
+                        " mm",
+                        0.0..=100.0,
+                    );
+                    drag_row(
+                        ui,
                         "crease length",
                         &mut d.primary.length,
                         0.5,
