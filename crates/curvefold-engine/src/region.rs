@@ -14,6 +14,7 @@ use crate::rigid::Rigid;
 use crate::sheet::Rect;
 use glam::{DVec2, DVec3};
 use std::collections::BTreeMap;
+use std::f64::consts::FRAC_PI_2;
 
 /// Merge distance for points on the sheet's boundary, mm.
 const MERGE: f64 = 1e-9;
@@ -593,8 +594,6 @@ pub fn far_source(
         let near2 = -near.dir2[hits[jj].1];
         let left = t2.perp().dot(near2) < 0.0;
         far_left.get_or_insert(left);
-        let beta = t2.angle_to(d2).abs();
-        let hint = beta.cos() * t + beta.sin() * u_far;
         // Flat sector angles to the two crease edges at this vertex, placed as two cones.
         let (prev2, next2) = (
             if jj == 0 { a2 } else { p2[jj - 1] },
@@ -603,6 +602,33 @@ pub fn far_source(
         let (prev3, next3) = (x3[jj], x3[jj + 2]);
         let (ea2, eb2) = ((next2 - p2[jj]).normalize(), (prev2 - p2[jj]).normalize());
         let (ea3, eb3) = ((next3 - p3[jj]).normalize(), (prev3 - p3[jj]).normalize());
+        let beta0 = t2.angle_to(d2).abs();
+        let nf = if left { t2.perp() } else { -t2.perp() };
+        let at = |b: f64| (b.cos() * t2 + b.sin() * nf, b.cos() * t + b.sin() * u_far);
+        let fits = |b: f64| {
+            let (d, h) = at(b);
+            meet_cones(ea3, d.dot(ea2), eb3, d.dot(eb2), h).miss == 0.0
+        };
+        // A far ruling closer to the crease tangent than the folded crease turns at this vertex
+        // cannot be placed (the two cones miss): near the crease's ends, where eqs 3.4–3.5 ask
+        // for nearly tangent rulings, turn it towards the normal just enough, plus 0.25°.
+        let beta = if fits(beta0) {
+            beta0
+        } else {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if fits(beta0 + mid * (FRAC_PI_2 - beta0)) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let b = beta0 + hi * (FRAC_PI_2 - beta0);
+            let margin = 0.25_f64.to_radians().min((FRAC_PI_2 - b).abs());
+            b + margin * (FRAC_PI_2 - b).signum()
+        };
+        let (d2, hint) = at(beta);
         let sol = meet_cones(ea3, d2.dot(ea2), eb3, d2.dot(eb2), hint);
         if sol.miss > miss.0 {
             *miss = (sol.miss, Some(p2[jj]));
