@@ -135,7 +135,9 @@ pub enum Method {
     /// improves, down to 0.01 mm.
     Search,
     /// Pattern search (Hooke–Jeeves) on all 12 coordinates at once: exploratory moves per
-    /// coordinate, then a pattern step along the accumulated improvement; step halving.
+    /// coordinate, then a pattern step along the accumulated improvement; step halving;
+    /// where it stalls above zero, the compass moves of [`Method::Search`] from there, and
+    /// if that stalls too, the compass search from the start; the better result is kept.
     Best,
 }
 
@@ -186,43 +188,49 @@ pub fn optimize_with(
         cost(d, k, kind)
     };
     let mut best = eval(&d, &mut evals);
-    let mut step = 4.0;
     let dirs: Vec<DVec2> = (0..8)
         .map(|i| DVec2::from_angle(i as f64 * std::f64::consts::FRAC_PI_4))
         .collect();
-    if k < d.creases.len() {
-        match method {
-            Method::Search => {
-                while step >= 0.01 && evals < max_evals && best > 0.0 && progress(evals, best) {
-                    let mut cand: Option<(f64, Design)> = None;
-                    for cp in 0..crate::bspline::CONTROL_POINTS {
-                        for dir in &dirs {
-                            let mut t = d.clone();
-                            let p = t.creases[k].control_points[cp];
-                            t.creases[k].control_points[cp] =
-                                [p[0] + step * dir.x, p[1] + step * dir.y];
-                            let c = eval(&t, &mut evals);
-                            if c < best && cand.as_ref().is_none_or(|(bc, _)| c < *bc) {
-                                cand = Some((c, t));
-                            }
-                        }
-                    }
-                    match cand {
-                        Some((c, t)) => {
-                            best = c;
-                            d = t;
-                            moves += 1;
-                        }
-                        None => step *= 0.5,
+    // The paper's search, iterated: every control point in 8 directions, the best move kept.
+    let compass = |d: &mut Design,
+                   best: &mut f64,
+                   mut step: f64,
+                   evals: &mut usize,
+                   moves: &mut usize,
+                   progress: &mut dyn FnMut(usize, f64) -> bool| {
+        while step >= 0.01 && *evals < max_evals && *best > 0.0 && progress(*evals, *best) {
+            let mut cand: Option<(f64, Design)> = None;
+            for cp in 0..crate::bspline::CONTROL_POINTS {
+                for dir in &dirs {
+                    let mut t = d.clone();
+                    let p = t.creases[k].control_points[cp];
+                    t.creases[k].control_points[cp] = [p[0] + step * dir.x, p[1] + step * dir.y];
+                    let c = eval(&t, evals);
+                    if c < *best && cand.as_ref().is_none_or(|(bc, _)| c < *bc) {
+                        cand = Some((c, t));
                     }
                 }
             }
+            match cand {
+                Some((c, t)) => {
+                    *best = c;
+                    *d = t;
+                    *moves += 1;
+                }
+                None => step *= 0.5,
+            }
+        }
+    };
+    if k < d.creases.len() {
+        match method {
+            Method::Search => compass(&mut d, &mut best, 4.0, &mut evals, &mut moves, progress),
             Method::Best => {
                 let get = |d: &Design, i: usize| d.creases[k].control_points[i / 2][i % 2];
                 let set = |d: &mut Design, i: usize, v: f64| {
                     d.creases[k].control_points[i / 2][i % 2] = v
                 };
                 let n = 2 * crate::bspline::CONTROL_POINTS;
+                let mut step = 4.0;
                 while step >= 0.01 && evals < max_evals && best > 0.0 && progress(evals, best) {
                     let base = d.clone();
                     let mut improved = false;
@@ -254,6 +262,20 @@ pub fn optimize_with(
                         }
                     } else {
                         step *= 0.5;
+                    }
+                }
+                // Where the coordinate moves stall short of the goal, the compass moves of
+                // whole control points (diagonals included) often still find a way down.
+                compass(&mut d, &mut best, 2.0, &mut evals, &mut moves, progress);
+                // And where both stall in the same valley, the compass search from the start
+                // (a second start, not a second opinion): the better result is kept.
+                if best > 0.0 {
+                    let mut d2 = design.clone();
+                    let mut best2 = cost(&d2, k, kind);
+                    evals += 1;
+                    compass(&mut d2, &mut best2, 4.0, &mut evals, &mut moves, progress);
+                    if best2 < best {
+                        d = d2;
                     }
                 }
             }
