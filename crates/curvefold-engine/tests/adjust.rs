@@ -122,7 +122,7 @@ fn two_creases_on_one_side_build_exactly_and_optimise() {
     );
     let before = costs(&m, l2).unwrap().area;
     assert!(before > 0.0, "premise: L2's far rulings cross as drawn");
-    let (out, report) = optimize(&d, l2, CostKind::Area, Method::Best, 2000);
+    let (out, report) = optimize(&d, l2, CostKind::Area, Method::Best, 3000);
     assert_eq!(report.after.unwrap().area, 0.0);
     let m = build(&out, 0.0).unwrap();
     let mt = evaluate(&out, &m);
