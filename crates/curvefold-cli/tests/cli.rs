@@ -650,6 +650,8 @@ fn every_example_builds_with_its_expected_crossing() {
         ("fig10d-perturbed-optimized", false),
         ("fig10d-trimmed", false),
         ("fig12-two-creases-one-side", true),
+        ("fig11a-constant-alpha-zero-torsion", false),
+        ("fig11b-torsion-varying-alpha", false),
     ];
     let listed = std::fs::read_dir(repo().join("examples")).unwrap().count();
     assert_eq!(
