@@ -115,6 +115,8 @@ pub struct CreaseTools {
     pub note: Option<String>,
     /// Costs of each crease of the design at T = 0 (None where not built).
     pub costs: Vec<Option<Costs>>,
+    /// Whether each crease's far side is left open at T = 0 (RESTRICT's penalty).
+    open: Vec<bool>,
     costs_for: Option<Design>,
     /// The running OPTIMIZE.
     pub optimize: Option<OptimizeJob>,
@@ -139,6 +141,7 @@ impl Default for CreaseTools {
             originals: BTreeMap::new(),
             note: None,
             costs: Vec::new(),
+            open: Vec::new(),
             costs_for: None,
             optimize: None,
             range: None,
@@ -237,21 +240,43 @@ impl AppState {
             return;
         }
         let n = self.design.creases.len();
-        let costs = if n == 0 {
-            Vec::new()
-        } else if self.fold_t == 0.0 && self.model.is_some() {
-            let m = self.model.as_ref();
-            (0..n)
-                .map(|k| m.and_then(|m| adjust::costs(m, k)))
-                .collect()
+        let of = |m: &Model| -> (Vec<Option<Costs>>, Vec<bool>) {
+            let open = (0..n)
+                .map(|k| {
+                    m.creases
+                        .iter()
+                        .any(|c| c.index as usize == k + 1 && !c.closed)
+                })
+                .collect();
+            ((0..n).map(|k| adjust::costs(m, k)).collect(), open)
+        };
+        let (costs, open) = if n == 0 {
+            (Vec::new(), Vec::new())
+        } else if self.fold_t == 0.0
+            && let Some(m) = &self.model
+        {
+            of(m)
         } else {
             match curvefold_engine::build(&self.design, 0.0) {
-                Ok(m) => (0..n).map(|k| adjust::costs(&m, k)).collect(),
-                Err(_) => vec![None; n],
+                Ok(m) => of(&m),
+                Err(_) => (vec![None; n], vec![false; n]),
             }
         };
         self.crease_ui.costs = costs;
+        self.crease_ui.open = open;
         self.crease_ui.costs_for = Some(self.design.clone());
+    }
+
+    /// RESTRICT's current cost of crease `k` (what [`adjust::cost`] returns), from the
+    /// costs cached at the last build: infinite where the model does not build,
+    /// [`adjust::OPEN_PENALTY`] more where the crease's far side is open. Rebuilds only
+    /// if the design changed since.
+    pub fn current_cost(&mut self, k: usize, kind: CostKind) -> f64 {
+        self.refresh();
+        let open = self.crease_ui.open.get(k).copied().unwrap_or(false);
+        self.crease_ui.costs_of(k).map_or(f64::INFINITY, |c| {
+            c.get(kind) + if open { adjust::OPEN_PENALTY } else { 0.0 }
+        })
     }
 
     /// Finishes a FOLD stroke (mm): fits a B-spline and adds it as a new crease (one undo
@@ -289,8 +314,9 @@ impl AppState {
     }
 
     /// Moves control point `cp` of crease `k` to `to` (mm). With RESTRICT on the move goes
-    /// through `restrict_move` and is refused when the selected cost would rise. Returns
-    /// whether the point moved.
+    /// through `restrict_move_from` with the current cost cached from the last build (one
+    /// model build per drag step) and is refused when the selected cost would rise.
+    /// Returns whether the point moved.
     pub fn move_crease_point(&mut self, k: usize, cp: usize, to: [f64; 2]) -> bool {
         if k >= self.design.creases.len() || cp >= CONTROL_POINTS {
             return false;
@@ -303,7 +329,9 @@ impl AppState {
             self.crease_ui.note = None;
             return true;
         }
-        match adjust::restrict_move(&self.design, k, cp, to, self.crease_ui.cost_kind) {
+        let kind = self.crease_ui.cost_kind;
+        let before = self.current_cost(k, kind);
+        match adjust::restrict_move_from(&self.design, before, k, cp, to, kind) {
             Ok((d, true)) => {
                 self.design = d;
                 self.crease_ui.note = None;

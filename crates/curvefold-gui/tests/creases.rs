@@ -184,6 +184,88 @@ fn restrict_refuses_a_move_that_raises_the_cost() {
     assert!(h.state().state.crease_ui.note.is_none());
 }
 
+/// A screen offset (points) of R1's point 2 that lowers `kind` (checked with the engine),
+/// and the position it moves the point to.
+fn lowering_move(
+    h: &Harness<'static, CurvefoldApp>,
+    design: &Design,
+    kind: CostKind,
+) -> (egui::Vec2, [f64; 2]) {
+    let tf = sheet_transform(h);
+    let before = adjust::cost(design, 1, kind);
+    let c = tf.to_screen(design.creases[1].control_points[2]);
+    let mut best = None::<(f64, egui::Vec2, [f64; 2])>;
+    for i in 0..16 {
+        let a = i as f32 * std::f32::consts::PI / 8.0;
+        let off = egui::vec2(a.cos(), a.sin()) * 6.0;
+        let to = tf.to_sheet(c + off);
+        let mut moved = design.clone();
+        moved.creases[1].control_points[2] = to;
+        let after = adjust::cost(&moved, 1, kind);
+        if after < before * 0.999 && best.is_none_or(|b| after < b.0) {
+            best = Some((after, off, to));
+        }
+    }
+    let (_, off, to) = best.expect("some move lowers the cost");
+    (off, to)
+}
+
+#[test]
+fn restrict_accepts_a_move_that_lowers_the_cost_as_one_undo_step() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(RESTRICT).click();
+    h.run();
+    let (off, to) = lowering_move(&h, &design, CostKind::Torsion);
+    let c = h.get_by_label(&crease_point_label("R1", 2)).rect().center();
+    drag_through(&mut h, &[c, c + off]);
+    let st = &h.state().state;
+    let p = st.design.creases[1].control_points[2];
+    assert!(
+        (p[0] - to[0]).abs() < 0.05 && (p[1] - to[1]).abs() < 0.05,
+        "{p:?} vs {to:?}"
+    );
+    assert!(st.crease_ui.note.is_none(), "{:?}", st.crease_ui.note);
+    assert_eq!(st.undo_stack.len(), 1);
+    assert!(
+        adjust::cost(&st.design, 1, CostKind::Torsion)
+            < adjust::cost(&design, 1, CostKind::Torsion)
+    );
+}
+
+#[test]
+fn restricts_cached_cost_is_the_engines_cost_at_t0() {
+    for name in ["fig10d", "fig10d-perturbed", "fig12-two-creases-one-side"] {
+        let path = format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let d = curvefold_formats::design_json::read(std::path::Path::new(&path)).expect("load");
+        let mut st = curvefold_gui::AppState::new(d.clone());
+        st.crease_ui.range_enabled = false;
+        for t in [0.0, 0.6] {
+            st.fold_t = t;
+            for k in 0..d.creases.len() {
+                for kind in [CostKind::Torsion, CostKind::Angle, CostKind::Area] {
+                    let want = adjust::cost(&d, k, kind);
+                    assert_eq!(
+                        st.current_cost(k, kind),
+                        want,
+                        "{name} T={t} crease {k} {kind:?}"
+                    );
+                }
+            }
+        }
+        // After an edit the cache follows the design.
+        let mut moved = d.clone();
+        moved.creases[0].control_points[3][0] += 4.0;
+        st.design = moved.clone();
+        let want = adjust::cost(&moved, 0, CostKind::Angle);
+        assert_eq!(
+            st.current_cost(0, CostKind::Angle),
+            want,
+            "{name} after an edit"
+        );
+    }
+}
+
 #[test]
 fn remove_then_undo_restores_the_crease_exactly() {
     let mut h = harness_with(state::default_design(), false);
