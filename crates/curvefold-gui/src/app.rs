@@ -75,6 +75,9 @@ pub struct CurvefoldApp {
     title: String,
     /// Use native file dialogs (off in tests).
     pub dialogs: bool,
+    /// With dialogs off: the answer of the next save dialog (taken once; for tests and
+    /// scripts).
+    pub next_save_path: Option<PathBuf>,
 }
 
 impl CurvefoldApp {
@@ -93,6 +96,7 @@ impl CurvefoldApp {
             quit_ctx_pending: false,
             title: String::new(),
             dialogs: false,
+            next_save_path: None,
         }
     }
 
@@ -292,9 +296,9 @@ impl CurvefoldApp {
         d.pick_file()
     }
 
-    fn pick_save(&self, name: &str, ext: &str) -> Option<PathBuf> {
+    fn pick_save(&mut self, name: &str, ext: &str) -> Option<PathBuf> {
         if !self.dialogs {
-            return None;
+            return self.next_save_path.take();
         }
         let stem = self
             .state
@@ -389,13 +393,7 @@ impl CurvefoldApp {
                     self.import_p_txt();
                 }
                 ui.menu_button("Export", |ui| {
-                    for kind in [
-                        ExportKind::Fold,
-                        ExportKind::Svg,
-                        ExportKind::Obj,
-                        ExportKind::Stl,
-                        ExportKind::Png,
-                    ] {
+                    for kind in ExportKind::ALL {
                         if ui.button(kind.label()).clicked() {
                             self.export(kind, &ctx);
                         }

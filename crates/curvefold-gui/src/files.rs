@@ -40,11 +40,23 @@ pub enum ExportKind {
     Obj,
     /// Binary STL of the folded form.
     Stl,
+    /// glTF 2.0 (one self-contained `.gltf`) of the folded form.
+    Gltf,
     /// PNG screenshot of the window.
     Png,
 }
 
 impl ExportKind {
+    /// Every format, in menu order.
+    pub const ALL: [ExportKind; 6] = [
+        ExportKind::Fold,
+        ExportKind::Svg,
+        ExportKind::Obj,
+        ExportKind::Stl,
+        ExportKind::Gltf,
+        ExportKind::Png,
+    ];
+
     /// File-name extension.
     pub fn extension(self) -> &'static str {
         match self {
@@ -52,6 +64,7 @@ impl ExportKind {
             ExportKind::Svg => "svg",
             ExportKind::Obj => "obj",
             ExportKind::Stl => "stl",
+            ExportKind::Gltf => "gltf",
             ExportKind::Png => "png",
         }
     }
@@ -63,6 +76,7 @@ impl ExportKind {
             ExportKind::Svg => "SVG crease pattern…",
             ExportKind::Obj => "OBJ mesh…",
             ExportKind::Stl => "STL mesh…",
+            ExportKind::Gltf => "glTF mesh…",
             ExportKind::Png => "PNG screenshot…",
         }
     }
@@ -78,6 +92,11 @@ pub fn export(kind: ExportKind, path: &Path, design: &Design, model: &Model) -> 
         }
         ExportKind::Obj => curvefold_formats::mesh::obj(model).into_bytes(),
         ExportKind::Stl => curvefold_formats::mesh::stl(model),
+        ExportKind::Gltf => curvefold_formats::gltf::to_string(
+            model,
+            &curvefold_formats::gltf::GltfOptions::default(),
+        )?
+        .into_bytes(),
         ExportKind::Png => anyhow::bail!("PNG export goes through a window screenshot"),
     };
     curvefold_formats::write_atomic(path, &bytes)
@@ -178,12 +197,10 @@ mod tests {
         std::fs::create_dir_all(&dir).expect("dir");
         let d = crate::state::default_design();
         let m = curvefold_engine::build(&d, 0.3).expect("model");
-        for kind in [
-            ExportKind::Fold,
-            ExportKind::Svg,
-            ExportKind::Obj,
-            ExportKind::Stl,
-        ] {
+        for kind in ExportKind::ALL
+            .into_iter()
+            .filter(|&k| k != ExportKind::Png)
+        {
             let p = dir.join(format!("x.{}", kind.extension()));
             export(kind, &p, &d, &m).expect("export");
             assert!(std::fs::metadata(&p).expect("file").len() > 100);

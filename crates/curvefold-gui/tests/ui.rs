@@ -2,6 +2,7 @@
 
 use curvefold_engine::{ControlMode, Param};
 use curvefold_gui::app::{CONTROL_MODE, CONTROL_POINT_INDEX, FOLDING_MOTION, PARAMETER_VALUE};
+use curvefold_gui::files::ExportKind;
 use curvefold_gui::view2d::START_HANDLE;
 use curvefold_gui::{CurvefoldApp, state};
 use egui::accesskit::Role;
@@ -494,5 +495,58 @@ fn importing_a_p_txt_replaces_the_design_without_a_file_path() {
     h.run();
     assert!(h.state().state.last_error.is_some());
     assert_eq!(h.state().state.design.primary.control_points.len(), 5);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn gltf_export_from_the_menu_writes_a_gltf_2_file() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-gltf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("folded.gltf");
+    let mut h = harness_with(state::default_design());
+    h.state_mut().state.fold_t = 0.5;
+    h.run();
+    h.state_mut().next_save_path = Some(path.clone());
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_label(ExportKind::Gltf.label()).click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(
+        st.last_info.as_deref(),
+        Some(format!("Exported {}", path.display()).as_str())
+    );
+    let text = std::fs::read_to_string(&path).expect("the glTF file is written");
+    let doc: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    assert_eq!(doc["asset"]["version"], "2.0");
+    let meshes = doc["meshes"].as_array().expect("meshes");
+    assert!(!meshes.is_empty());
+    // The mesh is the folded form at T = 0.5: as many triangles as the model's faces fan
+    // into, and not flat (the sheet is in x-z after the y-up turn, so y varies).
+    let model = st.model.as_ref().expect("model");
+    let triangles: usize = model.faces.iter().map(|f| f.vertices.len() - 2).sum();
+    let prim = &meshes[0]["primitives"][0];
+    let acc = &doc["accessors"];
+    let idx = prim["indices"].as_u64().expect("indices") as usize;
+    assert_eq!(acc[idx]["count"].as_u64(), Some(3 * triangles as u64));
+    let pos = &acc[prim["attributes"]["POSITION"].as_u64().expect("POSITION") as usize];
+    let (lo, hi) = (
+        pos["min"].as_array().expect("min"),
+        pos["max"].as_array().expect("max"),
+    );
+    let extent = |i: usize| hi[i].as_f64().unwrap_or(0.0) - lo[i].as_f64().unwrap_or(0.0);
+    assert!(extent(1) > 0.005, "folded: {lo:?} .. {hi:?}");
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    assert_eq!(
+        names,
+        ["folded.gltf"],
+        "written atomically, no temporary left"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
