@@ -1108,6 +1108,23 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
         };
         ui.label(RichText::new(text).small());
     });
+    let mut remove = None;
+    for (i, t) in st.design.trims.iter().enumerate() {
+        ui.horizontal(|ui| {
+            let label = crate::trims::remove_trim_label(i);
+            if ui
+                .add_enabled(!running, egui::Button::new(label).small())
+                .on_hover_text("Remove this trim curve (undoable)")
+                .clicked()
+            {
+                remove = Some(i);
+            }
+            ui.label(RichText::new(crate::trims::trim_summary(i, t)).small());
+        });
+    }
+    if let Some(i) = remove {
+        st.remove_trim(i);
+    }
 }
 
 fn drag_row(

@@ -13,6 +13,24 @@ pub const TRIM_TOO_SHORT: &str = "TRIM: stroke too short to fit a trim curve";
 /// Prefix of the banner shown when a new trim does not build.
 pub const TRIM_FAILED: &str = "The new trim does not build";
 
+/// Label of the button that removes trim `i` (shown 1-based, as in the trim list).
+pub fn remove_trim_label(i: usize) -> String {
+    format!("Remove trim {}", i + 1)
+}
+
+/// One line describing trim `i` in the trim list: its end points, mm.
+pub fn trim_summary(i: usize, trim: &Trim) -> String {
+    let [a, .., b] = trim.control_points;
+    format!(
+        "trim {}: ({:.0}, {:.0}) to ({:.0}, {:.0}) mm",
+        i + 1,
+        a[0],
+        a[1],
+        b[0],
+        b[1]
+    )
+}
+
 /// Area of the model's faces in the crease pattern, mm² (the sheet left after trimming).
 pub fn faces_area(model: &Model) -> f64 {
     model
@@ -84,9 +102,16 @@ impl AppState {
 
     /// REMOVE TRIM: deletes the last trim (one undo step).
     pub fn remove_last_trim(&mut self) {
-        if !self.design.trims.is_empty() {
+        if let Some(i) = self.design.trims.len().checked_sub(1) {
+            self.remove_trim(i);
+        }
+    }
+
+    /// Deletes trim `i` (one undo step); the other trims keep their order.
+    pub fn remove_trim(&mut self, i: usize) {
+        if i < self.design.trims.len() {
             self.commit();
-            self.design.trims.pop();
+            self.design.trims.remove(i);
             self.commit();
             self.refresh();
         }

@@ -4,7 +4,7 @@
 
 use curvefold_engine::Design;
 use curvefold_gui::app::{FOLD, REMOVE_TRIM, TRIM};
-use curvefold_gui::trims::{TRIM_FAILED, faces_area};
+use curvefold_gui::trims::{TRIM_FAILED, faces_area, remove_trim_label};
 use curvefold_gui::{CurvefoldApp, state};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -154,4 +154,70 @@ fn a_trimmed_design_loads_with_its_trim_drawn_and_removable() {
     h.get_by_label("Undo").click();
     h.run();
     assert_eq!(h.state().state.design, d);
+}
+
+#[test]
+fn the_trim_list_removes_one_trim_and_undo_restores_it_exactly() {
+    let text = include_str!("../../../examples/fig10d-trimmed.json");
+    let mut d =
+        curvefold_formats::design_json::from_str("fig10d-trimmed.json", text).expect("load");
+    // A second trim across the top-right corner: a straight line through (155, 0) and
+    // (200, 45), which cuts off a 1012.5 mm² triangle.
+    d.trims.push(curvefold_engine::design::Trim {
+        control_points: [
+            [150.0, -5.0],
+            [165.0, 10.0],
+            [180.0, 25.0],
+            [190.0, 35.0],
+            [200.0, 45.0],
+            [205.0, 50.0],
+        ],
+    });
+    let mut h = harness_with(d.clone(), false);
+    let both = area(&h);
+    let both_faces = h.state().state.model.as_ref().expect("model").faces.clone();
+    let both_kept = h.state().state.model.as_ref().expect("model").kept_area;
+    // One "Remove trim N" button per trim, listed with its end points.
+    h.get_by_label(&remove_trim_label(1));
+    h.get_by_label("trim 2: (150, -5) to (205, 50) mm");
+    assert!(h.query_by_label(&remove_trim_label(2)).is_none());
+
+    // Remove the first trim (not the last one, which REMOVE TRIM would take).
+    h.get_by_label(&remove_trim_label(0)).click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design.trims, d.trims[1..], "the other trim stays");
+    assert_eq!(st.undo_stack.len(), 1, "one undo step");
+    let model = st.model.as_ref().expect("model builds");
+    let one = area(&h);
+    assert!(
+        one > both + 1000.0,
+        "the bottom-left corner is back: {both} → {one}"
+    );
+    // With one trim left the engine measures the kept area: the sheet less the top-right
+    // corner.
+    assert!(
+        (model.kept_area - (200.0 * 200.0 - 1012.5)).abs() < 1.0,
+        "{}",
+        model.kept_area
+    );
+    assert!(
+        (model.kept_area - one).abs() < 5.0,
+        "{} vs {one}",
+        model.kept_area
+    );
+    assert!(model.kept_area > both);
+    assert!(h.query_by_label(&remove_trim_label(1)).is_none());
+
+    h.get_by_label("Undo").click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design, d);
+    let model = st.model.as_ref().expect("model");
+    assert_eq!(model.faces, both_faces);
+    assert_eq!(area(&h), both);
+    assert_eq!(model.kept_area.to_bits(), both_kept.to_bits());
+    h.get_by_label("Redo").click();
+    h.run();
+    assert_eq!(h.state().state.design.trims, d.trims[1..]);
 }
