@@ -463,6 +463,73 @@ fn motion_range_and_frames() {
     }
 }
 
+/// The folding motion of designs with additional creases: every frame from the flat sheet to
+/// the end of the foldable range is exact and crossing-free (fold-check with no allowance),
+/// and the design's frame is the design's export.
+#[test]
+fn motion_with_additional_creases_is_exact_across_its_range() {
+    for (name, wide) in [
+        ("fig10d", false),
+        ("fig11a-constant-alpha-zero-torsion", true),
+    ] {
+        let d = repo().join(format!("examples/{name}.json"));
+        let o = bin()
+            .arg("motion")
+            .arg(&d)
+            .args(["--range", "--json"])
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+        let (lo, hi) = (
+            r["fold_min"].as_f64().unwrap(),
+            r["fold_max"].as_f64().unwrap(),
+        );
+        assert!(lo < 0.0 && hi > 0.0, "{name}: {r}");
+        if wide {
+            assert!(hi > 0.9, "{name} folds nearly flat: {r}");
+        }
+        let dir = tmp(&format!("{name}-frames"));
+        let o = bin()
+            .arg("motion")
+            .arg(&d)
+            .args(["--frames", "5", "-o"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut folds = Vec::new();
+        for k in 0..5 {
+            let f = dir.join(format!("frame_{k:03}.fold"));
+            // Flat within 1e-7 mm: the far sides close to a planarity residual of ~1e-11
+            // (measured worst over 50 frames: 3.9e-8 mm on fig10d, 4.4e-8 mm on fig11a; the
+            // design state itself is within 1e-9).
+            fold_check(&f, &["--max-gap", "0.001", "--max-flat", "1e-7"]);
+            let v: Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
+            folds.push(v["curvefold:fold"].as_f64().unwrap());
+        }
+        // From the flat sheet (T = -1, exact for any rulings) to the end of the range.
+        assert!(
+            folds[0] == -1.0 && (folds[4] - hi).abs() < 1e-12,
+            "{folds:?}"
+        );
+        // The middle of three frames around T = 0 is the design itself.
+        let dir = tmp(&format!("{name}-mid"));
+        let (a, b) = (format!("{}", lo / 2.0), format!("{}", -lo / 2.0));
+        let o = bin()
+            .arg("motion")
+            .arg(&d)
+            .args(["--frames", "3", "--from", &a, "--to", &b, "-o"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mid = std::fs::read_to_string(dir.join("frame_001.fold")).unwrap();
+        let exported = std::fs::read_to_string(export(&d, &format!("{name}.fold"), &[])).unwrap();
+        assert_eq!(mid, exported, "{name}");
+    }
+}
+
 #[test]
 fn additional_creases_of_fig10d_import_and_build() {
     let d = repo().join("examples/fig10d.json");

@@ -246,7 +246,16 @@ impl From<DesignError> for BuildError {
     }
 }
 
+/// How far from the flat end (T = −1) the flat pattern of a design with additional creases
+/// is taken (see [`build`]).
+pub const FLAT_PROBE: f64 = 1e-4;
+
 /// Builds the model of `design` at folding-motion position `fold` ∈ [−1, 1] (0 = the design).
+///
+/// At T = −1 the sheet is flat and every ruling pattern is exact; the creases stay where they
+/// are and the pattern is the motion's limit: the primary's rulings are the limit of eqs
+/// 3.4–3.5, and with additional creases (whose far rulings are 0/0 there) the pattern is
+/// that of T = −1 + [`FLAT_PROBE`], laid flat.
 pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     design.validate()?;
     if !(-1.0..=1.0).contains(&fold) {
@@ -254,6 +263,52 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             "fold position {fold} is outside [-1, 1]"
         )));
     }
+    if fold == -1.0 && !design.creases.is_empty() {
+        let mut m = build_at(design, -1.0 + FLAT_PROBE)?;
+        lay_flat(&mut m);
+        return Ok(m);
+    }
+    build_at(design, fold)
+}
+
+/// The model laid flat: every vertex at its crease-pattern position, every face in the plane.
+fn lay_flat(m: &mut Model) {
+    m.fold = -1.0;
+    for (v3, v2) in m.vertices_3d.iter_mut().zip(&m.vertices_2d) {
+        *v3 = DVec3::new(v2.x, v2.y, 0.0);
+    }
+    for f in &mut m.faces {
+        f.placement = Rigid::identity();
+    }
+    for e in &mut m.edges {
+        e.fold_angle = 0.0;
+    }
+    for p in &mut m.primary.points_3d {
+        p.z = 0.0;
+    }
+    for c in &mut m.creases {
+        for (p3, p2) in c.points_3d.iter_mut().zip(&c.points_2d) {
+            *p3 = DVec3::new(p2.x, p2.y, 0.0);
+        }
+        c.alpha.iter_mut().for_each(|a| *a = 0.0);
+        c.tau.iter_mut().for_each(|t| *t = 0.0);
+        c.tau_near.iter_mut().for_each(|t| *t = 0.0);
+        c.closed = true;
+    }
+    m.tear_mm = 0.0;
+    m.closure_miss = 0.0;
+    m.closure_miss_at = None;
+    m.diagnostics
+        .retain(|d| !matches!(d.code, "far_side_open" | "far_side_closed" | "torn"));
+    m.diagnostics.push(Diagnostic {
+        code: "flat",
+        message: format!(
+            "flat sheet (T = -1): the ruling pattern of T = -1 + {FLAT_PROBE:e}, laid flat"
+        ),
+    });
+}
+
+fn build_at(design: &Design, fold: f64) -> Result<Model, BuildError> {
     let sheet = Rect {
         w: design.sheet.width,
         h: design.sheet.height,

@@ -200,3 +200,32 @@ fn far_side_targets_converge_to_exactly_developable() {
     );
     assert!(t125 < t25, "{t25}° → {t125}°");
 }
+
+/// The flat end of the motion with additional creases: exactly flat, and the ruling pattern
+/// is the limit of the motion's (continuous with T = -0.999).
+#[test]
+fn flat_end_with_additional_creases_is_the_limit_pattern() {
+    let d: Design = serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
+    let flat = build(&d, -1.0).unwrap();
+    assert!(flat.vertices_3d.iter().all(|v| v.z == 0.0));
+    for (v2, v3) in flat.vertices_2d.iter().zip(&flat.vertices_3d) {
+        assert_eq!((v2.x, v2.y), (v3.x, v3.y));
+    }
+    assert_eq!(flat.crossed_area(), 0.0);
+    assert!(flat.diagnostics.iter().any(|g| g.code == "flat"));
+    let near = build(&d, -0.999).unwrap();
+    for (a, b) in flat.creases.iter().zip(&near.creases) {
+        assert_eq!(a.beta_far.len(), b.beta_far.len());
+        let worst = a
+            .beta_far
+            .iter()
+            .zip(&b.beta_far)
+            .map(|(x, y)| (x - y).abs().to_degrees())
+            .fold(0.0, f64::max);
+        assert!(
+            worst < 5.0,
+            "{}: far rulings {worst}° from T = -0.999",
+            a.id
+        );
+    }
+}
