@@ -896,7 +896,8 @@ impl FarProblem {
         let mut jac: Vec<[f64; 6]> = Vec::new();
         while iterations < 16 {
             let r = norm(&g);
-            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-12) {
+            // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
+            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-10) {
                 break;
             }
             best = best.min(r);
