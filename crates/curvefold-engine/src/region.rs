@@ -16,8 +16,18 @@ use glam::{DVec2, DVec3};
 use std::collections::BTreeMap;
 use std::f64::consts::FRAC_PI_2;
 
-/// Merge distance for points on the sheet's boundary, mm.
-const MERGE: f64 = 1e-9;
+/// Merge distance for points on the sheet's boundary, mm. Rulings that converge on the edge
+/// (a cone's apex on it) end within ~1e-8 mm of each other: merged, their strips end in one
+/// vertex (triangles) instead of sliver quads whose near-coincident corners make the face's
+/// plane ill-defined. A merged point is within 1e-6 mm of each ruling, so the faces placing it
+/// disagree by 1e-6 mm × their dihedral angle at most.
+const MERGE: f64 = 1e-6;
+
+/// Resolution of the boundary's index, per mm of perimeter.
+const KEY_SCALE: f64 = 1e9;
+
+/// Index keys to search either side of a point for merging.
+const KEY_REACH: u64 = (MERGE * KEY_SCALE) as u64 + 2;
 
 /// A crease polyline with one ruling per vertex into a region.
 #[derive(Clone, Debug)]
@@ -132,24 +142,25 @@ impl Mesh {
     }
 
     fn u_key(&self, p: DVec2) -> u64 {
-        (self.sheet.perimeter_u(p) * 1e9).round() as u64
+        (self.sheet.perimeter_u(p) * KEY_SCALE).round() as u64
     }
 
-    /// The boundary vertex at `p` (snapped onto the edge), merging points closer than 1e-9 mm.
+    /// The boundary vertex at `p` (snapped onto the edge), merging points closer than
+    /// [`MERGE`].
     pub fn on_boundary(&mut self, p: DVec2) -> VertexId {
         let p = self.sheet.snap(p);
         let k = self.u_key(p);
-        let per = (self.sheet.perimeter() * 1e9).round() as u64;
-        let lo = k.saturating_sub(2);
-        for (_, &id) in self.boundary.range(lo..=k + 2) {
+        let per = (self.sheet.perimeter() * KEY_SCALE).round() as u64;
+        let lo = k.saturating_sub(KEY_REACH);
+        for (_, &id) in self.boundary.range(lo..=k + KEY_REACH) {
             if (self.v2[id as usize] - p).length() < MERGE {
                 return id;
             }
         }
         for (_, &id) in self
             .boundary
-            .range(per.saturating_sub(2)..)
-            .chain(self.boundary.range(..3))
+            .range(per.saturating_sub(KEY_REACH)..)
+            .chain(self.boundary.range(..=KEY_REACH))
         {
             if (self.v2[id as usize] - p).length() < MERGE {
                 return id;
@@ -245,6 +256,15 @@ impl Mesh {
                     }
                 }
             }
+            // A ruling that runs along the sheet's edge (from a crease end on the edge) bounds
+            // no strip: it ends where it starts, and its neighbour's strip runs to the edge.
+            if on.is_none()
+                && len > 0.0
+                && self.sheet.on_boundary(p)
+                && self.sheet.on_boundary(p + 0.5 * len * d)
+            {
+                len = 0.0;
+            }
             let p2 = match on {
                 Some(t) => nc_point(next, t),
                 None => p + len * d,
@@ -263,8 +283,10 @@ impl Mesh {
                 on_crease: on,
                 id,
             });
-            self.kinds.insert(key(src.ids[j], id), src.ruling_kind);
-            self.crease_of.insert(key(src.ids[j], id), src.crease);
+            if id != src.ids[j] {
+                self.kinds.insert(key(src.ids[j], id), src.ruling_kind);
+                self.crease_of.insert(key(src.ids[j], id), src.crease);
+            }
         }
         // The next crease's end points are boundary vertices too.
         let crease_ends = next.map(|nc| {
