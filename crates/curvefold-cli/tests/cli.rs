@@ -349,6 +349,77 @@ fn bad_input_gets_one_line_and_status_2() {
     assert_eq!(std::fs::read_to_string(&keep).unwrap(), "precious");
 }
 
+/// Oversized input is refused with a limit message (one line, the file, the field or line,
+/// exit status 2), without exhausting memory: 10⁶ control points in P.txt and in a design,
+/// a file over the size limit, an absurd sampling.
+#[test]
+fn oversized_input_is_refused_with_a_limit_message() {
+    let one_line = |args: &[&std::ffi::OsStr], want: &[&str]| {
+        let o = bin().args(args).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        for w in want {
+            assert!(err.contains(w), "{w:?} not in {err}");
+        }
+    };
+    // P.txt with 10⁶ control points (36 MB).
+    let p = tmp("million.txt");
+    let mut text = String::from("10 0 # mode\n1000000\n");
+    for _ in 0..1_000_000 {
+        text.push_str("0.01 0.001 0.698 0.0079\n");
+    }
+    std::fs::write(&p, &text).unwrap();
+    let out = tmp("million.json");
+    one_line(
+        &[
+            "import".as_ref(),
+            p.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ],
+        &["million.txt", "line 2", "1000"],
+    );
+    assert!(!out.exists(), "nothing written");
+    // A design with 10⁶ primary control points (50 MB of JSON).
+    let d = tmp("million-design.json");
+    let mut json = String::from(
+        "{\"format\": \"curvefold-design\", \"version\": 1, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 195, \"control_mode\": \"derive_k2d\", \"control_points\": [",
+    );
+    for i in 0..1_000_000 {
+        if i > 0 {
+            json.push(',');
+        }
+        json.push_str("{\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0.001, \"alpha\": 0.698}");
+    }
+    json.push_str("]}}");
+    std::fs::write(&d, &json).unwrap();
+    one_line(
+        &["metrics".as_ref(), d.as_os_str()],
+        &["million-design.json", "primary.control_points", "1000"],
+    );
+    // A file over the size limit (sparse: no disk is used).
+    let big = tmp("huge.json");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(curvefold_formats::MAX_INPUT_BYTES + 1).unwrap();
+    drop(f);
+    one_line(
+        &["metrics".as_ref(), big.as_os_str()],
+        &["huge.json", "limit"],
+    );
+    // An absurd sampling: 1 µm between crease vertices on a 195 mm crease.
+    let s = tmp("absurd.json");
+    std::fs::write(
+        &s,
+        "{\"format\": \"curvefold-design\", \"version\": 1, \"sampling\": {\"spacing\": 0.02}, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 1000, \"control_mode\": \"derive_k2d\", \"control_points\": [{\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}, {\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}]}}",
+    )
+    .unwrap();
+    one_line(
+        &["metrics".as_ref(), s.as_os_str()],
+        &["absurd.json", "sampling.spacing", "limit"],
+    );
+}
+
 #[test]
 fn fold_file_round_trips_to_the_same_design() {
     let d = import_fig10d();
