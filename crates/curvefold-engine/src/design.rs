@@ -260,6 +260,13 @@ pub struct Sampling {
     /// millimetres. 0 takes the exact derivative.
     #[serde(default = "default_smoothing")]
     pub smoothing: f64,
+    /// Sample the primary crease more densely where an additional crease lies in a fan of
+    /// rulings (its vertices more than 2 spacings apart), so that it folds as a finer polygon.
+    /// Off by default: measured on fig10d it raises the far rulings' departure from eqs
+    /// 3.4–3.5 from 1.8° to 4.3° and makes L1 cross (68 mm²), where uniform refinement does
+    /// not; see `model::build`.
+    #[serde(default)]
+    pub refine: bool,
 }
 
 fn default_smoothing() -> f64 {
@@ -271,6 +278,7 @@ impl Default for Sampling {
         Self {
             spacing: 5.0,
             smoothing: default_smoothing(),
+            refine: false,
         }
     }
 }

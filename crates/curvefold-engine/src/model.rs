@@ -132,6 +132,9 @@ pub struct AdditionalCreaseData {
     pub far_slide: f64,
     /// When closed: the largest turn of a far ruling from eqs 3.4–3.7, radians.
     pub far_turn: f64,
+    /// Arc length on the primary crease of the ruling each vertex descends from, mm (through
+    /// the creases in between); where to refine the primary's sampling.
+    pub origin_s: Vec<f64>,
     /// Whether the far ruling at each vertex crosses another far ruling of this crease on
     /// the sheet (where the crossings are, vertex by vertex).
     pub crossing: Vec<bool>,
@@ -264,11 +267,62 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
         )));
     }
     if fold == -1.0 && !design.creases.is_empty() {
-        let mut m = build_at(design, -1.0 + FLAT_PROBE)?;
+        let mut m = build_refined(design, -1.0 + FLAT_PROBE)?;
         lay_flat(&mut m);
         return Ok(m);
     }
-    build_at(design, fold)
+    build_refined(design, fold)
+}
+
+/// An additional crease whose vertices (where the incoming rulings meet it) are more than
+/// this many sampling spacings apart is sampled more densely: the primary crease gets extra
+/// vertices between the two whose rulings those were.
+pub const REFINE_GAP: f64 = 2.0;
+
+/// Most extra primary vertices, as a multiple of the uniform sampling's count.
+const REFINE_CAP: usize = 4;
+
+/// [`build_at`], then again with the primary crease sampled more densely where an additional
+/// crease lies in a fan of rulings (the paper's Fig. 12 difficulty: a crease with only a few
+/// vertices folds as a coarse polygon). Up to two refinement passes (a crease beyond an
+/// additional crease sees the first pass's new rulings only through that crease).
+fn build_refined(design: &Design, fold: f64) -> Result<Model, BuildError> {
+    let mut m = build_at(design, fold, &[])?;
+    if design.creases.is_empty() || !design.sampling.refine {
+        return Ok(m);
+    }
+    let spacing = design.sampling.spacing;
+    let base = m.primary.s.len();
+    let mut extra: Vec<f64> = Vec::new();
+    for _ in 0..2 {
+        let mut more = Vec::new();
+        for c in &m.creases {
+            for j in 1..c.points_2d.len() {
+                let gap = (c.points_2d[j] - c.points_2d[j - 1]).length();
+                let (o0, o1) = (c.origin_s[j - 1], c.origin_s[j]);
+                if gap > REFINE_GAP * spacing && (o1 - o0).abs() > 1e-6 * spacing {
+                    let k = ((gap / spacing).ceil() as usize).clamp(2, 17) - 1;
+                    more.extend((1..=k).map(|i| o0 + (o1 - o0) * i as f64 / (k + 1) as f64));
+                }
+            }
+        }
+        if more.is_empty() || extra.len() >= REFINE_CAP * base {
+            break;
+        }
+        extra.extend(more);
+        extra.truncate(REFINE_CAP * base);
+        m = build_at(design, fold, &extra)?;
+    }
+    if !extra.is_empty() {
+        m.diagnostics.push(Diagnostic {
+            code: "refined",
+            message: format!(
+                "the primary crease was sampled more densely ({} vertices instead of {base}) where additional creases lie in fans of rulings",
+                m.primary.s.len()
+            ),
+        });
+    }
+    Ok(m)
 }
 
 /// The model laid flat: every vertex at its crease-pattern position, every face in the plane.
@@ -308,7 +362,9 @@ fn lay_flat(m: &mut Model) {
     });
 }
 
-fn build_at(design: &Design, fold: f64) -> Result<Model, BuildError> {
+/// Builds the model with the primary crease sampled uniformly at `sampling.spacing` plus
+/// vertices at the arc lengths `extra` (mm).
+fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildError> {
     let sheet = Rect {
         w: design.sheet.width,
         h: design.sheet.height,
@@ -331,7 +387,7 @@ fn build_at(design: &Design, fold: f64) -> Result<Model, BuildError> {
         });
     }
     let n_int = (((s_b - s_a) / design.sampling.spacing).ceil() as usize).max(1);
-    let s: Vec<f64> = (0..=n_int)
+    let mut s: Vec<f64> = (0..=n_int)
         .map(|i| {
             if i == n_int {
                 s_b
@@ -340,9 +396,22 @@ fn build_at(design: &Design, fold: f64) -> Result<Model, BuildError> {
             }
         })
         .collect();
+    let refined = {
+        let min_gap = 1e-3 * design.sampling.spacing;
+        let before = s.len();
+        s.extend(
+            extra
+                .iter()
+                .copied()
+                .filter(|&x| x > s_a + min_gap && x < s_b - min_gap),
+        );
+        s.sort_by(f64::total_cmp);
+        s.dedup_by(|a, b| (*a - *b).abs() < min_gap);
+        s.len() != before
+    };
     let pts: Vec<Point2> = match whole {
-        Some(pts) => pts,
-        None => integrate_2d(&f, start, p.direction, &s),
+        Some(pts) if !refined => pts,
+        _ => integrate_2d(&f, start, p.direction, &s),
     };
     let n = pts.len();
     let last = pts.len() - 1;
@@ -595,6 +664,7 @@ fn build_at(design: &Design, fold: f64) -> Result<Model, BuildError> {
             ruling_kind: EdgeKind::Ruling(side),
             far: None,
             tau: samples.iter().map(|q| q.tau).collect(),
+            origin_s: s.clone(),
         };
         let on_side: Vec<usize> = (0..design.creases.len())
             .filter(|&k| design.creases[k].side == side)

@@ -61,6 +61,8 @@ pub struct Source {
     pub far: Option<FarStats>,
     /// Torsion of the crease at each vertex, 1/mm.
     pub tau: Vec<f64>,
+    /// Arc length on the primary crease of the ruling each vertex descends from, mm.
+    pub origin_s: Vec<f64>,
 }
 
 /// Where a ruling ended.
@@ -720,10 +722,12 @@ pub fn far_source(
         s: s_flat,
         closed: stats.is_some(),
         crossing: Vec::new(),
+        origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
         ..Default::default()
     };
     let source = Source {
         tau: taus,
+        origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
         crease,
         id: nc.id.to_string(),
         ids,

@@ -167,3 +167,36 @@ fn additional_crease_on_the_wrong_side_is_named() {
     let e = build(&d, 0.0).unwrap_err().to_string();
     assert!(e.contains("R2") && !e.contains('\n'), "{e}");
 }
+
+/// Opt-in refinement (`sampling.refine`): the Fig. 12 example's L2 lies in a fan of L1's far
+/// rulings and gets only a few vertices; refined, the primary is sampled more densely there
+/// and L2 gets several times more, the model staying exact.
+#[test]
+fn refinement_samples_a_crease_in_a_fan_densely() {
+    let mut d: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    let count = |d: &Design| {
+        let m = build(d, 0.0).unwrap();
+        let l2 = m.creases.iter().find(|c| c.id == "L2").unwrap();
+        let gap = l2
+            .points_2d
+            .windows(2)
+            .map(|w| (w[1] - w[0]).length())
+            .fold(0.0, f64::max);
+        (l2.points_2d.len(), gap, m)
+    };
+    let (n0, gap0, _) = count(&d);
+    d.sampling.refine = true;
+    let (n1, gap1, m) = count(&d);
+    assert!(n1 >= 2 * n0, "L2 vertices {n0} → {n1}");
+    // (Measured: 20.8 → 16.2 mm; the widest gap left is fed by one primary ruling.)
+    assert!(gap1 < 0.9 * gap0, "largest gap {gap0:.1} → {gap1:.1} mm");
+    assert!(m.diagnostics.iter().any(|g| g.code == "refined"));
+    let mt = evaluate(&d, &m);
+    assert!(
+        mt.isometry_max_mm < 1e-9 && mt.angle_sum_max_deg < 1e-6,
+        "{mt:?}"
+    );
+}
