@@ -396,18 +396,25 @@ fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildErr
             }
         })
         .collect();
-    let refined = {
+    let refined = !extra.is_empty() && {
+        // Extra vertices strictly inside, none within 1e-3 spacings of another vertex; the
+        // uniform ones are never merged.
         let min_gap = 1e-3 * design.sampling.spacing;
-        let before = s.len();
-        s.extend(
-            extra
-                .iter()
-                .copied()
-                .filter(|&x| x > s_a + min_gap && x < s_b - min_gap),
-        );
+        let mut add: Vec<f64> = extra
+            .iter()
+            .copied()
+            .filter(|&x| x > s_a + min_gap && x < s_b - min_gap)
+            .collect();
+        add.sort_by(f64::total_cmp);
+        add.dedup_by(|a, b| (*a - *b).abs() < min_gap);
+        add.retain(|&x| {
+            let i = s.partition_point(|&u| u < x);
+            (i == 0 || x - s[i - 1] >= min_gap) && (i == s.len() || s[i] - x >= min_gap)
+        });
+        let any = !add.is_empty();
+        s.extend(add);
         s.sort_by(f64::total_cmp);
-        s.dedup_by(|a, b| (*a - *b).abs() < min_gap);
-        s.len() != before
+        any
     };
     let pts: Vec<Point2> = match whole {
         Some(pts) if !refined => pts,
