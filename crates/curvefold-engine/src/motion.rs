@@ -175,7 +175,14 @@ mod tests {
 
     #[test]
     fn range_is_tight_on_both_sides() {
-        let d = fig10d();
+        let with_creases: Design =
+            serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
+        range_is_tight(&fig10d());
+        range_is_tight(&with_creases);
+    }
+
+    fn range_is_tight(d: &Design) {
+        let d = d.clone();
         let r = foldable_range(&d, 1e-4);
         eprintln!("{r:?}");
         assert!(r.fold_min < 0.0 && r.fold_max > 0.0, "{r:?}");
