@@ -110,8 +110,14 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
     let search = |dir: f64| -> (f64, Limit) {
         let steps = 128;
         let mut good = 0.0;
-        for k in 1..=steps {
-            let t = dir * k as f64 / steps as f64;
+        // Evenly, then ever closer to the end: near the flat and the fully folded states the
+        // geometry degenerates and a short invalid stretch can sit inside the last step.
+        let last = 1.0 - 1.0 / steps as f64;
+        let ts = (1..steps).map(|k| k as f64 / steps as f64).chain(
+            [0.5, 0.25, 0.1, 0.03, 0.01, 0.003, 0.001, 0.0003, 0.0].map(|f| 1.0 - f * (1.0 - last)),
+        );
+        for t in ts {
+            let t = dir * t;
             if let Err(mut bad_limit) = check(design, t) {
                 let (mut lo, mut hi) = (good, t);
                 while (hi - lo).abs() > tol {
@@ -192,7 +198,12 @@ mod tests {
         ] {
             assert!(check(&d, edge).is_ok(), "just inside {edge} must be valid");
             if lim.reason != "end" {
-                let out = (edge + dir * 1.5e-4).clamp(-1.0, 1.0);
+                // The invalid position the range stopped at is within the tolerance.
+                let out = lim.fold;
+                assert!(
+                    (out - edge) * dir > 0.0 && (out - edge).abs() <= 1e-4,
+                    "{r:?}"
+                );
                 let bad = check(&d, out);
                 assert!(bad.is_err(), "just outside {out} must be invalid: {r:?}");
                 if lim.reason == "crossing" {
