@@ -78,6 +78,8 @@ pub struct CurvefoldApp {
     /// With dialogs off: the answer of the next save dialog (taken once; for tests and
     /// scripts).
     pub next_save_path: Option<PathBuf>,
+    /// The (design, T) at the start of the last frame.
+    last_input: Option<(Design, f64)>,
 }
 
 impl CurvefoldApp {
@@ -97,6 +99,7 @@ impl CurvefoldApp {
             title: String::new(),
             dialogs: false,
             next_save_path: None,
+            last_input: None,
         }
     }
 
@@ -140,6 +143,13 @@ impl CurvefoldApp {
         if self.state.playing {
             ctx.request_repaint();
         }
+        // A drag or the animation that changes the model every frame: only the model is
+        // rebuilt; metrics and costs follow once it pauses or ends.
+        let pointer_down = ctx.input(|i| i.pointer.any_down()) || ctx.dragged_id().is_some();
+        let input = (self.state.design.clone(), self.state.fold_t);
+        let changing = self.last_input.as_ref() != Some(&input);
+        self.state.defer_analysis = changing && (pointer_down || self.state.playing);
+        self.last_input = Some(input);
         self.state.refresh();
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
@@ -181,6 +191,10 @@ impl CurvefoldApp {
         }
         if self.state.poll_jobs(editing) {
             ctx.request_repaint_after(Duration::from_millis(30));
+        }
+        if self.state.analysis_pending() {
+            // Another frame evaluates them if the edit has paused by then.
+            ctx.request_repaint();
         }
         self.update_title(&ctx);
         self.autosave_tick(&ctx);
@@ -656,6 +670,9 @@ impl CurvefoldApp {
 
         ui.separator();
         ui.heading("Metrics");
+        if st.analysis_pending() {
+            ui.label(RichText::new("metrics and costs: updating when the edit pauses").small());
+        }
         if let Some(m) = &st.metrics {
             egui::Grid::new("metrics")
                 .num_columns(2)

@@ -234,9 +234,14 @@ impl AppState {
         t.selected = t.selected.min(n.saturating_sub(1));
     }
 
+    /// Whether the per-crease costs are those of the current design.
+    pub(crate) fn costs_fresh(&self) -> bool {
+        self.crease_ui.costs_for.as_ref() == Some(&self.design)
+    }
+
     /// Recomputes the per-crease costs (at T = 0) if the design changed.
     pub(crate) fn refresh_costs(&mut self) {
-        if self.crease_ui.costs_for.as_ref() == Some(&self.design) {
+        if self.costs_fresh() {
             return;
         }
         let n = self.design.creases.len();
@@ -270,9 +275,11 @@ impl AppState {
     /// RESTRICT's current cost of crease `k` (what [`adjust::cost`] returns), from the
     /// costs cached at the last build: infinite where the model does not build,
     /// [`adjust::OPEN_PENALTY`] more where the crease's far side is open. Rebuilds only
-    /// if the design changed since.
+    /// if the design changed since (the costs come from that model at T = 0).
     pub fn current_cost(&mut self, k: usize, kind: CostKind) -> f64 {
+        // Even mid-drag: RESTRICT compares against the cost of the design as it is.
         self.refresh();
+        self.refresh_costs();
         let open = self.crease_ui.open.get(k).copied().unwrap_or(false);
         self.crease_ui.costs_of(k).map_or(f64::INFINITY, |c| {
             c.get(kind) + if open { adjust::OPEN_PENALTY } else { 0.0 }

@@ -132,6 +132,12 @@ pub struct AppState {
     /// How many times the model has been rebuilt (for tests and the status line).
     pub rebuild_count: u64,
     built_for: Option<(Design, f64)>,
+    /// The (design, T) that `metrics` were evaluated for.
+    metrics_for: Option<(Design, f64)>,
+    /// While the design or T changes every frame (a drag, the animation), the metrics and
+    /// the crease costs wait until it settles: [`AppState::refresh`] then only rebuilds
+    /// the model. Set by the app each frame.
+    pub defer_analysis: bool,
     /// A question waiting for an answer in the unsaved-changes prompt.
     pub pending: Option<PendingAction>,
     /// The additional-crease tools (FOLD, RESTRICT, OPTIMIZE …).
@@ -162,6 +168,8 @@ impl AppState {
             metrics: None,
             rebuild_count: 0,
             built_for: None,
+            metrics_for: None,
+            defer_analysis: false,
             pending: None,
             crease_ui: CreaseTools::default(),
         };
@@ -203,31 +211,53 @@ impl AppState {
         self.dirty = false;
     }
 
-    /// Rebuilds the model if the design or T changed since the last build; updates the
-    /// dirty flag. Cheap when nothing changed.
+    /// Rebuilds the model if the design or T changed since the last build, and (unless
+    /// [`AppState::defer_analysis`]) its metrics and the crease costs; updates the dirty
+    /// flag. Cheap when nothing changed.
     pub fn refresh(&mut self) {
         self.dirty = self.saved.as_ref() != Some(&self.design);
         let fresh =
             matches!(&self.built_for, Some((d, t)) if *t == self.fold_t && *d == self.design);
-        if fresh {
-            self.refresh_costs();
-            return;
-        }
-        self.rebuild_count += 1;
-        match curvefold_engine::build(&self.design, self.fold_t) {
-            Ok(model) => {
-                self.metrics = Some(curvefold_engine::metrics::evaluate(&self.design, &model));
-                self.model = Some(model);
-                self.build_error = None;
+        if !fresh {
+            self.rebuild_count += 1;
+            match curvefold_engine::build(&self.design, self.fold_t) {
+                Ok(model) => {
+                    self.model = Some(model);
+                    self.build_error = None;
+                }
+                Err(e) => {
+                    self.model = None;
+                    self.build_error = Some(e.to_string());
+                }
             }
-            Err(e) => {
-                self.model = None;
+            self.built_for = Some((self.design.clone(), self.fold_t));
+            if self.model.is_none() {
                 self.metrics = None;
-                self.build_error = Some(e.to_string());
+                self.metrics_for = self.built_for.clone();
             }
         }
-        self.built_for = Some((self.design.clone(), self.fold_t));
+        if !self.defer_analysis {
+            self.refresh_analysis();
+        }
+    }
+
+    /// Evaluates the metrics of the model and the crease costs if they are not up to date
+    /// (the model must be: call after [`AppState::refresh`]).
+    pub fn refresh_analysis(&mut self) {
+        if self.metrics_for != self.built_for {
+            self.metrics = self
+                .model
+                .as_ref()
+                .map(|m| curvefold_engine::metrics::evaluate(&self.design, m));
+            self.metrics_for = self.built_for.clone();
+        }
         self.refresh_costs();
+    }
+
+    /// Whether the metrics or the crease costs are older than the model (deferred while
+    /// the design or T keeps changing).
+    pub fn analysis_pending(&self) -> bool {
+        self.metrics_for != self.built_for || !self.costs_fresh()
     }
 
     /// Closes the current undo step if the design changed: call when no edit is in

@@ -128,6 +128,92 @@ fn dragging_a_crease_control_point_moves_it_as_one_undo_step() {
     assert_eq!(h.state().state.design, original);
 }
 
+/// The metrics and costs of the app's current design, evaluated afresh.
+fn fresh_analysis(
+    h: &Harness<'static, CurvefoldApp>,
+) -> (curvefold_engine::Metrics, Vec<adjust::Costs>) {
+    let st = &h.state().state;
+    let model = curvefold_engine::build(&st.design, st.fold_t).expect("model");
+    let m = curvefold_engine::metrics::evaluate(&st.design, &model);
+    let at0 = curvefold_engine::build(&st.design, 0.0).expect("model at T = 0");
+    let costs = (0..st.design.creases.len())
+        .map(|k| adjust::costs(&at0, k).expect("costs"))
+        .collect();
+    (m, costs)
+}
+
+#[test]
+fn metrics_and_costs_wait_while_a_drag_moves_and_follow_when_it_pauses_or_ends() {
+    let mut h = harness_with(state::default_design(), false);
+    let c = h.get_by_label(&crease_point_label("R1", 2)).rect().center();
+    h.drag_at(c);
+    h.run_steps(2);
+    // The first step of the drag (past egui's 6-point drag threshold) still evaluates
+    // them: nothing was moving before.
+    h.hover_at(c + egui::vec2(8.0, 0.0));
+    h.run_steps(1);
+    assert_ne!(
+        h.state().state.design,
+        state::default_design(),
+        "the drag has started"
+    );
+    let first_metrics = h.state().state.metrics.clone().expect("metrics");
+    let first_costs = h.state().state.crease_ui.costs.clone();
+    let builds = h.state().state.rebuild_count;
+    for k in 3..=6 {
+        h.hover_at(c + egui::vec2(4.0 * k as f32, 0.0));
+        h.run_steps(1);
+    }
+    let st = &h.state().state;
+    assert!(
+        st.rebuild_count >= builds + 4,
+        "the model follows every step"
+    );
+    assert!(st.analysis_pending());
+    assert_eq!(st.metrics.as_ref(), Some(&first_metrics), "metrics wait");
+    assert_eq!(st.crease_ui.costs, first_costs, "costs wait");
+    let (m, _) = fresh_analysis(&h);
+    assert_ne!(
+        st.metrics.as_ref(),
+        Some(&m),
+        "they are not those of the moved design"
+    );
+    h.get_by_label("metrics and costs: updating when the edit pauses");
+
+    // The pointer rests (still pressed): the next frames catch up.
+    h.run_steps(2);
+    let st = &h.state().state;
+    assert!(!st.analysis_pending());
+    let (m, costs) = fresh_analysis(&h);
+    assert_eq!(st.metrics.as_ref(), Some(&m));
+    assert_eq!(
+        st.crease_ui.costs,
+        costs.into_iter().map(Some).collect::<Vec<_>>()
+    );
+
+    // Moving again defers again; the drop brings them up to date.
+    h.hover_at(c + egui::vec2(30.0, 0.0));
+    h.run_steps(1);
+    h.hover_at(c + egui::vec2(34.0, 0.0));
+    h.run_steps(1);
+    assert!(h.state().state.analysis_pending());
+    h.drop_at(c + egui::vec2(34.0, 0.0));
+    h.run();
+    let st = &h.state().state;
+    assert!(!st.analysis_pending());
+    let (m, costs) = fresh_analysis(&h);
+    assert_eq!(st.metrics.as_ref(), Some(&m));
+    assert_eq!(
+        st.crease_ui.costs,
+        costs.into_iter().map(Some).collect::<Vec<_>>()
+    );
+    assert_eq!(st.undo_stack.len(), 1, "still one undo step");
+    assert!(
+        h.query_by_label("metrics and costs: updating when the edit pauses")
+            .is_none()
+    );
+}
+
 /// A screen offset (points) of R1's point 2 that raises its torsion cost (checked with the
 /// engine), and the position it moves the point to.
 fn rising_move(
