@@ -94,6 +94,8 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
     let group = egui::Id::unique("plots_s_axis");
     let height = ui.available_height() - 4.0;
     let width = (ui.available_width() - 4.0 * ui.spacing().item_spacing.x) / 5.0;
+    // Two points (the min and the max) per pixel column is all a line can show.
+    let max_points = (2.0 * width * ui.ctx().pixels_per_point()).max(16.0) as usize;
     ui.horizontal(|ui| {
         for (id, title, series) in graphs {
             ui.vertical(|ui| {
@@ -120,8 +122,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                                 .color(Color32::from_rgba_unmultiplied(255, 210, 0, 120)),
                         );
                         for ser in series {
-                            let pts: PlotPoints =
-                                s.iter().zip(&ser.ys).map(|(&x, &y)| [x, y]).collect();
+                            let pts = PlotPoints::new(envelope(s, &ser.ys, max_points));
                             pui.line(Line::new(ser.name, pts).color(ser.color).width(1.5));
                             let marks: PlotPoints =
                                 cps.iter().map(|&x| [x, interp(s, &ser.ys, x)]).collect();
@@ -140,6 +141,35 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
             crease_cost_plot(ui, st, width, height);
         });
     });
+}
+
+/// The points (x, y) of a line, at most about `max_points` of them: all if there are few
+/// enough, else the first and last and, in each of `max_points / 2` runs of consecutive
+/// samples, the lowest and the highest in their order along x (so no peak is lost).
+pub fn envelope(xs: &[f64], ys: &[f64], max_points: usize) -> Vec<[f64; 2]> {
+    let n = xs.len().min(ys.len());
+    let bins = (max_points / 2).max(1);
+    if n <= max_points.max(2) {
+        return (0..n).map(|i| [xs[i], ys[i]]).collect();
+    }
+    let mut out = Vec::with_capacity(2 * bins + 2);
+    out.push([xs[0], ys[0]]);
+    for b in 0..bins {
+        let (lo, hi) = (1 + b * (n - 2) / bins, 1 + (b + 1) * (n - 2) / bins);
+        if lo >= hi {
+            continue;
+        }
+        let by = |a: &usize, c: &usize| ys[*a].total_cmp(&ys[*c]);
+        let (Some(min), Some(max)) = ((lo..hi).min_by(by), (lo..hi).max_by(by)) else {
+            continue;
+        };
+        for i in [min.min(max), min.max(max)] {
+            out.push([xs[i], ys[i]]);
+        }
+    }
+    out.push([xs[n - 1], ys[n - 1]]);
+    out.dedup();
+    out
 }
 
 /// Colour of |Δτ| in the crease-cost graph.
@@ -180,9 +210,41 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
             let Some(along) = along else {
                 return;
             };
-            let dtau: PlotPoints = along.iter().map(|a| [a[0], a[1] * 1e3]).collect();
-            let dbeta: PlotPoints = along.iter().map(|a| [a[0], a[2].to_degrees()]).collect();
+            let xs: Vec<f64> = along.iter().map(|a| a[0]).collect();
+            let max_points = (2.0 * width * pui.ctx().pixels_per_point()).max(16.0) as usize;
+            let ys: Vec<f64> = along.iter().map(|a| a[1] * 1e3).collect();
+            let dtau = PlotPoints::new(envelope(&xs, &ys, max_points));
+            let ys: Vec<f64> = along.iter().map(|a| a[2].to_degrees()).collect();
+            let dbeta = PlotPoints::new(envelope(&xs, &ys, max_points));
             pui.line(Line::new("|Δτ|", dtau).color(DTAU_COLOR).width(1.5));
             pui.line(Line::new("|Δβ|", dbeta).color(DBETA_COLOR).width(1.5));
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::envelope;
+
+    #[test]
+    fn envelope_keeps_short_lines_and_the_extremes_of_long_ones() {
+        let xs: Vec<f64> = (0..10).map(f64::from).collect();
+        let ys: Vec<f64> = xs.iter().map(|x| x * x).collect();
+        assert_eq!(envelope(&xs, &ys, 100).len(), 10);
+
+        let n = 5000;
+        let xs: Vec<f64> = (0..n).map(|i| i as f64 * 0.1).collect();
+        let mut ys: Vec<f64> = xs.iter().map(|x| x.sin()).collect();
+        ys[1234] = 50.0; // one spike
+        ys[4321] = -50.0;
+        let e = envelope(&xs, &ys, 300);
+        assert!(e.len() <= 302, "{}", e.len());
+        assert_eq!(e.first(), Some(&[xs[0], ys[0]]));
+        assert_eq!(e.last(), Some(&[xs[n - 1], ys[n - 1]]));
+        assert!(e.contains(&[xs[1234], 50.0]) && e.contains(&[xs[4321], -50.0]));
+        assert!(e.windows(2).all(|w| w[0][0] < w[1][0]), "in order along x");
+        let (lo, hi) = e
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p[1]), h.max(p[1])));
+        assert_eq!((lo, hi), (-50.0, 50.0));
+    }
 }

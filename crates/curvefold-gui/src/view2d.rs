@@ -24,6 +24,48 @@ pub const DIRECTION_HANDLE: &str = "Start direction";
 /// Accessible label of the crease-pattern canvas.
 pub const CANVAS_2D: &str = "Crease pattern view";
 
+/// Appends a straight line to `mesh`, anti-aliased like egui's own strokes: a solid core
+/// `feather` narrower than the stroke, fading to transparent `feather / 2` outside it; a
+/// stroke thinner than `feather` is drawn `feather` wide with its alpha scaled down.
+pub fn add_segment(mesh: &mut egui::Mesh, [a, b]: [Pos2; 2], stroke: Stroke, feather: f32) {
+    let d = b - a;
+    let len = d.length();
+    if !(len > 1e-6 && len.is_finite()) || stroke.width <= 0.0 {
+        return;
+    }
+    let n = Vec2::new(-d.y, d.x) / len;
+    let clear = Color32::TRANSPARENT;
+    let i0 = mesh.vertices.len() as u32;
+    if stroke.width > feather {
+        let inner = n * ((stroke.width - feather) / 2.0);
+        let outer = n * ((stroke.width + feather) / 2.0);
+        for p in [a, b] {
+            mesh.colored_vertex(p + outer, clear);
+            mesh.colored_vertex(p + inner, stroke.color);
+            mesh.colored_vertex(p - inner, stroke.color);
+            mesh.colored_vertex(p - outer, clear);
+        }
+        for k in 0..3 {
+            let (p, q) = (i0 + k, i0 + k + 1);
+            mesh.add_triangle(p, q, p + 4);
+            mesh.add_triangle(q, q + 4, p + 4);
+        }
+    } else {
+        let color = stroke.color.gamma_multiply(stroke.width / feather);
+        let outer = n * feather;
+        for p in [a, b] {
+            mesh.colored_vertex(p + outer, clear);
+            mesh.colored_vertex(p, color);
+            mesh.colored_vertex(p - outer, clear);
+        }
+        for k in 0..2 {
+            let (p, q) = (i0 + k, i0 + k + 1);
+            mesh.add_triangle(p, q, p + 3);
+            mesh.add_triangle(q, q + 3, p + 3);
+        }
+    }
+}
+
 /// Length of the direction handle's arm, screen points.
 const ARM: f32 = 45.0;
 
@@ -111,7 +153,10 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             }
         }
         painter.add(mesh);
-        // Rulings first, creases over them, boundary last.
+        // Rulings first, creases over them, boundary last: one anti-aliased mesh (thousands
+        // of separate line shapes cost more to tessellate than the rest of the frame).
+        let feather = 1.0 / ui.ctx().pixels_per_point();
+        let mut lines = egui::Mesh::default();
         for pass in 0..3 {
             for e in &model.edges {
                 let (stroke, this_pass) = match e.kind {
@@ -138,9 +183,10 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                 if this_pass != pass || (pass == 0 && !st.view.show_rulings) {
                     continue;
                 }
-                painter.line_segment([pos(e.v[0]), pos(e.v[1])], stroke);
+                add_segment(&mut lines, [pos(e.v[0]), pos(e.v[1])], stroke, feather);
             }
         }
+        painter.add(lines);
     } else {
         painter.rect_filled(sheet_rect, 0.0, PAPER);
         painter.rect_stroke(
