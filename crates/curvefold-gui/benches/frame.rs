@@ -4,7 +4,11 @@
 //! GPU's part (uploading and rasterising the meshes) is not included.
 //!
 //! Run with `cargo bench -p curvefold-gui --bench frame`. The target is ≤ 4 ms per frame on
-//! the project's 2-core machine.
+//! the project's 2-core machine. The times are wall-clock: on a machine busy with other
+//! work (builds, fuzzing) they include the time the benchmark waits for a core; to measure
+//! the frame alone, give it one, e.g. `chrt -f 10 target/release/deps/frame-<hash> --bench`.
+//! `part_model_build` and `part_redraw` split a drag step into the engine's build and the
+//! drawing.
 
 use curvefold_engine::Design;
 use curvefold_gui::CurvefoldApp;
@@ -149,4 +153,44 @@ fn drag_step_fig10d_1000_rulings(b: divan::Bencher) {
     let n = d.rulings();
     assert!((800..=1300).contains(&n), "{n} rulings");
     b.bench_local(|| d.step());
+}
+
+/// The two parts of a drag step, for comparison: the engine's model build alone (the same
+/// two alternating designs a drag step builds) …
+#[divan::bench(args = [5.0, FINE_SPACING])]
+fn part_model_build(b: divan::Bencher, spacing: f64) {
+    let mut d = Drag::new(fig10d());
+    d.step();
+    let a = d.app.state.design.clone();
+    d.step();
+    let mut designs = [a, d.app.state.design.clone()];
+    for x in &mut designs {
+        x.sampling.spacing = spacing;
+    }
+    assert_ne!(designs[0], designs[1]);
+    let mut i = 0;
+    b.bench_local(|| {
+        i ^= 1;
+        curvefold_engine::build(&designs[i], 0.0).map(|m| m.faces.len())
+    });
+}
+
+/// … and a frame of the drag with the pointer at rest (the model and its metrics are up
+/// to date): drawing every view and tessellating it.
+#[divan::bench(args = [5.0, FINE_SPACING])]
+fn part_redraw(b: divan::Bencher, spacing: f64) {
+    let mut design = fig10d();
+    design.sampling.spacing = spacing;
+    let mut d = Drag::new(design);
+    let p = d.at + vec2(if d.flip { 8.0 } else { -8.0 }, 0.0);
+    for _ in 0..3 {
+        d.frame(vec![Event::PointerMoved(p)]);
+    }
+    let builds = d.app.state.rebuild_count;
+    assert!(!d.app.state.analysis_pending());
+    b.bench_local(|| d.frame(vec![Event::PointerMoved(p)]));
+    assert_eq!(
+        d.app.state.rebuild_count, builds,
+        "no rebuild while at rest"
+    );
 }
