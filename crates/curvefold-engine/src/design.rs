@@ -28,6 +28,9 @@ pub mod limits {
     pub const MAX_SHEET_MM: f64 = 100_000.0;
     /// Largest |curvature| or |torsion|, 1/mm (a radius of 1 µm).
     pub const MAX_CURVATURE: f64 = 1000.0;
+    /// Longest primary crease, mm (its flat curve is integrated in steps of at most 2.5 mm:
+    /// 10⁵ steps). A fuzzed 4.9 km crease took 0.5 s to integrate.
+    pub const MAX_CREASE_LENGTH_MM: f64 = 250_000.0;
     /// Most additional creases.
     pub const MAX_CREASES: usize = 32;
     /// Most trim curves.
@@ -362,10 +365,15 @@ impl Design {
         finite("primary.direction", p.direction)?;
         finite("primary.length", p.length)?;
         let diag = (s.width * s.width + s.height * s.height).sqrt();
-        if p.length <= 0.0 || p.length > 100.0 * diag {
+        let longest = (10.0 * diag).min(limits::MAX_CREASE_LENGTH_MM);
+        if p.length <= 0.0 || p.length > longest {
             return Err(err(
                 "primary.length",
-                format!("must be in (0, {:.0}] mm, got {}", 100.0 * diag, p.length),
+                format!(
+                    "must be in (0, {longest:.0}] mm (10 sheet diagonals, at most {} m), got {}",
+                    limits::MAX_CREASE_LENGTH_MM / 1000.0,
+                    p.length
+                ),
             ));
         }
         let n = p.control_points.len();

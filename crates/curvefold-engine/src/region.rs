@@ -16,12 +16,10 @@ use glam::{DVec2, DVec3};
 use std::collections::BTreeMap;
 use std::f64::consts::FRAC_PI_2;
 
-/// Merge distance for points on the sheet's boundary, mm. Rulings that converge on the edge
-/// (a cone's apex on it) end within ~1e-8 mm of each other: merged, their strips end in one
-/// vertex (triangles) instead of sliver quads whose near-coincident corners make the face's
-/// plane ill-defined. A merged point is within 1e-6 mm of each ruling, so the faces placing it
-/// disagree by 1e-6 mm × their dihedral angle at most.
-const MERGE: f64 = 1e-6;
+/// Merge distance for points on the sheet's boundary, mm. (A merged point is off one of the
+/// rulings by up to this, so the faces placing it disagree by this × their dihedral angle:
+/// 1e-6 mm measurably broke isometry at 1e-9 mm.)
+const MERGE: f64 = 1e-9;
 
 /// Resolution of the boundary's index, per mm of perimeter.
 const KEY_SCALE: f64 = 1e9;
