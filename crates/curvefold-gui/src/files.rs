@@ -36,6 +36,8 @@ pub enum ExportKind {
     Fold,
     /// SVG crease pattern at true size.
     Svg,
+    /// DXF crease pattern (mm) with CUT / MOUNTAIN / VALLEY / RULINGS layers.
+    Dxf,
     /// Wavefront OBJ of the folded form.
     Obj,
     /// Binary STL of the folded form.
@@ -48,9 +50,10 @@ pub enum ExportKind {
 
 impl ExportKind {
     /// Every format, in menu order.
-    pub const ALL: [ExportKind; 6] = [
+    pub const ALL: [ExportKind; 7] = [
         ExportKind::Fold,
         ExportKind::Svg,
+        ExportKind::Dxf,
         ExportKind::Obj,
         ExportKind::Stl,
         ExportKind::Gltf,
@@ -62,6 +65,7 @@ impl ExportKind {
         match self {
             ExportKind::Fold => "fold",
             ExportKind::Svg => "svg",
+            ExportKind::Dxf => "dxf",
             ExportKind::Obj => "obj",
             ExportKind::Stl => "stl",
             ExportKind::Gltf => "gltf",
@@ -74,6 +78,7 @@ impl ExportKind {
         match self {
             ExportKind::Fold => "FOLD…",
             ExportKind::Svg => "SVG crease pattern…",
+            ExportKind::Dxf => "DXF crease pattern…",
             ExportKind::Obj => "OBJ mesh…",
             ExportKind::Stl => "STL mesh…",
             ExportKind::Gltf => "glTF mesh…",
@@ -90,6 +95,7 @@ pub fn export(kind: ExportKind, path: &Path, design: &Design, model: &Model) -> 
             curvefold_formats::svg::to_string(model, &curvefold_formats::svg::SvgOptions::default())
                 .into_bytes()
         }
+        ExportKind::Dxf => curvefold_formats::dxf::to_bytes(model)?,
         ExportKind::Obj => curvefold_formats::mesh::obj(model).into_bytes(),
         ExportKind::Stl => curvefold_formats::mesh::stl(model),
         ExportKind::Gltf => curvefold_formats::gltf::to_string(
