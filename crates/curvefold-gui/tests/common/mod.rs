@@ -1,4 +1,6 @@
 //! Helpers shared by the GUI's kittest suites.
+// Each test binary uses a subset of these helpers.
+#![allow(dead_code)]
 
 use curvefold_engine::Design;
 use curvefold_gui::CurvefoldApp;
