@@ -21,18 +21,19 @@
 //!   meeting at ruling `j`, over the distance between those faces' mid-lines at the vertex: for
 //!   a cone this is exact to second order, and it is the curvature of exactly the faces the
 //!   model has;
-//! - the crease's curvature k = √(κ_g² + κ_n²) and its **fold angle** α = atan2(κ_n, κ_g)
-//!   (the angle of the principal normal out of the tangent plane, the paper's
-//!   k_2D = k cos α, eq. 3.3); its torsion τ = τ_g + α′ (the Darboux relation);
-//! - on the far side the surface meets the osculating plane at −α with the same κ_g and τ, so
-//!   κ_n,far = −κ_n and τ_g,far = τ + α′, and the far ruling makes the flat angle φ_far with
-//!   cot φ_far = −τ_g,far / κ_n,far = (τ + α′) / (k sin α): eqs 3.4–3.5, and in flat terms
-//!   **cot φ_far + cot φ_near = 2 α′ / κ_n**. With α′ = 0 this is the reflection principle: the
-//!   far ruling is the mirror image of the near one in the crease tangent.
+//! - the crease's curvature k = √(κ_g² + κ_n²) and the signed angle ψ = atan2(κ_n, κ_g) of its
+//!   principal normal out of the near tangent plane (|ψ| folded into [0, π/2] is the paper's
+//!   fold angle α, k_2D = k cos α, eq. 3.3); its torsion τ = τ_g + ψ′ (the Darboux relation);
+//! - on the far side the surface meets the osculating plane at −ψ with the same κ_g and τ, so
+//!   κ_n,far = −κ_n and τ_g,far = τ + ψ′, and the far ruling makes the flat angle φ_far with
+//!   cot φ_far = −τ_g,far / κ_n,far = (τ + ψ′) / κ_n: eqs 3.4–3.5 (κ_n = k sin α up to sign),
+//!   and in flat terms **cot φ_far + cot φ_near = 2 ψ′ / κ_n**. With ψ′ = 0 this is the
+//!   reflection principle: the far ruling is the mirror image of the near one in the crease
+//!   tangent.
 //!
-//! Only α′ is a derivative, of a slowly varying angle, taken on the arc length of the flat
+//! Only ψ′ is a derivative, of a slowly varying angle, taken on the arc length of the flat
 //! crease by a local least-squares parabola over a window (`Sampling::smoothing`, default
-//! 20 mm): the exact α′ jumps at the B-spline's knots, because κ_g′ does.
+//! 20 mm): the exact ψ′ jumps at the B-spline's knots, because κ_g′ does.
 
 use crate::bspline::BSpline;
 use crate::region::Source;
@@ -82,33 +83,15 @@ fn kappa_perp(near: &Source, j: usize, c: DVec2) -> Option<f64> {
     (eps > 1e-9).then(|| side * theta / eps)
 }
 
-/// Second-order derivative of `f` over the non-uniform abscissae `s` (one-sided at the ends).
+/// The derivative on fewer than three points: 0 on one, the chord's slope on two.
 fn derivative(s: &[f64], f: &[f64]) -> Vec<f64> {
-    let m = s.len();
-    if m < 2 {
-        return vec![0.0; m];
+    match s.len() {
+        2 => {
+            let d = (f[1] - f[0]) / (s[1] - s[0]).max(1e-12);
+            vec![d, d]
+        }
+        m => vec![0.0; m],
     }
-    if m == 2 {
-        let d = (f[1] - f[0]) / (s[1] - s[0]).max(1e-12);
-        return vec![d, d];
-    }
-    let three = |i0: usize, at: usize| -> f64 {
-        // Derivative at s[at] of the parabola through i0, i0 + 1, i0 + 2.
-        let (x0, x1, x2) = (s[i0], s[i0 + 1], s[i0 + 2]);
-        let (f0, f1, f2) = (f[i0], f[i0 + 1], f[i0 + 2]);
-        let x = s[at];
-        let l0 = ((x - x1) + (x - x2)) / ((x0 - x1) * (x0 - x2));
-        let l1 = ((x - x0) + (x - x2)) / ((x1 - x0) * (x1 - x2));
-        let l2 = ((x - x0) + (x - x1)) / ((x2 - x0) * (x2 - x1));
-        f0 * l0 + f1 * l1 + f2 * l2
-    };
-    (0..m)
-        .map(|i| {
-            let i0 = i.saturating_sub(1).min(m - 3);
-            let d = three(i0, i);
-            if d.is_finite() { d } else { 0.0 }
-        })
-        .collect()
 }
 
 /// Half-width of the window over which α′ is taken, mm (see [`smoothed_derivative`]).
@@ -209,7 +192,7 @@ pub fn crease_points(
         let d1 = curve.derivative(t);
         let d2 = curve.second_derivative(t);
         let speed = d1.length().max(1e-12);
-        let tan = d1 / speed;
+        let tan = d1.normalize_or(DVec2::X);
         t2.push(tan);
         kappa_g.push(d1.perp_dot(d2) / (speed * speed * speed));
         let r = near.dir2[j];
@@ -218,33 +201,31 @@ pub fn crease_points(
         sin2.push(sn * sn);
         kperp.push(kappa_perp(near, j, pts[i]));
     }
-    // Fill the rulings without a strip on both sides from their neighbours (linear in s,
-    // never changing sign).
+    // Fill the rulings without a strip on both sides from their neighbours: interpolated
+    // between the known values that bracket them, extrapolated linearly (never changing
+    // sign) beyond the first and last.
     let known: Vec<usize> = (0..m).filter(|&i| kperp[i].is_some()).collect();
+    let val = |i: usize| kperp[i].unwrap_or(0.0);
     let kp: Vec<f64> = (0..m)
         .map(|i| {
             if let Some(v) = kperp[i] {
                 return v;
             }
-            match known.len() {
-                0 => 0.0,
-                1 => kperp[known[0]].unwrap_or(0.0),
-                _ => {
-                    let (a, b) = if i < known[0] {
-                        (known[0], known[1])
-                    } else {
-                        (known[known.len() - 2], known[known.len() - 1])
-                    };
-                    let (va, vb) = (kperp[a].unwrap_or(0.0), kperp[b].unwrap_or(0.0));
-                    let w = (s[i] - s[a]) / (s[b] - s[a]).max(1e-12);
-                    let v = va + w * (vb - va);
-                    let near_v = if i < a { va } else { vb };
-                    if v.signum() == near_v.signum() {
-                        v
-                    } else {
-                        near_v
-                    }
-                }
+            let at = known.partition_point(|&k| k < i);
+            let (a, b) = match (at, known.len()) {
+                (_, 0) => return 0.0,
+                (_, 1) => return val(known[0]),
+                (0, _) => (known[0], known[1]),
+                (n, len) if n == len => (known[len - 2], known[len - 1]),
+                (n, _) => (known[n - 1], known[n]),
+            };
+            let w = (s[i] - s[a]) / (s[b] - s[a]).max(1e-12);
+            let v = val(a) + w * (val(b) - val(a));
+            let nearest = if i < a { val(a) } else { val(b) };
+            if (a..=b).contains(&i) || v.signum() == nearest.signum() {
+                v
+            } else {
+                nearest
             }
         })
         .collect();
@@ -294,16 +275,6 @@ pub fn crease_points(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn non_uniform_derivative_is_exact_on_parabolas() {
-        let s = [0.0, 0.7, 2.0, 2.5, 4.1];
-        let f: Vec<f64> = s.iter().map(|x| 3.0 * x * x - 2.0 * x + 1.0).collect();
-        let d = derivative(&s, &f);
-        for (x, dx) in s.iter().zip(d) {
-            assert!((dx - (6.0 * x - 2.0)).abs() < 1e-12, "{x}: {dx}");
-        }
-    }
 
     #[test]
     fn smoothed_derivative_keeps_parabolas_and_spreads_a_kink() {

@@ -258,7 +258,7 @@ pub const FLAT_PROBE: f64 = 1e-4;
 /// At T = −1 the sheet is flat and every ruling pattern is exact; the creases stay where they
 /// are and the pattern is the motion's limit: the primary's rulings are the limit of eqs
 /// 3.4–3.5, and with additional creases (whose far rulings are 0/0 there) the pattern is
-/// that of T = −1 + [`FLAT_PROBE`], laid flat.
+/// that of T = −1 + [`FLAT_PROBE`], laid flat — for every T within [`FLAT_PROBE`] of −1.
 pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
     design.validate()?;
     if !(-1.0..=1.0).contains(&fold) {
@@ -266,7 +266,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
             "fold position {fold} is outside [-1, 1]"
         )));
     }
-    if fold == -1.0 && !design.creases.is_empty() {
+    if fold < -1.0 + FLAT_PROBE && !design.creases.is_empty() {
         let mut m = build_refined(design, -1.0 + FLAT_PROBE)?;
         lay_flat(&mut m);
         return Ok(m);
@@ -337,8 +337,20 @@ fn lay_flat(m: &mut Model) {
     for e in &mut m.edges {
         e.fold_angle = 0.0;
     }
-    for p in &mut m.primary.points_3d {
-        p.z = 0.0;
+    let c = &mut m.primary;
+    for (p3, p2) in c.points_3d.iter_mut().zip(&c.points_2d) {
+        *p3 = DVec3::new(p2.x, p2.y, 0.0);
+    }
+    for (r3, r2) in c.rulings_3d.iter_mut().zip(&c.rulings_2d) {
+        for (a, b) in r3.iter_mut().zip(r2) {
+            *a = b.extend(0.0);
+        }
+    }
+    for q in &mut c.samples {
+        q.alpha = 0.0;
+        q.tau = 0.0;
+        q.dalpha = 0.0;
+        q.k = q.k2d;
     }
     for c in &mut m.creases {
         for (p3, p2) in c.points_3d.iter_mut().zip(&c.points_2d) {
@@ -347,13 +359,18 @@ fn lay_flat(m: &mut Model) {
         c.alpha.iter_mut().for_each(|a| *a = 0.0);
         c.tau.iter_mut().for_each(|t| *t = 0.0);
         c.tau_near.iter_mut().for_each(|t| *t = 0.0);
+        // Flat, every far side is exact, whether or not the probe's closed.
         c.closed = true;
     }
     m.tear_mm = 0.0;
     m.closure_miss = 0.0;
     m.closure_miss_at = None;
-    m.diagnostics
-        .retain(|d| !matches!(d.code, "far_side_open" | "far_side_closed" | "torn"));
+    m.diagnostics.retain(|d| {
+        !matches!(
+            d.code,
+            "far_side_open" | "far_side_closed" | "torn" | "no_folded_form"
+        )
+    });
     m.diagnostics.push(Diagnostic {
         code: "flat",
         message: format!(

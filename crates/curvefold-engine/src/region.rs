@@ -14,7 +14,7 @@ use crate::rigid::Rigid;
 use crate::sheet::Rect;
 use glam::{DVec2, DVec3};
 use std::collections::BTreeMap;
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Merge distance for points on the sheet's boundary, mm. (A merged point is off one of the
 /// rulings by up to this, so the faces placing it disagree by this × their dihedral angle:
@@ -490,9 +490,10 @@ pub fn clip_to_sheet(curve: &BSpline, sheet: &Rect) -> Result<(f64, f64), String
 }
 
 /// Builds the far side of an additional crease from where the near rulings hit it: the
-/// crease's vertices (lifted exactly through the near faces), its fold angle from the near
-/// surface, the far rulings at the paper's angle (eqs 3.4–3.7 on the discrete curve,
-/// eqs 3.8–3.12), placed in space as the degree-4 vertex solve, and the far strips' placements.
+/// crease's vertices (lifted exactly through the near faces), its fold angle and far rulings
+/// from the near surface's Darboux frame (module [`crate::darboux`], eqs 3.4–3.5), placed in
+/// space as the degree-4 vertex solve and closed exactly ([`FarProblem`]), and the far strips'
+/// placements.
 pub fn far_source(
     mesh: &mut Mesh,
     near: &Source,
@@ -536,7 +537,8 @@ pub fn far_source(
     chain.extend(&ids);
     chain.push(b_id);
     mesh.crease_edges(crease, &chain);
-    // Discrete Frenet frame of the folded crease (eqs 3.8–3.12), with A and B as ends.
+    // The folded crease polyline, with A and B as ends (its discrete tangents and normals
+    // only choose the folded branch of each vertex's two-cone solve).
     let mut x3 = vec![a3];
     x3.extend(&p3);
     x3.push(b3);
@@ -634,7 +636,7 @@ pub fn far_source(
         // A far ruling closer to the crease tangent than the folded crease turns at this vertex
         // cannot be placed (the two cones miss): near the crease's ends, where eqs 3.4–3.5 ask
         // for nearly tangent rulings, turn it towards the normal just enough, plus 0.25°.
-        let beta = if fits(beta0) {
+        let beta = if fits(beta0) || !fits(FRAC_PI_2) {
             beta0
         } else {
             let (mut lo, mut hi) = (0.0, 1.0);
@@ -670,7 +672,20 @@ pub fn far_source(
     };
     let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
     let psi0: Vec<f64> = dir2.iter().map(|d| d.y.atan2(d.x)).collect();
-    let stats = problem.solve(&lam0, &psi0, &dir3);
+    let mut stats = problem.solve(&lam0, &psi0, &dir3);
+    // The turn is reported against the rulings of eqs 3.4–3.5, including any turn that made
+    // a ruling placeable.
+    if let Some(sol) = stats.as_mut() {
+        sol.max_turn = sol
+            .psi
+            .iter()
+            .zip(&geo)
+            .map(|(a, g)| {
+                let d = a - g.far_dir.y.atan2(g.far_dir.x);
+                (d + PI).rem_euclid(TAU) - PI
+            })
+            .fold(0.0_f64, |m, d| m.max(d.abs()));
+    }
     let mut p2 = p2;
     let mut p3 = p3;
     if let Some(sol) = &stats {
