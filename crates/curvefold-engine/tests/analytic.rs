@@ -1,27 +1,13 @@
 //! Analytic cases and exactness checks of the engine.
 
+mod common;
+
+use common::constant_design;
 use curvefold_engine::crease::Side;
-use curvefold_engine::design::{ControlPoint, Design};
+use curvefold_engine::design::Design;
 use curvefold_engine::metrics::evaluate;
 use curvefold_engine::{DVec2, DVec3, build};
 use std::f64::consts::FRAC_PI_2;
-
-fn constant_design(k: f64, tau: f64, alpha: f64, spacing: f64) -> Design {
-    let mut d = Design::default();
-    d.primary.start = [0.0, 20.0];
-    d.primary.length = 150.0;
-    d.primary.control_points = vec![
-        ControlPoint {
-            k,
-            k2d: k * alpha.cos(),
-            tau,
-            alpha,
-        };
-        7
-    ];
-    d.sampling.spacing = spacing;
-    d
-}
 
 #[test]
 fn circular_crease_at_constant_alpha_is_a_cone_pair() {

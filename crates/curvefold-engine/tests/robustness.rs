@@ -1,7 +1,9 @@
 //! Near-singular designs, case by case: each gives a valid, exact model or a precise error
 //! (issue "Reliability", item 5). Every case states which of the two it is.
 
-use curvefold_engine::design::{AdditionalCrease, ControlMode, ControlPoint, Design};
+mod common;
+
+use curvefold_engine::design::{AdditionalCrease, ControlMode, Design};
 use curvefold_engine::metrics::evaluate;
 use curvefold_engine::{Side, build};
 use std::f64::consts::FRAC_PI_2;
@@ -11,19 +13,7 @@ fn fig10d() -> Design {
 }
 
 fn constant(k: f64, tau: f64, alpha: f64) -> Design {
-    let mut d = Design::default();
-    d.primary.start = [0.0, 20.0];
-    d.primary.length = 150.0;
-    d.primary.control_points = vec![
-        ControlPoint {
-            k,
-            k2d: k * alpha.cos(),
-            tau,
-            alpha,
-        };
-        7
-    ];
-    d
+    common::constant_design(k, tau, alpha, Design::default().sampling.spacing)
 }
 
 /// The model at T = 0 and at a few motion positions is finite everywhere and exact.
