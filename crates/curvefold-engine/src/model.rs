@@ -632,6 +632,11 @@ fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildErr
     // 4. The mesh: per side, the primary's strip, cut by the side's first additional crease,
     // then that crease's far strip, cut by the next, and so on outwards.
     let mut mesh = Mesh::new(sheet);
+    // About two ruling edges and one crease edge per crease vertex and side, plus as many
+    // again for the additional creases' strips (sized once instead of rehashed as it grows).
+    let edge_guess = (4 + 4 * design.creases.len().min(8)) * n;
+    mesh.kinds.reserve(edge_guess);
+    mesh.crease_of.reserve(edge_guess);
     let crease_ids: Vec<VertexId> = points_2d
         .iter()
         .zip(&points_3d)
@@ -797,7 +802,9 @@ fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildErr
 
     // 5. Edges from the faces: one face → the sheet's boundary; two → a crease or a ruling,
     // with the fold angle between the two faces' placements.
-    let mut directed: FastMap<(VertexId, VertexId), usize> = FastMap::default();
+    let corners: usize = mesh.faces.iter().map(|f| f.vertices.len()).sum();
+    let mut directed: FastMap<(VertexId, VertexId), usize> =
+        FastMap::with_capacity_and_hasher(corners, Default::default());
     for (fi, f) in mesh.faces.iter().enumerate() {
         let m = f.vertices.len();
         for i in 0..m {
@@ -805,7 +812,8 @@ fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildErr
         }
     }
     let mut edges = Vec::new();
-    let mut seen: FastSet<(VertexId, VertexId)> = FastSet::default();
+    let mut seen: FastSet<(VertexId, VertexId)> =
+        FastSet::with_capacity_and_hasher(corners, Default::default());
     for f in &mesh.faces {
         let m = f.vertices.len();
         for i in 0..m {

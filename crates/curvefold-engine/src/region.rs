@@ -809,6 +809,11 @@ struct FarSolution {
 /// reported as such.
 const ACCEPT_RESIDUAL: f64 = 1e-9;
 
+/// Gauss–Newton stops below this planarity residual: a few times the noise floor of the
+/// default sampling (~1e-12), where one more step gains no accuracy in the model (its
+/// flatness is ~1e-10 mm either way).
+const STOP_RESIDUAL: f64 = 5e-12;
+
 /// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
 const SIGMA_SLIDE: f64 = 0.01;
 const SIGMA_TURN: f64 = 0.017_453_292_519_943_295;
@@ -820,7 +825,7 @@ impl FarProblem {
 
     /// The far ruling at vertex `j` (the degree-4 vertex solve) given the vertices `v`.
     fn cone(&self, v: &[(DVec2, DVec3)], j: usize, psi: f64, hint: DVec3) -> (DVec3, f64) {
-        Self::cone_at(&self.edges(v, j), psi, hint)
+        Self::cone_at(&self.edges(v, j), DVec2::from_angle(psi), hint)
     }
 
     /// The unit crease edges at vertex `j` (to the next and to the previous vertex), flat
@@ -846,9 +851,8 @@ impl FarProblem {
         }
     }
 
-    /// The degree-4 vertex solve for the flat ruling angle `psi`.
-    fn cone_at(e: &Edges, psi: f64, hint: DVec3) -> (DVec3, f64) {
-        let d = DVec2::from_angle(psi);
+    /// The degree-4 vertex solve for the flat ruling direction `d` (unit).
+    fn cone_at(e: &Edges, d: DVec2, hint: DVec3) -> (DVec3, f64) {
         let sol = crate::rigid::meet_cones(e.a3, d.dot(e.a2), e.b3, d.dot(e.b2), hint);
         (sol.dir, sol.miss)
     }
@@ -880,14 +884,18 @@ impl FarProblem {
     /// (the only unknowns residual i depends on).
     fn jacobian(&self, lam: &[f64], psi: &[f64], f: &[DVec3], g: &[f64]) -> Vec<[f64; 6]> {
         let m = lam.len();
-        let h = 1e-7;
+        let h: f64 = 1e-7;
         let mut v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
         let edges: Vec<Edges> = (0..m).map(|j| self.edges(&v, j)).collect();
+        let dirs: Vec<DVec2> = psi.iter().map(|&a| DVec2::from_angle(a)).collect();
+        // Turning a unit direction by h: d cos h + d⊥ sin h.
+        let (ch, sh) = (h.cos(), h.sin());
         let mut jac = vec![[0.0; 6]; m - 1];
         let mut fl = f.to_vec();
         // ψ_j moves f_j: residuals j − 1 (column 1) and j (column 0).
         for j in 0..m {
-            fl[j] = Self::cone_at(&edges[j], psi[j] + h, f[j]).0;
+            let turned = ch * dirs[j] + sh * dirs[j].perp();
+            fl[j] = Self::cone_at(&edges[j], turned, f[j]).0;
             if j > 0 {
                 jac[j - 1][1] = (Self::resid(&v, &fl, j - 1) - g[j - 1]) / h;
             }
@@ -903,7 +911,7 @@ impl FarProblem {
             let hi = (j + 1).min(m - 1);
             v[j] = self.vertex(j, lam[j] + h);
             for i in lo..=hi {
-                fl[i] = Self::cone_at(&self.edges(&v, i), psi[i], f[i]).0;
+                fl[i] = Self::cone_at(&self.edges(&v, i), dirs[i], f[i]).0;
             }
             for r in j.saturating_sub(2)..(j + 2).min(m - 1) {
                 // Column of λ_j in row r: λ_{r−1} → 2, λ_r → 3, λ_{r+1} → 4, λ_{r+2} → 5.
@@ -936,7 +944,7 @@ impl FarProblem {
         while iterations < 16 {
             let r = norm(&g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
-            if r <= 1e-15 || (r >= best * 0.5 && r < 1e-10) {
+            if r <= STOP_RESIDUAL || (r >= best * 0.5 && r < 1e-10) {
                 break;
             }
             best = best.min(r);
