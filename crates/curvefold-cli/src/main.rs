@@ -249,6 +249,15 @@ fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> 
     build(design, t).map_err(|e| BadInput(format!("{}: {e}", path.display())))
 }
 
+/// The models of the motion frames at `ts`, built on all cores (every frame is built from
+/// the design alone, so the result does not depend on the order or the thread count).
+fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, BadInput> {
+    use rayon::prelude::*;
+    ts.par_iter()
+        .map(|&t| build_model(path, design, t))
+        .collect()
+}
+
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic(path, bytes).with_context(|| format!("{}: cannot write", path.display()))
 }
@@ -449,10 +458,7 @@ fn run(cli: Cli) -> Result<()> {
                     }
                 }
                 let ts = curvefold_engine::motion::frames(from, t1, n);
-                let models: Vec<Model> = ts
-                    .iter()
-                    .map(|&t| build_model(&design, &d, t))
-                    .collect::<Result<_, _>>()?;
+                let models = build_frames(&design, &d, &ts)?;
                 let is_file = out
                     .extension()
                     .is_some_and(|e| e.eq_ignore_ascii_case("fold"));
@@ -679,13 +685,25 @@ fn run(cli: Cli) -> Result<()> {
             }
             frame_times.sort_by(f64::total_cmp);
             let frame_median = frame_times[frame_times.len() / 2];
+            // The 100 frames as `motion --frames 100` builds them: on all cores, wall clock.
+            let mut batch_times = Vec::with_capacity(7);
+            for _ in 0..7 {
+                let t0 = Instant::now();
+                let _ = std::hint::black_box(build_frames(&design, &d, &ts));
+                batch_times.push(t0.elapsed().as_secs_f64() * 1e3);
+            }
+            batch_times.sort_by(f64::total_cmp);
+            let batch_median = batch_times[batch_times.len() / 2];
+            let threads = rayon::current_num_threads();
             if json {
                 out!(
                     "{}",
                     serde_json::json!({
                         "recompute_median_us": median,
                         "motion_frame_median_us": frame_median,
-                        "motion_100_frames_ms": frame_median * 100.0 / 1000.0,
+                        "motion_100_frames_ms": batch_median,
+                        "motion_100_frames_serial_ms": frame_median * 100.0 / 1000.0,
+                        "threads": threads,
                         "recompute_p10_us": q(0.1),
                         "recompute_p90_us": q(0.9),
                         "runs": runs,
@@ -699,8 +717,11 @@ fn run(cli: Cli) -> Result<()> {
                     q(0.9)
                 );
                 out!(
-                    "motion frame: median {frame_median:.2} µs (100 frames ≈ {:.2} ms)",
+                    "motion frame: median {frame_median:.2} µs on one thread (100 frames ≈ {:.2} ms)",
                     frame_median * 0.1
+                );
+                out!(
+                    "100 motion frames as `motion --frames 100` builds them: median {batch_median:.2} ms on {threads} thread(s)"
                 );
             }
         }

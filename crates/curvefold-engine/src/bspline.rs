@@ -20,30 +20,31 @@ pub struct BSpline {
     spans: [[DVec2; 4]; 3],
 }
 
-/// Cox–de Boor basis value N_{i,3}(t).
-fn basis(i: usize, t: f64) -> f64 {
-    fn n(i: usize, p: usize, t: f64) -> f64 {
-        if p == 0 {
-            let (a, b) = (KNOTS[i], KNOTS[i + 1]);
-            // Closed at the right end so that t = 3 is on the last span.
-            return if (a <= t && t < b) || (t == 3.0 && b == 3.0 && a < b) {
-                1.0
-            } else {
-                0.0
-            };
-        }
-        let mut v = 0.0;
-        let d1 = KNOTS[i + p] - KNOTS[i];
-        if d1 > 0.0 {
-            v += (t - KNOTS[i]) / d1 * n(i, p - 1, t);
-        }
-        let d2 = KNOTS[i + p + 1] - KNOTS[i + 1];
-        if d2 > 0.0 {
-            v += (KNOTS[i + p + 1] - t) / d2 * n(i + 1, p - 1, t);
-        }
-        v
+/// All six basis values N_{i,3}(t), i = 0..5 (zero outside [0, 3]; t = 3 belongs to the
+/// last span): the four non-zero ones by the Cox–de Boor triangle (Piegl & Tiller, The NURBS
+/// Book, algorithm A2.2).
+fn basis_all(t: f64) -> [f64; CONTROL_POINTS] {
+    let mut out = [0.0; CONTROL_POINTS];
+    if !(0.0..=3.0).contains(&t) {
+        return out;
     }
-    n(i, 3, t)
+    // Knot span s: KNOTS[s] <= t < KNOTS[s + 1], s = 3, 4, 5.
+    let s = 3 + (t.floor() as usize).min(2);
+    let mut n = [1.0, 0.0, 0.0, 0.0];
+    let (mut left, mut right) = ([0.0; 4], [0.0; 4]);
+    for j in 1..4 {
+        left[j] = t - KNOTS[s + 1 - j];
+        right[j] = KNOTS[s + j] - t;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = n[r] / (right[r + 1] + left[j - r]);
+            n[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        n[j] = saved;
+    }
+    out[s - 3..=s].copy_from_slice(&n);
+    out
 }
 
 impl BSpline {
@@ -57,7 +58,8 @@ impl BSpline {
                 .iter()
                 .map(|&u| {
                     let t = si as f64 + u;
-                    (0..CONTROL_POINTS).map(|k| basis(k, t) * points[k]).sum()
+                    let nb = basis_all(t);
+                    (0..CONTROL_POINTS).map(|k| nb[k] * points[k]).sum()
                 })
                 .collect();
             // Newton divided differences on equally spaced nodes, then expand.
@@ -171,7 +173,7 @@ impl BSpline {
             let mut rx = [0.0f64; 4];
             let mut ry = [0.0f64; 4];
             for (p, &t) in pts.iter().zip(&ts) {
-                let nb: Vec<f64> = (0..CONTROL_POINTS).map(|k| basis(k, t)).collect();
+                let nb = basis_all(t);
                 let r = *p - nb[0] * a - nb[5] * b;
                 for i in 0..4 {
                     for j in 0..4 {
@@ -336,6 +338,29 @@ fn cubic_roots_in_unit(c: [f64; 4]) -> Vec<f64> {
 mod tests {
     use super::*;
 
+    /// The basis by its defining recursion, as the reference for `basis_all`.
+    fn cox_de_boor(i: usize, p: usize, t: f64) -> f64 {
+        if p == 0 {
+            let (a, b) = (KNOTS[i], KNOTS[i + 1]);
+            // Closed at the right end so that t = 3 is on the last span.
+            return if (a <= t && t < b) || (t == 3.0 && b == 3.0 && a < b) {
+                1.0
+            } else {
+                0.0
+            };
+        }
+        let mut v = 0.0;
+        let d1 = KNOTS[i + p] - KNOTS[i];
+        if d1 > 0.0 {
+            v += (t - KNOTS[i]) / d1 * cox_de_boor(i, p - 1, t);
+        }
+        let d2 = KNOTS[i + p + 1] - KNOTS[i + 1];
+        if d2 > 0.0 {
+            v += (KNOTS[i + p + 1] - t) / d2 * cox_de_boor(i + 1, p - 1, t);
+        }
+        v
+    }
+
     fn sample() -> BSpline {
         BSpline::new([
             DVec2::new(122.15, -10.65),
@@ -354,9 +379,14 @@ mod tests {
         assert!((b.point(3.0) - b.points[5]).length() < 1e-12);
         for k in 0..=30 {
             let t = k as f64 * 0.1;
-            let s: f64 = (0..6).map(|i| basis(i, t)).sum();
+            let nb = basis_all(t);
+            let s: f64 = nb.iter().sum();
             assert!((s - 1.0).abs() < 1e-12, "t = {t}: {s}");
-            let direct: DVec2 = (0..6).map(|i| basis(i, t) * b.points[i]).sum();
+            for (i, v) in nb.iter().enumerate() {
+                let r = cox_de_boor(i, 3, t);
+                assert!((v - r).abs() < 1e-14, "N_{i}({t}) = {v}, recursion {r}");
+            }
+            let direct: DVec2 = (0..6).map(|i| nb[i] * b.points[i]).sum();
             assert!((direct - b.point(t)).length() < 1e-10);
         }
         // C2 at the inner knots.

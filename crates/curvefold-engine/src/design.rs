@@ -312,10 +312,16 @@ fn err(field: impl Into<String>, reason: impl Into<String>) -> DesignError {
 }
 
 fn finite(field: &str, v: f64) -> Result<(), DesignError> {
+    finite_at(|| field.to_string(), v)
+}
+
+/// [`finite`] with the field's name made only when it is needed (validation runs at every
+/// model build).
+fn finite_at(field: impl FnOnce() -> String, v: f64) -> Result<(), DesignError> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(err(field, format!("must be a finite number, got {v}")))
+        Err(err(field(), format!("must be a finite number, got {v}")))
     }
 }
 
@@ -394,16 +400,16 @@ impl Design {
                     Param::Tau => "tau",
                     Param::Alpha => "alpha",
                 };
-                let field = format!("primary.control_points[{i}].{name}");
+                let field = || format!("primary.control_points[{i}].{name}");
                 let v = cp.get(param);
-                finite(&field, v)?;
+                finite_at(field, v)?;
                 let bound = if param == Param::Alpha {
                     std::f64::consts::PI
                 } else {
                     limits::MAX_CURVATURE
                 };
                 if v.abs() > bound {
-                    return Err(err(field, format!("|{v}| exceeds the limit {bound}")));
+                    return Err(err(field(), format!("|{v}| exceeds the limit {bound}")));
                 }
             }
         }
@@ -436,10 +442,10 @@ impl Design {
             }
             for (k, p) in c.control_points.iter().enumerate() {
                 for (a, v) in p.iter().enumerate() {
-                    let f = format!("creases[{i}].control_points[{k}][{a}]");
-                    finite(&f, *v)?;
+                    let f = || format!("creases[{i}].control_points[{k}][{a}]");
+                    finite_at(f, *v)?;
                     if v.abs() > reach {
-                        return Err(err(f, format!("{v} mm is too far from the sheet")));
+                        return Err(err(f(), format!("{v} mm is too far from the sheet")));
                     }
                 }
             }
@@ -465,10 +471,10 @@ impl Design {
         for (i, t) in self.trims.iter().enumerate() {
             for (k, p) in t.control_points.iter().enumerate() {
                 for (a, v) in p.iter().enumerate() {
-                    let f = format!("trims[{i}].control_points[{k}][{a}]");
-                    finite(&f, *v)?;
+                    let f = || format!("trims[{i}].control_points[{k}][{a}]");
+                    finite_at(f, *v)?;
                     if v.abs() > reach {
-                        return Err(err(f, format!("{v} mm is too far from the sheet")));
+                        return Err(err(f(), format!("{v} mm is too far from the sheet")));
                     }
                 }
             }

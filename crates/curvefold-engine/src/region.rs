@@ -9,7 +9,7 @@
 
 use crate::bspline::BSpline;
 use crate::fasthash::{FastMap, FastSet};
-use crate::model::{EdgeKind, Face, FaceKind, VertexId, signed_area};
+use crate::model::{EdgeKind, Face, FaceKind, VertexId};
 use crate::rigid::Rigid;
 use crate::sheet::Rect;
 use glam::{DVec2, DVec3};
@@ -157,13 +157,16 @@ impl Mesh {
                 return id;
             }
         }
-        for (_, &id) in self
-            .boundary
-            .range(per.saturating_sub(KEY_REACH)..)
-            .chain(self.boundary.range(..=KEY_REACH))
-        {
-            if (self.v2[id as usize] - p).length() < MERGE {
-                return id;
+        // Across the perimeter's seam (u = 0 at a corner), only for points next to it.
+        if k <= 2 * KEY_REACH || k + 2 * KEY_REACH >= per {
+            for (_, &id) in self
+                .boundary
+                .range(per.saturating_sub(KEY_REACH)..)
+                .chain(self.boundary.range(..=KEY_REACH))
+            {
+                if (self.v2[id as usize] - p).length() < MERGE {
+                    return id;
+                }
             }
         }
         let id = self.inner(p, DVec3::NAN);
@@ -206,8 +209,10 @@ impl Mesh {
         if v.len() < 3 {
             return;
         }
-        let poly: Vec<DVec2> = v.iter().map(|&i| self.v2[i as usize]).collect();
-        if signed_area(&poly).abs() < 1e-9 {
+        let area2: f64 = (0..v.len())
+            .map(|i| self.v2[v[i] as usize].perp_dot(self.v2[v[(i + 1) % v.len()] as usize]))
+            .sum();
+        if (0.5 * area2).abs() < 1e-9 {
             return;
         }
         for id in &mut v {
@@ -935,7 +940,7 @@ impl FarProblem {
             return None;
         }
         let (mut lam, mut psi) = (lam0.to_vec(), psi0.to_vec());
-        let (mut f, mut g, _) = self.eval(&lam, &psi, hints0);
+        let (mut f, mut g, mut miss) = self.eval(&lam, &psi, hints0);
         let norm = |g: &[f64]| g.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
@@ -995,12 +1000,9 @@ impl FarProblem {
                     }
                 }
             }
-            let (f2, g2, _) = self.eval(&lam, &psi, &f);
-            f = f2;
-            g = g2;
+            (f, g, miss) = self.eval(&lam, &psi, &f);
         }
         let residual = norm(&g);
-        let (_, _, miss) = self.eval(&lam, &psi, &f);
         if residual > ACCEPT_RESIDUAL
             || miss > 0.0
             || !lam.iter().chain(&psi).all(|v| v.is_finite())
