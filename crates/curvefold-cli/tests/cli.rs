@@ -80,6 +80,37 @@ fn export(design: &Path, name: &str, extra: &[&str]) -> PathBuf {
     out
 }
 
+/// `curvefold motion DESIGN --range --json`: the report and its (fold_min, fold_max).
+fn motion_range(design: &Path) -> (Value, f64, f64) {
+    let o = bin()
+        .arg("motion")
+        .arg(design)
+        .args(["--range", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (lo, hi) = (
+        r["fold_min"].as_f64().unwrap(),
+        r["fold_max"].as_f64().unwrap(),
+    );
+    (r, lo, hi)
+}
+
+/// `curvefold motion DESIGN ARGS… -o OUT` (a directory of frames or one file); OUT.
+fn motion_frames(design: &Path, args: &[&str], out: PathBuf) -> PathBuf {
+    let o = bin()
+        .arg("motion")
+        .arg(design)
+        .args(args)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
 #[test]
 fn imported_fig10d_sits_where_the_original_put_it() {
     let d = import_fig10d();
@@ -458,18 +489,7 @@ fn other_formats_are_written() {
 #[test]
 fn motion_range_and_frames() {
     let d = repo().join("examples/fig10d-primary.json");
-    let o = bin()
-        .args(["motion"])
-        .arg(&d)
-        .args(["--range", "--json"])
-        .output()
-        .unwrap();
-    assert!(o.status.success());
-    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
-    let (lo, hi) = (
-        r["fold_min"].as_f64().unwrap(),
-        r["fold_max"].as_f64().unwrap(),
-    );
+    let (r, lo, hi) = motion_range(&d);
     assert!(
         (-1.0..=0.0).contains(&lo) && (0.0..=1.0).contains(&hi) && hi > 0.1,
         "{r}"
@@ -477,15 +497,8 @@ fn motion_range_and_frames() {
     assert_eq!(r["limited_by"]["reason"], "crossing");
     assert_eq!(r["limited_by"]["crease"], "P");
     // Frames from -0.5 to 0.5: the middle one is the design, identical to `export`.
-    let dir = tmp("frames");
-    let o = bin()
-        .arg("motion")
-        .arg(&d)
-        .args(["--frames", "3", "--from", "-0.5", "--to", "0.5", "-o"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let args = ["--frames", "3", "--from", "-0.5", "--to", "0.5"];
+    let dir = motion_frames(&d, &args, tmp("frames"));
     let mid = std::fs::read_to_string(dir.join("frame_001.fold")).unwrap();
     let exported = std::fs::read_to_string(export(&d, "design.fold", &[])).unwrap();
     assert_eq!(mid, exported);
@@ -497,15 +510,7 @@ fn motion_range_and_frames() {
     let m: Value = serde_json::from_str(&mid).unwrap();
     assert_ne!(first["vertices_coords"], m["vertices_coords"]);
     // One animation file.
-    let anim = tmp("anim.fold");
-    let o = bin()
-        .arg("motion")
-        .arg(&d)
-        .args(["--frames", "4", "-o"])
-        .arg(&anim)
-        .output()
-        .unwrap();
-    assert!(o.status.success());
+    let anim = motion_frames(&d, &["--frames", "4"], tmp("anim.fold"));
     let a: Value = serde_json::from_str(&std::fs::read_to_string(&anim).unwrap()).unwrap();
     assert_eq!(a["file_classes"][0], "animation");
     let frames = a["file_frames"].as_array().unwrap();
@@ -517,15 +522,7 @@ fn motion_range_and_frames() {
         assert!(f["curvefold:vertices_coords_2d"].is_array());
     }
     // Every frame file passes the independent checker.
-    let dir = tmp("range-frames");
-    let o = bin()
-        .arg("motion")
-        .arg(&d)
-        .args(["--frames", "9", "-o"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(o.status.success());
+    let dir = motion_frames(&d, &["--frames", "9"], tmp("range-frames"));
     for k in 0..9 {
         fold_check(
             &dir.join(format!("frame_{k:03}.fold")),
@@ -544,31 +541,12 @@ fn motion_with_additional_creases_is_exact_across_its_range() {
         ("fig11a-constant-alpha-zero-torsion", true),
     ] {
         let d = repo().join(format!("examples/{name}.json"));
-        let o = bin()
-            .arg("motion")
-            .arg(&d)
-            .args(["--range", "--json"])
-            .output()
-            .unwrap();
-        assert!(o.status.success());
-        let r: Value = serde_json::from_slice(&o.stdout).unwrap();
-        let (lo, hi) = (
-            r["fold_min"].as_f64().unwrap(),
-            r["fold_max"].as_f64().unwrap(),
-        );
+        let (r, lo, hi) = motion_range(&d);
         assert!(lo < 0.0 && hi > 0.0, "{name}: {r}");
         if wide {
             assert!(hi > 0.9, "{name} folds nearly flat: {r}");
         }
-        let dir = tmp(&format!("{name}-frames"));
-        let o = bin()
-            .arg("motion")
-            .arg(&d)
-            .args(["--frames", "5", "-o"])
-            .arg(&dir)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let dir = motion_frames(&d, &["--frames", "5"], tmp(&format!("{name}-frames")));
         let mut folds = Vec::new();
         for k in 0..5 {
             let f = dir.join(format!("frame_{k:03}.fold"));
@@ -585,16 +563,9 @@ fn motion_with_additional_creases_is_exact_across_its_range() {
             "{folds:?}"
         );
         // The middle of three frames around T = 0 is the design itself.
-        let dir = tmp(&format!("{name}-mid"));
         let (a, b) = (format!("{}", lo / 2.0), format!("{}", -lo / 2.0));
-        let o = bin()
-            .arg("motion")
-            .arg(&d)
-            .args(["--frames", "3", "--from", &a, "--to", &b, "-o"])
-            .arg(&dir)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let args = ["--frames", "3", "--from", &a, "--to", &b];
+        let dir = motion_frames(&d, &args, tmp(&format!("{name}-mid")));
         let mid = std::fs::read_to_string(dir.join("frame_001.fold")).unwrap();
         let exported = std::fs::read_to_string(export(&d, &format!("{name}.fold"), &[])).unwrap();
         assert_eq!(mid, exported, "{name}");

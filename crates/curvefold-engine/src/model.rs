@@ -994,17 +994,9 @@ fn rulings_crossing(from: &[DVec2], ends: &[crate::region::RulingEnd]) -> Vec<bo
     let m = from.len().min(ends.len());
     let mut out = vec![false; m];
     let seg = |j: usize| (from[j], ends[j].p2);
+    let inside = |t: f64| t > 1e-9 && t < 1.0 - 1e-9;
     let cross = |i: usize, j: usize| -> bool {
-        let ((a, b), (c, d)) = (seg(i), seg(j));
-        let r = b - a;
-        let q = d - c;
-        let den = r.perp_dot(q);
-        if den.abs() < 1e-300 {
-            return false;
-        }
-        let t = (c - a).perp_dot(q) / den;
-        let u = (c - a).perp_dot(r) / den;
-        t > 1e-9 && t < 1.0 - 1e-9 && u > 1e-9 && u < 1.0 - 1e-9
+        crate::overlap::segment_params(seg(i), seg(j)).is_some_and(|(t, u)| inside(t) && inside(u))
     };
     if !(1..m).any(|j| cross(j - 1, j)) {
         return out;

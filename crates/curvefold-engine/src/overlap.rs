@@ -149,17 +149,22 @@ fn vertical_section(t: &Tri, x: f64) -> Option<(f64, f64)> {
     (hi > lo).then_some((lo, hi))
 }
 
-/// x of the proper intersection of two segments, if they cross.
-fn segment_intersection_x((a, b): (DVec2, DVec2), (c, d): (DVec2, DVec2)) -> Option<f64> {
+/// Where the lines of segments a→b and c→d meet, as the parameters (t, u) along each
+/// (a + t (b − a) = c + u (d − c)); `None` when they are parallel.
+pub fn segment_params((a, b): (DVec2, DVec2), (c, d): (DVec2, DVec2)) -> Option<(f64, f64)> {
     let r = b - a;
     let s = d - c;
     let den = r.perp_dot(s);
     if den.abs() < 1e-300 {
         return None;
     }
-    let t = (c - a).perp_dot(s) / den;
-    let u = (c - a).perp_dot(r) / den;
-    (t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0).then_some(a.x + t * r.x)
+    Some(((c - a).perp_dot(s) / den, (c - a).perp_dot(r) / den))
+}
+
+/// x of the proper intersection of two segments, if they cross.
+fn segment_intersection_x(p: (DVec2, DVec2), q: (DVec2, DVec2)) -> Option<f64> {
+    let (t, u) = segment_params(p, q)?;
+    (t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0).then_some(p.0.x + t * (p.1.x - p.0.x))
 }
 
 /// Crossed area of flat faces that together are a disk mapped with degree one onto the

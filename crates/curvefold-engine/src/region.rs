@@ -552,21 +552,8 @@ pub fn far_source(
         .windows(2)
         .map(|w| (w[1] - w[0]).length().max(1e-12))
         .collect();
-    let t3: Vec<DVec3> = (0..nn)
-        .map(|i| {
-            let back = if i > 0 {
-                (x3[i] - x3[i - 1]) / seg[i - 1]
-            } else {
-                DVec3::ZERO
-            };
-            let fwd = if i + 1 < nn {
-                (x3[i + 1] - x3[i]) / seg[i]
-            } else {
-                DVec3::ZERO
-            };
-            (back + fwd).normalize_or(DVec3::X)
-        })
-        .collect();
+    // The discrete derivative of `v` along the polyline: the mean of the two one-sided ones
+    // inside, the one-sided one at the ends.
     let deriv = |v: &[DVec3], i: usize| -> DVec3 {
         let back = if i > 0 {
             (v[i] - v[i - 1]) / seg[i - 1]
@@ -581,6 +568,10 @@ pub fn far_source(
         let c = if i > 0 && i + 1 < nn { 0.5 } else { 1.0 };
         c * (back + fwd)
     };
+    // Unit tangents: the mean of the two edge directions (the scaling by ½ is exact).
+    let t3: Vec<DVec3> = (0..nn)
+        .map(|i| deriv(&x3, i).normalize_or(DVec3::X))
+        .collect();
     // The discrete principal normals of the folded crease, only to tell the folded branch of
     // each vertex's two-cone solve from the unfolded one.
     let mut n3 = Vec::with_capacity(nn);

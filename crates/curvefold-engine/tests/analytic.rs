@@ -101,8 +101,9 @@ fn k2d_equals_k_cos_alpha_everywhere() {
     }
 }
 
-#[test]
-fn model_is_exactly_developable_and_covers_the_sheet() {
+/// The default sheet and crease with k = 0.01 1/mm, α falling from 0.698 rad by 0.087 rad
+/// and τ rising from 0.001 1/mm by 0.001 1/mm per control point (k2D = k cos α).
+fn varying_design() -> Design {
     let mut d = Design::default();
     for (i, cp) in d.primary.control_points.iter_mut().enumerate() {
         cp.k = 0.01;
@@ -110,6 +111,12 @@ fn model_is_exactly_developable_and_covers_the_sheet() {
         cp.tau = 0.001 * (i + 1) as f64;
         cp.k2d = cp.k * cp.alpha.cos();
     }
+    d
+}
+
+#[test]
+fn model_is_exactly_developable_and_covers_the_sheet() {
+    let d = varying_design();
     let m = build(&d, 0.0).unwrap();
     let mt = evaluate(&d, &m);
     assert!(mt.flatness_max_mm < 1e-10, "{mt:?}");
@@ -122,13 +129,7 @@ fn model_is_exactly_developable_and_covers_the_sheet() {
 
 #[test]
 fn folded_crease_converges_to_frenet_at_second_order() {
-    let mut d = Design::default();
-    for (i, cp) in d.primary.control_points.iter_mut().enumerate() {
-        cp.k = 0.01;
-        cp.alpha = 0.698 - 0.087 * i as f64;
-        cp.tau = 0.001 * (i + 1) as f64;
-        cp.k2d = cp.k * cp.alpha.cos();
-    }
+    let mut d = varying_design();
     let mut crease = Vec::new();
     let mut ruling = Vec::new();
     for h in [5.0, 2.5, 1.25] {

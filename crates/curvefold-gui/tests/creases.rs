@@ -214,31 +214,68 @@ fn metrics_and_costs_wait_while_a_drag_moves_and_follow_when_it_pauses_or_ends()
     );
 }
 
-/// A screen offset (points) of R1's point 2 that raises its torsion cost (checked with the
-/// engine), and the position it moves the point to.
+/// A screen offset (points) of R1's point 2, among `dirs` directions at `radius` points,
+/// and the position it moves the point to: the one whose cost `kind` (checked with the
+/// engine) `better` prefers, among those `ok` accepts given the cost before and after.
+fn probe_move(
+    h: &Harness<'static, CurvefoldApp>,
+    design: &Design,
+    kind: CostKind,
+    (dirs, radius): (usize, f32),
+    ok: impl Fn(f64, f64) -> bool,
+    better: impl Fn(f64, f64) -> bool,
+) -> Option<(egui::Vec2, [f64; 2])> {
+    let tf = sheet_transform(h);
+    let before = adjust::cost(design, 1, kind);
+    assert!(before.is_finite());
+    let c = tf.to_screen(design.creases[1].control_points[2]);
+    let mut pick = None::<(f64, egui::Vec2, [f64; 2])>;
+    for i in 0..dirs {
+        let a = i as f32 * std::f32::consts::TAU / dirs as f32;
+        let off = egui::vec2(a.cos(), a.sin()) * radius;
+        let to = tf.to_sheet(c + off);
+        let mut moved = design.clone();
+        moved.creases[1].control_points[2] = to;
+        let after = adjust::cost(&moved, 1, kind);
+        if after.is_finite() && ok(before, after) && pick.is_none_or(|p| better(after, p.0)) {
+            pick = Some((after, off, to));
+        }
+    }
+    pick.map(|(_, off, to)| (off, to))
+}
+
+/// A move of R1's point 2 that raises `kind` by over 5 % (the largest rise of 8 directions).
 fn rising_move(
     h: &Harness<'static, CurvefoldApp>,
     design: &Design,
     kind: CostKind,
 ) -> (egui::Vec2, [f64; 2]) {
-    let tf = sheet_transform(h);
-    let before = adjust::cost(design, 1, kind);
-    assert!(before.is_finite());
-    let c = tf.to_screen(design.creases[1].control_points[2]);
-    let mut worst = None::<(f64, egui::Vec2, [f64; 2])>;
-    for i in 0..8 {
-        let a = i as f32 * std::f32::consts::FRAC_PI_4;
-        let off = egui::vec2(a.cos(), a.sin()) * 25.0;
-        let to = tf.to_sheet(c + off);
-        let mut moved = design.clone();
-        moved.creases[1].control_points[2] = to;
-        let after = adjust::cost(&moved, 1, kind);
-        if after.is_finite() && after > before * 1.05 && worst.is_none_or(|w| after > w.0) {
-            worst = Some((after, off, to));
-        }
-    }
-    let (_, off, to) = worst.expect("some move raises the cost");
-    (off, to)
+    probe_move(
+        h,
+        design,
+        kind,
+        (8, 25.0),
+        |b, a| a > b * 1.05,
+        |a, p| a > p,
+    )
+    .expect("some move raises the cost")
+}
+
+/// A move of R1's point 2 that lowers `kind` (the largest drop of 16 directions).
+fn lowering_move(
+    h: &Harness<'static, CurvefoldApp>,
+    design: &Design,
+    kind: CostKind,
+) -> (egui::Vec2, [f64; 2]) {
+    probe_move(
+        h,
+        design,
+        kind,
+        (16, 6.0),
+        |b, a| a < b * 0.999,
+        |a, p| a < p,
+    )
+    .expect("some move lowers the cost")
 }
 
 #[test]
@@ -268,32 +305,6 @@ fn restrict_refuses_a_move_that_raises_the_cost() {
         "{p:?} vs {to:?}"
     );
     assert!(h.state().state.crease_ui.note.is_none());
-}
-
-/// A screen offset (points) of R1's point 2 that lowers `kind` (checked with the engine),
-/// and the position it moves the point to.
-fn lowering_move(
-    h: &Harness<'static, CurvefoldApp>,
-    design: &Design,
-    kind: CostKind,
-) -> (egui::Vec2, [f64; 2]) {
-    let tf = sheet_transform(h);
-    let before = adjust::cost(design, 1, kind);
-    let c = tf.to_screen(design.creases[1].control_points[2]);
-    let mut best = None::<(f64, egui::Vec2, [f64; 2])>;
-    for i in 0..16 {
-        let a = i as f32 * std::f32::consts::PI / 8.0;
-        let off = egui::vec2(a.cos(), a.sin()) * 6.0;
-        let to = tf.to_sheet(c + off);
-        let mut moved = design.clone();
-        moved.creases[1].control_points[2] = to;
-        let after = adjust::cost(&moved, 1, kind);
-        if after < before * 0.999 && best.is_none_or(|b| after < b.0) {
-            best = Some((after, off, to));
-        }
-    }
-    let (_, off, to) = best.expect("some move lowers the cost");
-    (off, to)
 }
 
 #[test]
