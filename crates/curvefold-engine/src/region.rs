@@ -805,10 +805,10 @@ struct FarSolution {
 /// reported as such.
 const ACCEPT_RESIDUAL: f64 = 1e-9;
 
-/// Gauss–Newton stops below this planarity residual: a few times the noise floor of the
-/// default sampling (~1e-12), where one more step gains no accuracy in the model (its
-/// flatness is ~1e-10 mm either way).
-const STOP_RESIDUAL: f64 = 5e-12;
+/// Gauss–Newton stops at this planarity residual (round-off), or earlier once it stalls in
+/// its noise floor (~1e-12). Stopping at 5e-12 instead saves one step in six but leaves the
+/// model 4× less flat (fig10d: 4.9e-10 mm instead of 1.2e-10 mm), so it runs to the floor.
+const STOP_RESIDUAL: f64 = 1e-15;
 
 /// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
 const SIGMA_SLIDE: f64 = 0.01;
