@@ -128,6 +128,9 @@ pub struct AdditionalCreaseData {
     pub s: Vec<f64>,
     /// Whether its far side was closed exactly (planar far strips, no tear).
     pub closed: bool,
+    /// The far strips (between the far rulings of vertices j and j + 1) that the closing
+    /// made planar but mirrored in space: no folded form there (the rest is exact).
+    pub far_mirrored: Vec<usize>,
     /// When closed: the largest slide of a crease vertex along its incoming ruling, mm.
     pub far_slide: f64,
     /// When closed: the largest turn of a far ruling from eqs 3.4–3.7, radians.
@@ -361,6 +364,7 @@ fn lay_flat(m: &mut Model) {
         c.tau_near.iter_mut().for_each(|t| *t = 0.0);
         // Flat, every far side is exact, whether or not the probe's closed.
         c.closed = true;
+        c.far_mirrored.clear();
     }
     m.tear_mm = 0.0;
     m.closure_miss = 0.0;
@@ -368,7 +372,7 @@ fn lay_flat(m: &mut Model) {
     m.diagnostics.retain(|d| {
         !matches!(
             d.code,
-            "far_side_open" | "far_side_closed" | "torn" | "no_folded_form"
+            "far_side_open" | "far_side_closed" | "far_side_mirrored" | "torn" | "no_folded_form"
         )
     });
     m.diagnostics.push(Diagnostic {
@@ -737,9 +741,20 @@ fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildErr
             if let Some(st) = &src.far {
                 data.far_slide = st.max_slide;
                 data.far_turn = st.max_turn;
+                data.far_mirrored = st.mirrored.clone();
             }
             crease_data.push(data);
             match &src.far {
+                Some(st) if !st.mirrored.is_empty() => diagnostics.push(Diagnostic {
+                    code: "far_side_mirrored",
+                    message: format!(
+                        "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears",
+                        src.id,
+                        st.mirrored.len(),
+                        src.p2[st.mirrored[0]].x,
+                        src.p2[st.mirrored[0]].y,
+                    ),
+                }),
                 Some(st) => diagnostics.push(Diagnostic {
                     code: "far_side_closed",
                     message: format!(

@@ -75,7 +75,11 @@ pub fn check(design: &Design, t: f64) -> Result<Model, Limit> {
                 return Err(Limit {
                     crease: c.id.clone(),
                     reason: "open_far_side".into(),
-                    at: c.points_2d.first().map(|p| [p.x, p.y]),
+                    // Where a strip came out mirrored, else the crease's first vertex.
+                    at: c
+                        .points_2d
+                        .get(c.far_mirrored.first().copied().unwrap_or(0))
+                        .map(|p| [p.x, p.y]),
                     fold: t,
                 });
             }

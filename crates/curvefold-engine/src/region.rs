@@ -602,6 +602,7 @@ pub fn far_source(
     let taus: Vec<f64> = geo.iter().map(|g| g.tau).collect();
     let alpha: Vec<f64> = geo.iter().map(|g| g.alpha).collect();
     let mut t2s = Vec::with_capacity(m);
+    let mut lefts: Vec<bool> = Vec::with_capacity(m);
     let mut dir2: Vec<DVec2> = Vec::with_capacity(m);
     let mut dir3: Vec<DVec3> = Vec::with_capacity(m);
     let mut far_left = None;
@@ -614,6 +615,7 @@ pub fn far_source(
         let near2 = -near.dir2[hits[jj].1];
         let left = t2.perp().dot(near2) < 0.0;
         far_left.get_or_insert(left);
+        lefts.push(left);
         // Flat sector angles to the two crease edges at this vertex, placed as two cones.
         let (prev2, next2) = (
             if jj == 0 { a2 } else { p2[jj - 1] },
@@ -665,6 +667,7 @@ pub fn far_source(
         d3: hits.iter().map(|h| near.dir3[h.1]).collect(),
         ends2: [a2, b2],
         ends3: [a3, b3],
+        far_left: lefts,
     };
     let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
     let psi0: Vec<f64> = dir2.iter().map(|d| d.y.atan2(d.x)).collect();
@@ -729,7 +732,7 @@ pub fn far_source(
             .collect(),
         beta_far: (0..m).map(|j| t2s[j].angle_to(dir2[j]).abs()).collect(),
         s: s_flat,
-        closed: stats.is_some(),
+        closed: stats.as_ref().is_some_and(|s| s.mirrored.is_empty()),
         crossing: Vec::new(),
         origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
         ..Default::default()
@@ -750,6 +753,7 @@ pub fn far_source(
         region_left,
         ruling_kind: EdgeKind::Ruling(side),
         far: stats.map(|s| FarStats {
+            mirrored: s.mirrored,
             max_slide: s.max_slide,
             max_turn: s.max_turn,
             residual: s.residual,
@@ -760,8 +764,11 @@ pub fn far_source(
 }
 
 /// How the far side of an additional crease was closed.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct FarStats {
+    /// The far strips (between far rulings j and j + 1) that are planar but mirrored in
+    /// space: there the far side has no folded form and the mesh tears.
+    pub mirrored: Vec<usize>,
     /// Largest slide of a crease vertex along its incoming ruling, mm.
     pub max_slide: f64,
     /// Largest turn of a far ruling from the paper's angle, radians.
@@ -779,6 +786,8 @@ struct FarProblem {
     d3: Vec<DVec3>,
     ends2: [DVec2; 2],
     ends3: [DVec3; 2],
+    /// Whether the far side is to the left of the crease (walked from A to B) at each vertex.
+    far_left: Vec<bool>,
 }
 
 /// Unit crease edges at a far-side vertex.
@@ -790,6 +799,8 @@ struct Edges {
 }
 
 struct FarSolution {
+    /// Far strips placed as mirror images (see [`FarProblem::mirrored_strips`]).
+    mirrored: Vec<usize>,
     lam: Vec<f64>,
     psi: Vec<f64>,
     f: Vec<DVec3>,
@@ -853,6 +864,35 @@ impl FarProblem {
         (sol.dir, sol.miss)
     }
 
+    /// Whether every far ruling leaves its vertex strictly on the far side of both crease
+    /// edges there, flat. The two-cone solve sees only the cosines of the flat angles to the
+    /// edges: a nearly tangent ruling turned across an edge would still "close".
+    fn rulings_on_far_side(&self, lam: &[f64], psi: &[f64]) -> bool {
+        let m = lam.len();
+        let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        (0..m).all(|j| {
+            let e = self.edges(&v, j);
+            let d = DVec2::from_angle(psi[j]);
+            let side = if self.far_left[j] { 1.0 } else { -1.0 };
+            // Left of the forward edge a, right of the backward edge b (or the mirror).
+            side * e.a2.perp_dot(d) > 0.0 && side * e.b2.perp_dot(d) < 0.0
+        })
+    }
+
+    /// The far strips whose two rulings `f` lie on opposite sides of their crease edge in
+    /// space: planar, but the mirror image of the flat strip across that edge, so no rigid
+    /// placement of the flat strip exists (where eqs 3.4–3.5 ask for nearly tangent rulings
+    /// that cross).
+    fn mirrored_strips(&self, lam: &[f64], f: &[DVec3]) -> Vec<usize> {
+        let m = lam.len();
+        (0..m - 1)
+            .filter(|&j| {
+                let e = self.vertex(j + 1, lam[j + 1]).1 - self.vertex(j, lam[j]).1;
+                e.cross(f[j]).dot(e.cross(f[j + 1])) <= 0.0
+            })
+            .collect()
+    }
+
     /// Planarity of far strip j: (f_j × f_{j+1}) · e_j.
     fn resid(v: &[(DVec2, DVec3)], f: &[DVec3], j: usize) -> f64 {
         let e = (v[j + 1].1 - v[j].1).normalize();
@@ -873,6 +913,99 @@ impl FarProblem {
             .collect();
         let g = (0..m - 1).map(|j| Self::resid(&v, &f, j)).collect();
         (f, g, miss)
+    }
+
+    /// Derivatives of the far ruling f_j (the two-cone solve at vertex j, `f` its value)
+    /// with respect to ψ_j and to λ_{j−1}, λ_j, λ_{j+1}, by implicit differentiation of
+    /// f·a₃ = d·a₂, f·b₃ = d·b₂, f·f = 1 (a, b: the unit crease edges to the next and the
+    /// previous vertex, flat and folded; d = (cos ψ, sin ψ)): M df = rhs with the rows
+    /// M = (a₃, b₃, f). `None` where M is singular (the flat limit: f in the plane of the
+    /// crease edges).
+    fn cone_derivatives(
+        &self,
+        v: &[(DVec2, DVec3)],
+        j: usize,
+        psi: f64,
+        f: DVec3,
+    ) -> Option<(DVec3, [DVec3; 3])> {
+        let m = v.len();
+        let (prev2, prev3) = if j == 0 {
+            (self.ends2[0], self.ends3[0])
+        } else {
+            v[j - 1]
+        };
+        let (next2, next3) = if j + 1 == m {
+            (self.ends2[1], self.ends3[1])
+        } else {
+            v[j + 1]
+        };
+        let (c2, c3) = v[j];
+        let (va2, va3, vb2, vb3) = (next2 - c2, next3 - c3, prev2 - c2, prev3 - c3);
+        let (la2, la3, lb2, lb3) = (va2.length(), va3.length(), vb2.length(), vb3.length());
+        let (a2, a3, b2, b3) = (va2 / la2, va3 / la3, vb2 / lb2, vb3 / lb3);
+        let (ca, cb) = (b3.cross(f), f.cross(a3));
+        let det = a3.dot(ca);
+        if det.is_nan() || det.abs() <= 1e-9 {
+            return None;
+        }
+        // M⁻¹ (r0, r1, 0) = (r0 (b₃ × f) + r1 (f × a₃)) / det(a₃, b₃, f).
+        let solve = |r0: f64, r1: f64| (r0 * ca + r1 * cb) / det;
+        let d = DVec2::from_angle(psi);
+        let dpsi = solve(d.perp().dot(a2), d.perp().dot(b2));
+        // Moving the edge's far point by (δ₂, δ₃) turns the unit edges by P(δ)/length; the
+        // row's right-hand side is d·Δa₂ − f·Δa₃.
+        let ra = |d2: DVec2, d3: DVec3| {
+            d.dot((d2 - a2 * a2.dot(d2)) / la2) - f.dot((d3 - a3 * a3.dot(d3)) / la3)
+        };
+        let rb = |d2: DVec2, d3: DVec3| {
+            d.dot((d2 - b2 * b2.dot(d2)) / lb2) - f.dot((d3 - b3 * b3.dot(d3)) / lb3)
+        };
+        let prev = if j > 0 {
+            solve(0.0, rb(self.d2[j - 1], self.d3[j - 1]))
+        } else {
+            DVec3::ZERO
+        };
+        let here = solve(ra(-self.d2[j], -self.d3[j]), rb(-self.d2[j], -self.d3[j]));
+        let next = if j + 1 < m {
+            solve(ra(self.d2[j + 1], self.d3[j + 1]), 0.0)
+        } else {
+            DVec3::ZERO
+        };
+        Some((dpsi, [prev, here, next]))
+    }
+
+    /// ∂g/∂x exactly (see [`FarProblem::cone_derivatives`]), in the band layout of
+    /// [`FarProblem::jacobian`]; forward differences where a vertex is at the flat limit.
+    fn jacobian_exact(&self, lam: &[f64], psi: &[f64], f: &[DVec3], g: &[f64]) -> Vec<[f64; 6]> {
+        let m = lam.len();
+        let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        let mut der = Vec::with_capacity(m);
+        for j in 0..m {
+            match self.cone_derivatives(&v, j, psi[j], f[j]) {
+                Some(dj) => der.push(dj),
+                None => return self.jacobian(lam, psi, f, g),
+            }
+        }
+        let mut jac = vec![[0.0; 6]; m - 1];
+        for (i, row) in jac.iter_mut().enumerate() {
+            // r_i = (f_i × f_{i+1}) · e_i, e_i = unit(x_{i+1} − x_i):
+            // dr = (f_{i+1} × e)·df_i + (e × f_i)·df_{i+1} + (f_i × f_{i+1})·de.
+            let dx = v[i + 1].1 - v[i].1;
+            let len = dx.length();
+            let e = dx / len;
+            let (p, q, n) = (f[i + 1].cross(e), e.cross(f[i]), f[i].cross(f[i + 1]));
+            let r = n.dot(e);
+            // n · P(e) δ / len for a move δ of x_{i+1} (minus for x_i).
+            let de = |d3: DVec3| (n.dot(d3) - r * e.dot(d3)) / len;
+            let (di, dk) = (&der[i], &der[i + 1]);
+            row[0] = p.dot(di.0);
+            row[1] = q.dot(dk.0);
+            row[2] = p.dot(di.1[0]);
+            row[3] = p.dot(di.1[1]) + q.dot(dk.1[0]) - de(self.d3[i]);
+            row[4] = p.dot(di.1[2]) + q.dot(dk.1[1]) + de(self.d3[i + 1]);
+            row[5] = q.dot(dk.1[2]);
+        }
+        jac
     }
 
     /// ∂g/∂x by forward differences from the residuals `g` at (`lam`, `psi`), x = (ψ, λ),
@@ -936,7 +1069,6 @@ impl FarProblem {
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
-        let mut jac: Vec<[f64; 6]> = Vec::new();
         while iterations < 16 {
             let r = norm(&g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
@@ -945,9 +1077,7 @@ impl FarProblem {
             }
             best = best.min(r);
             iterations += 1;
-            if iterations % 2 == 1 || jac.is_empty() {
-                jac = self.jacobian(&lam, &psi, &f, &g);
-            }
+            let jac = self.jacobian_exact(&lam, &psi, &f, &g);
             // Column index of band entry c in row i.
             let col = |i: usize, c: usize| -> Option<(bool, usize)> {
                 match c {
@@ -980,23 +1110,38 @@ impl FarProblem {
             }
             let rhs: Vec<f64> = g.iter().map(|v| -v).collect();
             let mu = solve_band(band, rhs)?;
+            let (mut dl, mut dp) = (vec![0.0; m], vec![0.0; m]);
             for (i, (row, mu_i)) in jac.iter().zip(&mu).enumerate() {
                 for (c, jv) in row.iter().enumerate() {
                     if let Some((is_psi, j)) = col(i, c) {
                         if is_psi {
-                            psi[j] += wp * jv * mu_i;
+                            dp[j] += wp * jv * mu_i;
                         } else {
-                            lam[j] += wl * jv * mu_i;
+                            dl[j] += wl * jv * mu_i;
                         }
                     }
                 }
             }
-            (f, g, miss) = self.eval(&lam, &psi, &f);
+            // The full step, or the first of its halves that lowers the residual (a full step
+            // can jump between the two branches of a vertex's cone solve and cycle); within
+            // the noise floor every step is taken.
+            let mut scale = 1.0;
+            loop {
+                let lam_t: Vec<f64> = lam.iter().zip(&dl).map(|(a, d)| a + scale * d).collect();
+                let psi_t: Vec<f64> = psi.iter().zip(&dp).map(|(a, d)| a + scale * d).collect();
+                let (f_t, g_t, miss_t) = self.eval(&lam_t, &psi_t, &f);
+                if norm(&g_t) < r || r < 1e-10 || scale <= 1.0 / 32.0 {
+                    (lam, psi, f, g, miss) = (lam_t, psi_t, f_t, g_t, miss_t);
+                    break;
+                }
+                scale *= 0.5;
+            }
         }
         let residual = norm(&g);
         if residual > ACCEPT_RESIDUAL
             || miss > 0.0
             || !lam.iter().chain(&psi).all(|v| v.is_finite())
+            || !self.rulings_on_far_side(&lam, &psi)
         {
             return None;
         }
@@ -1010,7 +1155,9 @@ impl FarProblem {
             .zip(psi0)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
+        let mirrored = self.mirrored_strips(&lam, &f);
         Some(FarSolution {
+            mirrored,
             lam,
             psi,
             f,
@@ -1071,4 +1218,69 @@ fn solve_band(mut band: Vec<[f64; 4]>, mut b: Vec<f64>) -> Option<Vec<f64>> {
         b[i] = sum / band[i][0];
     }
     b.iter().all(|v| v.is_finite()).then_some(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A far-side problem on a crease that turns 0.05 rad per 5 mm edge flat and 0.071 rad
+    /// in space (a tilted, slightly twisted arc), with rulings near the crease normal.
+    fn problem(m: usize) -> (FarProblem, Vec<f64>, Vec<f64>, Vec<DVec3>) {
+        let flat = |j: f64| {
+            let a = 0.05 * j;
+            DVec2::new(100.0 * a.sin(), 100.0 * (1.0 - a.cos()))
+        };
+        let space = |j: f64| {
+            let a = 5.0 * j / 70.0;
+            let (x, y) = (70.0 * a.sin(), 70.0 * (1.0 - a.cos()));
+            DVec3::new(x, y * 0.3_f64.cos(), y * 0.3_f64.sin() + 0.01 * j * j)
+        };
+        let idx: Vec<f64> = (0..m).map(|j| j as f64).collect();
+        let p = FarProblem {
+            s2: idx.iter().map(|&j| flat(j)).collect(),
+            d2: idx
+                .iter()
+                .map(|&j| DVec2::from_angle(-FRAC_PI_2 + 0.05 * j + 0.2))
+                .collect(),
+            s3: idx.iter().map(|&j| space(j)).collect(),
+            d3: idx
+                .iter()
+                .map(|&j| DVec3::new(0.3, -1.0, 0.2 + 0.05 * j).normalize())
+                .collect(),
+            ends2: [flat(-1.0), flat(m as f64)],
+            ends3: [space(-1.0), space(m as f64)],
+            far_left: vec![true; m],
+        };
+        let lam: Vec<f64> = idx.iter().map(|&j| 0.01 * j).collect();
+        let psi: Vec<f64> = idx
+            .iter()
+            .map(|&j| FRAC_PI_2 + 0.05 * j + 0.03 * (j * 1.7).sin())
+            .collect();
+        let hints: Vec<DVec3> = (0..m).map(|_| DVec3::Z).collect();
+        (p, lam, psi, hints)
+    }
+
+    #[test]
+    fn exact_far_jacobian_matches_finite_differences() {
+        for m in [2, 3, 5, 9] {
+            let (p, lam, psi, hints) = problem(m);
+            let (f, g, miss) = p.eval(&lam, &psi, &hints);
+            assert_eq!(miss, 0.0, "the test's cones meet");
+            let fd = p.jacobian(&lam, &psi, &f, &g);
+            let exact = p.jacobian_exact(&lam, &psi, &f, &g);
+            let scale = fd.iter().flatten().fold(0.0_f64, |a, v| a.max(v.abs()));
+            assert!(scale > 1e-3, "a Jacobian worth comparing: {scale}");
+            for (i, (a, b)) in exact.iter().zip(&fd).enumerate() {
+                for c in 0..6 {
+                    assert!(
+                        (a[c] - b[c]).abs() <= 1e-5 * scale,
+                        "m = {m}, row {i}, column {c}: exact {} vs differences {}",
+                        a[c],
+                        b[c]
+                    );
+                }
+            }
+        }
+    }
 }

@@ -190,3 +190,60 @@ fn refinement_samples_a_crease_in_a_fan_densely() {
         "{mt:?}"
     );
 }
+
+/// A far strip that the closing makes planar only as a mirror image (its two far rulings on
+/// opposite sides of the crease edge in space, where eqs 3.4–3.5 ask for nearly tangent
+/// rulings) has no folded form: the crease is not called closed, the strip is named, the
+/// diagnostic says where, and the tear stays local. Fig. 10 (e)'s L1 at its top end; and a
+/// state of fig10d that an optimiser once reached (R1's last strip), where the crossed area
+/// is 0 but the mesh tears by 0.1 mm.
+#[test]
+fn a_mirrored_far_strip_is_not_called_closed() {
+    let e: Design = serde_json::from_str(include_str!("../../../examples/fig10e.json")).unwrap();
+    let mut reached = fig10d();
+    let r1 = reached.creases.iter().position(|c| c.id == "R1").unwrap();
+    reached.creases[r1].control_points = [
+        [119.32490987525381, -7.81733887525381],
+        [134.53402, 10.47256],
+        [152.259426, 57.069233],
+        [143.409092, 131.062085],
+        [134.0757988752538, 181.0538741247462],
+        [129.738726, 200.0],
+    ];
+    for (name, d, id) in [("fig10e", &e, "L1"), ("reached", &reached, "R1")] {
+        let m = build(d, 0.0).unwrap();
+        let c = m.creases.iter().find(|c| c.id == id).unwrap();
+        assert!(!c.closed, "{name}: {id} must not be called closed");
+        assert!(
+            !c.far_mirrored.is_empty() && c.far_mirrored.len() <= 2,
+            "{name}: {id}: {:?}",
+            c.far_mirrored
+        );
+        assert!(
+            m.diagnostics
+                .iter()
+                .any(|g| g.code == "far_side_mirrored"
+                    && g.message.contains(&format!("crease {id}"))),
+            "{name}: {:?}",
+            m.diagnostics
+        );
+        // The rest of the far side is exact: the tear is that of one strip, not of an open
+        // far side (which tears by millimetres on these designs).
+        assert!(
+            m.tear_mm > 0.0 && m.tear_mm < 0.3,
+            "{name}: tear {}",
+            m.tear_mm
+        );
+        // And the motion's range check says the far side cannot be closed there.
+        let lim = curvefold_engine::motion::check(d, 0.0).unwrap_err();
+        assert_eq!(lim.reason, "open_far_side", "{name}");
+    }
+    // Where every strip comes out right the crease is closed and nothing tears.
+    let m = build(&fig10d(), 0.0).unwrap();
+    assert!(
+        m.creases
+            .iter()
+            .all(|c| c.closed && c.far_mirrored.is_empty())
+    );
+    assert_eq!(m.tear_mm, 0.0);
+}
