@@ -376,6 +376,9 @@ fn run(cli: Cli) -> Result<()> {
                             "crossed_area_mm2": c.area,
                             "crossing_vertices": crossing,
                             "far_side_closed": data.is_some_and(|c| c.closed),
+                            // Far strips (j: between the far rulings of vertices j and
+                            // j + 1) that close only as mirror images in space.
+                            "far_strips_mirrored": data.map(|c| c.far_mirrored.clone()).unwrap_or_default(),
                         })
                     })
                 })

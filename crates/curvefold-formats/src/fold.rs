@@ -99,6 +99,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             "beta_far": a.beta_far,
             "crossing": a.crossing,
             "far_side_closed": a.closed,
+            "far_strips_mirrored": a.far_mirrored,
         });
     }
     json!({
