@@ -755,6 +755,7 @@ fn every_example_builds_with_its_expected_crossing() {
         ("fig10d-primary", false),
         ("fig10d", false),
         ("fig10e", true),
+        ("fig10e-optimized", false),
         ("fig10d-perturbed", true),
         ("fig10d-perturbed-optimized", false),
         ("fig10d-trimmed", false),

@@ -161,3 +161,36 @@ fn crossings_are_located_vertex_by_vertex() {
             .all(|side| side.iter().all(|&x| !x))
     );
 }
+
+/// Fig. 10 (e) as the original's files give it: both creases end in far strips that close
+/// only as mirror images (L1 also crosses). OPTIMIZE on the crossed area (which counts a
+/// far side that cannot be closed as a penalty) clears R1 and then L1; the result is an
+/// intact, exact model (the example `fig10e-optimized`).
+#[test]
+fn optimize_clears_fig10e() {
+    let mut d: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10e.json")).unwrap();
+    let m = build(&d, 0.0).unwrap();
+    assert!(m.creases.iter().all(|c| !c.closed), "premise: neither closes");
+    for id in ["R1", "L1"] {
+        let k = d.creases.iter().position(|c| c.id == id).unwrap();
+        let (out, report) = optimize(&d, k, CostKind::Area, Method::Best, 3000);
+        assert_eq!(report.after.as_ref().unwrap().area, 0.0, "{id}: {report:?}");
+        d = out;
+    }
+    let m = build(&d, 0.0).unwrap();
+    let mt = evaluate(&d, &m);
+    assert!(m.creases.iter().all(|c| c.closed), "{:?}", m.diagnostics);
+    assert_eq!(mt.crossed_area_mm2, 0.0);
+    assert_eq!(mt.tear_mm, 0.0);
+    assert!(mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9, "{mt:?}");
+    // The example was made by the same two runs of `curvefold optimize`; it stays within
+    // 1 mm of this result (the same on any machine whose libm agrees).
+    let example: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10e-optimized.json")).unwrap();
+    for (a, b) in d.creases.iter().zip(&example.creases) {
+        for (p, q) in a.control_points.iter().zip(&b.control_points) {
+            assert!((p[0] - q[0]).hypot(p[1] - q[1]) < 1.0, "{}: {p:?} vs {q:?}", a.id);
+        }
+    }
+}
