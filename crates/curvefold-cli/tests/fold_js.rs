@@ -162,12 +162,54 @@ fn the_fold_library_reads_our_files_alike() {
                 "{name}: {lib}"
             );
         } else {
-            assert_eq!(
-                lib["faces_from_edges"],
-                n("faces_vertices"),
-                "{name}: {lib}"
+            // The library gives an edge shorter than 1e-3 (its geom.EPS = 1e-6 on the squared
+            // length) no direction, so it cannot walk the faces at its ends: those faces
+            // aside, it finds exactly ours. (OPTIMIZE can stop with two ruling ends 0.5 µm
+            // apart on the sheet's edge, as in fig10e-optimized.)
+            let xy = |v: &Value| {
+                let p = &ours["vertices_coords"][v.as_u64().unwrap() as usize];
+                (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())
+            };
+            let short: Vec<(u64, u64)> = ours["edges_vertices"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|e| {
+                    let (a, b) = (xy(&e[0]), xy(&e[1]));
+                    (a.0 - b.0).hypot(a.1 - b.1) < 1e-3
+                })
+                .map(|e| (e[0].as_u64().unwrap(), e[1].as_u64().unwrap()))
+                .collect();
+            let touching = ours["faces_vertices"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|f| {
+                    let f: Vec<u64> = f
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|v| v.as_u64().unwrap())
+                        .collect();
+                    short.iter().any(|(a, b)| f.contains(a) || f.contains(b))
+                })
+                .count() as u64;
+            assert!(
+                touching <= 4,
+                "{name}: {touching} faces at sub-micron edges"
             );
-            assert_eq!(lib["our_faces_found"], n("faces_vertices"), "{name}: {lib}");
+            if touching == 0 {
+                assert_eq!(
+                    lib["faces_from_edges"],
+                    n("faces_vertices"),
+                    "{name}: {lib}"
+                );
+            }
+            let found = lib["our_faces_found"].as_u64().unwrap();
+            assert!(
+                found >= n("faces_vertices") - touching && found <= n("faces_vertices"),
+                "{name}: {lib}, {touching} faces at sub-micron edges"
+            );
         }
     }
     // A motion file: the library sees the crease pattern and one frame per position.

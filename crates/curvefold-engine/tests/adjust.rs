@@ -171,7 +171,10 @@ fn optimize_clears_fig10e() {
     let mut d: Design =
         serde_json::from_str(include_str!("../../../examples/fig10e.json")).unwrap();
     let m = build(&d, 0.0).unwrap();
-    assert!(m.creases.iter().all(|c| !c.closed), "premise: neither closes");
+    assert!(
+        m.creases.iter().all(|c| !c.closed),
+        "premise: neither closes"
+    );
     for id in ["R1", "L1"] {
         let k = d.creases.iter().position(|c| c.id == id).unwrap();
         let (out, report) = optimize(&d, k, CostKind::Area, Method::Best, 3000);
@@ -183,14 +186,21 @@ fn optimize_clears_fig10e() {
     assert!(m.creases.iter().all(|c| c.closed), "{:?}", m.diagnostics);
     assert_eq!(mt.crossed_area_mm2, 0.0);
     assert_eq!(mt.tear_mm, 0.0);
-    assert!(mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9, "{mt:?}");
+    assert!(
+        mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9,
+        "{mt:?}"
+    );
     // The example was made by the same two runs of `curvefold optimize`; it stays within
     // 1 mm of this result (the same on any machine whose libm agrees).
     let example: Design =
         serde_json::from_str(include_str!("../../../examples/fig10e-optimized.json")).unwrap();
     for (a, b) in d.creases.iter().zip(&example.creases) {
         for (p, q) in a.control_points.iter().zip(&b.control_points) {
-            assert!((p[0] - q[0]).hypot(p[1] - q[1]) < 1.0, "{}: {p:?} vs {q:?}", a.id);
+            assert!(
+                (p[0] - q[0]).hypot(p[1] - q[1]) < 1.0,
+                "{}: {p:?} vs {q:?}",
+                a.id
+            );
         }
     }
 }
