@@ -150,6 +150,9 @@ fn design(inp: &Input) -> Design {
     }
 }
 
+/// Most primary-crease vertices of a design this target builds.
+const ENGINE_VERTICES: f64 = 300.0;
+
 fuzz_target!(|data: &[u8]| {
     let mut u = Unstructured::new(data);
     let Ok(inp) = Input::arbitrary(&mut u) else {
@@ -168,6 +171,13 @@ fuzz_target!(|data: &[u8]| {
     let valid = d.validate().is_ok();
     if valid {
         check_design(&d);
+    }
+    // This target is about values, not sizes (those have their own limits and tests): at
+    // most ENGINE_VERTICES crease vertices, so that one execution builds three models in
+    // about a millisecond and a campaign reaches 10⁶ executions in hours, not days.
+    let n = (d.primary.length / d.sampling.spacing).ceil() + 1.0;
+    if !(n.is_finite() && n <= ENGINE_VERTICES) {
+        return;
     }
     let built = build_and_check(&d, t).is_some();
     assert!(valid || !built, "an invalid design built");

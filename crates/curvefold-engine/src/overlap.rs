@@ -83,9 +83,14 @@ pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
         .collect();
     let mut tri_order: Vec<usize> = (0..tris.len()).collect();
     tri_order.sort_by(|&a, &b| txr[a].0.total_cmp(&txr[b].0));
+    // Sweep the slabs left to right with the triangles that span each one. The section
+    // ends (y, ±1, triangle) are kept from slab to slab, updated in place: between two
+    // slabs their order changes only where edges cross, so the (adaptive, stable) sort of
+    // the nearly sorted list is close to linear.
     let mut area = 0.0;
-    let mut ev: Vec<(f64, i32)> = Vec::new();
-    let mut first = 0;
+    let mut ev: Vec<(f64, i32, usize)> = Vec::new();
+    let mut section: Vec<Option<(f64, f64)>> = vec![None; tris.len()];
+    let mut next = 0;
     for w in xs.windows(2) {
         let (x0, x1) = (w[0], w[1]);
         let width = x1 - x0;
@@ -93,23 +98,30 @@ pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
             continue;
         }
         let xm = 0.5 * (x0 + x1);
-        while first < tri_order.len() && txr[tri_order[first]].1 < x0 {
-            first += 1;
+        while next < tri_order.len() && txr[tri_order[next]].0 <= xm {
+            let ti = tri_order[next];
+            ev.push((0.0, 1, ti));
+            ev.push((0.0, -1, ti));
+            next += 1;
         }
-        ev.clear();
-        for &ti in &tri_order {
-            let (lo, hi) = txr[ti];
-            if lo > xm {
-                break;
-            }
-            if hi < xm {
-                continue;
-            }
-            if let Some((a, b)) = vertical_section(&tris[ti], xm) {
-                ev.push((a, 1));
-                ev.push((b, -1));
+        // The sections of the listed triangles on the slab's middle line.
+        for e in &ev {
+            if e.1 == 1 {
+                let (lo, hi) = txr[e.2];
+                section[e.2] = (lo <= xm && xm <= hi).then(|| {
+                    // (An empty section, at most at a vertex, counts for no length.)
+                    vertical_section(&tris[e.2], xm).unwrap_or((tris[e.2].0[0].y, tris[e.2].0[0].y))
+                });
             }
         }
+        // The triangles whose x-range ended leave the list.
+        ev.retain_mut(|e| match section[e.2] {
+            Some((a, b)) => {
+                e.0 = if e.1 == 1 { a } else { b };
+                true
+            }
+            None => false,
+        });
         if ev.len() < 2 * min as usize {
             continue;
         }
@@ -117,7 +129,7 @@ pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
         let mut count = 0;
         let mut len = 0.0;
         let mut prev = 0.0;
-        for &(y, d) in &ev {
+        for &(y, d, _) in &ev {
             if count >= min {
                 len += y - prev;
             }
@@ -193,8 +205,11 @@ pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
     covered_at_least(&flipped, 1)
 }
 
-/// Above this many flipped triangles the crossed area is an upper bound, not exact.
-pub const MAX_EXACT_TRIANGLES: usize = 150;
+/// Above this many flipped triangles the crossed area is an upper bound, not exact. The
+/// exact union costs O(n²) edge intersections, each a slab swept across the n triangles:
+/// 64 keeps it within milliseconds (the examples that cross have 1–12; the optimiser works
+/// where few remain, and above this bound it still sees the bound fall).
+pub const MAX_EXACT_TRIANGLES: usize = 64;
 
 #[cfg(test)]
 mod tests {
@@ -208,6 +223,62 @@ mod tests {
             DVec2::new(x, y + s),
         ];
         fan(&p).collect()
+    }
+
+    /// Area covered at least `min` times by brute force: midpoint sampling on a fine grid
+    /// (the reference for the sweep, to within the grid's resolution).
+    fn sampled(tris: &[Tri], min: i32, n: usize, (lo, hi): (DVec2, DVec2)) -> f64 {
+        let inside = |t: &Tri, p: DVec2| {
+            let [a, b, c] = t.0;
+            let s = t.signed_area().signum();
+            s * (b - a).perp_dot(p - a) >= 0.0
+                && s * (c - b).perp_dot(p - b) >= 0.0
+                && s * (a - c).perp_dot(p - c) >= 0.0
+        };
+        let d = (hi - lo) / n as f64;
+        let mut count = 0usize;
+        for i in 0..n {
+            for j in 0..n {
+                let p = lo + DVec2::new((i as f64 + 0.5) * d.x, (j as f64 + 0.5) * d.y);
+                if tris.iter().filter(|t| inside(t, p)).count() as i32 >= min {
+                    count += 1;
+                }
+            }
+        }
+        count as f64 * d.x * d.y
+    }
+
+    #[test]
+    fn sweep_agrees_with_sampling_on_random_triangles() {
+        // A small deterministic generator (no dependency for one test).
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..6 {
+            let tris: Vec<Tri> = (0..8 + 4 * case)
+                .map(|_| {
+                    Tri([
+                        DVec2::new(10.0 * rnd(), 10.0 * rnd()),
+                        DVec2::new(10.0 * rnd(), 10.0 * rnd()),
+                        DVec2::new(10.0 * rnd(), 10.0 * rnd()),
+                    ])
+                })
+                .collect();
+            for min in [1, 2, 3] {
+                let exact = covered_at_least(&tris, min);
+                let grid = sampled(&tris, min, 400, (DVec2::ZERO, DVec2::splat(10.0)));
+                // The grid errs by a fraction of the boundary layer of one cell (measured
+                // ≤ 0.012 mm² here); a wrong count threshold errs by over 10 mm².
+                assert!(
+                    (exact - grid).abs() < 0.05,
+                    "case {case}, min {min}: sweep {exact}, sampled {grid}"
+                );
+            }
+        }
     }
 
     #[test]
