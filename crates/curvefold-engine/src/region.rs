@@ -835,20 +835,27 @@ impl FarProblem {
         Self::cone_at(&self.edges(v, j), DVec2::from_angle(psi), hint)
     }
 
-    /// The unit crease edges at vertex `j` (to the next and to the previous vertex), flat
-    /// and folded.
-    fn edges(&self, v: &[(DVec2, DVec3)], j: usize) -> Edges {
+    /// The previous and the next vertex of vertex `j` (flat, folded): the crease's ends A
+    /// and B beyond the first and the last.
+    fn neighbours(&self, v: &[(DVec2, DVec3)], j: usize) -> ((DVec2, DVec3), (DVec2, DVec3)) {
         let m = v.len();
-        let (prev2, prev3) = if j == 0 {
+        let prev = if j == 0 {
             (self.ends2[0], self.ends3[0])
         } else {
             v[j - 1]
         };
-        let (next2, next3) = if j + 1 == m {
+        let next = if j + 1 == m {
             (self.ends2[1], self.ends3[1])
         } else {
             v[j + 1]
         };
+        (prev, next)
+    }
+
+    /// The unit crease edges at vertex `j` (to the next and to the previous vertex), flat
+    /// and folded.
+    fn edges(&self, v: &[(DVec2, DVec3)], j: usize) -> Edges {
+        let ((prev2, prev3), (next2, next3)) = self.neighbours(v, j);
         let (c2, c3) = v[j];
         Edges {
             a2: (next2 - c2).normalize(),
@@ -929,16 +936,7 @@ impl FarProblem {
         f: DVec3,
     ) -> Option<(DVec3, [DVec3; 3])> {
         let m = v.len();
-        let (prev2, prev3) = if j == 0 {
-            (self.ends2[0], self.ends3[0])
-        } else {
-            v[j - 1]
-        };
-        let (next2, next3) = if j + 1 == m {
-            (self.ends2[1], self.ends3[1])
-        } else {
-            v[j + 1]
-        };
+        let ((prev2, prev3), (next2, next3)) = self.neighbours(v, j);
         let (c2, c3) = v[j];
         let (va2, va3, vb2, vb3) = (next2 - c2, next3 - c3, prev2 - c2, prev3 - c3);
         let (la2, la3, lb2, lb3) = (va2.length(), va3.length(), vb2.length(), vb3.length());
