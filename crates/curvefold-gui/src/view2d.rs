@@ -145,8 +145,14 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         let mut mesh = egui::Mesh::default();
         for f in &model.faces {
             let i0 = mesh.vertices.len() as u32;
+            // A far strip with no folded form (mirrored in space) is shown in red.
+            let fill = if mirrored_strip(model, f) {
+                MIRRORED
+            } else {
+                PAPER
+            };
             for &k in &f.vertices {
-                mesh.colored_vertex(pos(k), PAPER);
+                mesh.colored_vertex(pos(k), fill);
             }
             for k in 1..f.vertices.len().saturating_sub(1) as u32 {
                 mesh.add_triangle(i0, i0 + k, i0 + k + 1);
@@ -218,6 +224,32 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             egui::FontId::proportional(14.0),
             Color32::from_rgb(255, 120, 60),
         );
+    }
+
+    if let Some(model) = &st.model {
+        let n: usize = model.creases.iter().map(|c| c.far_mirrored.len()).sum();
+        if n > 0 {
+            // The strips are often slivers at a crease's end: ringed, too.
+            for c in &model.creases {
+                for &j in &c.far_mirrored {
+                    if let (Some(a), Some(b)) = (c.points_2d.get(j), c.points_2d.get(j + 1)) {
+                        let mid = 0.5 * (*a + *b);
+                        painter.circle_stroke(
+                            tf.to_screen([mid.x, mid.y]),
+                            9.0,
+                            Stroke::new(2.0, Color32::from_rgb(220, 40, 40)),
+                        );
+                    }
+                }
+            }
+            painter.text(
+                rect.left_bottom() + Vec2::new(6.0, -24.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!("Warning: {n} far strip(s) (red rings) have no folded form"),
+                egui::FontId::proportional(14.0),
+                Color32::from_rgb(255, 120, 60),
+            );
+        }
     }
 
     trims(st, &painter, &tf);
@@ -348,6 +380,21 @@ pub const TRIM_NOTE: &str =
     "TRIM: drag across the sheet, from beyond one edge to beyond another, to cut it";
 
 /// Draws the design's trim curves, dashed (the cut itself is the model's boundary).
+/// Fill of a far strip that has no folded form.
+const MIRRORED: Color32 = Color32::from_rgb(240, 150, 140);
+
+/// Whether face `f` is a far strip of an additional crease that closes only as a mirror
+/// image in space (`AdditionalCreaseData::far_mirrored`).
+pub fn mirrored_strip(model: &curvefold_engine::Model, f: &curvefold_engine::model::Face) -> bool {
+    let curvefold_engine::model::FaceKind::Strip(_, j) = f.kind else {
+        return false;
+    };
+    model
+        .creases
+        .iter()
+        .any(|c| c.index == f.crease && c.far_mirrored.contains(&(j as usize)))
+}
+
 fn trims(st: &AppState, painter: &egui::Painter, tf: &SheetTransform) {
     for (i, t) in st.design.trims.iter().enumerate() {
         let pts: Vec<Pos2> = crate::trims::trim_polyline(t, 120)
@@ -535,5 +582,25 @@ fn fold_stroke(ui: &egui::Ui, st: &mut AppState, canvas: &egui::Response, tf: &S
         } else {
             st.finish_stroke(&stroke);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mirrored_far_strips_are_the_faces_drawn_red() {
+        let d: curvefold_engine::Design =
+            serde_json::from_str(include_str!("../../../examples/fig10e.json")).unwrap();
+        let m = curvefold_engine::build(&d, 0.0).unwrap();
+        let listed: usize = m.creases.iter().map(|c| c.far_mirrored.len()).sum();
+        assert!(listed > 0, "premise: fig10e has mirrored far strips");
+        let red = m.faces.iter().filter(|f| mirrored_strip(&m, f)).count();
+        assert_eq!(red, listed, "one red face per mirrored strip");
+        let d: curvefold_engine::Design =
+            serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
+        let m = curvefold_engine::build(&d, 0.0).unwrap();
+        assert!(!m.faces.iter().any(|f| mirrored_strip(&m, f)));
     }
 }
