@@ -922,6 +922,22 @@ fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildErr
         }
     }
 
+    // Folding keeps lengths, so any two points of the folded sheet are at most as far apart
+    // as along a path in the flat sheet: well within 4 (w + h), trims and all. Where the
+    // rigid folding ran into extreme values (k = k2D / cos α near α = ±π/2 with k2D at its
+    // limit) it can place faces far beyond that (1e24 mm, found by fuzzing), or on degenerate
+    // frames: that is no folded form, and an error, not a model.
+    let reach = 4.0 * (sheet.w + sheet.h);
+    let anchor = vertices_3d.iter().copied().find(|p| p.is_finite());
+    let placed_badly = vertices_3d.iter().any(|p| {
+        !p.is_finite() || anchor.is_some_and(|a| (*p - a).length() > reach * (1.0 + 1e-6))
+    }) || faces.iter().any(|f| !f.placement.normal().is_finite())
+        || edges.iter().any(|e| !e.fold_angle.is_finite());
+    if placed_badly {
+        return Err(BuildError::Geometry(format!(
+            "no folded form at T = {fold}: the rigid folding places faces beyond the sheet's reach (the fold is too extreme for its curvature)"
+        )));
+    }
     Ok(Model {
         sheet,
         fold,

@@ -57,3 +57,44 @@ fn a_crease_shorter_than_the_boundary_tolerance_is_an_error_not_nan() {
     let m = build(&ok, 0.0).unwrap();
     assert!(finite_model(&m));
 }
+
+/// Absurd designs at the fuzz target's limits (α = −π, k2D = ±1000 1/mm, τ = ±1000 1/mm, an
+/// additional crease reaching 2 m off the sheet) folded to T = 0.999999999: the rigid
+/// folding placed faces 1e24 mm away on coincident points, whose normals were NaN. Every
+/// position either builds a finite model within the sheet's reach or is a clear error.
+#[test]
+fn an_extreme_fold_is_an_error_not_nan() {
+    for (name, text) in [
+        (
+            "extreme-fold-1",
+            include_str!("fuzz-found/extreme-fold-1.json"),
+        ),
+        (
+            "extreme-fold-2",
+            include_str!("fuzz-found/extreme-fold-2.json"),
+        ),
+    ] {
+        let d: Design = serde_json::from_str(text).unwrap();
+        let reach = 4.0 * (d.sheet.width + d.sheet.height);
+        for t in [0.0, -0.617, 0.5, 0.999999999, 1.0, -1.0] {
+            match build(&d, t) {
+                Ok(m) => {
+                    assert!(finite_model(&m), "{name} at T = {t}: NaN in the model");
+                    let a = m.vertices_3d[0];
+                    assert!(
+                        m.vertices_3d
+                            .iter()
+                            .all(|p| (*p - a).length() <= reach * 1.000001),
+                        "{name} at T = {t}: a face beyond the sheet's reach"
+                    );
+                }
+                Err(BuildError::Geometry(e)) => {
+                    assert!(!e.is_empty() && !e.contains('\n'), "{name}: {e}")
+                }
+                Err(e) => panic!("{name} at T = {t}: {e}"),
+            }
+        }
+        // The design itself (T = 0) builds.
+        assert!(build(&d, 0.0).is_ok(), "{name}");
+    }
+}
