@@ -817,8 +817,10 @@ struct FarSolution {
 const ACCEPT_RESIDUAL: f64 = 1e-9;
 
 /// Gauss–Newton stops at this planarity residual (round-off), or earlier once it stalls in
-/// its noise floor (~1e-12). Stopping at 5e-12 instead saves one step in six but leaves the
-/// model 4× less flat (fig10d: 4.9e-10 mm instead of 1.2e-10 mm), so it runs to the floor.
+/// its noise floor (~1e-12). Stopping at a few times the floor instead saves a step but
+/// leaves the model measurably less flat (fig10d: 4.9e-10 mm at 5e-12 with the difference
+/// Jacobian; fig10e 3.5e-10 instead of 1.5e-10 mm at 1e-12 with the exact one), so it runs
+/// to the floor.
 const STOP_RESIDUAL: f64 = 1e-15;
 
 /// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
