@@ -798,6 +798,15 @@ struct Edges {
     b3: DVec3,
 }
 
+/// The far rulings `f`, the planarity residuals `g`, the largest cone miss and the flat
+/// ruling directions `dirs` at one point (λ, ψ).
+struct Eval {
+    f: Vec<DVec3>,
+    g: Vec<f64>,
+    miss: f64,
+    dirs: Vec<DVec2>,
+}
+
 struct FarSolution {
     /// Far strips placed as mirror images (see [`FarProblem::mirrored_strips`]).
     mirrored: Vec<usize>,
@@ -830,11 +839,6 @@ const SIGMA_TURN: f64 = 0.017_453_292_519_943_295;
 impl FarProblem {
     fn vertex(&self, j: usize, lam: f64) -> (DVec2, DVec3) {
         (self.s2[j] + lam * self.d2[j], self.s3[j] + lam * self.d3[j])
-    }
-
-    /// The far ruling at vertex `j` (the degree-4 vertex solve) given the vertices `v`.
-    fn cone(&self, v: &[(DVec2, DVec3)], j: usize, psi: f64, hint: DVec3) -> (DVec3, f64) {
-        Self::cone_at(&self.edges(v, j), DVec2::from_angle(psi), hint)
     }
 
     /// The previous and the next vertex of vertex `j` (flat, folded): the crease's ends A
@@ -909,19 +913,20 @@ impl FarProblem {
     }
 
     /// Far rulings and planarity residuals for slides `lam` and flat angles `psi`.
-    fn eval(&self, lam: &[f64], psi: &[f64], hints: &[DVec3]) -> (Vec<DVec3>, Vec<f64>, f64) {
+    fn eval(&self, lam: &[f64], psi: &[f64], hints: &[DVec3]) -> Eval {
         let m = lam.len();
         let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        let dirs: Vec<DVec2> = psi.iter().map(|&a| DVec2::from_angle(a)).collect();
         let mut miss = 0.0_f64;
         let f: Vec<DVec3> = (0..m)
             .map(|j| {
-                let (d, ms) = self.cone(&v, j, psi[j], hints[j]);
+                let (d, ms) = Self::cone_at(&self.edges(&v, j), dirs[j], hints[j]);
                 miss = miss.max(ms);
                 d
             })
             .collect();
         let g = (0..m - 1).map(|j| Self::resid(&v, &f, j)).collect();
-        (f, g, miss)
+        Eval { f, g, miss, dirs }
     }
 
     /// Derivatives of the far ruling f_j (the two-cone solve at vertex j, `f` its value)
@@ -934,7 +939,7 @@ impl FarProblem {
         &self,
         v: &[(DVec2, DVec3)],
         j: usize,
-        psi: f64,
+        d: DVec2,
         f: DVec3,
     ) -> Option<(DVec3, [DVec3; 3])> {
         let m = v.len();
@@ -950,7 +955,6 @@ impl FarProblem {
         }
         // M⁻¹ (r0, r1, 0) = (r0 (b₃ × f) + r1 (f × a₃)) / det(a₃, b₃, f).
         let solve = |r0: f64, r1: f64| (r0 * ca + r1 * cb) / det;
-        let d = DVec2::from_angle(psi);
         let dpsi = solve(d.perp().dot(a2), d.perp().dot(b2));
         // Moving the edge's far point by (δ₂, δ₃) turns the unit edges by P(δ)/length; the
         // row's right-hand side is d·Δa₂ − f·Δa₃.
@@ -976,12 +980,13 @@ impl FarProblem {
 
     /// ∂g/∂x exactly (see [`FarProblem::cone_derivatives`]), in the band layout of
     /// [`FarProblem::jacobian`]; forward differences where a vertex is at the flat limit.
-    fn jacobian_exact(&self, lam: &[f64], psi: &[f64], f: &[DVec3], g: &[f64]) -> Vec<[f64; 6]> {
+    fn jacobian_exact(&self, lam: &[f64], psi: &[f64], at: &Eval) -> Vec<[f64; 6]> {
+        let (f, g) = (&at.f, &at.g);
         let m = lam.len();
         let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
         let mut der = Vec::with_capacity(m);
         for j in 0..m {
-            match self.cone_derivatives(&v, j, psi[j], f[j]) {
+            match self.cone_derivatives(&v, j, at.dirs[j], f[j]) {
                 Some(dj) => der.push(dj),
                 None => return self.jacobian(lam, psi, f, g),
             }
@@ -1064,20 +1069,20 @@ impl FarProblem {
             return None;
         }
         let (mut lam, mut psi) = (lam0.to_vec(), psi0.to_vec());
-        let (mut f, mut g, mut miss) = self.eval(&lam, &psi, hints0);
+        let mut at = self.eval(&lam, &psi, hints0);
         let norm = |g: &[f64]| g.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
         while iterations < 16 {
-            let r = norm(&g);
+            let r = norm(&at.g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
             if r <= STOP_RESIDUAL || (r >= best * 0.5 && r < 1e-10) {
                 break;
             }
             best = best.min(r);
             iterations += 1;
-            let jac = self.jacobian_exact(&lam, &psi, &f, &g);
+            let jac = self.jacobian_exact(&lam, &psi, &at);
             // Column index of band entry c in row i.
             let col = |i: usize, c: usize| -> Option<(bool, usize)> {
                 match c {
@@ -1108,7 +1113,7 @@ impl FarProblem {
                     band[i][d] = sum;
                 }
             }
-            let rhs: Vec<f64> = g.iter().map(|v| -v).collect();
+            let rhs: Vec<f64> = at.g.iter().map(|v| -v).collect();
             let mu = solve_band(band, rhs)?;
             let (mut dl, mut dp) = (vec![0.0; m], vec![0.0; m]);
             for (i, (row, mu_i)) in jac.iter().zip(&mu).enumerate() {
@@ -1129,17 +1134,17 @@ impl FarProblem {
             loop {
                 let lam_t: Vec<f64> = lam.iter().zip(&dl).map(|(a, d)| a + scale * d).collect();
                 let psi_t: Vec<f64> = psi.iter().zip(&dp).map(|(a, d)| a + scale * d).collect();
-                let (f_t, g_t, miss_t) = self.eval(&lam_t, &psi_t, &f);
-                if norm(&g_t) < r || r < 1e-10 || scale <= 1.0 / 32.0 {
-                    (lam, psi, f, g, miss) = (lam_t, psi_t, f_t, g_t, miss_t);
+                let trial = self.eval(&lam_t, &psi_t, &at.f);
+                if norm(&trial.g) < r || r < 1e-10 || scale <= 1.0 / 32.0 {
+                    (lam, psi, at) = (lam_t, psi_t, trial);
                     break;
                 }
                 scale *= 0.5;
             }
         }
-        let residual = norm(&g);
+        let residual = norm(&at.g);
         if residual > ACCEPT_RESIDUAL
-            || miss > 0.0
+            || at.miss > 0.0
             || !lam.iter().chain(&psi).all(|v| v.is_finite())
             || !self.rulings_on_far_side(&lam, &psi)
         {
@@ -1155,12 +1160,12 @@ impl FarProblem {
             .zip(psi0)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        let mirrored = self.mirrored_strips(&lam, &f);
+        let mirrored = self.mirrored_strips(&lam, &at.f);
         Some(FarSolution {
             mirrored,
             lam,
             psi,
-            f,
+            f: at.f,
             max_slide,
             max_turn,
             residual,
@@ -1265,10 +1270,10 @@ mod tests {
     fn exact_far_jacobian_matches_finite_differences() {
         for m in [2, 3, 5, 9] {
             let (p, lam, psi, hints) = problem(m);
-            let (f, g, miss) = p.eval(&lam, &psi, &hints);
-            assert_eq!(miss, 0.0, "the test's cones meet");
-            let fd = p.jacobian(&lam, &psi, &f, &g);
-            let exact = p.jacobian_exact(&lam, &psi, &f, &g);
+            let at = p.eval(&lam, &psi, &hints);
+            assert_eq!(at.miss, 0.0, "the test's cones meet");
+            let fd = p.jacobian(&lam, &psi, &at.f, &at.g);
+            let exact = p.jacobian_exact(&lam, &psi, &at);
             let scale = fd.iter().flatten().fold(0.0_f64, |a, v| a.max(v.abs()));
             assert!(scale > 1e-3, "a Jacobian worth comparing: {scale}");
             for (i, (a, b)) in exact.iter().zip(&fd).enumerate() {
