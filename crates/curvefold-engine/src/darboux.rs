@@ -59,6 +59,11 @@ pub struct CreasePoint {
     pub alpha: f64,
     /// Unit flat direction of the far ruling, on the far side of the crease.
     pub far_dir: DVec2,
+    /// Unit flat tangent of the crease (along increasing spline parameter).
+    pub tangent: DVec2,
+    /// Whether the far side is to the left of `tangent` (the near ruling comes from the
+    /// right).
+    pub far_left: bool,
 }
 
 /// The smallest |κ_⊥| (1/mm) that counts as a fold: below it the near surface is flat along
@@ -267,6 +272,8 @@ pub fn crease_points(
                 tau,
                 alpha: kn.abs().atan2(kg.abs()),
                 far_dir,
+                tangent: tan,
+                far_left,
             }
         })
         .collect()

@@ -537,7 +537,6 @@ pub fn far_source(
     let ids: Vec<VertexId> = hits.iter().map(|&(_, j)| ends[j].id).collect();
     let p2: Vec<DVec2> = ids.iter().map(|&i| mesh.v2[i as usize]).collect();
     let p3: Vec<DVec3> = ids.iter().map(|&i| mesh.v3[i as usize]).collect();
-    let ts: Vec<f64> = hits.iter().map(|h| h.0).collect();
     let mut chain = vec![a_id];
     chain.extend(&ids);
     chain.push(b_id);
@@ -601,21 +600,13 @@ pub fn far_source(
     let geo = crate::darboux::crease_points(near, &hits, nc.curve, &p2, nc.smoothing);
     let taus: Vec<f64> = geo.iter().map(|g| g.tau).collect();
     let alpha: Vec<f64> = geo.iter().map(|g| g.alpha).collect();
-    let mut t2s = Vec::with_capacity(m);
-    let mut lefts: Vec<bool> = Vec::with_capacity(m);
     let mut dir2: Vec<DVec2> = Vec::with_capacity(m);
     let mut dir3: Vec<DVec3> = Vec::with_capacity(m);
-    let mut far_left = None;
     for jj in 0..m {
         let (t, n, u) = frames[jj];
         let u_far = u - 2.0 * u.dot(n) * n;
         let d2 = geo[jj].far_dir;
-        let t2 = nc.curve.derivative(ts[jj]).normalize_or(DVec2::X);
-        t2s.push(t2);
-        let near2 = -near.dir2[hits[jj].1];
-        let left = t2.perp().dot(near2) < 0.0;
-        far_left.get_or_insert(left);
-        lefts.push(left);
+        let (t2, left) = (geo[jj].tangent, geo[jj].far_left);
         // Flat sector angles to the two crease edges at this vertex, placed as two cones.
         let (prev2, next2) = (
             if jj == 0 { a2 } else { p2[jj - 1] },
@@ -667,7 +658,7 @@ pub fn far_source(
         d3: hits.iter().map(|h| near.dir3[h.1]).collect(),
         ends2: [a2, b2],
         ends3: [a3, b3],
-        far_left: lefts,
+        far_left: geo.iter().map(|g| g.far_left).collect(),
     };
     let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
     let psi0: Vec<f64> = dir2.iter().map(|d| d.y.atan2(d.x)).collect();
@@ -698,7 +689,7 @@ pub fn far_source(
             dir3[jj] = sol.f[jj];
         }
     }
-    let region_left = far_left.unwrap_or(true);
+    let region_left = geo.first().is_none_or(|g| g.far_left);
     let edge = |j: usize, to2: DVec2, to3: DVec3| -> (DVec2, DVec3) {
         ((to2 - p2[j]).normalize(), (to3 - p3[j]).normalize())
     };
@@ -728,9 +719,11 @@ pub fn far_source(
         tau_near: hits.iter().map(|h| near.tau[h.1]).collect(),
         alpha: alpha.clone(),
         beta_near: (0..m)
-            .map(|j| t2s[j].angle_to(-near.dir2[hits[j].1]).abs())
+            .map(|j| geo[j].tangent.angle_to(-near.dir2[hits[j].1]).abs())
             .collect(),
-        beta_far: (0..m).map(|j| t2s[j].angle_to(dir2[j]).abs()).collect(),
+        beta_far: (0..m)
+            .map(|j| geo[j].tangent.angle_to(dir2[j]).abs())
+            .collect(),
         s: s_flat,
         closed: stats.as_ref().is_some_and(|s| s.mirrored.is_empty()),
         crossing: Vec::new(),
