@@ -4,7 +4,6 @@ mod common;
 
 use curvefold_gui::files::ExportKind;
 use curvefold_gui::state;
-use egui_kittest::kittest::Queryable;
 
 #[test]
 fn dxf_export_from_the_menu_writes_layered_entities() {
@@ -12,13 +11,7 @@ fn dxf_export_from_the_menu_writes_layered_entities() {
     std::fs::create_dir_all(&dir).expect("dir");
     let path = dir.join("pattern.dxf");
     let mut h = common::harness_with(state::default_design(), false);
-    h.state_mut().next_save_path = Some(path.clone());
-    h.get_by_label("File").click();
-    h.run();
-    h.get_by_label("Export").click();
-    h.run();
-    h.get_by_label(ExportKind::Dxf.label()).click();
-    h.run();
+    common::export_via_menu(&mut h, ExportKind::Dxf, &path);
     let st = &h.state().state;
     assert_eq!(st.last_error, None);
     let text = std::fs::read_to_string(&path).expect("the DXF file is written");

@@ -1,5 +1,7 @@
 //! Behaviour tests: drive the real widgets of the app headlessly with egui_kittest.
 
+mod common;
+
 use curvefold_engine::{ControlMode, Param};
 use curvefold_gui::app::{CONTROL_MODE, CONTROL_POINT_INDEX, FOLDING_MOTION, PARAMETER_VALUE};
 use curvefold_gui::files::ExportKind;
@@ -17,13 +19,9 @@ fn harness() -> Harness<'static, CurvefoldApp> {
     harness_with(design)
 }
 
+/// The app on `design`, its foldable-range job on as in the application.
 fn harness_with(design: curvefold_engine::Design) -> Harness<'static, CurvefoldApp> {
-    let app = CurvefoldApp::new(design);
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-    h.run();
-    h
+    common::harness_with(design, true)
 }
 
 fn slider<'a>(h: &'a Harness<'static, CurvefoldApp>, label: &'a str) -> egui_kittest::Node<'a> {
@@ -506,13 +504,7 @@ fn gltf_export_from_the_menu_writes_a_gltf_2_file() {
     let mut h = harness_with(state::default_design());
     h.state_mut().state.fold_t = 0.5;
     h.run();
-    h.state_mut().next_save_path = Some(path.clone());
-    h.get_by_label("File").click();
-    h.run();
-    h.get_by_label("Export").click();
-    h.run();
-    h.get_by_label(ExportKind::Gltf.label()).click();
-    h.run();
+    common::export_via_menu(&mut h, ExportKind::Gltf, &path);
     let st = &h.state().state;
     assert_eq!(st.last_error, None);
     assert_eq!(

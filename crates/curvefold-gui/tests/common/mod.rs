@@ -4,6 +4,7 @@
 
 use curvefold_engine::Design;
 use curvefold_gui::CurvefoldApp;
+use curvefold_gui::files::ExportKind;
 use curvefold_gui::view2d::{CANVAS_2D, SheetTransform};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -17,6 +18,22 @@ pub fn harness_with(design: Design, range: bool) -> Harness<'static, CurvefoldAp
         .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
     h.run();
     h
+}
+
+/// File > Export > `kind` through the menus, into `path` (the save dialog answered by
+/// `next_save_path`).
+pub fn export_via_menu(
+    h: &mut Harness<'static, CurvefoldApp>,
+    kind: ExportKind,
+    path: &std::path::Path,
+) {
+    h.state_mut().next_save_path = Some(path.to_path_buf());
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Export").click();
+    h.run();
+    h.get_by_label(kind.label()).click();
+    h.run();
 }
 
 /// The sheet ↔ screen mapping of the crease-pattern view, as the view computes it.
