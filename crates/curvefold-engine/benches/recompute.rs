@@ -5,6 +5,10 @@ use curvefold_engine::build;
 use curvefold_engine::design::Design;
 use curvefold_engine::metrics::evaluate;
 
+/// The allocator the binaries use (curvefold-cli, curvefold-gui).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     divan::main();
 }

@@ -15,6 +15,10 @@ use curvefold_gui::CurvefoldApp;
 use curvefold_gui::view2d::crease_point_label;
 use egui::{Event, Modifiers, PointerButton, Pos2, RawInput, Rect, vec2};
 
+/// The allocator the app uses (src/main.rs).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     divan::main();
 }

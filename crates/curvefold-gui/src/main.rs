@@ -10,6 +10,10 @@ use curvefold_gui::state::ViewPreset;
 use curvefold_gui::{CurvefoldApp, files, state};
 use std::path::PathBuf;
 
+/// mimalloc: a model build makes many small allocations (see the workspace's Cargo.toml).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Parsed command line.
 #[derive(Debug, Default)]
 struct Args {
