@@ -257,9 +257,13 @@ fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> 
 /// the design alone, so the result does not depend on the order or the thread count).
 fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, BadInput> {
     use rayon::prelude::*;
-    ts.par_iter()
-        .map(|&t| build_model(path, design, t))
-        .collect()
+    if let Some(t) = ts.iter().find(|t| !(-1.0..=1.0).contains(*t)) {
+        return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
+    }
+    let bad = |e: curvefold_engine::BuildError| BadInput(format!("{}: {e}", path.display()));
+    // The T-independent part (the 2D crease, the clipped curves) once for all frames.
+    let prep = curvefold_engine::Prepared::new(design).map_err(bad)?;
+    ts.par_iter().map(|&t| prep.build(t).map_err(bad)).collect()
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {

@@ -30,4 +30,4 @@ pub use crease::Side;
 pub use design::{ControlMode, ControlPoint, Design, DesignError, Param, PrimaryCrease, Sheet};
 pub use glam::{DVec2, DVec3};
 pub use metrics::Metrics;
-pub use model::{BuildError, Model, build};
+pub use model::{BuildError, Model, Prepared, build};

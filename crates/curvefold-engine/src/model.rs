@@ -263,18 +263,96 @@ pub const FLAT_PROBE: f64 = 1e-4;
 /// 3.4–3.5, and with additional creases (whose far rulings are 0/0 there) the pattern is
 /// that of T = −1 + [`FLAT_PROBE`], laid flat — for every T within [`FLAT_PROBE`] of −1.
 pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
-    design.validate()?;
-    if !(-1.0..=1.0).contains(&fold) {
-        return Err(BuildError::Geometry(format!(
-            "fold position {fold} is outside [-1, 1]"
-        )));
+    Prepared::new(design)?.build(fold)
+}
+
+/// The part of a build that does not depend on the fold position T: the validated design,
+/// the 2D primary crease on the sheet (eq. 3.3 keeps k2D, so the crease pattern's crease
+/// is the same at every T; its sample points at the uniform sampling are integrated once),
+/// and the additional creases' curves clipped to the sheet. A folding motion builds many
+/// frames of one design: [`Prepared::build`] at each T gives exactly what [`build`] gives.
+#[derive(Clone, Debug)]
+pub struct Prepared<'a> {
+    design: &'a Design,
+    sheet: Rect,
+    f: CreaseFunctions,
+    /// The in-sheet arc-length interval of the primary crease, mm.
+    s_a: f64,
+    s_b: f64,
+    /// The uniform sampling's arc lengths and their 2D points.
+    s: Vec<f64>,
+    pts: Vec<Point2>,
+    /// The additional creases' curves and their in-sheet parameter intervals (or why they
+    /// have none, reported when the build reaches that crease).
+    curves: Vec<BSpline>,
+    clips: Vec<Result<(f64, f64), String>>,
+}
+
+impl<'a> Prepared<'a> {
+    /// Validates `design` and computes its T-independent part.
+    pub fn new(design: &'a Design) -> Result<Self, BuildError> {
+        design.validate()?;
+        let sheet = Rect {
+            w: design.sheet.width,
+            h: design.sheet.height,
+        };
+        let p = &design.primary;
+        let f = CreaseFunctions::new(p);
+        let start = DVec2::from(p.start);
+        let spacing = design.sampling.spacing;
+        let (s_a, s_b, whole) = in_sheet_interval(&f, &sheet, start, p.direction, spacing)?;
+        let n_int = (((s_b - s_a) / spacing).ceil() as usize).max(1);
+        let s: Vec<f64> = (0..=n_int)
+            .map(|i| {
+                if i == n_int {
+                    s_b
+                } else {
+                    s_a + (s_b - s_a) * i as f64 / n_int as f64
+                }
+            })
+            .collect();
+        let pts = match whole {
+            Some(pts) => pts,
+            None => integrate_2d(&f, start, p.direction, &s),
+        };
+        let curves: Vec<BSpline> = design
+            .creases
+            .iter()
+            .map(|c| BSpline::new(c.control_points.map(DVec2::from)))
+            .collect();
+        let clips = curves.iter().map(|c| clip_to_sheet(c, &sheet)).collect();
+        Ok(Self {
+            design,
+            sheet,
+            f,
+            s_a,
+            s_b,
+            s,
+            pts,
+            curves,
+            clips,
+        })
     }
-    if fold < -1.0 + FLAT_PROBE && !design.creases.is_empty() {
-        let mut m = build_refined(design, -1.0 + FLAT_PROBE)?;
-        lay_flat(&mut m);
-        return Ok(m);
+
+    /// The design it was prepared from.
+    pub fn design(&self) -> &'a Design {
+        self.design
     }
-    build_refined(design, fold)
+
+    /// The model at folding-motion position `fold` ∈ [−1, 1]; see [`build`].
+    pub fn build(&self, fold: f64) -> Result<Model, BuildError> {
+        if !(-1.0..=1.0).contains(&fold) {
+            return Err(BuildError::Geometry(format!(
+                "fold position {fold} is outside [-1, 1]"
+            )));
+        }
+        if fold < -1.0 + FLAT_PROBE && !self.design.creases.is_empty() {
+            let mut m = self.build_refined(-1.0 + FLAT_PROBE)?;
+            lay_flat(&mut m);
+            return Ok(m);
+        }
+        self.build_refined(fold)
+    }
 }
 
 /// An additional crease whose vertices (where the incoming rulings meet it) are more than
@@ -289,43 +367,46 @@ const REFINE_CAP: usize = 4;
 /// crease lies in a fan of rulings (the paper's Fig. 12 difficulty: a crease with only a few
 /// vertices folds as a coarse polygon). Up to two refinement passes (a crease beyond an
 /// additional crease sees the first pass's new rulings only through that crease).
-fn build_refined(design: &Design, fold: f64) -> Result<Model, BuildError> {
-    let mut m = build_at(design, fold, &[])?;
-    if design.creases.is_empty() || !design.sampling.refine {
-        return Ok(m);
-    }
-    let spacing = design.sampling.spacing;
-    let base = m.primary.s.len();
-    let mut extra: Vec<f64> = Vec::new();
-    for _ in 0..2 {
-        let mut more = Vec::new();
-        for c in &m.creases {
-            for j in 1..c.points_2d.len() {
-                let gap = (c.points_2d[j] - c.points_2d[j - 1]).length();
-                let (o0, o1) = (c.origin_s[j - 1], c.origin_s[j]);
-                if gap > REFINE_GAP * spacing && (o1 - o0).abs() > 1e-6 * spacing {
-                    let k = ((gap / spacing).ceil() as usize).clamp(2, 17) - 1;
-                    more.extend((1..=k).map(|i| o0 + (o1 - o0) * i as f64 / (k + 1) as f64));
+impl Prepared<'_> {
+    fn build_refined(&self, fold: f64) -> Result<Model, BuildError> {
+        let design = self.design;
+        let mut m = self.build_at(fold, &[])?;
+        if design.creases.is_empty() || !design.sampling.refine {
+            return Ok(m);
+        }
+        let spacing = design.sampling.spacing;
+        let base = m.primary.s.len();
+        let mut extra: Vec<f64> = Vec::new();
+        for _ in 0..2 {
+            let mut more = Vec::new();
+            for c in &m.creases {
+                for j in 1..c.points_2d.len() {
+                    let gap = (c.points_2d[j] - c.points_2d[j - 1]).length();
+                    let (o0, o1) = (c.origin_s[j - 1], c.origin_s[j]);
+                    if gap > REFINE_GAP * spacing && (o1 - o0).abs() > 1e-6 * spacing {
+                        let k = ((gap / spacing).ceil() as usize).clamp(2, 17) - 1;
+                        more.extend((1..=k).map(|i| o0 + (o1 - o0) * i as f64 / (k + 1) as f64));
+                    }
                 }
             }
+            if more.is_empty() || extra.len() >= REFINE_CAP * base {
+                break;
+            }
+            extra.extend(more);
+            extra.truncate(REFINE_CAP * base);
+            m = self.build_at(fold, &extra)?;
         }
-        if more.is_empty() || extra.len() >= REFINE_CAP * base {
-            break;
-        }
-        extra.extend(more);
-        extra.truncate(REFINE_CAP * base);
-        m = build_at(design, fold, &extra)?;
-    }
-    if !extra.is_empty() {
-        m.diagnostics.push(Diagnostic {
+        if !extra.is_empty() {
+            m.diagnostics.push(Diagnostic {
             code: "refined",
             message: format!(
                 "the primary crease was sampled more densely ({} vertices instead of {base}) where additional creases lie in fans of rulings",
                 m.primary.s.len()
             ),
         });
+        }
+        Ok(m)
     }
-    Ok(m)
 }
 
 /// The model laid flat: every vertex at its crease-pattern position, every face in the plane.
@@ -385,366 +466,352 @@ fn lay_flat(m: &mut Model) {
 
 /// Builds the model with the primary crease sampled uniformly at `sampling.spacing` plus
 /// vertices at the arc lengths `extra` (mm).
-fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildError> {
-    let sheet = Rect {
-        w: design.sheet.width,
-        h: design.sheet.height,
-    };
-    let p = &design.primary;
-    let f = CreaseFunctions::new(p);
-    let start = DVec2::from(p.start);
-    let mut diagnostics = Vec::new();
+impl Prepared<'_> {
+    fn build_at(&self, fold: f64, extra: &[f64]) -> Result<Model, BuildError> {
+        let design = self.design;
+        let sheet = self.sheet;
+        let p = &design.primary;
+        let f = &self.f;
+        let start = DVec2::from(p.start);
+        let mut diagnostics = Vec::new();
 
-    // 1. The in-sheet part of the 2D crease.
-    let (s_a, s_b, whole) =
-        in_sheet_interval(&f, &sheet, start, p.direction, design.sampling.spacing)?;
-    if s_a > 0.0 || s_b < p.length {
-        diagnostics.push(Diagnostic {
+        // 1. The in-sheet part of the 2D crease.
+        let (s_a, s_b) = (self.s_a, self.s_b);
+        if s_a > 0.0 || s_b < p.length {
+            diagnostics.push(Diagnostic {
             code: "crease_clipped",
             message: format!(
                 "the primary crease leaves the sheet; only s = {s_a:.3}..{s_b:.3} mm of its {:.3} mm is used",
                 p.length
             ),
         });
-    }
-    let n_int = (((s_b - s_a) / design.sampling.spacing).ceil() as usize).max(1);
-    let mut s: Vec<f64> = (0..=n_int)
-        .map(|i| {
-            if i == n_int {
-                s_b
-            } else {
-                s_a + (s_b - s_a) * i as f64 / n_int as f64
-            }
-        })
-        .collect();
-    let refined = !extra.is_empty() && {
-        // Extra vertices strictly inside, none within 1e-3 spacings of another vertex; the
-        // uniform ones are never merged.
-        let min_gap = 1e-3 * design.sampling.spacing;
-        let mut add: Vec<f64> = extra
+        }
+        let mut s = self.s.clone();
+        let refined = !extra.is_empty() && {
+            // Extra vertices strictly inside, none within 1e-3 spacings of another vertex; the
+            // uniform ones are never merged.
+            let min_gap = 1e-3 * design.sampling.spacing;
+            let mut add: Vec<f64> = extra
+                .iter()
+                .copied()
+                .filter(|&x| x > s_a + min_gap && x < s_b - min_gap)
+                .collect();
+            add.sort_by(f64::total_cmp);
+            add.dedup_by(|a, b| (*a - *b).abs() < min_gap);
+            add.retain(|&x| {
+                let i = s.partition_point(|&u| u < x);
+                (i == 0 || x - s[i - 1] >= min_gap) && (i == s.len() || s[i] - x >= min_gap)
+            });
+            let any = !add.is_empty();
+            s.extend(add);
+            s.sort_by(f64::total_cmp);
+            any
+        };
+        let pts: Vec<Point2> = if refined {
+            integrate_2d(f, start, p.direction, &s)
+        } else {
+            self.pts.clone()
+        };
+        let n = pts.len();
+        let last = pts.len() - 1;
+        let points_2d: Vec<DVec2> = pts
             .iter()
-            .copied()
-            .filter(|&x| x > s_a + min_gap && x < s_b - min_gap)
+            .enumerate()
+            .map(|(i, q)| {
+                // Where the crease was clipped it ends on the edge exactly (the bisection found
+                // the crossing; the resampled integration may land a hair's breadth away).
+                let clipped = (i == 0 && s_a > 0.0) || (i == last && s_b < p.length);
+                if clipped || sheet.inset(q.pos) < ON_BOUNDARY_TOL {
+                    sheet.snap(q.pos)
+                } else {
+                    q.pos
+                }
+            })
             .collect();
-        add.sort_by(f64::total_cmp);
-        add.dedup_by(|a, b| (*a - *b).abs() < min_gap);
-        add.retain(|&x| {
-            let i = s.partition_point(|&u| u < x);
-            (i == 0 || x - s[i - 1] >= min_gap) && (i == s.len() || s[i] - x >= min_gap)
-        });
-        let any = !add.is_empty();
-        s.extend(add);
-        s.sort_by(f64::total_cmp);
-        any
-    };
-    let pts: Vec<Point2> = match whole {
-        Some(pts) if !refined => pts,
-        _ => integrate_2d(&f, start, p.direction, &s),
-    };
-    let n = pts.len();
-    let last = pts.len() - 1;
-    let points_2d: Vec<DVec2> = pts
-        .iter()
-        .enumerate()
-        .map(|(i, q)| {
-            // Where the crease was clipped it ends on the edge exactly (the bisection found
-            // the crossing; the resampled integration may land a hair's breadth away).
-            let clipped = (i == 0 && s_a > 0.0) || (i == last && s_b < p.length);
-            if clipped || sheet.inset(q.pos) < ON_BOUNDARY_TOL {
-                sheet.snap(q.pos)
-            } else {
-                q.pos
-            }
-        })
-        .collect();
-    // Crease vertices closer together than the boundary tolerance (a crease, or its part
-    // on the sheet, shorter than that, or two vertices snapped onto the same edge point)
-    // give no direction to fold along.
-    if points_2d.windows(2).any(|w| {
-        let l = (w[1] - w[0]).length();
-        l.is_nan() || l < ON_BOUNDARY_TOL
-    }) {
-        return Err(BuildError::Geometry(format!(
-            "the primary crease's part on the sheet (s = {s_a:.3e}..{s_b:.3e} mm) is too short to sample: lengthen it or move its start point"
-        )));
-    }
-    let tangents_2d: Vec<DVec2> = pts.iter().map(Point2::tangent).collect();
+        // Crease vertices closer together than the boundary tolerance (a crease, or its part
+        // on the sheet, shorter than that, or two vertices snapped onto the same edge point)
+        // give no direction to fold along.
+        if points_2d.windows(2).any(|w| {
+            let l = (w[1] - w[0]).length();
+            l.is_nan() || l < ON_BOUNDARY_TOL
+        }) {
+            return Err(BuildError::Geometry(format!(
+                "the primary crease's part on the sheet (s = {s_a:.3e}..{s_b:.3e} mm) is too short to sample: lengthen it or move its start point"
+            )));
+        }
+        let tangents_2d: Vec<DVec2> = pts.iter().map(Point2::tangent).collect();
 
-    // 2. Parameters, ruling angles and flat rulings.
-    let samples: Vec<Sample> = s.iter().map(|&si| f.sample(si, fold)).collect();
-    // At the flat end of the motion (T = −1) eqs 3.4–3.5 are 0/0; their limit as T → −1
-    // (α, τ and α′ all scale with 1 + T) is finite, and is what the rulings slide to.
-    let beta: Vec<RulingAngles> = if fold < -1.0 + FLAT_END {
-        s.iter()
-            .map(|&si| f.sample(si, -1.0 + FLAT_END).ruling_angles())
-            .collect()
-    } else {
-        samples.iter().map(Sample::ruling_angles).collect()
-    };
-    let clamped: u32 = beta.iter().map(|b| b.clamped as u32).sum();
-    if clamped > 0 {
-        diagnostics.push(Diagnostic {
+        // 2. Parameters, ruling angles and flat rulings.
+        let samples: Vec<Sample> = s.iter().map(|&si| f.sample(si, fold)).collect();
+        // At the flat end of the motion (T = −1) eqs 3.4–3.5 are 0/0; their limit as T → −1
+        // (α, τ and α′ all scale with 1 + T) is finite, and is what the rulings slide to.
+        let beta: Vec<RulingAngles> = if fold < -1.0 + FLAT_END {
+            s.iter()
+                .map(|&si| f.sample(si, -1.0 + FLAT_END).ruling_angles())
+                .collect()
+        } else {
+            samples.iter().map(Sample::ruling_angles).collect()
+        };
+        let clamped: u32 = beta.iter().map(|b| b.clamped as u32).sum();
+        if clamped > 0 {
+            diagnostics.push(Diagnostic {
             code: "beta_clamped",
             message: format!(
                 "{clamped} ruling angle(s) needed a fallback (k sin α ≈ 0 or a ruling along the crease)"
             ),
         });
-    }
-    let mut rulings_2d = [Vec::with_capacity(n), Vec::with_capacity(n)];
-    let mut ruling_len = [Vec::with_capacity(n), Vec::with_capacity(n)];
-    for side in Side::BOTH {
-        let si = side_index(side);
-        for i in 0..n {
-            let d = ruling_2d(side, beta[i].get(side), tangents_2d[i]);
-            let mut d = d;
-            let mut len = sheet.ray_exit(points_2d[i], d);
-            // A ruling ending a hair's breadth from a sheet corner or from the previous
-            // ruling's end would make a sliver face; aim it exactly at that point instead
-            // (a turn of at most SNAP_ANGLE), so the sliver becomes a clean triangle.
-            let end = points_2d[i] + len * d;
-            let mut anchors: Vec<DVec2> = sheet.corners().iter().map(|c| c.1).collect();
-            if i > 0 {
-                anchors.push(points_2d[i - 1] + ruling_len[si][i - 1] * rulings_2d[si][i - 1]);
-            }
-            // Crease vertices on the sheet's edge (where the crease is clipped).
-            for q in [points_2d[0], points_2d[n - 1]] {
-                if sheet.on_boundary(q) {
-                    anchors.push(q);
-                }
-            }
-            for a in anchors {
-                let gap = (a - end).length();
-                if gap > 0.0 && gap < SNAP_DIST && len > 0.0 && gap / len < SNAP_ANGLE {
-                    let v = a - points_2d[i];
-                    d = v / v.length();
-                    len = v.length();
-                    break;
-                }
-            }
-            rulings_2d[si].push(d);
-            ruling_len[si].push(len);
         }
-    }
-    let ext_start = if sheet.on_boundary(points_2d[0]) {
-        points_2d[0]
-    } else {
-        let d = -tangents_2d[0];
-        sheet.snap(points_2d[0] + sheet.ray_exit(points_2d[0], d) * d)
-    };
-    let ext_end = if sheet.on_boundary(points_2d[n - 1]) {
-        points_2d[n - 1]
-    } else {
-        let d = tangents_2d[n - 1];
-        sheet.snap(points_2d[n - 1] + sheet.ray_exit(points_2d[n - 1], d) * d)
-    };
+        let mut rulings_2d = [Vec::with_capacity(n), Vec::with_capacity(n)];
+        let mut ruling_len = [Vec::with_capacity(n), Vec::with_capacity(n)];
+        for side in Side::BOTH {
+            let si = side_index(side);
+            for i in 0..n {
+                let d = ruling_2d(side, beta[i].get(side), tangents_2d[i]);
+                let mut d = d;
+                let mut len = sheet.ray_exit(points_2d[i], d);
+                // A ruling ending a hair's breadth from a sheet corner or from the previous
+                // ruling's end would make a sliver face; aim it exactly at that point instead
+                // (a turn of at most SNAP_ANGLE), so the sliver becomes a clean triangle.
+                let end = points_2d[i] + len * d;
+                let mut anchors: Vec<DVec2> = sheet.corners().iter().map(|c| c.1).collect();
+                if i > 0 {
+                    anchors.push(points_2d[i - 1] + ruling_len[si][i - 1] * rulings_2d[si][i - 1]);
+                }
+                // Crease vertices on the sheet's edge (where the crease is clipped).
+                for q in [points_2d[0], points_2d[n - 1]] {
+                    if sheet.on_boundary(q) {
+                        anchors.push(q);
+                    }
+                }
+                for a in anchors {
+                    let gap = (a - end).length();
+                    if gap > 0.0 && gap < SNAP_DIST && len > 0.0 && gap / len < SNAP_ANGLE {
+                        let v = a - points_2d[i];
+                        d = v / v.length();
+                        len = v.length();
+                        break;
+                    }
+                }
+                rulings_2d[si].push(d);
+                ruling_len[si].push(len);
+            }
+        }
+        let ext_start = if sheet.on_boundary(points_2d[0]) {
+            points_2d[0]
+        } else {
+            let d = -tangents_2d[0];
+            sheet.snap(points_2d[0] + sheet.ray_exit(points_2d[0], d) * d)
+        };
+        let ext_end = if sheet.on_boundary(points_2d[n - 1]) {
+            points_2d[n - 1]
+        } else {
+            let d = tangents_2d[n - 1];
+            sheet.snap(points_2d[n - 1] + sheet.ray_exit(points_2d[n - 1], d) * d)
+        };
 
-    // 3. Fold rigidly, vertex by vertex.
-    let frame0 = if s_a == 0.0 {
-        Frame3::start(start, p.direction)
-    } else {
-        integrate_frenet(&f, fold, Frame3::start(start, p.direction), &[s_a])[0]
-    };
-    let mut points_3d = Vec::with_capacity(n);
-    let mut rulings_3d = [Vec::with_capacity(n), Vec::with_capacity(n)];
-    for side in Side::BOTH {
-        let b = beta[0].get(side);
-        rulings_3d[side_index(side)]
-            .push(samples[0].ruling_3d(side, b, frame0.t, frame0.n, frame0.b));
-    }
-    points_3d.push(frame0.x);
-    let mut strip_maps: [Vec<Rigid>; 2] = [Vec::with_capacity(n), Vec::with_capacity(n)];
-    let mut edge_dirs = Vec::with_capacity(n);
-    let mut hint = frame0.t;
-    let flat = fold <= -1.0;
-    let mut closure_miss = 0.0_f64;
-    let mut miss_at: Option<DVec2> = None;
-    for i in 0..n - 1 {
-        let chord = points_2d[i + 1] - points_2d[i];
-        let len = chord.length();
-        let a = chord / len;
-        let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
-        let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
-        let sol = if flat {
-            // The flat end of the motion: every edge stays in the sheet's plane exactly
-            // (the cone solve is ill-conditioned there, √ of a rounding error).
-            ConeSolution {
-                dir: a.extend(0.0),
-                miss: 0.0,
-            }
+        // 3. Fold rigidly, vertex by vertex.
+        let frame0 = if s_a == 0.0 {
+            Frame3::start(start, p.direction)
         } else {
-            meet_cones(rl, a.dot(dl), rr, a.dot(dr), hint)
+            integrate_frenet(f, fold, Frame3::start(start, p.direction), &[s_a])[0]
         };
-        if sol.miss > closure_miss {
-            closure_miss = sol.miss;
-            miss_at = Some(points_2d[i]);
+        let mut points_3d = Vec::with_capacity(n);
+        let mut rulings_3d = [Vec::with_capacity(n), Vec::with_capacity(n)];
+        for side in Side::BOTH {
+            let b = beta[0].get(side);
+            rulings_3d[side_index(side)]
+                .push(samples[0].ruling_3d(side, b, frame0.t, frame0.n, frame0.b));
         }
-        let e = sol.dir;
-        let x = points_3d[i];
-        let ml = Rigid::from_frame(points_2d[i], a, dl, x, e, rl);
-        let mr = Rigid::from_frame(points_2d[i], a, dr, x, e, rr);
-        points_3d.push(x + len * e);
-        rulings_3d[0].push(ml.dir(rulings_2d[0][i + 1]));
-        rulings_3d[1].push(mr.dir(rulings_2d[1][i + 1]));
-        strip_maps[0].push(ml);
-        strip_maps[1].push(mr);
-        edge_dirs.push(e);
-        hint = e;
-    }
-    // The caps: planes through the first / last rulings that meet along the crease's
-    // straight continuation (another degree-4 vertex), or the first / last strip's plane
-    // when the crease ends on the sheet's edge.
-    let cap = |i: usize,
-               c: DVec2,
-               hint: DVec3,
-               fallback: [Rigid; 2],
-               miss: &mut (f64, Option<DVec2>)|
-     -> [Rigid; 2] {
-        let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
-        let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
-        let sol = if flat {
-            ConeSolution {
-                dir: c.extend(0.0),
-                miss: 0.0,
-            }
-        } else {
-            meet_cones(rl, c.dot(dl), rr, c.dot(dr), hint)
-        };
-        if sol.miss > 0.0 {
-            if sol.miss > miss.0 {
-                *miss = (sol.miss, Some(points_2d[i]));
-            }
-            return fallback;
-        }
-        [
-            Rigid::from_frame(points_2d[i], c, dl, points_3d[i], sol.dir, rl),
-            Rigid::from_frame(points_2d[i], c, dr, points_3d[i], sol.dir, rr),
-        ]
-    };
-    let first = [strip_maps[0][0], strip_maps[1][0]];
-    let last = [strip_maps[0][n - 2], strip_maps[1][n - 2]];
-    let mut miss = (closure_miss, miss_at);
-    let start_caps = if ext_start == points_2d[0] {
-        first
-    } else {
-        cap(0, -tangents_2d[0], -edge_dirs[0], first, &mut miss)
-    };
-    let end_caps = if ext_end == points_2d[n - 1] {
-        last
-    } else {
-        cap(n - 1, tangents_2d[n - 1], edge_dirs[n - 2], last, &mut miss)
-    };
-    // 4. The mesh: per side, the primary's strip, cut by the side's first additional crease,
-    // then that crease's far strip, cut by the next, and so on outwards.
-    let mut mesh = Mesh::new(sheet);
-    // About two ruling edges and one crease edge per crease vertex and side, plus as many
-    // again for the additional creases' strips (sized once instead of rehashed as it grows).
-    let edge_guess = (4 + 4 * design.creases.len().min(8)) * n;
-    mesh.kinds.reserve(edge_guess);
-    mesh.crease_of.reserve(edge_guess);
-    let crease_ids: Vec<VertexId> = points_2d
-        .iter()
-        .zip(&points_3d)
-        .map(|(&q, &x)| {
-            if sheet.on_boundary(q) {
-                // Shares the vertex of a sheet corner or another boundary point there.
-                let id = mesh.on_boundary(q);
-                mesh.v3[id as usize] = x;
-                id
-            } else {
-                mesh.inner(q, x)
-            }
-        })
-        .collect();
-    let es = if ext_start == points_2d[0] {
-        crease_ids[0]
-    } else {
-        mesh.on_boundary(ext_start)
-    };
-    let ee = if ext_end == points_2d[n - 1] {
-        crease_ids[n - 1]
-    } else {
-        mesh.on_boundary(ext_end)
-    };
-    let mut chain = vec![es];
-    chain.extend(&crease_ids);
-    chain.push(ee);
-    mesh.crease_edges(0, &chain);
-    let curves: Vec<BSpline> = design
-        .creases
-        .iter()
-        .map(|c| BSpline::new(c.control_points.map(DVec2::from)))
-        .collect();
-    let mut crease_names = vec!["P".to_string()];
-    crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
-    let mut miss = (closure_miss, miss_at);
-    let mut ruling_len = [Vec::new(), Vec::new()];
-    let mut crease_data: Vec<AdditionalCreaseData> = Vec::new();
-    let mut primary_crossing: [Vec<bool>; 2] = [Vec::new(), Vec::new()];
-    for side in Side::BOTH {
-        let si = side_index(side);
-        let mut src = Source {
-            crease: 0,
-            id: "P".into(),
-            ids: crease_ids.clone(),
-            p2: points_2d.clone(),
-            p3: points_3d.clone(),
-            dir2: rulings_2d[si].clone(),
-            dir3: rulings_3d[si].clone(),
-            maps: strip_maps[si].clone(),
-            caps: [start_caps[si], end_caps[si]],
-            ends: [(es, ext_start), (ee, ext_end)],
-            region_left: side == Side::Left,
-            ruling_kind: EdgeKind::Ruling(side),
-            far: None,
-            tau: samples.iter().map(|q| q.tau).collect(),
-            origin_s: s.clone(),
-        };
-        let on_side: Vec<usize> = (0..design.creases.len())
-            .filter(|&k| design.creases[k].side == side)
-            .collect();
-        let mut level = 0;
-        loop {
-            let next = match on_side.get(level) {
-                Some(&k) => {
-                    let t = clip_to_sheet(&curves[k], &sheet).map_err(|e| {
-                        BuildError::Geometry(format!(
-                            "creases[{k}] ({}): {e}",
-                            design.creases[k].id
-                        ))
-                    })?;
-                    Some((
-                        k,
-                        NextCrease {
-                            id: &design.creases[k].id,
-                            curve: &curves[k],
-                            t,
-                            smoothing: design.sampling.smoothing,
-                        },
-                    ))
+        points_3d.push(frame0.x);
+        let mut strip_maps: [Vec<Rigid>; 2] = [Vec::with_capacity(n), Vec::with_capacity(n)];
+        let mut edge_dirs = Vec::with_capacity(n);
+        let mut hint = frame0.t;
+        let flat = fold <= -1.0;
+        let mut closure_miss = 0.0_f64;
+        let mut miss_at: Option<DVec2> = None;
+        for i in 0..n - 1 {
+            let chord = points_2d[i + 1] - points_2d[i];
+            let len = chord.length();
+            let a = chord / len;
+            let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
+            let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
+            let sol = if flat {
+                // The flat end of the motion: every edge stays in the sheet's plane exactly
+                // (the cone solve is ill-conditioned there, √ of a rounding error).
+                ConeSolution {
+                    dir: a.extend(0.0),
+                    miss: 0.0,
                 }
-                None => None,
+            } else {
+                meet_cones(rl, a.dot(dl), rr, a.dot(dr), hint)
             };
-            let ends = mesh.region(&src, next.as_ref().map(|n| &n.1));
-            let crossing = rulings_crossing(&src.p2, &ends);
-            if level == 0 {
-                ruling_len[si] = ends.iter().map(|e| e.len).collect();
-                primary_crossing[si] = crossing;
-            } else if let Some(c) = crease_data.iter_mut().find(|c| c.index == src.crease) {
-                c.crossing = crossing;
+            if sol.miss > closure_miss {
+                closure_miss = sol.miss;
+                miss_at = Some(points_2d[i]);
             }
-            let Some((k, nc)) = next else { break };
-            let (next_src, data) =
-                far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
-                    .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
-            src = next_src;
-            let mut data = data;
-            if let Some(st) = &src.far {
-                data.far_slide = st.max_slide;
-                data.far_turn = st.max_turn;
-                data.far_mirrored = st.mirrored.clone();
+            let e = sol.dir;
+            let x = points_3d[i];
+            let ml = Rigid::from_frame(points_2d[i], a, dl, x, e, rl);
+            let mr = Rigid::from_frame(points_2d[i], a, dr, x, e, rr);
+            points_3d.push(x + len * e);
+            rulings_3d[0].push(ml.dir(rulings_2d[0][i + 1]));
+            rulings_3d[1].push(mr.dir(rulings_2d[1][i + 1]));
+            strip_maps[0].push(ml);
+            strip_maps[1].push(mr);
+            edge_dirs.push(e);
+            hint = e;
+        }
+        // The caps: planes through the first / last rulings that meet along the crease's
+        // straight continuation (another degree-4 vertex), or the first / last strip's plane
+        // when the crease ends on the sheet's edge.
+        let cap = |i: usize,
+                   c: DVec2,
+                   hint: DVec3,
+                   fallback: [Rigid; 2],
+                   miss: &mut (f64, Option<DVec2>)|
+         -> [Rigid; 2] {
+            let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
+            let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
+            let sol = if flat {
+                ConeSolution {
+                    dir: c.extend(0.0),
+                    miss: 0.0,
+                }
+            } else {
+                meet_cones(rl, c.dot(dl), rr, c.dot(dr), hint)
+            };
+            if sol.miss > 0.0 {
+                if sol.miss > miss.0 {
+                    *miss = (sol.miss, Some(points_2d[i]));
+                }
+                return fallback;
             }
-            crease_data.push(data);
-            match &src.far {
+            [
+                Rigid::from_frame(points_2d[i], c, dl, points_3d[i], sol.dir, rl),
+                Rigid::from_frame(points_2d[i], c, dr, points_3d[i], sol.dir, rr),
+            ]
+        };
+        let first = [strip_maps[0][0], strip_maps[1][0]];
+        let last = [strip_maps[0][n - 2], strip_maps[1][n - 2]];
+        let mut miss = (closure_miss, miss_at);
+        let start_caps = if ext_start == points_2d[0] {
+            first
+        } else {
+            cap(0, -tangents_2d[0], -edge_dirs[0], first, &mut miss)
+        };
+        let end_caps = if ext_end == points_2d[n - 1] {
+            last
+        } else {
+            cap(n - 1, tangents_2d[n - 1], edge_dirs[n - 2], last, &mut miss)
+        };
+        // 4. The mesh: per side, the primary's strip, cut by the side's first additional crease,
+        // then that crease's far strip, cut by the next, and so on outwards.
+        let mut mesh = Mesh::new(sheet);
+        // About two ruling edges and one crease edge per crease vertex and side, plus as many
+        // again for the additional creases' strips (sized once instead of rehashed as it grows).
+        let edge_guess = (4 + 4 * design.creases.len().min(8)) * n;
+        mesh.kinds.reserve(edge_guess);
+        mesh.crease_of.reserve(edge_guess);
+        let crease_ids: Vec<VertexId> = points_2d
+            .iter()
+            .zip(&points_3d)
+            .map(|(&q, &x)| {
+                if sheet.on_boundary(q) {
+                    // Shares the vertex of a sheet corner or another boundary point there.
+                    let id = mesh.on_boundary(q);
+                    mesh.v3[id as usize] = x;
+                    id
+                } else {
+                    mesh.inner(q, x)
+                }
+            })
+            .collect();
+        let es = if ext_start == points_2d[0] {
+            crease_ids[0]
+        } else {
+            mesh.on_boundary(ext_start)
+        };
+        let ee = if ext_end == points_2d[n - 1] {
+            crease_ids[n - 1]
+        } else {
+            mesh.on_boundary(ext_end)
+        };
+        let mut chain = vec![es];
+        chain.extend(&crease_ids);
+        chain.push(ee);
+        mesh.crease_edges(0, &chain);
+        let curves = &self.curves;
+        let mut crease_names = vec!["P".to_string()];
+        crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
+        let mut miss = (closure_miss, miss_at);
+        let mut ruling_len = [Vec::new(), Vec::new()];
+        let mut crease_data: Vec<AdditionalCreaseData> = Vec::new();
+        let mut primary_crossing: [Vec<bool>; 2] = [Vec::new(), Vec::new()];
+        for side in Side::BOTH {
+            let si = side_index(side);
+            let mut src = Source {
+                crease: 0,
+                id: "P".into(),
+                ids: crease_ids.clone(),
+                p2: points_2d.clone(),
+                p3: points_3d.clone(),
+                dir2: rulings_2d[si].clone(),
+                dir3: rulings_3d[si].clone(),
+                maps: strip_maps[si].clone(),
+                caps: [start_caps[si], end_caps[si]],
+                ends: [(es, ext_start), (ee, ext_end)],
+                region_left: side == Side::Left,
+                ruling_kind: EdgeKind::Ruling(side),
+                far: None,
+                tau: samples.iter().map(|q| q.tau).collect(),
+                origin_s: s.clone(),
+            };
+            let on_side: Vec<usize> = (0..design.creases.len())
+                .filter(|&k| design.creases[k].side == side)
+                .collect();
+            let mut level = 0;
+            loop {
+                let next = match on_side.get(level) {
+                    Some(&k) => {
+                        let t = self.clips[k].clone().map_err(|e| {
+                            BuildError::Geometry(format!(
+                                "creases[{k}] ({}): {e}",
+                                design.creases[k].id
+                            ))
+                        })?;
+                        Some((
+                            k,
+                            NextCrease {
+                                id: &design.creases[k].id,
+                                curve: &curves[k],
+                                t,
+                                smoothing: design.sampling.smoothing,
+                            },
+                        ))
+                    }
+                    None => None,
+                };
+                let ends = mesh.region(&src, next.as_ref().map(|n| &n.1));
+                let crossing = rulings_crossing(&src.p2, &ends);
+                if level == 0 {
+                    ruling_len[si] = ends.iter().map(|e| e.len).collect();
+                    primary_crossing[si] = crossing;
+                } else if let Some(c) = crease_data.iter_mut().find(|c| c.index == src.crease) {
+                    c.crossing = crossing;
+                }
+                let Some((k, nc)) = next else { break };
+                let (next_src, data) =
+                    far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
+                        .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
+                src = next_src;
+                let mut data = data;
+                if let Some(st) = &src.far {
+                    data.far_slide = st.max_slide;
+                    data.far_turn = st.max_turn;
+                    data.far_mirrored = st.mirrored.clone();
+                }
+                crease_data.push(data);
+                match &src.far {
                 Some(st) if !st.mirrored.is_empty() => diagnostics.push(Diagnostic {
                     code: "far_side_mirrored",
                     message: format!(
@@ -773,204 +840,205 @@ fn build_at(design: &Design, fold: f64, extra: &[f64]) -> Result<Model, BuildErr
                     ),
                 }),
             }
-            level += 1;
+                level += 1;
+            }
         }
-    }
-    let (closure_miss, miss_at) = miss;
-    if closure_miss > 1e-9 {
-        diagnostics.push(Diagnostic {
+        let (closure_miss, miss_at) = miss;
+        if closure_miss > 1e-9 {
+            diagnostics.push(Diagnostic {
             code: "no_folded_form",
             message: format!(
                 "the flat sector angles cannot be closed in space (cones miss by up to {closure_miss:.3e} rad): the folded form does not exist here"
             ),
         });
-    }
-    if mesh.tear > 1e-9 {
-        diagnostics.push(Diagnostic {
+        }
+        if mesh.tear > 1e-9 {
+            diagnostics.push(Diagnostic {
             code: "torn",
             message: format!(
                 "faces disagree about shared vertices by up to {:.3e} mm (crossed rulings or an open far side)",
                 mesh.tear
             ),
         });
-    }
-    // Trims: cut the faces to the part of the sheet that holds the primary crease's middle.
-    let mut kept_area = sheet.w * sheet.h;
-    let keep = points_2d[n / 2];
-    for (i, t) in design.trims.iter().enumerate() {
-        let curve = BSpline::new(t.control_points.map(DVec2::from));
-        let (region, line) = crate::trim::kept_region(&curve, &sheet, keep)
-            .map_err(|e| BuildError::Geometry(format!("trims[{i}]: {e}")))?;
-        crate::trim::apply(&mut mesh, &region, &line);
-        kept_area = if design.trims.len() == 1 {
-            signed_area(&region).abs()
-        } else {
-            f64::NAN
-        };
-    }
-    // Vertices no face uses are placed flat by the first strip.
-    for (id, slot) in mesh.v3.iter_mut().enumerate() {
-        if slot.is_nan() {
-            *slot = strip_maps[0][0].apply(mesh.v2[id]);
         }
-    }
+        // Trims: cut the faces to the part of the sheet that holds the primary crease's middle.
+        let mut kept_area = sheet.w * sheet.h;
+        let keep = points_2d[n / 2];
+        for (i, t) in design.trims.iter().enumerate() {
+            let curve = BSpline::new(t.control_points.map(DVec2::from));
+            let (region, line) = crate::trim::kept_region(&curve, &sheet, keep)
+                .map_err(|e| BuildError::Geometry(format!("trims[{i}]: {e}")))?;
+            crate::trim::apply(&mut mesh, &region, &line);
+            kept_area = if design.trims.len() == 1 {
+                signed_area(&region).abs()
+            } else {
+                f64::NAN
+            };
+        }
+        // Vertices no face uses are placed flat by the first strip.
+        for (id, slot) in mesh.v3.iter_mut().enumerate() {
+            if slot.is_nan() {
+                *slot = strip_maps[0][0].apply(mesh.v2[id]);
+            }
+        }
 
-    // 5. Edges from the faces: one face → the sheet's boundary; two → a crease or a ruling,
-    // with the fold angle between the two faces' placements.
-    let corners: usize = mesh.faces.iter().map(|f| f.vertices.len()).sum();
-    let mut directed: FastMap<(VertexId, VertexId), usize> =
-        FastMap::with_capacity_and_hasher(corners, Default::default());
-    for (fi, f) in mesh.faces.iter().enumerate() {
-        let m = f.vertices.len();
-        for i in 0..m {
-            directed.insert((f.vertices[i], f.vertices[(i + 1) % m]), fi);
-        }
-    }
-    let mut edges = Vec::new();
-    let mut seen: FastSet<(VertexId, VertexId)> =
-        FastSet::with_capacity_and_hasher(corners, Default::default());
-    for f in &mesh.faces {
-        let m = f.vertices.len();
-        for i in 0..m {
-            let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
-            let k = (a.min(b), a.max(b));
-            if !seen.insert(k) {
-                continue;
-            }
-            let crease = mesh.crease_of.get(&k).copied().unwrap_or(0);
-            match (directed.get(&(a, b)), directed.get(&(b, a))) {
-                (Some(&f1), Some(&f2)) => {
-                    let n1 = mesh.faces[f1].placement.normal();
-                    let n2 = mesh.faces[f2].placement.normal();
-                    let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
-                    let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
-                    let kind = mesh.kinds.get(&k).copied().unwrap_or(EdgeKind::Crease);
-                    edges.push(Edge {
-                        v: [a, b],
-                        kind,
-                        fold_angle,
-                        crease,
-                    });
-                }
-                _ => {
-                    let kind = match mesh.kinds.get(&k) {
-                        Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
-                        Some(k) => *k,
-                    };
-                    edges.push(Edge {
-                        v: [a, b],
-                        kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
-                            && mesh.sheet.on_boundary(mesh.v2[b as usize])
-                        {
-                            EdgeKind::Boundary
-                        } else {
-                            kind
-                        },
-                        fold_angle: 0.0,
-                        crease,
-                    });
-                }
+        // 5. Edges from the faces: one face → the sheet's boundary; two → a crease or a ruling,
+        // with the fold angle between the two faces' placements.
+        let corners: usize = mesh.faces.iter().map(|f| f.vertices.len()).sum();
+        let mut directed: FastMap<(VertexId, VertexId), usize> =
+            FastMap::with_capacity_and_hasher(corners, Default::default());
+        for (fi, f) in mesh.faces.iter().enumerate() {
+            let m = f.vertices.len();
+            for i in 0..m {
+                directed.insert((f.vertices[i], f.vertices[(i + 1) % m]), fi);
             }
         }
-    }
+        let mut edges = Vec::new();
+        let mut seen: FastSet<(VertexId, VertexId)> =
+            FastSet::with_capacity_and_hasher(corners, Default::default());
+        for f in &mesh.faces {
+            let m = f.vertices.len();
+            for i in 0..m {
+                let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
+                let k = (a.min(b), a.max(b));
+                if !seen.insert(k) {
+                    continue;
+                }
+                let crease = mesh.crease_of.get(&k).copied().unwrap_or(0);
+                match (directed.get(&(a, b)), directed.get(&(b, a))) {
+                    (Some(&f1), Some(&f2)) => {
+                        let n1 = mesh.faces[f1].placement.normal();
+                        let n2 = mesh.faces[f2].placement.normal();
+                        let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
+                        let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
+                        let kind = mesh.kinds.get(&k).copied().unwrap_or(EdgeKind::Crease);
+                        edges.push(Edge {
+                            v: [a, b],
+                            kind,
+                            fold_angle,
+                            crease,
+                        });
+                    }
+                    _ => {
+                        let kind = match mesh.kinds.get(&k) {
+                            Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
+                            Some(k) => *k,
+                        };
+                        edges.push(Edge {
+                            v: [a, b],
+                            kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
+                                && mesh.sheet.on_boundary(mesh.v2[b as usize])
+                            {
+                                EdgeKind::Boundary
+                            } else {
+                                kind
+                            },
+                            fold_angle: 0.0,
+                            crease,
+                        });
+                    }
+                }
+            }
+        }
 
-    // A trim leaves vertices that no face uses any more: drop them (crease vertices that
-    // were cut off get `VertexId::MAX` in the crease data).
-    let mut vertices_2d = mesh.v2;
-    let mut vertices_3d = mesh.v3;
-    let mut faces = mesh.faces;
-    let mut crease_ids = crease_ids;
-    if !design.trims.is_empty() {
-        let mut used = vec![false; vertices_2d.len()];
-        for f in &faces {
-            for &v in &f.vertices {
-                used[v as usize] = true;
+        // A trim leaves vertices that no face uses any more: drop them (crease vertices that
+        // were cut off get `VertexId::MAX` in the crease data).
+        let mut vertices_2d = mesh.v2;
+        let mut vertices_3d = mesh.v3;
+        let mut faces = mesh.faces;
+        let mut crease_ids = crease_ids;
+        if !design.trims.is_empty() {
+            let mut used = vec![false; vertices_2d.len()];
+            for f in &faces {
+                for &v in &f.vertices {
+                    used[v as usize] = true;
+                }
             }
-        }
-        let mut remap = vec![VertexId::MAX; used.len()];
-        let mut next = 0;
-        for (i, u) in used.iter().enumerate() {
-            if *u {
-                remap[i] = next;
-                next += 1;
+            let mut remap = vec![VertexId::MAX; used.len()];
+            let mut next = 0;
+            for (i, u) in used.iter().enumerate() {
+                if *u {
+                    remap[i] = next;
+                    next += 1;
+                }
             }
-        }
-        fn keep<T: Copy>(v: &[T], used: &[bool]) -> Vec<T> {
-            v.iter()
-                .zip(used)
-                .filter(|(_, u)| **u)
-                .map(|(p, _)| *p)
-                .collect()
-        }
-        vertices_2d = keep(&vertices_2d, &used);
-        vertices_3d = keep(&vertices_3d, &used);
-        for f in &mut faces {
-            for v in &mut f.vertices {
+            fn keep<T: Copy>(v: &[T], used: &[bool]) -> Vec<T> {
+                v.iter()
+                    .zip(used)
+                    .filter(|(_, u)| **u)
+                    .map(|(p, _)| *p)
+                    .collect()
+            }
+            vertices_2d = keep(&vertices_2d, &used);
+            vertices_3d = keep(&vertices_3d, &used);
+            for f in &mut faces {
+                for v in &mut f.vertices {
+                    *v = remap[*v as usize];
+                }
+            }
+            for e in &mut edges {
+                e.v = [remap[e.v[0] as usize], remap[e.v[1] as usize]];
+            }
+            for v in crease_ids.iter_mut() {
                 *v = remap[*v as usize];
             }
-        }
-        for e in &mut edges {
-            e.v = [remap[e.v[0] as usize], remap[e.v[1] as usize]];
-        }
-        for v in crease_ids.iter_mut() {
-            *v = remap[*v as usize];
-        }
-        for c in &mut crease_data {
-            for v in c.vertex_ids.iter_mut() {
-                *v = remap[*v as usize];
+            for c in &mut crease_data {
+                for v in c.vertex_ids.iter_mut() {
+                    *v = remap[*v as usize];
+                }
             }
         }
-    }
 
-    // Folding keeps lengths, so any two points of the folded sheet are at most as far apart
-    // as along a path in the flat sheet: well within 4 (w + h), trims and all. Where the
-    // rigid folding ran into extreme values (k = k2D / cos α near α = ±π/2 with k2D at its
-    // limit) it can place faces far beyond that (1e24 mm, found by fuzzing), or on degenerate
-    // frames: that is no folded form, and an error, not a model.
-    let reach = 4.0 * (sheet.w + sheet.h);
-    let anchor = vertices_3d.iter().copied().find(|p| p.is_finite());
-    let placed_badly = vertices_3d.iter().any(|p| {
-        !p.is_finite() || anchor.is_some_and(|a| (*p - a).length() > reach * (1.0 + 1e-6))
-    }) || faces.iter().any(|f| !f.placement.normal().is_finite())
-        || edges.iter().any(|e| !e.fold_angle.is_finite());
-    if placed_badly {
-        return Err(BuildError::Geometry(format!(
-            "no folded form at T = {fold}: the rigid folding places faces beyond the sheet's reach (the fold is too extreme for its curvature)"
-        )));
+        // Folding keeps lengths, so any two points of the folded sheet are at most as far apart
+        // as along a path in the flat sheet: well within 4 (w + h), trims and all. Where the
+        // rigid folding ran into extreme values (k = k2D / cos α near α = ±π/2 with k2D at its
+        // limit) it can place faces far beyond that (1e24 mm, found by fuzzing), or on degenerate
+        // frames: that is no folded form, and an error, not a model.
+        let reach = 4.0 * (sheet.w + sheet.h);
+        let anchor = vertices_3d.iter().copied().find(|p| p.is_finite());
+        let placed_badly = vertices_3d.iter().any(|p| {
+            !p.is_finite() || anchor.is_some_and(|a| (*p - a).length() > reach * (1.0 + 1e-6))
+        }) || faces.iter().any(|f| !f.placement.normal().is_finite())
+            || edges.iter().any(|e| !e.fold_angle.is_finite());
+        if placed_badly {
+            return Err(BuildError::Geometry(format!(
+                "no folded form at T = {fold}: the rigid folding places faces beyond the sheet's reach (the fold is too extreme for its curvature)"
+            )));
+        }
+        Ok(Model {
+            sheet,
+            fold,
+            vertices_2d,
+            vertices_3d,
+            edges,
+            faces,
+            primary: CreaseData {
+                s,
+                samples,
+                beta,
+                points_2d,
+                tangents_2d,
+                points_3d,
+                rulings_2d,
+                ruling_len,
+                rulings_3d,
+                vertex_ids: crease_ids,
+                ends_2d: [ext_start, ext_end],
+                crossing: primary_crossing,
+            },
+            crease_ids: crease_names,
+            diagnostics,
+            closure_miss,
+            closure_miss_at: miss_at,
+            tear_mm: mesh.tear,
+            kept_area,
+            creases: {
+                let mut c = crease_data;
+                c.sort_by_key(|c| c.index);
+                c
+            },
+        })
     }
-    Ok(Model {
-        sheet,
-        fold,
-        vertices_2d,
-        vertices_3d,
-        edges,
-        faces,
-        primary: CreaseData {
-            s,
-            samples,
-            beta,
-            points_2d,
-            tangents_2d,
-            points_3d,
-            rulings_2d,
-            ruling_len,
-            rulings_3d,
-            vertex_ids: crease_ids,
-            ends_2d: [ext_start, ext_end],
-            crossing: primary_crossing,
-        },
-        crease_ids: crease_names,
-        diagnostics,
-        closure_miss,
-        closure_miss_at: miss_at,
-        tear_mm: mesh.tear,
-        kept_area,
-        creases: {
-            let mut c = crease_data;
-            c.sort_by_key(|c| c.index);
-            c
-        },
-    })
 }
 
 impl Model {

@@ -6,7 +6,7 @@
 //! recomputed at every T ([`crate::crease::CreaseFunctions::sample`]).
 
 use crate::design::Design;
-use crate::model::{BuildError, Model, build};
+use crate::model::{BuildError, Model, Prepared};
 use glam::DVec2;
 
 /// Why a folding position is not valid.
@@ -40,19 +40,22 @@ pub struct FoldRange {
 
 /// Whether the model at `t` is valid; the limit when not.
 pub fn check(design: &Design, t: f64) -> Result<Model, Limit> {
-    let at = |p: Option<DVec2>| p.map(|p| [p.x, p.y]);
-    match build(design, t) {
-        Err(BuildError::Design(e)) => Err(Limit {
+    match Prepared::new(design) {
+        Ok(prep) => check_prepared(&prep, t),
+        Err(e) => Err(no_geometry(design, e, t)),
+    }
+}
+
+/// The limit a build error sets at `t`.
+fn no_geometry(design: &Design, e: BuildError, t: f64) -> Limit {
+    match e {
+        BuildError::Design(e) => Limit {
             crease: "P".into(),
-            reason: "no_geometry".into(),
+            reason: format!("no_geometry: {e}"),
             at: None,
             fold: t,
-        })
-        .map_err(|l| Limit {
-            reason: format!("no_geometry: {e}"),
-            ..l
-        }),
-        Err(BuildError::Geometry(e)) => Err(Limit {
+        },
+        BuildError::Geometry(e) => Limit {
             crease: design
                 .creases
                 .iter()
@@ -61,7 +64,15 @@ pub fn check(design: &Design, t: f64) -> Result<Model, Limit> {
             reason: "no_geometry".into(),
             at: None,
             fold: t,
-        }),
+        },
+    }
+}
+
+/// [`check`] of a design prepared once for many positions.
+pub fn check_prepared(prep: &Prepared, t: f64) -> Result<Model, Limit> {
+    let at = |p: Option<DVec2>| p.map(|p| [p.x, p.y]);
+    match prep.build(t) {
+        Err(e) => Err(no_geometry(prep.design(), e, t)),
         Ok(m) => {
             if m.closure_miss > 1e-12 {
                 return Err(Limit {
@@ -103,7 +114,20 @@ pub fn check(design: &Design, t: f64) -> Result<Model, Limit> {
 /// and bisects the first change from valid to invalid. If the design itself (T = 0) is
 /// invalid the range is empty (`fold_min = fold_max = 0`) and both limits say why.
 pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
-    if let Err(l) = check(design, 0.0) {
+    let prep = match Prepared::new(design) {
+        Ok(p) => p,
+        Err(e) => {
+            let l = no_geometry(design, e, 0.0);
+            return FoldRange {
+                fold_min: 0.0,
+                fold_max: 0.0,
+                limited_min: l.clone(),
+                limited_max: l,
+            };
+        }
+    };
+    let check = |t: f64| check_prepared(&prep, t);
+    if let Err(l) = check(0.0) {
         return FoldRange {
             fold_min: 0.0,
             fold_max: 0.0,
@@ -122,11 +146,11 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
         );
         for t in ts {
             let t = dir * t;
-            if let Err(mut bad_limit) = check(design, t) {
+            if let Err(mut bad_limit) = check(t) {
                 let (mut lo, mut hi) = (good, t);
                 while (hi - lo).abs() > tol {
                     let mid = 0.5 * (lo + hi);
-                    match check(design, mid) {
+                    match check(mid) {
                         Ok(_) => lo = mid,
                         Err(l) => {
                             hi = mid;
@@ -178,6 +202,7 @@ pub fn frames(t0: f64, t1: f64, n: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::build;
 
     fn fig10d() -> Design {
         serde_json::from_str(include_str!("../../../examples/fig10d-primary.json")).unwrap()
@@ -218,6 +243,25 @@ mod tests {
             } else {
                 assert_eq!(edge, dir);
             }
+        }
+    }
+
+    #[test]
+    fn one_preparation_serves_every_frame() {
+        // Frames built from one `Prepared`, in any order, are the models `build` makes from
+        // the design (the flat end's probe, a refined and a trimmed design included).
+        for name in ["fig10d", "fig10d-trimmed", "fig12-two-creases-one-side"] {
+            let text = std::fs::read_to_string(format!(
+                "{}/../../examples/{name}.json",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .unwrap();
+            let d: Design = serde_json::from_str(&text).unwrap();
+            let prep = Prepared::new(&d).unwrap();
+            for t in [0.0, -1.0, 0.004, -0.5, -0.9999, 0.0] {
+                assert_eq!(prep.build(t).unwrap(), build(&d, t).unwrap(), "{name} at {t}");
+            }
+            assert!(prep.build(1.5).is_err());
         }
     }
 
