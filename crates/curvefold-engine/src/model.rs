@@ -712,6 +712,11 @@ impl Prepared<'_> {
         let edge_guess = (4 + 4 * design.creases.len().min(8)) * n;
         mesh.kinds.reserve(edge_guess);
         mesh.crease_of.reserve(edge_guess);
+        // About one vertex and one face per crease vertex and side, per strip.
+        let vertex_guess = (2 + 2 * design.creases.len().min(8)) * n + 8;
+        mesh.v2.reserve(vertex_guess);
+        mesh.v3.reserve(vertex_guess);
+        mesh.faces.reserve(vertex_guess);
         let crease_ids: Vec<VertexId> = points_2d
             .iter()
             .zip(&points_3d)

@@ -380,22 +380,16 @@ impl Mesh {
             .into_iter()
             .chain(crease_ends.map(|(a, b)| [a, b]).into_iter().flatten())
             .collect();
-        let walk = |a: VertexId, b: VertexId| -> Vec<VertexId> {
+        // Appends to `v` the structural vertices strictly between `a` and `b` on the path.
+        let walk = |v: &mut Vec<VertexId>, a: VertexId, b: VertexId| {
             let (Some(&i), Some(&j)) = (pos.get(&a), pos.get(&b)) else {
-                return Vec::new();
+                return;
             };
             let keep = |x: &&(f64, VertexId)| structural.contains(&x.1);
-            if i == j {
-                Vec::new()
-            } else if i < j {
-                outer[i + 1..j].iter().filter(keep).map(|x| x.1).collect()
-            } else {
-                outer[j + 1..i]
-                    .iter()
-                    .rev()
-                    .filter(keep)
-                    .map(|x| x.1)
-                    .collect()
+            if i < j {
+                v.extend(outer[i + 1..j].iter().filter(keep).map(|x| x.1));
+            } else if i > j {
+                v.extend(outer[j + 1..i].iter().rev().filter(keep).map(|x| x.1));
             }
         };
         let q: Vec<VertexId> = ends.iter().map(|e| e.id).collect();
@@ -408,28 +402,28 @@ impl Mesh {
             let mut v = Vec::with_capacity(6);
             if src.region_left {
                 v.extend([src.ids[j], src.ids[j + 1], q[j + 1]]);
-                v.extend(walk(q[j + 1], q[j]));
+                walk(&mut v, q[j + 1], q[j]);
                 v.push(q[j]);
             } else {
                 v.extend([src.ids[j + 1], src.ids[j], q[j]]);
-                v.extend(walk(q[j], q[j + 1]));
+                walk(&mut v, q[j], q[j + 1]);
                 v.push(q[j + 1]);
             }
             self.face(v, FaceKind::Strip(side, j as u32), src.maps[j]);
         }
         let (start, end) = if src.region_left {
             let mut s = vec![es, src.ids[0], q[0]];
-            s.extend(walk(q[0], es));
+            walk(&mut s, q[0], es);
             let mut e = vec![src.ids[m - 1], ee];
-            e.extend(walk(ee, q[m - 1]));
+            walk(&mut e, ee, q[m - 1]);
             e.push(q[m - 1]);
             (s, e)
         } else {
             let mut s = vec![src.ids[0], es];
-            s.extend(walk(es, q[0]));
+            walk(&mut s, es, q[0]);
             s.push(q[0]);
             let mut e = vec![ee, src.ids[m - 1], q[m - 1]];
-            e.extend(walk(q[m - 1], ee));
+            walk(&mut e, q[m - 1], ee);
             (s, e)
         };
         self.face(start, FaceKind::StartCap(side), src.caps[0]);
@@ -909,16 +903,41 @@ impl FarProblem {
     fn eval(&self, lam: &[f64], psi: &[f64], hints: &[DVec3]) -> Eval {
         let m = lam.len();
         let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        // The unit crease edges, flat and folded: edge k runs from vertex k − 1 to vertex k
+        // (A before the first, B after the last). Vertex j's edge to the next vertex is edge
+        // j + 1, to the previous one −(edge j) — the same numbers as [`FarProblem::edges`]
+        // (negation is exact), each edge normalised once instead of twice, and once more
+        // for the residual.
+        let point = |k: usize| match k {
+            0 => (self.ends2[0], self.ends3[0]),
+            k if k == m + 1 => (self.ends2[1], self.ends3[1]),
+            k => v[k - 1],
+        };
+        let unit: Vec<(DVec2, DVec3)> = (0..=m)
+            .map(|k| {
+                let ((p2, p3), (q2, q3)) = (point(k), point(k + 1));
+                ((q2 - p2).normalize(), (q3 - p3).normalize())
+            })
+            .collect();
         let dirs: Vec<DVec2> = psi.iter().map(|&a| DVec2::from_angle(a)).collect();
         let mut miss = 0.0_f64;
         let f: Vec<DVec3> = (0..m)
             .map(|j| {
-                let (d, ms) = Self::cone_at(&self.edges(&v, j), dirs[j], hints[j]);
+                let e = Edges {
+                    a2: unit[j + 1].0,
+                    b2: -unit[j].0,
+                    a3: unit[j + 1].1,
+                    b3: -unit[j].1,
+                };
+                let (d, ms) = Self::cone_at(&e, dirs[j], hints[j]);
                 miss = miss.max(ms);
                 d
             })
             .collect();
-        let g = (0..m - 1).map(|j| Self::resid(&v, &f, j)).collect();
+        // Planarity of far strip j: (f_j × f_{j+1}) · e, e the folded edge from j to j + 1.
+        let g = (0..m - 1)
+            .map(|j| f[j].cross(f[j + 1]).dot(unit[j + 1].1))
+            .collect();
         Eval { f, g, miss, dirs }
     }
 
