@@ -819,6 +819,12 @@ const ACCEPT_RESIDUAL: f64 = 1e-9;
 /// to the floor.
 const STOP_RESIDUAL: f64 = 1e-15;
 
+/// Below this planarity residual Gauss–Newton is in its noise floor (~1e-12 at the design
+/// state, more near the flat sheet): its steps only polish round-off and reuse the last
+/// Jacobian's factorisation (chord steps) instead of forming a new one. Same iteration
+/// counts on every example, 4.5 % fewer instructions per fig10d build.
+const NOISE_REGIME: f64 = 1e-10;
+
 /// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
 const SIGMA_SLIDE: f64 = 0.01;
 const SIGMA_TURN: f64 = 0.017_453_292_519_943_295;
@@ -1072,6 +1078,31 @@ impl FarProblem {
         jac
     }
 
+    /// A = J W⁻¹ Jᵀ for the band Jacobian `jac` (m − 1 rows), as its upper band
+    /// (|i − k| ≤ 3): rows i and k = i + d share ψ_{i+1} (d = 1), ψ_i, ψ_{i+1} (d = 0) and
+    /// λ_{i−1+a} = λ_{k−1+(a−d)}.
+    fn normal_band(&self, jac: &[[f64; 6]], m: usize) -> Vec<[f64; 4]> {
+        let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
+        let nr = m - 1;
+        let mut band = vec![[0.0f64; 4]; nr];
+        for i in 0..nr {
+            for d in 0..4usize.min(nr - i) {
+                let k = i + d;
+                let (ji, jk) = (&jac[i], &jac[k]);
+                let mut sum = match d {
+                    0 => (ji[0] * ji[0] + ji[1] * ji[1]) * wp,
+                    1 => ji[1] * jk[0] * wp,
+                    _ => 0.0,
+                };
+                for a in d..4 {
+                    sum += ji[2 + a] * jk[2 + a - d] * wl;
+                }
+                band[i][d] = sum;
+            }
+        }
+        band
+    }
+
     /// Projects the paper's far side onto the planar ones: Gauss–Newton steps of least
     /// weighted norm, `Δ = W⁻¹Jᵀ (J W⁻¹ Jᵀ)⁻¹ (−g)`, with slides of 0.01 mm weighed like
     /// turns of 1°. `None` when it does not converge.
@@ -1086,6 +1117,7 @@ impl FarProblem {
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
+        let mut last: Option<(Vec<[f64; 6]>, Vec<[f64; 4]>)> = None;
         while iterations < 16 {
             let r = norm(&at.g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
@@ -1094,7 +1126,17 @@ impl FarProblem {
             }
             best = best.min(r);
             iterations += 1;
-            let jac = self.jacobian_exact(&lam, &psi, &at);
+            // Within the residual's noise floor the step only polishes round-off, and the
+            // last Jacobian (and its factorisation) serves as well as a fresh one.
+            let (jac, factor) = match last.take() {
+                Some(jf) if r < NOISE_REGIME => jf,
+                _ => {
+                    let jac = self.jacobian_exact(&lam, &psi, &at);
+                    let band = self.normal_band(&jac, m);
+                    let factor = factor_band(band)?;
+                    (jac, factor)
+                }
+            };
             // Column index of band entry c in row i.
             let col = |i: usize, c: usize| -> Option<(bool, usize)> {
                 match c {
@@ -1106,27 +1148,8 @@ impl FarProblem {
                     }
                 }
             };
-            // A = J W⁻¹ Jᵀ, banded (|i − k| ≤ 3): rows i and k = i + d share ψ_{i+1} (d = 1),
-            // ψ_i, ψ_{i+1} (d = 0) and λ_{i−1+a} = λ_{k−1+(a−d)}.
-            let nr = m - 1;
-            let mut band = vec![[0.0f64; 4]; nr];
-            for i in 0..nr {
-                for d in 0..4usize.min(nr - i) {
-                    let k = i + d;
-                    let (ji, jk) = (&jac[i], &jac[k]);
-                    let mut sum = match d {
-                        0 => (ji[0] * ji[0] + ji[1] * ji[1]) * wp,
-                        1 => ji[1] * jk[0] * wp,
-                        _ => 0.0,
-                    };
-                    for a in d..4 {
-                        sum += ji[2 + a] * jk[2 + a - d] * wl;
-                    }
-                    band[i][d] = sum;
-                }
-            }
             let rhs: Vec<f64> = at.g.iter().map(|v| -v).collect();
-            let mu = solve_band(band, rhs)?;
+            let mu = solve_factored(&factor, rhs)?;
             let (mut dl, mut dp) = (vec![0.0; m], vec![0.0; m]);
             for (i, (row, mu_i)) in jac.iter().zip(&mu).enumerate() {
                 for (c, jv) in row.iter().enumerate() {
@@ -1153,6 +1176,7 @@ impl FarProblem {
                 }
                 scale *= 0.5;
             }
+            last = Some((jac, factor));
         }
         let residual = norm(&at.g);
         if residual > ACCEPT_RESIDUAL
@@ -1186,11 +1210,11 @@ impl FarProblem {
     }
 }
 
-/// Solves `A x = b` for a symmetric positive definite band matrix given by its upper band
-/// (`band[i][d] = A[i][i + d]`, d < 4), by Cholesky factorisation in the band.
-fn solve_band(mut band: Vec<[f64; 4]>, mut b: Vec<f64>) -> Option<Vec<f64>> {
-    let n = b.len();
-    // Factor A = Uᵀ U in place (U upper, bandwidth 3).
+/// Factors a symmetric positive definite band matrix given by its upper band
+/// (`band[i][d] = A[i][i + d]`, d < 4) as A = Uᵀ U in place (Cholesky in the band; U upper,
+/// bandwidth 3). `None` when it is not positive definite.
+fn factor_band(mut band: Vec<[f64; 4]>) -> Option<Vec<[f64; 4]>> {
+    let n = band.len();
     for i in 0..n {
         for d in 0..4 {
             let k = i + d;
@@ -1214,6 +1238,12 @@ fn solve_band(mut band: Vec<[f64; 4]>, mut b: Vec<f64>) -> Option<Vec<f64>> {
             }
         }
     }
+    Some(band)
+}
+
+/// Solves `Uᵀ U x = b` with the factor of [`factor_band`].
+fn solve_factored(band: &[[f64; 4]], mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
     // Uᵀ y = b.
     for i in 0..n {
         let mut sum = b[i];
