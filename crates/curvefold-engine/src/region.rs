@@ -825,6 +825,9 @@ const STOP_RESIDUAL: f64 = 1e-15;
 /// counts on every example, 4.5 % fewer instructions per fig10d build.
 const NOISE_REGIME: f64 = 1e-10;
 
+/// One row of the band Jacobian (see [`FarProblem::jacobian`]).
+type JacobianRow = [f64; 6];
+
 /// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
 const SIGMA_SLIDE: f64 = 0.01;
 const SIGMA_TURN: f64 = 0.017_453_292_519_943_295;
@@ -1117,7 +1120,8 @@ impl FarProblem {
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
-        let mut last: Option<(Vec<[f64; 6]>, Vec<[f64; 4]>)> = None;
+        // The last Jacobian (band rows) and the Cholesky factor of J W⁻¹ Jᵀ.
+        let mut last: Option<(Vec<JacobianRow>, Vec<[f64; 4]>)> = None;
         while iterations < 16 {
             let r = norm(&at.g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
