@@ -29,7 +29,7 @@ use crate::crease::{
     ruling_2d,
 };
 use crate::design::{Design, DesignError};
-use crate::fasthash::{FastMap, FastSet};
+use crate::fasthash::FastMap;
 use crate::region::{Mesh, NextCrease, Source, clip_to_sheet, far_source};
 use crate::rigid::{ConeSolution, Rigid, meet_cones};
 use crate::sheet::{ON_BOUNDARY_TOL, Rect};
@@ -710,8 +710,7 @@ impl Prepared<'_> {
         // About two ruling edges and one crease edge per crease vertex and side, plus as many
         // again for the additional creases' strips (sized once instead of rehashed as it grows).
         let edge_guess = (4 + 4 * design.creases.len().min(8)) * n;
-        mesh.kinds.reserve(edge_guess);
-        mesh.crease_of.reserve(edge_guess);
+        mesh.edge_info.reserve(edge_guess);
         // About one vertex and one face per crease vertex and side, per strip.
         let vertex_guess = (2 + 2 * design.creases.len().min(8)) * n + 8;
         mesh.v2.reserve(vertex_guess);
@@ -890,59 +889,66 @@ impl Prepared<'_> {
         // 5. Edges from the faces: one face → the sheet's boundary; two → a crease or a ruling,
         // with the fold angle between the two faces' placements.
         let corners: usize = mesh.faces.iter().map(|f| f.vertices.len()).sum();
-        let mut directed: FastMap<(VertexId, VertexId), usize> =
+        // Every face edge once, in order of first appearance, with the (last) face that has it
+        // in the first appearance's direction and the one that has it the other way round.
+        const NONE: usize = usize::MAX;
+        let mut index: FastMap<(VertexId, VertexId), usize> =
             FastMap::with_capacity_and_hasher(corners, Default::default());
+        let mut slots: Vec<([VertexId; 2], usize, usize)> = Vec::with_capacity(corners);
         for (fi, f) in mesh.faces.iter().enumerate() {
             let m = f.vertices.len();
             for i in 0..m {
-                directed.insert((f.vertices[i], f.vertices[(i + 1) % m]), fi);
+                let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
+                match index.entry((a.min(b), a.max(b))) {
+                    std::collections::hash_map::Entry::Vacant(e) => {
+                        e.insert(slots.len());
+                        slots.push(([a, b], fi, if a == b { fi } else { NONE }));
+                    }
+                    std::collections::hash_map::Entry::Occupied(e) => {
+                        let slot = &mut slots[*e.get()];
+                        if slot.0 == [a, b] {
+                            slot.1 = fi;
+                        }
+                        if slot.0 == [b, a] {
+                            slot.2 = fi;
+                        }
+                    }
+                }
             }
         }
-        let mut edges = Vec::new();
-        let mut seen: FastSet<(VertexId, VertexId)> =
-            FastSet::with_capacity_and_hasher(corners, Default::default());
-        for f in &mesh.faces {
-            let m = f.vertices.len();
-            for i in 0..m {
-                let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
-                let k = (a.min(b), a.max(b));
-                if !seen.insert(k) {
-                    continue;
-                }
-                let crease = mesh.crease_of.get(&k).copied().unwrap_or(0);
-                match (directed.get(&(a, b)), directed.get(&(b, a))) {
-                    (Some(&f1), Some(&f2)) => {
-                        let n1 = mesh.faces[f1].placement.normal();
-                        let n2 = mesh.faces[f2].placement.normal();
-                        let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
-                        let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
-                        let kind = mesh.kinds.get(&k).copied().unwrap_or(EdgeKind::Crease);
-                        edges.push(Edge {
-                            v: [a, b],
-                            kind,
-                            fold_angle,
-                            crease,
-                        });
-                    }
-                    _ => {
-                        let kind = match mesh.kinds.get(&k) {
-                            Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
-                            Some(k) => *k,
-                        };
-                        edges.push(Edge {
-                            v: [a, b],
-                            kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
-                                && mesh.sheet.on_boundary(mesh.v2[b as usize])
-                            {
-                                EdgeKind::Boundary
-                            } else {
-                                kind
-                            },
-                            fold_angle: 0.0,
-                            crease,
-                        });
-                    }
-                }
+        let mut edges = Vec::with_capacity(slots.len());
+        for ([a, b], f1, f2) in slots {
+            let k = (a.min(b), a.max(b));
+            let info = mesh.edge_info.get(&k).copied();
+            let crease = info.map_or(0, |i| i.1);
+            if f2 != NONE {
+                let n1 = mesh.faces[f1].placement.normal();
+                let n2 = mesh.faces[f2].placement.normal();
+                let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
+                let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
+                edges.push(Edge {
+                    v: [a, b],
+                    kind: info.map_or(EdgeKind::Crease, |i| i.0),
+                    fold_angle,
+                    crease,
+                });
+            } else {
+                let kind = match info.map(|i| i.0) {
+                    Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
+                    Some(k) => k,
+                };
+                edges.push(Edge {
+                    v: [a, b],
+                    kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
+                        && mesh.sheet.on_boundary(mesh.v2[b as usize])
+                    {
+                        EdgeKind::Boundary
+                    } else {
+                        kind
+                    },
+                    fold_angle: 0.0,
+                    crease,
+                });
             }
         }
 

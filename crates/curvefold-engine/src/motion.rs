@@ -259,7 +259,11 @@ mod tests {
             let d: Design = serde_json::from_str(&text).unwrap();
             let prep = Prepared::new(&d).unwrap();
             for t in [0.0, -1.0, 0.004, -0.5, -0.9999, 0.0] {
-                assert_eq!(prep.build(t).unwrap(), build(&d, t).unwrap(), "{name} at {t}");
+                assert_eq!(
+                    prep.build(t).unwrap(),
+                    build(&d, t).unwrap(),
+                    "{name} at {t}"
+                );
             }
             assert!(prep.build(1.5).is_err());
         }

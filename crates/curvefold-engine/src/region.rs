@@ -99,10 +99,8 @@ pub struct Mesh {
     pub v3: Vec<DVec3>,
     /// Faces.
     pub faces: Vec<Face>,
-    /// Kinds of the crease and ruling edges, by unordered vertex pair.
-    pub kinds: FastMap<(VertexId, VertexId), EdgeKind>,
-    /// Crease id of the crease edges.
-    pub crease_of: FastMap<(VertexId, VertexId), u16>,
+    /// Kind and crease index of the crease and ruling edges, by unordered vertex pair.
+    pub edge_info: FastMap<(VertexId, VertexId), (EdgeKind, u16)>,
     boundary: BTreeMap<u64, VertexId>,
     /// Largest disagreement between two faces about a shared vertex, mm (a tear).
     pub tear: f64,
@@ -122,8 +120,7 @@ impl Mesh {
             v2: Vec::new(),
             v3: Vec::new(),
             faces: Vec::new(),
-            kinds: FastMap::default(),
-            crease_of: FastMap::default(),
+            edge_info: FastMap::default(),
             boundary: BTreeMap::new(),
             tear: 0.0,
             current_crease: 0,
@@ -289,8 +286,8 @@ impl Mesh {
                 id,
             });
             if id != src.ids[j] {
-                self.kinds.insert(key(src.ids[j], id), src.ruling_kind);
-                self.crease_of.insert(key(src.ids[j], id), src.crease);
+                self.edge_info
+                    .insert(key(src.ids[j], id), (src.ruling_kind, src.crease));
             }
         }
         // The next crease's end points are boundary vertices too.
@@ -435,8 +432,8 @@ impl Mesh {
     pub fn crease_edges(&mut self, crease: u16, chain: &[VertexId]) {
         for w in chain.windows(2) {
             if w[0] != w[1] {
-                self.kinds.insert(key(w[0], w[1]), EdgeKind::Crease);
-                self.crease_of.insert(key(w[0], w[1]), crease);
+                self.edge_info
+                    .insert(key(w[0], w[1]), (EdgeKind::Crease, crease));
             }
         }
     }

@@ -159,11 +159,9 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                     *cross_ids.entry(key).or_insert_with(|| mesh.inner(x, x3))
                 };
                 // The two pieces of a cut crease or ruling keep its kind.
-                if let (Some(&kind), true) = (mesh.kinds.get(&key), xid != a && xid != b) {
-                    let c = mesh.crease_of.get(&key).copied().unwrap_or(0);
+                if let (Some(&info), true) = (mesh.edge_info.get(&key), xid != a && xid != b) {
                     for piece in [(a.min(xid), a.max(xid)), (b.min(xid), b.max(xid))] {
-                        mesh.kinds.insert(piece, kind);
-                        mesh.crease_of.insert(piece, c);
+                        mesh.edge_info.insert(piece, info);
                     }
                 }
                 if inside[i] {
