@@ -782,13 +782,14 @@ struct Edges {
     b3: DVec3,
 }
 
-/// The far rulings `f`, the planarity residuals `g`, the largest cone miss and the flat
-/// ruling directions `dirs` at one point (λ, ψ).
+/// The far rulings `f`, the planarity residuals `g`, the largest cone miss, the flat ruling
+/// directions `dirs` and the crease vertices `v` (flat, folded) at one point (λ, ψ).
 struct Eval {
     f: Vec<DVec3>,
     g: Vec<f64>,
     miss: f64,
     dirs: Vec<DVec2>,
+    v: Vec<(DVec2, DVec3)>,
 }
 
 struct FarSolution {
@@ -821,6 +822,9 @@ const STOP_RESIDUAL: f64 = 1e-15;
 /// Jacobian's factorisation (chord steps) instead of forming a new one. Same iteration
 /// counts on every example, 4.5 % fewer instructions per fig10d build.
 const NOISE_REGIME: f64 = 1e-10;
+
+/// A crease edge's difference vector and length, flat and folded.
+type RawEdge = (DVec2, DVec3, f64, f64);
 
 /// One row of the band Jacobian (see [`FarProblem::jacobian`]).
 type JacobianRow = [f64; 6];
@@ -944,7 +948,13 @@ impl FarProblem {
         let g = (0..m - 1)
             .map(|j| f[j].cross(f[j + 1]).dot(unit[j + 1].1))
             .collect();
-        Eval { f, g, miss, dirs }
+        Eval {
+            f,
+            g,
+            miss,
+            dirs,
+            v,
+        }
     }
 
     /// Derivatives of the far ruling f_j (the two-cone solve at vertex j, `f` its value)
@@ -955,16 +965,13 @@ impl FarProblem {
     /// crease edges).
     fn cone_derivatives(
         &self,
-        v: &[(DVec2, DVec3)],
         j: usize,
+        m: usize,
+        (va2, va3, la2, la3): RawEdge,
+        (vb2, vb3, lb2, lb3): RawEdge,
         d: DVec2,
         f: DVec3,
     ) -> Option<(DVec3, [DVec3; 3])> {
-        let m = v.len();
-        let ((prev2, prev3), (next2, next3)) = self.neighbours(v, j);
-        let (c2, c3) = v[j];
-        let (va2, va3, vb2, vb3) = (next2 - c2, next3 - c3, prev2 - c2, prev3 - c3);
-        let (la2, la3, lb2, lb3) = (va2.length(), va3.length(), vb2.length(), vb3.length());
         let (a2, a3, b2, b3) = (va2 / la2, va3 / la3, vb2 / lb2, vb3 / lb3);
         let (ca, cb) = (b3.cross(f), f.cross(a3));
         let det = a3.dot(ca);
@@ -1001,10 +1008,27 @@ impl FarProblem {
     fn jacobian_exact(&self, lam: &[f64], psi: &[f64], at: &Eval) -> Vec<[f64; 6]> {
         let (f, g) = (&at.f, &at.g);
         let m = lam.len();
-        let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
+        let v = &at.v;
+        // Edge k runs from vertex k − 1 to vertex k (A before the first, B after the last),
+        // as in [`FarProblem::eval`]; vertex j's edge to the next vertex is edge j + 1, to the
+        // previous one −(edge j): each edge's difference and length once (the same numbers
+        // as from either end: negation is exact).
+        let point = |k: usize| match k {
+            0 => (self.ends2[0], self.ends3[0]),
+            k if k == m + 1 => (self.ends2[1], self.ends3[1]),
+            k => v[k - 1],
+        };
+        let raw: Vec<RawEdge> = (0..=m)
+            .map(|k| {
+                let ((p2, p3), (q2, q3)) = (point(k), point(k + 1));
+                let (d2, d3) = (q2 - p2, q3 - p3);
+                (d2, d3, d2.length(), d3.length())
+            })
+            .collect();
         let mut der = Vec::with_capacity(m);
         for j in 0..m {
-            match self.cone_derivatives(&v, j, at.dirs[j], f[j]) {
+            let (b2, b3, lb2, lb3) = raw[j];
+            match self.cone_derivatives(j, m, raw[j + 1], (-b2, -b3, lb2, lb3), at.dirs[j], f[j]) {
                 Some(dj) => der.push(dj),
                 None => return self.jacobian(lam, psi, f, g),
             }
@@ -1013,8 +1037,7 @@ impl FarProblem {
         for (i, row) in jac.iter_mut().enumerate() {
             // r_i = (f_i × f_{i+1}) · e_i, e_i = unit(x_{i+1} − x_i):
             // dr = (f_{i+1} × e)·df_i + (e × f_i)·df_{i+1} + (f_i × f_{i+1})·de.
-            let dx = v[i + 1].1 - v[i].1;
-            let len = dx.length();
+            let (_, dx, _, len) = raw[i + 1];
             let e = dx / len;
             let (p, q, n) = (f[i + 1].cross(e), e.cross(f[i]), f[i].cross(f[i + 1]));
             let r = n.dot(e);
