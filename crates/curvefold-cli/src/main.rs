@@ -254,7 +254,8 @@ fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> 
 }
 
 /// The models of the motion frames at `ts`, built on all cores (every frame is built from
-/// the design alone, so the result does not depend on the order or the thread count).
+/// the design and its T-independent preparation only, so the result does not depend on the
+/// order or the thread count).
 fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, BadInput> {
     use rayon::prelude::*;
     if let Some(t) = ts.iter().find(|t| !(-1.0..=1.0).contains(*t)) {

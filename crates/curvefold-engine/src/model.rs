@@ -263,7 +263,21 @@ pub const FLAT_PROBE: f64 = 1e-4;
 /// 3.4–3.5, and with additional creases (whose far rulings are 0/0 there) the pattern is
 /// that of T = −1 + [`FLAT_PROBE`], laid flat — for every T within [`FLAT_PROBE`] of −1.
 pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
-    Prepared::new(design)?.build(fold)
+    design.validate()?;
+    check_fold(fold)?;
+    Prepared::prepare(design)?.build(fold)
+}
+
+/// The fold position must lie in [−1, 1] (checked before the geometry, as it is the
+/// caller's argument, not the design's).
+fn check_fold(fold: f64) -> Result<(), BuildError> {
+    if (-1.0..=1.0).contains(&fold) {
+        Ok(())
+    } else {
+        Err(BuildError::Geometry(format!(
+            "fold position {fold} is outside [-1, 1]"
+        )))
+    }
 }
 
 /// The part of a build that does not depend on the fold position T: the validated design,
@@ -292,6 +306,11 @@ impl<'a> Prepared<'a> {
     /// Validates `design` and computes its T-independent part.
     pub fn new(design: &'a Design) -> Result<Self, BuildError> {
         design.validate()?;
+        Self::prepare(design)
+    }
+
+    /// [`Prepared::new`] of a design already validated.
+    fn prepare(design: &'a Design) -> Result<Self, BuildError> {
         let sheet = Rect {
             w: design.sheet.width,
             h: design.sheet.height,
@@ -341,11 +360,7 @@ impl<'a> Prepared<'a> {
 
     /// The model at folding-motion position `fold` ∈ [−1, 1]; see [`build`].
     pub fn build(&self, fold: f64) -> Result<Model, BuildError> {
-        if !(-1.0..=1.0).contains(&fold) {
-            return Err(BuildError::Geometry(format!(
-                "fold position {fold} is outside [-1, 1]"
-            )));
-        }
+        check_fold(fold)?;
         if fold < -1.0 + FLAT_PROBE && !self.design.creases.is_empty() {
             let mut m = self.build_refined(-1.0 + FLAT_PROBE)?;
             lay_flat(&mut m);

@@ -250,7 +250,13 @@ mod tests {
     fn one_preparation_serves_every_frame() {
         // Frames built from one `Prepared`, in any order, are the models `build` makes from
         // the design (the flat end's probe, a refined and a trimmed design included).
-        for name in ["fig10d", "fig10d-trimmed", "fig12-two-creases-one-side"] {
+        // fig11b's primary crease leaves the sheet (the clipped, re-integrated path).
+        for name in [
+            "fig10d",
+            "fig10d-trimmed",
+            "fig12-two-creases-one-side",
+            "fig11b-torsion-varying-alpha",
+        ] {
             let text = std::fs::read_to_string(format!(
                 "{}/../../examples/{name}.json",
                 env!("CARGO_MANIFEST_DIR")

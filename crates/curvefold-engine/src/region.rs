@@ -823,7 +823,8 @@ const STOP_RESIDUAL: f64 = 1e-15;
 /// counts on every example, 4.5 % fewer instructions per fig10d build.
 const NOISE_REGIME: f64 = 1e-10;
 
-/// A crease edge's difference vector and length, flat and folded.
+/// A crease edge's difference vector, flat and folded, and their lengths: (d₂, d₃, |d₂|,
+/// |d₃|), mm.
 type RawEdge = (DVec2, DVec3, f64, f64);
 
 /// One row of the band Jacobian (see [`FarProblem::jacobian`]).
@@ -916,7 +917,8 @@ impl FarProblem {
         // The unit crease edges, flat and folded: edge k runs from vertex k − 1 to vertex k
         // (A before the first, B after the last). Vertex j's edge to the next vertex is edge
         // j + 1, to the previous one −(edge j) — the same numbers as [`FarProblem::edges`]
-        // (negation is exact), each edge normalised once instead of twice, and once more
+        // (negation is exact, up to the sign of a zero component), each edge normalised once
+        // instead of twice, and once more
         // for the residual.
         let point = |k: usize| match k {
             0 => (self.ends2[0], self.ends3[0]),
@@ -962,7 +964,8 @@ impl FarProblem {
     /// f·a₃ = d·a₂, f·b₃ = d·b₂, f·f = 1 (a, b: the unit crease edges to the next and the
     /// previous vertex, flat and folded; d = (cos ψ, sin ψ)): M df = rhs with the rows
     /// M = (a₃, b₃, f). `None` where M is singular (the flat limit: f in the plane of the
-    /// crease edges).
+    /// crease edges). `a` and `b` are the unnormalised edges from vertex j to the next and
+    /// to the previous vertex with their lengths (mm); `m` is the number of vertices.
     fn cone_derivatives(
         &self,
         j: usize,
@@ -1012,7 +1015,7 @@ impl FarProblem {
         // Edge k runs from vertex k − 1 to vertex k (A before the first, B after the last),
         // as in [`FarProblem::eval`]; vertex j's edge to the next vertex is edge j + 1, to the
         // previous one −(edge j): each edge's difference and length once (the same numbers
-        // as from either end: negation is exact).
+        // as from either end: negation is exact, up to the sign of a zero component).
         let point = |k: usize| match k {
             0 => (self.ends2[0], self.ends3[0]),
             k if k == m + 1 => (self.ends2[1], self.ends3[1]),
@@ -1104,7 +1107,7 @@ impl FarProblem {
     /// A = J W⁻¹ Jᵀ for the band Jacobian `jac` (m − 1 rows), as its upper band
     /// (|i − k| ≤ 3): rows i and k = i + d share ψ_{i+1} (d = 1), ψ_i, ψ_{i+1} (d = 0) and
     /// λ_{i−1+a} = λ_{k−1+(a−d)}.
-    fn normal_band(&self, jac: &[[f64; 6]], m: usize) -> Vec<[f64; 4]> {
+    fn normal_band(jac: &[[f64; 6]], m: usize) -> Vec<[f64; 4]> {
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let nr = m - 1;
         let mut band = vec![[0.0f64; 4]; nr];
@@ -1136,7 +1139,16 @@ impl FarProblem {
         }
         let (mut lam, mut psi) = (lam0.to_vec(), psi0.to_vec());
         let mut at = self.eval(&lam, &psi, hints0);
-        let norm = |g: &[f64]| g.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        // The largest |residual|; infinite when any is not finite (f64::max would skip NaN).
+        let norm = |g: &[f64]| {
+            g.iter().fold(0.0_f64, |a, v| {
+                if v.is_finite() {
+                    a.max(v.abs())
+                } else {
+                    f64::INFINITY
+                }
+            })
+        };
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
@@ -1145,7 +1157,7 @@ impl FarProblem {
         while iterations < 16 {
             let r = norm(&at.g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
-            if r <= STOP_RESIDUAL || (r >= best * 0.5 && r < 1e-10) {
+            if r <= STOP_RESIDUAL || (r >= best * 0.5 && r < NOISE_REGIME) {
                 break;
             }
             best = best.min(r);
@@ -1156,7 +1168,7 @@ impl FarProblem {
                 Some(jf) if r < NOISE_REGIME => jf,
                 _ => {
                     let jac = self.jacobian_exact(&lam, &psi, &at);
-                    let band = self.normal_band(&jac, m);
+                    let band = Self::normal_band(&jac, m);
                     let factor = factor_band(band)?;
                     (jac, factor)
                 }
@@ -1194,7 +1206,7 @@ impl FarProblem {
                 let lam_t: Vec<f64> = lam.iter().zip(&dl).map(|(a, d)| a + scale * d).collect();
                 let psi_t: Vec<f64> = psi.iter().zip(&dp).map(|(a, d)| a + scale * d).collect();
                 let trial = self.eval(&lam_t, &psi_t, &at.f);
-                if norm(&trial.g) < r || r < 1e-10 || scale <= 1.0 / 32.0 {
+                if norm(&trial.g) < r || r < NOISE_REGIME || scale <= 1.0 / 32.0 {
                     (lam, psi, at) = (lam_t, psi_t, trial);
                     break;
                 }
