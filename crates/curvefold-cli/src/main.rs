@@ -697,15 +697,20 @@ fn run(cli: Cli) -> Result<()> {
             }
             frame_times.sort_by(f64::total_cmp);
             let frame_median = frame_times[frame_times.len() / 2];
-            // The 100 frames as `motion --frames 100` builds them: on all cores, wall clock.
-            let mut batch_times = Vec::with_capacity(7);
+            // The 100 frames as `motion --frames 100` builds them: on all cores, wall clock
+            // until every model is built (freeing them afterwards is not part of it).
+            let (mut batch_times, mut with_free) = (Vec::with_capacity(7), Vec::with_capacity(7));
             for _ in 0..7 {
                 let t0 = Instant::now();
-                let _ = std::hint::black_box(build_frames(&design, &d, &ts));
+                let frames = std::hint::black_box(build_frames(&design, &d, &ts));
                 batch_times.push(t0.elapsed().as_secs_f64() * 1e3);
+                drop(frames);
+                with_free.push(t0.elapsed().as_secs_f64() * 1e3);
             }
             batch_times.sort_by(f64::total_cmp);
+            with_free.sort_by(f64::total_cmp);
             let batch_median = batch_times[batch_times.len() / 2];
+            let with_free_median = with_free[with_free.len() / 2];
             let threads = rayon::current_num_threads();
             if json {
                 out!(
@@ -714,6 +719,7 @@ fn run(cli: Cli) -> Result<()> {
                         "recompute_median_us": median,
                         "motion_frame_median_us": frame_median,
                         "motion_100_frames_ms": batch_median,
+                        "motion_100_frames_and_free_ms": with_free_median,
                         "motion_100_frames_serial_ms": frame_median * 100.0 / 1000.0,
                         "threads": threads,
                         "recompute_p10_us": q(0.1),
@@ -733,7 +739,7 @@ fn run(cli: Cli) -> Result<()> {
                     frame_median * 0.1
                 );
                 out!(
-                    "100 motion frames as `motion --frames 100` builds them: median {batch_median:.2} ms on {threads} thread(s)"
+                    "100 motion frames as `motion --frames 100` builds them: median {batch_median:.2} ms on {threads} thread(s) ({with_free_median:.2} ms with freeing the models)"
                 );
             }
         }

@@ -531,6 +531,34 @@ fn motion_range_and_frames() {
     }
 }
 
+/// Every frame of fig10d's motion, from the flat sheet to the end of its foldable range
+/// (`motion --frames 100`), passes fold-check at the additional-crease issue's thresholds:
+/// isometry and angle sums as for the design (1e-9 mm, 1e-6°), no overlap, no gap, flatness
+/// within 1e-4 mm. (Flatness in fold-check's measure — each vertex against the plane through
+/// the next three — is above 1e-9 mm in 37 of the 100 frames, worst 6.5e-7 mm where a far
+/// ruling ends 1.2 µm from a sheet corner, an ill-conditioned plane; the best-fit-plane
+/// distance is ≤ 4.1e-10 mm in every frame.)
+#[test]
+fn every_frame_of_the_fig10d_motion_passes_fold_check() {
+    let d = repo().join("examples/fig10d.json");
+    let dir = motion_frames(&d, &["--frames", "100"], tmp("fig10d-100-frames"));
+    // The checker is pure Python: half the frames on each of two threads.
+    std::thread::scope(|s| {
+        for half in 0..2 {
+            let dir = &dir;
+            s.spawn(move || {
+                for k in (half..100).step_by(2) {
+                    let f = dir.join(format!("frame_{k:03}.fold"));
+                    assert!(f.exists(), "{}", f.display());
+                    if !fold_check(&f, &["--max-gap", "0.001", "--max-flat", "1e-4"]) {
+                        return; // the checker is not beside the repository
+                    }
+                }
+            });
+        }
+    });
+}
+
 /// The folding motion of designs with additional creases: every frame from the flat sheet to
 /// the end of the foldable range is exact and crossing-free (fold-check with no allowance),
 /// and the design's frame is the design's export.
