@@ -856,6 +856,16 @@ impl FarProblem {
         (prev, next)
     }
 
+    /// Point `k` of the crease chain A, vertex 0, …, vertex m − 1, B (flat, folded), for the
+    /// crease vertices `v`: edge k of the chain runs from point k to point k + 1.
+    fn chain_point(&self, v: &[(DVec2, DVec3)], k: usize) -> (DVec2, DVec3) {
+        match k {
+            0 => (self.ends2[0], self.ends3[0]),
+            k if k == v.len() + 1 => (self.ends2[1], self.ends3[1]),
+            k => v[k - 1],
+        }
+    }
+
     /// The unit crease edges at vertex `j` (to the next and to the previous vertex), flat
     /// and folded.
     fn edges(&self, v: &[(DVec2, DVec3)], j: usize) -> Edges {
@@ -920,11 +930,7 @@ impl FarProblem {
         // (negation is exact, up to the sign of a zero component), each edge normalised once
         // instead of twice, and once more
         // for the residual.
-        let point = |k: usize| match k {
-            0 => (self.ends2[0], self.ends3[0]),
-            k if k == m + 1 => (self.ends2[1], self.ends3[1]),
-            k => v[k - 1],
-        };
+        let point = |k: usize| self.chain_point(&v, k);
         let unit: Vec<(DVec2, DVec3)> = (0..=m)
             .map(|k| {
                 let ((p2, p3), (q2, q3)) = (point(k), point(k + 1));
@@ -1016,11 +1022,7 @@ impl FarProblem {
         // as in [`FarProblem::eval`]; vertex j's edge to the next vertex is edge j + 1, to the
         // previous one −(edge j): each edge's difference and length once (the same numbers
         // as from either end: negation is exact, up to the sign of a zero component).
-        let point = |k: usize| match k {
-            0 => (self.ends2[0], self.ends3[0]),
-            k if k == m + 1 => (self.ends2[1], self.ends3[1]),
-            k => v[k - 1],
-        };
+        let point = |k: usize| self.chain_point(v, k);
         let raw: Vec<RawEdge> = (0..=m)
             .map(|k| {
                 let ((p2, p3), (q2, q3)) = (point(k), point(k + 1));
