@@ -788,6 +788,12 @@ fn print_metrics(m: &Metrics) {
         m.tear_mm
     );
     out!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
+    match m.self_intersection_at {
+        Some([x, y]) => {
+            out!("self-intersection: the folded sheet passes through itself at ({x:.1}, {y:.1}) mm")
+        }
+        None => out!("self-intersection: none"),
+    }
     out!(
         "folded crease vs Frenet–Serret: {:.4} mm; rulings vs eqs 3.6–3.7: {:.4}°",
         m.crease_deviation_mm,

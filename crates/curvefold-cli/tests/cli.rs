@@ -572,7 +572,9 @@ fn motion_with_additional_creases_is_exact_across_its_range() {
         let (r, lo, hi) = motion_range(&d);
         assert!(lo < 0.0 && hi > 0.0, "{name}: {r}");
         if wide {
-            assert!(hi > 0.9, "{name} folds nearly flat: {r}");
+            // It rolls up until the sheet meets itself (the range's end, T ≈ 0.66).
+            assert!(hi > 0.6, "{name} folds far: {r}");
+            assert_eq!(r["limited_by"]["reason"], "self_intersection", "{r}");
         }
         let dir = motion_frames(&d, &["--frames", "5"], tmp(&format!("{name}-frames")));
         let mut folds = Vec::new();

@@ -12,6 +12,7 @@
 
 pub mod adjust;
 pub mod bspline;
+pub mod collide;
 pub mod crease;
 pub mod darboux;
 pub mod design;

@@ -47,6 +47,9 @@ pub struct Metrics {
     /// Largest gap between two faces' copies of a shared vertex, mm: 0 for an intact mesh;
     /// positive where rulings cross or an additional crease's far side does not close.
     pub tear_mm: f64,
+    /// Where on the crease pattern (mm) the folded sheet passes through itself, if it does
+    /// ([`crate::collide::first_piercing`]).
+    pub self_intersection_at: Option<[f64; 2]>,
 }
 
 fn angle(a: DVec3, b: DVec3) -> f64 {
@@ -169,5 +172,6 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         ruling_deviation_deg: ruling_dev,
         closure_miss_rad: model.closure_miss,
         tear_mm: model.tear_mm,
+        self_intersection_at: crate::collide::first_piercing(model).map(|p| [p.at.x, p.at.y]),
     }
 }

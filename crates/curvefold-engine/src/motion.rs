@@ -16,7 +16,8 @@ pub struct Limit {
     pub crease: String,
     /// `crossing` (rulings cross: crossed area > 0), `no_folded_form` (the degree-4
     /// vertices cannot close in space), `open_far_side` (an additional crease's far side
-    /// cannot be closed exactly), `no_geometry` (the model cannot be built) or `end` (the
+    /// cannot be closed exactly), `self_intersection` (the folded sheet passes through
+    /// itself, [`crate::collide`]), `no_geometry` (the model cannot be built) or `end` (the
     /// motion's end, T = ±1, is reached and valid).
     pub reason: String,
     /// Where on the sheet (mm), when known.
@@ -25,7 +26,8 @@ pub struct Limit {
     pub fold: f64,
 }
 
-/// The largest interval around T = 0 where the model exists and no rulings cross.
+/// The largest interval around T = 0 where the model exists, no rulings cross and the folded
+/// sheet does not pass through itself.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct FoldRange {
     /// Smallest valid T (≥ −1).
@@ -102,6 +104,19 @@ pub fn check_prepared(prep: &Prepared, t: f64) -> Result<Model, Limit> {
                         .unwrap_or_else(|| "P".into()),
                     reason: "crossing".into(),
                     at: at(loc.map(|l| l.0)),
+                    fold: t,
+                });
+            }
+            if let Some(p) = crate::collide::first_piercing(&m) {
+                let crease = m.faces[p.edge_face].crease as usize;
+                return Err(Limit {
+                    crease: m
+                        .crease_ids
+                        .get(crease)
+                        .cloned()
+                        .unwrap_or_else(|| "P".into()),
+                    reason: "self_intersection".into(),
+                    at: at(Some(p.at)),
                     fold: t,
                 });
             }
