@@ -135,6 +135,10 @@ pub fn build_and_check(d: &Design, t: f64) -> Option<Model> {
     ] {
         finite(name, v);
     }
+    if let Some([x, y]) = metrics.self_intersection_at {
+        finite("self_intersection_at.x", x);
+        finite("self_intersection_at.y", y);
+    }
     finite("crossed_area", m.crossed_area());
     Some(m)
 }
