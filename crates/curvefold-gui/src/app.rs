@@ -690,13 +690,21 @@ impl CurvefoldApp {
                         ),
                         ("closure miss", format!("{:.3e} rad", m.closure_miss_rad)),
                         (
+                            "self-intersection",
+                            match m.self_intersection_at {
+                                Some([x, y]) => format!("at ({x:.1}, {y:.1}) mm"),
+                                None => "none".to_string(),
+                            },
+                        ),
+                        (
                             "mesh",
                             format!("{} V, {} E, {} F", m.vertices, m.edges, m.faces),
                         ),
                     ];
                     for (k, v) in rows {
                         ui.label(k);
-                        let warn = k == "crossed area" && m.crossed_area_mm2 > 1e-3;
+                        let warn = (k == "crossed area" && m.crossed_area_mm2 > 1e-3)
+                            || (k == "self-intersection" && m.self_intersection_at.is_some());
                         if warn {
                             ui.colored_label(Color32::from_rgb(255, 140, 60), v);
                         } else {

@@ -211,6 +211,21 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             Color32::from_rgb(255, 90, 90),
         );
     }
+    // Where the folded sheet passes through itself (paper cannot): ringed on the pattern.
+    if let Some(m) = &st.metrics
+        && let Some([x, y]) = m.self_intersection_at
+    {
+        let c = tf.to_screen([x, y]);
+        painter.circle_stroke(c, 11.0, Stroke::new(2.0, Color32::from_rgb(255, 120, 60)));
+        let line = if m.crossed_area_mm2 > 1e-3 { 24.0 } else { 4.0 };
+        painter.text(
+            rect.left_bottom() + Vec2::new(6.0, -line),
+            egui::Align2::LEFT_BOTTOM,
+            format!("Warning: the folded sheet passes through itself at ({x:.1}, {y:.1}) mm"),
+            egui::FontId::proportional(14.0),
+            Color32::from_rgb(255, 120, 60),
+        );
+    }
     if let Some(m) = &st.metrics
         && m.crossed_area_mm2 > 1e-3
     {
