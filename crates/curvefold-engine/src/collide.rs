@@ -140,7 +140,11 @@ mod tests {
         let d = example("fig11a-constant-alpha-zero-torsion");
         assert_eq!(first_piercing(&build(&d, 0.3).unwrap()), None);
         let p = first_piercing(&build(&d, 0.9).unwrap()).expect("T = 0.9 pierces");
-        assert!(m_contains(&d, p.at), "{p:?}");
+        let sheet = crate::sheet::Rect {
+            w: d.sheet.width,
+            h: d.sheet.height,
+        };
+        assert!(sheet.contains(p.at, 0.0), "{p:?}");
         for name in [
             "fig10d",
             "fig10d-primary",
@@ -155,9 +159,5 @@ mod tests {
                 );
             }
         }
-    }
-
-    fn m_contains(d: &Design, p: DVec2) -> bool {
-        p.x >= 0.0 && p.y >= 0.0 && p.x <= d.sheet.width && p.y <= d.sheet.height
     }
 }

@@ -650,16 +650,7 @@ impl Prepared<'_> {
             let a = chord / len;
             let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
             let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
-            let sol = if flat {
-                // The flat end of the motion: every edge stays in the sheet's plane exactly
-                // (the cone solve is ill-conditioned there, √ of a rounding error).
-                ConeSolution {
-                    dir: a.extend(0.0),
-                    miss: 0.0,
-                }
-            } else {
-                meet_cones(rl, a.dot(dl), rr, a.dot(dr), hint)
-            };
+            let sol = crease_edge_in_space(flat, a, (dl, rl), (dr, rr), hint);
             if sol.miss > closure_miss {
                 closure_miss = sol.miss;
                 miss_at = Some(points_2d[i]);
@@ -687,14 +678,7 @@ impl Prepared<'_> {
          -> [Rigid; 2] {
             let (dl, dr) = (rulings_2d[0][i], rulings_2d[1][i]);
             let (rl, rr) = (rulings_3d[0][i], rulings_3d[1][i]);
-            let sol = if flat {
-                ConeSolution {
-                    dir: c.extend(0.0),
-                    miss: 0.0,
-                }
-            } else {
-                meet_cones(rl, c.dot(dl), rr, c.dot(dr), hint)
-            };
+            let sol = crease_edge_in_space(flat, c, (dl, rl), (dr, rr), hint);
             if sol.miss > 0.0 {
                 if sol.miss > miss.0 {
                     *miss = (sol.miss, Some(points_2d[i]));
@@ -1145,6 +1129,28 @@ pub fn signed_area(poly: &[DVec2]) -> f64 {
         a += poly[i].perp_dot(poly[(i + 1) % n]);
     }
     0.5 * a
+}
+
+/// The folded direction of the crease edge along the flat unit direction `a` from a vertex
+/// whose two rulings are `left` and `right` (flat, folded): the degree-4 vertex solve, the
+/// direction making the flat sector angles with both folded rulings ([`meet_cones`]). At the
+/// flat end of the motion (`flat`) every edge stays in the sheet's plane exactly (the cone
+/// solve is ill-conditioned there, √ of a rounding error).
+fn crease_edge_in_space(
+    flat: bool,
+    a: DVec2,
+    (dl, rl): (DVec2, DVec3),
+    (dr, rr): (DVec2, DVec3),
+    hint: DVec3,
+) -> ConeSolution {
+    if flat {
+        ConeSolution {
+            dir: a.extend(0.0),
+            miss: 0.0,
+        }
+    } else {
+        meet_cones(rl, a.dot(dl), rr, a.dot(dr), hint)
+    }
 }
 
 /// The arc-length interval of the crease that lies on the sheet: the longest run of sample

@@ -44,6 +44,13 @@ fn edge_colour(kind: EdgeKind, fold_deg: f64) -> (Paint<'static>, f32) {
     (paint(r, g, b, a), w)
 }
 
+/// The model's edges, rulings first, creases and boundary after them (drawn on top).
+fn edges_in_drawing_order(model: &Model) -> Vec<&curvefold_engine::model::Edge> {
+    let mut edges: Vec<_> = model.edges.iter().collect();
+    edges.sort_by_key(|e| !matches!(e.kind, EdgeKind::Ruling(_)));
+    edges
+}
+
 /// Fills the closed polygon through `points` (pixels).
 fn fill_polygon(px: &mut Pixmap, points: impl Iterator<Item = (f32, f32)>, fill: &Paint) {
     let mut pb = PathBuilder::new();
@@ -92,10 +99,7 @@ fn pattern(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
             &fill,
         );
     }
-    let mut edges: Vec<_> = model.edges.iter().collect();
-    // Rulings first, creases and boundary on top.
-    edges.sort_by_key(|e| !matches!(e.kind, EdgeKind::Ruling(_)));
-    for e in edges {
+    for e in edges_in_drawing_order(model) {
         let (p, w) = edge_colour(e.kind, e.fold_angle.to_degrees());
         let (a, b) = (
             to(model.vertices_2d[e.v[0] as usize]),
@@ -299,8 +303,7 @@ fn folded(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
         .collect();
     // Creases and rulings on top where they are not behind a face.
     let bias = 1e-5 * (dmax - dmin).max(1e-9);
-    let mut edges: Vec<_> = model.edges.iter().collect();
-    edges.sort_by_key(|e| !matches!(e.kind, EdgeKind::Ruling(_)));
+    let edges = edges_in_drawing_order(model);
     let pw = px.width() as usize;
     let pixels = px.pixels_mut();
     let w = rw * SS;
