@@ -262,9 +262,12 @@ fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, 
         return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
     }
     let bad = |e: curvefold_engine::BuildError| BadInput(format!("{}: {e}", path.display()));
-    // The T-independent part (the 2D crease, the clipped curves) once for all frames.
+    // The T-independent part (the 2D crease, the clipped curves) once for all frames. The
+    // frames keep every core busy, so each is built on one thread (`par::serial`).
     let prep = curvefold_engine::Prepared::new(design).map_err(bad)?;
-    ts.par_iter().map(|&t| prep.build(t).map_err(bad)).collect()
+    ts.par_iter()
+        .map(|&t| curvefold_engine::par::serial(|| prep.build(t)).map_err(bad))
+        .collect()
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -612,7 +615,8 @@ fn run(cli: Cli) -> Result<()> {
                 .map(|p| {
                     let r = (|| -> Result<(), String> {
                         let d = read_design(p).map_err(|e| e.to_string())?;
-                        let m = build(&d, 0.0).map_err(|e| format!("{}: {e}", p.display()))?;
+                        let m = curvefold_engine::par::serial(|| build(&d, 0.0))
+                            .map_err(|e| format!("{}: {e}", p.display()))?;
                         let stem = p
                             .file_stem()
                             .map(|s| s.to_string_lossy().into_owned())

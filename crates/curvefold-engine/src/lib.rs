@@ -21,6 +21,7 @@ pub mod metrics;
 pub mod model;
 pub mod motion;
 pub mod overlap;
+pub mod par;
 pub mod region;
 pub mod rigid;
 pub mod sheet;

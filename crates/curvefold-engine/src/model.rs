@@ -34,6 +34,7 @@ use crate::region::{Mesh, NextCrease, Source, clip_to_sheet, far_source};
 use crate::rigid::{ConeSolution, Rigid, meet_cones};
 use crate::sheet::{ON_BOUNDARY_TOL, Rect};
 use glam::{DVec2, DVec3};
+use std::sync::Arc;
 
 /// How close to T = −1 the ruling angles are taken from the limit of eqs 3.4–3.5.
 const FLAT_END: f64 = 1e-9;
@@ -296,10 +297,21 @@ pub struct Prepared<'a> {
     /// The uniform sampling's arc lengths and their 2D points.
     s: Vec<f64>,
     pts: Vec<Point2>,
-    /// The additional creases' curves and their in-sheet parameter intervals (or why they
-    /// have none, reported when the build reaches that crease).
+    /// The additional creases, shared with the thread that builds a side.
+    creases: Arc<CreaseSet>,
+}
+
+/// The additional creases as the two sides of a build use them: ids, sides, curves and
+/// their in-sheet parameter intervals (or why they have none, reported when the build
+/// reaches that crease).
+#[derive(Debug)]
+struct CreaseSet {
+    ids: Vec<String>,
+    sides: Vec<Side>,
     curves: Vec<BSpline>,
     clips: Vec<Result<(f64, f64), String>>,
+    /// `Sampling::smoothing`, mm.
+    smoothing: f64,
 }
 
 impl<'a> Prepared<'a> {
@@ -340,6 +352,13 @@ impl<'a> Prepared<'a> {
             .map(|c| BSpline::new(c.control_points.map(DVec2::from)))
             .collect();
         let clips = curves.iter().map(|c| clip_to_sheet(c, &sheet)).collect();
+        let creases = Arc::new(CreaseSet {
+            ids: design.creases.iter().map(|c| c.id.clone()).collect(),
+            sides: design.creases.iter().map(|c| c.side).collect(),
+            curves,
+            clips,
+            smoothing: design.sampling.smoothing,
+        });
         Ok(Self {
             design,
             sheet,
@@ -348,8 +367,7 @@ impl<'a> Prepared<'a> {
             s_b,
             s,
             pts,
-            curves,
-            clips,
+            creases,
         })
     }
 
@@ -576,6 +594,9 @@ impl Prepared<'_> {
             ),
         });
         }
+        let corners: [DVec2; 4] = sheet.corners().map(|c| c.1);
+        let crease_ends_on_edge =
+            [points_2d[0], points_2d[n - 1]].map(|q| sheet.on_boundary(q).then_some(q));
         let mut rulings_2d = [Vec::with_capacity(n), Vec::with_capacity(n)];
         let mut ruling_len = [Vec::with_capacity(n), Vec::with_capacity(n)];
         for side in Side::BOTH {
@@ -588,16 +609,14 @@ impl Prepared<'_> {
                 // ruling's end would make a sliver face; aim it exactly at that point instead
                 // (a turn of at most SNAP_ANGLE), so the sliver becomes a clean triangle.
                 let end = points_2d[i] + len * d;
-                let mut anchors: Vec<DVec2> = sheet.corners().iter().map(|c| c.1).collect();
-                if i > 0 {
-                    anchors.push(points_2d[i - 1] + ruling_len[si][i - 1] * rulings_2d[si][i - 1]);
-                }
-                // Crease vertices on the sheet's edge (where the crease is clipped).
-                for q in [points_2d[0], points_2d[n - 1]] {
-                    if sheet.on_boundary(q) {
-                        anchors.push(q);
-                    }
-                }
+                let previous_end = (i > 0)
+                    .then(|| points_2d[i - 1] + ruling_len[si][i - 1] * rulings_2d[si][i - 1]);
+                let anchors = corners
+                    .iter()
+                    .copied()
+                    .chain(previous_end)
+                    // Crease vertices on the sheet's edge (where the crease is clipped).
+                    .chain(crease_ends_on_edge.iter().flatten().copied());
                 for a in anchors {
                     let gap = (a - end).length();
                     if gap > 0.0 && gap < SNAP_DIST && len > 0.0 && gap / len < SNAP_ANGLE {
@@ -743,16 +762,18 @@ impl Prepared<'_> {
         chain.extend(&crease_ids);
         chain.push(ee);
         mesh.crease_edges(0, &chain);
-        let curves = &self.curves;
         let mut crease_names = vec!["P".to_string()];
         crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
-        let mut miss = (closure_miss, miss_at);
-        let mut ruling_len = [Vec::new(), Vec::new()];
-        let mut crease_data: Vec<AdditionalCreaseData> = Vec::new();
-        let mut primary_crossing: [Vec<bool>; 2] = [Vec::new(), Vec::new()];
-        for side in Side::BOTH {
+        let miss = (closure_miss, miss_at);
+        // The two sides share only the primary crease's vertices (and the sheet's corners and
+        // the crease's ends on the edge): each is meshed on its own copy of the mesh so far,
+        // the right one on the helper thread when it is free (module `par`), and the two are
+        // joined with the right side's new vertices numbered after the left side's — the
+        // numbering of building them one after the other.
+        let base_vertices = mesh.v2.len();
+        let source = |side: Side| {
             let si = side_index(side);
-            let mut src = Source {
+            Source {
                 crease: 0,
                 id: "P".into(),
                 ids: crease_ids.clone(),
@@ -768,84 +789,42 @@ impl Prepared<'_> {
                 far: None,
                 tau: samples.iter().map(|q| q.tau).collect(),
                 origin_s: s.clone(),
-            };
-            let on_side: Vec<usize> = (0..design.creases.len())
-                .filter(|&k| design.creases[k].side == side)
-                .collect();
-            let mut level = 0;
-            loop {
-                let next = match on_side.get(level) {
-                    Some(&k) => {
-                        let t = self.clips[k].clone().map_err(|e| {
-                            BuildError::Geometry(format!(
-                                "creases[{k}] ({}): {e}",
-                                design.creases[k].id
-                            ))
-                        })?;
-                        Some((
-                            k,
-                            NextCrease {
-                                id: &design.creases[k].id,
-                                curve: &curves[k],
-                                t,
-                                smoothing: design.sampling.smoothing,
-                            },
-                        ))
-                    }
-                    None => None,
-                };
-                let ends = mesh.region(&src, next.as_ref().map(|n| &n.1));
-                let crossing = rulings_crossing(&src.p2, &ends);
-                if level == 0 {
-                    ruling_len[si] = ends.iter().map(|e| e.len).collect();
-                    primary_crossing[si] = crossing;
-                } else if let Some(c) = crease_data.iter_mut().find(|c| c.index == src.crease) {
-                    c.crossing = crossing;
-                }
-                let Some((k, nc)) = next else { break };
-                let (next_src, data) =
-                    far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
-                        .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
-                src = next_src;
-                let mut data = data;
-                if let Some(st) = &src.far {
-                    data.far_slide = st.max_slide;
-                    data.far_turn = st.max_turn;
-                    data.far_mirrored = st.mirrored.clone();
-                }
-                crease_data.push(data);
-                match &src.far {
-                Some(st) if !st.mirrored.is_empty() => diagnostics.push(Diagnostic {
-                    code: "far_side_mirrored",
-                    message: format!(
-                        "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears",
-                        src.id,
-                        st.mirrored.len(),
-                        src.p2[st.mirrored[0]].x,
-                        src.p2[st.mirrored[0]].y,
-                    ),
-                }),
-                Some(st) => diagnostics.push(Diagnostic {
-                    code: "far_side_closed",
-                    message: format!(
-                        "crease {}: far side closed exactly in {} Gauss–Newton step(s), vertices slid ≤ {:.2e} mm along their rulings, far rulings turned ≤ {:.3}° from eqs 3.4–3.7",
-                        src.id,
-                        st.iterations,
-                        st.max_slide,
-                        st.max_turn.to_degrees()
-                    ),
-                }),
-                None => diagnostics.push(Diagnostic {
-                    code: "far_side_open",
-                    message: format!(
-                        "crease {}: its far side could not be closed exactly; the far rulings follow eqs 3.4–3.7 and the mesh tears",
-                        src.id
-                    ),
-                }),
             }
-                level += 1;
+        };
+        let (left_src, right_src) = (source(Side::Left), source(Side::Right));
+        let right_mesh = mesh.clone();
+        let creases = Arc::clone(&self.creases);
+        let (left, right) = crate::par::join(
+            || build_side(&self.creases, Side::Left, mesh, left_src, miss),
+            move || build_side(&creases, Side::Right, right_mesh, right_src, miss),
+        );
+        let (left, right) = (left?, right?);
+        let miss = if right.miss.0 > left.miss.0 {
+            right.miss
+        } else {
+            left.miss
+        };
+        diagnostics.extend(left.diagnostics);
+        diagnostics.extend(right.diagnostics);
+        let ruling_len = [left.ruling_len, right.ruling_len];
+        let primary_crossing = [left.crossing, right.crossing];
+        let mut crease_data = left.crease_data;
+        let mut mesh = left.mesh;
+        let shift = mesh.v2.len() - base_vertices;
+        let renumber = |v: VertexId| {
+            if (v as usize) < base_vertices {
+                v
+            } else {
+                v + shift as VertexId
             }
+        };
+        for mut c in right.crease_data {
+            for v in &mut c.vertex_ids {
+                *v = renumber(*v);
+            }
+            crease_data.push(c);
         }
+        mesh.absorb(right.mesh, base_vertices, renumber);
         let (closure_miss, miss_at) = miss;
         if closure_miss > 1e-9 {
             diagnostics.push(Diagnostic {
@@ -1048,6 +1027,124 @@ impl Prepared<'_> {
                 c
             },
         })
+    }
+}
+
+/// What one side of the primary crease adds to a build: its mesh (the mesh before the side
+/// plus the side's vertices, faces and edges), its additional creases and diagnostics.
+struct SideOutput {
+    mesh: Mesh,
+    crease_data: Vec<AdditionalCreaseData>,
+    diagnostics: Vec<Diagnostic>,
+    /// The primary crease's ruling lengths on this side, mm.
+    ruling_len: Vec<f64>,
+    /// Whether each of the primary crease's rulings on this side crosses a neighbour.
+    crossing: Vec<bool>,
+    /// The largest two-cone miss so far (rad) and where, starting from the primary's.
+    miss: (f64, Option<DVec2>),
+}
+
+/// Meshes one side of the primary crease: the primary's strip, cut by the side's first
+/// additional crease, then that crease's far strip (eqs 3.4–3.7, closed exactly), cut by
+/// the next, and so on outwards.
+fn build_side(
+    creases: &CreaseSet,
+    side: Side,
+    mut mesh: Mesh,
+    primary: Source,
+    miss: (f64, Option<DVec2>),
+) -> Result<SideOutput, BuildError> {
+    let mut miss = miss;
+    let mut diagnostics = Vec::new();
+    let mut crease_data: Vec<AdditionalCreaseData> = Vec::new();
+    let mut ruling_len = Vec::new();
+    let mut crossing_out = Vec::new();
+    let mut src = primary;
+    let on_side: Vec<usize> = (0..creases.sides.len())
+        .filter(|&k| creases.sides[k] == side)
+        .collect();
+    let mut level = 0;
+    loop {
+        let next = match on_side.get(level) {
+            Some(&k) => {
+                let t = creases.clips[k].clone().map_err(|e| {
+                    BuildError::Geometry(format!("creases[{k}] ({}): {e}", creases.ids[k]))
+                })?;
+                Some((
+                    k,
+                    NextCrease {
+                        id: &creases.ids[k],
+                        curve: &creases.curves[k],
+                        t,
+                        smoothing: creases.smoothing,
+                    },
+                ))
+            }
+            None => None,
+        };
+        let ends = mesh.region(&src, next.as_ref().map(|n| &n.1));
+        let crossing = rulings_crossing(&src.p2, &ends);
+        if level == 0 {
+            ruling_len = ends.iter().map(|e| e.len).collect();
+            crossing_out = crossing;
+        } else if let Some(c) = crease_data.iter_mut().find(|c| c.index == src.crease) {
+            c.crossing = crossing;
+        }
+        let Some((k, nc)) = next else { break };
+        let (next_src, data) =
+            far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
+                .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
+        src = next_src;
+        let mut data = data;
+        if let Some(st) = &src.far {
+            data.far_slide = st.max_slide;
+            data.far_turn = st.max_turn;
+            data.far_mirrored = st.mirrored.clone();
+        }
+        crease_data.push(data);
+        diagnostics.push(far_side_diagnostic(&src));
+        level += 1;
+    }
+    Ok(SideOutput {
+        mesh,
+        crease_data,
+        diagnostics,
+        ruling_len,
+        crossing: crossing_out,
+        miss,
+    })
+}
+
+/// How the far side of the additional crease `src` came out.
+fn far_side_diagnostic(src: &Source) -> Diagnostic {
+    match &src.far {
+        Some(st) if !st.mirrored.is_empty() => Diagnostic {
+            code: "far_side_mirrored",
+            message: format!(
+                "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears",
+                src.id,
+                st.mirrored.len(),
+                src.p2[st.mirrored[0]].x,
+                src.p2[st.mirrored[0]].y,
+            ),
+        },
+        Some(st) => Diagnostic {
+            code: "far_side_closed",
+            message: format!(
+                "crease {}: far side closed exactly in {} Gauss–Newton step(s), vertices slid ≤ {:.2e} mm along their rulings, far rulings turned ≤ {:.3}° from eqs 3.4–3.7",
+                src.id,
+                st.iterations,
+                st.max_slide,
+                st.max_turn.to_degrees()
+            ),
+        },
+        None => Diagnostic {
+            code: "far_side_open",
+            message: format!(
+                "crease {}: its far side could not be closed exactly; the far rulings follow eqs 3.4–3.7 and the mesh tears",
+                src.id
+            ),
+        },
     }
 }
 

@@ -13,8 +13,7 @@ use crate::model::{EdgeKind, Face, FaceKind, VertexId};
 use crate::rigid::Rigid;
 use crate::sheet::Rect;
 use glam::{DVec2, DVec3};
-use std::collections::BTreeMap;
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::FRAC_PI_2;
 
 /// Merge distance for points on the sheet's boundary, mm. (A merged point is off one of the
 /// rulings by up to this, so the faces placing it disagree by this × their dihedral angle:
@@ -90,6 +89,7 @@ pub struct NextCrease<'a> {
 }
 
 /// The mesh under construction.
+#[derive(Clone, Debug)]
 pub struct Mesh {
     /// The sheet.
     pub sheet: Rect,
@@ -101,7 +101,8 @@ pub struct Mesh {
     pub faces: Vec<Face>,
     /// Kind and crease index of the crease and ruling edges, by unordered vertex pair.
     pub edge_info: FastMap<(VertexId, VertexId), (EdgeKind, u16)>,
-    boundary: BTreeMap<u64, VertexId>,
+    /// The boundary vertices by perimeter key (see [`Mesh::u_key`]), sorted by key.
+    boundary: Vec<(u64, VertexId)>,
     /// Largest disagreement between two faces about a shared vertex, mm (a tear).
     pub tear: f64,
     /// The crease whose region is being meshed.
@@ -121,7 +122,7 @@ impl Mesh {
             v3: Vec::new(),
             faces: Vec::new(),
             edge_info: FastMap::default(),
-            boundary: BTreeMap::new(),
+            boundary: Vec::new(),
             tear: 0.0,
             current_crease: 0,
         };
@@ -149,26 +150,37 @@ impl Mesh {
         let k = self.u_key(p);
         let per = (self.sheet.perimeter() * KEY_SCALE).round() as u64;
         let lo = k.saturating_sub(KEY_REACH);
-        for (_, &id) in self.boundary.range(lo..=k + KEY_REACH) {
+        let near = |lo: u64, hi: u64| {
+            let from = self.boundary.partition_point(|e| e.0 < lo);
+            self.boundary[from..]
+                .iter()
+                .take_while(move |e| e.0 <= hi)
+                .map(|e| e.1)
+        };
+        for id in near(lo, k + KEY_REACH) {
             if (self.v2[id as usize] - p).length() < MERGE {
                 return id;
             }
         }
         // Across the perimeter's seam (u = 0 at a corner), only for points next to it.
         if k <= 2 * KEY_REACH || k + 2 * KEY_REACH >= per {
-            for (_, &id) in self
-                .boundary
-                .range(per.saturating_sub(KEY_REACH)..)
-                .chain(self.boundary.range(..=KEY_REACH))
-            {
+            for id in near(per.saturating_sub(KEY_REACH), u64::MAX).chain(near(0, KEY_REACH)) {
                 if (self.v2[id as usize] - p).length() < MERGE {
                     return id;
                 }
             }
         }
         let id = self.inner(p, DVec3::NAN);
-        self.boundary.insert(k, id);
+        self.insert_boundary(k, id);
         id
+    }
+
+    /// Files boundary vertex `id` under key `k` (replacing one with the same key).
+    fn insert_boundary(&mut self, k: u64, id: VertexId) {
+        match self.boundary.binary_search_by_key(&k, |e| e.0) {
+            Ok(i) => self.boundary[i].1 = id,
+            Err(i) => self.boundary.insert(i, (k, id)),
+        }
     }
 
     /// The four sheet corners' vertices.
@@ -179,8 +191,8 @@ impl Mesh {
     /// Boundary vertices in perimeter order with their perimeter coordinate, mm.
     fn boundary_list(&self) -> Vec<(f64, VertexId)> {
         self.boundary
-            .values()
-            .map(|&id| (self.sheet.perimeter_u(self.v2[id as usize]), id))
+            .iter()
+            .map(|&(_, id)| (self.sheet.perimeter_u(self.v2[id as usize]), id))
             .collect()
     }
 
@@ -428,6 +440,57 @@ impl Mesh {
         ends
     }
 
+    /// Adds what `other` added since it was a copy of this mesh with `base` vertices: its new
+    /// vertices (renumbered by `renumber`, which keeps the first `base`), faces, crease and
+    /// ruling edges and boundary vertices. A shared vertex that only `other` placed takes its
+    /// placement; one that both placed differently (a tear) gets a copy for `other`'s faces,
+    /// as [`Mesh::face_with_crease`] does.
+    pub fn absorb(&mut self, other: Mesh, base: usize, renumber: impl Fn(VertexId) -> VertexId) {
+        let mut copies: Vec<(VertexId, VertexId)> = Vec::new();
+        for id in 0..base {
+            let (mine, theirs) = (self.v3[id], other.v3[id]);
+            if mine.is_nan() {
+                self.v3[id] = theirs;
+            } else if !theirs.is_nan() && mine != theirs {
+                let gap = (mine - theirs).length();
+                if gap > MERGE {
+                    self.tear = self.tear.max(gap);
+                    copies.push((id as VertexId, VertexId::MAX));
+                }
+            }
+        }
+        self.v2.extend_from_slice(&other.v2[base..]);
+        self.v3.extend_from_slice(&other.v3[base..]);
+        for c in &mut copies {
+            c.1 = self.inner(other.v2[c.0 as usize], other.v3[c.0 as usize]);
+        }
+        let in_face = |v: VertexId| match copies.iter().find(|c| c.0 == v) {
+            Some(c) => c.1,
+            None => renumber(v),
+        };
+        self.faces.reserve(other.faces.len());
+        for mut f in other.faces {
+            for v in &mut f.vertices {
+                *v = in_face(*v);
+            }
+            self.faces.push(f);
+        }
+        self.edge_info.reserve(other.edge_info.len());
+        // Edges between two vertices of the copy's base are the base's own (the primary
+        // crease), except rulings that end on a base vertex (a sheet corner, say).
+        for ((a, b), info) in other.edge_info {
+            if (b as usize) >= base || self.edge_info.get(&(a, b)) != Some(&info) {
+                self.edge_info.insert(key(renumber(a), renumber(b)), info);
+            }
+        }
+        for (k, id) in other.boundary {
+            if id as usize >= base {
+                self.insert_boundary(k, renumber(id));
+            }
+        }
+        self.tear = self.tear.max(other.tear);
+    }
+
     /// Registers a crease polyline's edges.
     pub fn crease_edges(&mut self, crease: u16, chain: &[VertexId]) {
         for w in chain.windows(2) {
@@ -616,7 +679,10 @@ pub fn far_source(
         // A far ruling closer to the crease tangent than the folded crease turns at this vertex
         // cannot be placed (the two cones miss): near the crease's ends, where eqs 3.4–3.5 ask
         // for nearly tangent rulings, turn it towards the normal just enough, plus 0.25°.
-        let beta = if fits(beta0) || !fits(FRAC_PI_2) {
+        // The paper's ruling, when the two cones meet for it (all but a few near the ends).
+        let (d0, hint0) = at(beta0);
+        let sol0 = meet_cones(ea3, d0.dot(ea2), eb3, d0.dot(eb2), hint0);
+        let beta = if sol0.miss == 0.0 || !fits(FRAC_PI_2) {
             beta0
         } else {
             let (mut lo, mut hi) = (0.0, 1.0);
@@ -632,8 +698,12 @@ pub fn far_source(
             let margin = 0.25_f64.to_radians().min((FRAC_PI_2 - b).abs());
             b + margin * (FRAC_PI_2 - b).signum()
         };
-        let (d2, hint) = at(beta);
-        let sol = meet_cones(ea3, d2.dot(ea2), eb3, d2.dot(eb2), hint);
+        let (d2, sol) = if beta == beta0 {
+            (d0, sol0)
+        } else {
+            let (d2, hint) = at(beta);
+            (d2, meet_cones(ea3, d2.dot(ea2), eb3, d2.dot(eb2), hint))
+        };
         if sol.miss > miss.0 {
             *miss = (sol.miss, Some(p2[jj]));
         }
@@ -650,22 +720,19 @@ pub fn far_source(
         ends2: [a2, b2],
         ends3: [a3, b3],
         far_left: geo.iter().map(|g| g.far_left).collect(),
+        d0: dir2.clone(),
     };
     let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
-    let psi0: Vec<f64> = dir2.iter().map(|d| d.y.atan2(d.x)).collect();
-    let mut stats = problem.solve(&lam0, &psi0, &dir3);
+    let mut stats = problem.solve(&lam0, &dir3);
     // The turn is reported against the rulings of eqs 3.4–3.5, including any turn that made
     // a ruling placeable.
     if let Some(sol) = stats.as_mut() {
         sol.max_turn = sol
-            .psi
+            .dirs
             .iter()
             .zip(&geo)
-            .map(|(a, g)| {
-                let d = a - g.far_dir.y.atan2(g.far_dir.x);
-                (d + PI).rem_euclid(TAU) - PI
-            })
-            .fold(0.0_f64, |m, d| m.max(d.abs()));
+            .map(|(d, g)| g.far_dir.angle_to(*d).abs())
+            .fold(0.0_f64, f64::max);
     }
     let mut p2 = p2;
     let mut p3 = p3;
@@ -676,7 +743,7 @@ pub fn far_source(
             p3[jj] = c3;
             mesh.v2[ids[jj] as usize] = c2;
             mesh.v3[ids[jj] as usize] = c3;
-            dir2[jj] = DVec2::from_angle(sol.psi[jj]);
+            dir2[jj] = sol.dirs[jj];
             dir3[jj] = sol.f[jj];
         }
     }
@@ -772,6 +839,9 @@ struct FarProblem {
     ends3: [DVec3; 2],
     /// Whether the far side is to the left of the crease (walked from A to B) at each vertex.
     far_left: Vec<bool>,
+    /// The far rulings' flat directions at the start (unit): the unknown ψ_j is the turn from
+    /// `d0[j]`, radians.
+    d0: Vec<DVec2>,
 }
 
 /// Unit crease edges at a far-side vertex.
@@ -796,7 +866,8 @@ struct FarSolution {
     /// Far strips placed as mirror images (see [`FarProblem::mirrored_strips`]).
     mirrored: Vec<usize>,
     lam: Vec<f64>,
-    psi: Vec<f64>,
+    /// The far rulings, flat (unit) and folded.
+    dirs: Vec<DVec2>,
     f: Vec<DVec3>,
     max_slide: f64,
     max_turn: f64,
@@ -835,6 +906,12 @@ const SIGMA_SLIDE: f64 = 0.01;
 const SIGMA_TURN: f64 = 0.017_453_292_519_943_295;
 
 impl FarProblem {
+    /// The flat far ruling at vertex `j` turned by `psi` from its start direction (unit).
+    fn direction(&self, j: usize, psi: f64) -> DVec2 {
+        let (s, c) = sin_cos_small(psi);
+        c * self.d0[j] + s * self.d0[j].perp()
+    }
+
     fn vertex(&self, j: usize, lam: f64) -> (DVec2, DVec3) {
         (self.s2[j] + lam * self.d2[j], self.s3[j] + lam * self.d3[j])
     }
@@ -888,15 +965,16 @@ impl FarProblem {
     /// Whether every far ruling leaves its vertex strictly on the far side of both crease
     /// edges there, flat. The two-cone solve sees only the cosines of the flat angles to the
     /// edges: a nearly tangent ruling turned across an edge would still "close".
-    fn rulings_on_far_side(&self, lam: &[f64], psi: &[f64]) -> bool {
-        let m = lam.len();
-        let v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
-        (0..m).all(|j| {
-            let e = self.edges(&v, j);
-            let d = DVec2::from_angle(psi[j]);
+    fn rulings_on_far_side(&self, at: &Eval) -> bool {
+        let v = &at.v;
+        (0..v.len()).all(|j| {
+            // The crease edges' directions (their lengths do not change the signs below).
+            let ((prev, _), (next, _)) = self.neighbours(v, j);
+            let (a2, b2) = (next - v[j].0, prev - v[j].0);
+            let d = at.dirs[j];
             let side = if self.far_left[j] { 1.0 } else { -1.0 };
             // Left of the forward edge a, right of the backward edge b (or the mirror).
-            side * e.a2.perp_dot(d) > 0.0 && side * e.b2.perp_dot(d) < 0.0
+            side * a2.perp_dot(d) > 0.0 && side * b2.perp_dot(d) < 0.0
         })
     }
 
@@ -937,7 +1015,7 @@ impl FarProblem {
                 ((q2 - p2).normalize(), (q3 - p3).normalize())
             })
             .collect();
-        let dirs: Vec<DVec2> = psi.iter().map(|&a| DVec2::from_angle(a)).collect();
+        let dirs: Vec<DVec2> = (0..m).map(|j| self.direction(j, psi[j])).collect();
         let mut miss = 0.0_f64;
         let f: Vec<DVec3> = (0..m)
             .map(|j| {
@@ -1067,7 +1145,7 @@ impl FarProblem {
         let h: f64 = 1e-7;
         let mut v: Vec<(DVec2, DVec3)> = (0..m).map(|j| self.vertex(j, lam[j])).collect();
         let edges: Vec<Edges> = (0..m).map(|j| self.edges(&v, j)).collect();
-        let dirs: Vec<DVec2> = psi.iter().map(|&a| DVec2::from_angle(a)).collect();
+        let dirs: Vec<DVec2> = (0..m).map(|j| self.direction(j, psi[j])).collect();
         // Turning a unit direction by h: d cos h + d⊥ sin h.
         let (ch, sh) = (h.cos(), h.sin());
         let mut jac = vec![[0.0; 6]; m - 1];
@@ -1134,12 +1212,12 @@ impl FarProblem {
     /// Projects the paper's far side onto the planar ones: Gauss–Newton steps of least
     /// weighted norm, `Δ = W⁻¹Jᵀ (J W⁻¹ Jᵀ)⁻¹ (−g)`, with slides of 0.01 mm weighed like
     /// turns of 1°. `None` when it does not converge.
-    fn solve(&self, lam0: &[f64], psi0: &[f64], hints0: &[DVec3]) -> Option<FarSolution> {
+    fn solve(&self, lam0: &[f64], hints0: &[DVec3]) -> Option<FarSolution> {
         let m = lam0.len();
         if m < 2 {
             return None;
         }
-        let (mut lam, mut psi) = (lam0.to_vec(), psi0.to_vec());
+        let (mut lam, mut psi) = (lam0.to_vec(), vec![0.0; m]);
         let mut at = self.eval(&lam, &psi, hints0);
         // The largest |residual|; infinite when any is not finite (f64::max would skip NaN).
         let norm = |g: &[f64]| {
@@ -1220,7 +1298,7 @@ impl FarProblem {
         if residual > ACCEPT_RESIDUAL
             || at.miss > 0.0
             || !lam.iter().chain(&psi).all(|v| v.is_finite())
-            || !self.rulings_on_far_side(&lam, &psi)
+            || !self.rulings_on_far_side(&at)
         {
             return None;
         }
@@ -1229,16 +1307,12 @@ impl FarProblem {
             .zip(lam0)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        let max_turn = psi
-            .iter()
-            .zip(psi0)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let max_turn = psi.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
         let mirrored = self.mirrored_strips(&lam, &at.f);
         Some(FarSolution {
             mirrored,
             lam,
-            psi,
+            dirs: at.dirs,
             f: at.f,
             max_slide,
             max_turn,
@@ -1246,6 +1320,34 @@ impl FarProblem {
             iterations,
         })
     }
+}
+
+/// (sin x, cos x): by their Taylor series for |x| ≤ 0.25 (the far rulings' turns; the first
+/// omitted terms are below 1e-20 of the result, under a rounding error), by libm beyond.
+fn sin_cos_small(x: f64) -> (f64, f64) {
+    if x.abs() > 0.25 {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let s = x
+        * (1.0
+            - x2 / 6.0
+                * (1.0
+                    - x2 / 20.0
+                        * (1.0
+                            - x2 / 42.0
+                                * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0))))));
+    let c = 1.0
+        - x2 / 2.0
+            * (1.0
+                - x2 / 12.0
+                    * (1.0
+                        - x2 / 30.0
+                            * (1.0
+                                - x2 / 56.0
+                                    * (1.0
+                                        - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))));
+    (s, c)
 }
 
 /// Factors a symmetric positive definite band matrix given by its upper band
@@ -1336,14 +1438,28 @@ mod tests {
             ends2: [flat(-1.0), flat(m as f64)],
             ends3: [space(-1.0), space(m as f64)],
             far_left: vec![true; m],
+            d0: idx
+                .iter()
+                .map(|&j| DVec2::from_angle(FRAC_PI_2 + 0.05 * j))
+                .collect(),
         };
         let lam: Vec<f64> = idx.iter().map(|&j| 0.01 * j).collect();
-        let psi: Vec<f64> = idx
-            .iter()
-            .map(|&j| FRAC_PI_2 + 0.05 * j + 0.03 * (j * 1.7).sin())
-            .collect();
+        let psi: Vec<f64> = idx.iter().map(|&j| 0.03 * (j * 1.7).sin()).collect();
         let hints: Vec<DVec3> = (0..m).map(|_| DVec3::Z).collect();
         (p, lam, psi, hints)
+    }
+
+    #[test]
+    fn small_angle_sine_and_cosine_agree_with_libm_to_rounding() {
+        for i in -1000..=1000 {
+            let x = 0.3 * f64::from(i) / 1000.0;
+            let (s, c) = sin_cos_small(x);
+            assert!(
+                (s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.abs(),
+                "sin {x}"
+            );
+            assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos {x}");
+        }
     }
 
     #[test]
