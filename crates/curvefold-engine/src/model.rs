@@ -793,10 +793,22 @@ impl Prepared<'_> {
         };
         let (left_src, right_src) = (source(Side::Left), source(Side::Right));
         let right_mesh = mesh.clone();
+        // Without trims (which cut faces after both sides are made) each side makes its own
+        // edges.
+        let with_edges = design.trims.is_empty();
         let creases = Arc::clone(&self.creases);
         let (left, right) = crate::par::join(
-            || build_side(&self.creases, Side::Left, mesh, left_src, miss),
-            move || build_side(&creases, Side::Right, right_mesh, right_src, miss),
+            || build_side(&self.creases, Side::Left, mesh, left_src, miss, with_edges),
+            move || {
+                build_side(
+                    &creases,
+                    Side::Right,
+                    right_mesh,
+                    right_src,
+                    miss,
+                    with_edges,
+                )
+            },
         );
         let (left, right) = (left?, right?);
         let miss = if right.miss.0 > left.miss.0 {
@@ -824,7 +836,13 @@ impl Prepared<'_> {
             }
             crease_data.push(c);
         }
-        mesh.absorb(right.mesh, base_vertices, renumber);
+        let right_faces_from = mesh.faces.len();
+        let trimmed = !design.trims.is_empty();
+        mesh.absorb(right.mesh, base_vertices, renumber, trimmed);
+        let sides_edges = match (left.edges, right.edges) {
+            (Some(l), Some(r)) => Some((l, r, right_faces_from)),
+            _ => None,
+        };
         let (closure_miss, miss_at) = miss;
         if closure_miss > 1e-9 {
             diagnostics.push(Diagnostic {
@@ -864,71 +882,53 @@ impl Prepared<'_> {
             }
         }
 
-        // 5. Edges from the faces: one face → the sheet's boundary; two → a crease or a ruling,
-        // with the fold angle between the two faces' placements.
-        let corners: usize = mesh.faces.iter().map(|f| f.vertices.len()).sum();
-        // Every face edge once, in order of first appearance, with the (last) face that has it
-        // in the first appearance's direction and the one that has it the other way round.
-        const NONE: usize = usize::MAX;
-        let mut index: FastMap<(VertexId, VertexId), usize> =
-            FastMap::with_capacity_and_hasher(corners, Default::default());
-        let mut slots: Vec<([VertexId; 2], usize, usize)> = Vec::with_capacity(corners);
-        for (fi, f) in mesh.faces.iter().enumerate() {
-            let m = f.vertices.len();
-            for i in 0..m {
-                let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
-                match index.entry((a.min(b), a.max(b))) {
-                    std::collections::hash_map::Entry::Vacant(e) => {
-                        e.insert(slots.len());
-                        slots.push(([a, b], fi, if a == b { fi } else { NONE }));
+        // 5. Edges from the faces (module docs of [`edge_slots`]): made by the two sides,
+        // except those between two vertices of the mesh before them (the primary crease's
+        // edges, which both sides' faces share), made here; after a trim all are made here.
+        let mut edges: Vec<Edge> = match sides_edges {
+            Some((left_edges, right_edges, right_faces_from)) => {
+                let mut pending: Vec<(usize, EdgeSlot)> = Vec::new();
+                let mut at: FastMap<(VertexId, VertexId), usize> = FastMap::default();
+                let mut edges: Vec<Option<Edge>> =
+                    Vec::with_capacity(left_edges.len() + right_edges.len());
+                for e in left_edges {
+                    if let SideEdge::Shared(slot) = &e {
+                        at.insert(slot.key(), pending.len());
+                        pending.push((edges.len(), *slot));
                     }
-                    std::collections::hash_map::Entry::Occupied(e) => {
-                        let slot = &mut slots[*e.get()];
-                        if slot.0 == [a, b] {
-                            slot.1 = fi;
+                    edges.push(match e {
+                        SideEdge::Done(e) => Some(e),
+                        SideEdge::Shared(_) => None,
+                    });
+                }
+                for e in right_edges {
+                    match e {
+                        SideEdge::Done(mut e) => {
+                            e.v = e.v.map(&renumber);
+                            edges.push(Some(e));
                         }
-                        if slot.0 == [b, a] {
-                            slot.2 = fi;
+                        SideEdge::Shared(slot) => {
+                            let slot = slot.shifted(right_faces_from);
+                            match at.get(&slot.key()) {
+                                Some(&k) => pending[k].1.absorb(&slot),
+                                None => {
+                                    pending.push((edges.len(), slot));
+                                    edges.push(None);
+                                }
+                            }
                         }
                     }
                 }
+                for (pos, slot) in pending {
+                    edges[pos] = Some(finish_edge(&mesh, &slot));
+                }
+                edges.into_iter().flatten().collect()
             }
-        }
-        let mut edges = Vec::with_capacity(slots.len());
-        for ([a, b], f1, f2) in slots {
-            let k = (a.min(b), a.max(b));
-            let info = mesh.edge_info.get(&k).copied();
-            let crease = info.map_or(0, |i| i.1);
-            if f2 != NONE {
-                let n1 = mesh.faces[f1].placement.normal();
-                let n2 = mesh.faces[f2].placement.normal();
-                let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
-                let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
-                edges.push(Edge {
-                    v: [a, b],
-                    kind: info.map_or(EdgeKind::Crease, |i| i.0),
-                    fold_angle,
-                    crease,
-                });
-            } else {
-                let kind = match info.map(|i| i.0) {
-                    Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
-                    Some(k) => k,
-                };
-                edges.push(Edge {
-                    v: [a, b],
-                    kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
-                        && mesh.sheet.on_boundary(mesh.v2[b as usize])
-                    {
-                        EdgeKind::Boundary
-                    } else {
-                        kind
-                    },
-                    fold_angle: 0.0,
-                    crease,
-                });
-            }
-        }
+            None => edge_slots(&mesh.faces, 0)
+                .iter()
+                .map(|slot| finish_edge(&mesh, slot))
+                .collect(),
+        };
 
         // A trim leaves vertices that no face uses any more: drop them (crease vertices that
         // were cut off get `VertexId::MAX` in the crease data).
@@ -1042,6 +1042,133 @@ struct SideOutput {
     crossing: Vec<bool>,
     /// The largest two-cone miss so far (rad) and where, starting from the primary's.
     miss: (f64, Option<DVec2>),
+    /// The edges of the side's faces, in order of first appearance, when asked for.
+    edges: Option<Vec<SideEdge>>,
+}
+
+/// An edge made by one side, or one between two vertices of the mesh before the sides
+/// (which the other side's faces may share), to be made when both sides are joined.
+enum SideEdge {
+    Done(Edge),
+    Shared(EdgeSlot),
+}
+
+/// A face edge: its vertices in the direction of its first appearance, the (last) face
+/// that has it in that direction and the one that has it the other way round
+/// ([`EdgeSlot::NONE`] for none).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct EdgeSlot {
+    v: [VertexId; 2],
+    f1: usize,
+    f2: usize,
+}
+
+impl EdgeSlot {
+    const NONE: usize = usize::MAX;
+
+    fn key(&self) -> (VertexId, VertexId) {
+        let [a, b] = self.v;
+        (a.min(b), a.max(b))
+    }
+
+    /// The slot with its face indices moved by `by`.
+    fn shifted(self, by: usize) -> Self {
+        let shift = |f: usize| if f == Self::NONE { f } else { f + by };
+        Self {
+            v: self.v,
+            f1: shift(self.f1),
+            f2: shift(self.f2),
+        }
+    }
+
+    /// Takes in the faces of `later`, the same edge seen by faces that come after this
+    /// slot's (as if they had been walked after them).
+    fn absorb(&mut self, later: &EdgeSlot) {
+        let (same, reverse) = if later.v == self.v {
+            (later.f1, later.f2)
+        } else {
+            (later.f2, later.f1)
+        };
+        if same != Self::NONE {
+            self.f1 = same;
+        }
+        if reverse != Self::NONE {
+            self.f2 = reverse;
+        }
+    }
+}
+
+/// Every edge of `faces` once, in order of first appearance (face indices from `first`).
+fn edge_slots(faces: &[Face], first: usize) -> Vec<EdgeSlot> {
+    let corners: usize = faces.iter().map(|f| f.vertices.len()).sum();
+    let mut index: FastMap<(VertexId, VertexId), usize> =
+        FastMap::with_capacity_and_hasher(corners, Default::default());
+    let mut slots: Vec<EdgeSlot> = Vec::with_capacity(corners);
+    for (fi, f) in faces.iter().enumerate() {
+        let fi = fi + first;
+        let m = f.vertices.len();
+        for i in 0..m {
+            let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
+            match index.entry((a.min(b), a.max(b))) {
+                std::collections::hash_map::Entry::Vacant(e) => {
+                    e.insert(slots.len());
+                    let f2 = if a == b { fi } else { EdgeSlot::NONE };
+                    slots.push(EdgeSlot {
+                        v: [a, b],
+                        f1: fi,
+                        f2,
+                    });
+                }
+                std::collections::hash_map::Entry::Occupied(e) => {
+                    let slot = &mut slots[*e.get()];
+                    if slot.v == [a, b] {
+                        slot.f1 = fi;
+                    }
+                    if slot.v == [b, a] {
+                        slot.f2 = fi;
+                    }
+                }
+            }
+        }
+    }
+    slots
+}
+
+/// The edge of `slot` in `mesh`: with one face, on the sheet's boundary (or a cut); with
+/// two, a crease or a ruling, with the fold angle between the two faces' placements.
+fn finish_edge(mesh: &Mesh, slot: &EdgeSlot) -> Edge {
+    let [a, b] = slot.v;
+    let info = mesh.edge_info.get(&slot.key()).copied();
+    let crease = info.map_or(0, |i| i.1);
+    if slot.f2 != EdgeSlot::NONE {
+        let n1 = mesh.faces[slot.f1].placement.normal();
+        let n2 = mesh.faces[slot.f2].placement.normal();
+        let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
+        let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
+        Edge {
+            v: [a, b],
+            kind: info.map_or(EdgeKind::Crease, |i| i.0),
+            fold_angle,
+            crease,
+        }
+    } else {
+        let kind = match info.map(|i| i.0) {
+            Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
+            Some(k) => k,
+        };
+        Edge {
+            v: [a, b],
+            kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
+                && mesh.sheet.on_boundary(mesh.v2[b as usize])
+            {
+                EdgeKind::Boundary
+            } else {
+                kind
+            },
+            fold_angle: 0.0,
+            crease,
+        }
+    }
 }
 
 /// Meshes one side of the primary crease: the primary's strip, cut by the side's first
@@ -1053,7 +1180,9 @@ fn build_side(
     mut mesh: Mesh,
     primary: Source,
     miss: (f64, Option<DVec2>),
+    with_edges: bool,
 ) -> Result<SideOutput, BuildError> {
+    let base = mesh.v2.len();
     let mut miss = miss;
     let mut diagnostics = Vec::new();
     let mut crease_data: Vec<AdditionalCreaseData> = Vec::new();
@@ -1105,6 +1234,18 @@ fn build_side(
         diagnostics.push(far_side_diagnostic(&src));
         level += 1;
     }
+    let edges = with_edges.then(|| {
+        edge_slots(&mesh.faces, 0)
+            .into_iter()
+            .map(|slot| {
+                if (slot.v[0] as usize) < base && (slot.v[1] as usize) < base {
+                    SideEdge::Shared(slot)
+                } else {
+                    SideEdge::Done(finish_edge(&mesh, &slot))
+                }
+            })
+            .collect()
+    });
     Ok(SideOutput {
         mesh,
         crease_data,
@@ -1112,6 +1253,7 @@ fn build_side(
         ruling_len,
         crossing: crossing_out,
         miss,
+        edges,
     })
 }
 
@@ -1185,6 +1327,19 @@ impl Model {
 
     /// Crease-pattern area covered more than once (crossed rulings), mm² (§3.3 cost iii).
     pub fn crossed_area(&self) -> f64 {
+        // No flipped fan triangle, no crossed area (module `overlap`): checked in place,
+        // before gathering the face polygons for the exact union.
+        let p = &self.vertices_2d;
+        let flipped = self.faces.iter().any(|f| {
+            let v = &f.vertices;
+            (1..v.len().saturating_sub(1)).any(|i| {
+                crate::overlap::Tri([p[v[0] as usize], p[v[i] as usize], p[v[i + 1] as usize]])
+                    .is_flipped()
+            })
+        });
+        if !flipped {
+            return 0.0;
+        }
         let polys: Vec<Vec<DVec2>> = (0..self.faces.len())
             .map(|i| self.face_polygon(i))
             .collect();

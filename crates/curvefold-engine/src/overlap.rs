@@ -25,6 +25,11 @@ impl Tri {
         let [a, b, c] = self.0;
         0.5 * (b - a).perp_dot(c - a)
     }
+
+    /// Whether it is flipped (clockwise, by more than 1e-12 mm² of area).
+    pub fn is_flipped(&self) -> bool {
+        self.signed_area() < -1e-12
+    }
 }
 
 /// Fan triangulation of a polygon from its first vertex.
@@ -185,7 +190,7 @@ pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
     let flipped: Vec<Tri> = faces
         .into_iter()
         .flat_map(fan)
-        .filter(|t| t.signed_area() < -1e-12)
+        .filter(Tri::is_flipped)
         .collect();
     if flipped.is_empty() {
         return 0.0;

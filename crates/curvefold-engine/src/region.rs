@@ -441,11 +441,17 @@ impl Mesh {
     }
 
     /// Adds what `other` added since it was a copy of this mesh with `base` vertices: its new
-    /// vertices (renumbered by `renumber`, which keeps the first `base`), faces, crease and
-    /// ruling edges and boundary vertices. A shared vertex that only `other` placed takes its
+    /// vertices (renumbered by `renumber`, which keeps the first `base`), faces, boundary
+    /// vertices and — `with_edge_info` — the kinds of its crease and ruling edges. A shared vertex that only `other` placed takes its
     /// placement; one that both placed differently (a tear) gets a copy for `other`'s faces,
     /// as [`Mesh::face_with_crease`] does.
-    pub fn absorb(&mut self, other: Mesh, base: usize, renumber: impl Fn(VertexId) -> VertexId) {
+    pub fn absorb(
+        &mut self,
+        other: Mesh,
+        base: usize,
+        renumber: impl Fn(VertexId) -> VertexId,
+        with_edge_info: bool,
+    ) {
         let mut copies: Vec<(VertexId, VertexId)> = Vec::new();
         for id in 0..base {
             let (mine, theirs) = (self.v3[id], other.v3[id]);
@@ -475,10 +481,15 @@ impl Mesh {
             }
             self.faces.push(f);
         }
-        self.edge_info.reserve(other.edge_info.len());
+        let other_edges = if with_edge_info {
+            other.edge_info
+        } else {
+            FastMap::default()
+        };
+        self.edge_info.reserve(other_edges.len());
         // Edges between two vertices of the copy's base are the base's own (the primary
         // crease), except rulings that end on a base vertex (a sheet corner, say).
-        for ((a, b), info) in other.edge_info {
+        for ((a, b), info) in other_edges {
             if (b as usize) >= base || self.edge_info.get(&(a, b)) != Some(&info) {
                 self.edge_info.insert(key(renumber(a), renumber(b)), info);
             }
