@@ -548,8 +548,23 @@ fn run(cli: Cli) -> Result<()> {
                 ),
                 None => "no model".into(),
             };
-            out!("before: {}", show(&report.before));
-            out!("after:  {}", show(&report.after));
+            let through = |t: bool| {
+                if t {
+                    "; the folded sheet passes through itself"
+                } else {
+                    ""
+                }
+            };
+            out!(
+                "before: {}{}",
+                show(&report.before),
+                through(report.passes_through[0])
+            );
+            out!(
+                "after:  {}{}",
+                show(&report.after),
+                through(report.passes_through[1])
+            );
             out!(
                 "{} evaluations, {} accepted moves, {:.1} ms",
                 report.evaluations,

@@ -71,20 +71,80 @@ pub fn costs(model: &Model, k: usize) -> Option<Costs> {
 /// RESTRICT and OPTIMIZE never trade exactness for a lower cost.
 pub const OPEN_PENALTY: f64 = 1e4;
 
-/// The chosen cost of `design.creases[k]` (infinite where the model cannot be built;
-/// [`OPEN_PENALTY`] more where its far side is not closed).
+/// Added to a cost while the crease's far side and the rest of the folded sheet pass
+/// through each other (module `collide`), so that RESTRICT never trades a crossing for a
+/// piercing, and OPTIMIZE does not end in one.
+pub const THROUGH_PENALTY: f64 = 1e4;
+
+/// The chosen cost of `design.creases[k]`: its cost in the model at T = 0 with the
+/// penalties of [`model_cost`]; infinite where the model cannot be built.
 pub fn cost(design: &Design, k: usize, kind: CostKind) -> f64 {
+    cost_within(design, k, kind, f64::INFINITY)
+}
+
+/// [`cost`] for a caller that only asks whether it is at most `bound` (see [`model_cost`]).
+pub fn cost_within(design: &Design, k: usize, kind: CostKind, bound: f64) -> f64 {
+    match build(design, 0.0) {
+        Ok(m) => model_cost(&m, k, kind, bound),
+        Err(_) => f64::INFINITY,
+    }
+}
+
+/// The chosen cost of crease `k` in `model` (built at T = 0), [`OPEN_PENALTY`] more where
+/// its far side is not closed, [`THROUGH_PENALTY`] more where that far side and the rest of
+/// the folded sheet pass through each other (not tested on a torn mesh, which has no
+/// folded form to pass through itself, nor where the cost is already above `bound`: the
+/// answer to "at most `bound`?" is then the same, and the test costs a third of a build).
+/// Infinite where the crease is not in the model.
+pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
+    match assess(model, k, kind, bound) {
+        (base, Some(true)) => base + THROUGH_PENALTY,
+        (base, _) => base,
+    }
+}
+
+/// The cost of crease `k` in `model` without the self-intersection penalty, and whether
+/// its far side and the sheet pass through each other (`None`: not tested, the cost being
+/// above `bound`; `Some(false)` on a torn mesh).
+fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<bool>) {
+    let open = model
+        .creases
+        .iter()
+        .any(|c| c.index as usize == k + 1 && !c.closed);
+    let Some(c) = costs(model, k) else {
+        return (f64::INFINITY, None);
+    };
+    let base = c.get(kind) + if open { OPEN_PENALTY } else { 0.0 };
+    if base > bound {
+        return (base, None);
+    }
+    let torn = model.tear_mm > 1e-9;
+    (
+        base,
+        Some(!torn && crate::collide::piercing_of(model, (k + 1) as u16).is_some()),
+    )
+}
+
+/// A trial design's cost for OPTIMIZE, with the self-intersection penalty only if
+/// `through`, and whether it passes through itself (tested where the cost is at most
+/// `bound`; see [`assess`]).
+fn trial_cost(
+    design: &Design,
+    (k, kind): (usize, CostKind),
+    bound: f64,
+    through: bool,
+) -> (f64, Option<bool>) {
     match build(design, 0.0) {
         Ok(m) => {
-            let open = m
-                .creases
-                .iter()
-                .any(|c| c.index as usize == k + 1 && !c.closed);
-            costs(&m, k).map_or(f64::INFINITY, |c| {
-                c.get(kind) + if open { OPEN_PENALTY } else { 0.0 }
-            })
+            let (base, pierced) = assess(&m, k, kind, bound);
+            let penalty = if through && pierced == Some(true) {
+                THROUGH_PENALTY
+            } else {
+                0.0
+            };
+            (base + penalty, pierced)
         }
-        Err(_) => f64::INFINITY,
+        Err(_) => (f64::INFINITY, None),
     }
 }
 
@@ -118,7 +178,7 @@ pub fn restrict_move_from(
     }
     let mut moved = design.clone();
     moved.creases[k].control_points[cp] = to;
-    let after = cost(&moved, k, kind);
+    let after = cost_within(&moved, k, kind, before);
     if after.is_finite() && after <= before {
         Ok((moved, true))
     } else {
@@ -154,6 +214,8 @@ pub struct Report {
     pub after: Option<Costs>,
     /// Accepted moves.
     pub moves: usize,
+    /// Whether the folded sheet passed through itself before, and after.
+    pub passes_through: [bool; 2],
 }
 
 /// OPTIMIZE `design.creases[k]` for `kind` with `method`, at most `max_evals` builds.
@@ -179,109 +241,63 @@ pub fn optimize_with(
     progress: &mut dyn FnMut(usize, f64) -> bool,
 ) -> (Design, Report) {
     let t0 = Instant::now();
-    let before = build(design, 0.0).ok().and_then(|m| costs(&m, k));
-    let mut d = design.clone();
-    let mut evals = 0usize;
-    let mut moves = 0usize;
-    let eval = |d: &Design, evals: &mut usize| -> f64 {
-        *evals += 1;
-        cost(d, k, kind)
+    let start = build(design, 0.0).ok();
+    let before = start.as_ref().and_then(|m| costs(m, k));
+    let through = |m: &Option<Model>| {
+        m.as_ref()
+            .is_some_and(|m| crate::collide::first_piercing(m).is_some())
     };
-    let mut best = eval(&d, &mut evals);
-    let dirs: Vec<DVec2> = (0..8)
-        .map(|i| DVec2::from_angle(i as f64 * std::f64::consts::FRAC_PI_4))
-        .collect();
-    // The paper's search, iterated: every control point in 8 directions, the best move kept.
-    let compass = |d: &mut Design,
-                   best: &mut f64,
-                   mut step: f64,
-                   evals: &mut usize,
-                   moves: &mut usize,
-                   progress: &mut dyn FnMut(usize, f64) -> bool| {
-        while step >= 0.01 && *evals < max_evals && *best > 0.0 && progress(*evals, *best) {
-            let mut cand: Option<(f64, Design)> = None;
-            for cp in 0..crate::bspline::CONTROL_POINTS {
-                for dir in &dirs {
-                    let mut t = d.clone();
-                    let p = t.creases[k].control_points[cp];
-                    t.creases[k].control_points[cp] = [p[0] + step * dir.x, p[1] + step * dir.y];
-                    let c = eval(&t, evals);
-                    if c < *best && cand.as_ref().is_none_or(|(bc, _)| c < *bc) {
-                        cand = Some((c, t));
-                    }
-                }
-            }
-            match cand {
-                Some((c, t)) => {
-                    *best = c;
-                    *d = t;
-                    *moves += 1;
-                }
-                None => step *= 0.5,
-            }
-        }
+    let through_before = through(&start);
+    let (mut evals, mut moves) = (0usize, 0usize);
+    // First on the costs without the self-intersection test (its penalty walls off paths
+    // that pass through piercing designs on the way to ones that do not); where the result's
+    // far side and the sheet pass through each other, on from there with it.
+    let mut trail = Vec::new();
+    let first = search(
+        design,
+        (k, kind, method),
+        (max_evals, progress),
+        false,
+        (&mut evals, &mut moves, &mut trail),
+    );
+    let start_pierced = start
+        .as_ref()
+        .and_then(|m| assess(m, k, kind, f64::INFINITY).1);
+    let mut d = first.design.clone();
+    let first_pierced = if first.design == *design {
+        start_pierced
+    } else {
+        first.pierced
     };
-    if k < d.creases.len() {
-        match method {
-            Method::Search => compass(&mut d, &mut best, 4.0, &mut evals, &mut moves, progress),
-            Method::Best => {
-                let get = |d: &Design, i: usize| d.creases[k].control_points[i / 2][i % 2];
-                let set = |d: &mut Design, i: usize, v: f64| {
-                    d.creases[k].control_points[i / 2][i % 2] = v
-                };
-                let n = 2 * crate::bspline::CONTROL_POINTS;
-                let mut step = 4.0;
-                while step >= 0.01 && evals < max_evals && best > 0.0 && progress(evals, best) {
-                    let base = d.clone();
-                    let mut improved = false;
-                    for i in 0..n {
-                        for sgn in [1.0, -1.0] {
-                            let mut t = d.clone();
-                            set(&mut t, i, get(&d, i) + sgn * step);
-                            let c = eval(&t, &mut evals);
-                            if c < best {
-                                best = c;
-                                d = t;
-                                improved = true;
-                                moves += 1;
-                                break;
-                            }
-                        }
-                    }
-                    if improved {
-                        // Pattern move: continue in the direction that just paid off.
-                        let mut t = d.clone();
-                        for i in 0..n {
-                            set(&mut t, i, 2.0 * get(&d, i) - get(&base, i));
-                        }
-                        let c = eval(&t, &mut evals);
-                        if c < best {
-                            best = c;
-                            d = t;
-                            moves += 1;
-                        }
-                    } else {
-                        step *= 0.5;
-                    }
-                }
-                // Where the coordinate moves stall short of the goal, the compass moves of
-                // whole control points (diagonals included) often still find a way down.
-                compass(&mut d, &mut best, 2.0, &mut evals, &mut moves, progress);
-                // And where both stall in the same valley, the compass search from the start
-                // (a second start, not a second opinion): the better result is kept.
-                if best > 0.0 {
-                    let mut d2 = design.clone();
-                    let mut best2 = cost(&d2, k, kind);
-                    evals += 1;
-                    compass(&mut d2, &mut best2, 4.0, &mut evals, &mut moves, progress);
-                    if best2 < best {
-                        d = d2;
-                    }
-                }
-            }
-        }
+    if first_pierced == Some(true) {
+        // The last design on the way that does not pierce (or the start), against what the
+        // search with the penalty finds on from the end of the way: the lower full cost wins.
+        let fallback = trail
+            .iter()
+            .rev()
+            .find(|s| s.pierced == Some(false))
+            .map(|s| (s.design.clone(), s.cost))
+            .unwrap_or_else(|| {
+                let full = start
+                    .as_ref()
+                    .map_or(f64::INFINITY, |m| model_cost(m, k, kind, f64::INFINITY));
+                (design.clone(), full)
+            });
+        let onwards = search(
+            &first.design,
+            (k, kind, method),
+            (max_evals, progress),
+            true,
+            (&mut evals, &mut moves, &mut Vec::new()),
+        );
+        d = if onwards.cost <= fallback.1 {
+            onwards.design
+        } else {
+            fallback.0
+        };
     }
-    let after = build(&d, 0.0).ok().and_then(|m| costs(&m, k));
+    let end = build(&d, 0.0).ok();
+    let after = end.as_ref().and_then(|m| costs(m, k));
     (
         d,
         Report {
@@ -290,6 +306,153 @@ pub fn optimize_with(
             before,
             after,
             moves,
+            passes_through: [through_before, through(&end)],
         },
     )
+}
+
+/// A design on OPTIMIZE's way: its cost (in the search's terms) and whether it passes
+/// through itself (`None`: not tested).
+#[derive(Clone)]
+struct Step {
+    design: Design,
+    cost: f64,
+    pierced: Option<bool>,
+}
+
+/// One search of [`optimize_with`] from `design`, with the self-intersection penalty or
+/// without (`through`): the design it ends at. Counts into `evals` and `moves`, and
+/// appends every design it moves to onto `trail`.
+fn search(
+    design: &Design,
+    (k, kind, method): (usize, CostKind, Method),
+    (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
+    through: bool,
+    (evals, moves, trail): (&mut usize, &mut usize, &mut Vec<Step>),
+) -> Step {
+    // A trial's cost, exact where it is at most `bound` (the best so far: above it, it is
+    // rejected whatever its exact value).
+    let eval = |d: &Design, evals: &mut usize, bound: f64| {
+        *evals += 1;
+        trial_cost(d, (k, kind), bound, through)
+    };
+    let (cost, pierced) = eval(design, evals, f64::INFINITY);
+    let mut at = Step {
+        design: design.clone(),
+        cost,
+        pierced,
+    };
+    let dirs: Vec<DVec2> = (0..8)
+        .map(|i| DVec2::from_angle(i as f64 * std::f64::consts::FRAC_PI_4))
+        .collect();
+    let accept = |at: &mut Step, next: Step, moves: &mut usize, trail: &mut Vec<Step>| {
+        trail.push(next.clone());
+        *at = next;
+        *moves += 1;
+    };
+    // The paper's search, iterated: every control point in 8 directions, the best move kept.
+    let compass = |at: &mut Step,
+                   mut step: f64,
+                   evals: &mut usize,
+                   moves: &mut usize,
+                   trail: &mut Vec<Step>,
+                   progress: &mut dyn FnMut(usize, f64) -> bool| {
+        while step >= 0.01 && *evals < max_evals && at.cost > 0.0 && progress(*evals, at.cost) {
+            let mut cand: Option<Step> = None;
+            for cp in 0..crate::bspline::CONTROL_POINTS {
+                for dir in &dirs {
+                    let mut t = at.design.clone();
+                    let p = t.creases[k].control_points[cp];
+                    t.creases[k].control_points[cp] = [p[0] + step * dir.x, p[1] + step * dir.y];
+                    let (c, pierced) = eval(&t, evals, at.cost);
+                    if c < at.cost && cand.as_ref().is_none_or(|b| c < b.cost) {
+                        cand = Some(Step {
+                            design: t,
+                            cost: c,
+                            pierced,
+                        });
+                    }
+                }
+            }
+            match cand {
+                Some(next) => accept(at, next, moves, trail),
+                None => step *= 0.5,
+            }
+        }
+    };
+    if k < design.creases.len() {
+        match method {
+            Method::Search => compass(&mut at, 4.0, evals, moves, trail, progress),
+            Method::Best => {
+                let get = |d: &Design, i: usize| d.creases[k].control_points[i / 2][i % 2];
+                let set = |d: &mut Design, i: usize, v: f64| {
+                    d.creases[k].control_points[i / 2][i % 2] = v
+                };
+                let n = 2 * crate::bspline::CONTROL_POINTS;
+                let mut step = 4.0;
+                while step >= 0.01
+                    && *evals < max_evals
+                    && at.cost > 0.0
+                    && progress(*evals, at.cost)
+                {
+                    let base = at.design.clone();
+                    let mut improved = false;
+                    for i in 0..n {
+                        for sgn in [1.0, -1.0] {
+                            let mut t = at.design.clone();
+                            set(&mut t, i, get(&at.design, i) + sgn * step);
+                            let (c, pierced) = eval(&t, evals, at.cost);
+                            if c < at.cost {
+                                let next = Step {
+                                    design: t,
+                                    cost: c,
+                                    pierced,
+                                };
+                                accept(&mut at, next, moves, trail);
+                                improved = true;
+                                break;
+                            }
+                        }
+                    }
+                    if improved {
+                        // Pattern move: continue in the direction that just paid off.
+                        let mut t = at.design.clone();
+                        for i in 0..n {
+                            set(&mut t, i, 2.0 * get(&at.design, i) - get(&base, i));
+                        }
+                        let (c, pierced) = eval(&t, evals, at.cost);
+                        if c < at.cost {
+                            let next = Step {
+                                design: t,
+                                cost: c,
+                                pierced,
+                            };
+                            accept(&mut at, next, moves, trail);
+                        }
+                    } else {
+                        step *= 0.5;
+                    }
+                }
+                // Where the coordinate moves stall short of the goal, the compass moves of
+                // whole control points (diagonals included) often still find a way down.
+                compass(&mut at, 2.0, evals, moves, trail, progress);
+                // And where both stall in the same valley, the compass search from the start
+                // (a second start, not a second opinion): the better result is kept.
+                if at.cost > 0.0 {
+                    let (cost, pierced) = trial_cost(design, (k, kind), f64::INFINITY, through);
+                    *evals += 1;
+                    let mut again = Step {
+                        design: design.clone(),
+                        cost,
+                        pierced,
+                    };
+                    compass(&mut again, 4.0, evals, moves, trail, progress);
+                    if again.cost < at.cost {
+                        at = again;
+                    }
+                }
+            }
+        }
+    }
+    at
 }

@@ -9,9 +9,8 @@
 use crate::model::Model;
 use glam::{DVec2, DVec3};
 
-/// Where the folded form first passes through itself: the point on the crease pattern (mm)
-/// where an edge of face `edge_face` pierces face `face`, found by testing every face edge
-/// against the fan triangles of every face whose bounding box it meets.
+/// Where the folded form passes through itself: the point on the crease pattern (mm) where
+/// an edge of face `edge_face` pierces face `face`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Piercing {
     /// The flat point of the piercing edge where it crosses the other face, mm.
@@ -27,53 +26,130 @@ pub struct Piercing {
 /// piercing.
 const CONTACT: f64 = 1e-9;
 
-/// The first place where the folded form passes through itself, if any.
+/// A place where the folded form passes through itself, if any: the faces' bounding boxes
+/// swept along the model's longest axis; each pair of faces whose boxes overlap and that
+/// share no vertex is tested once, both ways (an edge of one crossing the other's plane
+/// inside it).
 pub fn first_piercing(m: &Model) -> Option<Piercing> {
+    piercing_where(m, |_| true)
+}
+
+/// A place where a face of crease `crease`'s strip (the faces with [`Face::crease`] equal
+/// to it: for an additional crease, its far side) passes through another face, or another
+/// face through it, if any.
+///
+/// [`Face::crease`]: crate::model::Face::crease
+pub fn piercing_of(m: &Model, crease: u16) -> Option<Piercing> {
+    piercing_where(m, |f| m.faces[f].crease == crease)
+}
+
+/// [`first_piercing`] among the pairs of faces of which at least one is `wanted`.
+fn piercing_where(m: &Model, wanted: impl Fn(usize) -> bool) -> Option<Piercing> {
     let v3 = &m.vertices_3d;
-    let v2 = &m.vertices_2d;
     let size = (m.sheet.w + m.sheet.h).max(1e-9);
     let eps = CONTACT * size;
-    let boxes: Vec<(DVec3, DVec3)> = m
+    let faces: Vec<FaceGeometry> = m
         .faces
         .iter()
         .map(|f| {
-            f.vertices.iter().fold(
+            let (lo, hi) = f.vertices.iter().fold(
                 (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
                 |(lo, hi), &v| (lo.min(v3[v as usize]), hi.max(v3[v as usize])),
-            )
+            );
+            let normal = f.placement.normal();
+            let offset = normal.dot(v3[f.vertices[0] as usize]);
+            FaceGeometry {
+                lo,
+                hi,
+                normal,
+                offset,
+            }
         })
         .collect();
-    let overlap = |a: &(DVec3, DVec3), b: &(DVec3, DVec3)| {
-        a.0.cmple(b.1 + eps).all() && b.0.cmple(a.1 + eps).all()
+    let (lo, hi) = faces.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), g| (lo.min(g.lo), hi.max(g.hi)),
+    );
+    let extent = hi - lo;
+    let axis = if extent.x >= extent.y && extent.x >= extent.z {
+        0
+    } else if extent.y >= extent.z {
+        1
+    } else {
+        2
     };
-    for (fi, f) in m.faces.iter().enumerate() {
-        let n = f.vertices.len();
-        for (gi, g) in m.faces.iter().enumerate() {
-            if gi == fi
-                || !overlap(&boxes[fi], &boxes[gi])
-                || f.vertices.iter().any(|v| g.vertices.contains(v))
-            {
+    let mut order: Vec<usize> = (0..faces.len()).collect();
+    order.sort_by(|&a, &b| faces[a].lo[axis].total_cmp(&faces[b].lo[axis]));
+    for (k, &fi) in order.iter().enumerate() {
+        let f = &faces[fi];
+        for &gi in &order[k + 1..] {
+            let g = &faces[gi];
+            if g.lo[axis] > f.hi[axis] + eps {
+                break;
+            }
+            if !(g.lo.cmple(f.hi + eps).all() && f.lo.cmple(g.hi + eps).all()) {
                 continue;
             }
-            let normal = g.placement.normal();
-            let o = v3[g.vertices[0] as usize];
-            for i in 0..n {
-                let (a, b) = (f.vertices[i] as usize, f.vertices[(i + 1) % n] as usize);
-                // Signed distances of the edge's ends from g's plane: strictly on both sides.
-                let (da, db) = ((v3[a] - o).dot(normal), (v3[b] - o).dot(normal));
-                if !(da > eps && db < -eps || da < -eps && db > eps) {
-                    continue;
-                }
-                let t = da / (da - db);
-                let x = v3[a] + t * (v3[b] - v3[a]);
-                if inside_face(m, gi, x, eps) {
-                    return Some(Piercing {
-                        at: v2[a] + t * (v2[b] - v2[a]),
-                        edge_face: fi,
-                        face: gi,
-                    });
-                }
+            let (fv, gv) = (&m.faces[fi].vertices, &m.faces[gi].vertices);
+            if !(wanted(fi) || wanted(gi)) || fv.iter().any(|v| gv.contains(v)) {
+                continue;
             }
+            if let Some(p) =
+                edge_through(m, fi, (gi, g), eps).or_else(|| edge_through(m, gi, (fi, f), eps))
+            {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// A face's bounding box and plane (`normal · x = offset`), in space.
+struct FaceGeometry {
+    lo: DVec3,
+    hi: DVec3,
+    normal: DVec3,
+    offset: f64,
+}
+
+/// Where an edge of face `fi` crosses the interior of face `gi` (of geometry `g`), if one
+/// does.
+fn edge_through(
+    m: &Model,
+    fi: usize,
+    (gi, g): (usize, &FaceGeometry),
+    eps: f64,
+) -> Option<Piercing> {
+    let (v2, v3) = (&m.vertices_2d, &m.vertices_3d);
+    let f = &m.faces[fi].vertices;
+    let n = f.len();
+    // Signed distances of f's vertices from g's plane; an edge pierces only where they are
+    // strictly on both sides.
+    let dist = |i: usize| g.normal.dot(v3[f[i % n] as usize]) - g.offset;
+    let (mut above, mut below) = (false, false);
+    for i in 0..n {
+        let d = dist(i);
+        above |= d > eps;
+        below |= d < -eps;
+    }
+    if !(above && below) {
+        return None;
+    }
+    for i in 0..n {
+        let (a, b) = (f[i] as usize, f[(i + 1) % n] as usize);
+        let (da, db) = (dist(i), dist(i + 1));
+        if !(da > eps && db < -eps || da < -eps && db > eps) {
+            continue;
+        }
+        let t = da / (da - db);
+        let x = v3[a] + t * (v3[b] - v3[a]);
+        let in_box = x.cmpge(g.lo - eps).all() && x.cmple(g.hi + eps).all();
+        if in_box && inside_face(m, gi, x, eps) {
+            return Some(Piercing {
+                at: v2[a] + t * (v2[b] - v2[a]),
+                edge_face: fi,
+                face: gi,
+            });
         }
     }
     None
@@ -87,15 +163,11 @@ fn inside_face(m: &Model, gi: usize, x: DVec3, eps: f64) -> bool {
     let r = &g.placement;
     let q = x - r.o3;
     let p = r.o2 + DVec2::new(q.dot(r.ex), q.dot(r.ey));
-    let poly: Vec<DVec2> = g
-        .vertices
-        .iter()
-        .map(|&v| m.vertices_2d[v as usize])
-        .collect();
-    let k = poly.len();
+    let poly = |i: usize| m.vertices_2d[g.vertices[i % g.vertices.len()] as usize];
+    let k = g.vertices.len();
     let mut winding = 0i32;
     for i in 0..k {
-        let (a, b) = (poly[i], poly[(i + 1) % k]);
+        let (a, b) = (poly(i), poly(i + 1));
         let e = b - a;
         let len = e.length();
         if len > 0.0 {
@@ -159,5 +231,58 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The sweep over sorted boxes finds a piercing exactly where testing every pair of faces
+    /// does, and a crease's own test only where the whole sheet's finds one.
+    #[test]
+    fn the_sweep_agrees_with_testing_every_pair() {
+        let all_pairs = |m: &Model| {
+            let size = (m.sheet.w + m.sheet.h).max(1e-9);
+            let eps = CONTACT * size;
+            let n = m.faces.len();
+            let geometry = |f: usize| {
+                let v = &m.faces[f].vertices;
+                let normal = m.faces[f].placement.normal();
+                FaceGeometry {
+                    lo: DVec3::splat(f64::NEG_INFINITY),
+                    hi: DVec3::splat(f64::INFINITY),
+                    normal,
+                    offset: normal.dot(m.vertices_3d[v[0] as usize]),
+                }
+            };
+            (0..n).any(|f| {
+                (0..n).any(|g| {
+                    f != g
+                        && !m.faces[f]
+                            .vertices
+                            .iter()
+                            .any(|v| m.faces[g].vertices.contains(v))
+                        && edge_through(m, f, (g, &geometry(g)), eps).is_some()
+                })
+            })
+        };
+        let mut seen = [0, 0];
+        for name in [
+            "fig10d",
+            "fig11a-constant-alpha-zero-torsion",
+            "fig12-two-creases-one-side",
+            "fig10d-perturbed-optimized",
+        ] {
+            let d = example(name);
+            for t in [-0.5, 0.0, 0.3, 0.6, 0.9] {
+                let Ok(m) = build(&d, t) else { continue };
+                let swept = first_piercing(&m).is_some();
+                assert_eq!(swept, all_pairs(&m), "{name} at {t}");
+                seen[swept as usize] += 1;
+                for c in 0..=d.creases.len() as u16 {
+                    assert!(
+                        piercing_of(&m, c).is_none() || swept,
+                        "{name} at {t}, crease {c}"
+                    );
+                }
+            }
+        }
+        assert!(seen[0] > 0 && seen[1] > 0, "both outcomes tested: {seen:?}");
     }
 }

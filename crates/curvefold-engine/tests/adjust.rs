@@ -204,3 +204,55 @@ fn optimize_clears_fig10e() {
         }
     }
 }
+
+/// fig10d with R1 where OPTIMIZE (area) put it in an earlier version: no crossed area, but
+/// the folded sheet passes through itself (at (200.0, 54.6) mm), which that version's costs
+/// did not see.
+fn passes_through() -> Design {
+    let mut d = fig10d();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    d.creases[r1].control_points = [
+        [106.153337, -6.645766],
+        [142.53402, 6.47256],
+        [156.259426, 57.069233],
+        [147.409092, 119.062085],
+        [140.904226, 190.225447],
+        [129.738726, 200.0],
+    ];
+    d
+}
+
+#[test]
+fn a_sheet_that_passes_through_itself_costs_the_penalty_and_restrict_will_not_go_back() {
+    use curvefold_engine::adjust::THROUGH_PENALTY;
+    use curvefold_engine::collide::first_piercing;
+    let d = passes_through();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let m = build(&d, 0.0).unwrap();
+    assert!(first_piercing(&m).is_some());
+    let area = costs(&m, r1).unwrap().area;
+    assert_eq!(area, 0.0, "no crossing: only the piercing is wrong");
+    assert_eq!(cost(&d, r1, CostKind::Area), area + THROUGH_PENALTY);
+    // Moving control point 3 by 1 mm in x clears it (the area stays 0): RESTRICT takes it.
+    let p = d.creases[r1].control_points[3];
+    let (cleared, ok) = restrict_move(&d, r1, 3, [p[0] + 1.0, p[1]], CostKind::Area).unwrap();
+    assert!(ok);
+    assert!(first_piercing(&build(&cleared, 0.0).unwrap()).is_none());
+    assert_eq!(cost(&cleared, r1, CostKind::Area), 0.0);
+    // The way back costs nothing in crossed area but passes through: refused.
+    let (kept, ok) = restrict_move(&cleared, r1, 3, p, CostKind::Area).unwrap();
+    assert!(!ok);
+    assert_eq!(kept, cleared);
+}
+
+#[test]
+fn optimize_clears_a_sheet_that_passes_through_itself() {
+    let d = passes_through();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let (out, report) = optimize(&d, r1, CostKind::Area, Method::Best, 2000);
+    assert_eq!(report.passes_through, [true, false], "{report:?}");
+    let m = build(&out, 0.0).unwrap();
+    assert!(curvefold_engine::collide::first_piercing(&m).is_none());
+    assert_eq!(costs(&m, r1).unwrap().area, 0.0);
+    assert!(report.evaluations > 1);
+}

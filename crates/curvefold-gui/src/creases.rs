@@ -115,8 +115,6 @@ pub struct CreaseTools {
     pub note: Option<String>,
     /// Costs of each crease of the design at T = 0 (None where not built).
     pub costs: Vec<Option<Costs>>,
-    /// Whether each crease's far side is left open at T = 0 (RESTRICT's penalty).
-    open: Vec<bool>,
     costs_for: Option<Design>,
     /// The running OPTIMIZE.
     pub optimize: Option<OptimizeJob>,
@@ -141,7 +139,6 @@ impl Default for CreaseTools {
             originals: BTreeMap::new(),
             note: None,
             costs: Vec::new(),
-            open: Vec::new(),
             costs_for: None,
             optimize: None,
             range: None,
@@ -245,18 +242,10 @@ impl AppState {
             return;
         }
         let n = self.design.creases.len();
-        let of = |m: &Model| -> (Vec<Option<Costs>>, Vec<bool>) {
-            let open = (0..n)
-                .map(|k| {
-                    m.creases
-                        .iter()
-                        .any(|c| c.index as usize == k + 1 && !c.closed)
-                })
-                .collect();
-            ((0..n).map(|k| adjust::costs(m, k)).collect(), open)
-        };
-        let (costs, open) = if n == 0 {
-            (Vec::new(), Vec::new())
+        let of =
+            |m: &Model| -> Vec<Option<Costs>> { (0..n).map(|k| adjust::costs(m, k)).collect() };
+        let costs = if n == 0 {
+            Vec::new()
         } else if self.fold_t == 0.0
             && let Some(m) = &self.model
         {
@@ -264,26 +253,23 @@ impl AppState {
         } else {
             match curvefold_engine::build(&self.design, 0.0) {
                 Ok(m) => of(&m),
-                Err(_) => (vec![None; n], vec![false; n]),
+                Err(_) => vec![None; n],
             }
         };
         self.crease_ui.costs = costs;
-        self.crease_ui.open = open;
         self.crease_ui.costs_for = Some(self.design.clone());
     }
 
     /// RESTRICT's current cost of crease `k` (what [`adjust::cost`] returns), from the
-    /// costs cached at the last build: infinite where the model does not build,
-    /// [`adjust::OPEN_PENALTY`] more where the crease's far side is open. Rebuilds only
-    /// if the design changed since (the costs come from that model at T = 0).
+    /// model of the last build when it is at T = 0 (else built at T = 0): infinite where the
+    /// model does not build, with [`adjust::model_cost`]'s penalties.
     pub fn current_cost(&mut self, k: usize, kind: CostKind) -> f64 {
         // Even mid-drag: RESTRICT compares against the cost of the design as it is.
         self.refresh();
-        self.refresh_costs();
-        let open = self.crease_ui.open.get(k).copied().unwrap_or(false);
-        self.crease_ui.costs_of(k).map_or(f64::INFINITY, |c| {
-            c.get(kind) + if open { adjust::OPEN_PENALTY } else { 0.0 }
-        })
+        match &self.model {
+            Some(m) if self.fold_t == 0.0 => adjust::model_cost(m, k, kind, f64::INFINITY),
+            _ => adjust::cost(&self.design, k, kind),
+        }
     }
 
     /// Finishes a FOLD stroke (mm): fits a B-spline and adds it as a new crease (one undo
@@ -487,8 +473,13 @@ impl AppState {
         self.fix_crease_selection();
         self.refresh();
         let fmt = |v: Option<f64>| v.map_or("—".to_string(), |v| cost_ui(kind, v));
+        let through = match report.passes_through {
+            [true, false] => "; it no longer passes through itself",
+            [_, true] => "; the folded sheet passes through itself",
+            _ => "",
+        };
         self.last_info = Some(format!(
-            "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves",
+            "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves{through}",
             cost_label(kind),
             fmt(before),
             fmt(after),

@@ -214,13 +214,13 @@ fn metrics_and_costs_wait_while_a_drag_moves_and_follow_when_it_pauses_or_ends()
     );
 }
 
-/// A screen offset (points) of R1's point 2, among `dirs` directions at `radius` points,
+/// A screen offset (points) of R1's point `cp`, among `dirs` directions at `radius` points,
 /// and the position it moves the point to: the one whose cost `kind` (checked with the
 /// engine) `better` prefers, among those `ok` accepts given the cost before and after.
 fn probe_move(
     h: &Harness<'static, CurvefoldApp>,
     design: &Design,
-    kind: CostKind,
+    (cp, kind): (usize, CostKind),
     (dirs, radius): (usize, f32),
     ok: impl Fn(f64, f64) -> bool,
     better: impl Fn(f64, f64) -> bool,
@@ -228,14 +228,14 @@ fn probe_move(
     let tf = sheet_transform(h);
     let before = adjust::cost(design, 1, kind);
     assert!(before.is_finite());
-    let c = tf.to_screen(design.creases[1].control_points[2]);
+    let c = tf.to_screen(design.creases[1].control_points[cp]);
     let mut pick = None::<(f64, egui::Vec2, [f64; 2])>;
     for i in 0..dirs {
         let a = i as f32 * std::f32::consts::TAU / dirs as f32;
         let off = egui::vec2(a.cos(), a.sin()) * radius;
         let to = tf.to_sheet(c + off);
         let mut moved = design.clone();
-        moved.creases[1].control_points[2] = to;
+        moved.creases[1].control_points[cp] = to;
         let after = adjust::cost(&moved, 1, kind);
         if after.is_finite() && ok(before, after) && pick.is_none_or(|p| better(after, p.0)) {
             pick = Some((after, off, to));
@@ -253,7 +253,7 @@ fn rising_move(
     probe_move(
         h,
         design,
-        kind,
+        (2, kind),
         (8, 25.0),
         |b, a| a > b * 1.05,
         |a, p| a > p,
@@ -261,7 +261,9 @@ fn rising_move(
     .expect("some move raises the cost")
 }
 
-/// A move of R1's point 2 that lowers `kind` (the largest drop of 16 directions).
+/// A move of R1's point 4 that lowers `kind` (the largest drop of 32 directions; point 4,
+/// as most moves of point 2 that lower the torsion cost make R1's far rulings cross and its
+/// far side pass through itself, which RESTRICT refuses).
 fn lowering_move(
     h: &Harness<'static, CurvefoldApp>,
     design: &Design,
@@ -270,8 +272,9 @@ fn lowering_move(
     probe_move(
         h,
         design,
-        kind,
-        (16, 6.0),
+        (4, kind),
+        // Beyond egui's 6-point drag threshold.
+        (32, 8.0),
         |b, a| a < b * 0.999,
         |a, p| a < p,
     )
@@ -314,13 +317,14 @@ fn restrict_accepts_a_move_that_lowers_the_cost_as_one_undo_step() {
     h.get_by_label(RESTRICT).click();
     h.run();
     let (off, to) = lowering_move(&h, &design, CostKind::Torsion);
-    let c = h.get_by_label(&crease_point_label("R1", 2)).rect().center();
+    let c = h.get_by_label(&crease_point_label("R1", 4)).rect().center();
     drag_through(&mut h, &[c, c + off]);
     let st = &h.state().state;
-    let p = st.design.creases[1].control_points[2];
+    let p = st.design.creases[1].control_points[4];
     assert!(
         (p[0] - to[0]).abs() < 0.05 && (p[1] - to[1]).abs() < 0.05,
-        "{p:?} vs {to:?}"
+        "{p:?} vs {to:?}; note {:?}",
+        st.crease_ui.note
     );
     assert!(st.crease_ui.note.is_none(), "{:?}", st.crease_ui.note);
     assert_eq!(st.undo_stack.len(), 1);
@@ -417,7 +421,9 @@ fn wait_for(h: &mut Harness<'static, CurvefoldApp>, done: impl Fn(&CurvefoldApp)
 fn optimize_runs_in_the_background_lowers_the_cost_and_is_one_undo_step() {
     let design = state::default_design();
     let mut h = harness_with(design.clone(), false);
-    h.state_mut().state.crease_ui.max_evals = 60;
+    // The first moves that lower L1's angle cost make its far side pass through the sheet,
+    // which OPTIMIZE does not end in: 200 evaluations get past them.
+    h.state_mut().state.crease_ui.max_evals = 200;
     h.get_by_label(COST_FUNCTION).click();
     h.run();
     h.get_by_label("angle").click();
@@ -432,7 +438,7 @@ fn optimize_runs_in_the_background_lowers_the_cost_and_is_one_undo_step() {
     assert_eq!(st.last_error, None);
     let after = adjust::cost(&st.design, 0, CostKind::Angle);
     assert!(after <= before, "{after} > {before}");
-    assert_ne!(st.design, design, "60 evaluations find a better L1");
+    assert_ne!(st.design, design, "200 evaluations find a better L1");
     assert_eq!(st.design.creases[1], design.creases[1], "only L1 moves");
     assert_eq!(st.undo_stack.len(), 1);
     assert!(
