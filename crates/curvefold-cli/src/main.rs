@@ -744,17 +744,23 @@ fn run(cli: Cli) -> Result<()> {
                         "recompute_p10_us": q(0.1),
                         "recompute_p90_us": q(0.9),
                         "runs": runs,
-                        "what": "build (2D crease, rulings, rigid folding, mesh) + crossed area"
+                        "what": "build (2D crease, rulings, rigid folding, mesh) + crossed area",
+                        "helper_thread": !curvefold_engine::par::disabled()
                     })
                 );
             } else {
                 out!(
-                    "full recompute: median {median:.2} µs (p10 {:.2}, p90 {:.2}) over {runs} runs",
+                    "full recompute: median {median:.2} µs (p10 {:.2}, p90 {:.2}) over {runs} runs, {}",
                     q(0.1),
-                    q(0.9)
+                    q(0.9),
+                    if curvefold_engine::par::disabled() {
+                        "on one thread"
+                    } else {
+                        "the two sides of the primary crease on two threads"
+                    }
                 );
                 out!(
-                    "motion frame: median {frame_median:.2} µs on one thread (100 frames ≈ {:.2} ms)",
+                    "motion frame: median {frame_median:.2} µs, one frame at a time (100 frames ≈ {:.2} ms)",
                     frame_median * 0.1
                 );
                 out!(

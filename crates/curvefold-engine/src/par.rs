@@ -109,6 +109,12 @@ impl Helper {
     }
 }
 
+/// Whether [`join`] runs everything on its caller's thread here (one core, or
+/// `CURVEFOLD_THREADS=1`).
+pub fn disabled() -> bool {
+    helper().is_none()
+}
+
 thread_local! {
     static SERIAL: Cell<bool> = const { Cell::new(false) };
 }
