@@ -270,12 +270,12 @@ pub fn optimize_with(
         first.pierced
     };
     if first_pierced == Some(true) {
-        // The last design on the way that does not pierce (or the start), against what the
+        // The best design on the way that does not pierce (or the start), against what the
         // search with the penalty finds on from the end of the way: the lower full cost wins.
         let fallback = trail
             .iter()
-            .rev()
-            .find(|s| s.pierced == Some(false))
+            .filter(|s| s.pierced == Some(false))
+            .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .map(|s| (s.design.clone(), s.cost))
             .unwrap_or_else(|| {
                 let full = start

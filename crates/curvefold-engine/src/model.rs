@@ -764,7 +764,7 @@ impl Prepared<'_> {
         mesh.crease_edges(0, &chain);
         let mut crease_names = vec!["P".to_string()];
         crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
-        let miss = (closure_miss, miss_at);
+        // (`miss` holds the strips' and the caps' two-cone misses so far.)
         // The two sides share only the primary crease's vertices (and the sheet's corners and
         // the crease's ends on the edge): each is meshed on its own copy of the mesh so far,
         // the right one on the helper thread when it is free (module `par`), and the two are
@@ -793,6 +793,9 @@ impl Prepared<'_> {
         };
         let (left_src, right_src) = (source(Side::Left), source(Side::Right));
         let right_mesh = mesh.clone();
+        // The kinds of the edges between the mesh's vertices before the sides (the primary
+        // crease's), to tell what each side changed.
+        let base_edge_info = mesh.edge_info.clone();
         // Without trims (which cut faces after both sides are made) each side makes its own
         // edges.
         let with_edges = design.trims.is_empty();
@@ -837,12 +840,17 @@ impl Prepared<'_> {
             crease_data.push(c);
         }
         let right_faces_from = mesh.faces.len();
-        let trimmed = !design.trims.is_empty();
-        mesh.absorb(right.mesh, base_vertices, renumber, trimmed);
+        let (copied, right_edge_info) = mesh.absorb(right.mesh, base_vertices, renumber);
+        // The sides' own edges serve unless a trim cuts faces afterwards, or a shared vertex
+        // was placed differently by the two sides (a tear: the right side's faces then have
+        // a copy of it, which its edges do not know).
         let sides_edges = match (left.edges, right.edges) {
-            (Some(l), Some(r)) => Some((l, r, right_faces_from)),
+            (Some(l), Some(r)) if !copied => Some((l, r, right_faces_from)),
             _ => None,
         };
+        if sides_edges.is_none() {
+            mesh.merge_edge_info(right_edge_info, base_vertices, renumber, &base_edge_info);
+        }
         let (closure_miss, miss_at) = miss;
         if closure_miss > 1e-9 {
             diagnostics.push(Diagnostic {
@@ -892,13 +900,13 @@ impl Prepared<'_> {
                 let mut edges: Vec<Option<Edge>> =
                     Vec::with_capacity(left_edges.len() + right_edges.len());
                 for e in left_edges {
-                    if let SideEdge::Shared(slot) = &e {
+                    if let SideEdge::Shared(slot, _) = &e {
                         at.insert(slot.key(), pending.len());
                         pending.push((edges.len(), *slot));
                     }
                     edges.push(match e {
                         SideEdge::Done(e) => Some(e),
-                        SideEdge::Shared(_) => None,
+                        SideEdge::Shared(..) => None,
                     });
                 }
                 for e in right_edges {
@@ -907,7 +915,15 @@ impl Prepared<'_> {
                             e.v = e.v.map(&renumber);
                             edges.push(Some(e));
                         }
-                        SideEdge::Shared(slot) => {
+                        SideEdge::Shared(slot, info) => {
+                            // A kind the right side gave an edge between two shared
+                            // vertices (a ruling ending on a sheet corner) is the last word,
+                            // as if it had been built after the left side.
+                            if let Some(info) = info
+                                && base_edge_info.get(&slot.key()) != Some(&info)
+                            {
+                                mesh.edge_info.insert(slot.key(), info);
+                            }
                             let slot = slot.shifted(right_faces_from);
                             match at.get(&slot.key()) {
                                 Some(&k) => pending[k].1.absorb(&slot),
@@ -1050,7 +1066,8 @@ struct SideOutput {
 /// (which the other side's faces may share), to be made when both sides are joined.
 enum SideEdge {
     Done(Edge),
-    Shared(EdgeSlot),
+    /// With the kind this side's mesh gives it.
+    Shared(EdgeSlot, Option<(EdgeKind, u16)>),
 }
 
 /// A face edge: its vertices in the direction of its first appearance, the (last) face
@@ -1239,7 +1256,7 @@ fn build_side(
             .into_iter()
             .map(|slot| {
                 if (slot.v[0] as usize) < base && (slot.v[1] as usize) < base {
-                    SideEdge::Shared(slot)
+                    SideEdge::Shared(slot, mesh.edge_info.get(&slot.key()).copied())
                 } else {
                     SideEdge::Done(finish_edge(&mesh, &slot))
                 }

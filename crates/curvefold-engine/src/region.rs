@@ -88,6 +88,9 @@ pub struct NextCrease<'a> {
     pub smoothing: f64,
 }
 
+/// Kind and crease index of crease and ruling edges, by unordered vertex pair.
+pub type EdgeKinds = FastMap<(VertexId, VertexId), (EdgeKind, u16)>;
+
 /// The mesh under construction.
 #[derive(Clone, Debug)]
 pub struct Mesh {
@@ -100,7 +103,7 @@ pub struct Mesh {
     /// Faces.
     pub faces: Vec<Face>,
     /// Kind and crease index of the crease and ruling edges, by unordered vertex pair.
-    pub edge_info: FastMap<(VertexId, VertexId), (EdgeKind, u16)>,
+    pub edge_info: EdgeKinds,
     /// The boundary vertices by perimeter key (see [`Mesh::u_key`]), sorted by key.
     boundary: Vec<(u64, VertexId)>,
     /// Largest disagreement between two faces about a shared vertex, mm (a tear).
@@ -441,17 +444,17 @@ impl Mesh {
     }
 
     /// Adds what `other` added since it was a copy of this mesh with `base` vertices: its new
-    /// vertices (renumbered by `renumber`, which keeps the first `base`), faces, boundary
-    /// vertices and — `with_edge_info` — the kinds of its crease and ruling edges. A shared vertex that only `other` placed takes its
-    /// placement; one that both placed differently (a tear) gets a copy for `other`'s faces,
-    /// as [`Mesh::face_with_crease`] does.
+    /// vertices (renumbered by `renumber`, which keeps the first `base`), faces and boundary
+    /// vertices. A shared vertex that only `other` placed takes its placement; one that both
+    /// placed differently (a tear) gets a copy for `other`'s faces, as
+    /// [`Mesh::face_with_crease`] does. Returns whether any copy was made, and `other`'s
+    /// edge kinds, for [`Mesh::merge_edge_info`].
     pub fn absorb(
         &mut self,
         other: Mesh,
         base: usize,
         renumber: impl Fn(VertexId) -> VertexId,
-        with_edge_info: bool,
-    ) {
+    ) -> (bool, EdgeKinds) {
         let mut copies: Vec<(VertexId, VertexId)> = Vec::new();
         for id in 0..base {
             let (mine, theirs) = (self.v3[id], other.v3[id]);
@@ -481,25 +484,32 @@ impl Mesh {
             }
             self.faces.push(f);
         }
-        let other_edges = if with_edge_info {
-            other.edge_info
-        } else {
-            FastMap::default()
-        };
-        self.edge_info.reserve(other_edges.len());
-        // Edges between two vertices of the copy's base are the base's own (the primary
-        // crease), except rulings that end on a base vertex (a sheet corner, say).
-        for ((a, b), info) in other_edges {
-            if (b as usize) >= base || self.edge_info.get(&(a, b)) != Some(&info) {
-                self.edge_info.insert(key(renumber(a), renumber(b)), info);
-            }
-        }
         for (k, id) in other.boundary {
             if id as usize >= base {
                 self.insert_boundary(k, renumber(id));
             }
         }
         self.tear = self.tear.max(other.tear);
+        (!copies.is_empty(), other.edge_info)
+    }
+
+    /// Takes in the edge kinds `other` — a copy of this mesh when it had `base` vertices and
+    /// the kinds `before`, built on since — registered: its edges with a vertex of its own
+    /// (renumbered by `renumber`), and those between two shared vertices that it changed
+    /// from `before` (as if it had been built after this mesh's own changes).
+    pub fn merge_edge_info(
+        &mut self,
+        other: EdgeKinds,
+        base: usize,
+        renumber: impl Fn(VertexId) -> VertexId,
+        before: &EdgeKinds,
+    ) {
+        self.edge_info.reserve(other.len());
+        for ((a, b), info) in other {
+            if (b as usize) >= base || before.get(&(a, b)) != Some(&info) {
+                self.edge_info.insert(key(renumber(a), renumber(b)), info);
+            }
+        }
     }
 
     /// Registers a crease polyline's edges.
@@ -1057,7 +1067,8 @@ impl FarProblem {
     /// Derivatives of the far ruling f_j (the two-cone solve at vertex j, `f` its value)
     /// with respect to ψ_j and to λ_{j−1}, λ_j, λ_{j+1}, by implicit differentiation of
     /// f·a₃ = d·a₂, f·b₃ = d·b₂, f·f = 1 (a, b: the unit crease edges to the next and the
-    /// previous vertex, flat and folded; d = (cos ψ, sin ψ)): M df = rhs with the rows
+    /// previous vertex, flat and folded; d the flat far ruling, turned by ψ from its start
+    /// direction, so ∂d/∂ψ = d⊥): M df = rhs with the rows
     /// M = (a₃, b₃, f). `None` where M is singular (the flat limit: f in the plane of the
     /// crease edges). `a` and `b` are the unnormalised edges from vertex j to the next and
     /// to the previous vertex with their lengths (mm); `m` is the number of vertices.

@@ -247,3 +247,94 @@ fn a_mirrored_far_strip_is_not_called_closed() {
     );
     assert_eq!(m.tear_mm, 0.0);
 }
+
+/// Every face edge is one of the model's edges and every edge borders a face; an edge of
+/// the primary crease runs between two of its vertices (or its straight continuations'
+/// ends on the sheet's edge), never to a sheet corner off the crease.
+fn assert_edges_match_faces(name: &str, m: &curvefold_engine::Model) {
+    use curvefold_engine::model::EdgeKind;
+    use std::collections::HashSet;
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let mut in_faces = HashSet::new();
+    for f in &m.faces {
+        let n = f.vertices.len();
+        for i in 0..n {
+            in_faces.insert(key(f.vertices[i], f.vertices[(i + 1) % n]));
+        }
+    }
+    let edges: HashSet<_> = m.edges.iter().map(|e| key(e.v[0], e.v[1])).collect();
+    assert_eq!(in_faces, edges, "{name}: edges and faces disagree");
+    let on_primary: HashSet<u32> = m.primary.vertex_ids.iter().copied().collect();
+    let near = |v: u32| {
+        let p = m.vertices_2d[v as usize];
+        on_primary.contains(&v) || m.primary.ends_2d.iter().any(|q| (*q - p).length() < 1e-6)
+    };
+    for e in &m.edges {
+        if e.kind == EdgeKind::Crease && e.crease == 0 {
+            assert!(
+                near(e.v[0]) && near(e.v[1]),
+                "{name}: primary crease edge {:?} leaves the crease",
+                e.v
+            );
+        }
+    }
+}
+
+/// The two sides of the primary crease are built apart and joined: an edge the right side
+/// makes between two vertices both sides share keeps its kind (here a ruling snapped onto
+/// the sheet corner (w, 0)), and where the two sides place a shared vertex differently (a
+/// torn model) the edges still follow the faces.
+#[test]
+fn the_joined_sides_keep_their_edges() {
+    let primary: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d-primary.json")).unwrap();
+    let mut snapped = primary.clone();
+    snapped.sheet.width = 148.267767812688;
+    let m = build(&snapped, 0.0).unwrap();
+    assert_edges_match_faces("snapped", &m);
+    let corner = m
+        .vertices_2d
+        .iter()
+        .position(|p| (*p - curvefold_engine::DVec2::new(snapped.sheet.width, 0.0)).length() < 1e-9)
+        .unwrap() as u32;
+    let to_corner: Vec<_> = m
+        .edges
+        .iter()
+        .filter(|e| e.v.contains(&corner) && e.fold_angle != 0.0)
+        .collect();
+    assert!(!to_corner.is_empty(), "a ruling ends on the corner");
+    assert!(
+        to_corner.iter().all(|e| matches!(
+            e.kind,
+            curvefold_engine::model::EdgeKind::Ruling(Side::Right)
+        )),
+        "{to_corner:?}"
+    );
+    let mut torn = primary;
+    torn.primary.length = 150.0;
+    let last = torn.primary.control_points.len() - 1;
+    torn.primary.control_points[last].k = 0.022541396315951038;
+    torn.primary.control_points[last].tau = 0.03933170425576352;
+    torn.primary.control_points[last].alpha = -0.02914402434204577;
+    let m = build(&torn, 0.0).unwrap();
+    assert!(m.tear_mm > 1.0, "premise: the two end caps disagree");
+    assert_edges_match_faces("torn", &m);
+    for name in [
+        "fig10d",
+        "fig10d-trimmed",
+        "fig12-two-creases-one-side",
+        "fig10e",
+    ] {
+        let d: Design = serde_json::from_str(
+            &std::fs::read_to_string(format!(
+                "{}/../../examples/{name}.json",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .unwrap(),
+        )
+        .unwrap();
+        for t in [0.0, -0.5] {
+            assert_edges_match_faces(name, &build(&d, t).unwrap());
+        }
+    }
+}
