@@ -147,7 +147,7 @@ impl Mesh {
     }
 
     /// The boundary vertex at `p` (snapped onto the edge), merging points closer than
-    /// [`MERGE`].
+    /// `MERGE` (1e-9 mm).
     pub fn on_boundary(&mut self, p: DVec2) -> VertexId {
         let p = self.sheet.snap(p);
         let k = self.u_key(p);
@@ -572,7 +572,7 @@ pub fn clip_to_sheet(curve: &BSpline, sheet: &Rect) -> Result<(f64, f64), String
 /// Builds the far side of an additional crease from where the near rulings hit it: the
 /// crease's vertices (lifted exactly through the near faces), its fold angle and far rulings
 /// from the near surface's Darboux frame (module [`crate::darboux`], eqs 3.4–3.5), placed in
-/// space as the degree-4 vertex solve and closed exactly ([`FarProblem`]), and the far strips'
+/// space as the degree-4 vertex solve and closed exactly (`FarProblem`), and the far strips'
 /// placements.
 pub fn far_source(
     mesh: &mut Mesh,
