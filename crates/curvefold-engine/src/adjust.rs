@@ -350,6 +350,21 @@ fn search(
         *at = next;
         *moves += 1;
     };
+    // Moves to `t` if it costs less than `at`; whether it did.
+    let try_move =
+        |at: &mut Step, t: Design, evals: &mut usize, moves: &mut usize, trail: &mut Vec<Step>| {
+            let (cost, pierced) = eval(&t, evals, at.cost);
+            let better = cost < at.cost;
+            if better {
+                let next = Step {
+                    design: t,
+                    cost,
+                    pierced,
+                };
+                accept(at, next, moves, trail);
+            }
+            better
+        };
     // The paper's search, iterated: every control point in 8 directions, the best move kept.
     let compass = |at: &mut Step,
                    mut step: f64,
@@ -401,14 +416,7 @@ fn search(
                         for sgn in [1.0, -1.0] {
                             let mut t = at.design.clone();
                             set(&mut t, i, get(&at.design, i) + sgn * step);
-                            let (c, pierced) = eval(&t, evals, at.cost);
-                            if c < at.cost {
-                                let next = Step {
-                                    design: t,
-                                    cost: c,
-                                    pierced,
-                                };
-                                accept(&mut at, next, moves, trail);
+                            if try_move(&mut at, t, evals, moves, trail) {
                                 improved = true;
                                 break;
                             }
@@ -420,15 +428,7 @@ fn search(
                         for i in 0..n {
                             set(&mut t, i, 2.0 * get(&at.design, i) - get(&base, i));
                         }
-                        let (c, pierced) = eval(&t, evals, at.cost);
-                        if c < at.cost {
-                            let next = Step {
-                                design: t,
-                                cost: c,
-                                pierced,
-                            };
-                            accept(&mut at, next, moves, trail);
-                        }
+                        try_move(&mut at, t, evals, moves, trail);
                     } else {
                         step *= 0.5;
                     }
