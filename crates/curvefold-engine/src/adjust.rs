@@ -260,16 +260,9 @@ pub fn optimize_with(
         false,
         (&mut evals, &mut moves, &mut trail),
     );
-    let start_pierced = start
-        .as_ref()
-        .and_then(|m| assess(m, k, kind, f64::INFINITY).1);
     let mut d = first.design.clone();
-    let first_pierced = if first.design == *design {
-        start_pierced
-    } else {
-        first.pierced
-    };
-    if first_pierced == Some(true) {
+    // (`first.pierced` is tested wherever the search ends, the start included.)
+    if first.pierced == Some(true) {
         // The best design on the way that does not pierce (or the start), against what the
         // search with the penalty finds on from the end of the way: the lower full cost wins.
         let fallback = trail

@@ -940,7 +940,7 @@ impl Prepared<'_> {
                 }
                 edges.into_iter().flatten().collect()
             }
-            None => edge_slots(&mesh.faces, 0)
+            None => edge_slots(&mesh.faces)
                 .iter()
                 .map(|slot| finish_edge(&mesh, slot))
                 .collect(),
@@ -1084,8 +1084,7 @@ impl EdgeSlot {
     const NONE: usize = usize::MAX;
 
     fn key(&self) -> (VertexId, VertexId) {
-        let [a, b] = self.v;
-        (a.min(b), a.max(b))
+        crate::region::key(self.v[0], self.v[1])
     }
 
     /// The slot with its face indices moved by `by`.
@@ -1115,18 +1114,17 @@ impl EdgeSlot {
     }
 }
 
-/// Every edge of `faces` once, in order of first appearance (face indices from `first`).
-fn edge_slots(faces: &[Face], first: usize) -> Vec<EdgeSlot> {
+/// Every edge of `faces` once, in order of first appearance.
+fn edge_slots(faces: &[Face]) -> Vec<EdgeSlot> {
     let corners: usize = faces.iter().map(|f| f.vertices.len()).sum();
     let mut index: FastMap<(VertexId, VertexId), usize> =
         FastMap::with_capacity_and_hasher(corners, Default::default());
     let mut slots: Vec<EdgeSlot> = Vec::with_capacity(corners);
     for (fi, f) in faces.iter().enumerate() {
-        let fi = fi + first;
         let m = f.vertices.len();
         for i in 0..m {
             let (a, b) = (f.vertices[i], f.vertices[(i + 1) % m]);
-            match index.entry((a.min(b), a.max(b))) {
+            match index.entry(crate::region::key(a, b)) {
                 std::collections::hash_map::Entry::Vacant(e) => {
                     e.insert(slots.len());
                     let f2 = if a == b { fi } else { EdgeSlot::NONE };
@@ -1252,7 +1250,7 @@ fn build_side(
         level += 1;
     }
     let edges = with_edges.then(|| {
-        edge_slots(&mesh.faces, 0)
+        edge_slots(&mesh.faces)
             .into_iter()
             .map(|slot| {
                 if (slot.v[0] as usize) < base && (slot.v[1] as usize) < base {

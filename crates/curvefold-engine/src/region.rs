@@ -112,7 +112,8 @@ pub struct Mesh {
     current_crease: u16,
 }
 
-fn key(a: VertexId, b: VertexId) -> (VertexId, VertexId) {
+/// The unordered vertex pair of an edge, as the maps of edges hold it.
+pub(crate) fn key(a: VertexId, b: VertexId) -> (VertexId, VertexId) {
     (a.min(b), a.max(b))
 }
 
