@@ -26,46 +26,77 @@ pub struct Piercing {
 /// piercing.
 const CONTACT: f64 = 1e-9;
 
+/// A place where a face of crease `crease`'s strip (the faces with [`Face::crease`] equal
+/// to it: for an additional crease, its far side) passes through another face, or another
+/// face through it, if any: each face of the strip against every face whose box overlaps
+/// its own (a RESTRICT step asks this of one crease's strip, a fifth of the sheet: a sweep
+/// over every face would sort and visit all of them).
+///
+/// [`Face::crease`]: crate::model::Face::crease
+pub fn piercing_of(m: &Model, crease: u16) -> Option<Piercing> {
+    let eps = contact(m);
+    let faces: Vec<FaceGeometry> = (0..m.faces.len()).map(|f| geometry(m, f)).collect();
+    let ours = |f: usize| m.faces[f].crease == crease;
+    for fi in (0..faces.len()).filter(|&f| ours(f)) {
+        let f = &faces[fi];
+        for (gi, g) in faces.iter().enumerate() {
+            // Each pair once: a pair of the strip's own faces from its lower index.
+            if gi == fi || (ours(gi) && gi < fi) || !boxes_overlap(f, g, eps) {
+                continue;
+            }
+            if share_a_vertex(m, fi, gi) {
+                continue;
+            }
+            if let Some(p) =
+                edge_through(m, fi, (gi, g), eps).or_else(|| edge_through(m, gi, (fi, f), eps))
+            {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// The contact tolerance of model `m`, mm.
+fn contact(m: &Model) -> f64 {
+    CONTACT * (m.sheet.w + m.sheet.h).max(1e-9)
+}
+
+/// Face `f`'s bounding box and plane in space.
+fn geometry(m: &Model, f: usize) -> FaceGeometry {
+    let (v3, f) = (&m.vertices_3d, &m.faces[f]);
+    let (lo, hi) = f.vertices.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), &v| (lo.min(v3[v as usize]), hi.max(v3[v as usize])),
+    );
+    let normal = f.placement.normal();
+    let offset = normal.dot(v3[f.vertices[0] as usize]);
+    FaceGeometry {
+        lo,
+        hi,
+        normal,
+        offset,
+    }
+}
+
+/// Whether two faces' boxes overlap (within `eps`).
+fn boxes_overlap(f: &FaceGeometry, g: &FaceGeometry, eps: f64) -> bool {
+    g.lo.cmple(f.hi + eps).all() && f.lo.cmple(g.hi + eps).all()
+}
+
+/// Whether faces `a` and `b` share a vertex (they then meet there by construction).
+fn share_a_vertex(m: &Model, a: usize, b: usize) -> bool {
+    let (av, bv) = (&m.faces[a].vertices, &m.faces[b].vertices);
+    av.iter().any(|v| bv.contains(v))
+}
+
 /// A place where the folded form passes through itself, if any: the faces' bounding boxes
 /// swept along the model's longest axis; each pair of faces whose boxes overlap and that
 /// share no vertex is tested once, both ways (an edge of one crossing the other's plane
 /// inside it).
 pub fn first_piercing(m: &Model) -> Option<Piercing> {
-    piercing_where(m, |_| true)
-}
-
-/// A place where a face of crease `crease`'s strip (the faces with [`Face::crease`] equal
-/// to it: for an additional crease, its far side) passes through another face, or another
-/// face through it, if any.
-///
-/// [`Face::crease`]: crate::model::Face::crease
-pub fn piercing_of(m: &Model, crease: u16) -> Option<Piercing> {
-    piercing_where(m, |f| m.faces[f].crease == crease)
-}
-
-/// [`first_piercing`] among the pairs of faces of which at least one is `wanted`.
-fn piercing_where(m: &Model, wanted: impl Fn(usize) -> bool) -> Option<Piercing> {
-    let v3 = &m.vertices_3d;
-    let size = (m.sheet.w + m.sheet.h).max(1e-9);
-    let eps = CONTACT * size;
-    let faces: Vec<FaceGeometry> = m
-        .faces
-        .iter()
-        .map(|f| {
-            let (lo, hi) = f.vertices.iter().fold(
-                (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-                |(lo, hi), &v| (lo.min(v3[v as usize]), hi.max(v3[v as usize])),
-            );
-            let normal = f.placement.normal();
-            let offset = normal.dot(v3[f.vertices[0] as usize]);
-            FaceGeometry {
-                lo,
-                hi,
-                normal,
-                offset,
-            }
-        })
-        .collect();
+    let eps = contact(m);
+    let faces: Vec<FaceGeometry> = (0..m.faces.len()).map(|f| geometry(m, f)).collect();
     let (lo, hi) = faces.iter().fold(
         (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
         |(lo, hi), g| (lo.min(g.lo), hi.max(g.hi)),
@@ -87,11 +118,10 @@ fn piercing_where(m: &Model, wanted: impl Fn(usize) -> bool) -> Option<Piercing>
             if g.lo[axis] > f.hi[axis] + eps {
                 break;
             }
-            if !(g.lo.cmple(f.hi + eps).all() && f.lo.cmple(g.hi + eps).all()) {
+            if !boxes_overlap(f, g, eps) {
                 continue;
             }
-            let (fv, gv) = (&m.faces[fi].vertices, &m.faces[gi].vertices);
-            if !(wanted(fi) || wanted(gi)) || fv.iter().any(|v| gv.contains(v)) {
+            if share_a_vertex(m, fi, gi) {
                 continue;
             }
             if let Some(p) =
@@ -237,7 +267,8 @@ mod tests {
     /// does, and a crease's own test only where the whole sheet's finds one.
     #[test]
     fn the_sweep_agrees_with_testing_every_pair() {
-        let all_pairs = |m: &Model| {
+        // Every ordered pair of faces (of which one is crease `c`'s, if given).
+        let all_pairs = |m: &Model, c: Option<u16>| {
             let size = (m.sheet.w + m.sheet.h).max(1e-9);
             let eps = CONTACT * size;
             let n = m.faces.len();
@@ -254,6 +285,7 @@ mod tests {
             (0..n).any(|f| {
                 (0..n).any(|g| {
                     f != g
+                        && c.is_none_or(|c| m.faces[f].crease == c || m.faces[g].crease == c)
                         && !m.faces[f]
                             .vertices
                             .iter()
@@ -262,7 +294,7 @@ mod tests {
                 })
             })
         };
-        let mut seen = [0, 0];
+        let (mut seen, mut seen_of) = ([0, 0], [0, 0]);
         for name in [
             "fig10d",
             "fig11a-constant-alpha-zero-torsion",
@@ -273,16 +305,20 @@ mod tests {
             for t in [-0.5, 0.0, 0.3, 0.6, 0.9] {
                 let Ok(m) = build(&d, t) else { continue };
                 let swept = first_piercing(&m).is_some();
-                assert_eq!(swept, all_pairs(&m), "{name} at {t}");
+                assert_eq!(swept, all_pairs(&m, None), "{name} at {t}");
                 seen[swept as usize] += 1;
                 for c in 0..=d.creases.len() as u16 {
-                    assert!(
-                        piercing_of(&m, c).is_none() || swept,
-                        "{name} at {t}, crease {c}"
-                    );
+                    let of = piercing_of(&m, c).is_some();
+                    assert_eq!(of, all_pairs(&m, Some(c)), "{name} at {t}, crease {c}");
+                    assert!(!of || swept, "{name} at {t}, crease {c}");
+                    seen_of[of as usize] += 1;
                 }
             }
         }
         assert!(seen[0] > 0 && seen[1] > 0, "both outcomes tested: {seen:?}");
+        assert!(
+            seen_of[0] > 0 && seen_of[1] > 0,
+            "both outcomes of a crease's own test: {seen_of:?}"
+        );
     }
 }
