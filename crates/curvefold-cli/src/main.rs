@@ -730,6 +730,45 @@ fn run(cli: Cli) -> Result<()> {
             with_free.sort_by(f64::total_cmp);
             let batch_median = batch_times[batch_times.len() / 2];
             let with_free_median = with_free[with_free.len() / 2];
+            // RESTRICT drag steps (as the GUI makes them): the last additional crease's middle
+            // control point moved to a new position at every step (1 µm apart, so no step
+            // repeats an earlier design) against the cost before the drag, with one
+            // rebuilder for the drag (module `rebuild`: each step rebuilds that crease's side
+            // of the primary crease). Two drags, along +x and −x: typically one raises the
+            // torsion cost (every step refused) and the other lowers it (every step taken,
+            // which adds the self-intersection test of the crease's far side).
+            let restrict: Vec<(String, f64, usize, usize)> = match d.creases.len().checked_sub(1) {
+                None => Vec::new(),
+                Some(k) => [1.0, -1.0]
+                    .iter()
+                    .map(|&sign| {
+                        use curvefold_engine::adjust::{self, CostKind};
+                        let kind = CostKind::Torsion;
+                        let mut rb = curvefold_engine::Rebuilder::new();
+                        let before = adjust::cost_with(&mut rb, &d, k, kind, f64::INFINITY);
+                        let p0 = d.creases[k].control_points[2];
+                        let mut times = Vec::with_capacity(runs);
+                        let mut taken = 0usize;
+                        for i in 0..runs + 50 {
+                            let to = [p0[0] + sign * 1e-3 * (i + 1) as f64, p0[1]];
+                            let t0 = Instant::now();
+                            let r = adjust::restrict_move_with(&mut rb, &d, before, k, 2, to, kind);
+                            let dt = t0.elapsed().as_secs_f64() * 1e6;
+                            if i >= 50 {
+                                times.push(dt);
+                                taken += matches!(r, Ok((_, true))) as usize;
+                            }
+                        }
+                        times.sort_by(f64::total_cmp);
+                        let name = format!(
+                            "{} point 2 along {}x",
+                            d.creases[k].id,
+                            if sign > 0.0 { "+" } else { "-" }
+                        );
+                        (name, times[times.len() / 2], taken, times.len())
+                    })
+                    .collect(),
+            };
             let threads = rayon::current_num_threads();
             if json {
                 out!(
@@ -745,7 +784,13 @@ fn run(cli: Cli) -> Result<()> {
                         "recompute_p90_us": q(0.9),
                         "runs": runs,
                         "what": "build (2D crease, rulings, rigid folding, mesh) + crossed area",
-                        "helper_thread": !curvefold_engine::par::disabled()
+                        "helper_thread": !curvefold_engine::par::disabled(),
+                        "restrict_drags": restrict.iter().map(|(what, us, taken, n)| serde_json::json!({
+                            "what": what,
+                            "step_median_us": us,
+                            "steps_taken": taken,
+                            "steps": n,
+                        })).collect::<Vec<_>>(),
                     })
                 );
             } else {
@@ -766,6 +811,11 @@ fn run(cli: Cli) -> Result<()> {
                 out!(
                     "100 motion frames as `motion --frames 100` builds them: median {batch_median:.2} ms on {threads} thread(s) ({with_free_median:.2} ms with freeing the models)"
                 );
+                for (what, us, taken, n) in &restrict {
+                    out!(
+                        "RESTRICT drag step (torsion cost, {what}, a new position each step): median {us:.2} µs ({taken} of {n} steps taken)"
+                    );
+                }
             }
         }
     }

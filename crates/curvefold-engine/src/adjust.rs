@@ -2,8 +2,10 @@
 //! RESTRICT (a control-point move applied only if the cost does not rise) and OPTIMIZE.
 
 use crate::design::Design;
-use crate::model::{BuildError, Model, build};
+use crate::model::{BuildError, Model};
+use crate::rebuild::Rebuilder;
 use glam::DVec2;
+use std::cell::RefCell;
 use std::time::Instant;
 
 /// Which cost drives RESTRICT and OPTIMIZE.
@@ -84,7 +86,19 @@ pub fn cost(design: &Design, k: usize, kind: CostKind) -> f64 {
 
 /// [`cost`] for a caller that only asks whether it is at most `bound` (see [`model_cost`]).
 pub fn cost_within(design: &Design, k: usize, kind: CostKind, bound: f64) -> f64 {
-    match build(design, 0.0) {
+    cost_with(&mut Rebuilder::new(), design, k, kind, bound)
+}
+
+/// [`cost_within`] built with `rebuilder` (module [`crate::rebuild`]): a RESTRICT drag
+/// rebuilds only the side of the crease it moves.
+pub fn cost_with(
+    rebuilder: &mut Rebuilder,
+    design: &Design,
+    k: usize,
+    kind: CostKind,
+    bound: f64,
+) -> f64 {
+    match rebuilder.build(design, 0.0) {
         Ok(m) => model_cost(&m, k, kind, bound),
         Err(_) => f64::INFINITY,
     }
@@ -129,12 +143,14 @@ fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<b
 /// `through`, and whether it passes through itself (tested where the cost is at most
 /// `bound`; see [`assess`]).
 fn trial_cost(
+    rebuilder: &RefCell<Rebuilder>,
     design: &Design,
     (k, kind): (usize, CostKind),
     bound: f64,
     through: bool,
 ) -> (f64, Option<bool>) {
-    match build(design, 0.0) {
+    let built = rebuilder.borrow_mut().build(design, 0.0);
+    match built {
         Ok(m) => {
             let (base, pierced) = assess(&m, k, kind, bound);
             let penalty = if through && pierced == Some(true) {
@@ -158,12 +174,29 @@ pub fn restrict_move(
     to: [f64; 2],
     kind: CostKind,
 ) -> Result<(Design, bool), BuildError> {
-    restrict_move_from(design, cost(design, k, kind), k, cp, to, kind)
+    let mut rebuilder = Rebuilder::new();
+    let before = cost_with(&mut rebuilder, design, k, kind, f64::INFINITY);
+    restrict_move_with(&mut rebuilder, design, before, k, cp, to, kind)
 }
 
 /// [`restrict_move`] when the current cost is already known (an interactive drag knows it
 /// from the last accepted step): one model build per move instead of two.
 pub fn restrict_move_from(
+    design: &Design,
+    before: f64,
+    k: usize,
+    cp: usize,
+    to: [f64; 2],
+    kind: CostKind,
+) -> Result<(Design, bool), BuildError> {
+    restrict_move_with(&mut Rebuilder::new(), design, before, k, cp, to, kind)
+}
+
+/// [`restrict_move_from`] built with `rebuilder` (module [`crate::rebuild`]): the stage and
+/// the other side of the primary crease are those of the last build, so a drag step costs
+/// about one side of a build; keep the same rebuilder for the drag and the editor's builds.
+pub fn restrict_move_with(
+    rebuilder: &mut Rebuilder,
     design: &Design,
     before: f64,
     k: usize,
@@ -178,7 +211,7 @@ pub fn restrict_move_from(
     }
     let mut moved = design.clone();
     moved.creases[k].control_points[cp] = to;
-    let after = cost_within(&moved, k, kind, before);
+    let after = cost_with(rebuilder, &moved, k, kind, before);
     if after.is_finite() && after <= before {
         Ok((moved, true))
     } else {
@@ -241,7 +274,9 @@ pub fn optimize_with(
     progress: &mut dyn FnMut(usize, f64) -> bool,
 ) -> (Design, Report) {
     let t0 = Instant::now();
-    let start = build(design, 0.0).ok();
+    // One rebuilder for every trial: they all differ from the start in crease k only.
+    let rebuilder = RefCell::new(Rebuilder::new());
+    let start = rebuilder.borrow_mut().build(design, 0.0).ok();
     let before = start.as_ref().and_then(|m| costs(m, k));
     let through = |m: &Option<Model>| {
         m.as_ref()
@@ -254,6 +289,7 @@ pub fn optimize_with(
     // far side and the sheet pass through each other, on from there with it.
     let mut trail = Vec::new();
     let first = search(
+        &rebuilder,
         design,
         (k, kind, method),
         (max_evals, progress),
@@ -277,6 +313,7 @@ pub fn optimize_with(
                 (design.clone(), full)
             });
         let onwards = search(
+            &rebuilder,
             &first.design,
             (k, kind, method),
             (max_evals, progress),
@@ -289,7 +326,7 @@ pub fn optimize_with(
             fallback.0
         };
     }
-    let end = build(&d, 0.0).ok();
+    let end = rebuilder.borrow_mut().build(&d, 0.0).ok();
     let after = end.as_ref().and_then(|m| costs(m, k));
     (
         d,
@@ -317,6 +354,7 @@ struct Step {
 /// without (`through`): the design it ends at. Counts into `evals` and `moves`, and
 /// appends every design it moves to onto `trail`.
 fn search(
+    rebuilder: &RefCell<Rebuilder>,
     design: &Design,
     (k, kind, method): (usize, CostKind, Method),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
@@ -327,7 +365,7 @@ fn search(
     // rejected whatever its exact value).
     let eval = |d: &Design, evals: &mut usize, bound: f64| {
         *evals += 1;
-        trial_cost(d, (k, kind), bound, through)
+        trial_cost(rebuilder, d, (k, kind), bound, through)
     };
     let (cost, pierced) = eval(design, evals, f64::INFINITY);
     let mut at = Step {
@@ -359,27 +397,60 @@ fn search(
             better
         };
     // The paper's search, iterated: every control point in 8 directions, the best move kept.
-    let compass = |at: &mut Step,
-                   mut step: f64,
-                   evals: &mut usize,
-                   moves: &mut usize,
-                   trail: &mut Vec<Step>,
-                   progress: &mut dyn FnMut(usize, f64) -> bool| {
+    // The helper thread's rebuilder, kept from one round of the compass moves to the next.
+    let mut helper_rebuilder: Option<Rebuilder> = None;
+    let mut compass = |at: &mut Step,
+                       mut step: f64,
+                       evals: &mut usize,
+                       moves: &mut usize,
+                       trail: &mut Vec<Step>,
+                       progress: &mut dyn FnMut(usize, f64) -> bool| {
+        let helper_rebuilder = &mut helper_rebuilder;
         while step >= 0.01 && *evals < max_evals && at.cost > 0.0 && progress(*evals, at.cost) {
-            let mut cand: Option<Step> = None;
+            let mut trials = Vec::with_capacity(crate::bspline::CONTROL_POINTS * dirs.len());
             for cp in 0..crate::bspline::CONTROL_POINTS {
                 for dir in &dirs {
                     let mut t = at.design.clone();
                     let p = t.creases[k].control_points[cp];
                     t.creases[k].control_points[cp] = [p[0] + step * dir.x, p[1] + step * dir.y];
-                    let (c, pierced) = eval(&t, evals, at.cost);
-                    if c < at.cost && cand.as_ref().is_none_or(|b| c < b.cost) {
-                        cand = Some(Step {
-                            design: t,
-                            cost: c,
-                            pierced,
-                        });
-                    }
+                    trials.push(t);
+                }
+            }
+            // The round's trials are independent (each against the round's start): half on
+            // the helper thread with a rebuilder of its own (module `par`), and the best
+            // taken in the order of the trials, as one after the other would.
+            *evals += trials.len();
+            let bound = at.cost;
+            let costs = {
+                let second = trials.split_off(trials.len() / 2);
+                let theirs = helper_rebuilder.take().unwrap_or_default();
+                let (mine, (theirs_costs, theirs)) = crate::par::join(
+                    || {
+                        (trials.iter())
+                            .map(|t| trial_cost(rebuilder, t, (k, kind), bound, through))
+                            .collect::<Vec<_>>()
+                    },
+                    move || {
+                        let rb = RefCell::new(theirs);
+                        let costs: Vec<_> = (second.iter())
+                            .map(|t| trial_cost(&rb, t, (k, kind), bound, through))
+                            .collect();
+                        ((costs, second), rb.into_inner())
+                    },
+                );
+                *helper_rebuilder = Some(theirs);
+                let (theirs_costs, second) = theirs_costs;
+                trials.extend(second);
+                mine.into_iter().chain(theirs_costs).collect::<Vec<_>>()
+            };
+            let mut cand: Option<Step> = None;
+            for (t, (c, pierced)) in trials.into_iter().zip(costs) {
+                if c < at.cost && cand.as_ref().is_none_or(|b| c < b.cost) {
+                    cand = Some(Step {
+                        design: t,
+                        cost: c,
+                        pierced,
+                    });
                 }
             }
             match cand {
@@ -432,7 +503,8 @@ fn search(
                 // And where both stall in the same valley, the compass search from the start
                 // (a second start, not a second opinion): the better result is kept.
                 if at.cost > 0.0 {
-                    let (cost, pierced) = trial_cost(design, (k, kind), f64::INFINITY, through);
+                    let (cost, pierced) =
+                        trial_cost(rebuilder, design, (k, kind), f64::INFINITY, through);
                     *evals += 1;
                     let mut again = Step {
                         design: design.clone(),

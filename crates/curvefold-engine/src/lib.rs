@@ -22,6 +22,7 @@ pub mod model;
 pub mod motion;
 pub mod overlap;
 pub mod par;
+pub mod rebuild;
 pub mod region;
 pub mod rigid;
 pub mod sheet;
@@ -33,3 +34,4 @@ pub use design::{ControlMode, ControlPoint, Design, DesignError, Param, PrimaryC
 pub use glam::{DVec2, DVec3};
 pub use metrics::Metrics;
 pub use model::{BuildError, Model, Prepared, build};
+pub use rebuild::Rebuilder;

@@ -30,11 +30,12 @@ use crate::crease::{
 };
 use crate::design::{Design, DesignError};
 use crate::fasthash::FastMap;
+use crate::rebuild::{SideKey, StageCache, StageKey};
 use crate::region::{Mesh, NextCrease, Source, clip_to_sheet, far_source};
 use crate::rigid::{ConeSolution, Rigid, meet_cones};
 use crate::sheet::{ON_BOUNDARY_TOL, Rect};
 use glam::{DVec2, DVec3};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// How close to T = −1 the ruling angles are taken from the limit of eqs 3.4–3.5.
 const FLAT_END: f64 = 1e-9;
@@ -271,7 +272,7 @@ pub fn build(design: &Design, fold: f64) -> Result<Model, BuildError> {
 
 /// The fold position must lie in [−1, 1] (checked before the geometry, as it is the
 /// caller's argument, not the design's).
-fn check_fold(fold: f64) -> Result<(), BuildError> {
+pub(crate) fn check_fold(fold: f64) -> Result<(), BuildError> {
     if (-1.0..=1.0).contains(&fold) {
         Ok(())
     } else {
@@ -290,6 +291,19 @@ fn check_fold(fold: f64) -> Result<(), BuildError> {
 pub struct Prepared<'a> {
     design: &'a Design,
     sheet: Rect,
+    /// The primary crease on the sheet (shared by the builds of a [`Rebuilder`] while the
+    /// primary crease, the sheet and the sampling stay the same).
+    prim: Arc<PrimaryPrep>,
+    /// The additional creases, shared with the thread that builds a side.
+    creases: Arc<CreaseSet>,
+    /// The stages and sides of earlier builds ([`Rebuilder`]), if any.
+    cache: Option<&'a Mutex<StageCache>>,
+}
+
+/// The T-independent part of the primary crease: its functions along the arc length and its
+/// uniform samples on the sheet.
+#[derive(Debug)]
+pub(crate) struct PrimaryPrep {
     f: CreaseFunctions,
     /// The in-sheet arc-length interval of the primary crease, mm.
     s_a: f64,
@@ -297,8 +311,42 @@ pub struct Prepared<'a> {
     /// The uniform sampling's arc lengths and their 2D points.
     s: Vec<f64>,
     pts: Vec<Point2>,
-    /// The additional creases, shared with the thread that builds a side.
-    creases: Arc<CreaseSet>,
+}
+
+impl PrimaryPrep {
+    /// The primary crease of a validated `design` on its sheet.
+    pub(crate) fn new(design: &Design) -> Result<Self, BuildError> {
+        let sheet = Rect {
+            w: design.sheet.width,
+            h: design.sheet.height,
+        };
+        let p = &design.primary;
+        let f = CreaseFunctions::new(p);
+        let start = DVec2::from(p.start);
+        let spacing = design.sampling.spacing;
+        let (s_a, s_b, whole) = in_sheet_interval(&f, &sheet, start, p.direction, spacing)?;
+        let n_int = (((s_b - s_a) / spacing).ceil() as usize).max(1);
+        let s: Vec<f64> = (0..=n_int)
+            .map(|i| {
+                if i == n_int {
+                    s_b
+                } else {
+                    s_a + (s_b - s_a) * i as f64 / n_int as f64
+                }
+            })
+            .collect();
+        let pts = match whole {
+            Some(pts) => pts,
+            None => integrate_2d(&f, start, p.direction, &s),
+        };
+        Ok(Self {
+            f,
+            s_a,
+            s_b,
+            s,
+            pts,
+        })
+    }
 }
 
 /// The additional creases as the two sides of a build use them: ids, sides, curves and
@@ -323,28 +371,20 @@ impl<'a> Prepared<'a> {
 
     /// [`Prepared::new`] of a design already validated.
     fn prepare(design: &'a Design) -> Result<Self, BuildError> {
+        let prim = Arc::new(PrimaryPrep::new(design)?);
+        Ok(Self::with_primary(design, prim, None))
+    }
+
+    /// A validated `design` whose primary crease is `prim` (made from this design's primary
+    /// crease, sheet and sampling), building with `cache` if given.
+    pub(crate) fn with_primary(
+        design: &'a Design,
+        prim: Arc<PrimaryPrep>,
+        cache: Option<&'a Mutex<StageCache>>,
+    ) -> Self {
         let sheet = Rect {
             w: design.sheet.width,
             h: design.sheet.height,
-        };
-        let p = &design.primary;
-        let f = CreaseFunctions::new(p);
-        let start = DVec2::from(p.start);
-        let spacing = design.sampling.spacing;
-        let (s_a, s_b, whole) = in_sheet_interval(&f, &sheet, start, p.direction, spacing)?;
-        let n_int = (((s_b - s_a) / spacing).ceil() as usize).max(1);
-        let s: Vec<f64> = (0..=n_int)
-            .map(|i| {
-                if i == n_int {
-                    s_b
-                } else {
-                    s_a + (s_b - s_a) * i as f64 / n_int as f64
-                }
-            })
-            .collect();
-        let pts = match whole {
-            Some(pts) => pts,
-            None => integrate_2d(&f, start, p.direction, &s),
         };
         let curves: Vec<BSpline> = design
             .creases
@@ -359,16 +399,13 @@ impl<'a> Prepared<'a> {
             clips,
             smoothing: design.sampling.smoothing,
         });
-        Ok(Self {
+        Self {
             design,
             sheet,
-            f,
-            s_a,
-            s_b,
-            s,
-            pts,
+            prim,
             creases,
-        })
+            cache,
+        }
     }
 
     /// The design it was prepared from.
@@ -501,15 +538,105 @@ fn lay_flat(m: &mut Model) {
 /// vertices at the arc lengths `extra` (mm).
 impl Prepared<'_> {
     fn build_at(&self, fold: f64, extra: &[f64]) -> Result<Model, BuildError> {
+        // Without trims (which cut faces after both sides are made) each side makes its own
+        // edges.
+        let with_edges = self.design.trims.is_empty();
+        let Some(cache) = self.cache else {
+            let Stage {
+                mesh,
+                sources: [left_src, right_src],
+                miss,
+                rest,
+            } = self.stage(fold, extra)?;
+            let right_mesh = mesh.clone();
+            let creases = Arc::clone(&self.creases);
+            let (left, right) = crate::par::join(
+                || build_side(&self.creases, Side::Left, mesh, left_src, miss, with_edges),
+                move || {
+                    build_side(
+                        &creases,
+                        Side::Right,
+                        right_mesh,
+                        right_src,
+                        miss,
+                        with_edges,
+                    )
+                },
+            );
+            return self.finish(rest, left?, &right?);
+        };
+        // With a cache (module docs of [`Rebuilder`]): the stage and each side as the last
+        // builds made them, where their inputs are the same.
+        let key = StageKey {
+            fold: fold.to_bits(),
+            extra: extra.iter().map(|x| x.to_bits()).collect(),
+            creases: self.design.creases.len(),
+        };
+        let found = cache.lock().ok().and_then(|mut c| c.stage(&key));
+        let stage = match found {
+            Some(st) => st,
+            None => {
+                let st = Arc::new(self.stage(fold, extra)?);
+                if let Ok(mut c) = cache.lock() {
+                    c.put_stage(key, Arc::clone(&st));
+                }
+                st
+            }
+        };
+        let side_key = |side: Side| SideKey {
+            side,
+            creases: (self.design.creases.iter().enumerate())
+                .filter(|(_, c)| c.side == side)
+                .map(|(k, c)| (k, c.clone()))
+                .collect(),
+            smoothing: self.design.sampling.smoothing.to_bits(),
+            with_edges,
+        };
+        let keys = [side_key(Side::Left), side_key(Side::Right)];
+        let [hit_l, hit_r] = match cache.lock() {
+            Ok(mut c) => [c.side(&stage, &keys[0]), c.side(&stage, &keys[1])],
+            Err(_) => [None, None],
+        };
+        let make = move |creases: &CreaseSet, st: &Stage, side: Side| {
+            let si = side_index(side);
+            let (mesh, src) = (st.mesh.clone(), st.sources[si].clone());
+            build_side(creases, side, mesh, src, st.miss, with_edges).map(Arc::new)
+        };
+        let (left, right) = match (hit_l, hit_r) {
+            (Some(l), Some(r)) => (Ok(l), Ok(r)),
+            (Some(l), None) => (Ok(l), make(&self.creases, &stage, Side::Right)),
+            (None, Some(r)) => (make(&self.creases, &stage, Side::Left), Ok(r)),
+            (None, None) => {
+                let (st, creases) = (Arc::clone(&stage), Arc::clone(&self.creases));
+                crate::par::join(
+                    || make(&self.creases, &stage, Side::Left),
+                    move || make(&creases, &st, Side::Right),
+                )
+            }
+        };
+        let (left, right) = (left?, right?);
+        let [kl, kr] = keys;
+        if let Ok(mut c) = cache.lock() {
+            c.put_side(&stage, kl, Arc::clone(&left));
+            c.put_side(&stage, kr, Arc::clone(&right));
+        }
+        self.finish(stage.rest.clone(), (*left).clone(), &right)
+    }
+
+    /// A build's first, serial part: the primary crease on the sheet, its rulings, folded
+    /// rigidly, and the mesh so far (its vertices and crease edges), from which both sides
+    /// are built.
+    fn stage(&self, fold: f64, extra: &[f64]) -> Result<Stage, BuildError> {
         let design = self.design;
+
         let sheet = self.sheet;
         let p = &design.primary;
-        let f = &self.f;
+        let f = &self.prim.f;
         let start = DVec2::from(p.start);
         let mut diagnostics = Vec::new();
 
         // 1. The in-sheet part of the 2D crease.
-        let (s_a, s_b) = (self.s_a, self.s_b);
+        let (s_a, s_b) = (self.prim.s_a, self.prim.s_b);
         if s_a > 0.0 || s_b < p.length {
             diagnostics.push(Diagnostic {
             code: "crease_clipped",
@@ -519,7 +646,7 @@ impl Prepared<'_> {
             ),
         });
         }
-        let mut s = self.s.clone();
+        let mut s = self.prim.s.clone();
         let refined = !extra.is_empty() && {
             // Extra vertices strictly inside, none within 1e-3 spacings of another vertex; the
             // uniform ones are never merged.
@@ -543,7 +670,7 @@ impl Prepared<'_> {
         let pts: Vec<Point2> = if refined {
             integrate_2d(f, start, p.direction, &s)
         } else {
-            self.pts.clone()
+            self.prim.pts.clone()
         };
         let n = pts.len();
         let last = pts.len() - 1;
@@ -725,10 +852,9 @@ impl Prepared<'_> {
         // 4. The mesh: per side, the primary's strip, cut by the side's first additional crease,
         // then that crease's far strip, cut by the next, and so on outwards.
         let mut mesh = Mesh::new(sheet);
-        // About two ruling edges and one crease edge per crease vertex and side, plus as many
-        // again for the additional creases' strips (sized once instead of rehashed as it grows).
-        let edge_guess = (4 + 4 * design.creases.len().min(8)) * n;
-        mesh.edge_info.reserve(edge_guess);
+        // (Each side sizes the table of edge kinds for its own edges, `build_side`: the table
+        // is copied for every side, whole.)
+        mesh.edge_info.reserve(n + 8);
         // About one vertex and one face per crease vertex and side, per strip.
         let vertex_guess = (2 + 2 * design.creases.len().min(8)) * n + 8;
         mesh.v2.reserve(vertex_guess);
@@ -762,8 +888,6 @@ impl Prepared<'_> {
         chain.extend(&crease_ids);
         chain.push(ee);
         mesh.crease_edges(0, &chain);
-        let mut crease_names = vec!["P".to_string()];
-        crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
         // (`miss` holds the strips' and the caps' two-cone misses so far.)
         // The two sides share only the primary crease's vertices (and the sheet's corners and
         // the crease's ends on the edge): each is meshed on its own copy of the mesh so far,
@@ -791,38 +915,73 @@ impl Prepared<'_> {
                 origin_s: s.clone(),
             }
         };
-        let (left_src, right_src) = (source(Side::Left), source(Side::Right));
-        let right_mesh = mesh.clone();
         // The kinds of the edges between the mesh's vertices before the sides (the primary
         // crease's), to tell what each side changed.
         let base_edge_info = mesh.edge_info.clone();
-        // Without trims (which cut faces after both sides are made) each side makes its own
-        // edges.
-        let with_edges = design.trims.is_empty();
-        let creases = Arc::clone(&self.creases);
-        let (left, right) = crate::par::join(
-            || build_side(&self.creases, Side::Left, mesh, left_src, miss, with_edges),
-            move || {
-                build_side(
-                    &creases,
-                    Side::Right,
-                    right_mesh,
-                    right_src,
-                    miss,
-                    with_edges,
-                )
+        Ok(Stage {
+            sources: [source(Side::Left), source(Side::Right)],
+            mesh,
+            miss,
+            rest: StageRest {
+                fold,
+                diagnostics,
+                s,
+                samples,
+                beta,
+                points_2d,
+                tangents_2d,
+                points_3d,
+                rulings_2d,
+                rulings_3d,
+                crease_ids,
+                ends_2d: [ext_start, ext_end],
+                first_map: strip_maps[0][0],
+                base_vertices,
+                base_edge_info,
             },
-        );
-        let (left, right) = (left?, right?);
+        })
+    }
+
+    /// A build's last part: the two sides joined, trimmed, their edges made, the result
+    /// checked.
+    fn finish(
+        &self,
+        rest: StageRest,
+        left: SideOutput,
+        right: &SideOutput,
+    ) -> Result<Model, BuildError> {
+        let design = self.design;
+        let sheet = self.sheet;
+        let StageRest {
+            fold,
+            mut diagnostics,
+            s,
+            samples,
+            beta,
+            points_2d,
+            tangents_2d,
+            points_3d,
+            rulings_2d,
+            rulings_3d,
+            crease_ids,
+            ends_2d: [ext_start, ext_end],
+            first_map,
+            base_vertices,
+            base_edge_info,
+        } = rest;
+        let n = points_2d.len();
+        let mut crease_names = vec!["P".to_string()];
+        crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
+
         let miss = if right.miss.0 > left.miss.0 {
             right.miss
         } else {
             left.miss
         };
         diagnostics.extend(left.diagnostics);
-        diagnostics.extend(right.diagnostics);
-        let ruling_len = [left.ruling_len, right.ruling_len];
-        let primary_crossing = [left.crossing, right.crossing];
+        diagnostics.extend(right.diagnostics.iter().cloned());
+        let ruling_len = [left.ruling_len, right.ruling_len.clone()];
+        let primary_crossing = [left.crossing, right.crossing.clone()];
         let mut crease_data = left.crease_data;
         let mut mesh = left.mesh;
         let shift = mesh.v2.len() - base_vertices;
@@ -833,22 +992,24 @@ impl Prepared<'_> {
                 v + shift as VertexId
             }
         };
-        for mut c in right.crease_data {
+        for c in &right.crease_data {
+            let mut c = c.clone();
             for v in &mut c.vertex_ids {
                 *v = renumber(*v);
             }
             crease_data.push(c);
         }
         let right_faces_from = mesh.faces.len();
-        let (copied, right_edge_info) = mesh.absorb(right.mesh, base_vertices, renumber);
+        let copied = mesh.absorb(&right.mesh, base_vertices, renumber);
         // The sides' own edges serve unless a trim cuts faces afterwards, or a shared vertex
         // was placed differently by the two sides (a tear: the right side's faces then have
         // a copy of it, which its edges do not know).
-        let sides_edges = match (left.edges, right.edges) {
+        let sides_edges = match (left.edges, &right.edges) {
             (Some(l), Some(r)) if !copied => Some((l, r, right_faces_from)),
             _ => None,
         };
         if sides_edges.is_none() {
+            let right_edge_info = &right.mesh.edge_info;
             mesh.merge_edge_info(right_edge_info, base_vertices, renumber, &base_edge_info);
         }
         let (closure_miss, miss_at) = miss;
@@ -886,7 +1047,7 @@ impl Prepared<'_> {
         // Vertices no face uses are placed flat by the first strip.
         for (id, slot) in mesh.v3.iter_mut().enumerate() {
             if slot.is_nan() {
-                *slot = strip_maps[0][0].apply(mesh.v2[id]);
+                *slot = first_map.apply(mesh.v2[id]);
             }
         }
 
@@ -910,7 +1071,7 @@ impl Prepared<'_> {
                     });
                 }
                 for e in right_edges {
-                    match e {
+                    match *e {
                         SideEdge::Done(mut e) => {
                             e.v = e.v.map(&renumber);
                             edges.push(Some(e));
@@ -1046,9 +1207,43 @@ impl Prepared<'_> {
     }
 }
 
+/// A build's first part ([`Prepared::stage`]): the mesh both sides start from, each side's
+/// primary crease as a ruling source, the two-cone miss so far, and what the last part needs.
+#[derive(Clone, Debug)]
+pub(crate) struct Stage {
+    mesh: Mesh,
+    sources: [Source; 2],
+    miss: (f64, Option<DVec2>),
+    rest: StageRest,
+}
+
+/// What [`Prepared::finish`] takes from the stage.
+#[derive(Clone, Debug)]
+struct StageRest {
+    fold: f64,
+    diagnostics: Vec<Diagnostic>,
+    s: Vec<f64>,
+    samples: Vec<Sample>,
+    beta: Vec<RulingAngles>,
+    points_2d: Vec<DVec2>,
+    tangents_2d: Vec<DVec2>,
+    points_3d: Vec<DVec3>,
+    rulings_2d: [Vec<DVec2>; 2],
+    rulings_3d: [Vec<DVec3>; 2],
+    crease_ids: Vec<VertexId>,
+    ends_2d: [DVec2; 2],
+    /// The placement of the first strip on the left (for vertices no face places).
+    first_map: Rigid,
+    /// Vertices of the mesh before the sides.
+    base_vertices: usize,
+    /// The kinds of the edges between them.
+    base_edge_info: crate::region::EdgeKinds,
+}
+
 /// What one side of the primary crease adds to a build: its mesh (the mesh before the side
 /// plus the side's vertices, faces and edges), its additional creases and diagnostics.
-struct SideOutput {
+#[derive(Clone, Debug)]
+pub(crate) struct SideOutput {
     mesh: Mesh,
     crease_data: Vec<AdditionalCreaseData>,
     diagnostics: Vec<Diagnostic>,
@@ -1064,6 +1259,7 @@ struct SideOutput {
 
 /// An edge made by one side, or one between two vertices of the mesh before the sides
 /// (which the other side's faces may share), to be made when both sides are joined.
+#[derive(Clone, Debug)]
 enum SideEdge {
     Done(Edge),
     /// With the kind this side's mesh gives it.
@@ -1207,6 +1403,16 @@ fn build_side(
     let on_side: Vec<usize> = (0..creases.sides.len())
         .filter(|&k| creases.sides[k] == side)
         .collect();
+    // About two ruling edges per crease vertex in the primary's strip and as many again in
+    // each additional crease's far strip (sized once instead of rehashed as it grows).
+    let edge_guess = (2 + 4 * on_side.len().min(8)) * src.ids.len();
+    mesh.edge_info.reserve(edge_guess);
+    // About one vertex and one face per crease vertex and strip (a copy of the mesh so far
+    // has no spare room).
+    let vertex_guess = (1 + 2 * on_side.len().min(8)) * src.ids.len() + 8;
+    mesh.v2.reserve(vertex_guess);
+    mesh.v3.reserve(vertex_guess);
+    mesh.faces.reserve(vertex_guess);
     let mut level = 0;
     loop {
         let next = match on_side.get(level) {

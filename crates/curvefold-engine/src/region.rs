@@ -448,14 +448,13 @@ impl Mesh {
     /// vertices (renumbered by `renumber`, which keeps the first `base`), faces and boundary
     /// vertices. A shared vertex that only `other` placed takes its placement; one that both
     /// placed differently (a tear) gets a copy for `other`'s faces, as
-    /// [`Mesh::face_with_crease`] does. Returns whether any copy was made, and `other`'s
-    /// edge kinds, for [`Mesh::merge_edge_info`].
+    /// [`Mesh::face_with_crease`] does. Returns whether any copy was made.
     pub fn absorb(
         &mut self,
-        other: Mesh,
+        other: &Mesh,
         base: usize,
         renumber: impl Fn(VertexId) -> VertexId,
-    ) -> (bool, EdgeKinds) {
+    ) -> bool {
         let mut copies: Vec<(VertexId, VertexId)> = Vec::new();
         for id in 0..base {
             let (mine, theirs) = (self.v3[id], other.v3[id]);
@@ -479,19 +478,20 @@ impl Mesh {
             None => renumber(v),
         };
         self.faces.reserve(other.faces.len());
-        for mut f in other.faces {
+        for f in &other.faces {
+            let mut f = f.clone();
             for v in &mut f.vertices {
                 *v = in_face(*v);
             }
             self.faces.push(f);
         }
-        for (k, id) in other.boundary {
+        for &(k, id) in &other.boundary {
             if id as usize >= base {
                 self.insert_boundary(k, renumber(id));
             }
         }
         self.tear = self.tear.max(other.tear);
-        (!copies.is_empty(), other.edge_info)
+        !copies.is_empty()
     }
 
     /// Takes in the edge kinds `other` — a copy of this mesh when it had `base` vertices and
@@ -500,13 +500,13 @@ impl Mesh {
     /// from `before` (as if it had been built after this mesh's own changes).
     pub fn merge_edge_info(
         &mut self,
-        other: EdgeKinds,
+        other: &EdgeKinds,
         base: usize,
         renumber: impl Fn(VertexId) -> VertexId,
         before: &EdgeKinds,
     ) {
         self.edge_info.reserve(other.len());
-        for ((a, b), info) in other {
+        for (&(a, b), &info) in other {
             if (b as usize) >= base || before.get(&(a, b)) != Some(&info) {
                 self.edge_info.insert(key(renumber(a), renumber(b)), info);
             }

@@ -251,7 +251,7 @@ impl AppState {
         {
             of(m)
         } else {
-            match curvefold_engine::build(&self.design, 0.0) {
+            match self.rebuilder.build(&self.design, 0.0) {
                 Ok(m) => of(&m),
                 Err(_) => vec![None; n],
             }
@@ -268,7 +268,7 @@ impl AppState {
         self.refresh();
         match &self.model {
             Some(m) if self.fold_t == 0.0 => adjust::model_cost(m, k, kind, f64::INFINITY),
-            _ => adjust::cost(&self.design, k, kind),
+            _ => adjust::cost_with(&mut self.rebuilder, &self.design, k, kind, f64::INFINITY),
         }
     }
 
@@ -307,8 +307,10 @@ impl AppState {
     }
 
     /// Moves control point `cp` of crease `k` to `to` (mm). With RESTRICT on the move goes
-    /// through `restrict_move_from` with the current cost cached from the last build (one
-    /// model build per drag step) and is refused when the selected cost would rise.
+    /// through `restrict_move_with` with the current cost cached from the last build (one
+    /// model build per drag step, of the moved crease's side only: the state's rebuilder
+    /// keeps the rest, and the editor's build of the accepted design reuses both sides) and
+    /// is refused when the selected cost would rise.
     /// Returns whether the point moved.
     pub fn move_crease_point(&mut self, k: usize, cp: usize, to: [f64; 2]) -> bool {
         if k >= self.design.creases.len() || cp >= CONTROL_POINTS {
@@ -324,7 +326,8 @@ impl AppState {
         }
         let kind = self.crease_ui.cost_kind;
         let before = self.current_cost(k, kind);
-        match adjust::restrict_move_from(&self.design, before, k, cp, to, kind) {
+        match adjust::restrict_move_with(&mut self.rebuilder, &self.design, before, k, cp, to, kind)
+        {
             Ok((d, true)) => {
                 self.design = d;
                 self.crease_ui.note = None;

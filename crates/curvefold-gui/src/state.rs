@@ -132,6 +132,10 @@ pub struct AppState {
     /// How many times the model has been rebuilt (for tests and the status line).
     pub rebuild_count: u64,
     built_for: Option<(Design, f64)>,
+    /// Builds the model, RESTRICT's trials and the costs, reusing the parts of earlier
+    /// builds that an edit left unchanged (engine module `rebuild`): a drag of an
+    /// additional crease rebuilds only its side of the primary crease.
+    pub(crate) rebuilder: curvefold_engine::Rebuilder,
     /// The (design, T) that `metrics` were evaluated for.
     metrics_for: Option<(Design, f64)>,
     /// While the design or T changes every frame (a drag, the animation), the metrics and
@@ -168,6 +172,7 @@ impl AppState {
             metrics: None,
             rebuild_count: 0,
             built_for: None,
+            rebuilder: curvefold_engine::Rebuilder::new(),
             metrics_for: None,
             defer_analysis: false,
             pending: None,
@@ -197,6 +202,11 @@ impl AppState {
         self.refresh();
     }
 
+    /// What the state's rebuilder computed and reused so far (engine module `rebuild`).
+    pub fn rebuild_counts(&self) -> curvefold_engine::rebuild::Counts {
+        self.rebuilder.counts()
+    }
+
     /// Marks the current design as never saved (recovered work): it stays dirty until
     /// saved.
     pub fn mark_unsaved(&mut self) {
@@ -220,7 +230,7 @@ impl AppState {
             matches!(&self.built_for, Some((d, t)) if *t == self.fold_t && *d == self.design);
         if !fresh {
             self.rebuild_count += 1;
-            match curvefold_engine::build(&self.design, self.fold_t) {
+            match self.rebuilder.build(&self.design, self.fold_t) {
                 Ok(model) => {
                     self.model = Some(model);
                     self.build_error = None;

@@ -318,8 +318,19 @@ fn restrict_accepts_a_move_that_lowers_the_cost_as_one_undo_step() {
     h.run();
     let (off, to) = lowering_move(&h, &design, CostKind::Torsion);
     let c = h.get_by_label(&crease_point_label("R1", 4)).rect().center();
+    let counts = h.state().state.rebuild_counts();
     drag_through(&mut h, &[c, c + off]);
     let st = &h.state().state;
+    // The drag rebuilt R1's side only: the primary crease's stage and the left side were
+    // reused at every step, and the model is the one a fresh build makes.
+    let after = st.rebuild_counts();
+    assert_eq!(after.primaries, counts.primaries);
+    assert!(after.stages[1] > counts.stages[1], "{counts:?} → {after:?}");
+    assert!(after.sides[1] > counts.sides[1], "{counts:?} → {after:?}");
+    assert_eq!(
+        format!("{:?}", st.model),
+        format!("{:?}", curvefold_engine::build(&st.design, st.fold_t).ok())
+    );
     let p = st.design.creases[1].control_points[4];
     assert!(
         (p[0] - to[0]).abs() < 0.05 && (p[1] - to[1]).abs() < 0.05,

@@ -1,0 +1,190 @@
+//! Rebuilding a design after an edit from what the last builds computed.
+//!
+//! A build ([`crate::build`]) runs in three parts: the *stage* — the primary crease on the
+//! sheet, its rulings and its rigid folding, and the mesh of its vertices and crease edges —
+//! then each *side* of the primary crease (its strip, its additional creases and their far
+//! sides, outwards), then the join of the two sides with the trims and the edges. The stage
+//! depends only on the primary crease, the sheet, the sampling, the fold position T and the
+//! number of additional creases; a side only on the stage and on that side's additional
+//! creases. An edit of one additional crease (a RESTRICT drag step, an OPTIMIZE trial)
+//! therefore leaves the stage and the other side as they were.
+//!
+//! [`Rebuilder::build`] keeps the last few stages and sides it computed and reuses those
+//! whose inputs are equal (compared exactly: the same numbers, bit for bit, for T and the
+//! primary's refinement; `==` for the design's parts). Parts are deterministic functions of
+//! their inputs, so a rebuilt model is identical to a fresh [`crate::build`] of the same
+//! design — the tests compare every field.
+
+use crate::Side;
+use crate::design::{AdditionalCrease, Design, PrimaryCrease, Sampling, Sheet};
+use crate::model::{BuildError, Model, Prepared, PrimaryPrep, SideOutput, Stage};
+use std::sync::{Arc, Mutex};
+
+/// Stages kept: T = 0 and the GUI's T, each with and without the refinement of the primary.
+const STAGES: usize = 4;
+/// Sides kept: two per stage kept.
+const SIDES: usize = 2 * STAGES;
+
+/// Builds designs one after another, reusing the parts of earlier builds that an edit did
+/// not change (module docs). Use one per stream of related builds: a drag, an optimisation,
+/// an editor session.
+#[derive(Debug, Default)]
+pub struct Rebuilder {
+    prim: Option<(PrimaryKey, Arc<PrimaryPrep>)>,
+    cache: Mutex<StageCache>,
+    /// Parts computed and parts reused since the start (for tests and benchmarks).
+    counts: Counts,
+}
+
+/// How often a [`Rebuilder`] computed a part and how often it reused one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Primary creases prepared.
+    pub primaries: usize,
+    /// Stages computed / reused.
+    pub stages: [usize; 2],
+    /// Sides computed / reused.
+    pub sides: [usize; 2],
+}
+
+impl Rebuilder {
+    /// A rebuilder with nothing kept yet.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The model of `design` at folding-motion position `fold` ∈ [−1, 1]: what
+    /// [`crate::build`] returns, made from the kept parts where their inputs are unchanged.
+    pub fn build(&mut self, design: &Design, fold: f64) -> Result<Model, BuildError> {
+        design.validate()?;
+        crate::model::check_fold(fold)?;
+        let key = PrimaryKey::of(design);
+        let prim = match &self.prim {
+            Some((k, p)) if *k == key => Arc::clone(p),
+            _ => {
+                // A new primary crease: nothing kept applies any more.
+                self.prim = None;
+                if let Ok(mut c) = self.cache.lock() {
+                    *c = StageCache::default();
+                }
+                let p = Arc::new(PrimaryPrep::new(design)?);
+                self.counts.primaries += 1;
+                self.prim = Some((key, Arc::clone(&p)));
+                p
+            }
+        };
+        let model = Prepared::with_primary(design, prim, Some(&self.cache)).build(fold);
+        if let Ok(c) = self.cache.lock() {
+            self.counts.stages = c.stage_counts;
+            self.counts.sides = c.side_counts;
+        }
+        model
+    }
+
+    /// Parts computed and reused so far.
+    pub fn counts(&self) -> Counts {
+        self.counts
+    }
+}
+
+/// What the primary crease's preparation depends on.
+#[derive(Debug, PartialEq)]
+struct PrimaryKey {
+    primary: PrimaryCrease,
+    sheet: Sheet,
+    sampling: Sampling,
+}
+
+impl PrimaryKey {
+    fn of(design: &Design) -> Self {
+        Self {
+            primary: design.primary.clone(),
+            sheet: design.sheet,
+            sampling: design.sampling,
+        }
+    }
+}
+
+/// What a stage depends on besides the primary crease's preparation: T and the extra
+/// vertices of the primary (bits), and the number of additional creases (which sizes the
+/// mesh's tables).
+#[derive(Debug, PartialEq)]
+pub(crate) struct StageKey {
+    pub(crate) fold: u64,
+    pub(crate) extra: Vec<u64>,
+    pub(crate) creases: usize,
+}
+
+/// What a side depends on besides its stage: the side's additional creases with their
+/// indices in the design, the smoothing (bits), and whether it makes its edges.
+#[derive(Debug, PartialEq)]
+pub(crate) struct SideKey {
+    pub(crate) side: Side,
+    pub(crate) creases: Vec<(usize, AdditionalCrease)>,
+    pub(crate) smoothing: u64,
+    pub(crate) with_edges: bool,
+}
+
+/// The kept stages and sides, most recently used first.
+#[derive(Debug, Default)]
+pub(crate) struct StageCache {
+    stages: Vec<(StageKey, Arc<Stage>)>,
+    sides: Vec<(Arc<Stage>, SideKey, Arc<SideOutput>)>,
+    stage_counts: [usize; 2],
+    side_counts: [usize; 2],
+}
+
+impl StageCache {
+    /// The kept stage for `key`, if any.
+    pub(crate) fn stage(&mut self, key: &StageKey) -> Option<Arc<Stage>> {
+        let i = self.stages.iter().position(|(k, _)| k == key)?;
+        let e = self.stages.remove(i);
+        let st = Arc::clone(&e.1);
+        self.stages.insert(0, e);
+        self.stage_counts[1] += 1;
+        Some(st)
+    }
+
+    /// Keeps a stage just computed.
+    pub(crate) fn put_stage(&mut self, key: StageKey, stage: Arc<Stage>) {
+        self.stage_counts[0] += 1;
+        self.stages.insert(0, (key, stage));
+        self.stages.truncate(STAGES);
+        // Sides of stages no longer kept cannot be found again.
+        let kept = &self.stages;
+        self.sides
+            .retain(|(st, _, _)| kept.iter().any(|(_, k)| Arc::ptr_eq(k, st)));
+    }
+
+    /// The kept side of `stage` for `key`, if any.
+    pub(crate) fn side(&mut self, stage: &Arc<Stage>, key: &SideKey) -> Option<Arc<SideOutput>> {
+        let i = self
+            .sides
+            .iter()
+            .position(|(st, k, _)| Arc::ptr_eq(st, stage) && k == key)?;
+        let e = self.sides.remove(i);
+        let out = Arc::clone(&e.2);
+        self.sides.insert(0, e);
+        Some(out)
+    }
+
+    /// Keeps a side (just computed, or found: then it moves to the front).
+    pub(crate) fn put_side(&mut self, stage: &Arc<Stage>, key: SideKey, out: Arc<SideOutput>) {
+        match self
+            .sides
+            .iter()
+            .position(|(st, k, _)| Arc::ptr_eq(st, stage) && *k == key)
+        {
+            Some(i) => {
+                self.side_counts[1] += 1;
+                let e = self.sides.remove(i);
+                self.sides.insert(0, e);
+            }
+            None => {
+                self.side_counts[0] += 1;
+                self.sides.insert(0, (Arc::clone(stage), key, out));
+                self.sides.truncate(SIDES);
+            }
+        }
+    }
+}
