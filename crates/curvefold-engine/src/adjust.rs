@@ -263,8 +263,9 @@ pub fn optimize(
 }
 
 /// [`optimize`] with a progress callback, called before every round with (evaluations so
-/// far, best cost so far); returning `false` stops the search (the best design so far is
-/// returned).
+/// far, best cost so far — the chosen cost, without the self-intersection penalty that steers
+/// the search on where its first result passed through itself); returning `false` stops the
+/// search (the best design so far is returned).
 pub fn optimize_with(
     design: &Design,
     k: usize,
@@ -397,6 +398,15 @@ fn search(
             better
         };
     // The paper's search, iterated: every control point in 8 directions, the best move kept.
+    // What the progress callback is shown: the cost without the self-intersection penalty
+    // (the penalty steers the search; the user chose the cost).
+    let shown = |at: &Step| {
+        if through && at.pierced == Some(true) {
+            at.cost - THROUGH_PENALTY
+        } else {
+            at.cost
+        }
+    };
     // The helper thread's rebuilder, kept from one round of the compass moves to the next.
     let mut helper_rebuilder: Option<Rebuilder> = None;
     let mut compass = |at: &mut Step,
@@ -406,7 +416,7 @@ fn search(
                        trail: &mut Vec<Step>,
                        progress: &mut dyn FnMut(usize, f64) -> bool| {
         let helper_rebuilder = &mut helper_rebuilder;
-        while step >= 0.01 && *evals < max_evals && at.cost > 0.0 && progress(*evals, at.cost) {
+        while step >= 0.01 && *evals < max_evals && at.cost > 0.0 && progress(*evals, shown(at)) {
             let mut trials = Vec::with_capacity(crate::bspline::CONTROL_POINTS * dirs.len());
             for cp in 0..crate::bspline::CONTROL_POINTS {
                 for dir in &dirs {
@@ -472,7 +482,7 @@ fn search(
                 while step >= 0.01
                     && *evals < max_evals
                     && at.cost > 0.0
-                    && progress(*evals, at.cost)
+                    && progress(*evals, shown(&at))
                 {
                     let base = at.design.clone();
                     let mut improved = false;

@@ -1,6 +1,8 @@
 //! RESTRICT and OPTIMIZE on the paper's Fig. 10 (d) with its two additional creases.
 
-use curvefold_engine::adjust::{CostKind, Method, cost, costs, optimize, restrict_move};
+use curvefold_engine::adjust::{
+    self, CostKind, Method, cost, costs, optimize, optimize_with, restrict_move,
+};
 use curvefold_engine::metrics::evaluate;
 use curvefold_engine::{Design, build};
 
@@ -249,8 +251,21 @@ fn a_sheet_that_passes_through_itself_costs_the_penalty_and_restrict_will_not_go
 fn optimize_clears_a_sheet_that_passes_through_itself() {
     let d = passes_through();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
-    let (out, report) = optimize(&d, r1, CostKind::Area, Method::Best, 2000);
+    let mut shown = Vec::new();
+    let (out, report) = optimize_with(&d, r1, CostKind::Area, Method::Best, 2000, &mut |e, c| {
+        shown.push((e, c));
+        true
+    });
     assert_eq!(report.passes_through, [true, false], "{report:?}");
+    // The progress shows the chosen cost (mm² here), never the penalty that steers the
+    // second search.
+    assert!(shown.len() > 2, "{shown:?}");
+    assert!(
+        shown
+            .iter()
+            .all(|&(_, c)| c < 0.1 * adjust::THROUGH_PENALTY),
+        "{shown:?}"
+    );
     let m = build(&out, 0.0).unwrap();
     assert!(curvefold_engine::collide::first_piercing(&m).is_none());
     assert_eq!(costs(&m, r1).unwrap().area, 0.0);
