@@ -730,14 +730,19 @@ fn run(cli: Cli) -> Result<()> {
             with_free.sort_by(f64::total_cmp);
             let batch_median = batch_times[batch_times.len() / 2];
             let with_free_median = with_free[with_free.len() / 2];
-            // RESTRICT drag steps (as the GUI makes them): the last additional crease's middle
-            // control point moved to a new position at every step (1 µm apart, so no step
-            // repeats an earlier design) against the cost before the drag, with one
+            // RESTRICT drag steps as the GUI makes them: the pointer moves 1 µm further at every
+            // step (no step repeats an earlier design), and the last additional crease's middle
+            // control point follows it where the cost of the design as it is does not rise
+            // (RESTRICT returns the moved design's cost: the next step's reference). One
             // rebuilder for the drag (module `rebuild`: each step rebuilds that crease's side
             // of the primary crease). Two drags, along +x and −x: typically one raises the
-            // torsion cost (every step refused) and the other lowers it (every step taken,
-            // which adds the self-intersection test of the crease's far side).
-            let restrict: Vec<(String, f64, usize, usize)> = match d.creases.len().checked_sub(1) {
+            // torsion cost (its steps refused) and the other lowers it until it passes a
+            // minimum along that line.
+            let median_of = |mut v: Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v.get(v.len() / 2).copied()
+            };
+            let restrict: Vec<RestrictBench> = match d.creases.len().checked_sub(1) {
                 None => Vec::new(),
                 Some(k) => [1.0, -1.0]
                     .iter()
@@ -745,27 +750,45 @@ fn run(cli: Cli) -> Result<()> {
                         use curvefold_engine::adjust::{self, CostKind};
                         let kind = CostKind::Torsion;
                         let mut rb = curvefold_engine::Rebuilder::new();
-                        let before = adjust::cost_with(&mut rb, &d, k, kind, f64::INFINITY);
-                        let p0 = d.creases[k].control_points[2];
-                        let mut times = Vec::with_capacity(runs);
-                        let mut taken = 0usize;
+                        let mut cur = d.clone();
+                        let mut before = adjust::cost_with(&mut rb, &cur, k, kind, f64::INFINITY);
+                        let (mut taken, mut refused) = (Vec::new(), Vec::new());
+                        let p0 = cur.creases[k].control_points[2];
                         for i in 0..runs + 50 {
+                            // Where the pointer is: it moves on whether or not the point follows.
                             let to = [p0[0] + sign * 1e-3 * (i + 1) as f64, p0[1]];
                             let t0 = Instant::now();
-                            let r = adjust::restrict_move_with(&mut rb, &d, before, k, 2, to, kind);
+                            let r =
+                                adjust::restrict_move_with(&mut rb, &cur, before, k, 2, to, kind);
+                            let moved = match r {
+                                Ok((next, true, cost)) => {
+                                    (cur, before) = (next, cost);
+                                    true
+                                }
+                                _ => false,
+                            };
                             let dt = t0.elapsed().as_secs_f64() * 1e6;
                             if i >= 50 {
-                                times.push(dt);
-                                taken += matches!(r, Ok((_, true))) as usize;
+                                if moved {
+                                    taken.push(dt)
+                                } else {
+                                    refused.push(dt)
+                                }
                             }
                         }
-                        times.sort_by(f64::total_cmp);
-                        let name = format!(
-                            "{} point 2 along {}x",
-                            d.creases[k].id,
-                            if sign > 0.0 { "+" } else { "-" }
-                        );
-                        (name, times[times.len() / 2], taken, times.len())
+                        let all: Vec<f64> = taken.iter().chain(&refused).copied().collect();
+                        RestrictBench {
+                            what: format!(
+                                "{} point 2 along {}x",
+                                d.creases[k].id,
+                                if sign > 0.0 { "+" } else { "-" }
+                            ),
+                            steps: all.len(),
+                            taken: taken.len(),
+                            median_us: median_of(all).unwrap_or(f64::NAN),
+                            taken_median_us: median_of(taken),
+                            refused_median_us: median_of(refused),
+                        }
                     })
                     .collect(),
             };
@@ -785,11 +808,13 @@ fn run(cli: Cli) -> Result<()> {
                         "runs": runs,
                         "what": "build (2D crease, rulings, rigid folding, mesh) + crossed area",
                         "helper_thread": !curvefold_engine::par::disabled(),
-                        "restrict_drags": restrict.iter().map(|(what, us, taken, n)| serde_json::json!({
-                            "what": what,
-                            "step_median_us": us,
-                            "steps_taken": taken,
-                            "steps": n,
+                        "restrict_drags": restrict.iter().map(|r| serde_json::json!({
+                            "what": r.what,
+                            "steps": r.steps,
+                            "steps_taken": r.taken,
+                            "step_median_us": r.median_us,
+                            "taken_step_median_us": r.taken_median_us,
+                            "refused_step_median_us": r.refused_median_us,
                         })).collect::<Vec<_>>(),
                     })
                 );
@@ -811,15 +836,33 @@ fn run(cli: Cli) -> Result<()> {
                 out!(
                     "100 motion frames as `motion --frames 100` builds them: median {batch_median:.2} ms on {threads} thread(s) ({with_free_median:.2} ms with freeing the models)"
                 );
-                for (what, us, taken, n) in &restrict {
+                for r in &restrict {
+                    let part = |m: Option<f64>| m.map_or("-".to_string(), |v| format!("{v:.2}"));
                     out!(
-                        "RESTRICT drag step (torsion cost, {what}, a new position each step): median {us:.2} µs ({taken} of {n} steps taken)"
+                        "RESTRICT drag step (torsion cost, {}, pointer 1 µm further per step): median {:.2} µs over {} steps; {} taken (median {} µs), {} refused (median {} µs)",
+                        r.what,
+                        r.median_us,
+                        r.steps,
+                        r.taken,
+                        part(r.taken_median_us),
+                        r.steps - r.taken,
+                        part(r.refused_median_us)
                     );
                 }
             }
         }
     }
     Ok(())
+}
+
+/// One RESTRICT drag of `curvefold bench`.
+struct RestrictBench {
+    what: String,
+    steps: usize,
+    taken: usize,
+    median_us: f64,
+    taken_median_us: Option<f64>,
+    refused_median_us: Option<f64>,
 }
 
 /// The batch export of the formats that need more than the model (glTF, DXF).

@@ -176,7 +176,7 @@ pub fn restrict_move(
 ) -> Result<(Design, bool), BuildError> {
     let mut rebuilder = Rebuilder::new();
     let before = cost_with(&mut rebuilder, design, k, kind, f64::INFINITY);
-    restrict_move_with(&mut rebuilder, design, before, k, cp, to, kind)
+    restrict_move_with(&mut rebuilder, design, before, k, cp, to, kind).map(|(d, ok, _)| (d, ok))
 }
 
 /// [`restrict_move`] when the current cost is already known (an interactive drag knows it
@@ -190,11 +190,14 @@ pub fn restrict_move_from(
     kind: CostKind,
 ) -> Result<(Design, bool), BuildError> {
     restrict_move_with(&mut Rebuilder::new(), design, before, k, cp, to, kind)
+        .map(|(d, ok, _)| (d, ok))
 }
 
 /// [`restrict_move_from`] built with `rebuilder` (module [`crate::rebuild`]): the stage and
 /// the other side of the primary crease are those of the last build, so a drag step costs
 /// about one side of a build; keep the same rebuilder for the drag and the editor's builds.
+/// Also returns the chosen cost of the design it returns (the moved one's, when it moved):
+/// the reference for the drag's next step.
 pub fn restrict_move_with(
     rebuilder: &mut Rebuilder,
     design: &Design,
@@ -203,7 +206,7 @@ pub fn restrict_move_with(
     cp: usize,
     to: [f64; 2],
     kind: CostKind,
-) -> Result<(Design, bool), BuildError> {
+) -> Result<(Design, bool, f64), BuildError> {
     if k >= design.creases.len() || cp >= crate::bspline::CONTROL_POINTS {
         return Err(BuildError::Geometry(format!(
             "no control point {cp} on crease {k}"
@@ -213,9 +216,9 @@ pub fn restrict_move_with(
     moved.creases[k].control_points[cp] = to;
     let after = cost_with(rebuilder, &moved, k, kind, before);
     if after.is_finite() && after <= before {
-        Ok((moved, true))
+        Ok((moved, true, after))
     } else {
-        Ok((design.clone(), false))
+        Ok((design.clone(), false, before))
     }
 }
 

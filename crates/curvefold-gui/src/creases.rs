@@ -328,12 +328,12 @@ impl AppState {
         let before = self.current_cost(k, kind);
         match adjust::restrict_move_with(&mut self.rebuilder, &self.design, before, k, cp, to, kind)
         {
-            Ok((d, true)) => {
+            Ok((d, true, _)) => {
                 self.design = d;
                 self.crease_ui.note = None;
                 true
             }
-            Ok((_, false)) => {
+            Ok((_, false, _)) => {
                 self.crease_ui.note = Some(RESTRICT_REFUSED.into());
                 false
             }
