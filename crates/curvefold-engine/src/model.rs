@@ -570,7 +570,6 @@ impl Prepared<'_> {
         let key = StageKey {
             fold: fold.to_bits(),
             extra: extra.iter().map(|x| x.to_bits()).collect(),
-            creases: self.design.creases.len(),
         };
         let found = cache.lock().ok().and_then(|mut c| c.stage(&key));
         let stage = match found {
@@ -583,15 +582,7 @@ impl Prepared<'_> {
                 st
             }
         };
-        let side_key = |side: Side| SideKey {
-            side,
-            creases: (self.design.creases.iter().enumerate())
-                .filter(|(_, c)| c.side == side)
-                .map(|(k, c)| (k, c.clone()))
-                .collect(),
-            smoothing: self.design.sampling.smoothing.to_bits(),
-            with_edges,
-        };
+        let side_key = |side: Side| SideKey::of(self.design, side, with_edges);
         let keys = [side_key(Side::Left), side_key(Side::Right)];
         let [hit_l, hit_r] = match cache.lock() {
             Ok(mut c) => [c.side(&stage, &keys[0]), c.side(&stage, &keys[1])],

@@ -1,4 +1,6 @@
-//! A two-way fork–join for work of tens of microseconds: one model build's two sides.
+//! A two-way fork–join for work of tens of microseconds to milliseconds: one model build's
+//! two sides, half of an OPTIMIZE round's trials (while the helper runs one job, every other
+//! [`join`] runs both its closures on its caller's thread).
 //!
 //! Thread pools put idle workers to sleep, and on a virtual machine waking a sleeping core
 //! costs tens of microseconds (measured here: two 5 µs tasks took 17 µs with `rayon::join`

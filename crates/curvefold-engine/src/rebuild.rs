@@ -9,19 +9,24 @@
 //! creases. An edit of one additional crease (a RESTRICT drag step, an OPTIMIZE trial)
 //! therefore leaves the stage and the other side as they were.
 //!
+//! (With `sampling.refine`, an edit that changes where the primary crease needs extra
+//! vertices changes the stage too.)
+//!
 //! [`Rebuilder::build`] keeps the last few stages and sides it computed and reuses those
-//! whose inputs are equal (compared exactly: the same numbers, bit for bit, for T and the
-//! primary's refinement; `==` for the design's parts). Parts are deterministic functions of
-//! their inputs, so a rebuilt model is identical to a fresh [`crate::build`] of the same
-//! design — the tests compare every field.
+//! whose inputs are the same numbers, bit for bit (−0.0 is not 0.0 here: it can reach the
+//! output's signs of zero). Parts are deterministic functions of their inputs, so a rebuilt
+//! model is identical to a fresh [`crate::build`] of the same design — the tests compare
+//! every field.
 
 use crate::Side;
-use crate::design::{AdditionalCrease, Design, PrimaryCrease, Sampling, Sheet};
+use crate::bspline::CONTROL_POINTS;
+use crate::design::{Design, PrimaryCrease, Sampling, Sheet};
 use crate::model::{BuildError, Model, Prepared, PrimaryPrep, SideOutput, Stage};
 use std::sync::{Arc, Mutex};
 
-/// Stages kept: T = 0 and the GUI's T, each with and without the refinement of the primary.
-const STAGES: usize = 4;
+/// Stages kept: T = 0 and the GUI's T, each with up to three passes of the primary's
+/// refinement ([`crate::model::REFINE_GAP`]).
+const STAGES: usize = 6;
 /// Sides kept: two per stage kept.
 const SIDES: usize = 2 * STAGES;
 
@@ -32,8 +37,8 @@ const SIDES: usize = 2 * STAGES;
 pub struct Rebuilder {
     prim: Option<(PrimaryKey, Arc<PrimaryPrep>)>,
     cache: Mutex<StageCache>,
-    /// Parts computed and parts reused since the start (for tests and benchmarks).
-    counts: Counts,
+    /// Primary creases prepared since the start (the stage and side counts are the cache's).
+    primaries: usize,
 }
 
 /// How often a [`Rebuilder`] computed a part and how often it reused one.
@@ -62,67 +67,104 @@ impl Rebuilder {
         let prim = match &self.prim {
             Some((k, p)) if *k == key => Arc::clone(p),
             _ => {
-                // A new primary crease: nothing kept applies any more.
+                // A new primary crease: nothing kept applies any more (the counts go on).
                 self.prim = None;
                 if let Ok(mut c) = self.cache.lock() {
-                    *c = StageCache::default();
+                    let (stages, sides) = (c.stage_counts, c.side_counts);
+                    *c = StageCache {
+                        stage_counts: stages,
+                        side_counts: sides,
+                        ..StageCache::default()
+                    };
                 }
                 let p = Arc::new(PrimaryPrep::new(design)?);
-                self.counts.primaries += 1;
+                self.primaries += 1;
                 self.prim = Some((key, Arc::clone(&p)));
                 p
             }
         };
-        let model = Prepared::with_primary(design, prim, Some(&self.cache)).build(fold);
-        if let Ok(c) = self.cache.lock() {
-            self.counts.stages = c.stage_counts;
-            self.counts.sides = c.side_counts;
-        }
-        model
+        Prepared::with_primary(design, prim, Some(&self.cache)).build(fold)
     }
 
-    /// Parts computed and reused so far.
+    /// Parts computed and reused since the start.
     pub fn counts(&self) -> Counts {
-        self.counts
+        let (stages, sides) = match self.cache.lock() {
+            Ok(c) => (c.stage_counts, c.side_counts),
+            Err(_) => ([0; 2], [0; 2]),
+        };
+        Counts {
+            primaries: self.primaries,
+            stages,
+            sides,
+        }
     }
 }
 
-/// What the primary crease's preparation depends on.
+/// What the primary crease's preparation depends on: the primary crease, the sheet and
+/// the sampling, with their numbers as bits.
 #[derive(Debug, PartialEq)]
 struct PrimaryKey {
     primary: PrimaryCrease,
     sheet: Sheet,
     sampling: Sampling,
+    bits: Vec<u64>,
 }
 
 impl PrimaryKey {
     fn of(design: &Design) -> Self {
+        let (p, sh, sa) = (&design.primary, &design.sheet, &design.sampling);
+        let mut bits = vec![p.start[0], p.start[1], p.direction, p.length];
+        for c in &p.control_points {
+            bits.extend([c.k, c.k2d, c.tau, c.alpha]);
+        }
+        bits.extend([sh.width, sh.height, sa.spacing, sa.smoothing]);
         Self {
-            primary: design.primary.clone(),
-            sheet: design.sheet,
-            sampling: design.sampling,
+            primary: p.clone(),
+            sheet: *sh,
+            sampling: *sa,
+            bits: bits.into_iter().map(f64::to_bits).collect(),
         }
     }
 }
 
 /// What a stage depends on besides the primary crease's preparation: T and the extra
-/// vertices of the primary (bits), and the number of additional creases (which sizes the
-/// mesh's tables).
+/// vertices of the primary, as bits.
 #[derive(Debug, PartialEq)]
 pub(crate) struct StageKey {
     pub(crate) fold: u64,
     pub(crate) extra: Vec<u64>,
-    pub(crate) creases: usize,
 }
 
-/// What a side depends on besides its stage: the side's additional creases with their
-/// indices in the design, the smoothing (bits), and whether it makes its edges.
+/// What a side depends on besides its stage: the side's additional creases (their indices
+/// in the design, ids and control points as bits), the smoothing (bits), and whether it
+/// makes its edges.
 #[derive(Debug, PartialEq)]
 pub(crate) struct SideKey {
     pub(crate) side: Side,
-    pub(crate) creases: Vec<(usize, AdditionalCrease)>,
+    pub(crate) creases: Vec<(usize, String, [[u64; 2]; CONTROL_POINTS])>,
     pub(crate) smoothing: u64,
     pub(crate) with_edges: bool,
+}
+
+impl SideKey {
+    /// The key of `side` of `design`'s build.
+    pub(crate) fn of(design: &Design, side: Side, with_edges: bool) -> Self {
+        Self {
+            side,
+            creases: (design.creases.iter().enumerate())
+                .filter(|(_, c)| c.side == side)
+                .map(|(k, c)| {
+                    (
+                        k,
+                        c.id.clone(),
+                        c.control_points.map(|p| p.map(f64::to_bits)),
+                    )
+                })
+                .collect(),
+            smoothing: design.sampling.smoothing.to_bits(),
+            with_edges,
+        }
+    }
 }
 
 /// The kept stages and sides, most recently used first.

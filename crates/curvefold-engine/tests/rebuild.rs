@@ -109,6 +109,42 @@ fn every_kind_of_edit_gives_the_fresh_model() {
     }
 }
 
+/// −0.0 and 0.0 are equal numbers but reach the model's signs of zero differently: an edit
+/// from one to the other is an edit (found by review: the start's x on fig10d).
+#[test]
+fn a_zero_that_changes_sign_is_an_edit() {
+    let mut d = example("fig10d");
+    let mut rb = Rebuilder::new();
+    assert_eq!(rebuilt(&mut rb, &d, 0.0), fresh(&d, 0.0));
+    for flip in [
+        |d: &mut Design| d.primary.start[0] = -d.primary.start[0],
+        |d: &mut Design| d.primary.direction = -d.primary.direction,
+    ] {
+        flip(&mut d);
+        assert_eq!(rebuilt(&mut rb, &d, 0.0), fresh(&d, 0.0));
+        flip(&mut d);
+        assert_eq!(rebuilt(&mut rb, &d, 0.0), fresh(&d, 0.0));
+    }
+    assert_eq!(d.primary.start[0], 0.0, "the case tested is a signed zero");
+    assert_eq!(d.primary.direction, 0.0, "the case tested is a signed zero");
+}
+
+#[test]
+fn the_counts_go_on_across_an_edit_of_the_primary_crease() {
+    let mut d = example("fig10d");
+    let mut rb = Rebuilder::new();
+    rb.build(&d, 0.0).unwrap();
+    d.creases[0].control_points[2][1] += 1.0;
+    rb.build(&d, 0.0).unwrap();
+    let before = rb.counts();
+    d.primary.control_points[0].tau += 1e-4;
+    rb.build(&d, 0.0).unwrap();
+    let after = rb.counts();
+    assert_eq!(after.primaries, before.primaries + 1);
+    assert_eq!(after.stages, [before.stages[0] + 1, before.stages[1]]);
+    assert_eq!(after.sides, [before.sides[0] + 2, before.sides[1]]);
+}
+
 #[test]
 fn a_bad_edit_fails_as_a_fresh_build_does_and_the_next_good_one_builds() {
     let good = example("fig10d");

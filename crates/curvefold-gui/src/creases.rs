@@ -309,8 +309,8 @@ impl AppState {
     /// Moves control point `cp` of crease `k` to `to` (mm). With RESTRICT on the move goes
     /// through `restrict_move_with` with the current cost cached from the last build (one
     /// model build per drag step, of the moved crease's side only: the state's rebuilder
-    /// keeps the rest, and the editor's build of the accepted design reuses both sides) and
-    /// is refused when the selected cost would rise.
+    /// keeps the rest; at T = 0 the editor's build of the accepted design then reuses both
+    /// sides) and is refused when the selected cost would rise.
     /// Returns whether the point moved.
     pub fn move_crease_point(&mut self, k: usize, cp: usize, to: [f64; 2]) -> bool {
         if k >= self.design.creases.len() || cp >= CONTROL_POINTS {
