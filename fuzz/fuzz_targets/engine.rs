@@ -2,9 +2,10 @@
 //! Structured designs: arbitrary (often absurd) control values, start, direction, length,
 //! spacing, sheet, control mode and fold position T (including outside [-1, 1], NaN, ±∞).
 //! `validate` and `build` must never panic; a model that builds must be finite throughout,
-//! and so must its metrics and crossed area.
+//! and so must its metrics and crossed area; rebuilt after an edit, it must be the same.
 
 use arbitrary::{Arbitrary, Unstructured};
+use curvefold_engine::Rebuilder;
 use curvefold_engine::crease::Side;
 use curvefold_engine::design::{
     AdditionalCrease, ControlMode, ControlPoint, Design, PrimaryCrease, Sampling, Sheet,
@@ -186,5 +187,21 @@ fuzz_target!(|data: &[u8]| {
         for f in inp.extra_folds {
             build_and_check(&d, f.get((-1.0, 1.0), (-1.0, 1.0)));
         }
+        // The rebuilder (module `rebuild`): after an edit (the last crease moved, else the
+        // fold position), the design rebuilt from what it kept is the fresh model, bit for
+        // bit (`Debug` prints every number exactly).
+        let mut rb = Rebuilder::new();
+        let mut edited = d.clone();
+        let t_edit = match edited.creases.last_mut() {
+            Some(c) => {
+                c.control_points[2][0] += 1.0;
+                t
+            }
+            None => inp.extra_folds[0].get((-1.0, 1.0), (-1.0, 1.0)),
+        };
+        let _ = rb.build(&edited, t_edit);
+        let again = format!("{:?}", rb.build(&d, t));
+        let fresh = format!("{:?}", curvefold_engine::build(&d, t));
+        assert!(again == fresh, "the rebuilt model differs from the fresh one");
     }
 });
