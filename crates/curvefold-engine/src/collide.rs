@@ -35,13 +35,15 @@ const CONTACT: f64 = 1e-9;
 /// [`Face::crease`]: crate::model::Face::crease
 pub fn piercing_of(m: &Model, crease: u16) -> Option<Piercing> {
     let eps = contact(m);
-    let faces: Vec<FaceGeometry> = (0..m.faces.len()).map(|f| geometry(m, f)).collect();
-    let ours = |f: usize| m.faces[f].crease == crease;
-    for fi in (0..faces.len()).filter(|&f| ours(f)) {
-        let f = &faces[fi];
+    let faces: Vec<FaceGeometry> = (0..m.faces.len()).map(|f| geometry(m, f, eps)).collect();
+    for (fi, f) in faces.iter().enumerate().filter(|(_, f)| f.crease == crease) {
         for (gi, g) in faces.iter().enumerate() {
+            // Most pairs are apart: the box test first, an axis at a time.
+            if !boxes_overlap(f, g) {
+                continue;
+            }
             // Each pair once: a pair of the strip's own faces from its lower index.
-            if gi == fi || (ours(gi) && gi < fi) || !boxes_overlap(f, g, eps) {
+            if gi == fi || (g.crease == crease && gi < fi) {
                 continue;
             }
             if share_a_vertex(m, fi, gi) {
@@ -62,8 +64,8 @@ fn contact(m: &Model) -> f64 {
     CONTACT * (m.sheet.w + m.sheet.h).max(1e-9)
 }
 
-/// Face `f`'s bounding box and plane in space.
-fn geometry(m: &Model, f: usize) -> FaceGeometry {
+/// Face `f`'s bounding box and plane in space (`eps`: the contact tolerance).
+fn geometry(m: &Model, f: usize, eps: f64) -> FaceGeometry {
     let (v3, f) = (&m.vertices_3d, &m.faces[f]);
     let (lo, hi) = f.vertices.iter().fold(
         (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
@@ -74,14 +76,22 @@ fn geometry(m: &Model, f: usize) -> FaceGeometry {
     FaceGeometry {
         lo,
         hi,
+        hi_eps: hi + eps,
         normal,
         offset,
+        crease: f.crease,
     }
 }
 
-/// Whether two faces' boxes overlap (within `eps`).
-fn boxes_overlap(f: &FaceGeometry, g: &FaceGeometry, eps: f64) -> bool {
-    g.lo.cmple(f.hi + eps).all() && f.lo.cmple(g.hi + eps).all()
+/// Whether two faces' boxes overlap (within the contact tolerance), an axis at a time.
+fn boxes_overlap(f: &FaceGeometry, g: &FaceGeometry) -> bool {
+    let (a, b) = (f, g);
+    b.lo.x <= a.hi_eps.x
+        && a.lo.x <= b.hi_eps.x
+        && b.lo.y <= a.hi_eps.y
+        && a.lo.y <= b.hi_eps.y
+        && b.lo.z <= a.hi_eps.z
+        && a.lo.z <= b.hi_eps.z
 }
 
 /// Whether faces `a` and `b` share a vertex (they then meet there by construction).
@@ -96,7 +106,7 @@ fn share_a_vertex(m: &Model, a: usize, b: usize) -> bool {
 /// inside it).
 pub fn first_piercing(m: &Model) -> Option<Piercing> {
     let eps = contact(m);
-    let faces: Vec<FaceGeometry> = (0..m.faces.len()).map(|f| geometry(m, f)).collect();
+    let faces: Vec<FaceGeometry> = (0..m.faces.len()).map(|f| geometry(m, f, eps)).collect();
     let (lo, hi) = faces.iter().fold(
         (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
         |(lo, hi), g| (lo.min(g.lo), hi.max(g.hi)),
@@ -118,7 +128,7 @@ pub fn first_piercing(m: &Model) -> Option<Piercing> {
             if g.lo[axis] > f.hi[axis] + eps {
                 break;
             }
-            if !boxes_overlap(f, g, eps) {
+            if !boxes_overlap(f, g) {
                 continue;
             }
             if share_a_vertex(m, fi, gi) {
@@ -134,12 +144,15 @@ pub fn first_piercing(m: &Model) -> Option<Piercing> {
     None
 }
 
-/// A face's bounding box and plane (`normal · x = offset`), in space.
+/// A face's bounding box (and its upper corner plus the contact tolerance), plane
+/// (`normal · x = offset`), in space, and crease.
 struct FaceGeometry {
     lo: DVec3,
     hi: DVec3,
+    hi_eps: DVec3,
     normal: DVec3,
     offset: f64,
+    crease: u16,
 }
 
 /// Where an edge of face `fi` crosses the interior of face `gi` (of geometry `g`), if one
@@ -278,8 +291,10 @@ mod tests {
                 FaceGeometry {
                     lo: DVec3::splat(f64::NEG_INFINITY),
                     hi: DVec3::splat(f64::INFINITY),
+                    hi_eps: DVec3::splat(f64::INFINITY),
                     normal,
                     offset: normal.dot(m.vertices_3d[v[0] as usize]),
+                    crease: m.faces[f].crease,
                 }
             };
             (0..n).any(|f| {
