@@ -4,9 +4,9 @@
 //! sheet, its rulings and its rigid folding, and the mesh of its vertices and crease edges —
 //! then each *side* of the primary crease (its strip, its additional creases and their far
 //! sides, outwards), then the join of the two sides with the trims and the edges. The stage
-//! depends only on the primary crease, the sheet, the sampling, the fold position T and the
-//! number of additional creases; a side only on the stage and on that side's additional
-//! creases. An edit of one additional crease (a RESTRICT drag step, an OPTIMIZE trial)
+//! depends only on the primary crease, the sheet, the sampling and the fold position T; a
+//! side only on the stage and on that side's additional creases (with their indices in the
+//! design). An edit of one additional crease (a RESTRICT drag step, an OPTIMIZE trial)
 //! therefore leaves the stage and the other side as they were.
 //!
 //! (With `sampling.refine`, an edit that changes where the primary crease needs extra
