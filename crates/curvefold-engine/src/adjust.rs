@@ -73,9 +73,10 @@ pub fn costs(model: &Model, k: usize) -> Option<Costs> {
 /// RESTRICT and OPTIMIZE never trade exactness for a lower cost.
 pub const OPEN_PENALTY: f64 = 1e4;
 
-/// Added to a cost while the crease's far side and the rest of the folded sheet pass
-/// through each other (module `collide`), so that RESTRICT never trades a crossing for a
-/// piercing, and OPTIMIZE does not end in one.
+/// Added to a cost while a face that a move of the crease places anew (its far strip and the
+/// strips beyond it on its side: `collide::piercing_of_move`) and the rest of the folded
+/// sheet pass through each other, so that RESTRICT never trades a crossing for a piercing,
+/// and OPTIMIZE does not end in one.
 pub const THROUGH_PENALTY: f64 = 1e4;
 
 /// The chosen cost of `design.creases[k]`: its cost in the model at T = 0 with the
@@ -105,8 +106,8 @@ pub fn cost_with(
 }
 
 /// The chosen cost of crease `k` in `model` (built at T = 0), [`OPEN_PENALTY`] more where
-/// its far side is not closed, [`THROUGH_PENALTY`] more where that far side and the rest of
-/// the folded sheet pass through each other (not tested on a torn mesh, which has no
+/// its far side is not closed, [`THROUGH_PENALTY`] more where the faces a move of it places anew
+/// and the rest of the folded sheet pass through each other (not tested on a torn mesh, which has no
 /// folded form to pass through itself, nor where the cost is already above `bound`: the
 /// answer to "at most `bound`?" is then the same, and the test costs a third of a build).
 /// Infinite where the crease is not in the model.
@@ -118,7 +119,7 @@ pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
 }
 
 /// The cost of crease `k` in `model` without the self-intersection penalty, and whether
-/// its far side and the sheet pass through each other (`None`: not tested, the cost being
+/// the faces a move of it places anew and the sheet pass through each other (`None`: not tested, the cost being
 /// above `bound`; `Some(false)` on a torn mesh).
 fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<bool>) {
     let open = model
@@ -135,7 +136,7 @@ fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<b
     let torn = model.tear_mm > 1e-9;
     (
         base,
-        Some(!torn && crate::collide::piercing_of(model, (k + 1) as u16).is_some()),
+        Some(!torn && crate::collide::piercing_of_move(model, (k + 1) as u16).is_some()),
     )
 }
 
@@ -289,8 +290,8 @@ pub fn optimize_with(
     let through_before = through(&start);
     let (mut evals, mut moves) = (0usize, 0usize);
     // First on the costs without the self-intersection test (its penalty walls off paths
-    // that pass through piercing designs on the way to ones that do not); where the result's
-    // far side and the sheet pass through each other, on from there with it.
+    // that pass through piercing designs on the way to ones that do not); where the faces the
+    // crease's moves place anew and the sheet pass through each other, on from there with it.
     let mut trail = Vec::new();
     let first = search(
         &rebuilder,

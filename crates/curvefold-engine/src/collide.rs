@@ -6,7 +6,7 @@
 //! construction and are not tested against each other; touching (an edge lying in another
 //! face's plane, as everywhere on the flat sheet) does not count.
 
-use crate::model::Model;
+use crate::model::{Face, FaceKind, Model};
 use glam::{DVec2, DVec3};
 
 /// Where the folded form passes through itself: the point on the crease pattern (mm) where
@@ -28,22 +28,43 @@ const CONTACT: f64 = 1e-9;
 
 /// A place where a face of crease `crease`'s strip (the faces with [`Face::crease`] equal
 /// to it: for an additional crease, its far side) passes through another face, or another
-/// face through it, if any: each face of the strip against every face whose box overlaps
-/// its own (a RESTRICT step asks this of one crease's strip, a fifth of the sheet: a sweep
-/// over every face would sort and visit all of them).
+/// face through it, if any.
+pub fn piercing_of(m: &Model, crease: u16) -> Option<Piercing> {
+    piercing_among(m, |f| f.crease == crease)
+}
+
+/// A place where a face that a move of additional crease `crease` places anew passes
+/// through another face, or another face through it, if any: its far strip and the strips of
+/// the creases after it on its side of the primary crease (built on its far side). (The strip
+/// it cuts keeps its surface and only grows or shrinks; testing it too would triple the cost
+/// on fig10d, so it is not tested.) `None` for a crease with no faces (one that did not build).
+pub fn piercing_of_move(m: &Model, crease: u16) -> Option<Piercing> {
+    let side_of = |f: &Face| match f.kind {
+        FaceKind::Strip(s, _) | FaceKind::StartCap(s) | FaceKind::EndCap(s) => s,
+    };
+    let side = m.faces.iter().find(|f| f.crease == crease).map(side_of)?;
+    // The additional creases on a side are built in the design's order, outwards.
+    piercing_among(m, |f| f.crease >= crease && side_of(f) == side)
+}
+
+/// A place where a face for which `moved` holds passes through another face, or another face
+/// through it, if any: each such face against every face whose box overlaps its own (a
+/// RESTRICT step asks this of the faces one crease changes, a fraction of the sheet: a
+/// sweep over every face would sort and visit all of them).
 ///
 /// [`Face::crease`]: crate::model::Face::crease
-pub fn piercing_of(m: &Model, crease: u16) -> Option<Piercing> {
+fn piercing_among(m: &Model, moved: impl Fn(&Face) -> bool) -> Option<Piercing> {
     let eps = contact(m);
     let faces: Vec<FaceGeometry> = (0..m.faces.len()).map(|f| geometry(m, f, eps)).collect();
-    for (fi, f) in faces.iter().enumerate().filter(|(_, f)| f.crease == crease) {
+    let is_moved: Vec<bool> = m.faces.iter().map(moved).collect();
+    for (fi, f) in faces.iter().enumerate().filter(|(fi, _)| is_moved[*fi]) {
         for (gi, g) in faces.iter().enumerate() {
             // Most pairs are apart: the box test first, an axis at a time.
             if !boxes_overlap(f, g) {
                 continue;
             }
-            // Each pair once: a pair of the strip's own faces from its lower index.
-            if gi == fi || (g.crease == crease && gi < fi) {
+            // Each pair once: a pair of two moved faces from its lower index.
+            if gi == fi || (is_moved[gi] && gi < fi) {
                 continue;
             }
             if share_a_vertex(m, fi, gi) {
@@ -79,7 +100,6 @@ fn geometry(m: &Model, f: usize, eps: f64) -> FaceGeometry {
         hi_eps: hi + eps,
         normal,
         offset,
-        crease: f.crease,
     }
 }
 
@@ -144,15 +164,14 @@ pub fn first_piercing(m: &Model) -> Option<Piercing> {
     None
 }
 
-/// A face's bounding box (and its upper corner plus the contact tolerance), plane
-/// (`normal · x = offset`), in space, and crease.
+/// A face's bounding box (and its upper corner plus the contact tolerance) and plane
+/// (`normal · x = offset`), in space.
 struct FaceGeometry {
     lo: DVec3,
     hi: DVec3,
     hi_eps: DVec3,
     normal: DVec3,
     offset: f64,
-    crease: u16,
 }
 
 /// Where an edge of face `fi` crosses the interior of face `gi` (of geometry `g`), if one
@@ -280,8 +299,8 @@ mod tests {
     /// does, and a crease's own test only where the whole sheet's finds one.
     #[test]
     fn the_sweep_agrees_with_testing_every_pair() {
-        // Every ordered pair of faces (of which one is crease `c`'s, if given).
-        let all_pairs = |m: &Model, c: Option<u16>| {
+        // Every ordered pair of faces of which one is `wanted`.
+        let all_pairs = |m: &Model, wanted: &dyn Fn(&Face) -> bool| {
             let size = (m.sheet.w + m.sheet.h).max(1e-9);
             let eps = CONTACT * size;
             let n = m.faces.len();
@@ -294,13 +313,12 @@ mod tests {
                     hi_eps: DVec3::splat(f64::INFINITY),
                     normal,
                     offset: normal.dot(m.vertices_3d[v[0] as usize]),
-                    crease: m.faces[f].crease,
                 }
             };
             (0..n).any(|f| {
                 (0..n).any(|g| {
                     f != g
-                        && c.is_none_or(|c| m.faces[f].crease == c || m.faces[g].crease == c)
+                        && (wanted(&m.faces[f]) || wanted(&m.faces[g]))
                         && !m.faces[f]
                             .vertices
                             .iter()
@@ -309,7 +327,7 @@ mod tests {
                 })
             })
         };
-        let (mut seen, mut seen_of) = ([0, 0], [0, 0]);
+        let (mut seen, mut seen_of, mut seen_move) = ([0, 0], [0, 0], [0, 0]);
         for name in [
             "fig10d",
             "fig11a-constant-alpha-zero-torsion",
@@ -320,13 +338,28 @@ mod tests {
             for t in [-0.5, 0.0, 0.3, 0.6, 0.9] {
                 let Ok(m) = build(&d, t) else { continue };
                 let swept = first_piercing(&m).is_some();
-                assert_eq!(swept, all_pairs(&m, None), "{name} at {t}");
+                assert_eq!(swept, all_pairs(&m, &|_| true), "{name} at {t}");
                 seen[swept as usize] += 1;
                 for c in 0..=d.creases.len() as u16 {
                     let of = piercing_of(&m, c).is_some();
-                    assert_eq!(of, all_pairs(&m, Some(c)), "{name} at {t}, crease {c}");
+                    let own = |f: &Face| f.crease == c;
+                    assert_eq!(of, all_pairs(&m, &own), "{name} at {t}, crease {c}");
                     assert!(!of || swept, "{name} at {t}, crease {c}");
                     seen_of[of as usize] += 1;
+                }
+                // A move of additional crease k places anew, on its side, its far strip and the
+                // strips beyond (here from the design: the creases after it on that side).
+                for (k, crease) in d.creases.iter().enumerate() {
+                    let beyond: Vec<u16> = (d.creases.iter().enumerate())
+                        .filter(|(i, c)| c.side == crease.side && *i >= k)
+                        .map(|(i, _)| i as u16 + 1)
+                        .collect();
+                    let c = k as u16 + 1;
+                    let changed = |f: &Face| beyond.contains(&f.crease);
+                    let of = piercing_of_move(&m, c).is_some();
+                    assert_eq!(of, all_pairs(&m, &changed), "{name} at {t}, move of {c}");
+                    assert!(!of || swept, "{name} at {t}, move of {c}");
+                    seen_move[of as usize] += 1;
                 }
             }
         }
@@ -334,6 +367,10 @@ mod tests {
         assert!(
             seen_of[0] > 0 && seen_of[1] > 0,
             "both outcomes of a crease's own test: {seen_of:?}"
+        );
+        assert!(
+            seen_move[0] > 0 && seen_move[1] > 0,
+            "both outcomes of a move's test: {seen_move:?}"
         );
     }
 }
