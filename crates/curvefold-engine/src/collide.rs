@@ -67,17 +67,27 @@ fn piercing_among(m: &Model, moved: impl Fn(&Face) -> bool) -> Option<Piercing> 
             if gi == fi || (is_moved[gi] && gi < fi) {
                 continue;
             }
-            if share_a_vertex(m, fi, gi) {
-                continue;
-            }
-            if let Some(p) =
-                edge_through(m, fi, (gi, g), eps).or_else(|| edge_through(m, gi, (fi, f), eps))
-            {
+            if let Some(p) = pair_pierces(m, (fi, f), (gi, g), eps) {
                 return Some(p);
             }
         }
     }
     None
+}
+
+/// Where faces `fi` and `gi` (whose boxes overlap) pass through each other, if they do: an
+/// edge of either through the other, unless they share a vertex (they then meet there by
+/// construction).
+fn pair_pierces(
+    m: &Model,
+    (fi, f): (usize, &FaceGeometry),
+    (gi, g): (usize, &FaceGeometry),
+    eps: f64,
+) -> Option<Piercing> {
+    if share_a_vertex(m, fi, gi) {
+        return None;
+    }
+    edge_through(m, fi, (gi, g), eps).or_else(|| edge_through(m, gi, (fi, f), eps))
 }
 
 /// The contact tolerance of model `m`, mm.
@@ -151,12 +161,7 @@ pub fn first_piercing(m: &Model) -> Option<Piercing> {
             if !boxes_overlap(f, g) {
                 continue;
             }
-            if share_a_vertex(m, fi, gi) {
-                continue;
-            }
-            if let Some(p) =
-                edge_through(m, fi, (gi, g), eps).or_else(|| edge_through(m, gi, (fi, f), eps))
-            {
+            if let Some(p) = pair_pierces(m, (fi, f), (gi, g), eps) {
                 return Some(p);
             }
         }
