@@ -106,10 +106,10 @@ pub fn cost_with(
 }
 
 /// The chosen cost of crease `k` in `model` (built at T = 0), [`OPEN_PENALTY`] more where
-/// its far side is not closed, [`THROUGH_PENALTY`] more where the faces a move of it places anew
-/// and the rest of the folded sheet pass through each other (not tested on a torn mesh, which has no
-/// folded form to pass through itself, nor where the cost is already above `bound`: the
-/// answer to "at most `bound`?" is then the same, and the test costs a third of a build).
+/// its far side is not closed, [`THROUGH_PENALTY`] more where the faces a move of it places
+/// anew and the rest of the folded sheet pass through each other (not tested on a torn mesh,
+/// which has no folded form to pass through itself, nor where the cost is already above
+/// `bound`: the answer to "at most `bound`?" is then the same, and the test is saved).
 /// Infinite where the crease is not in the model.
 pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
     match assess(model, k, kind, bound) {
@@ -119,8 +119,8 @@ pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
 }
 
 /// The cost of crease `k` in `model` without the self-intersection penalty, and whether
-/// the faces a move of it places anew and the sheet pass through each other (`None`: not tested, the cost being
-/// above `bound`; `Some(false)` on a torn mesh).
+/// the faces a move of it places anew and the sheet pass through each other (`None`: not
+/// tested, the cost being above `bound`; `Some(false)` on a torn mesh).
 fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<bool>) {
     let open = model
         .creases
