@@ -714,8 +714,12 @@ fn run(cli: Cli) -> Result<()> {
                     frame_times.push(t0.elapsed().as_secs_f64() * 1e6);
                 }
             }
-            frame_times.sort_by(f64::total_cmp);
-            let frame_median = frame_times[frame_times.len() / 2];
+            // Medians of timings (the upper one of an even count).
+            let median_of = |mut v: Vec<f64>| {
+                v.sort_by(f64::total_cmp);
+                v.get(v.len() / 2).copied()
+            };
+            let frame_median = median_of(frame_times).unwrap_or(f64::NAN);
             // The 100 frames as `motion --frames 100` builds them: on all cores, wall clock
             // until every model is built (freeing them afterwards is not part of it).
             let (mut batch_times, mut with_free) = (Vec::with_capacity(7), Vec::with_capacity(7));
@@ -726,10 +730,8 @@ fn run(cli: Cli) -> Result<()> {
                 drop(frames);
                 with_free.push(t0.elapsed().as_secs_f64() * 1e3);
             }
-            batch_times.sort_by(f64::total_cmp);
-            with_free.sort_by(f64::total_cmp);
-            let batch_median = batch_times[batch_times.len() / 2];
-            let with_free_median = with_free[with_free.len() / 2];
+            let batch_median = median_of(batch_times).unwrap_or(f64::NAN);
+            let with_free_median = median_of(with_free).unwrap_or(f64::NAN);
             // RESTRICT drag steps as the GUI makes them: the pointer moves 1 µm further at every
             // step (no step repeats an earlier design), and the last additional crease's middle
             // control point follows it where the cost of the design as it is does not rise
@@ -738,10 +740,6 @@ fn run(cli: Cli) -> Result<()> {
             // of the primary crease). Two drags, along +x and −x: typically one raises the
             // torsion cost (its steps refused) and the other lowers it until it passes a
             // minimum along that line.
-            let median_of = |mut v: Vec<f64>| {
-                v.sort_by(f64::total_cmp);
-                v.get(v.len() / 2).copied()
-            };
             let restrict: Vec<RestrictBench> = match d.creases.len().checked_sub(1) {
                 None => Vec::new(),
                 Some(k) => [1.0, -1.0]

@@ -401,7 +401,6 @@ fn search(
             }
             better
         };
-    // The paper's search, iterated: every control point in 8 directions, the best move kept.
     // What the progress callback is shown: the cost without the self-intersection penalty
     // (the penalty steers the search; the user chose the cost).
     let shown = |at: &Step| {
@@ -413,6 +412,7 @@ fn search(
     };
     // The helper thread's rebuilder, kept from one round of the compass moves to the next.
     let mut helper_rebuilder: Option<Rebuilder> = None;
+    // The paper's search, iterated: every control point in 8 directions, the best move kept.
     let mut compass = |at: &mut Step,
                        mut step: f64,
                        evals: &mut usize,
@@ -438,7 +438,7 @@ fn search(
             let costs = {
                 let second = trials.split_off(trials.len() / 2);
                 let theirs = helper_rebuilder.take().unwrap_or_default();
-                let (mine, (theirs_costs, theirs)) = crate::par::join(
+                let (mine, (theirs_costs, second, theirs)) = crate::par::join(
                     || {
                         (trials.iter())
                             .map(|t| trial_cost(rebuilder, t, (k, kind), bound, through))
@@ -449,11 +449,10 @@ fn search(
                         let costs: Vec<_> = (second.iter())
                             .map(|t| trial_cost(&rb, t, (k, kind), bound, through))
                             .collect();
-                        ((costs, second), rb.into_inner())
+                        (costs, second, rb.into_inner())
                     },
                 );
                 *helper_rebuilder = Some(theirs);
-                let (theirs_costs, second) = theirs_costs;
                 trials.extend(second);
                 mine.into_iter().chain(theirs_costs).collect::<Vec<_>>()
             };
@@ -517,9 +516,7 @@ fn search(
                 // And where both stall in the same valley, the compass search from the start
                 // (a second start, not a second opinion): the better result is kept.
                 if at.cost > 0.0 {
-                    let (cost, pierced) =
-                        trial_cost(rebuilder, design, (k, kind), f64::INFINITY, through);
-                    *evals += 1;
+                    let (cost, pierced) = eval(design, evals, f64::INFINITY);
                     let mut again = Step {
                         design: design.clone(),
                         cost,

@@ -619,7 +619,6 @@ impl Prepared<'_> {
     /// are built.
     fn stage(&self, fold: f64, extra: &[f64]) -> Result<Stage, BuildError> {
         let design = self.design;
-
         let sheet = self.sheet;
         let p = &design.primary;
         let f = &self.prim.f;
