@@ -116,6 +116,9 @@ pub struct CreaseTools {
     /// Costs of each crease of the design at T = 0 (None where not built).
     pub costs: Vec<Option<Costs>>,
     costs_for: Option<Design>,
+    /// RESTRICT's cost of the design after its last step (the design, crease, cost kind,
+    /// cost), which RESTRICT computed anyway: the next drag step's reference.
+    restrict_cost: Option<(Design, usize, CostKind, f64)>,
     /// The running OPTIMIZE.
     pub optimize: Option<OptimizeJob>,
     /// The last foldable range computed, and the design it is for.
@@ -140,6 +143,7 @@ impl Default for CreaseTools {
             note: None,
             costs: Vec::new(),
             costs_for: None,
+            restrict_cost: None,
             optimize: None,
             range: None,
             range_job: None,
@@ -262,14 +266,24 @@ impl AppState {
 
     /// RESTRICT's current cost of crease `k` (what [`adjust::cost`] returns), from the
     /// model of the last build when it is at T = 0 (else built at T = 0): infinite where the
-    /// model does not build, with [`adjust::model_cost`]'s penalties.
+    /// model does not build, with [`adjust::model_cost`]'s penalties. Kept for the design it
+    /// was computed for, and taken from RESTRICT after a step it accepts (it computed the
+    /// moved design's cost), so a drag evaluates each design once.
     pub fn current_cost(&mut self, k: usize, kind: CostKind) -> f64 {
         // Even mid-drag: RESTRICT compares against the cost of the design as it is.
         self.refresh();
-        match &self.model {
+        if let Some((d, kk, kd, cost)) = &self.crease_ui.restrict_cost
+            && (*kk, *kd) == (k, kind)
+            && *d == self.design
+        {
+            return *cost;
+        }
+        let cost = match &self.model {
             Some(m) if self.fold_t == 0.0 => adjust::model_cost(m, k, kind, f64::INFINITY),
             _ => adjust::cost_with(&mut self.rebuilder, &self.design, k, kind, f64::INFINITY),
-        }
+        };
+        self.crease_ui.restrict_cost = Some((self.design.clone(), k, kind, cost));
+        cost
     }
 
     /// Finishes a FOLD stroke (mm): fits a B-spline and adds it as a new crease (one undo
@@ -328,7 +342,8 @@ impl AppState {
         let before = self.current_cost(k, kind);
         match adjust::restrict_move_with(&mut self.rebuilder, &self.design, before, k, cp, to, kind)
         {
-            Ok((d, true, _)) => {
+            Ok((d, true, cost)) => {
+                self.crease_ui.restrict_cost = Some((d.clone(), k, kind, cost));
                 self.design = d;
                 self.crease_ui.note = None;
                 true
