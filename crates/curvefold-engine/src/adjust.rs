@@ -2,7 +2,7 @@
 //! RESTRICT (a control-point move applied only if the cost does not rise) and OPTIMIZE.
 
 use crate::design::Design;
-use crate::model::{BuildError, Model};
+use crate::model::{AdditionalCreaseData, BuildError, CreaseView, Model, Outcome};
 use crate::rebuild::Rebuilder;
 use glam::DVec2;
 use std::cell::RefCell;
@@ -47,8 +47,22 @@ impl Costs {
 /// The costs of `design.creases[k]` in `model`.
 pub fn costs(model: &Model, k: usize) -> Option<Costs> {
     let c = model.creases.iter().find(|c| c.index as usize == k + 1)?;
-    let n = c.tau.len().max(1) as f64;
-    let along: Vec<[f64; 3]> = (0..c.tau.len())
+    let polys: Vec<Vec<DVec2>> = (0..model.faces.len())
+        .filter(|&i| model.faces[i].crease as usize == k + 1)
+        .map(|i| model.face_polygon(i))
+        .collect();
+    let along = along(c);
+    Some(Costs {
+        torsion: mean_of(&along, 1),
+        angle: mean_of(&along, 2),
+        area: crate::overlap::crossed_area(polys.iter().map(Vec::as_slice)),
+        along,
+    })
+}
+
+/// Arc length (mm), |Δτ| (1/mm) and |Δβ| (radians) at each vertex of crease `c`.
+fn along(c: &AdditionalCreaseData) -> Vec<[f64; 3]> {
+    (0..c.tau.len())
         .map(|i| {
             [
                 c.s[i],
@@ -56,16 +70,41 @@ pub fn costs(model: &Model, k: usize) -> Option<Costs> {
                 (c.beta_near[i] - c.beta_far[i]).abs(),
             ]
         })
-        .collect();
-    let polys: Vec<Vec<DVec2>> = (0..model.faces.len())
-        .filter(|&i| model.faces[i].crease as usize == k + 1)
-        .map(|i| model.face_polygon(i))
-        .collect();
-    Some(Costs {
-        torsion: along.iter().map(|a| a[1]).sum::<f64>() / n,
-        angle: along.iter().map(|a| a[2]).sum::<f64>() / n,
-        area: crate::overlap::crossed_area(polys.iter().map(Vec::as_slice)),
-        along,
+        .collect()
+}
+
+/// The mean of column `col` of [`along`]'s rows (over at least one vertex).
+fn mean_of(along: &[[f64; 3]], col: usize) -> f64 {
+    along.iter().map(|a| a[col]).sum::<f64>() / along.len().max(1) as f64
+}
+
+/// The chosen cost of a crease seen before the join of the sides, with [`OPEN_PENALTY`]
+/// where its far side is not closed: what [`assess`] finds as its base cost in the model.
+fn side_cost(view: &CreaseView<'_>, kind: CostKind) -> f64 {
+    let c = view.data;
+    let cost = match kind {
+        CostKind::Torsion => mean_of(&along(c), 1),
+        CostKind::Angle => mean_of(&along(c), 2),
+        CostKind::Area => {
+            let polys = view.strip_polygons();
+            crate::overlap::crossed_area(polys.iter().map(Vec::as_slice))
+        }
+    };
+    cost + if c.closed { 0.0 } else { OPEN_PENALTY }
+}
+
+/// The cost of crease `k` of `design` at T = 0 where it is above `bound` (decided from its
+/// side of the build alone, [`Rebuilder::build_unless`]), else the model to assess.
+fn above_or_model(
+    rebuilder: &mut Rebuilder,
+    design: &Design,
+    k: usize,
+    kind: CostKind,
+    bound: f64,
+) -> Result<Outcome<f64>, BuildError> {
+    rebuilder.build_unless(design, 0.0, k, |view| {
+        let base = side_cost(view, kind);
+        (base > bound).then_some(base)
     })
 }
 
@@ -99,8 +138,9 @@ pub fn cost_with(
     kind: CostKind,
     bound: f64,
 ) -> f64 {
-    match rebuilder.build(design, 0.0) {
-        Ok(m) => model_cost(&m, k, kind, bound),
+    match above_or_model(rebuilder, design, k, kind, bound) {
+        Ok(Outcome::Early(base)) => base,
+        Ok(Outcome::Model(m)) => model_cost(&m, k, kind, bound),
         Err(_) => f64::INFINITY,
     }
 }
@@ -150,9 +190,11 @@ fn trial_cost(
     bound: f64,
     through: bool,
 ) -> (f64, Option<bool>) {
-    let built = rebuilder.borrow_mut().build(design, 0.0);
+    let built = above_or_model(&mut rebuilder.borrow_mut(), design, k, kind, bound);
     match built {
-        Ok(m) => {
+        // Above the bound: not tested for self-intersection, as in [`assess`].
+        Ok(Outcome::Early(base)) => (base, None),
+        Ok(Outcome::Model(m)) => {
             let (base, pierced) = assess(&m, k, kind, bound);
             let penalty = if through && pierced == Some(true) {
                 THROUGH_PENALTY
@@ -531,4 +573,104 @@ fn search(
         }
     }
     at
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn example(name: &str) -> Design {
+        let path = format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
+    }
+
+    const KINDS: [CostKind; 3] = [CostKind::Torsion, CostKind::Angle, CostKind::Area];
+
+    /// Crease `k`'s cost seen before the join, where the rebuilder lets it be seen there.
+    fn early_cost(rb: &mut Rebuilder, d: &Design, k: usize, kind: CostKind) -> Option<f64> {
+        match rb.build_unless(d, 0.0, k, |v| Some(side_cost(v, kind))) {
+            Ok(Outcome::Early(c)) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// The cost before the join equals, bit for bit, the base cost that [`assess`] finds
+    /// in the joined model, and `cost_with` decides every bound as the model does.
+    fn check(d: &Design, rb: &mut Rebuilder) -> Result<usize, TestCaseError> {
+        let model = crate::build(d, 0.0);
+        let mut seen = 0;
+        for k in 0..d.creases.len() {
+            for kind in KINDS {
+                let full = match &model {
+                    Ok(m) => assess(m, k, kind, f64::INFINITY).0,
+                    Err(_) => f64::INFINITY,
+                };
+                if let Some(early) = early_cost(rb, d, k, kind) {
+                    prop_assert_eq!(early.to_bits(), full.to_bits(), "crease {} {:?}", k, kind);
+                    seen += 1;
+                }
+                let exact = match &model {
+                    Ok(m) => model_cost(m, k, kind, f64::INFINITY),
+                    Err(_) => f64::INFINITY,
+                };
+                for bound in [f64::INFINITY, full, full * (1.0 - 1e-12) - 1e-300, 0.0] {
+                    let got = cost_with(rb, d, k, kind, bound);
+                    if exact <= bound {
+                        prop_assert_eq!(got.to_bits(), exact.to_bits(), "bound {}", bound);
+                    } else {
+                        prop_assert!(
+                            got > bound,
+                            "{:?} at bound {}: {} (exact {})",
+                            kind,
+                            bound,
+                            got,
+                            exact
+                        );
+                    }
+                }
+            }
+        }
+        Ok(seen)
+    }
+
+    #[test]
+    fn a_cost_before_the_join_is_the_models_cost_on_every_example() {
+        for name in [
+            "fig10d",
+            "fig10e",
+            "fig10d-perturbed",
+            "fig12-two-creases-one-side",
+        ] {
+            let d = example(name);
+            let seen = check(&d, &mut Rebuilder::new()).unwrap();
+            // The examples need no refinement at T = 0 and have no trims: every crease's
+            // every cost is seen before the join.
+            assert_eq!(seen, 3 * d.creases.len(), "{name}");
+        }
+        // With a trim the faces are cut after the join: never decided before it.
+        let d = example("fig10d-trimmed");
+        assert_eq!(check(&d, &mut Rebuilder::new()).unwrap(), 0);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+        /// Random walks of control-point moves (crossings come and go, far sides open).
+        #[test]
+        fn a_cost_before_the_join_is_the_models_cost_after_random_moves(
+            name in prop::sample::select(vec!["fig10d", "fig10e", "fig12-two-creases-one-side"]),
+            moves in prop::collection::vec((0usize..6, 0usize..6, -8.0..8.0f64, -8.0..8.0f64), 1..4),
+        ) {
+            let mut d = example(name);
+            let mut rb = Rebuilder::new();
+            for (k, cp, dx, dy) in moves {
+                let k = k % d.creases.len();
+                let p = &mut d.creases[k].control_points[cp];
+                p[0] += dx;
+                p[1] += dy;
+                check(&d, &mut rb)?;
+            }
+        }
+    }
 }

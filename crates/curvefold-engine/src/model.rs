@@ -448,17 +448,7 @@ impl Prepared<'_> {
         let base = m.primary.s.len();
         let mut extra: Vec<f64> = Vec::new();
         for _ in 0..2 {
-            let mut more = Vec::new();
-            for c in &m.creases {
-                for j in 1..c.points_2d.len() {
-                    let gap = (c.points_2d[j] - c.points_2d[j - 1]).length();
-                    let (o0, o1) = (c.origin_s[j - 1], c.origin_s[j]);
-                    if gap > REFINE_GAP * spacing && (o1 - o0).abs() > 1e-6 * spacing {
-                        let k = ((gap / spacing).ceil() as usize).clamp(2, 17) - 1;
-                        more.extend((1..=k).map(|i| o0 + (o1 - o0) * i as f64 / (k + 1) as f64));
-                    }
-                }
-            }
+            let more = refinement(&m.creases, spacing);
             if more.is_empty() || extra.len() >= REFINE_CAP * base {
                 break;
             }
@@ -477,6 +467,27 @@ impl Prepared<'_> {
         }
         Ok(m)
     }
+}
+
+/// The extra primary vertices (arc lengths, mm) that the additional creases `creases` ask
+/// for: between two crease vertices more than [`REFINE_GAP`] spacings apart, vertices
+/// evenly between the arc lengths of the two primary rulings they descend from.
+fn refinement<'c>(
+    creases: impl IntoIterator<Item = &'c AdditionalCreaseData>,
+    spacing: f64,
+) -> Vec<f64> {
+    let mut more = Vec::new();
+    for c in creases {
+        for j in 1..c.points_2d.len() {
+            let gap = (c.points_2d[j] - c.points_2d[j - 1]).length();
+            let (o0, o1) = (c.origin_s[j - 1], c.origin_s[j]);
+            if gap > REFINE_GAP * spacing && (o1 - o0).abs() > 1e-6 * spacing {
+                let k = ((gap / spacing).ceil() as usize).clamp(2, 17) - 1;
+                more.extend((1..=k).map(|i| o0 + (o1 - o0) * i as f64 / (k + 1) as f64));
+            }
+        }
+    }
+    more
 }
 
 /// The model laid flat: every vertex at its crease-pattern position, every face in the plane.
@@ -534,6 +545,81 @@ fn lay_flat(m: &mut Model) {
     });
 }
 
+/// What [`Prepared::build_unless`] ends with.
+pub(crate) enum Outcome<R> {
+    /// The caller's early answer, given before the two sides were joined.
+    Early(R),
+    /// The model, as [`Prepared::build`] makes it.
+    Model(Box<Model>),
+}
+
+/// One additional crease of a build as its model would have it, seen from the crease's side
+/// of the primary crease before the two sides are joined.
+pub(crate) struct CreaseView<'s> {
+    /// The crease's data, as in [`Model::creases`].
+    pub(crate) data: &'s AdditionalCreaseData,
+    side: &'s SideOutput,
+}
+
+impl CreaseView<'_> {
+    /// The flat outlines of the crease's strip (its faces, in the model's order), as
+    /// [`Model::face_polygon`] gives them.
+    pub(crate) fn strip_polygons(&self) -> Vec<Vec<DVec2>> {
+        let mesh = &self.side.mesh;
+        (mesh.faces.iter())
+            .filter(|f| f.crease == self.data.index)
+            .map(|f| f.vertices.iter().map(|&v| mesh.v2[v as usize]).collect())
+            .collect()
+    }
+}
+
+impl Prepared<'_> {
+    /// [`Prepared::build`], unless `early`, shown additional crease `k` (`design.creases[k]`)
+    /// as the model would have it, answers before the two sides are joined: a caller that
+    /// only needs the figures of one crease when they pass a test (a cost above a bound)
+    /// is spared the join, its edges and checks. Only with a cache (the sides are kept for
+    /// the model's build when `early` declines), without trims (which cut the faces after
+    /// the join), at T above the flat probe, and where the primary needs no extra vertices
+    /// (a refined build's sides are those of its last pass); otherwise `early` is not asked.
+    pub(crate) fn build_unless<R>(
+        &self,
+        fold: f64,
+        k: usize,
+        early: impl FnOnce(&CreaseView<'_>) -> Option<R>,
+    ) -> Result<Outcome<R>, BuildError> {
+        check_fold(fold)?;
+        let design = self.design;
+        let Some(cache) = self.cache else {
+            return self.build(fold).map(|m| Outcome::Model(Box::new(m)));
+        };
+        if !design.trims.is_empty() || k >= design.creases.len() || fold < -1.0 + FLAT_PROBE {
+            return self.build(fold).map(|m| Outcome::Model(Box::new(m)));
+        }
+        let (stage, left, right) = self.sides_cached(cache, fold, &[])?;
+        // As [`Prepared::build_refined`] decides after its first pass.
+        let both = left.crease_data.iter().chain(&right.crease_data);
+        let base = stage.rest.s.len();
+        if design.sampling.refine
+            && REFINE_CAP * base > 0
+            && !refinement(both, design.sampling.spacing).is_empty()
+        {
+            return self.build(fold).map(|m| Outcome::Model(Box::new(m)));
+        }
+        let side = match design.creases[k].side {
+            Side::Left => &left,
+            Side::Right => &right,
+        };
+        let answer = (side.crease_data.iter())
+            .find(|c| c.index as usize == k + 1)
+            .and_then(|data| early(&CreaseView { data, side }));
+        match answer {
+            Some(r) => Ok(Outcome::Early(r)),
+            None => (self.finish(stage.rest.clone(), (*left).clone(), &right))
+                .map(|m| Outcome::Model(Box::new(m))),
+        }
+    }
+}
+
 /// Builds the model with the primary crease sampled uniformly at `sampling.spacing` plus
 /// vertices at the arc lengths `extra` (mm).
 impl Prepared<'_> {
@@ -565,8 +651,20 @@ impl Prepared<'_> {
             );
             return self.finish(rest, left?, &right?);
         };
-        // With a cache (module docs of [`Rebuilder`]): the stage and each side as the last
-        // builds made them, where their inputs are the same.
+        let (stage, left, right) = self.sides_cached(cache, fold, extra)?;
+        self.finish(stage.rest.clone(), (*left).clone(), &right)
+    }
+
+    /// With a cache (module docs of [`Rebuilder`]): the stage and the two sides of the
+    /// build at `fold` with the primary's extra vertices `extra`, as the last builds made
+    /// them where their inputs are the same.
+    fn sides_cached(
+        &self,
+        cache: &Mutex<StageCache>,
+        fold: f64,
+        extra: &[f64],
+    ) -> Result<StageAndSides, BuildError> {
+        let with_edges = self.design.trims.is_empty();
         let key = StageKey {
             fold: fold.to_bits(),
             extra: extra.iter().map(|x| x.to_bits()).collect(),
@@ -611,7 +709,7 @@ impl Prepared<'_> {
             c.put_side(&stage, kl, Arc::clone(&left));
             c.put_side(&stage, kr, Arc::clone(&right));
         }
-        self.finish(stage.rest.clone(), (*left).clone(), &right)
+        Ok((stage, left, right))
     }
 
     /// A build's first, serial part: the primary crease on the sheet, its rulings, folded
@@ -1229,6 +1327,9 @@ struct StageRest {
     /// The kinds of the edges between them.
     base_edge_info: crate::region::EdgeKinds,
 }
+
+/// A stage and its left and right sides, as kept by a [`crate::Rebuilder`].
+type StageAndSides = (Arc<Stage>, Arc<SideOutput>, Arc<SideOutput>);
 
 /// What one side of the primary crease adds to a build: its mesh (the mesh before the side
 /// plus the side's vertices, faces and edges), its additional creases and diagnostics.

@@ -17,11 +17,18 @@
 //! output's signs of zero). Parts are deterministic functions of their inputs, so a rebuilt
 //! model is identical to a fresh [`crate::build`] of the same design — the tests compare
 //! every field.
+//!
+//! A cost of one crease (RESTRICT, OPTIMIZE; module [`crate::adjust`]) needs only that
+//! crease's side: where it is above the bound that decides the move, the move is refused
+//! from the side alone, without joining the two sides (`Rebuilder::build_unless`); most
+//! of a drag's and an optimisation's steps are refused.
 
 use crate::Side;
 use crate::bspline::CONTROL_POINTS;
 use crate::design::{Design, PrimaryCrease, Sampling, Sheet};
-use crate::model::{BuildError, Model, Prepared, PrimaryPrep, SideOutput, Stage};
+use crate::model::{
+    BuildError, CreaseView, Model, Outcome, Prepared, PrimaryPrep, SideOutput, Stage,
+};
 use std::sync::{Arc, Mutex};
 
 /// Stages kept: T = 0 and the GUI's T, each with up to three passes of the primary's
@@ -61,6 +68,27 @@ impl Rebuilder {
     /// The model of `design` at folding-motion position `fold` ∈ [−1, 1]: what
     /// [`crate::build`] returns, made from the kept parts where their inputs are unchanged.
     pub fn build(&mut self, design: &Design, fold: f64) -> Result<Model, BuildError> {
+        self.prepared(design, fold)?.build(fold)
+    }
+
+    /// [`Rebuilder::build`], unless `early` answers first (see [`Prepared::build_unless`]).
+    pub(crate) fn build_unless<R>(
+        &mut self,
+        design: &Design,
+        fold: f64,
+        k: usize,
+        early: impl FnOnce(&CreaseView<'_>) -> Option<R>,
+    ) -> Result<Outcome<R>, BuildError> {
+        self.prepared(design, fold)?.build_unless(fold, k, early)
+    }
+
+    /// `design` (checked, with the fold position `fold`) prepared with the kept primary
+    /// crease where it is the same, and this rebuilder's kept parts.
+    fn prepared<'s>(
+        &'s mut self,
+        design: &'s Design,
+        fold: f64,
+    ) -> Result<Prepared<'s>, BuildError> {
         design.validate()?;
         crate::model::check_fold(fold)?;
         let key = PrimaryKey::of(design);
@@ -83,7 +111,7 @@ impl Rebuilder {
                 p
             }
         };
-        Prepared::with_primary(design, prim, Some(&self.cache)).build(fold)
+        Ok(Prepared::with_primary(design, prim, Some(&self.cache)))
     }
 
     /// Parts computed and reused since the start.
