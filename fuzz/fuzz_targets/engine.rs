@@ -6,6 +6,7 @@
 
 use arbitrary::{Arbitrary, Unstructured};
 use curvefold_engine::Rebuilder;
+use curvefold_engine::adjust::{self, CostKind};
 use curvefold_engine::crease::Side;
 use curvefold_engine::design::{
     AdditionalCrease, ControlMode, ControlPoint, Design, PrimaryCrease, Sampling, Sheet,
@@ -203,5 +204,21 @@ fuzz_target!(|data: &[u8]| {
         let again = format!("{:?}", rb.build(&d, t));
         let fresh = format!("{:?}", curvefold_engine::build(&d, t));
         assert!(again == fresh, "the rebuilt model differs from the fresh one");
+        // A crease's cost above the bound is decided from its side before the join (RESTRICT,
+        // OPTIMIZE): below every bound, it is the joined model's cost, bit for bit.
+        let at0 = curvefold_engine::build(&d, 0.0);
+        for k in 0..d.creases.len().min(3) {
+            for kind in [CostKind::Torsion, CostKind::Angle, CostKind::Area] {
+                let early = adjust::cost_with(&mut rb, &d, k, kind, f64::NEG_INFINITY);
+                let joined = match &at0 {
+                    Ok(m) => adjust::model_cost(m, k, kind, f64::NEG_INFINITY),
+                    Err(_) => f64::INFINITY,
+                };
+                assert!(
+                    early.to_bits() == joined.to_bits(),
+                    "crease {k} {kind:?}: {early} before the join, {joined} in the model"
+                );
+            }
+        }
     }
 });
