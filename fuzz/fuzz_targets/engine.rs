@@ -205,19 +205,22 @@ fuzz_target!(|data: &[u8]| {
         let fresh = format!("{:?}", curvefold_engine::build(&d, t));
         assert!(again == fresh, "the rebuilt model differs from the fresh one");
         // A crease's cost above the bound is decided from its side before the join (RESTRICT,
-        // OPTIMIZE): below every bound, it is the joined model's cost, bit for bit.
+        // OPTIMIZE): below every bound, it is the joined model's cost, bit for bit, where
+        // that model builds (where the join rejects it, the side's figure is still a cost).
         let at0 = curvefold_engine::build(&d, 0.0);
         for k in 0..d.creases.len().min(3) {
             for kind in [CostKind::Torsion, CostKind::Angle, CostKind::Area] {
                 let early = adjust::cost_with(&mut rb, &d, k, kind, f64::NEG_INFINITY);
-                let joined = match &at0 {
-                    Ok(m) => adjust::model_cost(m, k, kind, f64::NEG_INFINITY),
-                    Err(_) => f64::INFINITY,
-                };
-                assert!(
-                    early.to_bits() == joined.to_bits(),
-                    "crease {k} {kind:?}: {early} before the join, {joined} in the model"
-                );
+                match &at0 {
+                    Ok(m) => {
+                        let joined = adjust::model_cost(m, k, kind, f64::NEG_INFINITY);
+                        assert!(
+                            early.to_bits() == joined.to_bits(),
+                            "crease {k} {kind:?}: {early} before the join, {joined} in the model"
+                        );
+                    }
+                    Err(_) => assert!(early >= 0.0, "crease {k} {kind:?}: {early}"),
+                }
             }
         }
     }

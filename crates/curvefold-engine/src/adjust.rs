@@ -79,7 +79,8 @@ fn mean_of(along: &[[f64; 3]], col: usize) -> f64 {
 }
 
 /// The chosen cost of a crease seen before the join of the sides, with [`OPEN_PENALTY`]
-/// where its far side is not closed: what [`assess`] finds as its base cost in the model.
+/// where its far side is not closed: what [`assess`] finds as its base cost in the joined
+/// model, where that model builds (the join's checks can still reject it).
 fn side_cost(view: &CreaseView<'_>, kind: CostKind) -> f64 {
     let c = view.data;
     let cost = match kind {
@@ -93,8 +94,9 @@ fn side_cost(view: &CreaseView<'_>, kind: CostKind) -> f64 {
     cost + if c.closed { 0.0 } else { OPEN_PENALTY }
 }
 
-/// The cost of crease `k` of `design` at T = 0 where it is above `bound` (decided from its
-/// side of the build alone, [`Rebuilder::build_unless`]), else the model to assess.
+/// The cost of crease `k` of `design` at T = 0 where its side of the build alone shows it
+/// above `bound` ([`Rebuilder::build_unless`]: not with trims, nor where the primary crease
+/// needs extra vertices), else the model to assess.
 fn above_or_model(
     rebuilder: &mut Rebuilder,
     design: &Design,
@@ -124,7 +126,11 @@ pub fn cost(design: &Design, k: usize, kind: CostKind) -> f64 {
     cost_within(design, k, kind, f64::INFINITY)
 }
 
-/// [`cost`] for a caller that only asks whether it is at most `bound` (see [`model_cost`]).
+/// [`cost`] for a caller that only asks whether it is at most `bound`: the cost where it is
+/// at most `bound`, else some value above `bound` (where the crease's own figures already
+/// put it above, they are returned without joining the two sides of the build, its
+/// self-intersection test nor its checks: a finite value even where the joined model would
+/// not build; see [`model_cost`]).
 pub fn cost_within(design: &Design, k: usize, kind: CostKind, bound: f64) -> f64 {
     cost_with(&mut Rebuilder::new(), design, k, kind, bound)
 }
@@ -223,7 +229,7 @@ pub fn restrict_move(
 }
 
 /// [`restrict_move`] when the current cost is already known (an interactive drag knows it
-/// from the last accepted step): one model build per move instead of two.
+/// from the last accepted step): one evaluation per move instead of two.
 pub fn restrict_move_from(
     design: &Design,
     before: f64,
@@ -283,7 +289,8 @@ pub enum Method {
 /// What OPTIMIZE did.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Report {
-    /// Cost evaluations (model builds).
+    /// Cost evaluations (builds of the trial designs; one rejected because the crease's own
+    /// figures are above the best cost so far stops before the join of the two sides).
     pub evaluations: usize,
     /// Wall time, ms.
     pub millis: f64,
@@ -297,7 +304,7 @@ pub struct Report {
     pub passes_through: [bool; 2],
 }
 
-/// OPTIMIZE `design.creases[k]` for `kind` with `method`, at most `max_evals` builds.
+/// OPTIMIZE `design.creases[k]` for `kind` with `method`, at most `max_evals` evaluations.
 pub fn optimize(
     design: &Design,
     k: usize,
@@ -596,7 +603,8 @@ mod tests {
     }
 
     /// The cost before the join equals, bit for bit, the base cost that [`assess`] finds
-    /// in the joined model, and `cost_with` decides every bound as the model does.
+    /// in the joined model (where it builds), and `cost_with` decides every bound as the
+    /// model does.
     fn check(d: &Design, rb: &mut Rebuilder) -> Result<usize, TestCaseError> {
         let model = crate::build(d, 0.0);
         let mut seen = 0;
@@ -607,7 +615,12 @@ mod tests {
                     Err(_) => f64::INFINITY,
                 };
                 if let Some(early) = early_cost(rb, d, k, kind) {
-                    prop_assert_eq!(early.to_bits(), full.to_bits(), "crease {} {:?}", k, kind);
+                    if model.is_ok() {
+                        prop_assert_eq!(early.to_bits(), full.to_bits(), "crease {} {:?}", k, kind);
+                    } else {
+                        // The join would reject the model; the early figure is still a cost.
+                        prop_assert!(early >= 0.0, "crease {} {:?}: {}", k, kind, early);
+                    }
                     seen += 1;
                 }
                 let exact = match &model {
@@ -651,6 +664,40 @@ mod tests {
         // With a trim the faces are cut after the join: never decided before it.
         let d = example("fig10d-trimmed");
         assert_eq!(check(&d, &mut Rebuilder::new()).unwrap(), 0);
+        // With refinement the model is that of a later pass than the sides first built (each
+        // of these asks for extra primary vertices at T = 0).
+        for name in [
+            "fig10d",
+            "fig10e",
+            "fig10d-perturbed",
+            "fig12-two-creases-one-side",
+        ] {
+            let mut d = example(name);
+            d.sampling.refine = true;
+            check(&d, &mut Rebuilder::new()).unwrap();
+        }
+    }
+
+    /// Where the join rejects the model (a crease ending on a primary ruling's end on the
+    /// sheet's edge places a face beyond the sheet's reach), a bound below the crease's own
+    /// figures is still answered from its side: above the bound, as the contract says.
+    #[test]
+    fn a_cost_above_the_bound_is_answered_even_where_the_join_fails() {
+        let good = example("fig10d");
+        let to = [-1e-10, 70.318_550_668_701_58];
+        let mut d = good.clone();
+        d.creases[0].control_points[5] = to;
+        assert!(crate::build(&d, 0.0).is_err());
+        assert_eq!(
+            cost_within(&d, 0, CostKind::Torsion, f64::INFINITY),
+            f64::INFINITY
+        );
+        let c = cost_within(&d, 0, CostKind::Torsion, 1.0);
+        assert!(c > 1.0 && c.is_finite(), "{c}");
+        // RESTRICT never moves into it, whichever way the cost is decided.
+        for kind in KINDS {
+            assert!(!restrict_move(&good, 0, 5, to, kind).unwrap().1, "{kind:?}");
+        }
     }
 
     proptest! {
@@ -660,9 +707,11 @@ mod tests {
         #[test]
         fn a_cost_before_the_join_is_the_models_cost_after_random_moves(
             name in prop::sample::select(vec!["fig10d", "fig10e", "fig12-two-creases-one-side"]),
+            refine in prop::bool::weighted(0.25),
             moves in prop::collection::vec((0usize..6, 0usize..6, -8.0..8.0f64, -8.0..8.0f64), 1..4),
         ) {
             let mut d = example(name);
+            d.sampling.refine = refine;
             let mut rb = Rebuilder::new();
             for (k, cp, dx, dy) in moves {
                 let k = k % d.creases.len();

@@ -439,8 +439,14 @@ const REFINE_CAP: usize = 4;
 /// additional crease sees the first pass's new rulings only through that crease).
 impl Prepared<'_> {
     fn build_refined(&self, fold: f64) -> Result<Model, BuildError> {
+        self.refine_from(fold, self.build_at(fold, &[])?)
+    }
+
+    /// [`Prepared::build_refined`] after its first pass `m` (the build without extra
+    /// vertices).
+    fn refine_from(&self, fold: f64, m: Model) -> Result<Model, BuildError> {
         let design = self.design;
-        let mut m = self.build_at(fold, &[])?;
+        let mut m = m;
         if design.creases.is_empty() || !design.sampling.refine {
             return Ok(m);
         }
@@ -577,10 +583,12 @@ impl Prepared<'_> {
     /// [`Prepared::build`], unless `early`, shown additional crease `k` (`design.creases[k]`)
     /// as the model would have it, answers before the two sides are joined: a caller that
     /// only needs the figures of one crease when they pass a test (a cost above a bound)
-    /// is spared the join, its edges and checks. Only with a cache (the sides are kept for
-    /// the model's build when `early` declines), without trims (which cut the faces after
-    /// the join), at T above the flat probe, and where the primary needs no extra vertices
-    /// (a refined build's sides are those of its last pass); otherwise `early` is not asked.
+    /// is spared the join, its edges and checks (which can still reject the model: the early
+    /// answer may be given for a design whose model would not build). Only with a cache,
+    /// without trims (which cut the faces after the join), at T above the flat probe, and
+    /// where the primary needs no extra vertices (a refined build's sides are those of its
+    /// last pass); otherwise `early` is not asked. Where it declines, the sides it was shown
+    /// are joined into the model.
     pub(crate) fn build_unless<R>(
         &self,
         fold: f64,
@@ -596,14 +604,16 @@ impl Prepared<'_> {
             return self.build(fold).map(|m| Outcome::Model(Box::new(m)));
         }
         let (stage, left, right) = self.sides_cached(cache, fold, &[])?;
-        // As [`Prepared::build_refined`] decides after its first pass.
+        // The first pass of [`Prepared::build_refined`]: where it asks for extra vertices, the
+        // model is that of a later pass.
         let both = left.crease_data.iter().chain(&right.crease_data);
         let base = stage.rest.s.len();
         if design.sampling.refine
             && REFINE_CAP * base > 0
             && !refinement(both, design.sampling.spacing).is_empty()
         {
-            return self.build(fold).map(|m| Outcome::Model(Box::new(m)));
+            let first = self.finish(stage.rest.clone(), (*left).clone(), &right)?;
+            return (self.refine_from(fold, first)).map(|m| Outcome::Model(Box::new(m)));
         }
         let side = match design.creases[k].side {
             Side::Left => &left,

@@ -98,3 +98,19 @@ fn an_extreme_fold_is_an_error_not_nan() {
         assert!(build(&d, 0.0).is_ok(), "{name}");
     }
 }
+
+/// A design whose sides build at T = 0 but whose join rejects the model (a face beyond the
+/// sheet's reach): the cost of its crease above a bound is answered from its side (a finite
+/// value above the bound) and the cost itself (no bound) is infinite. Found by the engine
+/// fuzz target's check of the costs decided before the join.
+#[test]
+fn a_design_the_join_rejects_has_an_infinite_cost_and_is_never_moved_into() {
+    use curvefold_engine::adjust::{CostKind, cost_within};
+    let d: Design = serde_json::from_str(include_str!("fuzz-found/join-rejects.json")).unwrap();
+    assert!(build(&d, 0.0).is_err());
+    for kind in [CostKind::Torsion, CostKind::Angle, CostKind::Area] {
+        assert_eq!(cost_within(&d, 0, kind, f64::INFINITY), f64::INFINITY);
+        let c = cost_within(&d, 0, kind, f64::NEG_INFINITY);
+        assert!(c >= 0.0, "{kind:?}: {c}");
+    }
+}
