@@ -612,7 +612,7 @@ impl Prepared<'_> {
             && REFINE_CAP * base > 0
             && !refinement(both, design.sampling.spacing).is_empty()
         {
-            let first = self.finish(stage.rest.clone(), (*left).clone(), &right)?;
+            let first = self.finish(stage.rest.clone(), left.joinable(&right), &right)?;
             return (self.refine_from(fold, first)).map(|m| Outcome::Model(Box::new(m)));
         }
         let side = match design.creases[k].side {
@@ -624,7 +624,7 @@ impl Prepared<'_> {
             .and_then(|data| early(&CreaseView { data, side }));
         match answer {
             Some(r) => Ok(Outcome::Early(r)),
-            None => (self.finish(stage.rest.clone(), (*left).clone(), &right))
+            None => (self.finish(stage.rest.clone(), left.joinable(&right), &right))
                 .map(|m| Outcome::Model(Box::new(m))),
         }
     }
@@ -662,7 +662,7 @@ impl Prepared<'_> {
             return self.finish(rest, left?, &right?);
         };
         let (stage, left, right) = self.sides_cached(cache, fold, extra)?;
-        self.finish(stage.rest.clone(), (*left).clone(), &right)
+        self.finish(stage.rest.clone(), left.joinable(&right), &right)
     }
 
     /// With a cache (module docs of [`Rebuilder`]): the stage and the two sides of the
@@ -1356,6 +1356,24 @@ pub(crate) struct SideOutput {
     miss: (f64, Option<DVec2>),
     /// The edges of the side's faces, in order of first appearance, when asked for.
     edges: Option<Vec<SideEdge>>,
+}
+
+impl SideOutput {
+    /// A copy of this (left) side to join `right` to ([`Prepared::finish`]), its mesh with
+    /// room for the right side's vertices and faces (a plain copy has none, and the join
+    /// would move it).
+    fn joinable(&self, right: &SideOutput) -> SideOutput {
+        let other = &right.mesh;
+        SideOutput {
+            mesh: self.mesh.clone_with_room(other.v2.len(), other.faces.len()),
+            crease_data: self.crease_data.clone(),
+            diagnostics: self.diagnostics.clone(),
+            ruling_len: self.ruling_len.clone(),
+            crossing: self.crossing.clone(),
+            miss: self.miss,
+            edges: self.edges.clone(),
+        }
+    }
 }
 
 /// An edge made by one side, or one between two vertices of the mesh before the sides

@@ -136,6 +136,26 @@ impl Mesh {
         m
     }
 
+    /// A copy with room for `vertices` more vertices and `faces` more faces (a copy by
+    /// `clone` has none: [`Mesh::absorb`] into it would move it).
+    pub fn clone_with_room(&self, vertices: usize, faces: usize) -> Self {
+        fn with_room<T: Clone>(v: &[T], more: usize) -> Vec<T> {
+            let mut out = Vec::with_capacity(v.len() + more);
+            out.extend_from_slice(v);
+            out
+        }
+        Self {
+            sheet: self.sheet,
+            v2: with_room(&self.v2, vertices),
+            v3: with_room(&self.v3, vertices),
+            faces: with_room(&self.faces, faces),
+            edge_info: self.edge_info.clone(),
+            boundary: self.boundary.clone(),
+            tear: self.tear,
+            current_crease: self.current_crease,
+        }
+    }
+
     /// A new vertex inside the sheet.
     pub fn inner(&mut self, p2: DVec2, p3: DVec3) -> VertexId {
         self.v2.push(p2);
