@@ -48,7 +48,7 @@ enum Command {
     },
     /// Build the model and write it; the format follows the extension: .fold, .svg, .dxf, .obj, .stl, .gltf.
     Export {
-        /// Design file (.json, or a .fold written by curvefold).
+        /// Design file (.json, a .fold written by curvefold, or the original system's P.txt).
         design: PathBuf,
         /// Output file.
         #[arg(short, long)]
@@ -235,15 +235,7 @@ impl From<FormatError> for BadInput {
 }
 
 fn read_design(path: &Path) -> Result<Design, BadInput> {
-    let is_fold = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fold"));
-    if is_fold {
-        let text = curvefold_formats::read_text(path)?;
-        Ok(fold::design_from_str(&path.display().to_string(), &text)?)
-    } else {
-        Ok(design_json::read(path)?)
-    }
+    Ok(curvefold_formats::read_design(path)?)
 }
 
 fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> {
@@ -281,23 +273,19 @@ fn run(cli: Cli) -> Result<()> {
             bspline,
             output,
         } => {
-            let name = input.display().to_string();
-            let text = curvefold_formats::read_text(&input).map_err(BadInput::from)?;
-            let mut design = if input
+            // A FOLD or design JSON re-opens as its design; anything else is a P.txt.
+            let ext = input
                 .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
-            {
-                fold::design_from_str(&name, &text).map_err(BadInput::from)?
+                .map(|e| e.to_string_lossy().to_ascii_lowercase());
+            let mut design = if matches!(ext.as_deref(), Some("fold" | "json")) {
+                read_design(&input)?
             } else {
-                original::parse_p_txt(&name, &text).map_err(BadInput::from)?
+                let text = curvefold_formats::read_text(&input).map_err(BadInput::from)?;
+                original::parse_p_txt(&input.display().to_string(), &text)
+                    .map_err(BadInput::from)?
             };
             if let Some(b) = bspline {
-                let t = curvefold_formats::read_text(&b).map_err(BadInput::from)?;
-                let bname = b.display().to_string();
-                design.creases = original::parse_bspline_txt(&bname, &t).map_err(BadInput::from)?;
-                design
-                    .validate()
-                    .map_err(|e| BadInput(format!("{bname}: field {}: {}", e.field, e.reason)))?;
+                design = curvefold_formats::with_bspline(design, &b).map_err(BadInput::from)?;
             }
             build_model(&input, &design, 0.0)?;
             write(&output, design_json::to_string(&design).as_bytes())?;

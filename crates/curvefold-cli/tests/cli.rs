@@ -818,3 +818,25 @@ fn every_example_builds_with_its_expected_crossing() {
         }
     }
 }
+
+/// Every command that takes a design also takes the original's P.txt and a FOLD file
+/// written by curvefold, and makes the same output as from the design JSON.
+#[test]
+fn commands_read_a_p_txt_or_a_fold_file_as_the_design() {
+    let json = import_fig10d();
+    let p = tmp("P.txt");
+    let from_json = std::fs::read(export(&json, "from-json.svg", &[])).unwrap();
+    let from_p = std::fs::read(export(&p, "from-p.svg", &[])).unwrap();
+    assert_eq!(from_json, from_p, "P.txt read as the design");
+    let fold = export(&json, "d.fold", &[]);
+    let from_fold = std::fs::read(export(&fold, "from-fold.svg", &[])).unwrap();
+    assert_eq!(from_json, from_fold, "FOLD read as its curvefold:design");
+    // A bad P.txt is one line naming the file and line.
+    let bad = tmp("bad-P.txt");
+    std::fs::write(&bad, "10 0\n3\n0.01 0.001\n").unwrap();
+    let o = bin().args(["metrics"]).arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad-P.txt") && err.contains("line"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}

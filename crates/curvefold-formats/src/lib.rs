@@ -16,6 +16,7 @@ pub mod original;
 pub mod render;
 pub mod svg;
 
+use curvefold_engine::Design;
 use std::path::{Path, PathBuf};
 
 /// Largest input file any reader accepts, bytes (64 MiB).
@@ -82,6 +83,34 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
             format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
         )
     })
+}
+
+/// Reads a design from a file, by its extension: `.fold` a FOLD file written by curvefold
+/// (its `curvefold:design`), `.txt` the original system's `P.txt` (the primary crease only;
+/// [`with_bspline`] adds its `bspline.txt`), anything else the design JSON.
+pub fn read_design(path: &Path) -> Result<Design, FormatError> {
+    let name = path.display().to_string();
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    match ext.as_str() {
+        "fold" => fold::design_from_str(&name, &read_text(path)?),
+        "txt" => original::parse_p_txt(&name, &read_text(path)?),
+        _ => design_json::read(path),
+    }
+}
+
+/// `design` with its additional creases replaced by those of the original system's
+/// `bspline.txt` at `path` (ids `L1`, `L2`, … and `R1`, `R2`, …), checked against the
+/// design's sheet and limits. On any error the file is named and nothing is changed.
+pub fn with_bspline(mut design: Design, path: &Path) -> Result<Design, FormatError> {
+    let name = path.display().to_string();
+    design.creases = original::parse_bspline_txt(&name, &read_text(path)?)?;
+    design
+        .validate()
+        .map_err(|e| FormatError::new(&name, format!("field {}", e.field), e.reason))?;
+    Ok(design)
 }
 
 /// Writes `bytes` to `path` atomically: into a temporary file in the same folder, flushed

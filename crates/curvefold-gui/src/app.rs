@@ -7,7 +7,7 @@ use crate::state::{
 };
 use curvefold_engine::{ControlMode, Design, Param};
 use egui::{Color32, RichText};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -138,6 +138,13 @@ impl CurvefoldApp {
         let ctx = ui.ctx().clone();
         self.shortcuts(&ctx);
         self.close_request(&ctx);
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            (i.raw.dropped_files.iter())
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        self.drop_files(dropped);
         self.state
             .animate(ctx.input(|i| i.stable_dt).min(0.1) as f64);
         if self.state.playing {
@@ -272,11 +279,17 @@ impl CurvefoldApp {
                 self.state.last_info = Some("New design".into());
             }
             PendingAction::Open => {
-                if let Some(p) = self.pick_open(&[("curvefold design", &["json"])]) {
+                if let Some(p) = self.pick_open(&[
+                    ("designs (.json, .fold, P.txt)", &["json", "fold", "txt"]),
+                    ("curvefold design", &["json"]),
+                    ("FOLD written by curvefold", &["fold"]),
+                    ("original system P.txt", &["txt"]),
+                ]) {
                     self.open_path(p);
                 }
             }
             PendingAction::OpenPath(p) => self.open_path(p),
+            PendingAction::OpenWithCreases(p, b) => self.open_with_creases(p, b),
             PendingAction::Quit => {
                 self.allow_close = true;
                 self.quit_ctx_pending = true;
@@ -284,18 +297,93 @@ impl CurvefoldApp {
         }
     }
 
-    /// Opens a design (JSON or P.txt) from `path`, reporting errors in the banner.
+    /// Opens a design (JSON, a FOLD written by curvefold, or P.txt) from `path`, reporting
+    /// errors in the banner. Save writes back only to a design JSON: a design read from a
+    /// FOLD or P.txt file is saved with Save As.
     pub fn open_path(&mut self, path: PathBuf) {
         match files::load_design(&path) {
-            Ok(d) => {
-                let is_json = !path
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("txt"));
-                self.state
-                    .load(d, if is_json { Some(path.clone()) } else { None });
-                self.state.last_info = Some(format!("Opened {}", path.display()));
-            }
+            Ok(d) => self.opened(d, path, None),
             Err(e) => self.state.last_error = Some(format!("{e:#}")),
+        }
+    }
+
+    /// Opens the design at `path` with the additional creases of the original system's
+    /// `bspline.txt` at `creases` (as `curvefold import P.txt bspline.txt`). Nothing is
+    /// opened if either file is bad.
+    pub fn open_with_creases(&mut self, path: PathBuf, creases: PathBuf) {
+        match files::load_design_with(&path, Some(&creases)) {
+            Ok(d) => self.opened(d, path, Some(&creases)),
+            Err(e) => self.state.last_error = Some(format!("{e:#}")),
+        }
+    }
+
+    fn opened(&mut self, d: Design, path: PathBuf, creases: Option<&Path>) {
+        let own = files::saves_back(&path).then(|| path.clone());
+        self.state.load(d, own);
+        self.state.last_info = Some(match creases {
+            Some(b) => format!("Opened {} with {}", path.display(), b.display()),
+            None => format!("Opened {}", path.display()),
+        });
+    }
+
+    /// Replaces the additional creases with those of the original system's `bspline.txt`
+    /// at `path` (one undoable edit); a bad file is reported and changes nothing.
+    pub fn import_creases(&mut self, path: &Path) {
+        match curvefold_formats::with_bspline(self.state.design.clone(), path) {
+            Ok(d) => {
+                let n = d.creases.len();
+                self.state.commit();
+                for c in &d.creases {
+                    // The imported crease is its own "as drawn" state.
+                    self.state.crease_ui.originals.remove(&c.id);
+                }
+                self.state.design = d;
+                self.state.crease_ui.remember(&self.state.design);
+                self.state.fix_selection();
+                self.state.commit();
+                self.state.refresh();
+                self.state.last_info =
+                    Some(format!("Imported {n} crease(s) from {}", path.display()));
+            }
+            Err(e) => self.state.last_error = Some(e.to_string()),
+        }
+    }
+
+    /// Files dropped on the window: one design (JSON, FOLD, P.txt), optionally with a
+    /// `bspline.txt`, opens (after the unsaved-changes prompt); a `bspline.txt` alone
+    /// replaces the additional creases.
+    pub fn drop_files(&mut self, paths: Vec<PathBuf>) {
+        if paths.is_empty() {
+            return;
+        }
+        let (mut docs, mut creases, mut other) = (Vec::new(), Vec::new(), Vec::new());
+        for p in paths {
+            let txt = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("txt"));
+            match txt.then(|| files::original_kind(&p)) {
+                None => docs.push(p),
+                Some(Some(files::OriginalFile::PrimaryCrease)) => docs.push(p),
+                Some(Some(files::OriginalFile::Creases)) => creases.push(p),
+                Some(None) => other.push(p),
+            }
+        }
+        match (docs.len(), creases.len(), other.first()) {
+            (_, _, Some(bad)) => {
+                self.state.last_error = Some(format!(
+                    "{}: neither a P.txt nor a bspline.txt of the original system",
+                    bad.display()
+                ))
+            }
+            (1, 0, None) => self.request(PendingAction::OpenPath(docs.remove(0))),
+            (1, 1, None) => self.request(PendingAction::OpenWithCreases(
+                docs.remove(0),
+                creases.remove(0),
+            )),
+            (0, 1, None) => self.import_creases(&creases[0]),
+            _ => {
+                self.state.last_error = Some(
+                    "drop one design (.json, .fold or P.txt), with at most one bspline.txt, or a bspline.txt alone".into(),
+                )
+            }
         }
     }
 
@@ -405,6 +493,16 @@ impl CurvefoldApp {
                 ui.separator();
                 if ui.button("Import P.txt…").clicked() {
                     self.import_p_txt();
+                }
+                if ui
+                    .button("Import bspline.txt…")
+                    .on_hover_text(
+                        "Replace the additional creases with those of the original system's bspline.txt",
+                    )
+                    .clicked()
+                    && let Some(p) = self.pick_open(&[("original system bspline.txt", &["txt"])])
+                {
+                    self.import_creases(&p);
                 }
                 ui.menu_button("Export", |ui| {
                     for kind in ExportKind::ALL {

@@ -5,20 +5,50 @@ use curvefold_engine::{Design, Model};
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
-/// Reads a design from a design JSON file, or from the original system's `P.txt` if the
-/// file name ends in `.txt`.
+/// Reads a design from a design JSON file, a FOLD file written by curvefold, or the
+/// original system's `P.txt` (by the extension: `curvefold_formats::read_design`).
 pub fn load_design(path: &Path) -> Result<Design> {
-    let is_txt = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("txt"));
-    if is_txt {
-        let text = curvefold_formats::read_text(path)?;
-        Ok(curvefold_formats::original::parse_p_txt(
-            &path.display().to_string(),
-            &text,
-        )?)
+    Ok(curvefold_formats::read_design(path)?)
+}
+
+/// [`load_design`] with the additional creases replaced by those of the original system's
+/// `bspline.txt` at `creases`, when given (as `curvefold import P.txt bspline.txt`).
+pub fn load_design_with(path: &Path, creases: Option<&Path>) -> Result<Design> {
+    let d = load_design(path)?;
+    Ok(match creases {
+        Some(b) => curvefold_formats::with_bspline(d, b)?,
+        None => d,
+    })
+}
+
+/// Whether Save may write the design back to `path`, the file it was read from: only to a
+/// design JSON (a design read from a FOLD export or a P.txt is saved with Save As, so the
+/// export or the original's file is never written over).
+pub fn saves_back(path: &Path) -> bool {
+    path.extension()
+        .is_none_or(|e| !["txt", "fold"].iter().any(|x| e.eq_ignore_ascii_case(x)))
+}
+
+/// What a dropped or chosen `.txt` file of the original system holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OriginalFile {
+    /// `P.txt`: the primary crease (a whole document).
+    PrimaryCrease,
+    /// `bspline.txt`: additional creases (added to a document).
+    Creases,
+}
+
+/// Tells a `P.txt` from a `bspline.txt` by its first line (`10 mode` against the two crease
+/// counts): `None` when the file cannot be read or is neither.
+pub fn original_kind(path: &Path) -> Option<OriginalFile> {
+    let text = curvefold_formats::read_text(path).ok()?;
+    let name = path.display().to_string();
+    if curvefold_formats::original::parse_p_txt(&name, &text).is_ok() {
+        Some(OriginalFile::PrimaryCrease)
+    } else if curvefold_formats::original::parse_bspline_txt(&name, &text).is_ok() {
+        Some(OriginalFile::Creases)
     } else {
-        Ok(curvefold_formats::design_json::read(path)?)
+        None
     }
 }
 

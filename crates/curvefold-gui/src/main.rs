@@ -1,4 +1,5 @@
-//! `curvefold-gui [DESIGN] [--fold T] [--screenshot PATH]`: the curvefold desktop app.
+//! `curvefold-gui [DESIGN | P.txt [bspline.txt]] [--fold T] [--screenshot PATH]`: the
+//! curvefold desktop app. DESIGN is a design JSON or a FOLD file written by curvefold.
 //!
 //! Hidden flag for tests: `--test-edit` makes one ordinary, undoable parameter edit right
 //! after start (`AppState::test_edit`: τ of control point 0 := 0.0042), so that the design
@@ -18,13 +19,15 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 #[derive(Debug, Default)]
 struct Args {
     design: Option<PathBuf>,
+    /// The original system's bspline.txt, after its P.txt.
+    creases: Option<PathBuf>,
     fold: Option<f64>,
     screenshot: Option<PathBuf>,
     view: Option<ViewPreset>,
     test_edit: bool,
 }
 
-const USAGE: &str = "usage: curvefold-gui [DESIGN.json | P.txt] [--fold T] [--view top|front|iso] [--screenshot PATH.png]";
+const USAGE: &str = "usage: curvefold-gui [DESIGN.json | DESIGN.fold | P.txt [bspline.txt]] [--fold T] [--view top|front|iso] [--screenshot PATH.png]";
 
 fn parse_args() -> Result<Args> {
     let mut args = Args::default();
@@ -63,10 +66,13 @@ fn parse_args() -> Result<Args> {
             }
             Some(s) if s.starts_with('-') => bail!("unknown option {s}\n{USAGE}"),
             _ => {
-                if args.design.is_some() {
-                    bail!("more than one design file given\n{USAGE}");
+                if args.design.is_none() {
+                    args.design = Some(PathBuf::from(a));
+                } else if args.creases.is_none() {
+                    args.creases = Some(PathBuf::from(a));
+                } else {
+                    bail!("more than a design file and a bspline.txt given\n{USAGE}");
                 }
-                args.design = Some(PathBuf::from(a));
             }
         }
     }
@@ -78,11 +84,8 @@ fn main() -> Result<()> {
     let mut app = CurvefoldApp::new(state::default_design());
     app.dialogs = true;
     if let Some(p) = &args.design {
-        match files::load_design(p) {
-            Ok(d) => {
-                let json = !p.extension().is_some_and(|e| e.eq_ignore_ascii_case("txt"));
-                app.state.load(d, json.then(|| p.clone()));
-            }
+        match files::load_design_with(p, args.creases.as_deref()) {
+            Ok(d) => app.state.load(d, files::saves_back(p).then(|| p.clone())),
             Err(e) if args.screenshot.is_some() => return Err(e),
             Err(e) => app.state.last_error = Some(format!("{e:#}")),
         }

@@ -83,8 +83,11 @@ pub enum PendingAction {
     New,
     /// Open a design file (a dialog is shown after the prompt).
     Open,
-    /// Open this file (given on the command line or recovered).
+    /// Open this file (given on the command line, recovered or dropped).
     OpenPath(PathBuf),
+    /// Open this design with the additional creases of this `bspline.txt` (dropped
+    /// together).
+    OpenWithCreases(PathBuf, PathBuf),
     /// Quit the app.
     Quit,
 }

@@ -542,3 +542,166 @@ fn gltf_export_from_the_menu_writes_a_gltf_2_file() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `design`'s additional creases as the original system's `bspline.txt` (left creases
+/// first, each side from the primary crease outwards, every number in full precision).
+fn bspline_txt(design: &curvefold_engine::Design) -> String {
+    use curvefold_engine::Side;
+    let side = |s: Side| design.creases.iter().filter(move |c| c.side == s);
+    let mut text = format!(
+        "{} {}// lcrcnt rcrcnt\n",
+        side(Side::Left).count(),
+        side(Side::Right).count()
+    );
+    for (flag, s) in [(-1, Side::Left), (1, Side::Right)] {
+        for (i, c) in side(s).enumerate() {
+            text += &format!("1 {flag} {i} // c0/CP rl org_c0_idx\n");
+            for p in c.control_points {
+                text += &format!("{} {}\n", p[0], p[1]);
+            }
+        }
+    }
+    text
+}
+
+/// A file dropped on the window (what eframe hands egui on a desktop).
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+impl Dropped {
+    fn handle(p: &std::path::Path) -> egui::DroppedFileHandle {
+        std::sync::Arc::new(Dropped(p.to_path_buf()))
+    }
+}
+
+/// A scratch folder for one test.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("cf-gui-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+#[test]
+fn a_fold_export_reopens_as_its_design_and_save_does_not_write_over_it() {
+    let dir = scratch("fold-open");
+    let design = state::default_design();
+    let model = curvefold_engine::build(&design, 0.0).expect("fig10d builds");
+    let fold = dir.join("d.fold");
+    let text = curvefold_formats::fold::to_string(&design, &model);
+    std::fs::write(&fold, &text).expect("write");
+    let mut h = harness();
+    h.state_mut().open_path(fold.clone());
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(st.design, design, "the FOLD file's curvefold:design");
+    assert!(st.model.is_some());
+    assert!(
+        st.path.is_none(),
+        "Save must ask for a design file, not write JSON over the FOLD export"
+    );
+    h.state_mut().state.test_edit();
+    h.run();
+    // With dialogs off, Save without a path and no answer writes nothing.
+    assert!(!h.state_mut().save(false));
+    assert_eq!(std::fs::read_to_string(&fold).expect("read"), text);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn dropping_the_originals_p_txt_and_bspline_txt_opens_fig10d_with_its_creases() {
+    let dir = scratch("drop");
+    let fig10d = state::default_design();
+    let (p, b) = (dir.join("P.txt"), dir.join("bspline.txt"));
+    let rows: String = (fig10d.primary.control_points.iter())
+        .map(|c| format!("{} {} {} {}\n", c.k, c.tau, c.alpha, c.k2d))
+        .collect();
+    let n = fig10d.primary.control_points.len();
+    std::fs::write(
+        &p,
+        format!("10 0 # file type, mode\n{n} # plot count\n{rows}"),
+    )
+    .expect("P");
+    std::fs::write(&b, bspline_txt(&fig10d)).expect("bspline");
+    let mut primary_only = state::default_design();
+    primary_only.creases.clear();
+    let mut h = harness_with(primary_only);
+    // Dropped on the window together, in either order; the state has no unsaved changes,
+    // so no prompt.
+    h.input_mut().dropped_files = vec![Dropped::handle(&b), Dropped::handle(&p)];
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(
+        st.design.creases, fig10d.creases,
+        "L1 and R1 from bspline.txt"
+    );
+    assert!(st.path.is_none(), "imported, not the document's file");
+    assert!(st.model.is_some(), "{:?}", st.build_error);
+    assert!(
+        st.last_info
+            .as_deref()
+            .is_some_and(|i| i.contains("bspline.txt"))
+    );
+
+    // A bspline.txt alone replaces the creases as one undoable edit.
+    let mut one = fig10d.clone();
+    one.creases.retain(|c| c.id == "R1");
+    one.creases[0].control_points[3][0] -= 20.0;
+    let b1 = dir.join("r1.txt");
+    std::fs::write(&b1, bspline_txt(&one)).expect("write");
+    h.state_mut().drop_files(vec![b1]);
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(st.design.creases, one.creases);
+    h.state_mut().state.undo();
+    h.run();
+    assert_eq!(h.state().state.design.creases, fig10d.creases, "undo");
+
+    // A .txt that is neither file, or two designs, change nothing and say why.
+    let junk = dir.join("notes.txt");
+    std::fs::write(&junk, "hello\n").expect("write");
+    for drop in [vec![junk.clone()], vec![p.clone(), p.clone()]] {
+        h.state_mut().state.last_error = None;
+        h.state_mut().drop_files(drop);
+        h.run();
+        let st = &h.state().state;
+        assert!(st.last_error.is_some());
+        assert_eq!(st.design.creases, fig10d.creases);
+    }
+    assert!((h.state().state.last_error.as_deref()).is_some_and(|e| e.contains("drop one design")),);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_bad_bspline_txt_is_named_with_the_reason_and_changes_nothing() {
+    let dir = scratch("bad-bspline");
+    let fig10d = state::default_design();
+    let cases = [
+        ("1 0\n1 -1 0\n0 0\n1 1\n2 2\n3 3\n4 4\n", "5 control points"),
+        ("1 0\n1 -1 0\n0 0\n1 1\nNaN 2\n3 3\n4 4\n5 5\n", "line 5"),
+    ];
+    let mut h = harness_with(fig10d.clone());
+    for (text, why) in cases {
+        let b = dir.join("bspline.txt");
+        std::fs::write(&b, text).expect("write");
+        h.state_mut().import_creases(&b);
+        h.run();
+        let st = &h.state().state;
+        let e = st.last_error.clone().expect("an error");
+        assert!(e.contains("bspline.txt") && e.contains(why), "{e}");
+        assert_eq!(st.design, fig10d);
+        assert!(!st.can_undo(), "nothing to undo");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
