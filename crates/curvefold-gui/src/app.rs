@@ -317,7 +317,9 @@ impl CurvefoldApp {
         }
     }
 
-    fn opened(&mut self, d: Design, path: PathBuf, creases: Option<&Path>) {
+    /// Makes `d`, read from `path` (with the additional creases of `creases`), the document:
+    /// its file for Save only when that is a design JSON ([`files::saves_back`]).
+    pub fn opened(&mut self, d: Design, path: PathBuf, creases: Option<&Path>) {
         let own = files::saves_back(&path).then(|| path.clone());
         self.state.load(d, own);
         self.state.last_info = Some(match creases {
