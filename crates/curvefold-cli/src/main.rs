@@ -36,9 +36,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Convert the original system's P.txt [bspline.txt], or a curvefold FOLD file, into a design JSON.
+    /// Convert the original system's P.txt [bspline.txt] (or a folder holding them), or a curvefold FOLD file, into a design JSON.
     Import {
-        /// P.txt (primary crease control values) or MODEL.fold written by curvefold.
+        /// P.txt (primary crease control values), a folder with P.txt and bspline.txt, or MODEL.fold written by curvefold.
         input: PathBuf,
         /// bspline.txt (additional creases) of the original system.
         bspline: Option<PathBuf>,
@@ -48,7 +48,7 @@ enum Command {
     },
     /// Build the model and write it; the format follows the extension: .fold, .svg, .dxf, .obj, .stl, .gltf.
     Export {
-        /// Design file (.json, a .fold written by curvefold, or the original system's P.txt).
+        /// Design file (.json, a .fold written by curvefold, the original system's P.txt, or a folder with its P.txt and bspline.txt).
         design: PathBuf,
         /// Output file.
         #[arg(short, long)]
@@ -273,11 +273,12 @@ fn run(cli: Cli) -> Result<()> {
             bspline,
             output,
         } => {
-            // A FOLD or design JSON re-opens as its design; anything else is a P.txt.
+            // A FOLD or design JSON re-opens as its design, a folder is the original's P.txt
+            // and bspline.txt; any other file is a P.txt.
             let ext = input
                 .extension()
                 .map(|e| e.to_string_lossy().to_ascii_lowercase());
-            let mut design = if matches!(ext.as_deref(), Some("fold" | "json")) {
+            let mut design = if input.is_dir() || matches!(ext.as_deref(), Some("fold" | "json")) {
                 read_design(&input)?
             } else {
                 let text = curvefold_formats::read_text(&input).map_err(BadInput::from)?;

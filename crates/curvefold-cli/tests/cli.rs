@@ -831,6 +831,21 @@ fn commands_read_a_p_txt_or_a_fold_file_as_the_design() {
     let fold = export(&json, "d.fold", &[]);
     let from_fold = std::fs::read(export(&fold, "from-fold.svg", &[])).unwrap();
     assert_eq!(from_json, from_fold, "FOLD read as its curvefold:design");
+    // A folder laid out as the original's samples (here with no bspline.txt).
+    let dir = tmp("original-folder");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("P.txt"), FIG10D_P).unwrap();
+    let from_dir = std::fs::read(export(&dir, "from-dir.svg", &[])).unwrap();
+    assert_eq!(from_json, from_dir, "a folder's P.txt");
+    let empty = tmp("empty-folder");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = bin().arg("metrics").arg(&empty).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("empty-folder") && err.contains("P.txt"),
+        "{err}"
+    );
     // A bad P.txt is one line naming the file and line.
     let bad = tmp("bad-P.txt");
     std::fs::write(&bad, "10 0\n3\n0.01 0.001\n").unwrap();

@@ -87,9 +87,28 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
 
 /// Reads a design from a file, by its extension: `.fold` a FOLD file written by curvefold
 /// (its `curvefold:design`), `.txt` the original system's `P.txt` (the primary crease only;
-/// [`with_bspline`] adds its `bspline.txt`), anything else the design JSON.
+/// [`with_bspline`] adds its `bspline.txt`), anything else the design JSON. A folder is
+/// read as the original system's sample folders are laid out: its `P.txt`, with the
+/// additional creases of its `bspline.txt` when there is one.
 pub fn read_design(path: &Path) -> Result<Design, FormatError> {
     let name = path.display().to_string();
+    if path.is_dir() {
+        let p = path.join("P.txt");
+        if !p.is_file() {
+            return Err(FormatError::new(
+                &name,
+                "",
+                "a folder must hold the original system's P.txt (and optionally bspline.txt)",
+            ));
+        }
+        let design = original::parse_p_txt(&p.display().to_string(), &read_text(&p)?)?;
+        let b = path.join("bspline.txt");
+        return if b.is_file() {
+            with_bspline(design, &b)
+        } else {
+            Ok(design)
+        };
+    }
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())

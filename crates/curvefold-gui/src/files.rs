@@ -5,8 +5,9 @@ use curvefold_engine::{Design, Model};
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
-/// Reads a design from a design JSON file, a FOLD file written by curvefold, or the
-/// original system's `P.txt` (by the extension: `curvefold_formats::read_design`).
+/// Reads a design from a design JSON file, a FOLD file written by curvefold, the original
+/// system's `P.txt`, or a folder of its files (`P.txt` and `bspline.txt`):
+/// `curvefold_formats::read_design`.
 pub fn load_design(path: &Path) -> Result<Design> {
     Ok(curvefold_formats::read_design(path)?)
 }
@@ -22,11 +23,14 @@ pub fn load_design_with(path: &Path, creases: Option<&Path>) -> Result<Design> {
 }
 
 /// Whether Save may write the design back to `path`, the file it was read from: only to a
-/// design JSON (a design read from a FOLD export or a P.txt is saved with Save As, so the
-/// export or the original's file is never written over).
+/// design JSON (a design read from a FOLD export, a P.txt or a folder of the original's
+/// files is saved with Save As, so the export or the original's files are never written
+/// over).
 pub fn saves_back(path: &Path) -> bool {
-    path.extension()
-        .is_none_or(|e| !["txt", "fold"].iter().any(|x| e.eq_ignore_ascii_case(x)))
+    !path.is_dir()
+        && path
+            .extension()
+            .is_none_or(|e| !["txt", "fold"].iter().any(|x| e.eq_ignore_ascii_case(x)))
 }
 
 /// What a dropped or chosen `.txt` file of the original system holds.

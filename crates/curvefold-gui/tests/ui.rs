@@ -653,6 +653,19 @@ fn dropping_the_originals_p_txt_and_bspline_txt_opens_fig10d_with_its_creases() 
             .is_some_and(|i| i.contains("bspline.txt"))
     );
 
+    // The folder holding both (the original's sample layout), dropped on the window.
+    let mut h2 = harness();
+    h2.input_mut().dropped_files = vec![Dropped::handle(&dir)];
+    h2.run();
+    let st2 = &h2.state().state;
+    assert_eq!(st2.last_error, None);
+    assert_eq!(
+        st2.design,
+        h.state().state.design,
+        "the folder's P.txt and bspline.txt"
+    );
+    assert!(st2.path.is_none(), "Save must not write into the folder");
+
     // A bspline.txt alone replaces the creases as one undoable edit.
     let mut one = fig10d.clone();
     one.creases.retain(|c| c.id == "R1");
