@@ -319,9 +319,16 @@ impl CurvefoldApp {
 
     /// Makes `d`, read from `path` (with the additional creases of `creases`), the document:
     /// its file for Save only when that is a design JSON ([`files::saves_back`]).
+    ///
+    /// With `creases` the document is no longer that file's design: it gets no file, and
+    /// when the file was a design JSON it starts as unsaved work (so quitting asks first).
     pub fn opened(&mut self, d: Design, path: PathBuf, creases: Option<&Path>) {
-        let own = files::saves_back(&path).then(|| path.clone());
+        let json = files::saves_back(&path);
+        let own = (json && creases.is_none()).then(|| path.clone());
         self.state.load(d, own);
+        if json && creases.is_some() {
+            self.state.mark_unsaved();
+        }
         self.state.last_info = Some(match creases {
             Some(b) => format!("Opened {} with {}", path.display(), b.display()),
             None => format!("Opened {}", path.display()),
@@ -336,11 +343,11 @@ impl CurvefoldApp {
                 let n = d.creases.len();
                 self.state.commit();
                 for c in &d.creases {
-                    // The imported crease is its own "as drawn" state.
-                    self.state.crease_ui.originals.remove(&c.id);
+                    // An imported crease is its own "as loaded" state (undo restores the
+                    // originals of before).
+                    (self.state.crease_ui.originals).insert(c.id.clone(), c.control_points);
                 }
                 self.state.design = d;
-                self.state.crease_ui.remember(&self.state.design);
                 self.state.fix_selection();
                 self.state.commit();
                 self.state.refresh();
@@ -358,23 +365,17 @@ impl CurvefoldApp {
         if paths.is_empty() {
             return;
         }
-        let (mut docs, mut creases, mut other) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut docs, mut creases, mut bad) = (Vec::new(), Vec::new(), None);
         for p in paths {
             let txt = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("txt"));
             match txt.then(|| files::original_kind(&p)) {
-                None => docs.push(p),
-                Some(Some(files::OriginalFile::PrimaryCrease)) => docs.push(p),
-                Some(Some(files::OriginalFile::Creases)) => creases.push(p),
-                Some(None) => other.push(p),
+                None | Some(Ok(files::OriginalFile::PrimaryCrease)) => docs.push(p),
+                Some(Ok(files::OriginalFile::Creases)) => creases.push(p),
+                Some(Err(e)) => bad = bad.or(Some(e)),
             }
         }
-        match (docs.len(), creases.len(), other.first()) {
-            (_, _, Some(bad)) => {
-                self.state.last_error = Some(format!(
-                    "{}: neither a P.txt nor a bspline.txt of the original system",
-                    bad.display()
-                ))
-            }
+        match (docs.len(), creases.len(), bad) {
+            (_, _, Some(e)) => self.state.last_error = Some(e.to_string()),
             (1, 0, None) => self.request(PendingAction::OpenPath(docs.remove(0))),
             (1, 1, None) => self.request(PendingAction::OpenWithCreases(
                 docs.remove(0),

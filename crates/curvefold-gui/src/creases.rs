@@ -17,6 +17,9 @@ use std::thread::JoinHandle;
 /// The 6 control points of an additional crease, mm.
 pub type ControlPolygon = [[f64; 2]; CONTROL_POINTS];
 
+/// Each crease's control points as drawn or loaded, by id (what RESET restores).
+pub type Originals = BTreeMap<String, ControlPolygon>;
+
 /// Note shown when RESTRICT refuses a move.
 pub const RESTRICT_REFUSED: &str = "RESTRICT: move refused (cost would rise)";
 
@@ -110,7 +113,8 @@ pub struct CreaseTools {
     /// The free-hand stroke being drawn (FOLD or TRIM), mm.
     pub stroke: Vec<[f64; 2]>,
     /// Control points of each crease as drawn or loaded (for RESET), by id.
-    pub originals: BTreeMap<String, ControlPolygon>,
+    /// Part of each undo step: undo and redo restore it with the design.
+    pub originals: Originals,
     /// A short note about the last crease edit (RESTRICT refusals).
     pub note: Option<String>,
     /// Costs of each crease of the design at T = 0 (None where not built).
@@ -309,8 +313,8 @@ impl AppState {
             side,
             control_points,
         });
-        self.commit();
         self.crease_ui.originals.insert(id.clone(), control_points);
+        self.commit();
         self.crease_ui.selected = self.design.creases.len() - 1;
         self.crease_ui.note = None;
         self.refresh();

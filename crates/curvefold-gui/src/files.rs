@@ -42,18 +42,41 @@ pub enum OriginalFile {
     Creases,
 }
 
-/// Tells a `P.txt` from a `bspline.txt` by its first line (`10 mode` against the two crease
-/// counts): `None` when the file cannot be read or is neither.
-pub fn original_kind(path: &Path) -> Option<OriginalFile> {
-    let text = curvefold_formats::read_text(path).ok()?;
+/// Tells a `P.txt` from a `bspline.txt`: the one whose reader accepts the file; when
+/// neither does, the error of the reader the file was meant for (a `P.txt` begins with its
+/// file type, 10, and its second line is a single count; a `bspline.txt` with the two crease
+/// counts, then a crease's three-number header).
+pub fn original_kind(path: &Path) -> Result<OriginalFile, curvefold_formats::FormatError> {
+    use curvefold_formats::original::{parse_bspline_txt, parse_p_txt};
+    let text = curvefold_formats::read_text(path)?;
     let name = path.display().to_string();
-    if curvefold_formats::original::parse_p_txt(&name, &text).is_ok() {
-        Some(OriginalFile::PrimaryCrease)
-    } else if curvefold_formats::original::parse_bspline_txt(&name, &text).is_ok() {
-        Some(OriginalFile::Creases)
+    let p_err = match parse_p_txt(&name, &text) {
+        Ok(_) => return Ok(OriginalFile::PrimaryCrease),
+        Err(e) => e,
+    };
+    let b_err = match parse_bspline_txt(&name, &text) {
+        Ok(_) => return Ok(OriginalFile::Creases),
+        Err(e) => e,
+    };
+    let mut lines = text
+        .lines()
+        .map(|l| {
+            l.split('#')
+                .next()
+                .unwrap_or("")
+                .split("//")
+                .next()
+                .unwrap_or("")
+        })
+        .map(|l| l.split_whitespace().count())
+        .filter(|&n| n > 0);
+    let first_is_ten = text.split_whitespace().next() == Some("10");
+    let second_is_single = lines.nth(1) == Some(1);
+    Err(if first_is_ten && second_is_single {
+        p_err
     } else {
-        None
-    }
+        b_err
+    })
 }
 
 /// Writes a design as JSON, atomically.

@@ -76,6 +76,12 @@ fn parse_args() -> Result<Args> {
             }
         }
     }
+    // The original's two files in either order.
+    if let (Some(a), Some(b)) = (&args.design, &args.creases)
+        && files::original_kind(a).is_ok_and(|k| k == files::OriginalFile::Creases)
+    {
+        (args.design, args.creases) = (Some(b.clone()), Some(a.clone()));
+    }
     Ok(args)
 }
 

@@ -1,7 +1,7 @@
 //! The application state: the design document, its history, the built model and the view
 //! settings. No drawing happens here, so the state can be driven and inspected in tests.
 
-use crate::creases::CreaseTools;
+use crate::creases::{CreaseTools, Originals};
 use curvefold_engine::{ControlMode, Design, Metrics, Model, Param};
 use std::path::PathBuf;
 
@@ -97,15 +97,17 @@ pub enum PendingAction {
 pub struct AppState {
     /// The design being edited.
     pub design: Design,
-    /// The design as of the last undo step (edits in progress differ from it).
+    /// The design as of the last undo step (edits in progress differ from it), with the
+    /// creases' originals then.
     committed: Design,
+    committed_originals: Originals,
     /// The design as last saved or opened (for the dirty flag); None when the design
     /// was never saved (recovered work).
     saved: Option<Design>,
-    /// Earlier designs, oldest first.
-    pub undo_stack: Vec<Design>,
-    /// Undone designs, most recently undone last.
-    pub redo_stack: Vec<Design>,
+    /// Earlier designs (with the creases' originals then), oldest first.
+    pub undo_stack: Vec<(Design, Originals)>,
+    /// Undone designs (with their originals), most recently undone last.
+    pub redo_stack: Vec<(Design, Originals)>,
     /// The file the design was opened from or saved to.
     pub path: Option<PathBuf>,
     /// The design differs from the saved one.
@@ -156,6 +158,7 @@ impl AppState {
     pub fn new(design: Design) -> Self {
         let mut s = Self {
             committed: design.clone(),
+            committed_originals: Originals::new(),
             saved: Some(design.clone()),
             design,
             undo_stack: Vec::new(),
@@ -182,6 +185,7 @@ impl AppState {
             crease_ui: CreaseTools::default(),
         };
         s.crease_ui.remember(&s.design);
+        s.committed_originals = s.crease_ui.originals.clone();
         s.fix_selection();
         s.refresh();
         s
@@ -198,6 +202,7 @@ impl AppState {
         self.view.fit_pending = true;
         self.crease_ui.originals.clear();
         self.crease_ui.remember(&self.design);
+        self.committed_originals = self.crease_ui.originals.clone();
         self.crease_ui.selected = 0;
         self.crease_ui.stroke.clear();
         self.crease_ui.note = None;
@@ -278,7 +283,11 @@ impl AppState {
     pub fn commit(&mut self) {
         if self.design != self.committed {
             let prev = std::mem::replace(&mut self.committed, self.design.clone());
-            self.undo_stack.push(prev);
+            let prev_originals = std::mem::replace(
+                &mut self.committed_originals,
+                self.crease_ui.originals.clone(),
+            );
+            self.undo_stack.push((prev, prev_originals));
             if self.undo_stack.len() > MAX_UNDO {
                 self.undo_stack.remove(0);
             }
@@ -300,9 +309,8 @@ impl AppState {
     pub fn undo(&mut self) {
         self.commit();
         if let Some(prev) = self.undo_stack.pop() {
-            let cur = std::mem::replace(&mut self.design, prev);
+            let cur = self.restore(prev);
             self.redo_stack.push(cur);
-            self.committed = self.design.clone();
             self.fix_selection();
             self.refresh();
         }
@@ -312,12 +320,23 @@ impl AppState {
     pub fn redo(&mut self) {
         self.commit();
         if let Some(next) = self.redo_stack.pop() {
-            let cur = std::mem::replace(&mut self.design, next);
+            let cur = self.restore(next);
             self.undo_stack.push(cur);
-            self.committed = self.design.clone();
             self.fix_selection();
             self.refresh();
         }
+    }
+
+    /// Makes `step` the current, committed design (with its originals); the step it
+    /// replaces.
+    fn restore(&mut self, (design, originals): (Design, Originals)) -> (Design, Originals) {
+        let cur = (
+            std::mem::replace(&mut self.design, design),
+            std::mem::replace(&mut self.crease_ui.originals, originals),
+        );
+        self.committed = self.design.clone();
+        self.committed_originals = self.crease_ui.originals.clone();
+        cur
     }
 
     /// Keeps the selected control point and parameter valid.

@@ -653,6 +653,16 @@ fn dropping_the_originals_p_txt_and_bspline_txt_opens_fig10d_with_its_creases() 
             .is_some_and(|i| i.contains("bspline.txt"))
     );
 
+    // The other order.
+    let mut h3 = harness();
+    h3.input_mut().dropped_files = vec![Dropped::handle(&p), Dropped::handle(&b)];
+    h3.run();
+    assert_eq!(
+        h3.state().state.design,
+        h.state().state.design,
+        "P.txt first"
+    );
+
     // The folder holding both (the original's sample layout), dropped on the window.
     let mut h2 = harness();
     h2.input_mut().dropped_files = vec![Dropped::handle(&dir)];
@@ -716,5 +726,100 @@ fn a_bad_bspline_txt_is_named_with_the_reason_and_changes_nothing() {
         assert_eq!(st.design, fig10d);
         assert!(!st.can_undo(), "nothing to undo");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_design_json_dropped_with_a_bspline_txt_is_unsaved_work_and_a_drop_asks_first() {
+    let dir = scratch("json-bspline");
+    let mut primary_only = state::default_design();
+    primary_only.creases.clear();
+    let json = dir.join("primary.json");
+    curvefold_gui::files::save_design(&json, &primary_only).expect("save");
+    let saved = std::fs::read_to_string(&json).expect("read");
+    let b = dir.join("bspline.txt");
+    std::fs::write(&b, bspline_txt(&state::default_design())).expect("write");
+    let mut h = harness();
+    h.input_mut().dropped_files = vec![Dropped::handle(&json), Dropped::handle(&b)];
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(st.design.creases.len(), 2);
+    assert!(st.dirty, "the creases are not in primary.json");
+    assert!(
+        st.path.is_none(),
+        "Save must not write over primary.json unasked"
+    );
+
+    // With unsaved changes a drop asks first and changes nothing until answered.
+    let before = h.state().state.design.clone();
+    h.input_mut().dropped_files = vec![Dropped::handle(&json)];
+    h.run();
+    assert_eq!(h.state().state.design, before);
+    assert!(
+        h.state().state.pending.is_some(),
+        "the unsaved-changes prompt"
+    );
+    h.get_by_label("Discard changes").click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design, primary_only);
+    assert_eq!(st.path.as_deref(), Some(json.as_path()));
+    assert!(!st.dirty);
+    assert_eq!(std::fs::read_to_string(&json).expect("read"), saved);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_broken_p_txt_dropped_is_reported_with_its_line() {
+    let dir = scratch("bad-p");
+    let p = dir.join("P.txt");
+    std::fs::write(&p, "10 0 # file type, mode\n3 # plot count\n0.01 0.001\n").expect("write");
+    let mut h = harness_with(state::default_design());
+    h.input_mut().dropped_files = vec![Dropped::handle(&p)];
+    h.run();
+    let st = &h.state().state;
+    let e = st.last_error.clone().expect("an error");
+    assert!(e.contains("P.txt") && e.contains("line 3"), "{e}");
+    assert_eq!(st.design, state::default_design());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn reset_after_undoing_an_import_restores_the_crease_as_it_was_loaded() {
+    let dir = scratch("reset-import");
+    let fig10d = state::default_design();
+    let mut moved = fig10d.clone();
+    for c in &mut moved.creases {
+        c.control_points[2][0] += 3.0;
+    }
+    let b = dir.join("bspline.txt");
+    std::fs::write(&b, bspline_txt(&moved)).expect("write");
+    let mut h = harness_with(fig10d.clone());
+    h.state_mut().import_creases(&b);
+    h.run();
+    assert_eq!(h.state().state.design.creases, moved.creases);
+    h.state_mut().state.undo();
+    h.run();
+    assert_eq!(h.state().state.design.creases, fig10d.creases);
+    // Drag-free edit of L1, then RESET: back to L1 as loaded with fig10d, not as imported.
+    h.state_mut().state.design.creases[0].control_points[1][1] += 2.0;
+    h.state_mut().state.commit();
+    h.state_mut().state.crease_ui.selected = 0;
+    h.state_mut().state.reset_selected_crease();
+    h.run();
+    assert_eq!(h.state().state.design.creases, fig10d.creases);
+    // Import, undo, redo: RESET of the imported crease restores it as imported.
+    let mut h = harness_with(fig10d.clone());
+    h.state_mut().import_creases(&b);
+    h.state_mut().state.undo();
+    h.state_mut().state.redo();
+    h.run();
+    assert_eq!(h.state().state.design.creases, moved.creases);
+    h.state_mut().state.design.creases[0].control_points[1][1] += 2.0;
+    h.state_mut().state.commit();
+    h.state_mut().state.crease_ui.selected = 0;
+    h.state_mut().state.reset_selected_crease();
+    assert_eq!(h.state().state.design.creases, moved.creases);
     let _ = std::fs::remove_dir_all(&dir);
 }
