@@ -326,6 +326,7 @@ impl CurvefoldApp {
         let json = files::saves_back(&path);
         let own = (json && creases.is_none()).then(|| path.clone());
         self.state.load(d, own);
+        self.state.source = Some(path.clone());
         if json && creases.is_some() {
             self.state.mark_unsaved();
         }
@@ -405,17 +406,15 @@ impl CurvefoldApp {
         if !self.dialogs {
             return self.next_save_path.take();
         }
-        let stem = self
-            .state
-            .path
-            .as_ref()
-            .and_then(|p| p.file_stem())
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "design".into());
-        rfd::FileDialog::new()
+        let from = self.state.path.as_ref().or(self.state.source.as_ref());
+        let (dir, stem) = files::suggested_name(from.map(PathBuf::as_path));
+        let mut d = rfd::FileDialog::new()
             .add_filter(name, &[ext])
-            .set_file_name(format!("{stem}.{ext}"))
-            .save_file()
+            .set_file_name(format!("{stem}.{ext}"));
+        if let Some(dir) = dir {
+            d = d.set_directory(dir);
+        }
+        d.save_file()
     }
 
     /// Saves the design (to its file, or asks where if `as_new` or it has none).

@@ -33,6 +33,38 @@ pub fn saves_back(path: &Path) -> bool {
             .is_none_or(|e| !["txt", "fold"].iter().any(|x| e.eq_ignore_ascii_case(x)))
 }
 
+/// The folder and file stem a save dialog suggests for a document read from `from`: its
+/// folder and stem; for the original system's `P.txt`, or a folder of its files, the
+/// folder's name (`fig10d/P.txt` → `fig10d`); `design` with no file.
+pub fn suggested_name(from: Option<&Path>) -> (Option<PathBuf>, String) {
+    let Some(p) = from else {
+        return (None, "design".into());
+    };
+    let name = |q: &Path| q.file_name().map(|n| n.to_string_lossy().into_owned());
+    let is_p_txt = p
+        .file_name()
+        .is_some_and(|n| n.eq_ignore_ascii_case("P.txt"));
+    let (dir, stem) = if p.is_dir() {
+        (p.parent(), name(p))
+    } else if is_p_txt {
+        let dir = p.parent();
+        (dir, dir.and_then(name))
+    } else {
+        (
+            p.parent(),
+            p.file_stem().map(|s| s.to_string_lossy().into_owned()),
+        )
+    };
+    let dir = dir
+        .filter(|d| !d.as_os_str().is_empty())
+        .map(Path::to_path_buf);
+    (
+        dir,
+        stem.filter(|s| !s.is_empty())
+            .unwrap_or_else(|| "design".into()),
+    )
+}
+
 /// What a dropped or chosen `.txt` file of the original system holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OriginalFile {
@@ -239,6 +271,36 @@ fn mtime(p: &Path) -> Option<SystemTime> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn save_as_suggests_the_opened_files_name() {
+        use super::suggested_name;
+        use std::path::{Path, PathBuf};
+        let tmp = std::env::temp_dir();
+        let dir = tmp.join(format!("cf-suggest-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let cases = [
+            (None, (None, "design")),
+            (Some(Path::new("/a/b/model.fold")), (Some("/a/b"), "model")),
+            (
+                Some(Path::new("/a/fig10d/P.txt")),
+                (Some("/a/fig10d"), "fig10d"),
+            ),
+            (Some(Path::new("d.json")), (None, "d")),
+        ];
+        for (from, (want_dir, want_stem)) in cases {
+            let got = suggested_name(from);
+            assert_eq!(
+                got,
+                (want_dir.map(PathBuf::from), want_stem.to_string()),
+                "{from:?}"
+            );
+        }
+        let (d, stem) = suggested_name(Some(&dir));
+        assert_eq!(d.as_deref(), Some(tmp.as_path()));
+        assert_eq!(stem, dir.file_name().unwrap().to_string_lossy());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     use super::*;
 
     #[test]

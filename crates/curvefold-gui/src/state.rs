@@ -110,6 +110,9 @@ pub struct AppState {
     pub redo_stack: Vec<(Design, Originals)>,
     /// The file the design was opened from or saved to.
     pub path: Option<PathBuf>,
+    /// The file or folder the design was read from, also when Save does not write back to
+    /// it (a FOLD export, the original system's files): names Save As's suggestion.
+    pub source: Option<PathBuf>,
     /// The design differs from the saved one.
     pub dirty: bool,
     /// Folding-motion position T ∈ [−1, 1].
@@ -164,6 +167,7 @@ impl AppState {
             undo_stack: Vec::new(),
             redo_stack: Vec::new(),
             path: None,
+            source: None,
             dirty: false,
             fold_t: 0.0,
             playing: false,
@@ -198,6 +202,7 @@ impl AppState {
         self.saved = Some(design);
         self.undo_stack.clear();
         self.redo_stack.clear();
+        self.source = path.clone();
         self.path = path;
         self.view.fit_pending = true;
         self.crease_ui.originals.clear();
