@@ -802,12 +802,17 @@ fn reset_after_undoing_an_import_restores_the_crease_as_it_was_loaded() {
     h.state_mut().state.undo();
     h.run();
     assert_eq!(h.state().state.design.creases, fig10d.creases);
-    // Drag-free edit of L1, then RESET: back to L1 as loaded with fig10d, not as imported.
-    h.state_mut().state.design.creases[0].control_points[1][1] += 2.0;
-    h.state_mut().state.commit();
-    h.state_mut().state.crease_ui.selected = 0;
-    h.state_mut().state.reset_selected_crease();
-    h.run();
+    // An edit of L1 (one undo step), then RESET of L1.
+    let edit_and_reset = |h: &mut Harness<'static, CurvefoldApp>| {
+        let st = &mut h.state_mut().state;
+        st.design.creases[0].control_points[1][1] += 2.0;
+        st.commit();
+        st.crease_ui.selected = 0;
+        st.reset_selected_crease();
+        h.run();
+    };
+    // Back to L1 as loaded with fig10d, not as imported.
+    edit_and_reset(&mut h);
     assert_eq!(h.state().state.design.creases, fig10d.creases);
     // Import, undo, redo: RESET of the imported crease restores it as imported.
     let mut h = harness_with(fig10d.clone());
@@ -816,10 +821,7 @@ fn reset_after_undoing_an_import_restores_the_crease_as_it_was_loaded() {
     h.state_mut().state.redo();
     h.run();
     assert_eq!(h.state().state.design.creases, moved.creases);
-    h.state_mut().state.design.creases[0].control_points[1][1] += 2.0;
-    h.state_mut().state.commit();
-    h.state_mut().state.crease_ui.selected = 0;
-    h.state_mut().state.reset_selected_crease();
+    edit_and_reset(&mut h);
     assert_eq!(h.state().state.design.creases, moved.creases);
     let _ = std::fs::remove_dir_all(&dir);
 }
