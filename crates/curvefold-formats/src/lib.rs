@@ -92,31 +92,59 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
 /// additional creases of its `bspline.txt` when there is one.
 pub fn read_design(path: &Path) -> Result<Design, FormatError> {
     let name = path.display().to_string();
+    match design_file(path) {
+        DesignFile::Json => design_json::read(path),
+        DesignFile::Fold => fold::design_from_str(&name, &read_text(path)?),
+        DesignFile::PTxt => original::parse_p_txt(&name, &read_text(path)?),
+        DesignFile::Folder => read_original_folder(path),
+    }
+}
+
+/// What [`read_design`] reads a path as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DesignFile {
+    /// A design JSON (any extension other than the ones below).
+    Json,
+    /// A FOLD file written by curvefold (`.fold`).
+    Fold,
+    /// The original system's `P.txt` (`.txt`).
+    PTxt,
+    /// A folder holding the original system's `P.txt` and perhaps `bspline.txt`.
+    Folder,
+}
+
+/// What [`read_design`] reads `path` as: by its extension, or a folder.
+pub fn design_file(path: &Path) -> DesignFile {
     if path.is_dir() {
-        let p = path.join("P.txt");
-        if !p.is_file() {
-            return Err(FormatError::new(
-                &name,
-                "",
-                "a folder must hold the original system's P.txt (and optionally bspline.txt)",
-            ));
-        }
-        let design = original::parse_p_txt(&p.display().to_string(), &read_text(&p)?)?;
-        let b = path.join("bspline.txt");
-        return if b.is_file() {
-            with_bspline(design, &b)
-        } else {
-            Ok(design)
-        };
+        return DesignFile::Folder;
     }
     let ext = path
         .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    match ext.as_str() {
-        "fold" => fold::design_from_str(&name, &read_text(path)?),
-        "txt" => original::parse_p_txt(&name, &read_text(path)?),
-        _ => design_json::read(path),
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("fold") => DesignFile::Fold,
+        Some("txt") => DesignFile::PTxt,
+        _ => DesignFile::Json,
+    }
+}
+
+/// A folder laid out as the original system's samples: its `P.txt`, with the creases of its
+/// `bspline.txt` when there is one.
+fn read_original_folder(path: &Path) -> Result<Design, FormatError> {
+    let p = path.join("P.txt");
+    if !p.is_file() {
+        return Err(FormatError::new(
+            path.display().to_string(),
+            "",
+            "a folder must hold the original system's P.txt (and optionally bspline.txt)",
+        ));
+    }
+    let design = original::parse_p_txt(&p.display().to_string(), &read_text(&p)?)?;
+    let b = path.join("bspline.txt");
+    if b.is_file() {
+        with_bspline(design, &b)
+    } else {
+        Ok(design)
     }
 }
 

@@ -20,6 +20,38 @@ fn tokens(line: &str) -> Vec<&str> {
     body.split_whitespace().collect()
 }
 
+/// What a text file of the original system holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OriginalFile {
+    /// `P.txt`: the primary crease (a whole design).
+    PrimaryCrease,
+    /// `bspline.txt`: additional creases (added to a design).
+    Creases,
+}
+
+/// Tells a `P.txt` from a `bspline.txt`: the one whose reader accepts `text`; when neither
+/// does, the error of the reader it was meant for (a `P.txt` begins with its file type, 10,
+/// and its second line is a single count; a `bspline.txt` with the two crease counts, then
+/// a crease's three-number header).
+pub fn original_kind(file: &str, text: &str) -> Result<OriginalFile, FormatError> {
+    let p_err = match parse_p_txt(file, text) {
+        Ok(_) => return Ok(OriginalFile::PrimaryCrease),
+        Err(e) => e,
+    };
+    let b_err = match parse_bspline_txt(file, text) {
+        Ok(_) => return Ok(OriginalFile::Creases),
+        Err(e) => e,
+    };
+    let mut lines = text.lines().map(tokens).filter(|t| !t.is_empty());
+    let first_is_ten = lines.next().is_some_and(|t| t[0] == "10");
+    let second_is_single = lines.next().is_some_and(|t| t.len() == 1);
+    Err(if first_is_ten && second_is_single {
+        p_err
+    } else {
+        b_err
+    })
+}
+
 fn number(file: &str, line: usize, what: &str, tok: Option<&&str>) -> Result<f64, FormatError> {
     let loc = format!("line {line}");
     let t = tok.ok_or_else(|| FormatError::new(file, &loc, format!("missing {what}")))?;

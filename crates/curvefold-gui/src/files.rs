@@ -27,10 +27,7 @@ pub fn load_design_with(path: &Path, creases: Option<&Path>) -> Result<Design> {
 /// files is saved with Save As, so the export or the original's files are never written
 /// over).
 pub fn saves_back(path: &Path) -> bool {
-    !path.is_dir()
-        && path
-            .extension()
-            .is_none_or(|e| !["txt", "fold"].iter().any(|x| e.eq_ignore_ascii_case(x)))
+    curvefold_formats::design_file(path) == curvefold_formats::DesignFile::Json
 }
 
 /// The folder and file stem a save dialog suggests for a document read from `from`: its
@@ -65,50 +62,13 @@ pub fn suggested_name(from: Option<&Path>) -> (Option<PathBuf>, String) {
     )
 }
 
-/// What a dropped or chosen `.txt` file of the original system holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum OriginalFile {
-    /// `P.txt`: the primary crease (a whole document).
-    PrimaryCrease,
-    /// `bspline.txt`: additional creases (added to a document).
-    Creases,
-}
+pub use curvefold_formats::original::OriginalFile;
 
-/// Tells a `P.txt` from a `bspline.txt`: the one whose reader accepts the file; when
-/// neither does, the error of the reader the file was meant for (a `P.txt` begins with its
-/// file type, 10, and its second line is a single count; a `bspline.txt` with the two crease
-/// counts, then a crease's three-number header).
+/// What the original system's text file at `path` holds
+/// (`curvefold_formats::original::original_kind`).
 pub fn original_kind(path: &Path) -> Result<OriginalFile, curvefold_formats::FormatError> {
-    use curvefold_formats::original::{parse_bspline_txt, parse_p_txt};
     let text = curvefold_formats::read_text(path)?;
-    let name = path.display().to_string();
-    let p_err = match parse_p_txt(&name, &text) {
-        Ok(_) => return Ok(OriginalFile::PrimaryCrease),
-        Err(e) => e,
-    };
-    let b_err = match parse_bspline_txt(&name, &text) {
-        Ok(_) => return Ok(OriginalFile::Creases),
-        Err(e) => e,
-    };
-    let mut lines = text
-        .lines()
-        .map(|l| {
-            l.split('#')
-                .next()
-                .unwrap_or("")
-                .split("//")
-                .next()
-                .unwrap_or("")
-        })
-        .map(|l| l.split_whitespace().count())
-        .filter(|&n| n > 0);
-    let first_is_ten = text.split_whitespace().next() == Some("10");
-    let second_is_single = lines.nth(1) == Some(1);
-    Err(if first_is_ten && second_is_single {
-        p_err
-    } else {
-        b_err
-    })
+    curvefold_formats::original::original_kind(&path.display().to_string(), &text)
 }
 
 /// Writes a design as JSON, atomically.
@@ -271,10 +231,10 @@ fn mtime(p: &Path) -> Option<SystemTime> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
     fn save_as_suggests_the_opened_files_name() {
-        use super::suggested_name;
-        use std::path::{Path, PathBuf};
         let tmp = std::env::temp_dir();
         let dir = tmp.join(format!("cf-suggest-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("dir");
@@ -300,8 +260,6 @@ mod tests {
         assert_eq!(stem, dir.file_name().unwrap().to_string_lossy());
         let _ = std::fs::remove_dir_all(&dir);
     }
-
-    use super::*;
 
     #[test]
     fn autosave_recovery_follows_the_clean_exit_marker() {
