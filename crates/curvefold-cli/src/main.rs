@@ -8,9 +8,7 @@ use clap::{Parser, Subcommand};
 use curvefold_engine::design::Design;
 use curvefold_engine::metrics::{Metrics, evaluate};
 use curvefold_engine::{Model, build};
-use curvefold_formats::{
-    FormatError, design_json, dxf, fold, gltf, mesh, original, svg, write_atomic,
-};
+use curvefold_formats::{FormatError, design_json, dxf, fold, gltf, mesh, svg, write_atomic};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -38,7 +36,7 @@ struct Cli {
 enum Command {
     /// Convert the original system's P.txt [bspline.txt] (or a folder holding them), or a curvefold FOLD file, into a design JSON.
     Import {
-        /// P.txt (primary crease control values), a folder with P.txt and bspline.txt, or MODEL.fold written by curvefold.
+        /// P.txt (primary crease control values), a folder with P.txt and bspline.txt, or MODEL.fold written by curvefold (a file with another extension, or none, is read by its content).
         input: PathBuf,
         /// bspline.txt (additional creases) of the original system.
         bspline: Option<PathBuf>,
@@ -274,17 +272,8 @@ fn run(cli: Cli) -> Result<()> {
             output,
         } => {
             // A FOLD or design JSON re-opens as its design, a folder is the original's P.txt
-            // and bspline.txt; any other file is a P.txt.
-            let ext = input
-                .extension()
-                .map(|e| e.to_string_lossy().to_ascii_lowercase());
-            let mut design = if input.is_dir() || matches!(ext.as_deref(), Some("fold" | "json")) {
-                read_design(&input)?
-            } else {
-                let text = curvefold_formats::read_text(&input).map_err(BadInput::from)?;
-                original::parse_p_txt(&input.display().to_string(), &text)
-                    .map_err(BadInput::from)?
-            };
+            // and bspline.txt (`read_design`, as every command reads a design).
+            let mut design = read_design(&input)?;
             if let Some(b) = bspline {
                 design = curvefold_formats::with_bspline(design, &b).map_err(BadInput::from)?;
             }

@@ -837,6 +837,24 @@ fn commands_read_a_p_txt_or_a_fold_file_as_the_design() {
     std::fs::write(dir.join("P.txt"), FIG10D_P).unwrap();
     let from_dir = std::fs::read(export(&dir, "from-dir.svg", &[])).unwrap();
     assert_eq!(from_json, from_dir, "a folder's P.txt");
+    // Without a known extension a file is read by its content, by `import` as by the others.
+    for (from, name) in [(&p, "P-no-ext"), (&json, "design.backup"), (&fold, "model")] {
+        let copy = tmp(name);
+        std::fs::copy(from, &copy).unwrap();
+        let svg = std::fs::read(export(&copy, &format!("from-{name}.svg"), &[])).unwrap();
+        assert_eq!(from_json, svg, "{name} read by its content");
+        let again = tmp(&format!("imported-{name}.json"));
+        let o = bin()
+            .arg("import")
+            .arg(&copy)
+            .arg("-o")
+            .arg(&again)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let svg = std::fs::read(export(&again, &format!("again-{name}.svg"), &[])).unwrap();
+        assert_eq!(from_json, svg, "{name} imported by its content");
+    }
     let empty = tmp("empty-folder");
     std::fs::create_dir_all(&empty).unwrap();
     let o = bin().arg("metrics").arg(&empty).output().unwrap();

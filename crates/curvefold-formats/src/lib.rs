@@ -87,9 +87,10 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
 
 /// Reads a design from a file, by its extension: `.fold` a FOLD file written by curvefold
 /// (its `curvefold:design`), `.txt` the original system's `P.txt` (the primary crease only;
-/// [`with_bspline`] adds its `bspline.txt`), anything else the design JSON. A folder is
-/// read as the original system's sample folders are laid out: its `P.txt`, with the
-/// additional creases of its `bspline.txt` when there is one.
+/// [`with_bspline`] adds its `bspline.txt`), `.json` the design JSON; a file with any other
+/// extension, or none, by its content ([`design_file`]). A folder is read as the original
+/// system's sample folders are laid out: its `P.txt`, with the additional creases of its
+/// `bspline.txt` when there is one.
 pub fn read_design(path: &Path) -> Result<Design, FormatError> {
     let name = path.display().to_string();
     match design_file(path) {
@@ -103,17 +104,21 @@ pub fn read_design(path: &Path) -> Result<Design, FormatError> {
 /// What [`read_design`] reads a path as.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DesignFile {
-    /// A design JSON (any extension other than the ones below).
+    /// A design JSON.
     Json,
-    /// A FOLD file written by curvefold (`.fold`).
+    /// A FOLD file written by curvefold.
     Fold,
-    /// The original system's `P.txt` (`.txt`).
+    /// The original system's `P.txt`.
     PTxt,
     /// A folder holding the original system's `P.txt` and perhaps `bspline.txt`.
     Folder,
 }
 
-/// What [`read_design`] reads `path` as: by its extension, or a folder.
+/// What [`read_design`] reads `path` as: a folder; by the extension `.json`, `.fold` or
+/// `.txt`; otherwise by the content — text that does not start with `{` is a `P.txt` (the
+/// original system's files need not be named so), a JSON object with a `file_spec` or a
+/// `curvefold:design` and no `format` is a FOLD file, anything else (an unreadable file
+/// too, so that its reader names the fault) a design JSON.
 pub fn design_file(path: &Path) -> DesignFile {
     if path.is_dir() {
         return DesignFile::Folder;
@@ -124,6 +129,26 @@ pub fn design_file(path: &Path) -> DesignFile {
     match ext.as_deref() {
         Some("fold") => DesignFile::Fold,
         Some("txt") => DesignFile::PTxt,
+        Some("json") => DesignFile::Json,
+        _ => match read_text(path) {
+            Ok(text) => design_file_of_text(&text),
+            Err(_) => DesignFile::Json,
+        },
+    }
+}
+
+/// [`design_file`] of a file's text.
+fn design_file_of_text(text: &str) -> DesignFile {
+    if !text.trim_start().starts_with('{') {
+        return DesignFile::PTxt;
+    }
+    match serde_json::from_str::<serde_json::Value>(text) {
+        Ok(v)
+            if v.get("format").is_none()
+                && (v.get("file_spec").is_some() || v.get("curvefold:design").is_some()) =>
+        {
+            DesignFile::Fold
+        }
         _ => DesignFile::Json,
     }
 }
@@ -188,6 +213,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_file_without_a_known_extension_is_told_by_its_content() {
+        let design = r#"{"format": "curvefold-design", "version": 1}"#;
+        assert_eq!(design_file_of_text(design), DesignFile::Json);
+        assert_eq!(design_file_of_text("  \n{ broken"), DesignFile::Json);
+        let fold = r#"{"file_spec": 1.2, "curvefold:design": {"format": "curvefold-design"}}"#;
+        assert_eq!(design_file_of_text(fold), DesignFile::Fold);
+        assert_eq!(design_file_of_text("10 0 # file type, mode\n7\n"), DesignFile::PTxt);
+        assert_eq!(design_file_of_text(""), DesignFile::PTxt);
+    }
 
     #[test]
     fn atomic_write_replaces_and_leaves_no_temporary() {
