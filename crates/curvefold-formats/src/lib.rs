@@ -221,7 +221,10 @@ mod tests {
         assert_eq!(design_file_of_text("  \n{ broken"), DesignFile::Json);
         let fold = r#"{"file_spec": 1.2, "curvefold:design": {"format": "curvefold-design"}}"#;
         assert_eq!(design_file_of_text(fold), DesignFile::Fold);
-        assert_eq!(design_file_of_text("10 0 # file type, mode\n7\n"), DesignFile::PTxt);
+        assert_eq!(
+            design_file_of_text("10 0 # file type, mode\n7\n"),
+            DesignFile::PTxt
+        );
         assert_eq!(design_file_of_text(""), DesignFile::PTxt);
     }
 
