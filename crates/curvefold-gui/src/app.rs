@@ -325,14 +325,20 @@ impl CurvefoldApp {
     pub fn opened(&mut self, d: Design, path: PathBuf, creases: Option<&Path>) {
         let json = files::saves_back(&path);
         let own = (json && creases.is_none()).then(|| path.clone());
+        let stopped = self.state.crease_ui.optimizing();
         self.state.load(d, own);
         self.state.source = Some(path.clone());
         if json && creases.is_some() {
             self.state.mark_unsaved();
         }
-        self.state.last_info = Some(match creases {
+        let opened = match creases {
             Some(b) => format!("Opened {} with {}", path.display(), b.display()),
             None => format!("Opened {}", path.display()),
+        };
+        self.state.last_info = Some(if stopped {
+            format!("{opened} (OPTIMIZE stopped)")
+        } else {
+            opened
         });
     }
 

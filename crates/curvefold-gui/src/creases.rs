@@ -438,6 +438,17 @@ impl AppState {
         }
     }
 
+    /// Ends the running OPTIMIZE without taking its result (a new document replaces the one
+    /// it searches): asks it to stop and lets its thread finish on its own. Returns whether
+    /// one was running.
+    pub fn cancel_optimize(&mut self) -> bool {
+        let Some(job) = self.crease_ui.optimize.take() else {
+            return false;
+        };
+        job.stop.store(true, Ordering::Relaxed);
+        true
+    }
+
     /// Takes the result of a finished OPTIMIZE (one undo step), and of a finished
     /// foldable-range computation; starts the latter when the design changed and no edit
     /// is in progress. Returns whether a background job is still running.

@@ -195,8 +195,12 @@ impl AppState {
         s
     }
 
-    /// Replaces the whole document (New, Open, Import, Recover): clears the history.
+    /// Replaces the whole document (New, Open, Import, Recover): clears the history and
+    /// stops a running OPTIMIZE (its result would be for the old document).
     pub fn load(&mut self, design: Design, path: Option<PathBuf>) {
+        if self.cancel_optimize() {
+            self.last_info = Some("OPTIMIZE stopped: another design was opened".into());
+        }
         self.design = design.clone();
         self.committed = design.clone();
         self.saved = Some(design);

@@ -479,6 +479,62 @@ fn stop_ends_optimize_early_with_its_best_design() {
     assert!(st.undo_stack.len() <= 1);
 }
 
+/// Opening another design while OPTIMIZE runs stops the search: it neither keeps a core
+/// busy for the old document nor reports on it.
+#[test]
+fn opening_a_design_stops_a_running_optimize() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    h.get_by_label(OPTIMIZE).click();
+    h.step();
+    let job = h
+        .state()
+        .state
+        .crease_ui
+        .optimize
+        .as_ref()
+        .expect("running");
+    let (stop, progress) = (job.stop.clone(), job.progress.clone());
+    assert!(!stop.load(std::sync::atomic::Ordering::Relaxed));
+    let path = std::env::temp_dir().join(format!("cf-open-while-opt-{}.json", std::process::id()));
+    let mut other = design.clone();
+    other.creases.truncate(1);
+    curvefold_formats::write_atomic(
+        &path,
+        curvefold_formats::design_json::to_string(&other).as_bytes(),
+    )
+    .unwrap();
+    h.state_mut().open_path(path.clone());
+    h.run();
+    let st = &h.state().state;
+    assert!(
+        stop.load(std::sync::atomic::Ordering::Relaxed),
+        "asked to stop"
+    );
+    assert!(!st.crease_ui.optimizing());
+    assert_eq!(st.design, other);
+    assert!(
+        st.last_info
+            .as_deref()
+            .is_some_and(|i| i.contains("OPTIMIZE stopped")),
+        "{:?}",
+        st.last_info
+    );
+    // The search ends within a few evaluations of being asked (each is well under 1 s).
+    let at_stop = progress.lock().unwrap().0;
+    std::thread::sleep(Duration::from_millis(300));
+    let later = progress.lock().unwrap().0;
+    std::thread::sleep(Duration::from_millis(300));
+    assert_eq!(
+        progress.lock().unwrap().0,
+        later,
+        "still evaluating after {at_stop}"
+    );
+    assert_eq!(h.state().state.design, other, "nothing applied");
+    std::fs::remove_file(&path).ok();
+}
+
 #[test]
 fn the_foldable_range_is_computed_in_the_background_and_shown() {
     // fig10d's creases cross at T = 0 already (so its range is empty): the primary alone.
