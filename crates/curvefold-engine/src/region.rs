@@ -1102,22 +1102,24 @@ impl FarProblem {
         d: DVec2,
         f: DVec3,
     ) -> Option<(DVec3, [DVec3; 3])> {
-        let (a2, a3, b2, b3) = (va2 / la2, va3 / la3, vb2 / lb2, vb3 / lb3);
+        let (ia2, ia3, ib2, ib3) = (1.0 / la2, 1.0 / la3, 1.0 / lb2, 1.0 / lb3);
+        let (a2, a3, b2, b3) = (va2 * ia2, va3 * ia3, vb2 * ib2, vb3 * ib3);
         let (ca, cb) = (b3.cross(f), f.cross(a3));
         let det = a3.dot(ca);
         if det.is_nan() || det.abs() <= 1e-9 {
             return None;
         }
         // M⁻¹ (r0, r1, 0) = (r0 (b₃ × f) + r1 (f × a₃)) / det(a₃, b₃, f).
-        let solve = |r0: f64, r1: f64| (r0 * ca + r1 * cb) / det;
+        let inv = 1.0 / det;
+        let solve = |r0: f64, r1: f64| (r0 * inv) * ca + (r1 * inv) * cb;
         let dpsi = solve(d.perp().dot(a2), d.perp().dot(b2));
         // Moving the edge's far point by (δ₂, δ₃) turns the unit edges by P(δ)/length; the
         // row's right-hand side is d·Δa₂ − f·Δa₃.
         let ra = |d2: DVec2, d3: DVec3| {
-            d.dot((d2 - a2 * a2.dot(d2)) / la2) - f.dot((d3 - a3 * a3.dot(d3)) / la3)
+            (d.dot(d2) - d.dot(a2) * a2.dot(d2)) * ia2 - (f.dot(d3) - f.dot(a3) * a3.dot(d3)) * ia3
         };
         let rb = |d2: DVec2, d3: DVec3| {
-            d.dot((d2 - b2 * b2.dot(d2)) / lb2) - f.dot((d3 - b3 * b3.dot(d3)) / lb3)
+            (d.dot(d2) - d.dot(b2) * b2.dot(d2)) * ib2 - (f.dot(d3) - f.dot(b3) * b3.dot(d3)) * ib3
         };
         let prev = if j > 0 {
             solve(0.0, rb(self.d2[j - 1], self.d3[j - 1]))
@@ -1371,31 +1373,41 @@ fn sin_cos_small(x: f64) -> (f64, f64) {
     if x.abs() > 0.25 {
         return x.sin_cos();
     }
+    // Horner in x² with the reciprocal factorials' ratios as constants (products, not
+    // quotients: a chain of 13 dependent divisions took as long as the rest of a far-side
+    // evaluation).
     let x2 = x * x;
     let s = x
         * (1.0
-            - x2 / 6.0
+            - x2 * (1.0 / 6.0)
                 * (1.0
-                    - x2 / 20.0
+                    - x2 * (1.0 / 20.0)
                         * (1.0
-                            - x2 / 42.0
-                                * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0))))));
+                            - x2 * (1.0 / 42.0)
+                                * (1.0
+                                    - x2 * (1.0 / 72.0)
+                                        * (1.0
+                                            - x2 * (1.0 / 110.0) * (1.0 - x2 * (1.0 / 156.0)))))));
     let c = 1.0
-        - x2 / 2.0
+        - x2 * 0.5
             * (1.0
-                - x2 / 12.0
+                - x2 * (1.0 / 12.0)
                     * (1.0
-                        - x2 / 30.0
+                        - x2 * (1.0 / 30.0)
                             * (1.0
-                                - x2 / 56.0
+                                - x2 * (1.0 / 56.0)
                                     * (1.0
-                                        - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))));
+                                        - x2 * (1.0 / 90.0)
+                                            * (1.0
+                                                - x2 * (1.0 / 132.0)
+                                                    * (1.0 - x2 * (1.0 / 182.0)))))));
     (s, c)
 }
 
 /// Factors a symmetric positive definite band matrix given by its upper band
 /// (`band[i][d] = A[i][i + d]`, d < 4) as A = Uᵀ U in place (Cholesky in the band; U upper,
-/// bandwidth 3). `None` when it is not positive definite.
+/// bandwidth 3), with the reciprocals of U's diagonal in `band[i][0]` (the solve multiplies
+/// by them instead of dividing). `None` when it is not positive definite.
 fn factor_band(mut band: Vec<[f64; 4]>) -> Option<Vec<[f64; 4]>> {
     let n = band.len();
     for i in 0..n {
@@ -1415,9 +1427,9 @@ fn factor_band(mut band: Vec<[f64; 4]>) -> Option<Vec<[f64; 4]>> {
                 if sum <= 0.0 || !sum.is_finite() {
                     return None;
                 }
-                band[i][0] = sum.sqrt();
+                band[i][0] = 1.0 / sum.sqrt();
             } else {
-                band[i][d] = sum / band[i][0];
+                band[i][d] = sum * band[i][0];
             }
         }
     }
@@ -1435,7 +1447,7 @@ fn solve_factored(band: &[[f64; 4]], mut b: Vec<f64>) -> Option<Vec<f64>> {
                 sum -= band[i - p][p] * b[i - p];
             }
         }
-        b[i] = sum / band[i][0];
+        b[i] = sum * band[i][0];
     }
     // U x = y.
     for i in (0..n).rev() {
@@ -1445,7 +1457,7 @@ fn solve_factored(band: &[[f64; 4]], mut b: Vec<f64>) -> Option<Vec<f64>> {
                 sum -= band[i][d] * b[i + d];
             }
         }
-        b[i] = sum / band[i][0];
+        b[i] = sum * band[i][0];
     }
     b.iter().all(|v| v.is_finite()).then_some(b)
 }
