@@ -271,6 +271,23 @@ fn run(cli: Cli) -> Result<()> {
             bspline,
             output,
         } => {
+            // The output is a design JSON: an export's extension is a mistake, caught before
+            // anything is read or written.
+            let ext = output
+                .extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase());
+            if let Some(e) = ext.as_deref()
+                && matches!(
+                    e,
+                    "fold" | "svg" | "dxf" | "obj" | "stl" | "gltf" | "png" | "txt"
+                )
+            {
+                return Err(BadInput(format!(
+                    "{}: import writes a design JSON (.json); to write a .{e} file use `curvefold export`",
+                    output.display()
+                ))
+                .into());
+            }
             // A FOLD or design JSON re-opens as its design, a folder is the original's P.txt
             // and bspline.txt (`read_design`, as every command reads a design).
             let mut design = read_design(&input)?;

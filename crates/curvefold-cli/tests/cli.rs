@@ -855,6 +855,40 @@ fn commands_read_a_p_txt_or_a_fold_file_as_the_design() {
         let svg = std::fs::read(export(&again, &format!("again-{name}.svg"), &[])).unwrap();
         assert_eq!(from_json, svg, "{name} imported by its content");
     }
+    // A pipe is read once (its content tells what it is): the original's P.txt on stdin.
+    let piped = tmp("from-stdin.json");
+    let mut child = bin()
+        .args(["import", "/dev/stdin", "-o"])
+        .arg(&piped)
+        .stdin(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::Write as _;
+        let mut stdin = child.stdin.take().unwrap();
+        stdin.write_all(FIG10D_P.as_bytes()).unwrap();
+    }
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read(export(&piped, "from-stdin.svg", &[])).unwrap();
+    assert_eq!(from_json, svg, "P.txt from a pipe");
+    // `import` writes a design JSON, never under an export's name.
+    let wrong = tmp("imported.fold");
+    let o = bin()
+        .arg("import")
+        .arg(&p)
+        .arg("-o")
+        .arg(&wrong)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("imported.fold") && err.contains("export"),
+        "{err}"
+    );
+    assert!(!wrong.exists());
     let empty = tmp("empty-folder");
     std::fs::create_dir_all(&empty).unwrap();
     let o = bin().arg("metrics").arg(&empty).output().unwrap();

@@ -26,7 +26,7 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
         FormatError::new(
             file,
             format!("line {} column {}", e.line(), e.column()),
-            e.to_string(),
+            crate::json_reason(&e),
         )
     })?;
     let obj = value

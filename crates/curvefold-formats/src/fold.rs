@@ -144,7 +144,7 @@ pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
         FormatError::new(
             file,
             format!("line {} column {}", e.line(), e.column()),
-            e.to_string(),
+            crate::json_reason(&e),
         )
     })?;
     let d = v.get("curvefold:design").ok_or_else(|| {

@@ -60,44 +60,83 @@ impl std::fmt::Display for FormatError {
 
 impl std::error::Error for FormatError {}
 
-/// Reads a text file with the size limit, as one error line on failure.
+/// Reads a text file with the size limit, as one error line on failure. The file is read
+/// once, and at most [`MAX_INPUT_BYTES`] + 1 bytes of it (a pipe or a device reports no
+/// size); a leading UTF-8 byte order mark (as some editors write) is dropped.
 pub fn read_text(path: &Path) -> Result<String, FormatError> {
+    use std::io::Read as _;
     let name = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|e| FormatError::new(&name, "", e.to_string()))?;
+    let err = |e: std::io::Error| FormatError::new(&name, "", e.to_string());
+    let too_big = |len: u64| {
+        FormatError::new(
+            &name,
+            "",
+            format!("file is {len} bytes, larger than the {MAX_INPUT_BYTES} byte limit"),
+        )
+    };
+    let meta = std::fs::metadata(path).map_err(err)?;
     if meta.len() > MAX_INPUT_BYTES {
+        return Err(too_big(meta.len()));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(err)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
         return Err(FormatError::new(
             &name,
             "",
-            format!(
-                "file is {} bytes, larger than the {} byte limit",
-                meta.len(),
-                MAX_INPUT_BYTES
-            ),
+            format!("more than the {MAX_INPUT_BYTES} byte limit"),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|e| FormatError::new(&name, "", e.to_string()))?;
-    String::from_utf8(bytes).map_err(|e| {
+    let text = String::from_utf8(bytes).map_err(|e| {
         FormatError::new(
             &name,
             "",
             format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
         )
+    })?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
     })
 }
 
-/// Reads a design from a file, by its extension: `.fold` a FOLD file written by curvefold
-/// (its `curvefold:design`), `.txt` the original system's `P.txt` (the primary crease only;
-/// [`with_bspline`] adds its `bspline.txt`), `.json` the design JSON; a file with any other
-/// extension, or none, by its content ([`design_file`]). A folder is read as the original
-/// system's sample folders are laid out: its `P.txt`, with the additional creases of its
-/// `bspline.txt` when there is one.
+/// serde_json's message for `e` without its " at line L column C" (the caller names the
+/// place in [`FormatError::location`]).
+pub(crate) fn json_reason(e: &serde_json::Error) -> String {
+    let full = e.to_string();
+    let place = format!(" at line {} column {}", e.line(), e.column());
+    match full.strip_suffix(&place) {
+        Some(reason) => reason.to_string(),
+        None => full,
+    }
+}
+
+/// Reads a design from a file: a folder as the original system's sample folders are laid
+/// out (its `P.txt`, with the additional creases of its `bspline.txt` when there is one);
+/// by the extension `.json` the design JSON, `.fold` a FOLD file written by curvefold (its
+/// `curvefold:design`), `.txt` the original system's `P.txt` (the primary crease only;
+/// [`with_bspline`] adds its `bspline.txt`); a file with any other extension, or none, by
+/// its content ([`design_file_of_text`]). The file is read once (it may be a pipe).
 pub fn read_design(path: &Path) -> Result<Design, FormatError> {
     let name = path.display().to_string();
     match design_file(path) {
-        DesignFile::Json => design_json::read(path),
-        DesignFile::Fold => fold::design_from_str(&name, &read_text(path)?),
-        DesignFile::PTxt => original::parse_p_txt(&name, &read_text(path)?),
-        DesignFile::Folder => read_original_folder(path),
+        Some(DesignFile::Folder) => read_original_folder(path),
+        Some(kind) => read_design_text(kind, &name, &read_text(path)?),
+        None => {
+            let text = read_text(path)?;
+            read_design_text(design_file_of_text(&text), &name, &text)
+        }
+    }
+}
+
+/// A design from the text of a file of kind `kind` (not a folder) named `name`.
+fn read_design_text(kind: DesignFile, name: &str, text: &str) -> Result<Design, FormatError> {
+    match kind {
+        DesignFile::Fold => fold::design_from_str(name, text),
+        DesignFile::PTxt => original::parse_p_txt(name, text),
+        DesignFile::Json | DesignFile::Folder => design_json::from_str(name, text),
     }
 }
 
@@ -114,32 +153,29 @@ pub enum DesignFile {
     Folder,
 }
 
-/// What [`read_design`] reads `path` as: a folder; by the extension `.json`, `.fold` or
-/// `.txt`; otherwise by the content — text that does not start with `{` is a `P.txt` (the
-/// original system's files need not be named so), a JSON object with a `file_spec` or a
-/// `curvefold:design` and no `format` is a FOLD file, anything else (an unreadable file
-/// too, so that its reader names the fault) a design JSON.
-pub fn design_file(path: &Path) -> DesignFile {
+/// What [`read_design`] reads `path` as, from the path alone: a folder, or by the extension
+/// `.json`, `.fold` or `.txt` (any case); `None` for a file that is read by its content.
+pub fn design_file(path: &Path) -> Option<DesignFile> {
     if path.is_dir() {
-        return DesignFile::Folder;
+        return Some(DesignFile::Folder);
     }
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match ext.as_deref() {
-        Some("fold") => DesignFile::Fold,
-        Some("txt") => DesignFile::PTxt,
-        Some("json") => DesignFile::Json,
-        _ => match read_text(path) {
-            Ok(text) => design_file_of_text(&text),
-            Err(_) => DesignFile::Json,
-        },
+        Some("fold") => Some(DesignFile::Fold),
+        Some("txt") => Some(DesignFile::PTxt),
+        Some("json") => Some(DesignFile::Json),
+        _ => None,
     }
 }
 
-/// [`design_file`] of a file's text.
-fn design_file_of_text(text: &str) -> DesignFile {
-    if !text.trim_start().starts_with('{') {
+/// What a design file of no known extension is, by its text: text that does not start with
+/// `{` or `[` is a `P.txt` (the original system's files need not be named so), a JSON object
+/// with a `file_spec` or a `curvefold:design` and no `format` is a FOLD file, anything else
+/// a design JSON (whose reader then names what is wrong with it).
+pub fn design_file_of_text(text: &str) -> DesignFile {
+    if !text.trim_start().starts_with(['{', '[']) {
         return DesignFile::PTxt;
     }
     match serde_json::from_str::<serde_json::Value>(text) {
@@ -226,6 +262,20 @@ mod tests {
             DesignFile::PTxt
         );
         assert_eq!(design_file_of_text(""), DesignFile::PTxt);
+        assert_eq!(design_file_of_text("[1, 2]"), DesignFile::Json);
+    }
+
+    #[test]
+    fn text_is_read_once_within_the_limit_without_a_byte_order_mark() {
+        let dir = std::env::temp_dir().join(format!("cf-read-text-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("bom");
+        std::fs::write(&p, "\u{feff}10 0\n").unwrap();
+        assert_eq!(read_text(&p).unwrap(), "10 0\n");
+        // A device reports no size: it is read up to the limit, not until memory runs out.
+        let e = read_text(Path::new("/dev/zero")).unwrap_err();
+        assert!(e.reason.contains("byte limit"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -23,11 +23,11 @@ pub fn load_design_with(path: &Path, creases: Option<&Path>) -> Result<Design> {
 }
 
 /// Whether Save may write the design back to `path`, the file it was read from: only to a
-/// design JSON (a design read from a FOLD export, a P.txt or a folder of the original's
-/// files is saved with Save As, so the export or the original's files are never written
-/// over).
+/// `.json` design (a design read from a FOLD export, a P.txt, a folder of the original's
+/// files, or a file of another extension whatever its content, is saved with Save As, so
+/// the export or the original's files are never written over).
 pub fn saves_back(path: &Path) -> bool {
-    curvefold_formats::design_file(path) == curvefold_formats::DesignFile::Json
+    curvefold_formats::design_file(path) == Some(curvefold_formats::DesignFile::Json)
 }
 
 /// The folder and file stem a save dialog suggests for a document read from `from`: its
