@@ -275,8 +275,8 @@ impl CurvefoldApp {
     fn perform(&mut self, action: PendingAction) {
         match action {
             PendingAction::New => {
-                self.state.load(Design::default(), None);
-                self.state.last_info = Some("New design".into());
+                self.state
+                    .load(Design::default(), None, "New design".into());
             }
             PendingAction::Open => {
                 if let Some(p) = self.pick_open(&[
@@ -325,21 +325,15 @@ impl CurvefoldApp {
     pub fn opened(&mut self, d: Design, path: PathBuf, creases: Option<&Path>) {
         let json = files::saves_back(&path);
         let own = (json && creases.is_none()).then(|| path.clone());
-        let stopped = self.state.crease_ui.optimizing();
-        self.state.load(d, own);
+        let info = match creases {
+            Some(b) => format!("Opened {} with {}", path.display(), b.display()),
+            None => format!("Opened {}", path.display()),
+        };
+        self.state.load(d, own, info);
         self.state.source = Some(path.clone());
         if json && creases.is_some() {
             self.state.mark_unsaved();
         }
-        let opened = match creases {
-            Some(b) => format!("Opened {} with {}", path.display(), b.display()),
-            None => format!("Opened {}", path.display()),
-        };
-        self.state.last_info = Some(if stopped {
-            format!("{opened} (OPTIMIZE stopped)")
-        } else {
-            opened
-        });
     }
 
     /// Replaces the additional creases with those of the original system's `bspline.txt`
@@ -866,9 +860,8 @@ impl CurvefoldApp {
                     self.recover = None;
                     match files::load_design(&path) {
                         Ok(d) => {
-                            self.state.load(d, None);
+                            self.state.load(d, None, "Recovered the autosave".into());
                             self.state.mark_unsaved();
-                            self.state.last_info = Some("Recovered the autosave".into());
                         }
                         Err(e) => self.state.last_error = Some(format!("{e:#}")),
                     }

@@ -195,12 +195,15 @@ impl AppState {
         s
     }
 
-    /// Replaces the whole document (New, Open, Import, Recover): clears the history and
-    /// stops a running OPTIMIZE (its result would be for the old document).
-    pub fn load(&mut self, design: Design, path: Option<PathBuf>) {
-        if self.cancel_optimize() {
-            self.last_info = Some("OPTIMIZE stopped: another design was opened".into());
-        }
+    /// Replaces the whole document (New, Open, Import, Recover) and says so in the banner
+    /// with `info`: clears the history and stops a running OPTIMIZE (its result would be for
+    /// the old document; the banner then says that too).
+    pub fn load(&mut self, design: Design, path: Option<PathBuf>, info: String) {
+        self.last_info = Some(if self.cancel_optimize() {
+            format!("{info} (OPTIMIZE stopped)")
+        } else {
+            info
+        });
         self.design = design.clone();
         self.committed = design.clone();
         self.saved = Some(design);

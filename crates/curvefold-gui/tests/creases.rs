@@ -533,6 +533,26 @@ fn opening_a_design_stops_a_running_optimize() {
     );
     assert_eq!(h.state().state.design, other, "nothing applied");
     std::fs::remove_file(&path).ok();
+    // New does the same, and says so.
+    h.get_by_label(OPTIMIZE).click();
+    h.step();
+    let stop = h
+        .state()
+        .state
+        .crease_ui
+        .optimize
+        .as_ref()
+        .expect("running")
+        .stop
+        .clone();
+    h.state_mut().request(state::PendingAction::New);
+    h.run();
+    let st = &h.state().state;
+    assert!(stop.load(std::sync::atomic::Ordering::Relaxed) && !st.crease_ui.optimizing());
+    assert_eq!(
+        st.last_info.as_deref(),
+        Some("New design (OPTIMIZE stopped)")
+    );
 }
 
 #[test]
