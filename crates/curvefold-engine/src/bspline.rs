@@ -150,6 +150,13 @@ impl BSpline {
         if pts.len() < 2 {
             return None;
         }
+        // A stroke of a few points (typed, or a quick flick) leaves the four free control
+        // points underdetermined: fit the smooth curve through them instead.
+        let pts = if pts.len() < FIT_MIN_POINTS {
+            through_points(&pts, FIT_MIN_POINTS)
+        } else {
+            pts
+        };
         let (a, b) = (pts[0], pts[pts.len() - 1]);
         let total: f64 = pts.windows(2).map(|w| (w[1] - w[0]).length()).sum();
         if total <= 1e-9 || (b - a).length() <= 1e-9 {
@@ -334,6 +341,56 @@ fn cubic_roots_in_unit(c: [f64; 4]) -> Vec<f64> {
     out
 }
 
+/// Strokes of fewer points are fitted as the smooth curve through them, sampled at this many
+/// points ([`BSpline::fit`], [`through_points`]).
+pub const FIT_MIN_POINTS: usize = 64;
+
+/// About `n` points along the centripetal Catmull–Rom curve through `pts` (at least two
+/// points): a smooth curve that passes through every point, without cusps or loops between
+/// unevenly spaced ones; the ends are extended by reflecting their neighbours. Segments get
+/// points in proportion to their chord lengths; coincident points are dropped.
+pub fn through_points(pts: &[DVec2], n: usize) -> Vec<DVec2> {
+    let mut p: Vec<DVec2> = Vec::with_capacity(pts.len() + 2);
+    for &q in pts {
+        if p.last().is_none_or(|l: &DVec2| (*l - q).length() > 1e-9) {
+            p.push(q);
+        }
+    }
+    if p.len() < 2 {
+        return p;
+    }
+    let (first, last) = (2.0 * p[0] - p[1], 2.0 * p[p.len() - 1] - p[p.len() - 2]);
+    p.insert(0, first);
+    p.push(last);
+    let total: f64 = p[1..p.len() - 1]
+        .windows(2)
+        .map(|w| (w[1] - w[0]).length())
+        .sum();
+    let mut out = vec![p[1]];
+    for i in 1..p.len() - 2 {
+        let [p0, p1, p2, p3] = [p[i - 1], p[i], p[i + 1], p[i + 2]];
+        // Knots spaced by the square roots of the chord lengths (centripetal).
+        let step = |a: DVec2, b: DVec2| (b - a).length().sqrt().max(1e-12);
+        let t1 = step(p0, p1);
+        let t2 = t1 + step(p1, p2);
+        let t3 = t2 + step(p2, p3);
+        let k = (((p2 - p1).length() / total * n as f64).ceil() as usize).max(1);
+        for j in 1..=k {
+            let t = t1 + (t2 - t1) * j as f64 / k as f64;
+            let lerp = |a: DVec2, b: DVec2, ta: f64, tb: f64| {
+                a * ((tb - t) / (tb - ta)) + b * ((t - ta) / (tb - ta))
+            };
+            let a1 = lerp(p0, p1, 0.0, t1);
+            let a2 = lerp(p1, p2, t1, t2);
+            let a3 = lerp(p2, p3, t2, t3);
+            let b1 = lerp(a1, a2, 0.0, t2);
+            let b2 = lerp(a2, a3, t1, t3);
+            out.push(if j == k { p2 } else { lerp(b1, b2, t1, t2) });
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -425,5 +482,46 @@ mod tests {
         assert!(worst < 0.05, "fit is {worst} mm off the stroke");
         assert!(BSpline::fit(&[DVec2::ONE]).is_none());
         assert!(BSpline::fit(&[DVec2::ONE, DVec2::ONE]).is_none());
+    }
+
+    /// A stroke of a few points is fitted as the smooth curve through them: points taken on
+    /// a spline give back that spline within a fraction of a millimetre (an underdetermined
+    /// fit of three points once swung its control points 120 mm away), and a straight
+    /// stroke a straight curve; the ends are the stroke's ends.
+    #[test]
+    fn a_stroke_of_few_points_follows_the_curve_through_them() {
+        let b = sample();
+        let on_b: Vec<DVec2> = (0..=6).map(|k| b.point(0.5 * k as f64)).collect();
+        let line = vec![DVec2::new(0.0, 0.0), DVec2::new(100.0, 50.0)];
+        let three = vec![
+            DVec2::new(-5.0, 150.0),
+            DVec2::new(40.0, 175.0),
+            DVec2::new(95.0, 205.0),
+        ];
+        for (stroke, want, tol) in [(on_b, Some(b), 0.3), (line, None, 1e-6), (three, None, 0.2)] {
+            let f = BSpline::fit(&stroke).unwrap();
+            assert_eq!(f.points[0], stroke[0]);
+            assert_eq!(f.points[5], stroke[stroke.len() - 1]);
+            // Distance of the fit from the wanted curve (or from the stroke's polyline).
+            let dense: Vec<DVec2> = match want {
+                Some(w) => (0..=3000).map(|k| w.point(k as f64 * 0.001)).collect(),
+                None => (0..=3000)
+                    .flat_map(|k| {
+                        let u = k as f64 / 3000.0;
+                        stroke.windows(2).map(move |w| w[0].lerp(w[1], u))
+                    })
+                    .collect(),
+            };
+            let off = |q: DVec2| {
+                dense
+                    .iter()
+                    .map(|p| (*p - q).length())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let worst = (0..=300)
+                .map(|k| off(f.point(k as f64 * 0.01)))
+                .fold(0.0, f64::max);
+            assert!(worst < tol, "{stroke:?}: {worst} mm off");
+        }
     }
 }
