@@ -5,8 +5,10 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use curvefold_engine::design::Design;
+use curvefold_engine::bspline::{BSpline, CONTROL_POINTS};
+use curvefold_engine::design::{AdditionalCrease, Design, Trim};
 use curvefold_engine::metrics::{Metrics, evaluate};
+use curvefold_engine::{DVec2, Side};
 use curvefold_engine::{Model, build};
 use curvefold_formats::{FormatError, design_json, dxf, fold, gltf, mesh, svg, write_atomic};
 use std::path::{Path, PathBuf};
@@ -123,6 +125,46 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Add an additional crease: drawn through points on the sheet (fitted by a cubic B-spline, as a stroke in the GUI) or given by its six control points. Its side of the primary crease and its id (L1, L2, … / R1, …) follow from where it lies.
+    Crease {
+        /// Design file.
+        design: PathBuf,
+        /// Points the crease passes near, mm, from one end to the other, e.g. "0,92 30,90 68,200" (at least two; a least-squares fit with the ends kept).
+        #[arg(
+            long,
+            value_name = "\"X,Y X,Y …\"",
+            allow_hyphen_values = true,
+            required_unless_present = "control_points",
+            conflicts_with = "control_points"
+        )]
+        through: Option<String>,
+        /// The B-spline's six control points, mm, as in the design file: "X,Y X,Y X,Y X,Y X,Y X,Y".
+        #[arg(long, value_name = "\"X,Y ×6\"", allow_hyphen_values = true)]
+        control_points: Option<String>,
+        /// Output design file (.json).
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Add a trim: the sheet is cut along a curve drawn through points (or given by its six control points) from beyond one edge to beyond another, and the part away from the primary crease's middle is removed.
+    Trim {
+        /// Design file.
+        design: PathBuf,
+        /// Points the cut passes near, mm, e.g. "-5,150 40,175 95,205" (at least two).
+        #[arg(
+            long,
+            value_name = "\"X,Y X,Y …\"",
+            allow_hyphen_values = true,
+            required_unless_present = "control_points",
+            conflicts_with = "control_points"
+        )]
+        through: Option<String>,
+        /// The cut's six B-spline control points, mm: "X,Y X,Y X,Y X,Y X,Y X,Y".
+        #[arg(long, value_name = "\"X,Y ×6\"", allow_hyphen_values = true)]
+        control_points: Option<String>,
+        /// Output design file (.json).
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Render the model to a PNG without a window.
     Render {
         /// Design file.
@@ -234,6 +276,54 @@ impl From<FormatError> for BadInput {
 
 fn read_design(path: &Path) -> Result<Design, BadInput> {
     Ok(curvefold_formats::read_design(path)?)
+}
+
+/// "torsion … 1/mm, angle …°, area … mm²" for an additional crease's costs.
+fn costs_text(c: &curvefold_engine::adjust::Costs) -> String {
+    format!(
+        "torsion {:.6} 1/mm, angle {:.4}°, area {:.4} mm²",
+        c.torsion,
+        c.angle.to_degrees(),
+        c.area
+    )
+}
+
+/// Points "X,Y X,Y …" (mm; separated by spaces or semicolons) of the option `flag`.
+fn parse_points(flag: &str, text: &str) -> Result<Vec<DVec2>, BadInput> {
+    text.split(|c: char| c.is_whitespace() || c == ';')
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            let xy: Vec<&str> = p.split(',').collect();
+            let v: Vec<f64> = xy.iter().filter_map(|c| c.trim().parse().ok()).collect();
+            match v[..] {
+                [x, y] if xy.len() == 2 && x.is_finite() && y.is_finite() => Ok(DVec2::new(x, y)),
+                _ => Err(BadInput(format!(
+                    "{flag}: {p:?} is not a point X,Y in mm (points are separated by spaces)"
+                ))),
+            }
+        })
+        .collect()
+}
+
+/// The curve of `--through` (fitted) or `--control-points` (exactly six).
+fn curve_arg(through: Option<&str>, control_points: Option<&str>) -> Result<BSpline, BadInput> {
+    if let Some(text) = control_points {
+        let p = parse_points("--control-points", text)?;
+        let n = p.len();
+        let points: [DVec2; CONTROL_POINTS] = p.try_into().map_err(|_| {
+            BadInput(format!(
+                "--control-points: {n} point(s) given; a crease or trim has exactly {CONTROL_POINTS}"
+            ))
+        })?;
+        return Ok(BSpline::new(points));
+    }
+    let p = parse_points("--through", through.unwrap_or_default())?;
+    BSpline::fit(&p).ok_or_else(|| {
+        BadInput(format!(
+            "--through: {} point(s), fewer than two distinct ones: nothing to fit",
+            p.len()
+        ))
+    })
 }
 
 fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> {
@@ -535,12 +625,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let (out, report) = optimize(&d, k, kind, m, max_evals);
             let show = |c: &Option<curvefold_engine::adjust::Costs>| match c {
-                Some(c) => format!(
-                    "torsion {:.6} 1/mm, angle {:.4}°, area {:.4} mm²",
-                    c.torsion,
-                    c.angle.to_degrees(),
-                    c.area
-                ),
+                Some(c) => costs_text(c),
                 None => "no model".into(),
             };
             let through = |t: bool| {
@@ -567,6 +652,73 @@ fn run(cli: Cli) -> Result<()> {
                 report.millis
             );
             write(&output, design_json::to_string(&out).as_bytes())?;
+            eprintln!("wrote {}", output.display());
+        }
+        Command::Crease {
+            design,
+            through,
+            control_points,
+            output,
+        } => {
+            let mut d = read_design(&design)?;
+            let curve = curve_arg(through.as_deref(), control_points.as_deref())?;
+            let model = build_model(&design, &d, 0.0)?;
+            let side = model.side_of(curve.point(1.5)).ok_or_else(|| {
+                BadInput(format!(
+                    "{}: the primary crease has no vertices",
+                    design.display()
+                ))
+            })?;
+            let id = d.fresh_crease_id(side, |_| false);
+            d.creases.push(AdditionalCrease {
+                id: id.clone(),
+                side,
+                control_points: curve.points.map(|p| [p.x, p.y]),
+            });
+            let side_name = if side == Side::Left { "left" } else { "right" };
+            let m = build(&d, 0.0).map_err(|e| {
+                BadInput(format!(
+                    "{}: the new crease {id} ({side_name} side) does not build: {e}",
+                    design.display()
+                ))
+            })?;
+            let costs = curvefold_engine::adjust::costs(&m, d.creases.len() - 1);
+            out!(
+                "added crease {id} on the {side_name} side: {}",
+                costs.as_ref().map_or("no costs".into(), costs_text)
+            );
+            write(&output, design_json::to_string(&d).as_bytes())?;
+            eprintln!("wrote {}", output.display());
+        }
+        Command::Trim {
+            design,
+            through,
+            control_points,
+            output,
+        } => {
+            let mut d = read_design(&design)?;
+            let curve = curve_arg(through.as_deref(), control_points.as_deref())?;
+            build_model(&design, &d, 0.0)?;
+            d.trims.push(Trim {
+                control_points: curve.points.map(|p| [p.x, p.y]),
+            });
+            let m = build(&d, 0.0).map_err(|e| {
+                BadInput(format!(
+                    "{}: the new trim does not apply: {e}",
+                    design.display()
+                ))
+            })?;
+            let sheet = d.sheet.width * d.sheet.height;
+            if m.kept_area.is_finite() {
+                out!(
+                    "added trim {}: {:.1} mm² of the {sheet:.1} mm² sheet kept",
+                    d.trims.len(),
+                    m.kept_area
+                );
+            } else {
+                out!("added trim {}", d.trims.len());
+            }
+            write(&output, design_json::to_string(&d).as_bytes())?;
             eprintln!("wrote {}", output.display());
         }
         Command::Render {

@@ -907,3 +907,121 @@ fn commands_read_a_p_txt_or_a_fold_file_as_the_design() {
     assert!(err.contains("bad-P.txt") && err.contains("line"), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
 }
+
+/// Control points "X,Y ×6" of crease `id` of the example `name`.
+fn example_points(name: &str, id: &str) -> String {
+    let d: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join(format!("examples/{name}.json"))).unwrap(),
+    )
+    .unwrap();
+    let c = d["creases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["id"] == id)
+        .unwrap();
+    c["control_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| format!("{},{}", p[0], p[1]))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `crease` and `trim` edit a design without the GUI: creases added to the primary of
+/// Fig. 10 (d) by their control points, in the example's order, make the example Fig. 12
+/// (sides and ids L1, R1, L2 found from where they lie); a stroke through points is fitted;
+/// bad curves are one-line errors that write nothing.
+#[test]
+fn crease_and_trim_commands_edit_a_design_headless() {
+    let mut design = repo().join("examples/fig10d-primary.json");
+    for (k, (id, side)) in [("L1", "left"), ("R1", "right"), ("L2", "left")]
+        .into_iter()
+        .enumerate()
+    {
+        let out = tmp(&format!("with-{k}.json"));
+        let o = bin()
+            .arg("crease")
+            .arg(&design)
+            .arg("--control-points")
+            .arg(example_points("fig12-two-creases-one-side", id))
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let said = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            said.starts_with(&format!("added crease {id} on the {side} side: torsion")),
+            "{said}"
+        );
+        design = out;
+    }
+    let made = std::fs::read(export(&design, "made.svg", &[])).unwrap();
+    let example = repo().join("examples/fig12-two-creases-one-side.json");
+    let want = std::fs::read(export(&example, "fig12.svg", &[])).unwrap();
+    assert_eq!(made, want, "the same model as the example");
+
+    // A stroke through points (a rough trace of fig10d's L1) is fitted and built.
+    let fitted = tmp("fitted.json");
+    let o = bin()
+        .arg("crease")
+        .arg(repo().join("examples/fig10d-primary.json"))
+        .args(["--through", "-1,93 30,86 60,92 76,140 68,200", "-o"])
+        .arg(&fitted)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let d: Value = serde_json::from_str(&std::fs::read_to_string(&fitted).unwrap()).unwrap();
+    assert_eq!(d["creases"][0]["id"], "L1");
+    assert_eq!(d["creases"][0]["side"], "Left");
+    let first = &d["creases"][0]["control_points"][0];
+    assert_eq!(
+        (first[0].as_f64(), first[1].as_f64()),
+        (Some(-1.0), Some(93.0))
+    );
+
+    // The trim of the trimmed example, on the design it was made from, makes that example.
+    let trimmed = tmp("trimmed.json");
+    let o = bin()
+        .arg("trim")
+        .arg(repo().join("examples/fig10d-perturbed-optimized.json"))
+        .args([
+            "--control-points",
+            "-5,150 20,165 40,175 60,185 80,195 95,205",
+            "-o",
+        ])
+        .arg(&trimmed)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let got = std::fs::read(export(&trimmed, "trimmed.svg", &[])).unwrap();
+    let example = repo().join("examples/fig10d-trimmed.json");
+    let want = std::fs::read(export(&example, "fig10d-trimmed.svg", &[])).unwrap();
+    assert_eq!(got, want, "the same model as the example");
+
+    // Bad curves: one line naming what is wrong, nothing written.
+    let primary = repo().join("examples/fig10d-primary.json");
+    let cases: [(&str, &str, &str, &str); 4] = [
+        ("crease", "--through", "190,10 195,12", "does not build"),
+        ("crease", "--through", "1,2 x", "\"x\" is not a point"),
+        ("crease", "--control-points", "1,2 3,4", "exactly 6"),
+        ("trim", "--through", "50,50 60,60", "edge to edge"),
+    ];
+    for (cmd, flag, points, reason) in cases {
+        let out = tmp(&format!("bad-{cmd}.json"));
+        let o = bin()
+            .arg(cmd)
+            .arg(&primary)
+            .args([flag, points, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{cmd} {flag} {points}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(reason), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(!out.exists(), "{cmd} {flag} {points} wrote its output");
+    }
+}

@@ -340,6 +340,21 @@ impl Default for Design {
 }
 
 impl Design {
+    /// The first id of the convention for `side` (`L1`, `L2`, … on the left, `R1`, … on the
+    /// right) that no crease of the design has and for which `taken` is false (ids the
+    /// caller keeps for creases it may bring back).
+    pub fn fresh_crease_id(
+        &self,
+        side: crate::crease::Side,
+        taken: impl Fn(&str) -> bool,
+    ) -> String {
+        let prefix = side.letter();
+        (1u32..)
+            .map(|n| format!("{prefix}{n}"))
+            .find(|id| !taken(id) && self.creases.iter().all(|c| &c.id != id))
+            .unwrap_or_default()
+    }
+
     /// Checks every field the engine relies on; the first problem is returned.
     pub fn validate(&self) -> Result<(), DesignError> {
         let s = &self.sheet;

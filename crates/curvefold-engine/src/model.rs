@@ -1631,6 +1631,28 @@ fn far_side_diagnostic(src: &Source) -> Diagnostic {
 }
 
 impl Model {
+    /// The side of the primary crease that the flat point `p` (mm) lies on, as seen from the
+    /// crease's nearest vertex: left where `p` is to the left of the crease's tangent there
+    /// (towards +N2d), right otherwise. `None` for a model without crease vertices. This is
+    /// how a crease drawn through `p` is assigned a side.
+    pub fn side_of(&self, p: DVec2) -> Option<Side> {
+        let pts = &self.primary.points_2d;
+        let (i, q) = pts
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.distance_squared(p).total_cmp(&b.1.distance_squared(p)))?;
+        let tangent = self.primary.tangents_2d.get(i).copied().unwrap_or_else(|| {
+            let a = pts[i.saturating_sub(1)];
+            let b = pts[(i + 1).min(pts.len() - 1)];
+            (b - a).normalize_or(DVec2::X)
+        });
+        Some(if tangent.perp_dot(p - *q) >= 0.0 {
+            Side::Left
+        } else {
+            Side::Right
+        })
+    }
+
     /// The flat polygon of face `i`.
     pub fn face_polygon(&self, i: usize) -> Vec<DVec2> {
         self.faces[i]

@@ -582,7 +582,7 @@ pub fn clip_to_sheet(curve: &BSpline, sheet: &Rect) -> Result<(f64, f64), String
         let p = curve.point(t);
         if !sheet.on_boundary(p) {
             return Err(format!(
-                "it {which} inside the sheet at ({:.2}, {:.2}) mm; an additional crease must run from edge to edge",
+                "it {which} inside the sheet at ({:.2}, {:.2}) mm; it must run from edge to edge",
                 p.x, p.y
             ));
         }

@@ -8,7 +8,7 @@ use curvefold_engine::adjust::{self, CostKind, Costs, Method, Report};
 use curvefold_engine::bspline::{BSpline, CONTROL_POINTS};
 use curvefold_engine::design::AdditionalCrease;
 use curvefold_engine::motion::{self, FoldRange};
-use curvefold_engine::{DVec2, Design, Model, Side};
+use curvefold_engine::{DVec2, Design, Model};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -195,42 +195,6 @@ impl CreaseTools {
     }
 }
 
-/// Side of the primary crease a stroke lies on: the sign of perp_dot(tangent, midpoint −
-/// nearest crease point); None without a built primary crease.
-pub fn stroke_side(model: &Model, mid: DVec2) -> Option<Side> {
-    let pts = &model.primary.points_2d;
-    let (i, p) = pts.iter().enumerate().min_by(|a, b| {
-        a.1.distance_squared(mid)
-            .total_cmp(&b.1.distance_squared(mid))
-    })?;
-    let tangent = model
-        .primary
-        .tangents_2d
-        .get(i)
-        .copied()
-        .or_else(|| {
-            let a = pts[i.saturating_sub(1)];
-            let b = pts[(i + 1).min(pts.len() - 1)];
-            Some((b - a).normalize_or_zero())
-        })
-        .unwrap_or(DVec2::X);
-    Some(if tangent.perp_dot(mid - *p) >= 0.0 {
-        Side::Left
-    } else {
-        Side::Right
-    })
-}
-
-/// A fresh crease id for `side` (`L1`, `L2`… / `R1`…) that clashes neither with the
-/// design's creases nor with any id seen before.
-pub fn fresh_id(design: &Design, known: &BTreeMap<String, ControlPolygon>, side: Side) -> String {
-    let prefix = if side == Side::Left { "L" } else { "R" };
-    (1..)
-        .map(|n| format!("{prefix}{n}"))
-        .find(|id| !known.contains_key(id) && design.creases.iter().all(|c| &c.id != id))
-        .unwrap_or_else(|| format!("{prefix}?"))
-}
-
 impl AppState {
     /// Keeps the selected crease valid.
     pub fn fix_crease_selection(&mut self) {
@@ -304,8 +268,11 @@ impl AppState {
                 Some("FOLD: the primary crease must build before a crease can be added".into());
             return None;
         };
-        let side = stroke_side(model, curve.point(1.5))?;
-        let id = fresh_id(&self.design, &self.crease_ui.originals, side);
+        let side = model.side_of(curve.point(1.5))?;
+        let originals = &self.crease_ui.originals;
+        let id = self
+            .design
+            .fresh_crease_id(side, |id| originals.contains_key(id));
         let control_points = curve.points.map(|p| [p.x, p.y]);
         self.commit();
         self.design.creases.push(AdditionalCrease {
