@@ -278,6 +278,23 @@ fn read_design(path: &Path) -> Result<Design, BadInput> {
     Ok(curvefold_formats::read_design(path)?)
 }
 
+/// Refuses an export's extension for the design JSON that `command` writes to `output`: a
+/// mistake, caught before anything is read or written.
+fn design_output(command: &str, output: &Path) -> Result<(), BadInput> {
+    let ext = output
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match ext.as_deref() {
+        Some(e @ ("fold" | "svg" | "dxf" | "obj" | "stl" | "gltf" | "png" | "txt")) => {
+            Err(BadInput(format!(
+                "{}: {command} writes a design JSON (.json); to write a .{e} file use `curvefold export`",
+                output.display()
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// "torsion … 1/mm, angle …°, area … mm²" for an additional crease's costs.
 fn costs_text(c: &curvefold_engine::adjust::Costs) -> String {
     format!(
@@ -296,6 +313,11 @@ fn parse_points(flag: &str, text: &str) -> Result<Vec<DVec2>, BadInput> {
             let xy: Vec<&str> = p.split(',').collect();
             let v: Vec<f64> = xy.iter().filter_map(|c| c.trim().parse().ok()).collect();
             match v[..] {
+                [x, y] if xy.len() == 2 && x.abs().max(y.abs()) > MAX_COORDINATE_MM => {
+                    Err(BadInput(format!(
+                        "{flag}: {p:?} is more than {MAX_COORDINATE_MM} mm from the sheet's origin"
+                    )))
+                }
                 [x, y] if xy.len() == 2 && x.is_finite() && y.is_finite() => Ok(DVec2::new(x, y)),
                 _ => Err(BadInput(format!(
                     "{flag}: {p:?} is not a point X,Y in mm (points are separated by spaces)"
@@ -319,12 +341,21 @@ fn curve_arg(through: Option<&str>, control_points: Option<&str>) -> Result<BSpl
     }
     let p = parse_points("--through", through.unwrap_or_default())?;
     BSpline::fit(&p).ok_or_else(|| {
-        BadInput(format!(
-            "--through: {} point(s), fewer than two distinct ones: nothing to fit",
-            p.len()
-        ))
+        let closed = p.len() > 2 && p.first() == p.last();
+        BadInput(if closed {
+            "--through: its first and last points coincide: a crease or a cut runs from edge to edge, not round a loop".into()
+        } else {
+            format!(
+                "--through: {} point(s), fewer than two distinct ones: nothing to fit",
+                p.len()
+            )
+        })
     })
 }
+
+/// Largest coordinate `--through` and `--control-points` take, mm (a kilometre: far beyond
+/// any sheet, far below where lengths overflow).
+const MAX_COORDINATE_MM: f64 = 1e6;
 
 fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> {
     if !(-1.0..=1.0).contains(&t) || !t.is_finite() {
@@ -361,23 +392,7 @@ fn run(cli: Cli) -> Result<()> {
             bspline,
             output,
         } => {
-            // The output is a design JSON: an export's extension is a mistake, caught before
-            // anything is read or written.
-            let ext = output
-                .extension()
-                .map(|e| e.to_string_lossy().to_ascii_lowercase());
-            if let Some(e) = ext.as_deref()
-                && matches!(
-                    e,
-                    "fold" | "svg" | "dxf" | "obj" | "stl" | "gltf" | "png" | "txt"
-                )
-            {
-                return Err(BadInput(format!(
-                    "{}: import writes a design JSON (.json); to write a .{e} file use `curvefold export`",
-                    output.display()
-                ))
-                .into());
-            }
+            design_output("import", &output)?;
             // A FOLD or design JSON re-opens as its design, a folder is the original's P.txt
             // and bspline.txt (`read_design`, as every command reads a design).
             let mut design = read_design(&input)?;
@@ -598,6 +613,7 @@ fn run(cli: Cli) -> Result<()> {
             output,
         } => {
             use curvefold_engine::adjust::{CostKind, Method, optimize};
+            design_output("optimize", &output)?;
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
             let k = d
@@ -660,6 +676,7 @@ fn run(cli: Cli) -> Result<()> {
             control_points,
             output,
         } => {
+            design_output("crease", &output)?;
             let mut d = read_design(&design)?;
             let curve = curve_arg(through.as_deref(), control_points.as_deref())?;
             let model = build_model(&design, &d, 0.0)?;
@@ -683,11 +700,11 @@ fn run(cli: Cli) -> Result<()> {
                 ))
             })?;
             let costs = curvefold_engine::adjust::costs(&m, d.creases.len() - 1);
+            write(&output, design_json::to_string(&d).as_bytes())?;
             out!(
                 "added crease {id} on the {side_name} side: {}",
                 costs.as_ref().map_or("no costs".into(), costs_text)
             );
-            write(&output, design_json::to_string(&d).as_bytes())?;
             eprintln!("wrote {}", output.display());
         }
         Command::Trim {
@@ -696,6 +713,7 @@ fn run(cli: Cli) -> Result<()> {
             control_points,
             output,
         } => {
+            design_output("trim", &output)?;
             let mut d = read_design(&design)?;
             let curve = curve_arg(through.as_deref(), control_points.as_deref())?;
             build_model(&design, &d, 0.0)?;
@@ -708,6 +726,7 @@ fn run(cli: Cli) -> Result<()> {
                     design.display()
                 ))
             })?;
+            write(&output, design_json::to_string(&d).as_bytes())?;
             let sheet = d.sheet.width * d.sheet.height;
             if m.kept_area.is_finite() {
                 out!(
@@ -718,7 +737,6 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 out!("added trim {}", d.trims.len());
             }
-            write(&output, design_json::to_string(&d).as_bytes())?;
             eprintln!("wrote {}", output.display());
         }
         Command::Render {

@@ -1003,14 +1003,27 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 
     // Bad curves: one line naming what is wrong, nothing written.
     let primary = repo().join("examples/fig10d-primary.json");
-    let cases: [(&str, &str, &str, &str); 4] = [
+    let cases: [(&str, &str, &str, &str); 6] = [
         ("crease", "--through", "190,10 195,12", "does not build"),
         ("crease", "--through", "1,2 x", "\"x\" is not a point"),
         ("crease", "--control-points", "1,2 3,4", "exactly 6"),
         ("trim", "--through", "50,50 60,60", "edge to edge"),
+        // A loop, and a point so far out that lengths overflow (it made a garbage curve).
+        (
+            "crease",
+            "--through",
+            "-5,93 30,90 68,200 -5,93",
+            "coincide",
+        ),
+        (
+            "trim",
+            "--through",
+            "-5,150 1e160,175 95,205",
+            "mm from the sheet",
+        ),
     ];
-    for (cmd, flag, points, reason) in cases {
-        let out = tmp(&format!("bad-{cmd}.json"));
+    for (k, (cmd, flag, points, reason)) in cases.into_iter().enumerate() {
+        let out = tmp(&format!("bad-{cmd}-{k}.json"));
         let o = bin()
             .arg(cmd)
             .arg(&primary)
@@ -1024,4 +1037,16 @@ fn crease_and_trim_commands_edit_a_design_headless() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
         assert!(!out.exists(), "{cmd} {flag} {points} wrote its output");
     }
+    // The output is a design JSON, not an export.
+    let wrong = tmp("crease.fold");
+    let o = bin()
+        .arg("crease")
+        .arg(&primary)
+        .args(["--through", "-1,93 30,86 60,92 76,140 68,200", "-o"])
+        .arg(&wrong)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("curvefold export"));
+    assert!(!wrong.exists());
 }

@@ -144,10 +144,13 @@ impl BSpline {
 
     /// Least-squares fit of a free-hand stroke (mm), end points fixed at the stroke's ends,
     /// chord-length parametrisation, a few rounds of parameter correction. `None` when the
-    /// stroke has fewer than two distinct points.
+    /// stroke has fewer than two distinct points, ends where it starts, or is too large for
+    /// its length to be finite.
     pub fn fit(stroke: &[DVec2]) -> Option<Self> {
         let pts: Vec<DVec2> = stroke.iter().copied().filter(|p| p.is_finite()).collect();
-        if pts.len() < 2 {
+        // (Coordinates so large that the stroke's length is not finite make no curve.)
+        let length: f64 = pts.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+        if pts.len() < 2 || !length.is_finite() {
             return None;
         }
         // A stroke of a few points (typed, or a quick flick) leaves the four free control
@@ -482,6 +485,13 @@ mod tests {
         assert!(worst < 0.05, "fit is {worst} mm off the stroke");
         assert!(BSpline::fit(&[DVec2::ONE]).is_none());
         assert!(BSpline::fit(&[DVec2::ONE, DVec2::ONE]).is_none());
+        // A stroke whose length overflows (it made a curve with interior points at 0).
+        let huge = [
+            DVec2::new(-5.0, 93.0),
+            DVec2::new(1e160, 90.0),
+            DVec2::new(68.0, 200.0),
+        ];
+        assert!(BSpline::fit(&huge).is_none());
     }
 
     /// A stroke of a few points is fitted as the smooth curve through them: points taken on

@@ -339,6 +339,17 @@ impl Default for Design {
     }
 }
 
+/// `v` as written, or in scientific notation when that is shorter than 12 characters would
+/// not be (an error line stays one short line).
+fn short(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() > 12 {
+        format!("{v:.3e}")
+    } else {
+        plain
+    }
+}
+
 impl Design {
     /// The first id of the convention for `side` (`L1`, `L2`, … on the left, `R1`, … on the
     /// right) that no crease of the design has and for which `taken` is false (ids the
@@ -460,7 +471,10 @@ impl Design {
                     let f = || format!("creases[{i}].control_points[{k}][{a}]");
                     finite_at(f, *v)?;
                     if v.abs() > reach {
-                        return Err(err(f(), format!("{v} mm is too far from the sheet")));
+                        return Err(err(
+                            f(),
+                            format!("{} mm is too far from the sheet", short(*v)),
+                        ));
                     }
                 }
             }
@@ -489,7 +503,10 @@ impl Design {
                     let f = || format!("trims[{i}].control_points[{k}][{a}]");
                     finite_at(f, *v)?;
                     if v.abs() > reach {
-                        return Err(err(f(), format!("{v} mm is too far from the sheet")));
+                        return Err(err(
+                            f(),
+                            format!("{} mm is too far from the sheet", short(*v)),
+                        ));
                     }
                 }
             }
