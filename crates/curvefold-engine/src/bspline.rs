@@ -196,8 +196,8 @@ impl BSpline {
             for (i, row) in m.iter_mut().enumerate() {
                 row[i] += 1e-9; // keeps short strokes solvable
             }
-            let sx = solve4(m, rx)?;
-            let sy = solve4(m, ry)?;
+            let sx = solve_dense(m, rx)?;
+            let sy = solve_dense(m, ry)?;
             ctrl = [
                 a,
                 DVec2::new(sx[0], sy[0]),
@@ -218,8 +218,112 @@ impl BSpline {
                 }
             }
         }
+        let curve = refine_fit(curve, &pts, &mut ts);
         curve.points.iter().all(|p| p.is_finite()).then_some(curve)
     }
+}
+
+/// Sum of squared distances (mm²) of the stroke points `pts` from `curve` at parameters `ts`.
+fn fit_error(curve: &BSpline, pts: &[DVec2], ts: &[f64]) -> f64 {
+    pts.iter()
+        .zip(ts)
+        .map(|(p, &t)| (curve.point(t) - *p).length_squared())
+        .sum()
+}
+
+/// The orthogonal-distance fit of `curve` (ends fixed) to `pts` from the parameters `ts`:
+/// Levenberg–Marquardt on the four interior control points and every point's parameter
+/// together (the parameters eliminated by their Schur complement, one 8 × 8 solve a step).
+/// Alternating the control points' least squares with parameter corrections stalls a
+/// fraction of a millimetre off a curve that passes through every point exactly; this
+/// converges to it. Only steps that lower the error are taken.
+fn refine_fit(mut curve: BSpline, pts: &[DVec2], ts: &mut [f64]) -> BSpline {
+    let n = pts.len();
+    let mut err = fit_error(&curve, pts, ts);
+    let mut mu = 1e-6;
+    for _ in 0..30 {
+        if err <= 1e-24 * n as f64 {
+            break;
+        }
+        // Normal equations in (x₁…x₄, y₁…y₄) with each interior t eliminated.
+        let mut s = [[0.0f64; 8]; 8];
+        let mut rhs = [0.0f64; 8];
+        let mut rows = Vec::with_capacity(n);
+        for (i, (p, &t)) in pts.iter().zip(ts.iter()).enumerate() {
+            let nb = basis_all(t);
+            let r = curve.point(t) - *p;
+            let mut jc = [[0.0f64; 8]; 2];
+            jc[0][..4].copy_from_slice(&nb[1..5]);
+            jc[1][4..].copy_from_slice(&nb[1..5]);
+            for (row, rv) in jc.iter().zip([r.x, r.y]) {
+                for a in 0..8 {
+                    rhs[a] -= row[a] * rv;
+                    for b in 0..8 {
+                        s[a][b] += row[a] * row[b];
+                    }
+                }
+            }
+            // The ends stay at the curve's ends.
+            if i == 0 || i + 1 == n {
+                rows.push(None);
+                continue;
+            }
+            let d = curve.derivative(t);
+            let dd = d.length_squared() * (1.0 + mu);
+            if dd <= 1e-18 {
+                rows.push(None);
+                continue;
+            }
+            // B = J_cᵀ J_t, g_t = J_tᵀ r.
+            let mut bv = [0.0f64; 8];
+            for k in 0..8 {
+                bv[k] = jc[0][k] * d.x + jc[1][k] * d.y;
+            }
+            let gt = d.dot(r);
+            for a in 0..8 {
+                rhs[a] += bv[a] * gt / dd;
+                for b in 0..8 {
+                    s[a][b] -= bv[a] * bv[b] / dd;
+                }
+            }
+            rows.push(Some((bv, gt, dd)));
+        }
+        for (a, row) in s.iter_mut().enumerate() {
+            row[a] += mu * row[a].abs().max(1e-12);
+        }
+        let Some(dc) = solve_dense(s, rhs) else {
+            break;
+        };
+        let mut moved = curve.points;
+        for k in 0..4 {
+            moved[k + 1] += DVec2::new(dc[k], dc[k + 4]);
+        }
+        let trial = BSpline::new(moved);
+        let mut tt = ts.to_vec();
+        for (t, row) in tt.iter_mut().zip(&rows) {
+            if let Some((bv, gt, dd)) = row {
+                let bdc: f64 = bv.iter().zip(&dc).map(|(b, c)| b * c).sum();
+                *t = (*t - (gt + bdc) / dd).clamp(0.0, 3.0);
+            }
+        }
+        let e = fit_error(&trial, pts, &tt);
+        if e.is_finite() && e < err {
+            curve = trial;
+            ts.copy_from_slice(&tt);
+            let gain = err - e;
+            err = e;
+            mu = (mu * 0.3).max(1e-12);
+            if gain <= 1e-12 * err {
+                break;
+            }
+        } else {
+            mu *= 10.0;
+            if mu > 1e6 {
+                break;
+            }
+        }
+    }
+    curve
 }
 
 fn gauss5(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
@@ -241,15 +345,17 @@ fn gauss5(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     X.iter().zip(W).map(|(x, w)| w * f(m + h * x)).sum::<f64>() * h
 }
 
-fn solve4(mut m: [[f64; 4]; 4], mut r: [f64; 4]) -> Option<[f64; 4]> {
-    for c in 0..4 {
-        let piv = (c..4).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+/// Solves the `N × N` system `m x = r` by Gaussian elimination with partial pivoting;
+/// `None` when it is singular.
+fn solve_dense<const N: usize>(mut m: [[f64; N]; N], mut r: [f64; N]) -> Option<[f64; N]> {
+    for c in 0..N {
+        let piv = (c..N).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
         if m[piv][c].abs() < 1e-300 {
             return None;
         }
         m.swap(c, piv);
         r.swap(c, piv);
-        for row in c + 1..4 {
+        for row in c + 1..N {
             let f = m[row][c] / m[c][c];
             let pivot_row = m[c];
             for (x, p) in m[row][c..].iter_mut().zip(&pivot_row[c..]) {
@@ -258,9 +364,9 @@ fn solve4(mut m: [[f64; 4]; 4], mut r: [f64; 4]) -> Option<[f64; 4]> {
             r[row] -= f * r[c];
         }
     }
-    let mut x = [0.0; 4];
-    for c in (0..4).rev() {
-        let s: f64 = (c + 1..4).map(|k| m[c][k] * x[k]).sum();
+    let mut x = [0.0; N];
+    for c in (0..N).rev() {
+        let s: f64 = (c + 1..N).map(|k| m[c][k] * x[k]).sum();
         x[c] = (r[c] - s) / m[c][c];
     }
     x.iter().all(|v| v.is_finite()).then_some(x)
@@ -466,6 +572,43 @@ mod tests {
         assert_eq!(hits.len(), 1);
         let q = b.point(hits[0]);
         assert!((q - p).perp_dot(d).abs() < 1e-10, "{q}");
+    }
+
+    /// Points exactly on a spline give it back to micrometres: the orthogonal-distance
+    /// refinement ([`refine_fit`]; alternating least squares and parameter corrections alone
+    /// stalled 0.2 mm off, which moved fig10d's L1 from no crossing to 14 556 mm²).
+    #[test]
+    fn points_on_a_spline_give_it_back() {
+        // fig10d's L1, which turns through 130°.
+        let b = BSpline::new(
+            [
+                [68.235258, 200.0],
+                [72.797919, 181.046499],
+                [77.710633, 138.565608],
+                [59.553091, 91.717353],
+                [22.724742, 86.290662],
+                [-5.691032, 93.744955],
+            ]
+            .map(DVec2::from),
+        );
+        let dense: Vec<DVec2> = (0..=30_000).map(|k| b.point(k as f64 * 1e-4)).collect();
+        for n in [100, 1000] {
+            let pts: Vec<DVec2> = (0..n)
+                .map(|k| b.point(3.0 * k as f64 / (n - 1) as f64))
+                .collect();
+            let f = BSpline::fit(&pts).unwrap();
+            let worst = (0..=300)
+                .map(|k| {
+                    let q = f.point(k as f64 * 0.01);
+                    dense
+                        .iter()
+                        .map(|p| (*p - q).length())
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .fold(0.0, f64::max);
+            // (The dense samples are under 0.01 mm apart: the measure's floor is half that.)
+            assert!(worst < 0.012, "{n} points: {worst} mm off");
+        }
     }
 
     #[test]
