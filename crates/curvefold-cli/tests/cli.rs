@@ -1003,8 +1003,14 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 
     // Bad curves: one line naming what is wrong, nothing written.
     let primary = repo().join("examples/fig10d-primary.json");
-    let cases: [(&str, &str, &str, &str); 6] = [
+    let cases: [(&str, &str, &str, &str); 7] = [
         ("crease", "--through", "190,10 195,12", "does not build"),
+        (
+            "crease",
+            "--through",
+            "100,-5 100,205",
+            "it crosses crease P near",
+        ),
         ("crease", "--through", "1,2 x", "\"x\" is not a point"),
         ("crease", "--control-points", "1,2 3,4", "exactly 6"),
         ("trim", "--through", "50,50 60,60", "edge to edge"),

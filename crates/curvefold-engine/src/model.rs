@@ -1561,8 +1561,9 @@ fn build_side(
         }
         let Some((k, nc)) = next else { break };
         let (next_src, data) =
-            far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
-                .map_err(|e| BuildError::Geometry(format!("creases[{k}] ({e})")))?;
+            far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss).map_err(
+                |e| BuildError::Geometry(format!("creases[{k}] ({}): {e}", creases.ids[k])),
+            )?;
         src = next_src;
         let mut data = data;
         if let Some(st) = &src.far {
