@@ -4,7 +4,7 @@
 //! reason), 1 on any other failure.
 
 use anyhow::{Context, Result, bail};
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use curvefold_engine::bspline::{BSpline, CONTROL_POINTS};
 use curvefold_engine::design::{AdditionalCrease, Design, Trim};
 use curvefold_engine::metrics::{Metrics, evaluate};
@@ -32,6 +32,23 @@ macro_rules! out {
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// A crease's or a trim's curve on the sheet (`crease`, `trim`).
+#[derive(Args)]
+struct CurveArgs {
+    /// Points the curve passes near, mm, from one end to the other, e.g. "-5,150 40,175 95,205" (at least two; a smooth least-squares fit with the ends kept).
+    #[arg(
+        long,
+        value_name = "\"X,Y X,Y …\"",
+        allow_hyphen_values = true,
+        required_unless_present = "control_points",
+        conflicts_with = "control_points"
+    )]
+    through: Option<String>,
+    /// The curve's six B-spline control points, mm, as in the design file: "X,Y X,Y X,Y X,Y X,Y X,Y".
+    #[arg(long, value_name = "\"X,Y ×6\"", allow_hyphen_values = true)]
+    control_points: Option<String>,
 }
 
 #[derive(Subcommand)]
@@ -129,18 +146,8 @@ enum Command {
     Crease {
         /// Design file.
         design: PathBuf,
-        /// Points the crease passes near, mm, from one end to the other, e.g. "0,92 30,90 68,200" (at least two; a least-squares fit with the ends kept).
-        #[arg(
-            long,
-            value_name = "\"X,Y X,Y …\"",
-            allow_hyphen_values = true,
-            required_unless_present = "control_points",
-            conflicts_with = "control_points"
-        )]
-        through: Option<String>,
-        /// The B-spline's six control points, mm, as in the design file: "X,Y X,Y X,Y X,Y X,Y X,Y".
-        #[arg(long, value_name = "\"X,Y ×6\"", allow_hyphen_values = true)]
-        control_points: Option<String>,
+        #[command(flatten)]
+        curve: CurveArgs,
         /// Output design file (.json).
         #[arg(short, long)]
         output: PathBuf,
@@ -149,18 +156,8 @@ enum Command {
     Trim {
         /// Design file.
         design: PathBuf,
-        /// Points the cut passes near, mm, e.g. "-5,150 40,175 95,205" (at least two).
-        #[arg(
-            long,
-            value_name = "\"X,Y X,Y …\"",
-            allow_hyphen_values = true,
-            required_unless_present = "control_points",
-            conflicts_with = "control_points"
-        )]
-        through: Option<String>,
-        /// The cut's six B-spline control points, mm: "X,Y X,Y X,Y X,Y X,Y X,Y".
-        #[arg(long, value_name = "\"X,Y ×6\"", allow_hyphen_values = true)]
-        control_points: Option<String>,
+        #[command(flatten)]
+        curve: CurveArgs,
         /// Output design file (.json).
         #[arg(short, long)]
         output: PathBuf,
@@ -328,8 +325,9 @@ fn parse_points(flag: &str, text: &str) -> Result<Vec<DVec2>, BadInput> {
 }
 
 /// The curve of `--through` (fitted) or `--control-points` (exactly six).
-fn curve_arg(through: Option<&str>, control_points: Option<&str>) -> Result<BSpline, BadInput> {
-    if let Some(text) = control_points {
+fn curve_arg(args: &CurveArgs) -> Result<BSpline, BadInput> {
+    let through = args.through.as_deref();
+    if let Some(text) = args.control_points.as_deref() {
         let p = parse_points("--control-points", text)?;
         let n = p.len();
         let points: [DVec2; CONTROL_POINTS] = p.try_into().map_err(|_| {
@@ -672,13 +670,12 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Crease {
             design,
-            through,
-            control_points,
+            curve,
             output,
         } => {
             design_output("crease", &output)?;
             let mut d = read_design(&design)?;
-            let curve = curve_arg(through.as_deref(), control_points.as_deref())?;
+            let curve = curve_arg(&curve)?;
             let model = build_model(&design, &d, 0.0)?;
             let side = model.side_of(curve.point(1.5)).ok_or_else(|| {
                 BadInput(format!(
@@ -709,13 +706,12 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Trim {
             design,
-            through,
-            control_points,
+            curve,
             output,
         } => {
             design_output("trim", &output)?;
             let mut d = read_design(&design)?;
-            let curve = curve_arg(through.as_deref(), control_points.as_deref())?;
+            let curve = curve_arg(&curve)?;
             build_model(&design, &d, 0.0)?;
             d.trims.push(Trim {
                 control_points: curve.points.map(|p| [p.x, p.y]),
