@@ -37,7 +37,7 @@ struct Cli {
 /// A crease's or a trim's curve on the sheet (`crease`, `trim`).
 #[derive(Args)]
 struct CurveArgs {
-    /// Points the curve passes near, mm, from one end to the other, e.g. "-5,150 40,175 95,205" (at least two; a smooth least-squares fit with the ends kept).
+    /// Points the curve passes near, mm, from one end to the other, e.g. "68,200 73,141 53,98 -6,94" (at least two; fewer than 64 are first joined by a smooth curve through them; then a least-squares fit with the ends kept).
     #[arg(
         long,
         value_name = "\"X,Y X,Y …\"",

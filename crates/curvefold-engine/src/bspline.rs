@@ -218,9 +218,35 @@ impl BSpline {
                 }
             }
         }
-        let curve = refine_fit(curve, &pts, &mut ts);
+        // The refinement minimises each point's distance to the nearest part of the curve,
+        // which leaves stretches of curve with no point near them free: on a stroke that six
+        // control points cannot follow (a spiral, a scribble) it can wander off. It is kept
+        // only where the curve stays as close to the stroke as the first fit.
+        let refined = refine_fit(curve.clone(), &pts, &mut ts);
+        let curve = if off_polyline(&refined, &pts) <= off_polyline(&curve, &pts) + 1e-9 {
+            refined
+        } else {
+            curve
+        };
         curve.points.iter().all(|p| p.is_finite()).then_some(curve)
     }
+}
+
+/// The largest distance (mm) of `curve`, sampled at 201 points, from the polyline `pts`.
+fn off_polyline(curve: &BSpline, pts: &[DVec2]) -> f64 {
+    (0..=200)
+        .map(|k| {
+            let q = curve.point(3.0 * k as f64 / 200.0);
+            pts.windows(2)
+                .map(|w| {
+                    let d = w[1] - w[0];
+                    let u = ((q - w[0]).dot(d) / d.length_squared().max(1e-300)).clamp(0.0, 1.0);
+                    (w[0] + u * d - q).length_squared()
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+        .sqrt()
 }
 
 /// Sum of squared distances (mm²) of the stroke points `pts` from `curve` at parameters `ts`.
@@ -242,7 +268,9 @@ fn refine_fit(mut curve: BSpline, pts: &[DVec2], ts: &mut [f64]) -> BSpline {
     let mut err = fit_error(&curve, pts, ts);
     let mut mu = 1e-6;
     for _ in 0..30 {
-        if err <= 1e-24 * n as f64 {
+        // Done at 1 µm RMS (the control points' slide along the curve, which barely moves
+        // it, converges slowly beyond that).
+        if err <= 1e-6 * n as f64 {
             break;
         }
         // Normal equations in (x₁…x₄, y₁…y₄) with each interior t eliminated.
@@ -609,6 +637,22 @@ mod tests {
             // (The dense samples are under 0.01 mm apart: the measure's floor is half that.)
             assert!(worst < 0.012, "{n} points: {worst} mm off");
         }
+    }
+
+    /// A stroke six control points cannot follow (a spiral) is fitted no worse than by the
+    /// first least-squares fit: the orthogonal refinement, free where no point is near the
+    /// curve, once sent it 386 mm off the stroke.
+    #[test]
+    fn a_stroke_the_spline_cannot_follow_does_not_send_it_away() {
+        let spiral: Vec<DVec2> = (0..2000)
+            .map(|k| {
+                let th = 20.0 * k as f64 / 1999.0;
+                DVec2::new(100.0, 100.0) + (5.0 + 4.0 * th) * DVec2::from_angle(th)
+            })
+            .collect();
+        let f = BSpline::fit(&spiral).unwrap();
+        let off = off_polyline(&f, &spiral);
+        assert!(off < 40.0, "{off} mm off the spiral");
     }
 
     #[test]

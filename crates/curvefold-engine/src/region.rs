@@ -614,7 +614,7 @@ pub fn far_source(
     hits.dedup_by(|a, b| ends[a.1].id == ends[b.1].id);
     let m = hits.len();
     if m < 2 {
-        return Err(crossing_of(nc.curve, near).unwrap_or(format!(
+        return Err(crossing_of(nc, near).unwrap_or(format!(
             "it meets {m} ruling(s); it needs at least two to be folded (move it across the rulings)"
         )));
     }
@@ -624,7 +624,7 @@ pub fn far_source(
     let b2 = mesh.v2[b_id as usize];
     let (a3, b3) = (mesh.v3[a_id as usize], mesh.v3[b_id as usize]);
     if !(a3.is_finite() && b3.is_finite()) {
-        return Err(crossing_of(nc.curve, near).unwrap_or(
+        return Err(crossing_of(nc, near).unwrap_or(
             "its ends could not be placed in space (they lie on no face of the strip before it)"
                 .into(),
         ));
@@ -855,11 +855,12 @@ pub fn far_source(
     Ok((source, data))
 }
 
-/// Where `curve` crosses the crease of `near` (flat, mm, its ends on the sheet's edge), as the reason a
-/// crease drawn across the crease before it cannot be folded: each additional crease lies
-/// in the strip beyond the one before it, on one side. `None` when it does not cross. (Only
-/// asked on an error path: it solves a cubic per polyline edge.)
-fn crossing_of(curve: &BSpline, near: &Source) -> Option<String> {
+/// Where the part of crease `nc` on the sheet crosses the crease of `near` (flat, mm, its
+/// ends on the sheet's edge), as the likely reason it could not be folded: an additional
+/// crease is folded from the rulings of the strip beyond the crease before it. `None` when
+/// it does not cross. (Only asked on an error path: it solves a cubic per polyline edge.)
+fn crossing_of(nc: &NextCrease, near: &Source) -> Option<String> {
+    let (curve, (t0, t1)) = (nc.curve, nc.t);
     let id = &near.id;
     // The crease with its ends on the sheet's edge (the primary's straight continuations).
     let mut crease = vec![near.ends[0].1];
@@ -868,12 +869,13 @@ fn crossing_of(curve: &BSpline, near: &Source) -> Option<String> {
     crease.windows(2).find_map(|w| {
         let d = w[1] - w[0];
         let len2 = d.length_squared();
-        curve.line_hits(w[0], d).into_iter().find_map(|t| {
+        let on_sheet = curve.line_hits(w[0], d).into_iter().filter(|t| (t0..=t1).contains(t));
+        on_sheet.into_iter().find_map(|t| {
             let p = curve.point(t);
             let u = (p - w[0]).dot(d) / len2;
             (len2 > 0.0 && (0.0..=1.0).contains(&u)).then(|| {
                 format!(
-                    "it crosses crease {id} near ({:.1}, {:.1}) mm: an additional crease lies on one side of the crease before it",
+                    "it crosses crease {id} near ({:.1}, {:.1}) mm, which leaves it no strip of rulings to fold in there: draw it on one side of {id}",
                     p.x, p.y
                 )
             })
