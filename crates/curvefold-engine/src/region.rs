@@ -869,8 +869,8 @@ fn crossing_of(nc: &NextCrease, near: &Source) -> Option<String> {
     crease.windows(2).find_map(|w| {
         let d = w[1] - w[0];
         let len2 = d.length_squared();
-        let on_sheet = curve.line_hits(w[0], d).into_iter().filter(|t| (t0..=t1).contains(t));
-        on_sheet.into_iter().find_map(|t| {
+        let mut on_sheet = curve.line_hits(w[0], d).into_iter().filter(|t| (t0..=t1).contains(t));
+        on_sheet.find_map(|t| {
             let p = curve.point(t);
             let u = (p - w[0]).dot(d) / len2;
             (len2 > 0.0 && (0.0..=1.0).contains(&u)).then(|| {
