@@ -302,8 +302,31 @@ fn costs_text(c: &curvefold_engine::adjust::Costs) -> String {
     )
 }
 
-/// Points "X,Y X,Y …" (mm; separated by spaces or semicolons) of the option `flag`.
+/// Points "X,Y X,Y …" (mm; separated by spaces, semicolons or new lines; spaces beside a
+/// comma and brackets round a point are allowed, as in "(-5, 93)") of the option `flag`;
+/// "@FILE" reads them from that file (for strokes too long for one argument).
 fn parse_points(flag: &str, text: &str) -> Result<Vec<DVec2>, BadInput> {
+    let (flag, text) = match text.strip_prefix('@') {
+        Some(file) => {
+            let path = Path::new(file);
+            let text = curvefold_formats::read_text(path).map_err(BadInput::from)?;
+            (format!("{flag} {}", path.display()), text)
+        }
+        None => (flag.to_string(), text.to_string()),
+    };
+    // "x, y" and "x ,y" are one point.
+    let mut joined = String::with_capacity(text.len());
+    for part in text.split(',') {
+        if !joined.is_empty() {
+            joined.push(',');
+        }
+        joined.push_str(if joined.is_empty() {
+            part.trim_end()
+        } else {
+            part.trim()
+        });
+    }
+    let text = joined.replace(['(', ')'], " ");
     text.split(|c: char| c.is_whitespace() || c == ';')
         .filter(|p| !p.is_empty())
         .map(|p| {

@@ -982,6 +982,38 @@ fn crease_and_trim_commands_edit_a_design_headless() {
         (Some(-1.0), Some(93.0))
     );
 
+    // The same points written "(x, y)", or read from a file one per line, make the same crease.
+    let written = [
+        "-1,93 30,86 60,92 76,140 68,200".to_string(),
+        "(-1, 93) (30, 86); (60 , 92) (76,140) (68, 200)".to_string(),
+    ];
+    let listed = tmp("stroke.txt");
+    std::fs::write(&listed, "-1,93\n30,86\n60,92\n76,140\n68,200\n").unwrap();
+    for (k, points) in written
+        .into_iter()
+        .chain([format!("@{}", listed.display())])
+        .enumerate()
+    {
+        let out = tmp(&format!("fitted-{k}.json"));
+        let o = bin()
+            .arg("crease")
+            .arg(repo().join("examples/fig10d-primary.json"))
+            .args(["--through", &points, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{points}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            std::fs::read(&fitted).unwrap(),
+            "{points}"
+        );
+    }
+
     // The trim of the trimmed example, on the design it was made from, makes that example.
     let trimmed = tmp("trimmed.json");
     let o = bin()
@@ -1003,7 +1035,7 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 
     // Bad curves: one line naming what is wrong, nothing written.
     let primary = repo().join("examples/fig10d-primary.json");
-    let cases: [(&str, &str, &str, &str); 7] = [
+    let cases: [(&str, &str, &str, &str); 8] = [
         ("crease", "--through", "190,10 195,12", "does not build"),
         (
             "crease",
@@ -1026,6 +1058,13 @@ fn crease_and_trim_commands_edit_a_design_headless() {
             "--through",
             "-5,150 1e160,175 95,205",
             "mm from the sheet",
+        ),
+        // Points read from a file that is not there.
+        (
+            "crease",
+            "--through",
+            "@/nonexistent/stroke.txt",
+            "/nonexistent/stroke.txt",
         ),
     ];
     for (k, (cmd, flag, points, reason)) in cases.into_iter().enumerate() {
