@@ -1095,3 +1095,46 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("curvefold export"));
     assert!(!wrong.exists());
 }
+
+/// A command-line mistake is one line naming it, exit status 2, like any bad input; help
+/// is printed whole.
+#[test]
+fn usage_mistakes_are_one_line() {
+    let d = repo().join("examples/fig10d.json");
+    let d = d.to_str().unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (&["trim", d, "-o", "x.json"], "--through"),
+        (
+            &[
+                "crease",
+                d,
+                "--through",
+                "1,2",
+                "--control-points",
+                "3,4",
+                "-o",
+                "y.json",
+            ],
+            "cannot be used with",
+        ),
+        (&["frobnicate"], "frobnicate"),
+        (&["metrics", d, "--bogus"], "--bogus"),
+    ];
+    for (args, names) in cases {
+        let o = bin().args(args).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("curvefold: ") && err.contains(names),
+            "{err}"
+        );
+    }
+    let o = bin().args(["crease", "--help"]).output().unwrap();
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        help.contains("--through") && help.lines().count() > 5,
+        "{help}"
+    );
+}
