@@ -292,6 +292,28 @@ fn design_output(command: &str, output: &Path) -> Result<(), BadInput> {
     }
 }
 
+/// Writes `design` as the design JSON `output` and says so.
+fn write_design(output: &Path, design: &Design) -> Result<()> {
+    write(output, design_json::to_string(design).as_bytes())?;
+    eprintln!("wrote {}", output.display());
+    Ok(())
+}
+
+/// The start of `crease` and `trim` (`command`): the output checked, the design read and
+/// built as it is (a fault of the input is named as such), and the new curve.
+fn curve_edit(
+    command: &str,
+    design: &Path,
+    curve: &CurveArgs,
+    output: &Path,
+) -> Result<(Design, BSpline, Model), BadInput> {
+    design_output(command, output)?;
+    let d = read_design(design)?;
+    let curve = curve_arg(curve)?;
+    let model = build_model(design, &d, 0.0)?;
+    Ok((d, curve, model))
+}
+
 /// "torsion … 1/mm, angle …°, area … mm²" for an additional crease's costs.
 fn costs_text(c: &curvefold_engine::adjust::Costs) -> String {
     format!(
@@ -421,8 +443,7 @@ fn run(cli: Cli) -> Result<()> {
                 design = curvefold_formats::with_bspline(design, &b).map_err(BadInput::from)?;
             }
             build_model(&input, &design, 0.0)?;
-            write(&output, design_json::to_string(&design).as_bytes())?;
-            eprintln!("wrote {}", output.display());
+            write_design(&output, &design)?;
         }
         Command::Export {
             design,
@@ -688,18 +709,14 @@ fn run(cli: Cli) -> Result<()> {
                 report.moves,
                 report.millis
             );
-            write(&output, design_json::to_string(&out).as_bytes())?;
-            eprintln!("wrote {}", output.display());
+            write_design(&output, &out)?;
         }
         Command::Crease {
             design,
             curve,
             output,
         } => {
-            design_output("crease", &output)?;
-            let mut d = read_design(&design)?;
-            let curve = curve_arg(&curve)?;
-            let model = build_model(&design, &d, 0.0)?;
+            let (mut d, curve, model) = curve_edit("crease", &design, &curve, &output)?;
             let side = model.side_of(curve.point(1.5)).ok_or_else(|| {
                 BadInput(format!(
                     "{}: the primary crease has no vertices",
@@ -720,22 +737,18 @@ fn run(cli: Cli) -> Result<()> {
                 ))
             })?;
             let costs = curvefold_engine::adjust::costs(&m, d.creases.len() - 1);
-            write(&output, design_json::to_string(&d).as_bytes())?;
+            write_design(&output, &d)?;
             out!(
                 "added crease {id} on the {side_name} side: {}",
                 costs.as_ref().map_or("no costs".into(), costs_text)
             );
-            eprintln!("wrote {}", output.display());
         }
         Command::Trim {
             design,
             curve,
             output,
         } => {
-            design_output("trim", &output)?;
-            let mut d = read_design(&design)?;
-            let curve = curve_arg(&curve)?;
-            build_model(&design, &d, 0.0)?;
+            let (mut d, curve, _) = curve_edit("trim", &design, &curve, &output)?;
             d.trims.push(Trim {
                 control_points: curve.points.map(|p| [p.x, p.y]),
             });
@@ -745,7 +758,7 @@ fn run(cli: Cli) -> Result<()> {
                     design.display()
                 ))
             })?;
-            write(&output, design_json::to_string(&d).as_bytes())?;
+            write_design(&output, &d)?;
             let sheet = d.sheet.width * d.sheet.height;
             if m.kept_area.is_finite() {
                 out!(
@@ -756,7 +769,6 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 out!("added trim {}", d.trims.len());
             }
-            eprintln!("wrote {}", output.display());
         }
         Command::Render {
             design,
