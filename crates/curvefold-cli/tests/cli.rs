@@ -929,6 +929,17 @@ fn example_points(name: &str, id: &str) -> String {
         .join(" ")
 }
 
+/// Runs `curvefold CMD DESIGN FLAG POINTS -o OUT` (`crease` or `trim`).
+fn edit(cmd: &str, design: &Path, flag: &str, points: &str, out: &Path) -> std::process::Output {
+    bin()
+        .arg(cmd)
+        .arg(design)
+        .args([flag, points, "-o"])
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 /// `crease` and `trim` edit a design without the GUI: creases added to the primary of
 /// Fig. 10 (d) by their control points, in the example's order, make the example Fig. 12
 /// (sides and ids L1, R1, L2 found from where they lie); a stroke through points is fitted;
@@ -941,15 +952,8 @@ fn crease_and_trim_commands_edit_a_design_headless() {
         .enumerate()
     {
         let out = tmp(&format!("with-{k}.json"));
-        let o = bin()
-            .arg("crease")
-            .arg(&design)
-            .arg("--control-points")
-            .arg(example_points("fig12-two-creases-one-side", id))
-            .arg("-o")
-            .arg(&out)
-            .output()
-            .unwrap();
+        let points = example_points("fig12-two-creases-one-side", id);
+        let o = edit("crease", &design, "--control-points", &points, &out);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let said = String::from_utf8_lossy(&o.stdout);
         assert!(
@@ -965,13 +969,9 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 
     // A stroke through points (a rough trace of fig10d's L1) is fitted and built.
     let fitted = tmp("fitted.json");
-    let o = bin()
-        .arg("crease")
-        .arg(repo().join("examples/fig10d-primary.json"))
-        .args(["--through", "-1,93 30,86 60,92 76,140 68,200", "-o"])
-        .arg(&fitted)
-        .output()
-        .unwrap();
+    let primary = repo().join("examples/fig10d-primary.json");
+    let trace = "-1,93 30,86 60,92 76,140 68,200";
+    let o = edit("crease", &primary, "--through", trace, &fitted);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let d: Value = serde_json::from_str(&std::fs::read_to_string(&fitted).unwrap()).unwrap();
     assert_eq!(d["creases"][0]["id"], "L1");
@@ -984,7 +984,7 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 
     // The same points written "(x, y)", or read from a file one per line, make the same crease.
     let written = [
-        "-1,93 30,86 60,92 76,140 68,200".to_string(),
+        trace.to_string(),
         "(-1, 93) (30, 86); (60 , 92) (76,140) (68, 200)".to_string(),
     ];
     let listed = tmp("stroke.txt");
@@ -995,13 +995,7 @@ fn crease_and_trim_commands_edit_a_design_headless() {
         .enumerate()
     {
         let out = tmp(&format!("fitted-{k}.json"));
-        let o = bin()
-            .arg("crease")
-            .arg(repo().join("examples/fig10d-primary.json"))
-            .args(["--through", &points, "-o"])
-            .arg(&out)
-            .output()
-            .unwrap();
+        let o = edit("crease", &primary, "--through", &points, &out);
         assert!(
             o.status.success(),
             "{points}: {}",
@@ -1016,17 +1010,13 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 
     // The trim of the trimmed example, on the design it was made from, makes that example.
     let trimmed = tmp("trimmed.json");
-    let o = bin()
-        .arg("trim")
-        .arg(repo().join("examples/fig10d-perturbed-optimized.json"))
-        .args([
-            "--control-points",
-            "-5,150 20,165 40,175 60,185 80,195 95,205",
-            "-o",
-        ])
-        .arg(&trimmed)
-        .output()
-        .unwrap();
+    let o = edit(
+        "trim",
+        &repo().join("examples/fig10d-perturbed-optimized.json"),
+        "--control-points",
+        "-5,150 20,165 40,175 60,185 80,195 95,205",
+        &trimmed,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let got = std::fs::read(export(&trimmed, "trimmed.svg", &[])).unwrap();
     let example = repo().join("examples/fig10d-trimmed.json");
@@ -1034,7 +1024,6 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     assert_eq!(got, want, "the same model as the example");
 
     // Bad curves: one line naming what is wrong, nothing written.
-    let primary = repo().join("examples/fig10d-primary.json");
     let cases: [(&str, &str, &str, &str); 8] = [
         ("crease", "--through", "190,10 195,12", "does not build"),
         (
@@ -1069,13 +1058,7 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     ];
     for (k, (cmd, flag, points, reason)) in cases.into_iter().enumerate() {
         let out = tmp(&format!("bad-{cmd}-{k}.json"));
-        let o = bin()
-            .arg(cmd)
-            .arg(&primary)
-            .args([flag, points, "-o"])
-            .arg(&out)
-            .output()
-            .unwrap();
+        let o = edit(cmd, &primary, flag, points, &out);
         assert_eq!(o.status.code(), Some(2), "{cmd} {flag} {points}");
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(reason), "{err}");
@@ -1084,13 +1067,7 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     }
     // The output is a design JSON, not an export.
     let wrong = tmp("crease.fold");
-    let o = bin()
-        .arg("crease")
-        .arg(&primary)
-        .args(["--through", "-1,93 30,86 60,92 76,140 68,200", "-o"])
-        .arg(&wrong)
-        .output()
-        .unwrap();
+    let o = edit("crease", &primary, "--through", trace, &wrong);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("curvefold export"));
     assert!(!wrong.exists());

@@ -602,6 +602,19 @@ mod tests {
         assert!((q - p).perp_dot(d).abs() < 1e-10, "{q}");
     }
 
+    /// The largest distance (mm) of `f`, sampled at 301 points, from the nearest of `dense`.
+    fn worst_off(f: &BSpline, dense: &[DVec2]) -> f64 {
+        (0..=300)
+            .map(|k| {
+                let q = f.point(k as f64 * 0.01);
+                dense
+                    .iter()
+                    .map(|p| (*p - q).length())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// Points exactly on a spline give it back to micrometres: the orthogonal-distance
     /// refinement ([`refine_fit`]; alternating least squares and parameter corrections alone
     /// stalled 0.2 mm off, which moved fig10d's L1 from no crossing to 14 556 mm²).
@@ -624,16 +637,7 @@ mod tests {
             let pts: Vec<DVec2> = (0..n)
                 .map(|k| b.point(3.0 * k as f64 / (n - 1) as f64))
                 .collect();
-            let f = BSpline::fit(&pts).unwrap();
-            let worst = (0..=300)
-                .map(|k| {
-                    let q = f.point(k as f64 * 0.01);
-                    dense
-                        .iter()
-                        .map(|p| (*p - q).length())
-                        .fold(f64::INFINITY, f64::min)
-                })
-                .fold(0.0, f64::max);
+            let worst = worst_off(&BSpline::fit(&pts).unwrap(), &dense);
             // (The dense samples are under 0.01 mm apart: the measure's floor is half that.)
             assert!(worst < 0.012, "{n} points: {worst} mm off");
         }
@@ -659,16 +663,7 @@ mod tests {
     fn fit_reproduces_a_spline() {
         let b = sample();
         let stroke: Vec<DVec2> = (0..=3000).map(|k| b.point(k as f64 * 0.001)).collect();
-        let f = BSpline::fit(&stroke).unwrap();
-        let worst = (0..=300)
-            .map(|k| {
-                let q = f.point(k as f64 * 0.01);
-                stroke
-                    .iter()
-                    .map(|p| (*p - q).length())
-                    .fold(f64::INFINITY, f64::min)
-            })
-            .fold(0.0, f64::max);
+        let worst = worst_off(&BSpline::fit(&stroke).unwrap(), &stroke);
         assert!(worst < 0.05, "fit is {worst} mm off the stroke");
         assert!(BSpline::fit(&[DVec2::ONE]).is_none());
         assert!(BSpline::fit(&[DVec2::ONE, DVec2::ONE]).is_none());
@@ -709,15 +704,7 @@ mod tests {
                     })
                     .collect(),
             };
-            let off = |q: DVec2| {
-                dense
-                    .iter()
-                    .map(|p| (*p - q).length())
-                    .fold(f64::INFINITY, f64::min)
-            };
-            let worst = (0..=300)
-                .map(|k| off(f.point(k as f64 * 0.01)))
-                .fold(0.0, f64::max);
+            let worst = worst_off(&f, &dense);
             assert!(worst < tol, "{stroke:?}: {worst} mm off");
         }
     }

@@ -11,6 +11,8 @@ use curvefold_gui::view2d::{START_HANDLE, crease_point_label};
 use curvefold_gui::{CurvefoldApp, state};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 mod common;
@@ -479,13 +481,10 @@ fn stop_ends_optimize_early_with_its_best_design() {
     assert!(st.undo_stack.len() <= 1);
 }
 
-/// Opening another design while OPTIMIZE runs stops the search: it neither keeps a core
-/// busy for the old document nor reports on it.
-#[test]
-fn opening_a_design_stops_a_running_optimize() {
-    let design = state::default_design();
-    let mut h = harness_with(design.clone(), false);
-    h.state_mut().state.crease_ui.max_evals = 100_000;
+/// Clicks OPTIMIZE and returns the running job's stop flag and progress.
+fn start_optimize(
+    h: &mut Harness<'static, CurvefoldApp>,
+) -> (Arc<AtomicBool>, Arc<Mutex<(usize, f64)>>) {
     h.get_by_label(OPTIMIZE).click();
     h.step();
     let job = h
@@ -495,8 +494,18 @@ fn opening_a_design_stops_a_running_optimize() {
         .optimize
         .as_ref()
         .expect("running");
-    let (stop, progress) = (job.stop.clone(), job.progress.clone());
-    assert!(!stop.load(std::sync::atomic::Ordering::Relaxed));
+    (job.stop.clone(), job.progress.clone())
+}
+
+/// Opening another design while OPTIMIZE runs stops the search: it neither keeps a core
+/// busy for the old document nor reports on it.
+#[test]
+fn opening_a_design_stops_a_running_optimize() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    let (stop, progress) = start_optimize(&mut h);
+    assert!(!stop.load(Ordering::Relaxed));
     let path = std::env::temp_dir().join(format!("cf-open-while-opt-{}.json", std::process::id()));
     let mut other = design.clone();
     other.creases.truncate(1);
@@ -508,10 +517,7 @@ fn opening_a_design_stops_a_running_optimize() {
     h.state_mut().open_path(path.clone());
     h.run();
     let st = &h.state().state;
-    assert!(
-        stop.load(std::sync::atomic::Ordering::Relaxed),
-        "asked to stop"
-    );
+    assert!(stop.load(Ordering::Relaxed), "asked to stop");
     assert!(!st.crease_ui.optimizing());
     assert_eq!(st.design, other);
     assert!(
@@ -534,21 +540,11 @@ fn opening_a_design_stops_a_running_optimize() {
     assert_eq!(h.state().state.design, other, "nothing applied");
     std::fs::remove_file(&path).ok();
     // New does the same, and says so.
-    h.get_by_label(OPTIMIZE).click();
-    h.step();
-    let stop = h
-        .state()
-        .state
-        .crease_ui
-        .optimize
-        .as_ref()
-        .expect("running")
-        .stop
-        .clone();
+    let (stop, _) = start_optimize(&mut h);
     h.state_mut().request(state::PendingAction::New);
     h.run();
     let st = &h.state().state;
-    assert!(stop.load(std::sync::atomic::Ordering::Relaxed) && !st.crease_ui.optimizing());
+    assert!(stop.load(Ordering::Relaxed) && !st.crease_ui.optimizing());
     assert_eq!(
         st.last_info.as_deref(),
         Some("New design (OPTIMIZE stopped)")
