@@ -67,16 +67,16 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
     use std::io::Read as _;
     let name = path.display().to_string();
     let err = |e: std::io::Error| FormatError::new(&name, "", e.to_string());
-    let too_big = |len: u64| {
-        FormatError::new(
-            &name,
-            "",
-            format!("file is {len} bytes, larger than the {MAX_INPUT_BYTES} byte limit"),
-        )
-    };
     let meta = std::fs::metadata(path).map_err(err)?;
     if meta.len() > MAX_INPUT_BYTES {
-        return Err(too_big(meta.len()));
+        return Err(FormatError::new(
+            &name,
+            "",
+            format!(
+                "file is {} bytes, larger than the {MAX_INPUT_BYTES} byte limit",
+                meta.len()
+            ),
+        ));
     }
     let mut bytes = Vec::with_capacity(meta.len() as usize);
     std::fs::File::open(path)
