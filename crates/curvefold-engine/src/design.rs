@@ -486,6 +486,23 @@ impl Design {
                     "the crease starts and ends at the same point",
                 ));
             }
+            // The same control points (in either order) are the same curve: a crease on top
+            // of another has no strip between them to fold in.
+            let same = |o: &AdditionalCrease| {
+                let close = |p: &[f64; 2], q: &[f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-6;
+                let (cp, op) = (&c.control_points, &o.control_points);
+                cp.iter().zip(op).all(|(p, q)| close(p, q))
+                    || cp.iter().zip(op.iter().rev()).all(|(p, q)| close(p, q))
+            };
+            if let Some(j) = self.creases[..i].iter().position(same) {
+                return Err(err(
+                    format!("creases[{i}].control_points"),
+                    format!(
+                        "the crease lies on creases[{j}] ({}): they have the same control points",
+                        self.creases[j].id
+                    ),
+                ));
+            }
         }
         if self.trims.len() > limits::MAX_TRIMS {
             return Err(err(

@@ -158,6 +158,29 @@ fn additional_crease_on_the_wrong_side_is_named() {
     assert!(e.contains("R2") && !e.contains('\n'), "{e}");
 }
 
+/// A crease drawn again on top of L1 (the same control points, in either order) is refused
+/// by name; it used to build, with a "strip" between the two folding 9 798 mm² of crossings.
+#[test]
+fn a_crease_on_top_of_another_is_refused() {
+    for reversed in [false, true] {
+        let mut d = fig10d();
+        let mut l2 = d.creases[0].clone();
+        l2.id = "L2".into();
+        if reversed {
+            l2.control_points.reverse();
+        }
+        d.creases.push(l2);
+        let e = build(&d, 0.0).unwrap_err().to_string();
+        assert!(
+            e.contains("creases[2]") && e.contains("creases[0] (L1)") && !e.contains('\n'),
+            "{e}"
+        );
+        // A copy moved by 0.5 mm is another crease: it is judged by its geometry.
+        d.creases[2].control_points[2][0] += 0.5;
+        assert!(!build(&d, 0.0).is_err_and(|e| e.to_string().contains("same control points")));
+    }
+}
+
 /// Opt-in refinement (`sampling.refine`): the Fig. 12 example's L2 lies in a fan of L1's far
 /// rulings and gets only a few vertices; refined, the primary is sampled more densely there
 /// and L2 gets several times more, the model staying exact.
