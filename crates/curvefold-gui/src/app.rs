@@ -5,6 +5,7 @@ use crate::files::{self, Autosave, ExportKind};
 use crate::state::{
     AppState, PendingAction, ViewPreset, mode_label, param_label, param_range, param_unit,
 };
+use curvefold_engine::design::limits;
 use curvefold_engine::{ControlMode, Design, Param};
 use egui::{Color32, RichText};
 use std::path::{Path, PathBuf};
@@ -719,7 +720,7 @@ impl CurvefoldApp {
                         &mut d.sampling.spacing,
                         0.05,
                         " mm",
-                        0.1..=50.0,
+                        limits::MIN_SPACING_MM..=50.0,
                     );
                     drag_row(
                         ui,
@@ -727,7 +728,7 @@ impl CurvefoldApp {
                         &mut d.sampling.smoothing,
                         0.1,
                         " mm",
-                        0.0..=100.0,
+                        0.0..=limits::MAX_SMOOTHING_MM,
                     );
                     drag_row(
                         ui,
@@ -735,7 +736,7 @@ impl CurvefoldApp {
                         &mut d.primary.length,
                         0.5,
                         " mm",
-                        1.0..=5000.0,
+                        1.0..=limits::MAX_CREASE_LENGTH_MM,
                     );
                     let (w, h) = (d.sheet.width, d.sheet.height);
                     drag_row(ui, "start x", &mut d.primary.start[0], 0.5, " mm", 0.0..=w);
@@ -752,7 +753,7 @@ impl CurvefoldApp {
                         &mut d.sheet.width,
                         1.0,
                         " mm",
-                        1.0..=10_000.0,
+                        1.0..=limits::MAX_SHEET_MM,
                     );
                     drag_row(
                         ui,
@@ -760,12 +761,16 @@ impl CurvefoldApp {
                         &mut d.sheet.height,
                         1.0,
                         " mm",
-                        1.0..=10_000.0,
+                        1.0..=limits::MAX_SHEET_MM,
                     );
                 });
+                // On the sheet (after it shrank), beyond the tolerance a file may use.
                 let (w, h) = (d.sheet.width, d.sheet.height);
-                d.primary.start[0] = d.primary.start[0].clamp(0.0, w);
-                d.primary.start[1] = d.primary.start[1].clamp(0.0, h);
+                for (x, to) in d.primary.start.iter_mut().zip([w, h]) {
+                    if !(-1e-9..=to + 1e-9).contains(x) {
+                        *x = x.clamp(0.0, to);
+                    }
+                }
             });
 
         ui.separator();
@@ -1264,6 +1269,9 @@ fn drag_row(
         egui::DragValue::new(v)
             .speed(speed)
             .range(range)
+            // A value outside the range comes from a file: shown as it is (clamping it here
+            // would change the design just by showing it); only edits are clamped.
+            .clamp_existing_to_range(false)
             .max_decimals(4)
             .update_while_editing(false)
             .suffix(suffix),

@@ -42,6 +42,25 @@ fn default_design_builds() {
     assert!(st.metrics.as_ref().is_some_and(|m| m.faces > 10));
 }
 
+/// Values that a file may hold but the fields' drag ranges do not reach are shown as they
+/// are: displaying them used to clamp them (egui's default), which changed the design and
+/// marked it unsaved before any edit.
+#[test]
+fn a_design_beyond_the_fields_ranges_opens_unchanged() {
+    let mut design = state::default_design();
+    design.creases.clear();
+    design.sampling.spacing = 0.05;
+    design.sampling.smoothing = 150.0;
+    design.primary.direction = 7.0; // 401°
+    design.sheet.width = 20_000.0;
+    design.primary.start = [-1e-10, 0.0];
+    let mut h = harness_with(design.clone());
+    h.run_steps(3);
+    let st = &h.state().state;
+    assert_eq!(st.design, design);
+    assert!(!st.dirty && !st.can_undo());
+}
+
 #[test]
 fn control_point_and_parameter_value_edit_the_design() {
     let mut h = harness();
