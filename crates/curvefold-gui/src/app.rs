@@ -126,7 +126,12 @@ impl CurvefoldApp {
     }
 
     /// Records a clean exit (the autosave is then not offered for recovery).
+    /// Not while the offer to recover an autosave is unanswered: closing the window then
+    /// keeps the autosave for the next start.
     pub fn on_clean_exit(&mut self) {
+        if self.recover.is_some() {
+            return;
+        }
         if let Some(a) = &self.autosave
             && let Err(e) = a.mark_clean_exit()
         {
@@ -437,6 +442,10 @@ impl CurvefoldApp {
             Ok(()) => {
                 self.state.last_info = Some(format!("Saved {}", path.display()));
                 self.state.mark_saved(path);
+                // The saved file supersedes the autosave: after a crash, the autosave is
+                // offered only if it was written after this save. (Not when an offer to
+                // recover one is still open.)
+                self.on_clean_exit();
                 true
             }
             Err(e) => {

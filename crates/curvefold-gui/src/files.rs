@@ -194,7 +194,7 @@ impl Autosave {
         self.dir.join("autosave.json")
     }
 
-    /// The marker touched on every clean exit.
+    /// The marker touched on every clean exit and every save.
     pub fn marker(&self) -> PathBuf {
         self.dir.join("clean-exit")
     }

@@ -399,20 +399,32 @@ impl AppState {
         self.refresh();
     }
 
-    /// Advances the folding animation by `dt` seconds (a full sweep −1 → 1 takes 4 s).
+    /// Advances the folding animation by `dt` seconds at 0.5 T per second, back and forth
+    /// within the design's foldable range once it is known (the motion stops where the
+    /// folded form ends, paper §3.2.4), else within −1 … 1.
     pub fn animate(&mut self, dt: f64) {
         if !self.playing {
             return;
         }
-        let mut t = self.fold_t + self.play_dir * dt * 0.5;
-        if t > 1.0 {
-            t = 2.0 - t;
-            self.play_dir = -1.0;
-        } else if t < -1.0 {
-            t = -2.0 - t;
-            self.play_dir = 1.0;
+        let (lo, hi) = match self.crease_ui.range_for(&self.design) {
+            Some(r) if r.fold_min < r.fold_max => (r.fold_min, r.fold_max),
+            Some(r) => (r.fold_min, r.fold_min),
+            None => (-1.0, 1.0),
+        };
+        let mut t = self.fold_t.clamp(lo, hi) + self.play_dir * dt * 0.5;
+        // Bounce off the ends (a step longer than the range stays inside it).
+        for _ in 0..4 {
+            if t > hi {
+                t = 2.0 * hi - t;
+                self.play_dir = -1.0;
+            } else if t < lo {
+                t = 2.0 * lo - t;
+                self.play_dir = 1.0;
+            } else {
+                break;
+            }
         }
-        self.fold_t = t.clamp(-1.0, 1.0);
+        self.fold_t = t.clamp(lo, hi);
     }
 
     /// Arc length of control point `i` along the crease, mm.
@@ -534,6 +546,40 @@ mod tests {
             s.animate(0.1);
             assert!((-1.0..=1.0).contains(&s.fold_t));
         }
+    }
+
+    /// Once the foldable range is known, the animation stays inside it (it used to sweep
+    /// −1 … 1, through models with crossings and no folded form).
+    #[test]
+    fn animation_stays_in_the_foldable_range() {
+        use curvefold_engine::motion::{FoldRange, Limit};
+        let end = |fold| Limit {
+            crease: "P".into(),
+            reason: "end".into(),
+            at: None,
+            fold,
+        };
+        let mut s = AppState::new(default_design());
+        let range = FoldRange {
+            fold_min: -0.8,
+            fold_max: 0.2,
+            limited_min: end(-1.0),
+            limited_max: end(1.0),
+        };
+        s.crease_ui.range = Some((s.design.clone(), range));
+        s.playing = true;
+        s.fold_t = 0.9;
+        let (mut seen_lo, mut seen_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for _ in 0..200 {
+            s.animate(0.1);
+            assert!((-0.8..=0.2).contains(&s.fold_t), "{}", s.fold_t);
+            seen_lo = seen_lo.min(s.fold_t);
+            seen_hi = seen_hi.max(s.fold_t);
+        }
+        assert!(
+            seen_lo < -0.75 && seen_hi > 0.15,
+            "sweeps the range: {seen_lo} … {seen_hi}"
+        );
     }
 
     #[test]

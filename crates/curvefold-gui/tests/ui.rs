@@ -383,15 +383,38 @@ fn autosave_is_written_and_offered_for_recovery() {
 
     // A crash (no clean exit): the next start offers the autosave.
     drop(h);
-    let app = CurvefoldApp::new(state::default_design()).with_autosave(dir.clone());
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-    h.run();
+    let start = || {
+        let app = CurvefoldApp::new(state::default_design()).with_autosave(dir.clone());
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+        h.run();
+        h
+    };
+    let mut h = start();
+    // Closed without an answer: the autosave is kept for the next start (this used to count
+    // as a clean exit, and the work was never offered again).
+    h.get_by_label("Recover unsaved work?");
+    h.state_mut().on_clean_exit();
+    drop(h);
+    let mut h = start();
     h.get_by_label("Recover").click();
     h.run();
     assert_eq!(h.state().state.design, edited);
     assert!(h.state().state.dirty);
+
+    // Saved, then a crash: the saved file supersedes the autosave, which is not offered.
+    let file = dir.join("saved.json");
+    assert!(h.state_mut().save_to(file.clone()));
+    drop(h);
+    let autosave = curvefold_gui::files::Autosave { dir: dir.clone() };
+    assert!(autosave.recoverable().is_none());
+    // Edited again: the newer autosave is offered.
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let mut h = start();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.02);
+    h.run();
+    assert_eq!(autosave.recoverable(), Some(dir.join("autosave.json")));
 
     // After a clean exit nothing is offered.
     h.state_mut().on_clean_exit();
