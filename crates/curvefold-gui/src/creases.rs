@@ -420,6 +420,15 @@ impl AppState {
     /// foldable-range computation; starts the latter when the design changed and no edit
     /// is in progress. Returns whether a background job is still running.
     pub fn poll_jobs(&mut self, editing: bool) -> bool {
+        // An edit while OPTIMIZE runs (of anything: the search's result is for the design it
+        // started from) stops it at once; the edit stays.
+        if (self.crease_ui.optimize.as_ref()).is_some_and(|j| j.start != self.design)
+            && self.cancel_optimize()
+        {
+            self.last_info = Some(
+                "OPTIMIZE stopped: the design was edited while it ran (the edit is kept)".into(),
+            );
+        }
         if self
             .crease_ui
             .optimize

@@ -551,6 +551,31 @@ fn opening_a_design_stops_a_running_optimize() {
     );
 }
 
+/// An edit of anything while OPTIMIZE runs (here the primary crease's τ) stops the search
+/// at once and says so; the edit stays. (The search used to run on, and its result was
+/// discarded when it ended.)
+#[test]
+fn an_edit_stops_a_running_optimize_and_is_kept() {
+    let mut h = harness_with(state::default_design(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    let (stop, _) = start_optimize(&mut h);
+    assert!(!stop.load(Ordering::Relaxed));
+    h.state_mut().state.test_edit();
+    h.step();
+    let st = &h.state().state;
+    assert!(stop.load(Ordering::Relaxed), "asked to stop");
+    assert!(!st.crease_ui.optimizing());
+    assert!(
+        (st.last_info.as_deref()).is_some_and(|i| i.starts_with("OPTIMIZE stopped")),
+        "{:?}",
+        st.last_info
+    );
+    assert_eq!(
+        st.design.primary.control_points[0].tau,
+        state::TEST_EDIT_TAU
+    );
+}
+
 #[test]
 fn the_foldable_range_is_computed_in_the_background_and_shown() {
     // fig10d's creases cross at T = 0 already (so its range is empty): the primary alone.
