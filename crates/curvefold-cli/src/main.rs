@@ -588,17 +588,9 @@ fn run(cli: Cli) -> Result<()> {
                         })
                     );
                 } else {
-                    let say = |l: &curvefold_engine::motion::Limit| match (&l.reason[..], l.at) {
-                        ("end", _) => "the end of the motion".to_string(),
-                        (why, Some([x, y])) => format!(
-                            "{why} on crease {} near ({x:.1}, {y:.1}) mm at T = {:.4}",
-                            l.crease, l.fold
-                        ),
-                        (why, None) => format!("{why} on crease {} at T = {:.4}", l.crease, l.fold),
-                    };
                     out!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
-                    out!("  unfolding ends at {}", say(&r.limited_min));
-                    out!("  folding ends at {}", say(&r.limited_max));
+                    out!("  unfolding ends at {}", r.limited_min.describe());
+                    out!("  folding ends at {}", r.limited_max.describe());
                 }
             }
             if let Some(n) = frames {

@@ -26,6 +26,30 @@ pub struct Limit {
     pub fold: f64,
 }
 
+impl Limit {
+    /// What ends the motion here, in words, with where and at which T: "rulings of crease
+    /// R1 cross near (140.2, 12.0) mm at T = 0.0048".
+    pub fn describe(&self) -> String {
+        let c = &self.crease;
+        let what = match self.reason.split_once(": ") {
+            _ if self.reason == "end" => return "the end of the motion".to_string(),
+            Some(("no_geometry", why)) => format!("the model cannot be built ({why})"),
+            _ => match &self.reason[..] {
+                "crossing" => format!("rulings of crease {c} cross"),
+                "no_folded_form" => format!("crease {c} has no folded form"),
+                "open_far_side" => format!("the far side of crease {c} cannot be closed"),
+                "self_intersection" => "the folded sheet passes through itself".to_string(),
+                "no_geometry" => format!("crease {c} cannot be built"),
+                other => format!("{other} on crease {c}"),
+            },
+        };
+        match self.at {
+            Some([x, y]) => format!("{what} near ({x:.1}, {y:.1}) mm at T = {:.4}", self.fold),
+            None => format!("{what} at T = {:.4}", self.fold),
+        }
+    }
+}
+
 /// The largest interval around T = 0 where the model exists, no rulings cross and the folded
 /// sheet does not pass through itself.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -218,6 +242,29 @@ pub fn frames(t0: f64, t1: f64, n: usize) -> Vec<f64> {
 mod tests {
     use super::*;
     use crate::model::build;
+
+    #[test]
+    fn limits_are_described_in_words_with_where_and_when() {
+        let limit = |reason: &str, at| Limit {
+            crease: "R1".into(),
+            reason: reason.into(),
+            at,
+            fold: 0.0048,
+        };
+        assert_eq!(
+            limit("crossing", Some([140.21, 12.0])).describe(),
+            "rulings of crease R1 cross near (140.2, 12.0) mm at T = 0.0048"
+        );
+        assert_eq!(limit("end", None).describe(), "the end of the motion");
+        assert_eq!(
+            limit("no_geometry: sheet.width: must be > 0", None).describe(),
+            "the model cannot be built (sheet.width: must be > 0) at T = 0.0048"
+        );
+        for r in ["no_folded_form", "open_far_side", "self_intersection", "no_geometry"] {
+            let d = limit(r, None).describe();
+            assert!(!d.contains('_') && d.ends_with("at T = 0.0048"), "{d}");
+        }
+    }
 
     fn fig10d() -> Design {
         serde_json::from_str(include_str!("../../../examples/fig10d-primary.json")).unwrap()

@@ -802,7 +802,10 @@ impl CurvefoldApp {
                             "crease deviation",
                             format!("{:.3e} mm", m.crease_deviation_mm),
                         ),
-                        ("closure miss", format!("{:.3e} rad", m.closure_miss_rad)),
+                        (
+                            "closure miss",
+                            format!("{:.3e}°", m.closure_miss_rad.to_degrees()),
+                        ),
                         (
                             "self-intersection",
                             match m.self_intersection_at {
@@ -1041,8 +1044,8 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
     );
     let text = match current {
         Some(r) if r.fold_min == r.fold_max => format!(
-            "foldable T: none, the design is not valid at T = 0 ({})",
-            r.limited_max.reason
+            "foldable T: none, the design is not valid: {}",
+            r.limited_max.describe()
         ),
         Some(r) => format!("foldable T = {:.3} .. {:.3}", r.fold_min, r.fold_max),
         None if st.crease_ui.range_running() => "foldable T: computing…".to_string(),
@@ -1051,13 +1054,9 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
     let label = ui.label(RichText::new(text).small());
     if let Some(r) = current {
         label.on_hover_text(format!(
-            "below {:.3}: {} ({}); above {:.3}: {} ({})",
-            r.fold_min,
-            r.limited_min.reason,
-            r.limited_min.crease,
-            r.fold_max,
-            r.limited_max.reason,
-            r.limited_max.crease
+            "unfolding ends at {}\nfolding ends at {}",
+            r.limited_min.describe(),
+            r.limited_max.describe()
         ));
     }
 }

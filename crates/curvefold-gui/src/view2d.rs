@@ -159,6 +159,23 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             }
         }
         painter.add(mesh);
+        // Where rulings cross, faces are turned over on the sheet (their fan triangles have
+        // negative area: the crossed area the metrics count): shaded over the paper.
+        let mut crossed = egui::Mesh::default();
+        for f in &model.faces {
+            let p = |i: usize| v[f.vertices[i] as usize];
+            for k in 1..f.vertices.len().saturating_sub(1) {
+                let (a, b, c) = (p(0), p(k), p(k + 1));
+                if (b - a).perp_dot(c - a) < -2e-12 {
+                    let i0 = crossed.vertices.len() as u32;
+                    for q in [a, b, c] {
+                        crossed.colored_vertex(tf.to_screen([q.x, q.y]), CROSSED);
+                    }
+                    crossed.add_triangle(i0, i0 + 1, i0 + 2);
+                }
+            }
+        }
+        painter.add(crossed);
         // Rulings first, creases over them, boundary last: one anti-aliased mesh (thousands
         // of separate line shapes cost more to tessellate than the rest of the frame).
         let feather = 1.0 / ui.ctx().pixels_per_point();
@@ -203,13 +220,23 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         );
     }
     if let Some(err) = &st.build_error {
-        painter.text(
-            rect.center(),
-            egui::Align2::CENTER_CENTER,
-            format!("Cannot build the model:\n{err}"),
-            egui::FontId::proportional(14.0),
-            Color32::from_rgb(255, 90, 90),
-        );
+        // Wrapped to the canvas (an engine error is one long line).
+        let text = format!("Cannot build the model:\n{err}");
+        let font = egui::FontId::proportional(14.0);
+        let wrap = (rect.width() - 24.0).max(40.0);
+        let galley = painter.layout(text, font, Color32::from_rgb(255, 90, 90), wrap);
+        let at = rect.center() - 0.5 * galley.size();
+        painter.galley(at, galley, Color32::from_rgb(255, 90, 90));
+    }
+    // Warnings, stacked up from the canvas's bottom left.
+    let mut warnings: Vec<String> = Vec::new();
+    if let Some(m) = &st.metrics
+        && m.crossed_area_mm2 > 1e-3
+    {
+        warnings.push(format!(
+            "Warning: rulings cross (shaded, crease vertices dotted): {:.1} mm² of the sheet is covered twice",
+            m.crossed_area_mm2
+        ));
     }
     // Where the folded sheet passes through itself (paper cannot): ringed on the pattern.
     if let Some(m) = &st.metrics
@@ -217,31 +244,12 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     {
         let c = tf.to_screen([x, y]);
         painter.circle_stroke(c, 11.0, Stroke::new(2.0, Color32::from_rgb(255, 120, 60)));
-        let line = if m.crossed_area_mm2 > 1e-3 { 24.0 } else { 4.0 };
-        painter.text(
-            rect.left_bottom() + Vec2::new(6.0, -line),
-            egui::Align2::LEFT_BOTTOM,
-            format!("Warning: the folded sheet passes through itself at ({x:.1}, {y:.1}) mm"),
-            egui::FontId::proportional(14.0),
-            Color32::from_rgb(255, 120, 60),
-        );
+        warnings.push(format!(
+            "Warning: the folded sheet passes through itself at ({x:.1}, {y:.1}) mm"
+        ));
     }
-    if let Some(m) = &st.metrics
-        && m.crossed_area_mm2 > 1e-3
-    {
-        painter.text(
-            rect.left_bottom() + Vec2::new(6.0, -4.0),
-            egui::Align2::LEFT_BOTTOM,
-            format!(
-                "Warning: rulings cross: {:.1} mm² of the sheet is covered twice",
-                m.crossed_area_mm2
-            ),
-            egui::FontId::proportional(14.0),
-            Color32::from_rgb(255, 120, 60),
-        );
-    }
-
     if let Some(model) = &st.model {
+        crossing_vertices(model, &painter, &tf);
         let n: usize = model.creases.iter().map(|c| c.far_mirrored.len()).sum();
         if n > 0 {
             // The strips are often slivers at a crease's end: ringed, too.
@@ -257,14 +265,23 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                     }
                 }
             }
-            painter.text(
-                rect.left_bottom() + Vec2::new(6.0, -24.0),
-                egui::Align2::LEFT_BOTTOM,
-                format!("Warning: {n} far strip(s) (red rings) have no folded form"),
-                egui::FontId::proportional(14.0),
-                Color32::from_rgb(255, 120, 60),
-            );
+            warnings.push(format!(
+                "Warning: {n} far strip(s) (red rings) have no folded form"
+            ));
         }
+    }
+    let mut bottom = rect.bottom() - 4.0;
+    for w in warnings {
+        let font = egui::FontId::proportional(14.0);
+        let wrap = (rect.width() - 12.0).max(40.0);
+        let galley = painter.layout(w, font, WARNING, wrap);
+        bottom -= galley.size().y;
+        let at = Pos2::new(rect.left() + 6.0, bottom);
+        // On a dark band, readable over the pattern.
+        let band = Rect::from_min_size(at, galley.size()).expand(2.0);
+        painter.rect_filled(band, 3.0, Color32::from_black_alpha(170));
+        painter.galley(at, galley, WARNING);
+        bottom -= 2.0;
     }
 
     trims(st, &painter, &tf);
@@ -397,6 +414,38 @@ pub const TRIM_NOTE: &str =
 /// Draws the design's trim curves, dashed (the cut itself is the model's boundary).
 /// Fill of a far strip that has no folded form.
 const MIRRORED: Color32 = Color32::from_rgb(240, 150, 140);
+/// Shade of the sheet where faces are turned over (rulings cross).
+const CROSSED: Color32 = Color32::from_rgba_premultiplied(150, 40, 150, 150);
+/// Colour of the warnings on the canvas.
+const WARNING: Color32 = Color32::from_rgb(255, 120, 60);
+
+/// Dots on the crease vertices whose rulings cross another ruling of the same strip (the
+/// primary's on either side, an additional crease's on its far side): where the crossings
+/// start, vertex by vertex.
+fn crossing_vertices(
+    model: &curvefold_engine::Model,
+    painter: &egui::Painter,
+    tf: &SheetTransform,
+) {
+    let dot = |p: curvefold_engine::DVec2| {
+        painter.circle_filled(tf.to_screen([p.x, p.y]), 3.5, CROSSED.to_opaque());
+    };
+    let prim = &model.primary;
+    for side in &prim.crossing {
+        for (&x, p) in side.iter().zip(&prim.points_2d) {
+            if x {
+                dot(*p);
+            }
+        }
+    }
+    for c in &model.creases {
+        for (&x, p) in c.crossing.iter().zip(&c.points_2d) {
+            if x {
+                dot(*p);
+            }
+        }
+    }
+}
 
 /// Whether face `f` is a far strip of an additional crease that closes only as a mirror
 /// image in space (`AdditionalCreaseData::far_mirrored`).
