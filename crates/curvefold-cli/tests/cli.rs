@@ -211,13 +211,64 @@ fn exported_fold_is_exact_and_complete() {
         match *a {
             "V" => assert!(*ang > 0.0),
             "M" => assert!(*ang < 0.0),
-            "B" => assert_eq!(*ang, 0.0),
-            "F" => assert!(ang.abs() < 5.0),
+            "B" | "F" => assert_eq!(*ang, 0.0),
             other => panic!("unexpected assignment {other}"),
         }
     }
     assert!(assign.iter().filter(|a| **a == "M" || **a == "V").count() >= 40);
-    // Faces counter-clockwise (positive signed area, y down as written).
+    // FOLD's valley: the two faces' normals (right-hand rule over `faces_vertices`, in the
+    // folded frame) point into each other. With the faces counter-clockwise as seen on the
+    // page (checked below), M / V are the folds as a printed crease pattern shows them.
+    let p3: Vec<[f64; 3]> = (v["file_frames"][0]["vertices_coords"].as_array().unwrap())
+        .iter()
+        .map(|p| [0, 1, 2].map(|k| p[k].as_f64().unwrap()))
+        .collect();
+    let faces: Vec<Vec<usize>> = (v["faces_vertices"].as_array().unwrap())
+        .iter()
+        .map(|f| {
+            (f.as_array().unwrap().iter())
+                .map(|i| i.as_u64().unwrap() as usize)
+                .collect()
+        })
+        .collect();
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let newell = |f: &[usize]| {
+        let mut n = [0.0; 3];
+        for i in 0..f.len() {
+            let (a, b) = (p3[f[i]], p3[f[(i + 1) % f.len()]]);
+            n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+            n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+            n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        n
+    };
+    let centroid = |f: &[usize]| {
+        let k = f.len() as f64;
+        [0, 1, 2].map(|c| f.iter().map(|&i| p3[i][c]).sum::<f64>() / k)
+    };
+    let edges = v["edges_vertices"].as_array().unwrap();
+    let mut checked = 0;
+    for ((e, a), ang) in edges.iter().zip(&assign).zip(&angles) {
+        if !(*a == "M" || *a == "V") || ang.abs() < 1.0 {
+            continue;
+        }
+        let (u, w) = (
+            e[0].as_u64().unwrap() as usize,
+            e[1].as_u64().unwrap() as usize,
+        );
+        let on: Vec<&Vec<usize>> = (faces.iter())
+            .filter(|f| f.contains(&u) && f.contains(&w))
+            .collect();
+        assert_eq!(on.len(), 2, "crease edge {u}-{w}");
+        let mid = [0, 1, 2].map(|c| 0.5 * (p3[u][c] + p3[w][c]));
+        let into = dot(newell(on[0]), sub(centroid(on[1]), mid)) > 0.0;
+        assert_eq!(into, *a == "V", "edge {u}-{w} is {a} with {ang}°");
+        checked += 1;
+    }
+    assert!(checked >= 40, "{checked}");
+    // Faces counter-clockwise as seen on the page (y down as written): negative signed area
+    // in the raw coordinates.
     let xy = v["vertices_coords"].as_array().unwrap();
     let mut total = 0.0;
     for face in v["faces_vertices"].as_array().unwrap() {
@@ -236,7 +287,7 @@ fn exported_fold_is_exact_and_complete() {
                 p.0 * q.1 - q.0 * p.1
             })
             .sum::<f64>()
-            / 2.0;
+            / -2.0;
         assert!(a > 0.0);
         total += a;
     }

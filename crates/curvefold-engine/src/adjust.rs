@@ -179,7 +179,7 @@ fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<b
     if base > bound {
         return (base, None);
     }
-    let torn = model.tear_mm > 1e-9;
+    let torn = model.tear_mm > crate::region::WELD;
     (
         base,
         Some(!torn && crate::collide::piercing_of_move(model, (k + 1) as u16).is_some()),

@@ -60,6 +60,39 @@ pub enum EdgeKind {
     Ruling(Side),
 }
 
+/// How an edge is folded, as seen from the front of the sheet: its −z side, the side the
+/// crease pattern shows (the sheet's y axis points down, as on a page and in the original
+/// system, so a printed crease pattern shows the −z side). A user who folds a printed
+/// pattern's valleys towards themselves gets the model, not its mirror image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Assignment {
+    /// The sheet's boundary (or a trim's cut).
+    Boundary,
+    /// A crease folded as a mountain, seen from the front (positive [`Edge::fold_angle`]).
+    Mountain,
+    /// A crease folded as a valley, seen from the front (negative [`Edge::fold_angle`]).
+    Valley,
+    /// Not folded: a ruling (whose small bend is the discrete surface's, not a fold), or a
+    /// crease with no fold angle.
+    Flat,
+}
+
+/// Fold angles below this (radians; 1e-9°) count as unfolded.
+pub const FLAT_FOLD_ANGLE: f64 = 1e-9 * std::f64::consts::PI / 180.0;
+
+impl Assignment {
+    /// The assignment of an edge of kind `kind` folded by `fold_angle` (radians).
+    pub fn of(kind: EdgeKind, fold_angle: f64) -> Self {
+        match kind {
+            EdgeKind::Boundary => Self::Boundary,
+            EdgeKind::Ruling(_) => Self::Flat,
+            EdgeKind::Crease if fold_angle < -FLAT_FOLD_ANGLE => Self::Valley,
+            EdgeKind::Crease if fold_angle > FLAT_FOLD_ANGLE => Self::Mountain,
+            EdgeKind::Crease => Self::Flat,
+        }
+    }
+}
+
 /// An edge between two vertices.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Edge {
@@ -67,9 +100,14 @@ pub struct Edge {
     pub v: [VertexId; 2],
     /// Boundary, crease or ruling.
     pub kind: EdgeKind,
-    /// Signed fold angle, radians, in the FOLD convention (positive = valley as seen from
-    /// the side the counter-clockwise faces face, +z of the sheet); 0 on the boundary.
+    /// Signed fold angle, radians: positive = valley as seen from +z of the sheet (the side
+    /// the faces, counter-clockwise in the sheet's coordinates, face), so a mountain as seen
+    /// from the front ([`Assignment`]); 0 on the boundary.
     pub fold_angle: f64,
+    /// Mountain, valley, flat or boundary: from the fold angle's sign
+    /// ([`Assignment::of`]), except on the flat sheet (T = −1), whose creases keep the
+    /// direction they fold in as the motion starts.
+    pub assignment: Assignment,
     /// The crease it belongs to (a crease segment) or comes from (a ruling): an index into
     /// [`Model::crease_ids`].
     pub crease: u16,
@@ -496,6 +534,63 @@ fn refinement<'c>(
     more
 }
 
+/// Laid flat, the copies of a vertex that faces placed differently at the probe (a tear)
+/// are at one point again: each is welded to its original, and the two copies of an edge
+/// along the tear become one (creases keep their mountain or valley assignment).
+fn weld_flat(m: &mut Model) {
+    let canon = twins(&m.vertices_2d);
+    if canon.iter().enumerate().all(|(i, &c)| c as usize == i) {
+        return;
+    }
+    let to = |v: VertexId| canon.get(v as usize).copied().unwrap_or(v);
+    for f in &mut m.faces {
+        for v in &mut f.vertices {
+            *v = to(*v);
+        }
+    }
+    let mut seen: FastMap<(VertexId, VertexId), usize> = FastMap::default();
+    let mut edges: Vec<Edge> = Vec::with_capacity(m.edges.len());
+    for e in &m.edges {
+        let mut e = *e;
+        e.v = e.v.map(to);
+        match seen.entry(crate::region::key(e.v[0], e.v[1])) {
+            std::collections::hash_map::Entry::Vacant(slot) => {
+                slot.insert(edges.len());
+                edges.push(e);
+            }
+            // The other copy: a crease or ruling wins over a boundary edge (a seam the
+            // probe did not mend).
+            std::collections::hash_map::Entry::Occupied(slot) => {
+                let kept = &mut edges[*slot.get()];
+                if kept.kind == EdgeKind::Boundary && e.kind != EdgeKind::Boundary {
+                    *kept = e;
+                } else if kept.kind == EdgeKind::Boundary {
+                    kept.kind = EdgeKind::Crease;
+                    kept.assignment = Assignment::Flat;
+                }
+            }
+        }
+    }
+    let mut chains: Vec<&mut Vec<VertexId>> = std::iter::once(&mut m.primary.vertex_ids)
+        .chain(m.creases.iter_mut().map(|c| &mut c.vertex_ids))
+        .collect();
+    for c in chains.iter_mut() {
+        for v in c.iter_mut() {
+            if *v != VertexId::MAX {
+                *v = to(*v);
+            }
+        }
+    }
+    drop_unused(
+        &mut m.vertices_2d,
+        &mut m.vertices_3d,
+        &mut m.faces,
+        &mut edges,
+        &mut chains,
+    );
+    m.edges = edges;
+}
+
 /// The model laid flat: every vertex at its crease-pattern position, every face in the plane.
 fn lay_flat(m: &mut Model) {
     m.fold = -1.0;
@@ -508,6 +603,7 @@ fn lay_flat(m: &mut Model) {
     for e in &mut m.edges {
         e.fold_angle = 0.0;
     }
+    weld_flat(m);
     let c = &mut m.primary;
     for (p3, p2) in c.points_3d.iter_mut().zip(&c.points_2d) {
         *p3 = DVec3::new(p2.x, p2.y, 0.0);
@@ -540,7 +636,12 @@ fn lay_flat(m: &mut Model) {
     m.diagnostics.retain(|d| {
         !matches!(
             d.code,
-            "far_side_open" | "far_side_closed" | "far_side_mirrored" | "torn" | "no_folded_form"
+            "far_side_open"
+                | "far_side_closed"
+                | "far_side_mirrored"
+                | "torn"
+                | "welded"
+                | "no_folded_form"
         )
     });
     m.diagnostics.push(Diagnostic {
@@ -1119,7 +1220,7 @@ impl Prepared<'_> {
             ),
         });
         }
-        if mesh.tear > 1e-9 {
+        if mesh.tear > crate::region::WELD {
             diagnostics.push(Diagnostic {
             code: "torn",
             message: format!(
@@ -1127,6 +1228,14 @@ impl Prepared<'_> {
                 mesh.tear
             ),
         });
+        } else if mesh.tear > 1e-9 {
+            diagnostics.push(Diagnostic {
+                code: "welded",
+                message: format!(
+                    "faces placed shared vertices up to {:.3e} mm apart (round-off of the far-side solve at this sampling): they share them, so the model is exact to that",
+                    mesh.tear
+                ),
+            });
         }
         // Trims: cut the faces to the part of the sheet that holds the primary crease's middle.
         let mut kept_area = sheet.w * sheet.h;
@@ -1205,6 +1314,10 @@ impl Prepared<'_> {
                 .collect(),
         };
 
+        if mesh.tear > crate::region::WELD {
+            mend_seams(&mesh, &mut edges);
+        }
+
         // A trim leaves vertices that no face uses any more: drop them (crease vertices that
         // were cut off get `VertexId::MAX` in the crease data).
         let mut vertices_2d = mesh.v2;
@@ -1212,45 +1325,16 @@ impl Prepared<'_> {
         let mut faces = mesh.faces;
         let mut crease_ids = crease_ids;
         if !design.trims.is_empty() {
-            let mut used = vec![false; vertices_2d.len()];
-            for f in &faces {
-                for &v in &f.vertices {
-                    used[v as usize] = true;
-                }
-            }
-            let mut remap = vec![VertexId::MAX; used.len()];
-            let mut next = 0;
-            for (i, u) in used.iter().enumerate() {
-                if *u {
-                    remap[i] = next;
-                    next += 1;
-                }
-            }
-            fn keep<T: Copy>(v: &[T], used: &[bool]) -> Vec<T> {
-                v.iter()
-                    .zip(used)
-                    .filter(|(_, u)| **u)
-                    .map(|(p, _)| *p)
-                    .collect()
-            }
-            vertices_2d = keep(&vertices_2d, &used);
-            vertices_3d = keep(&vertices_3d, &used);
-            for f in &mut faces {
-                for v in &mut f.vertices {
-                    *v = remap[*v as usize];
-                }
-            }
-            for e in &mut edges {
-                e.v = [remap[e.v[0] as usize], remap[e.v[1] as usize]];
-            }
-            for v in crease_ids.iter_mut() {
-                *v = remap[*v as usize];
-            }
-            for c in &mut crease_data {
-                for v in c.vertex_ids.iter_mut() {
-                    *v = remap[*v as usize];
-                }
-            }
+            let mut chains: Vec<&mut Vec<VertexId>> = std::iter::once(&mut crease_ids)
+                .chain(crease_data.iter_mut().map(|c| &mut c.vertex_ids))
+                .collect();
+            drop_unused(
+                &mut vertices_2d,
+                &mut vertices_3d,
+                &mut faces,
+                &mut edges,
+                &mut chains,
+            );
         }
 
         // Folding keeps lengths, so any two points of the folded sheet are at most as far apart
@@ -1464,6 +1548,145 @@ fn edge_slots(faces: &[Face]) -> Vec<EdgeSlot> {
     slots
 }
 
+/// For each vertex, the first vertex at the same flat position, bit for bit: its own id, or
+/// the vertex it is a copy of (where two faces placed a shared vertex differently, a tear,
+/// the later face got a copy: [`Mesh::face_with_crease`], [`Mesh::absorb`]). Distinct
+/// vertices of a mesh never share a flat position.
+fn twins(v2: &[DVec2]) -> Vec<VertexId> {
+    let mut first: FastMap<(u64, u64), VertexId> =
+        FastMap::with_capacity_and_hasher(v2.len(), Default::default());
+    (v2.iter().enumerate())
+        .map(|(i, p)| {
+            *first
+                .entry((p.x.to_bits(), p.y.to_bits()))
+                .or_insert(i as VertexId)
+        })
+        .collect()
+}
+
+/// The edges along a tear. There the faces on the two sides hold different copies of the
+/// edge's vertices, so each copy of the edge has one face and was made a boundary edge: a
+/// cut line in the crease pattern's exports, though the sheet is whole there. Each such edge
+/// gets the kind and crease of its twin (the edge between the same flat points that is a
+/// crease or ruling: in the mesh's kinds, or another of the model's edges), and the fold
+/// angle between the two faces of a pair (or its twin's). The copies keep their own folded
+/// positions: the tear stays in space, and is reported as such.
+fn mend_seams(mesh: &Mesh, edges: &mut [Edge]) {
+    let canon = twins(&mesh.v2);
+    if canon.iter().enumerate().all(|(i, &c)| c as usize == i) {
+        return;
+    }
+    let ckey = |[a, b]: [VertexId; 2]| crate::region::key(canon[a as usize], canon[b as usize]);
+    let slots = edge_slots(&mesh.faces);
+    let mut open: FastMap<(VertexId, VertexId), Vec<usize>> = FastMap::default();
+    for (k, s) in slots.iter().enumerate() {
+        if s.f2 == EdgeSlot::NONE && s.v[0] != s.v[1] {
+            open.entry(ckey(s.v)).or_default().push(k);
+        }
+    }
+    let at: FastMap<(VertexId, VertexId), usize> = (edges.iter().enumerate())
+        .map(|(i, e)| (crate::region::key(e.v[0], e.v[1]), i))
+        .collect();
+    // A crease or ruling between the same flat points, by canonical key.
+    let mut twin_of: FastMap<(VertexId, VertexId), Edge> = FastMap::default();
+    for e in edges.iter() {
+        if e.kind != EdgeKind::Boundary {
+            twin_of.entry(ckey(e.v)).or_insert(*e);
+        }
+    }
+    let outline = |v: VertexId| mesh.sheet.on_boundary(mesh.v2[v as usize]);
+    for (key, ks) in &open {
+        if outline(key.0) && outline(key.1) {
+            // Along the sheet's outline an edge stays a boundary edge (as in [`finish_edge`]).
+            continue;
+        }
+        let info = mesh.edge_info.get(key).copied();
+        let twin = twin_of.get(key).copied();
+        let Some((kind, crease)) = (twin.map(|t| (t.kind, t.crease))).or(info) else {
+            continue;
+        };
+        // Two copies walked in opposite directions (both faces counter-clockwise): the fold
+        // between their faces; otherwise the twin's.
+        let pair = match &ks[..] {
+            &[k1, k2] => {
+                let (s1, s2) = (&slots[k1], &slots[k2]);
+                let (c1, c2) = (
+                    s1.v.map(|v| canon[v as usize]),
+                    s2.v.map(|v| canon[v as usize]),
+                );
+                (c1 == [c2[1], c2[0]]).then(|| {
+                    let n1 = mesh.faces[s1.f1].placement.normal();
+                    let n2 = mesh.faces[s2.f1].placement.normal();
+                    let [a, b] = s1.v;
+                    let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
+                    -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2))
+                })
+            }
+            _ => None,
+        };
+        let Some(fold_angle) = pair.or(twin.map(|t| t.fold_angle)) else {
+            continue;
+        };
+        for &k in ks {
+            if let Some(&i) = at.get(&slots[k].key()) {
+                let e = &mut edges[i];
+                e.kind = kind;
+                e.fold_angle = fold_angle;
+                e.assignment = Assignment::of(kind, fold_angle);
+                e.crease = crease;
+            }
+        }
+    }
+}
+
+/// Drops the vertices that no face uses and renumbers the rest in `faces`, `edges` and the
+/// crease vertex lists `chains` (where a dropped vertex becomes `VertexId::MAX`).
+fn drop_unused(
+    v2: &mut Vec<DVec2>,
+    v3: &mut Vec<DVec3>,
+    faces: &mut [Face],
+    edges: &mut [Edge],
+    chains: &mut [&mut Vec<VertexId>],
+) {
+    let mut used = vec![false; v2.len()];
+    for f in faces.iter() {
+        for &v in &f.vertices {
+            used[v as usize] = true;
+        }
+    }
+    let mut remap = vec![VertexId::MAX; used.len()];
+    let mut next = 0;
+    for (i, u) in used.iter().enumerate() {
+        if *u {
+            remap[i] = next;
+            next += 1;
+        }
+    }
+    let map = |v: VertexId| remap.get(v as usize).copied().unwrap_or(VertexId::MAX);
+    fn keep<T: Copy>(v: &mut Vec<T>, used: &[bool]) {
+        let mut i = 0;
+        v.retain(|_| {
+            i += 1;
+            used[i - 1]
+        });
+    }
+    keep(v2, &used);
+    keep(v3, &used);
+    for f in faces.iter_mut() {
+        for v in &mut f.vertices {
+            *v = map(*v);
+        }
+    }
+    for e in edges.iter_mut() {
+        e.v = e.v.map(map);
+    }
+    for c in chains.iter_mut() {
+        for v in c.iter_mut() {
+            *v = map(*v);
+        }
+    }
+}
+
 /// The edge of `slot` in `mesh`: with one face, on the sheet's boundary (or a cut); with
 /// two, a crease or a ruling, with the fold angle between the two faces' placements.
 fn finish_edge(mesh: &Mesh, slot: &EdgeSlot) -> Edge {
@@ -1475,10 +1698,12 @@ fn finish_edge(mesh: &Mesh, slot: &EdgeSlot) -> Edge {
         let n2 = mesh.faces[slot.f2].placement.normal();
         let dir = (mesh.v3[b as usize] - mesh.v3[a as usize]).normalize_or_zero();
         let fold_angle = -(n1.cross(n2).dot(dir)).atan2(n1.dot(n2));
+        let kind = info.map_or(EdgeKind::Crease, |i| i.0);
         Edge {
             v: [a, b],
-            kind: info.map_or(EdgeKind::Crease, |i| i.0),
+            kind,
             fold_angle,
+            assignment: Assignment::of(kind, fold_angle),
             crease,
         }
     } else {
@@ -1486,16 +1711,18 @@ fn finish_edge(mesh: &Mesh, slot: &EdgeSlot) -> Edge {
             Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
             Some(k) => k,
         };
+        let kind = if mesh.sheet.on_boundary(mesh.v2[a as usize])
+            && mesh.sheet.on_boundary(mesh.v2[b as usize])
+        {
+            EdgeKind::Boundary
+        } else {
+            kind
+        };
         Edge {
             v: [a, b],
-            kind: if mesh.sheet.on_boundary(mesh.v2[a as usize])
-                && mesh.sheet.on_boundary(mesh.v2[b as usize])
-            {
-                EdgeKind::Boundary
-            } else {
-                kind
-            },
+            kind,
             fold_angle: 0.0,
+            assignment: Assignment::of(kind, 0.0),
             crease,
         }
     }

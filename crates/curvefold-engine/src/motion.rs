@@ -260,7 +260,12 @@ mod tests {
             limit("no_geometry: sheet.width: must be > 0", None).describe(),
             "the model cannot be built (sheet.width: must be > 0) at T = 0.0048"
         );
-        for r in ["no_folded_form", "open_far_side", "self_intersection", "no_geometry"] {
+        for r in [
+            "no_folded_form",
+            "open_far_side",
+            "self_intersection",
+            "no_geometry",
+        ] {
             let d = limit(r, None).describe();
             assert!(!d.contains('_') && d.ends_with("at T = 0.0048"), "{d}");
         }

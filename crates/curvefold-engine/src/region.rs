@@ -20,6 +20,12 @@ use std::f64::consts::FRAC_PI_2;
 /// 1e-6 mm measurably broke isometry at 1e-9 mm.)
 const MERGE: f64 = 1e-9;
 
+/// Faces that place a shared vertex at most this far apart (mm) share it: the gap is
+/// round-off of the far-side solve (up to ~2e-9 mm at 1 mm sampling), reported in
+/// [`Mesh::tear`] (above [`MERGE`]) but not a tear in the mesh. Beyond it the later face gets its own copy of the vertex
+/// (the sheet tears in space).
+pub const WELD: f64 = 1e-6;
+
 /// Resolution of the boundary's index, per mm of perimeter.
 const KEY_SCALE: f64 = 1e9;
 
@@ -258,6 +264,8 @@ impl Mesh {
                 let gap = (slot - p3).length();
                 if gap > MERGE {
                     self.tear = self.tear.max(gap);
+                }
+                if gap > WELD {
                     *id = self.inner(p2, p3);
                 }
             }
@@ -484,6 +492,8 @@ impl Mesh {
                 let gap = (mine - theirs).length();
                 if gap > MERGE {
                     self.tear = self.tear.max(gap);
+                }
+                if gap > WELD {
                     copies.push((id as VertexId, VertexId::MAX));
                 }
             }

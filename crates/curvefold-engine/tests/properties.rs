@@ -3,6 +3,7 @@
 
 use curvefold_engine::design::{ControlMode, ControlPoint, Design};
 use curvefold_engine::metrics::evaluate;
+use curvefold_engine::region::WELD;
 use curvefold_engine::{BuildError, build};
 use proptest::prelude::*;
 
@@ -52,8 +53,9 @@ proptest! {
                 prop_assert!(m.vertices_2d.iter().all(|p| p.is_finite()));
                 prop_assert!(m.vertices_3d.iter().all(|p| p.is_finite()));
                 let mt = evaluate(&d, &m);
-                // Every face is a rigid copy of its polygon, whatever the design.
-                prop_assert!(mt.isometry_max_mm < 1e-8, "{mt:?}");
+                // Every face is a rigid copy of its polygon, whatever the design, but for
+                // vertices shared where faces disagree by at most WELD (welded round-off).
+                prop_assert!(isometric(&mt), "{mt:?}");
                 // Where the model is valid (no crossing, the folded form exists) it is exact
                 // to fold-check's thresholds; where rulings cross, faces are flipped, the
                 // corner angles no longer add up and sliver faces make the plane-distance
@@ -78,7 +80,13 @@ proptest! {
             prop_assert!(m.vertices_3d.iter().all(|p| p.is_finite()));
             prop_assert!(m.edges.iter().all(|e| e.fold_angle.is_finite()));
             let mt = evaluate(&d, &m);
-            prop_assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
+            prop_assert!(isometric(&mt), "{mt:?}");
         }
     }
+}
+
+/// Isometric to 1e-9 mm, or to [`WELD`] where faces placed a shared vertex differently (a
+/// tear: gaps up to WELD are welded, larger ones torn apart).
+fn isometric(mt: &curvefold_engine::metrics::Metrics) -> bool {
+    mt.isometry_max_mm < 1e-9 || (mt.tear_mm > 0.0 && mt.isometry_max_mm <= WELD * (1.0 + 1e-6))
 }

@@ -39,7 +39,7 @@ fn assert_valid_and_exact(name: &str, d: &Design) {
             assert!(
                 m.diagnostics.iter().any(|g| matches!(
                     g.code,
-                    "torn" | "far_side_open" | "no_folded_form" | "closure"
+                    "torn" | "welded" | "far_side_open" | "no_folded_form" | "closure"
                 )),
                 "{name} at T = {t}: tear {} without a diagnostic: {:?}",
                 m.tear_mm,
@@ -288,9 +288,13 @@ fn assert_edges_match_faces(name: &str, m: &curvefold_engine::Model) {
     let edges: HashSet<_> = m.edges.iter().map(|e| key(e.v[0], e.v[1])).collect();
     assert_eq!(in_faces, edges, "{name}: edges and faces disagree");
     let on_primary: HashSet<u32> = m.primary.vertex_ids.iter().copied().collect();
+    // (Or a copy of one: where the sheet tears, one side's faces hold copies of the
+    // crease's vertices, at the same flat points.)
     let near = |v: u32| {
         let p = m.vertices_2d[v as usize];
-        on_primary.contains(&v) || m.primary.ends_2d.iter().any(|q| (*q - p).length() < 1e-6)
+        on_primary.contains(&v)
+            || m.primary.points_2d.contains(&p)
+            || m.primary.ends_2d.iter().any(|q| (*q - p).length() < 1e-6)
     };
     for e in &m.edges {
         if e.kind == EdgeKind::Crease && e.crease == 0 {
@@ -360,4 +364,94 @@ fn the_joined_sides_keep_their_edges() {
             assert_edges_match_faces(name, &build(&d, t).unwrap());
         }
     }
+}
+
+/// The boundary edges of `m` that do not lie on the sheet's outline: cut lines in the crease
+/// pattern's exports (SVG, DXF) where the sheet is whole.
+fn interior_cuts(m: &curvefold_engine::Model) -> usize {
+    use curvefold_engine::model::EdgeKind;
+    let on = |v: u32| m.sheet.on_boundary(m.vertices_2d[v as usize]);
+    (m.edges.iter())
+        .filter(|e| e.kind == EdgeKind::Boundary && !(on(e.v[0]) && on(e.v[1])))
+        .count()
+}
+
+/// The vertices of `m` that share their flat position with another vertex.
+fn duplicated_vertices(m: &curvefold_engine::Model) -> usize {
+    let mut seen = std::collections::HashSet::new();
+    (m.vertices_2d.iter())
+        .filter(|p| !seen.insert((p.x.to_bits(), p.y.to_bits())))
+        .count()
+}
+
+/// At 1 mm sampling the far sides close to round-off (faces disagree by ~2e-9 mm about some
+/// shared vertices): those vertices are shared (welded), not copied, so the crease pattern
+/// has no cut lines inside the sheet. They used to be copies, each seam exported as cut
+/// lines across the sheet.
+#[test]
+fn round_off_at_fine_sampling_is_welded_not_cut() {
+    let mut d = fig10d();
+    d.sampling.spacing = 1.0;
+    let m = build(&d, 0.0).unwrap();
+    assert!(
+        m.tear_mm > 0.0 && m.tear_mm < 1e-6,
+        "premise: {}",
+        m.tear_mm
+    );
+    assert_eq!(interior_cuts(&m), 0);
+    assert_eq!(duplicated_vertices(&m), 0);
+    assert!(
+        m.diagnostics.iter().any(|g| g.code == "welded"),
+        "{:?}",
+        m.diagnostics
+    );
+    let mt = evaluate(&d, &m);
+    assert!(mt.isometry_max_mm <= m.tear_mm * (1.0 + 1e-6), "{mt:?}");
+}
+
+/// Where the sheet truly tears in space (fig10e: L1's far side has a strip with no folded
+/// form, 0.22 mm), the two copies of the torn edge keep the crease's kind and fold: the
+/// crease pattern is whole, with no cut lines inside it.
+#[test]
+fn a_tear_in_space_is_not_a_cut_in_the_pattern() {
+    let d: Design = serde_json::from_str(include_str!("../../../examples/fig10e.json")).unwrap();
+    let m = build(&d, 0.0).unwrap();
+    assert!(m.tear_mm > 0.1, "premise: {}", m.tear_mm);
+    assert!(
+        duplicated_vertices(&m) > 0,
+        "premise: the torn vertices have copies"
+    );
+    assert_eq!(interior_cuts(&m), 0);
+}
+
+/// The flat sheet (T = −1, the first frame of a motion) is the probe's pattern laid flat:
+/// its creases keep their mountain / valley assignment (they used to be all `F`, and
+/// exported all as mountains), and the probe's torn copies are welded back.
+#[test]
+fn the_flat_sheet_keeps_mountains_and_valleys_and_is_whole() {
+    use curvefold_engine::model::{Assignment, EdgeKind};
+    let d = fig10d();
+    let folded = build(&d, 0.0).unwrap();
+    let flat = build(&d, -1.0).unwrap();
+    let count = |m: &curvefold_engine::Model, a: Assignment| {
+        (m.edges.iter())
+            .filter(|e| e.kind == EdgeKind::Crease && e.assignment == a)
+            .count()
+    };
+    assert!(flat.edges.iter().all(|e| e.fold_angle == 0.0));
+    for a in [Assignment::Mountain, Assignment::Valley] {
+        assert!(count(&flat, a) > 10, "{a:?}: {}", count(&flat, a));
+        // The same creases as at the design state (the primary and L1 / R1 keep their
+        // directions through the motion).
+        let ratio = count(&flat, a) as f64 / count(&folded, a) as f64;
+        assert!((0.5..2.0).contains(&ratio), "{a:?}: {ratio}");
+    }
+    assert_eq!(count(&flat, Assignment::Flat), 0);
+    assert_eq!(interior_cuts(&flat), 0);
+    assert_eq!(duplicated_vertices(&flat), 0);
+    let mt = evaluate(&d, &flat);
+    assert!(
+        mt.isometry_max_mm == 0.0 && mt.gap_area_mm2 < 1e-6,
+        "{mt:?}"
+    );
 }

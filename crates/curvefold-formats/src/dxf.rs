@@ -1,7 +1,8 @@
 //! DXF crease pattern at true size (mm), for cutters, plotters and CAD: one `LINE` per edge
 //! on the layers `CUT` (the sheet's boundary), `MOUNTAIN`, `VALLEY` and `RULINGS`, with the
 //! same assignment as the SVG ([`crate::fold::assignment`]: a crease edge is `VALLEY` when
-//! its fold angle is a valley, `MOUNTAIN` otherwise). Written with the `dxf` crate as an
+//! it is folded as a valley as seen in the drawing, the sheet's front, `MOUNTAIN`
+//! otherwise). Written with the `dxf` crate as an
 //! ASCII DXF of AutoCAD 2000 (the first version with `$INSUNITS`, set to millimetres).
 //!
 //! DXF's y axis points up, the sheet's down: a point (x, y) of the sheet is written as
@@ -14,14 +15,14 @@ use ::dxf::entities::{Entity, EntityType, Line};
 use ::dxf::enums::{AcadVersion, DrawingUnits, Units};
 use ::dxf::tables::Layer;
 use ::dxf::{Color, Drawing, Point};
-use curvefold_engine::model::{EdgeKind, Model};
+use curvefold_engine::model::{Edge, EdgeKind, Model};
 
 /// The layers: name and AutoCAD colour index (7 white/black, 1 red, 5 blue, 8 grey).
 pub const LAYERS: [(&str, u8); 4] = [("CUT", 7), ("MOUNTAIN", 1), ("VALLEY", 5), ("RULINGS", 8)];
 
 /// The layer of an edge.
-pub fn layer(kind: EdgeKind, fold_angle: f64) -> &'static str {
-    match (kind, assignment(kind, fold_angle.to_degrees())) {
+pub fn layer(e: &Edge) -> &'static str {
+    match (e.kind, assignment(e)) {
         (EdgeKind::Boundary, _) => "CUT",
         (EdgeKind::Ruling(_), _) => "RULINGS",
         (EdgeKind::Crease, "V") => "VALLEY",
@@ -54,7 +55,7 @@ pub fn drawing(model: &Model) -> Drawing {
             Point::new(p.x, h - p.y, 0.0),
             Point::new(q.x, h - q.y, 0.0),
         )));
-        ent.common.layer = layer(e.kind, e.fold_angle).into();
+        ent.common.layer = layer(e).into();
         d.add_entity(ent);
     }
     d

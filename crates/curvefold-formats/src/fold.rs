@@ -1,22 +1,25 @@
 //! FOLD 1.2 export: frame 0 is the crease pattern (2D, mm), `file_frames[0]` the folded
 //! form (3D) over the same vertices, edges and faces.
 //!
-//! Edges: `B` the sheet's boundary, `M` / `V` crease segments (from the sign of their fold
-//! angle; `edges_foldAngle` is in degrees, + valley, − mountain, relative to the side the
-//! counter-clockwise faces face), `F` rulings (their small bend is kept in
-//! `edges_foldAngle`). Faces are counter-clockwise in the crease pattern. curvefold's own
-//! data lives under `curvefold:` keys: the design that made the model (so the file re-opens
-//! as the same editable design), the folding position, each edge's crease or ruling id and
-//! the per-vertex crease values.
+//! The front of the sheet is the side its crease pattern shows: with the sheet's y axis
+//! down (as on a page, in the SVG and in the original system) that is the −z side of the
+//! folded form. Faces are counter-clockwise as seen from there (clockwise in the raw
+//! coordinates), so FOLD's normals point to −z on the flat sheet, and `M` / `V` are the
+//! folds as seen from the front: the same as the SVG, DXF and GUI show.
+//!
+//! Edges: `B` the sheet's boundary, `M` / `V` crease segments (`edges_foldAngle` in degrees,
+//! positive for valleys, negative for mountains, as FOLD defines them for these normals), `F` rulings (FOLD wants
+//! 0 there: the small bend of the discrete surface at a ruling, in degrees with the same
+//! sign, is in `edges_curvefold:bend`). On the flat sheet (T = −1) every fold angle is 0
+//! and the creases keep `M` / `V`. curvefold's own data lives under `curvefold:` keys: the
+//! design that made the model (so the file re-opens as the same editable design), the
+//! folding position, each edge's crease or ruling id and the per-vertex crease values.
 
 use crate::FormatError;
 use curvefold_engine::crease::Side;
 use curvefold_engine::design::Design;
-use curvefold_engine::model::{EdgeKind, Model};
+use curvefold_engine::model::{Assignment, Edge, EdgeKind, Model};
 use serde_json::{Value, json};
-
-/// Angles below this many degrees count as unfolded.
-const FLAT_DEG: f64 = 1e-9;
 
 fn round(v: f64) -> f64 {
     // Keep files stable and readable: 1e-12 mm is far below any meaningful length.
@@ -24,14 +27,13 @@ fn round(v: f64) -> f64 {
     if r == 0.0 { 0.0 } else { r }
 }
 
-/// The FOLD assignment letter of an edge.
-pub fn assignment(kind: EdgeKind, fold_angle_deg: f64) -> &'static str {
-    match kind {
-        EdgeKind::Boundary => "B",
-        EdgeKind::Ruling(_) => "F",
-        EdgeKind::Crease if fold_angle_deg > FLAT_DEG => "V",
-        EdgeKind::Crease if fold_angle_deg < -FLAT_DEG => "M",
-        EdgeKind::Crease => "F",
+/// The FOLD assignment letter of an edge ([`Edge::assignment`]).
+pub fn assignment(e: &Edge) -> &'static str {
+    match e.assignment {
+        Assignment::Boundary => "B",
+        Assignment::Mountain => "M",
+        Assignment::Valley => "V",
+        Assignment::Flat => "F",
     }
 }
 
@@ -50,12 +52,25 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
     let mut ev = Vec::new();
     let mut ea = Vec::new();
     let mut fa = Vec::new();
+    let mut bend = Vec::new();
     let mut ids = Vec::new();
     for e in &model.edges {
-        let deg = e.fold_angle.to_degrees();
+        // + valley as seen from the front ([`Assignment`]): the engine's angle negated.
+        let deg = -e.fold_angle.to_degrees();
         ev.push(json!([e.v[0], e.v[1]]));
-        ea.push(json!(assignment(e.kind, deg)));
-        fa.push(json!(if deg.abs() < FLAT_DEG { 0.0 } else { deg }));
+        ea.push(json!(assignment(e)));
+        // FOLD: "zero for flat, unassigned, and border folds": a ruling's small bend (the
+        // discrete surface's, not a fold) is in `edges_curvefold:bend` instead.
+        let fold = match e.assignment {
+            Assignment::Mountain | Assignment::Valley => deg,
+            Assignment::Flat | Assignment::Boundary => 0.0,
+        };
+        fa.push(json!(fold));
+        bend.push(json!(if e.assignment == Assignment::Flat {
+            deg
+        } else {
+            0.0
+        }));
         let crease = model
             .crease_ids
             .get(e.crease as usize)
@@ -68,7 +83,11 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             EdgeKind::Ruling(Side::Right) => json!(format!("{crease}:R")),
         });
     }
-    let faces: Vec<Value> = model.faces.iter().map(|f| json!(f.vertices)).collect();
+    // Counter-clockwise as seen from the front (the −z side, which the crease pattern
+    // shows): the engine's faces reversed.
+    let faces: Vec<Value> = (model.faces.iter())
+        .map(|f| json!(f.vertices.iter().rev().collect::<Vec<_>>()))
+        .collect();
     let c = &model.primary;
     let col = |g: fn(&curvefold_engine::crease::Sample) -> f64| -> Vec<f64> {
         c.samples.iter().map(g).collect()
@@ -114,6 +133,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
         "edges_vertices": ev,
         "edges_assignment": ea,
         "edges_foldAngle": fa,
+        "edges_curvefold:bend": bend,
         "faces_vertices": faces,
         "file_frames": [{
             "frame_title": "folded form",

@@ -11,8 +11,9 @@
 //!   (glTF's UV origin is the top-left corner, as is the sheet's), so a texture of the sheet
 //!   maps without distortion.
 //! - Paper: with `thickness_mm = 0` one surface with a double-sided material; with a
-//!   thickness, two single-sided surfaces (materials `paper front` on the +normal side and
-//!   `paper back`), each moved by half the thickness along its face normal. The sheet's cut
+//!   thickness, two single-sided surfaces (materials `paper front` on the sheet's −z side,
+//!   the side its crease pattern shows, and `paper back` on +z), each moved by half the
+//!   thickness along its face normal. The sheet's cut
 //!   edges are left open.
 //!
 //! The motion ([`motion`]) is an animation at 24 frames per second: when every model has the
@@ -50,11 +51,12 @@ struct Surface {
     indices: Vec<u32>,
 }
 
-/// The surfaces a model makes: the offset sign of each (+1 front, −1 back, 0 the one
+/// The surfaces a model makes: the offset sign of each along the face normal (−1 the front,
+/// the sheet's −z side, which its crease pattern shows; +1 the back; 0 the one
 /// double-sided surface).
 fn sides(opt: &GltfOptions) -> Vec<f64> {
     if opt.thickness_mm > 0.0 {
-        vec![1.0, -1.0]
+        vec![-1.0, 1.0]
     } else {
         vec![0.0]
     }
@@ -64,7 +66,7 @@ fn err(reason: impl Into<String>) -> FormatError {
     FormatError::new("glTF export", "", reason)
 }
 
-/// The surface of `model` on `side` (+1 front, −1 back, 0 the one double-sided surface).
+/// The surface of `model` on `side` (−1 front, +1 back, 0 the one double-sided surface).
 fn surface(model: &Model, side: f64, opt: &GltfOptions) -> Result<Surface, FormatError> {
     let mut s = Surface::default();
     let (w, h) = (model.sheet.w, model.sheet.h);

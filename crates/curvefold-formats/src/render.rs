@@ -4,7 +4,7 @@
 //! side by side.
 
 use crate::fold::assignment;
-use curvefold_engine::model::{EdgeKind, Model};
+use curvefold_engine::model::{Edge, EdgeKind, Model};
 use curvefold_engine::{DVec2, DVec3};
 use tiny_skia::{
     Color, FillRule, Paint, PathBuilder, Pixmap, PremultipliedColorU8, Stroke, Transform,
@@ -29,8 +29,8 @@ fn paint(r: u8, g: u8, b: u8, a: u8) -> Paint<'static> {
 }
 
 /// Colour (RGBA) and width (pixels) of an edge.
-fn edge_style(kind: EdgeKind, fold_deg: f64) -> ([u8; 4], f32) {
-    match (kind, assignment(kind, fold_deg)) {
+fn edge_style(e: &Edge) -> ([u8; 4], f32) {
+    match (e.kind, assignment(e)) {
         (EdgeKind::Boundary, _) => ([20, 20, 20, 255], 1.6),
         (EdgeKind::Crease, "V") => ([40, 90, 230, 255], 2.2),
         (EdgeKind::Crease, _) => ([220, 40, 40, 255], 2.2),
@@ -39,8 +39,8 @@ fn edge_style(kind: EdgeKind, fold_deg: f64) -> ([u8; 4], f32) {
     }
 }
 
-fn edge_colour(kind: EdgeKind, fold_deg: f64) -> (Paint<'static>, f32) {
-    let ([r, g, b, a], w) = edge_style(kind, fold_deg);
+fn edge_colour(e: &Edge) -> (Paint<'static>, f32) {
+    let ([r, g, b, a], w) = edge_style(e);
     (paint(r, g, b, a), w)
 }
 
@@ -100,7 +100,7 @@ fn pattern(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
         );
     }
     for e in edges_in_drawing_order(model) {
-        let (p, w) = edge_colour(e.kind, e.fold_angle.to_degrees());
+        let (p, w) = edge_colour(e);
         let (a, b) = (
             to(model.vertices_2d[e.v[0] as usize]),
             to(model.vertices_2d[e.v[1] as usize]),
@@ -269,7 +269,9 @@ fn folded(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
         .filter_map(|f| {
             let n = f.placement.normal();
             let lambert = (0.35 + 0.65 * n.dot(light).abs()) as f32;
-            let base = if n.dot(view) >= 0.0 {
+            // Paper colour on the front (the sheet's −z side, which the crease pattern
+            // shows), blue on the back: as in the GUI.
+            let base = if n.dot(view) <= 0.0 {
                 [245.0, 236.0, 214.0]
             } else {
                 [150.0, 185.0, 225.0]
@@ -333,7 +335,7 @@ fn folded(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
             r.segment(
                 (scr[a].0, scr[a].1, depth[a]),
                 (scr[b].0, scr[b].1, depth[b]),
-                edge_style(e.kind, e.fold_angle.to_degrees()),
+                edge_style(e),
                 bias,
             );
         }

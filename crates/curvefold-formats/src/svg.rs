@@ -1,6 +1,8 @@
 //! SVG crease pattern at true size (mm), for cutters and plotters: a group per layer
 //! (`cut` = sheet outline, `mountain`, `valley`, `rulings`), Origami Simulator's colours
-//! (black boundary, red mountain, blue valley, grey rulings).
+//! (black boundary, red mountain, blue valley, grey rulings). Mountain and valley are as
+//! seen on the page (the sheet's front, [`curvefold_engine::model::Assignment`]): printed
+//! and folded as marked, the sheet takes the model's shape, not its mirror image.
 
 use crate::fold::assignment;
 use curvefold_engine::model::{EdgeKind, Model};
@@ -62,7 +64,7 @@ pub fn to_string(model: &Model, opt: &SvgOptions) -> String {
             opt.stroke
         );
         for e in &model.edges {
-            let a = assignment(e.kind, e.fold_angle.to_degrees());
+            let a = assignment(e);
             if !pick(e.kind, a) {
                 continue;
             }

@@ -305,7 +305,8 @@ fn dxf_reads_back_with_dxf() {
         );
         assert_eq!(
             got("VALLEY"),
-            want(&|k, a| k == EdgeKind::Crease && a.to_degrees() > 1e-9),
+            // Valleys as seen in the drawing (the sheet's front, −z): negative fold angles.
+            want(&|k, a| k == EdgeKind::Crease && a.to_degrees() < -1e-9),
             "{name}"
         );
         assert_eq!(d.entities().count(), m.edges.len(), "{name}");

@@ -3,7 +3,7 @@
 
 use crate::state::{AppState, crease_point_at};
 use curvefold_engine::Side;
-use curvefold_engine::model::EdgeKind;
+use curvefold_engine::model::{Assignment, EdgeKind};
 use egui::{Color32, Pos2, Rect, Role, Sense, Stroke, Vec2, WidgetInfo};
 
 /// Mountain crease colour (red).
@@ -192,12 +192,10 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                         (Stroke::new(0.8, c), 0)
                     }
                     EdgeKind::Crease => {
-                        let c = if e.fold_angle > 1e-9 {
-                            VALLEY
-                        } else if e.fold_angle < -1e-9 {
-                            MOUNTAIN
-                        } else {
-                            Color32::GRAY
+                        let c = match e.assignment {
+                            Assignment::Valley => VALLEY,
+                            Assignment::Mountain => MOUNTAIN,
+                            _ => Color32::GRAY,
                         };
                         (Stroke::new(2.0, c), 1)
                     }

@@ -3,14 +3,14 @@
 
 use crate::state::{AppState, ViewPreset, ViewSettings};
 use crate::view2d::{MOUNTAIN, RULING_LEFT, RULING_RIGHT, VALLEY};
-use curvefold_engine::model::{EdgeKind, Model};
+use curvefold_engine::model::{Assignment, EdgeKind, Model};
 use curvefold_engine::{DVec3, Side};
 use egui::{Color32, Mesh, Pos2, Rect, Role, Sense, Vec2, WidgetInfo};
 
 /// Accessible label of the 3D canvas.
 pub const CANVAS_3D: &str = "3D view";
 
-/// Colour of the paper's front side (the side facing +z of the sheet).
+/// Colour of the paper's front side (the sheet's −z side, which the crease pattern shows).
 pub const FRONT: Color32 = Color32::from_rgb(245, 236, 210);
 /// Colour of the paper's back side.
 pub const BACK: Color32 = Color32::from_rgb(150, 190, 230);
@@ -179,7 +179,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                 (c, 1.0)
             }
             EdgeKind::Crease => (
-                if e.fold_angle >= 0.0 {
+                if e.assignment == Assignment::Valley {
                     VALLEY
                 } else {
                     MOUNTAIN
@@ -215,9 +215,9 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                     continue;
                 }
                 let n = n / len;
-                // The faces are counter-clockwise in the sheet's (y-down) coordinates;
-                // seen on screen (also y down) the front side keeps that orientation,
-                // which makes the Newell normal point away from the viewer (+z).
+                // The faces are counter-clockwise in the sheet's (y-down) coordinates; a
+                // face whose normal (+z of the sheet) points away from the viewer shows its
+                // −z side, the front.
                 let base = if n.z > 0.0 { FRONT } else { BACK };
                 let lambert = n.dot(light).abs() as f32;
                 let shade = 0.35 + 0.65 * lambert;
