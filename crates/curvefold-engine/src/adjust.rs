@@ -47,10 +47,7 @@ impl Costs {
 /// The costs of `design.creases[k]` in `model`.
 pub fn costs(model: &Model, k: usize) -> Option<Costs> {
     let c = model.creases.iter().find(|c| c.index as usize == k + 1)?;
-    let polys: Vec<Vec<DVec2>> = (0..model.faces.len())
-        .filter(|&i| model.faces[i].crease as usize == k + 1)
-        .map(|i| model.face_polygon(i))
-        .collect();
+    let polys = strip_of(model, k);
     let along = along(c);
     Some(Costs {
         torsion: mean_of(&along, 1),
@@ -78,10 +75,54 @@ fn mean_of(along: &[[f64; 3]], col: usize) -> f64 {
     along.iter().map(|a| a[col]).sum::<f64>() / along.len().max(1) as f64
 }
 
+/// What OPTIMIZE with the torsion or angle cost must not make worse on the way to a lower
+/// cost: the crease's crossed area and its mirrored far strips, as they were at its start
+/// (without this guard the search traded a valid design for a lower torsion cost with
+/// 11 813 mm² of crossings).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Guard {
+    /// The crossed area of the crease's far strip allowed, mm².
+    pub area: f64,
+    /// Whether far strips placed as mirror images are allowed.
+    pub mirrored: bool,
+}
+
+/// Added to a cost (with the crossed area) where it breaks its [`Guard`].
+pub const GUARD_PENALTY: f64 = 1e4;
+
+/// The penalty of `guard` for a crease whose far strip has the polygons `strip` and mirrored
+/// strips where `mirrored`; 0 without a guard, and for the area cost (its own measure).
+fn guard_penalty(
+    guard: Option<Guard>,
+    kind: CostKind,
+    strip: impl FnOnce() -> Vec<Vec<DVec2>>,
+    mirrored: bool,
+) -> f64 {
+    let Some(g) = guard.filter(|_| kind != CostKind::Area) else {
+        return 0.0;
+    };
+    let polys = strip();
+    let area = crate::overlap::crossed_area(polys.iter().map(Vec::as_slice));
+    if area > g.area + 1e-9 || (mirrored && !g.mirrored) {
+        GUARD_PENALTY + area
+    } else {
+        0.0
+    }
+}
+
+/// The polygons of crease `k`'s far strip in `model`.
+fn strip_of(model: &Model, k: usize) -> Vec<Vec<DVec2>> {
+    (0..model.faces.len())
+        .filter(|&i| model.faces[i].crease as usize == k + 1)
+        .map(|i| model.face_polygon(i))
+        .collect()
+}
+
 /// The chosen cost of a crease seen before the join of the sides, with [`OPEN_PENALTY`]
-/// where its far side is not closed: what [`assess`] finds as its base cost in the joined
-/// model, where that model builds (the join's checks can still reject it).
-fn side_cost(view: &CreaseView<'_>, kind: CostKind) -> f64 {
+/// where its far side is not closed (and the penalty of `guard`): what [`assess`] finds as
+/// its base cost in the joined model, where that model builds (the join's checks can still
+/// reject it).
+fn side_cost(view: &CreaseView<'_>, kind: CostKind, guard: Option<Guard>) -> f64 {
     let c = view.data;
     let cost = match kind {
         CostKind::Torsion => mean_of(&along(c), 1),
@@ -91,7 +132,13 @@ fn side_cost(view: &CreaseView<'_>, kind: CostKind) -> f64 {
             crate::overlap::crossed_area(polys.iter().map(Vec::as_slice))
         }
     };
-    cost + if c.closed { 0.0 } else { OPEN_PENALTY }
+    let guarded = guard_penalty(
+        guard,
+        kind,
+        || view.strip_polygons(),
+        !c.far_mirrored.is_empty(),
+    );
+    cost + if c.closed { 0.0 } else { OPEN_PENALTY } + guarded
 }
 
 /// The cost of crease `k` of `design` at T = 0 where its side of the build alone shows it
@@ -100,12 +147,11 @@ fn side_cost(view: &CreaseView<'_>, kind: CostKind) -> f64 {
 fn above_or_model(
     rebuilder: &mut Rebuilder,
     design: &Design,
-    k: usize,
-    kind: CostKind,
+    (k, kind, guard): (usize, CostKind, Option<Guard>),
     bound: f64,
 ) -> Result<Outcome<f64>, BuildError> {
     rebuilder.build_unless(design, 0.0, k, |view| {
-        let base = side_cost(view, kind);
+        let base = side_cost(view, kind, guard);
         (base > bound).then_some(base)
     })
 }
@@ -144,7 +190,7 @@ pub fn cost_with(
     kind: CostKind,
     bound: f64,
 ) -> f64 {
-    match above_or_model(rebuilder, design, k, kind, bound) {
+    match above_or_model(rebuilder, design, (k, kind, None), bound) {
         Ok(Outcome::Early(base)) => base,
         Ok(Outcome::Model(m)) => model_cost(&m, k, kind, bound),
         Err(_) => f64::INFINITY,
@@ -158,7 +204,7 @@ pub fn cost_with(
 /// `bound`: the answer to "at most `bound`?" is then the same, and the test is saved).
 /// Infinite where the crease is not in the model.
 pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
-    match assess(model, k, kind, bound) {
+    match assess(model, (k, kind, None), bound) {
         (base, Some(true)) => base + THROUGH_PENALTY,
         (base, _) => base,
     }
@@ -167,15 +213,19 @@ pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
 /// The cost of crease `k` in `model` without the self-intersection penalty, and whether
 /// the faces a move of it places anew and the sheet pass through each other (`None`: not
 /// tested, the cost being above `bound`; `Some(false)` on a torn mesh).
-fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<bool>) {
-    let open = model
-        .creases
-        .iter()
-        .any(|c| c.index as usize == k + 1 && !c.closed);
+fn assess(
+    model: &Model,
+    (k, kind, guard): (usize, CostKind, Option<Guard>),
+    bound: f64,
+) -> (f64, Option<bool>) {
+    let data = model.creases.iter().find(|c| c.index as usize == k + 1);
+    let open = data.is_some_and(|c| !c.closed);
+    let mirrored = data.is_some_and(|c| !c.far_mirrored.is_empty());
     let Some(c) = costs(model, k) else {
         return (f64::INFINITY, None);
     };
-    let base = c.get(kind) + if open { OPEN_PENALTY } else { 0.0 };
+    let guarded = guard_penalty(guard, kind, || strip_of(model, k), mirrored);
+    let base = c.get(kind) + if open { OPEN_PENALTY } else { 0.0 } + guarded;
     if base > bound {
         return (base, None);
     }
@@ -192,16 +242,16 @@ fn assess(model: &Model, k: usize, kind: CostKind, bound: f64) -> (f64, Option<b
 fn trial_cost(
     rebuilder: &RefCell<Rebuilder>,
     design: &Design,
-    (k, kind): (usize, CostKind),
+    goal: (usize, CostKind, Option<Guard>),
     bound: f64,
     through: bool,
 ) -> (f64, Option<bool>) {
-    let built = above_or_model(&mut rebuilder.borrow_mut(), design, k, kind, bound);
+    let built = above_or_model(&mut rebuilder.borrow_mut(), design, goal, bound);
     match built {
         // Above the bound: not tested for self-intersection, as in [`assess`].
         Ok(Outcome::Early(base)) => (base, None),
         Ok(Outcome::Model(m)) => {
-            let (base, pierced) = assess(&m, k, kind, bound);
+            let (base, pierced) = assess(&m, goal, bound);
             let penalty = if through && pierced == Some(true) {
                 THROUGH_PENALTY
             } else {
@@ -337,6 +387,17 @@ pub fn optimize_with(
             .is_some_and(|m| crate::collide::first_piercing(m).is_some())
     };
     let through_before = through(&start);
+    // The torsion and angle costs are lowered without adding crossings or mirrored strips
+    // to the crease's far side (the area cost lowers the crossings themselves).
+    let guard = (kind != CostKind::Area).then(|| {
+        let data = start
+            .as_ref()
+            .and_then(|m| m.creases.iter().find(|c| c.index as usize == k + 1));
+        Guard {
+            area: before.as_ref().map_or(f64::INFINITY, |c| c.area),
+            mirrored: data.is_none_or(|c| !c.far_mirrored.is_empty()),
+        }
+    });
     let (mut evals, mut moves) = (0usize, 0usize);
     // First on the costs without the self-intersection test (its penalty walls off paths
     // that pass through piercing designs on the way to ones that do not); where the faces the
@@ -345,7 +406,7 @@ pub fn optimize_with(
     let first = search(
         &rebuilder,
         design,
-        (k, kind, method),
+        (k, kind, method, guard),
         (max_evals, progress),
         false,
         (&mut evals, &mut moves, &mut trail),
@@ -369,7 +430,7 @@ pub fn optimize_with(
         let onwards = search(
             &rebuilder,
             &first.design,
-            (k, kind, method),
+            (k, kind, method, guard),
             (max_evals, progress),
             true,
             (&mut evals, &mut moves, &mut Vec::new()),
@@ -410,7 +471,7 @@ struct Step {
 fn search(
     rebuilder: &RefCell<Rebuilder>,
     design: &Design,
-    (k, kind, method): (usize, CostKind, Method),
+    (k, kind, method, guard): (usize, CostKind, Method, Option<Guard>),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
     through: bool,
     (evals, moves, trail): (&mut usize, &mut usize, &mut Vec<Step>),
@@ -419,7 +480,7 @@ fn search(
     // rejected whatever its exact value).
     let eval = |d: &Design, evals: &mut usize, bound: f64| {
         *evals += 1;
-        trial_cost(rebuilder, d, (k, kind), bound, through)
+        trial_cost(rebuilder, d, (k, kind, guard), bound, through)
     };
     let (cost, pierced) = eval(design, evals, f64::INFINITY);
     let mut at = Step {
@@ -490,13 +551,13 @@ fn search(
                 let (mine, (theirs_costs, second, theirs)) = crate::par::join(
                     || {
                         (trials.iter())
-                            .map(|t| trial_cost(rebuilder, t, (k, kind), bound, through))
+                            .map(|t| trial_cost(rebuilder, t, (k, kind, guard), bound, through))
                             .collect::<Vec<_>>()
                     },
                     move || {
                         let rb = RefCell::new(theirs);
                         let costs: Vec<_> = (second.iter())
-                            .map(|t| trial_cost(&rb, t, (k, kind), bound, through))
+                            .map(|t| trial_cost(&rb, t, (k, kind, guard), bound, through))
                             .collect();
                         (costs, second, rb.into_inner())
                     },
@@ -595,8 +656,14 @@ mod tests {
     const KINDS: [CostKind; 3] = [CostKind::Torsion, CostKind::Angle, CostKind::Area];
 
     /// Crease `k`'s cost seen before the join, where the rebuilder lets it be seen there.
-    fn early_cost(rb: &mut Rebuilder, d: &Design, k: usize, kind: CostKind) -> Option<f64> {
-        match rb.build_unless(d, 0.0, k, |v| Some(side_cost(v, kind))) {
+    fn early_cost(
+        rb: &mut Rebuilder,
+        d: &Design,
+        k: usize,
+        kind: CostKind,
+        guard: Option<Guard>,
+    ) -> Option<f64> {
+        match rb.build_unless(d, 0.0, k, |v| Some(side_cost(v, kind, guard))) {
             Ok(Outcome::Early(c)) => Some(c),
             _ => None,
         }
@@ -611,10 +678,19 @@ mod tests {
         for k in 0..d.creases.len() {
             for kind in KINDS {
                 let full = match &model {
-                    Ok(m) => assess(m, k, kind, f64::INFINITY).0,
+                    Ok(m) => assess(m, (k, kind, None), f64::INFINITY).0,
                     Err(_) => f64::INFINITY,
                 };
-                if let Some(early) = early_cost(rb, d, k, kind) {
+                // OPTIMIZE's guard (no crossings, no mirrored strips) is decided alike.
+                let strict = Some(Guard {
+                    area: 0.0,
+                    mirrored: false,
+                });
+                if let (Ok(m), Some(early)) = (&model, early_cost(rb, d, k, kind, strict)) {
+                    let full = assess(m, (k, kind, strict), f64::INFINITY).0;
+                    prop_assert_eq!(early.to_bits(), full.to_bits(), "guarded {} {:?}", k, kind);
+                }
+                if let Some(early) = early_cost(rb, d, k, kind, None) {
                     if model.is_ok() {
                         prop_assert_eq!(early.to_bits(), full.to_bits(), "crease {} {:?}", k, kind);
                     } else {

@@ -271,3 +271,32 @@ fn optimize_clears_a_sheet_that_passes_through_itself() {
     assert_eq!(costs(&m, r1).unwrap().area, 0.0);
     assert!(report.evaluations > 1);
 }
+
+/// OPTIMIZE with the torsion or the angle cost lowers it without adding crossings, mirrored
+/// strips or tears to a valid design: it used to end L1's torsion search at 11 813 mm² of
+/// crossings, and R1's with a 10 mm tear.
+#[test]
+fn optimize_for_torsion_or_angle_keeps_a_valid_design_valid() {
+    let d = fig10d();
+    for (k, kind) in [
+        (0, CostKind::Torsion),
+        (0, CostKind::Angle),
+        (1, CostKind::Torsion),
+    ] {
+        let (out, r) = optimize(&d, k, kind, Method::Search, 4000);
+        let (before, after) = (r.before.unwrap(), r.after.unwrap());
+        assert!(
+            after.get(kind) < 0.9 * before.get(kind),
+            "{kind:?}: {before:?} → {after:?}"
+        );
+        let m = build(&out, 0.0).unwrap();
+        assert_eq!(m.crossed_area(), 0.0, "crease {k} {kind:?}");
+        assert_eq!(m.tear_mm, 0.0, "crease {k} {kind:?}");
+        assert!(
+            m.creases
+                .iter()
+                .all(|c| c.closed && c.far_mirrored.is_empty())
+        );
+        assert!(!r.passes_through[1], "crease {k} {kind:?}");
+    }
+}
