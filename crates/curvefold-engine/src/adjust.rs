@@ -90,6 +90,30 @@ pub struct Guard {
 /// Added to a cost (with the crossed area) where it breaks its [`Guard`].
 pub const GUARD_PENALTY: f64 = 1e4;
 
+/// What OPTIMIZE's objective adds to the chosen cost (RESTRICT and the reported costs use
+/// none of it).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Terms {
+    /// The guard of the torsion and angle costs.
+    guard: Option<Guard>,
+    /// The area cost measured as the union of the strip's turned-over fan triangles
+    /// ([`crate::overlap::turned_over_area`]): an upper bound of the crossed area with the
+    /// same zero set, which falls steadily as rulings uncross where the exact area (of the
+    /// bow ties' turned-over lobes) is nearly flat; the pattern search stalled at 27.5 mm²
+    /// on the exact area from fig10d-perturbed, and reaches 0 on this one.
+    steer: bool,
+}
+
+/// The area measure of `terms` over the polygons `strip`.
+fn area_of(terms: Terms, strip: &[Vec<DVec2>]) -> f64 {
+    let faces = strip.iter().map(Vec::as_slice);
+    if terms.steer {
+        crate::overlap::turned_over_area(faces)
+    } else {
+        crate::overlap::crossed_area(faces)
+    }
+}
+
 /// The penalty of `guard` for a crease whose far strip has the polygons `strip` and mirrored
 /// strips where `mirrored`; 0 without a guard, and for the area cost (its own measure).
 fn guard_penalty(
@@ -122,18 +146,15 @@ fn strip_of(model: &Model, k: usize) -> Vec<Vec<DVec2>> {
 /// where its far side is not closed (and the penalty of `guard`): what [`assess`] finds as
 /// its base cost in the joined model, where that model builds (the join's checks can still
 /// reject it).
-fn side_cost(view: &CreaseView<'_>, kind: CostKind, guard: Option<Guard>) -> f64 {
+fn side_cost(view: &CreaseView<'_>, kind: CostKind, terms: Terms) -> f64 {
     let c = view.data;
     let cost = match kind {
         CostKind::Torsion => mean_of(&along(c), 1),
         CostKind::Angle => mean_of(&along(c), 2),
-        CostKind::Area => {
-            let polys = view.strip_polygons();
-            crate::overlap::crossed_area(polys.iter().map(Vec::as_slice))
-        }
+        CostKind::Area => area_of(terms, &view.strip_polygons()),
     };
     let guarded = guard_penalty(
-        guard,
+        terms.guard,
         kind,
         || view.strip_polygons(),
         !c.far_mirrored.is_empty(),
@@ -147,11 +168,11 @@ fn side_cost(view: &CreaseView<'_>, kind: CostKind, guard: Option<Guard>) -> f64
 fn above_or_model(
     rebuilder: &mut Rebuilder,
     design: &Design,
-    (k, kind, guard): (usize, CostKind, Option<Guard>),
+    (k, kind, terms): (usize, CostKind, Terms),
     bound: f64,
 ) -> Result<Outcome<f64>, BuildError> {
     rebuilder.build_unless(design, 0.0, k, |view| {
-        let base = side_cost(view, kind, guard);
+        let base = side_cost(view, kind, terms);
         (base > bound).then_some(base)
     })
 }
@@ -190,7 +211,7 @@ pub fn cost_with(
     kind: CostKind,
     bound: f64,
 ) -> f64 {
-    match above_or_model(rebuilder, design, (k, kind, None), bound) {
+    match above_or_model(rebuilder, design, (k, kind, Terms::default()), bound) {
         Ok(Outcome::Early(base)) => base,
         Ok(Outcome::Model(m)) => model_cost(&m, k, kind, bound),
         Err(_) => f64::INFINITY,
@@ -204,7 +225,12 @@ pub fn cost_with(
 /// `bound`: the answer to "at most `bound`?" is then the same, and the test is saved).
 /// Infinite where the crease is not in the model.
 pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
-    match assess(model, (k, kind, None), bound) {
+    model_cost_with(model, (k, kind, Terms::default()), bound)
+}
+
+/// [`model_cost`] with OPTIMIZE's `terms`.
+fn model_cost_with(model: &Model, goal: (usize, CostKind, Terms), bound: f64) -> f64 {
+    match assess(model, goal, bound) {
         (base, Some(true)) => base + THROUGH_PENALTY,
         (base, _) => base,
     }
@@ -215,7 +241,7 @@ pub fn model_cost(model: &Model, k: usize, kind: CostKind, bound: f64) -> f64 {
 /// tested, the cost being above `bound`; `Some(false)` on a torn mesh).
 fn assess(
     model: &Model,
-    (k, kind, guard): (usize, CostKind, Option<Guard>),
+    (k, kind, terms): (usize, CostKind, Terms),
     bound: f64,
 ) -> (f64, Option<bool>) {
     let data = model.creases.iter().find(|c| c.index as usize == k + 1);
@@ -224,8 +250,12 @@ fn assess(
     let Some(c) = costs(model, k) else {
         return (f64::INFINITY, None);
     };
-    let guarded = guard_penalty(guard, kind, || strip_of(model, k), mirrored);
-    let base = c.get(kind) + if open { OPEN_PENALTY } else { 0.0 } + guarded;
+    let guarded = guard_penalty(terms.guard, kind, || strip_of(model, k), mirrored);
+    let measure = match kind {
+        CostKind::Area if terms.steer => area_of(terms, &strip_of(model, k)),
+        _ => c.get(kind),
+    };
+    let base = measure + if open { OPEN_PENALTY } else { 0.0 } + guarded;
     if base > bound {
         return (base, None);
     }
@@ -242,7 +272,7 @@ fn assess(
 fn trial_cost(
     rebuilder: &RefCell<Rebuilder>,
     design: &Design,
-    goal: (usize, CostKind, Option<Guard>),
+    goal: (usize, CostKind, Terms),
     bound: f64,
     through: bool,
 ) -> (f64, Option<bool>) {
@@ -398,6 +428,7 @@ pub fn optimize_with(
             mirrored: data.is_none_or(|c| !c.far_mirrored.is_empty()),
         }
     });
+    let terms = Terms { guard, steer: true };
     let (mut evals, mut moves) = (0usize, 0usize);
     // First on the costs without the self-intersection test (its penalty walls off paths
     // that pass through piercing designs on the way to ones that do not); where the faces the
@@ -406,7 +437,7 @@ pub fn optimize_with(
     let first = search(
         &rebuilder,
         design,
-        (k, kind, method, guard),
+        (k, kind, method, terms),
         (max_evals, progress),
         false,
         (&mut evals, &mut moves, &mut trail),
@@ -422,15 +453,15 @@ pub fn optimize_with(
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .map(|s| (s.design.clone(), s.cost))
             .unwrap_or_else(|| {
-                let full = start
-                    .as_ref()
-                    .map_or(f64::INFINITY, |m| model_cost(m, k, kind, f64::INFINITY));
+                let full = start.as_ref().map_or(f64::INFINITY, |m| {
+                    model_cost_with(m, (k, kind, terms), f64::INFINITY)
+                });
                 (design.clone(), full)
             });
         let onwards = search(
             &rebuilder,
             &first.design,
-            (k, kind, method, guard),
+            (k, kind, method, terms),
             (max_evals, progress),
             true,
             (&mut evals, &mut moves, &mut Vec::new()),
@@ -471,7 +502,7 @@ struct Step {
 fn search(
     rebuilder: &RefCell<Rebuilder>,
     design: &Design,
-    (k, kind, method, guard): (usize, CostKind, Method, Option<Guard>),
+    (k, kind, method, terms): (usize, CostKind, Method, Terms),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
     through: bool,
     (evals, moves, trail): (&mut usize, &mut usize, &mut Vec<Step>),
@@ -480,7 +511,7 @@ fn search(
     // rejected whatever its exact value).
     let eval = |d: &Design, evals: &mut usize, bound: f64| {
         *evals += 1;
-        trial_cost(rebuilder, d, (k, kind, guard), bound, through)
+        trial_cost(rebuilder, d, (k, kind, terms), bound, through)
     };
     let (cost, pierced) = eval(design, evals, f64::INFINITY);
     let mut at = Step {
@@ -551,13 +582,13 @@ fn search(
                 let (mine, (theirs_costs, second, theirs)) = crate::par::join(
                     || {
                         (trials.iter())
-                            .map(|t| trial_cost(rebuilder, t, (k, kind, guard), bound, through))
+                            .map(|t| trial_cost(rebuilder, t, (k, kind, terms), bound, through))
                             .collect::<Vec<_>>()
                     },
                     move || {
                         let rb = RefCell::new(theirs);
                         let costs: Vec<_> = (second.iter())
-                            .map(|t| trial_cost(&rb, t, (k, kind, guard), bound, through))
+                            .map(|t| trial_cost(&rb, t, (k, kind, terms), bound, through))
                             .collect();
                         (costs, second, rb.into_inner())
                     },
@@ -661,9 +692,9 @@ mod tests {
         d: &Design,
         k: usize,
         kind: CostKind,
-        guard: Option<Guard>,
+        terms: Terms,
     ) -> Option<f64> {
-        match rb.build_unless(d, 0.0, k, |v| Some(side_cost(v, kind, guard))) {
+        match rb.build_unless(d, 0.0, k, |v| Some(side_cost(v, kind, terms))) {
             Ok(Outcome::Early(c)) => Some(c),
             _ => None,
         }
@@ -678,19 +709,23 @@ mod tests {
         for k in 0..d.creases.len() {
             for kind in KINDS {
                 let full = match &model {
-                    Ok(m) => assess(m, (k, kind, None), f64::INFINITY).0,
+                    Ok(m) => assess(m, (k, kind, Terms::default()), f64::INFINITY).0,
                     Err(_) => f64::INFINITY,
                 };
-                // OPTIMIZE's guard (no crossings, no mirrored strips) is decided alike.
-                let strict = Some(Guard {
-                    area: 0.0,
-                    mirrored: false,
-                });
+                // OPTIMIZE's terms (a strict guard: no crossings, no mirrored strips; the
+                // steering area measure) are decided alike.
+                let strict = Terms {
+                    guard: Some(Guard {
+                        area: 0.0,
+                        mirrored: false,
+                    }),
+                    steer: true,
+                };
                 if let (Ok(m), Some(early)) = (&model, early_cost(rb, d, k, kind, strict)) {
                     let full = assess(m, (k, kind, strict), f64::INFINITY).0;
                     prop_assert_eq!(early.to_bits(), full.to_bits(), "guarded {} {:?}", k, kind);
                 }
-                if let Some(early) = early_cost(rb, d, k, kind, None) {
+                if let Some(early) = early_cost(rb, d, k, kind, Terms::default()) {
                     if model.is_ok() {
                         prop_assert_eq!(early.to_bits(), full.to_bits(), "crease {} {:?}", k, kind);
                     } else {

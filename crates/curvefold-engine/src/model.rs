@@ -1890,17 +1890,17 @@ impl Model {
             .collect()
     }
 
-    /// Centroid of the flipped (crossed) fan triangles of the crease pattern, weighted by
-    /// area, and the crease whose strip holds most of them: where on the sheet the rulings
-    /// cross, if they do.
+    /// Centroid of the turned-over (crossed) parts of the crease pattern's faces
+    /// ([`crate::overlap::turned_over_loops`]), weighted by area, and the crease whose strip
+    /// holds most of them: where on the sheet the rulings cross, if they do.
     pub fn crossing_location(&self) -> Option<(DVec2, u16)> {
         let (mut a, mut c) = (0.0, DVec2::ZERO);
         let mut per_crease = vec![0.0; self.crease_ids.len().max(1)];
         for i in 0..self.faces.len() {
             let poly = self.face_polygon(i);
-            for t in crate::overlap::fan(&poly) {
-                let ar = t.signed_area();
-                if ar < -1e-12 {
+            for lobe in crate::overlap::turned_over_loops(&poly) {
+                for t in crate::overlap::fan(&lobe) {
+                    let ar = t.signed_area();
                     a += -ar;
                     c += -ar * (t.0[0] + t.0[1] + t.0[2]) / 3.0;
                     if let Some(slot) = per_crease.get_mut(self.faces[i].crease as usize) {

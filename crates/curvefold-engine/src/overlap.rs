@@ -2,16 +2,23 @@
 //! (paper §3.3 cost iii, "the total area on the 2D crease pattern where the projection to
 //! the 3D space is non-injective").
 //!
-//! Faces are split into fan triangles (each an affine piece of the flat map from the
-//! abstract sheet, a disk whose boundary runs once around the sheet's edge, so the map has
-//! degree one). At every point the number of positive minus negative triangles covering it
-//! is therefore 1: a point is covered more than once exactly when a *negatively* oriented
-//! (flipped) triangle covers it. So the crossed area is 0 when no triangle is flipped (the
-//! fast path), and otherwise the area of the union of the flipped triangles, computed
-//! **exactly** by a slab decomposition: between consecutive x-coordinates of all triangle
-//! vertices and edge–edge intersections, the coverage count along a vertical line changes
-//! only at edges whose order is fixed, so the covered-twice length is linear in x and its
-//! integral over the slab is the slab width times its value at the slab's middle.
+//! Each face is a polygon of the crease pattern; where rulings cross it is turned over, in
+//! part (a strip's quad whose two rulings cross is a bow tie: one lobe the right way round,
+//! the other turned over) or whole. A face's winding number w_f(p) is the signed sum of its
+//! fan triangles covering p (exactly, for any polygon, self-intersecting or not). The faces
+//! together are the flat map of a disk whose boundary runs once around the sheet's edge, so
+//! Σ_f w_f = 1 inside the sheet: a point is covered more than once exactly when some face
+//! winds negatively around it (a face never winds twice round a point here). So the crossed
+//! area is 0 when no fan triangle is turned over (the fast path), and otherwise the area of
+//! the union of the regions {w_f < 0}, computed **exactly** by a slab decomposition: between
+//! consecutive x-coordinates of all triangle vertices and edge–edge intersections, the
+//! winding numbers along a vertical line change only at edges whose order is fixed, so the
+//! crossed length is linear in x and its integral over the slab is the slab width times its
+//! value at the slab's middle.
+//!
+//! (The union of the turned-over fan triangles, which an earlier version took, also counts
+//! the part of a bow tie's fan triangle that its other fan triangle cancels: up to 8× the
+//! true crossed area on a strip whose rulings cross.)
 
 use glam::DVec2;
 
@@ -52,31 +59,7 @@ pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
     if tris.len() < min as usize || min < 1 {
         return 0.0;
     }
-    let mut xs: Vec<f64> = tris.iter().flat_map(|t| t.0.iter().map(|p| p.x)).collect();
-    let edges: Vec<(DVec2, DVec2)> = tris
-        .iter()
-        .flat_map(|t| [(t.0[0], t.0[1]), (t.0[1], t.0[2]), (t.0[2], t.0[0])])
-        .collect();
-    let bbox: Vec<(f64, f64, f64, f64)> = edges
-        .iter()
-        .map(|(a, b)| (a.x.min(b.x), a.x.max(b.x), a.y.min(b.y), a.y.max(b.y)))
-        .collect();
-    let mut order: Vec<usize> = (0..edges.len()).collect();
-    order.sort_by(|&a, &b| bbox[a].0.total_cmp(&bbox[b].0));
-    for (oi, &i) in order.iter().enumerate() {
-        for &j in &order[oi + 1..] {
-            if bbox[j].0 > bbox[i].1 {
-                break;
-            }
-            if bbox[j].3 < bbox[i].2 || bbox[j].2 > bbox[i].3 {
-                continue;
-            }
-            if let Some(x) = segment_intersection_x(edges[i], edges[j]) {
-                xs.push(x);
-            }
-        }
-    }
-    xs.sort_by(f64::total_cmp);
+    let mut xs = slab_edges(&tris);
     xs.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
     let txr: Vec<(f64, f64)> = tris
         .iter()
@@ -146,6 +129,37 @@ pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
     area
 }
 
+/// The x-coordinates where a slab sweep over `tris` must cut (sorted): every vertex and
+/// every proper crossing of two edges.
+fn slab_edges(tris: &[Tri]) -> Vec<f64> {
+    let mut xs: Vec<f64> = tris.iter().flat_map(|t| t.0.iter().map(|p| p.x)).collect();
+    let edges: Vec<(DVec2, DVec2)> = tris
+        .iter()
+        .flat_map(|t| [(t.0[0], t.0[1]), (t.0[1], t.0[2]), (t.0[2], t.0[0])])
+        .collect();
+    let bbox: Vec<(f64, f64, f64, f64)> = edges
+        .iter()
+        .map(|(a, b)| (a.x.min(b.x), a.x.max(b.x), a.y.min(b.y), a.y.max(b.y)))
+        .collect();
+    let mut order: Vec<usize> = (0..edges.len()).collect();
+    order.sort_by(|&a, &b| bbox[a].0.total_cmp(&bbox[b].0));
+    for (oi, &i) in order.iter().enumerate() {
+        for &j in &order[oi + 1..] {
+            if bbox[j].0 > bbox[i].1 {
+                break;
+            }
+            if bbox[j].3 < bbox[i].2 || bbox[j].2 > bbox[i].3 {
+                continue;
+            }
+            if let Some(x) = segment_intersection_x(edges[i], edges[j]) {
+                xs.push(x);
+            }
+        }
+    }
+    xs.sort_by(f64::total_cmp);
+    xs
+}
+
 /// The y-interval of a triangle on the vertical line x = `x`.
 fn vertical_section(t: &Tri, x: f64) -> Option<(f64, f64)> {
     let mut lo = f64::INFINITY;
@@ -185,8 +199,92 @@ fn segment_intersection_x(p: (DVec2, DVec2), q: (DVec2, DVec2)) -> Option<f64> {
 }
 
 /// Crossed area of flat faces that together are a disk mapped with degree one onto the
-/// sheet (a model's faces), mm²: the area of the union of the flipped fan triangles.
+/// sheet (a model's faces), mm²: the area of the union of the regions where a face winds
+/// negatively (module docs).
 pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
+    // The faces with a turned-over fan triangle, as all their fan triangles.
+    let turned: Vec<Vec<Tri>> = faces
+        .into_iter()
+        .map(|f| fan(f).collect::<Vec<_>>())
+        .filter(|t| t.iter().any(Tri::is_flipped))
+        .collect();
+    if turned.is_empty() {
+        return 0.0;
+    }
+    let flipped: Vec<Tri> = turned
+        .iter()
+        .flatten()
+        .copied()
+        .filter(Tri::is_flipped)
+        .collect();
+    let all: usize = turned.iter().map(Vec::len).sum();
+    // (A bow tie is two fan triangles, one turned over: twice the turned-over triangles'
+    // bound of [`turned_over_area`].)
+    if all > 2 * MAX_EXACT_TRIANGLES {
+        // Rulings cross nearly everywhere: the exact union would cost O(n²) edge
+        // intersections and slabs; the summed area of the flipped triangles bounds it from
+        // above (and the sheet's area does too).
+        return bound_of(&flipped);
+    }
+    negative_winding_area(&turned)
+}
+
+/// The turned-over parts of polygon `poly` (a face of the crease pattern): its loops of
+/// negative orientation once it is split at its self-crossings (a bow tie's turned-over
+/// lobe; the whole polygon where it is turned over as a whole; none where it is not).
+pub fn turned_over_loops(poly: &[DVec2]) -> Vec<Vec<DVec2>> {
+    let mut out = Vec::new();
+    split_loops(poly.to_vec(), &mut out, 0);
+    out.retain(|l| signed_area_of(l) < -1e-12);
+    out
+}
+
+/// Signed area of a polygon, mm² (positive counter-clockwise).
+fn signed_area_of(p: &[DVec2]) -> f64 {
+    0.5 * (0..p.len())
+        .map(|i| p[i].perp_dot(p[(i + 1) % p.len()]))
+        .sum::<f64>()
+}
+
+/// Splits `poly` at its first proper self-crossing into two loops, recursively (depth
+/// bounded), into `out`.
+fn split_loops(poly: Vec<DVec2>, out: &mut Vec<Vec<DVec2>>, depth: usize) {
+    let n = poly.len();
+    if depth < 8 && n >= 4 {
+        for i in 0..n {
+            for j in i + 2..n {
+                if i == 0 && j == n - 1 {
+                    continue;
+                }
+                let (e, f) = ((poly[i], poly[(i + 1) % n]), (poly[j], poly[(j + 1) % n]));
+                let Some((t, u)) = segment_params(e, f) else {
+                    continue;
+                };
+                if t > 1e-12 && t < 1.0 - 1e-12 && u > 1e-12 && u < 1.0 - 1e-12 {
+                    let x = e.0 + t * (e.1 - e.0);
+                    let a: Vec<DVec2> = std::iter::once(x)
+                        .chain(poly[i + 1..=j].iter().copied())
+                        .collect();
+                    let b: Vec<DVec2> = std::iter::once(x)
+                        .chain(poly[j + 1..].iter().copied())
+                        .chain(poly[..=i].iter().copied())
+                        .collect();
+                    split_loops(a, out, depth + 1);
+                    split_loops(b, out, depth + 1);
+                    return;
+                }
+            }
+        }
+    }
+    out.push(poly);
+}
+
+/// The area (mm²) of the union of the turned-over fan triangles of `faces`: an upper bound
+/// of [`crossed_area`] (it also counts the part of a bow tie's turned-over fan triangle that
+/// its other fan triangle cancels) with the same zero set, larger where the exact area is
+/// small; OPTIMIZE steers by it. Above [`MAX_EXACT_TRIANGLES`] turned-over triangles, the
+/// bound of [`crossed_area`].
+pub fn turned_over_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
     let flipped: Vec<Tri> = faces
         .into_iter()
         .flat_map(fan)
@@ -196,18 +294,94 @@ pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
         return 0.0;
     }
     if flipped.len() > MAX_EXACT_TRIANGLES {
-        // Rulings cross nearly everywhere: the exact union would cost O(n²) edge
-        // intersections and slabs; the summed area of the flipped triangles bounds it from
-        // above (and the sheet's area does too).
-        let sum: f64 = flipped.iter().map(|t| t.signed_area().abs()).sum();
-        let (lo, hi) = flipped.iter().flat_map(|t| t.0).fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(lo, hi), p| (lo.min(p), hi.max(p)),
-        );
-        let bbox = (hi - lo).x * (hi - lo).y;
-        return sum.min(bbox);
+        return bound_of(&flipped);
     }
     covered_at_least(&flipped, 1)
+}
+
+/// An upper bound of the crossed area under the turned-over triangles `flipped`: their
+/// summed area, at most their bounding box's.
+fn bound_of(flipped: &[Tri]) -> f64 {
+    let sum: f64 = flipped.iter().map(|t| t.signed_area().abs()).sum();
+    let (lo, hi) = flipped.iter().flat_map(|t| t.0).fold(
+        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    let bbox = (hi - lo).x * (hi - lo).y;
+    sum.min(bbox)
+}
+
+/// Area (mm²) of the union over the faces `faces` (each as its fan triangles, of either
+/// orientation) of the region where the face's winding number is negative.
+pub fn negative_winding_area(faces: &[Vec<Tri>]) -> f64 {
+    let faces: Vec<Vec<Tri>> = (faces.iter())
+        .map(|f| {
+            (f.iter().copied())
+                .filter(|t| t.signed_area().abs() > 1e-12)
+                .collect()
+        })
+        .collect();
+    let tris: Vec<(usize, Tri)> = (faces.iter().enumerate())
+        .flat_map(|(i, f)| f.iter().map(move |t| (i, *t)))
+        .collect();
+    if tris.is_empty() {
+        return 0.0;
+    }
+    let mut xs = slab_edges(&tris.iter().map(|t| t.1).collect::<Vec<_>>());
+    xs.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    let mut area = 0.0;
+    let mut events: Vec<(f64, i32)> = Vec::new();
+    let mut negative: Vec<(f64, f64)> = Vec::new();
+    for w in xs.windows(2) {
+        let (x0, x1) = (w[0], w[1]);
+        if x1 <= x0 {
+            continue;
+        }
+        let xm = 0.5 * (x0 + x1);
+        negative.clear();
+        for f in &faces {
+            events.clear();
+            for t in f {
+                if let Some((lo, hi)) = vertical_section(t, xm) {
+                    let s = if t.signed_area() > 0.0 { 1 } else { -1 };
+                    events.push((lo, s));
+                    events.push((hi, -s));
+                }
+            }
+            if events.is_empty() {
+                continue;
+            }
+            events.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut wind = 0;
+            let mut from = 0.0;
+            for &(y, d) in &events {
+                let next = wind + d;
+                if wind >= 0 && next < 0 {
+                    from = y;
+                } else if wind < 0 && next >= 0 && y > from {
+                    negative.push((from, y));
+                }
+                wind = next;
+            }
+        }
+        if negative.is_empty() {
+            continue;
+        }
+        negative.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut len = 0.0;
+        let (mut lo, mut hi) = negative[0];
+        for &(a, b) in &negative[1..] {
+            if a > hi {
+                len += hi - lo;
+                (lo, hi) = (a, b);
+            } else {
+                hi = hi.max(b);
+            }
+        }
+        len += hi - lo;
+        area += len * (x1 - x0);
+    }
+    area
 }
 
 /// Above this many flipped triangles the crossed area is an upper bound, not exact. The
@@ -309,7 +483,13 @@ mod tests {
         ];
         let tris: Vec<Tri> = fan(&face).collect();
         assert!((covered_twice(&tris) - 0.5).abs() < 1e-12);
-        assert!(crossed_area([&face[..]]) > 0.0);
+        // The turned-over lobe alone (the union of the turned-over fan triangles is 1.0).
+        assert!((crossed_area([&face[..]]) - 0.5).abs() < 1e-12);
+        assert!((turned_over_area([&face[..]]) - 1.0).abs() < 1e-12);
+        let lobes = turned_over_loops(&face);
+        assert_eq!(lobes.len(), 1);
+        assert!((signed_area_of(&lobes[0]) + 0.5).abs() < 1e-12, "{lobes:?}");
+        assert!(lobes[0].contains(&DVec2::new(0.5, 1.0)));
         let ok = [
             DVec2::new(0.0, 0.0),
             DVec2::new(1.0, 0.0),
@@ -317,5 +497,60 @@ mod tests {
             DVec2::new(0.0, 2.0),
         ];
         assert_eq!(crossed_area([&ok[..]]), 0.0);
+    }
+
+    /// The winding number of polygon `poly` around `p` (crossings of a ray to +x).
+    fn winding(poly: &[DVec2], p: DVec2) -> i32 {
+        let mut w = 0;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            let side = (b - a).perp_dot(p - a);
+            if a.y <= p.y && b.y > p.y && side > 0.0 {
+                w += 1;
+            } else if b.y <= p.y && a.y > p.y && side < 0.0 {
+                w -= 1;
+            }
+        }
+        w
+    }
+
+    /// Random self-intersecting pentagons: the exact union of their negative-winding regions
+    /// agrees with grid sampling of the winding numbers.
+    #[test]
+    fn negative_winding_area_agrees_with_sampling_on_random_polygons() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..12 {
+            let polys: Vec<Vec<DVec2>> = (0..3)
+                .map(|_| {
+                    (0..5)
+                        .map(|_| DVec2::new(4.0 * rnd(), 4.0 * rnd()))
+                        .collect()
+                })
+                .collect();
+            let faces: Vec<Vec<Tri>> = polys.iter().map(|p| fan(p).collect()).collect();
+            let exact = negative_winding_area(&faces);
+            let n = 400;
+            let d = 4.0 / n as f64;
+            let mut count = 0;
+            for i in 0..n {
+                for j in 0..n {
+                    let p = DVec2::new((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
+                    if polys.iter().any(|q| winding(q, p) < 0) {
+                        count += 1;
+                    }
+                }
+            }
+            let grid = count as f64 * d * d;
+            assert!(
+                (exact - grid).abs() < 0.05,
+                "case {case}: sweep {exact}, sampled {grid}"
+            );
+        }
     }
 }

@@ -159,19 +159,17 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             }
         }
         painter.add(mesh);
-        // Where rulings cross, faces are turned over on the sheet (their fan triangles have
-        // negative area: the crossed area the metrics count): shaded over the paper.
+        // Where rulings cross, faces are turned over on the sheet, in part (a bow tie's
+        // lobe) or whole: the crossed area the metrics count, shaded over the paper.
         let mut crossed = egui::Mesh::default();
-        for f in &model.faces {
-            let p = |i: usize| v[f.vertices[i] as usize];
-            for k in 1..f.vertices.len().saturating_sub(1) {
-                let (a, b, c) = (p(0), p(k), p(k + 1));
-                if (b - a).perp_dot(c - a) < -2e-12 {
-                    let i0 = crossed.vertices.len() as u32;
-                    for q in [a, b, c] {
-                        crossed.colored_vertex(tf.to_screen([q.x, q.y]), CROSSED);
-                    }
-                    crossed.add_triangle(i0, i0 + 1, i0 + 2);
+        for i in 0..model.faces.len() {
+            for lobe in curvefold_engine::overlap::turned_over_loops(&model.face_polygon(i)) {
+                let i0 = crossed.vertices.len() as u32;
+                for q in &lobe {
+                    crossed.colored_vertex(tf.to_screen([q.x, q.y]), CROSSED);
+                }
+                for k in 1..lobe.len().saturating_sub(1) as u32 {
+                    crossed.add_triangle(i0, i0 + k, i0 + k + 1);
                 }
             }
         }
