@@ -16,8 +16,10 @@
 //! # Singular places and their fallbacks
 //! - eq. 3.3 with cos α → 0 (mode [`ControlMode::DeriveK`], or α → π/2 in the folding
 //!   motion): cos α is kept at least [`COS_ALPHA_MIN`] in magnitude, so k stays finite.
-//! - eq. 3.3 with k → 0 in mode [`ControlMode::DeriveAlpha`]: α = 0 (flat).
-//!   `|k2D / k| > 1` is clamped to ±1 (α = 0 or π).
+//! - eq. 3.3 with k → 0 in mode [`ControlMode::DeriveAlpha`]: α = 0 (flat). A design
+//!   whose control points have |k2D| > |k|, or k2D and k of opposite signs (α beyond 90°),
+//!   is refused ([`crate::design::Design::validate`]); between them, where the interpolated
+//!   k2D / k leaves [0, 1], it is clamped.
 //! - eqs 3.4–3.5: β is computed as `atan2(|k sin α|, ±num)`, which is finite for every
 //!   input; when numerator and denominator both vanish (a straight unfolded or a constant-α
 //!   crease with no torsion) β = π/2; β is kept in `[BETA_MIN, π − BETA_MIN]` so that a
@@ -77,11 +79,14 @@ pub fn derive_eq33(mode: ControlMode, k: f64, k2d: f64, alpha: f64) -> (f64, f64
     match mode {
         ControlMode::DeriveK2d => (k, k * alpha.cos(), alpha),
         ControlMode::DeriveK => (k2d / guarded_cos(alpha), k2d, alpha),
+        // α = ±acos(k2D / k), with the sign α had (both signs give the same k2D: the fold
+        // one way or the other).
         ControlMode::DeriveAlpha => {
             if k.abs() < 1e-12 {
                 (k, k2d, 0.0)
             } else {
-                (k, k2d, (k2d / k).clamp(-1.0, 1.0).acos())
+                let a = (k2d / k).clamp(-1.0, 1.0).acos();
+                (k, k2d, if alpha < 0.0 { -a } else { a })
             }
         }
     }
@@ -189,6 +194,9 @@ pub struct CreaseFunctions {
     a: CubicSpline,
     /// α, or k2D in [`ControlMode::DeriveAlpha`].
     b: CubicSpline,
+    /// In [`ControlMode::DeriveAlpha`], the control points' α (kept with their sign by
+    /// [`derive_eq33`]): where it is negative, so is the derived α.
+    sign: CubicSpline,
     tau: CubicSpline,
     length: f64,
 }
@@ -212,6 +220,7 @@ impl CreaseFunctions {
             mode: p.control_mode,
             a: CubicSpline::natural(&knots, &a),
             b: CubicSpline::natural(&knots, &b),
+            sign: CubicSpline::natural(&knots, &col(|c| c.alpha)),
             tau: CubicSpline::natural(&knots, &col(|c| c.tau)),
             length: p.length,
         }
@@ -261,14 +270,19 @@ impl CreaseFunctions {
             ControlMode::DeriveAlpha => {
                 let (k, dk, _) = self.a.eval(s);
                 let (k2d, dk2d, _) = self.b.eval(s);
-                let (_, _, alpha) = derive_eq33(self.mode, k, k2d, 0.0);
+                let sign = if self.sign.value(s) < 0.0 { -1.0 } else { 1.0 };
+                let (_, _, alpha) = derive_eq33(self.mode, k, k2d, sign);
                 let dalpha = if k.abs() < 1e-12 {
                     0.0
                 } else {
                     let r = k2d / k;
                     let dr = (dk2d * k - k2d * dk) / (k * k);
                     let q = 1.0 - r * r;
-                    if q < 1e-12 { 0.0 } else { -dr / q.sqrt() }
+                    if q < 1e-12 {
+                        0.0
+                    } else {
+                        -sign * dr / q.sqrt()
+                    }
                 };
                 Sample {
                     k,

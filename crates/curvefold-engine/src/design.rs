@@ -430,12 +430,56 @@ impl Design {
                 let v = cp.get(param);
                 finite_at(field, v)?;
                 let bound = if param == Param::Alpha {
-                    std::f64::consts::PI
+                    std::f64::consts::FRAC_PI_2
                 } else {
                     limits::MAX_CURVATURE
                 };
                 if v.abs() > bound {
-                    return Err(err(field(), format!("|{v}| exceeds the limit {bound}")));
+                    let why = if param == Param::Alpha {
+                        format!(
+                            "|{}| rad ({:.1}°) exceeds 90°: the fold angle is at most π/2 (folded flat)",
+                            short(v),
+                            v.to_degrees()
+                        )
+                    } else {
+                        format!("|{}| exceeds the limit {bound} 1/mm", short(v))
+                    };
+                    return Err(err(field(), why));
+                }
+            }
+            // eq. 3.3 where k is derived: k = k2D / cos α within the curvature limit.
+            if p.control_mode == ControlMode::DeriveK
+                && (cp.k2d / cp.alpha.cos()).abs() > limits::MAX_CURVATURE
+            {
+                return Err(err(
+                    format!("primary.control_points[{i}].alpha"),
+                    format!(
+                        "{:.4}° is too close to 90° for k2D = {}: k = k2D / cos α exceeds {} 1/mm",
+                        cp.alpha.to_degrees(),
+                        short(cp.k2d),
+                        limits::MAX_CURVATURE
+                    ),
+                ));
+            }
+            // eq. 3.3, k2D = k cos α, must have a fold angle where α is derived.
+            if p.control_mode == ControlMode::DeriveAlpha && cp.k.abs() >= 1e-12 {
+                let r = cp.k2d / cp.k;
+                let why = if r > 1.0 + 1e-9 {
+                    Some("exceeds")
+                } else if r < 0.0 {
+                    Some("has the other sign than")
+                } else {
+                    None
+                };
+                if let Some(why) = why {
+                    return Err(err(
+                        format!("primary.control_points[{i}].k2d"),
+                        format!(
+                            "{} {why} k = {}: no fold angle in [−90°, 90°] has k2D = k·cos α",
+                            short(cp.k2d),
+                            short(cp.k)
+                        ),
+                    ));
                 }
             }
         }

@@ -62,6 +62,8 @@ fn a_crease_shorter_than_the_boundary_tolerance_is_an_error_not_nan() {
 /// additional crease reaching 2 m off the sheet) folded to T = 0.999999999: the rigid
 /// folding placed faces 1e24 mm away on coincident points, whose normals were NaN. Every
 /// position either builds a finite model within the sheet's reach or is a clear error.
+/// (A fold angle beyond 90° is now refused as such: the designs are taken with α clamped
+/// to ±(90° − 1e-9 rad), as extreme as before.)
 #[test]
 fn an_extreme_fold_is_an_error_not_nan() {
     for (name, text) in [
@@ -74,7 +76,17 @@ fn an_extreme_fold_is_an_error_not_nan() {
             include_str!("fuzz-found/extreme-fold-2.json"),
         ),
     ] {
-        let d: Design = serde_json::from_str(text).unwrap();
+        let mut d: Design = serde_json::from_str(text).unwrap();
+        let e = build(&d, 0.0).unwrap_err().to_string();
+        assert!(
+            e.contains("exceeds 90°") && !e.contains('\n'),
+            "{name}: {e}"
+        );
+        for cp in &mut d.primary.control_points {
+            let lim = std::f64::consts::FRAC_PI_2 - 1e-9;
+            cp.alpha = cp.alpha.clamp(-lim, lim);
+        }
+        d.primary.normalize();
         let reach = 4.0 * (d.sheet.width + d.sheet.height);
         for t in [0.0, -0.617, 0.5, 0.999999999, 1.0, -1.0] {
             match build(&d, t) {
@@ -94,8 +106,6 @@ fn an_extreme_fold_is_an_error_not_nan() {
                 Err(e) => panic!("{name} at T = {t}: {e}"),
             }
         }
-        // The design itself (T = 0) builds.
-        assert!(build(&d, 0.0).is_ok(), "{name}");
     }
 }
 

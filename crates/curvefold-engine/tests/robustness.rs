@@ -455,3 +455,60 @@ fn the_flat_sheet_keeps_mountains_and_valleys_and_is_whole() {
         "{mt:?}"
     );
 }
+
+/// Deriving α (eq. 3.3, α = ±acos(k2D / k)) keeps the sign α had, in the control points
+/// and along the crease: a negative fold stays negative (it became positive, a different
+/// design: 4 500 mm² of crossings instead of 8.8 on one example).
+#[test]
+fn deriving_alpha_keeps_its_sign() {
+    let mut d = constant(0.01, 0.002, -0.5);
+    d.creases.clear();
+    let before = build(&d, 0.0).unwrap();
+    d.primary.control_mode = ControlMode::DeriveAlpha;
+    d.primary.normalize();
+    for cp in &d.primary.control_points {
+        assert!((cp.alpha + 0.5).abs() < 1e-12, "{cp:?}");
+    }
+    let after = build(&d, 0.0).unwrap();
+    for (a, b) in after.primary.samples.iter().zip(&before.primary.samples) {
+        assert!(
+            (a.alpha - b.alpha).abs() < 1e-9,
+            "{} vs {}",
+            a.alpha,
+            b.alpha
+        );
+    }
+    let dv = after.vertices_3d.iter().zip(&before.vertices_3d);
+    assert!(dv.map(|(p, q)| (*p - *q).length()).fold(0.0, f64::max) < 1e-6);
+}
+
+/// Where α is derived, a control point with |k2D| > |k| (no fold angle has k2D = k cos α)
+/// or with k2D and k of opposite signs (α beyond 90°) is refused by name; it was clamped to
+/// α = 0 without a word (a model that did not satisfy eq. 3.3, torn by 219 mm). And a fold
+/// angle beyond 90° is refused in every mode (the unfolding passed through the folded-flat
+/// singularity on its way to the flat sheet).
+#[test]
+fn a_fold_angle_that_eq_3_3_cannot_give_is_refused() {
+    for (k2d, word) in [(0.02, "exceeds"), (-0.005, "other sign")] {
+        let mut d = constant(0.01, 0.0, 0.5);
+        d.primary.control_mode = ControlMode::DeriveAlpha;
+        d.primary.control_points[1].k2d = k2d;
+        let e = build(&d, 0.0).unwrap_err().to_string();
+        assert!(
+            e.contains("primary.control_points[1].k2d") && e.contains(word) && !e.contains('\n'),
+            "{e}"
+        );
+    }
+    let mut d = constant(0.01, 0.0, 0.5);
+    d.primary.control_points[0].alpha = 2.0;
+    let e = build(&d, 0.0).unwrap_err().to_string();
+    assert!(
+        e.contains("primary.control_points[0].alpha") && e.contains("90°"),
+        "{e}"
+    );
+    let mut d = constant(0.01, 0.0, 0.5);
+    d.primary.control_mode = ControlMode::DeriveK;
+    d.primary.control_points[0].alpha = std::f64::consts::FRAC_PI_2 - 1e-9;
+    let e = build(&d, 0.0).unwrap_err().to_string();
+    assert!(e.contains("too close to 90°"), "{e}");
+}
