@@ -2,23 +2,48 @@
 //! on the layers `CUT` (the sheet's boundary), `MOUNTAIN`, `VALLEY` and `RULINGS`, with the
 //! same assignment as the SVG ([`crate::fold::assignment`]: a crease edge is `VALLEY` when
 //! it is folded as a valley as seen in the drawing, the sheet's front, `MOUNTAIN`
-//! otherwise). Written with the `dxf` crate as an
-//! ASCII DXF of AutoCAD 2000 (the first version with `$INSUNITS`, set to millimetres).
+//! otherwise).
 //!
 //! DXF's y axis points up, the sheet's down: a point (x, y) of the sheet is written as
 //! (x, height − y), so the drawing looks like the SVG and its origin is the sheet's
 //! bottom-left corner.
+//!
+//! # Version: AutoCAD R12 (`AC1009`), written here as text
+//!
+//! R12 is the DXF that laser-cutter, plotter and CNC software accepts most widely, and
+//! every CAD reader still reads it. It needs no handles, owners, `BLOCK_RECORD`s or
+//! `OBJECTS` dictionaries, where an R2000 file is only valid with all of them consistent
+//! (the `dxf` crate's R2000 output had table heads without handles and no `BLOCKS`; its R12
+//! output had R2000 tables and an entry ezdxf could not read), so the file is written here
+//! directly: group code / value line pairs, CRLF. A crease pattern needs nothing that R12
+//! lacks (only `LINE`s on coloured layers) but an official unit, see `$INSUNITS` below.
+//!
+//! The file has the sections and tables of an R12 file as ezdxf writes one, in their order
+//! (ezdxf's audit of it finds nothing to fix):
+//! - `HEADER`: `$ACADVER` AC1009; `$EXTMIN`/`$EXTMAX` and `$LIMMIN`/`$LIMMAX` the sheet,
+//!   (0, 0)–(width, height), so zoom-extents shows it; `$HANDLING` 0 (no handles);
+//!   decimal units (`$LUNITS` 2). R12 has no unit variable: `$MEASUREMENT` 1 (metric) and
+//!   `$INSUNITS` 4 (mm) are R2000 variables, written anyway for the readers that look for
+//!   them in any version (ezdxf and the `dxf` crate do); readers skip header variables they
+//!   do not know.
+//! - `TABLES`: `VPORT` (`*ACTIVE`, viewing the sheet), `LTYPE` (`CONTINUOUS`), `LAYER`
+//!   (`0` and the four layers with their colours, [`LAYERS`]), `STYLE` (`STANDARD`),
+//!   `VIEW`, `UCS` (empty), `APPID` (`ACAD`), `DIMSTYLE` (empty).
+//! - `BLOCKS`: the empty `$MODEL_SPACE` and `$PAPER_SPACE` blocks of an R12 file.
+//! - `ENTITIES`: the `LINE`s, colour by layer; then `EOF`.
+//!
+//! Coordinates are written with 9 decimals (no exponent); a non-finite one is an error.
 
 use crate::FormatError;
 use crate::fold::assignment;
-use ::dxf::entities::{Entity, EntityType, Line};
-use ::dxf::enums::{AcadVersion, DrawingUnits, Units};
-use ::dxf::tables::Layer;
-use ::dxf::{Color, Drawing, Point};
 use curvefold_engine::model::{Edge, EdgeKind, Model};
+use std::fmt::Write as _;
 
 /// The layers: name and AutoCAD colour index (7 white/black, 1 red, 5 blue, 8 grey).
 pub const LAYERS: [(&str, u8); 4] = [("CUT", 7), ("MOUNTAIN", 1), ("VALLEY", 5), ("RULINGS", 8)];
+
+/// The DXF version written (`$ACADVER`): R12.
+pub const VERSION: &str = "AC1009";
 
 /// The layer of an edge.
 pub fn layer(e: &Edge) -> &'static str {
@@ -30,42 +55,218 @@ pub fn layer(e: &Edge) -> &'static str {
     }
 }
 
-/// The DXF drawing of the crease pattern.
-pub fn drawing(model: &Model) -> Drawing {
-    let mut d = Drawing::new();
-    d.header.version = AcadVersion::R2000;
-    d.header.default_drawing_units = Units::Millimeters;
-    d.header.drawing_units = DrawingUnits::Metric;
-    for (name, colour) in LAYERS {
-        d.add_layer(Layer {
-            name: name.into(),
-            color: Color::from_index(colour),
-            ..Default::default()
-        });
+/// A real number as DXF text: 9 decimals at most, at least one, no exponent, no `-0`.
+fn real(v: f64) -> String {
+    let s = format!("{v:.9}");
+    let s = s.trim_end_matches('0');
+    let s = if s.ends_with('.') {
+        format!("{s}0")
+    } else {
+        s.to_owned()
+    };
+    if s == "-0.0" { "0.0".to_owned() } else { s }
+}
+
+/// DXF text being written: one group code / value pair per two lines.
+struct Out(String);
+
+impl Out {
+    fn pair(&mut self, code: u16, value: impl std::fmt::Display) {
+        let _ = write!(self.0, "{code:>3}\r\n{value}\r\n");
     }
-    let h = model.sheet.h;
-    for e in &model.edges {
+
+    fn pairs(&mut self, pairs: &[(u16, &str)]) {
+        for &(code, value) in pairs {
+            self.pair(code, value);
+        }
+    }
+
+    /// A point: x with `code`, y with `code + 10`, and z = 0 with `code + 20` if `z`.
+    fn point(&mut self, code: u16, x: f64, y: f64, z: bool) {
+        self.pair(code, real(x));
+        self.pair(code + 10, real(y));
+        if z {
+            self.pair(code + 20, "0.0");
+        }
+    }
+
+    fn section(&mut self, name: &str) {
+        self.pairs(&[(0, "SECTION"), (2, name)]);
+    }
+
+    /// A table with `entries` entries; its entries follow, then [`Out::end_table`].
+    fn table(&mut self, name: &str, entries: usize) {
+        self.pairs(&[(0, "TABLE"), (2, name)]);
+        self.pair(70, entries);
+    }
+
+    fn end_table(&mut self) {
+        self.pair(0, "ENDTAB");
+    }
+}
+
+/// The DXF text (R12, ASCII, CRLF) of the crease pattern.
+pub fn to_string(model: &Model) -> Result<String, FormatError> {
+    let (w, h) = (model.sheet.w, model.sheet.h);
+    if !(w.is_finite() && h.is_finite()) {
+        return Err(FormatError::new(
+            "DXF export",
+            "",
+            format!("sheet {w} × {h} mm"),
+        ));
+    }
+    let mut lines = Vec::with_capacity(model.edges.len());
+    for (i, e) in model.edges.iter().enumerate() {
         let (Some(p), Some(q)) = (
             model.vertices_2d.get(e.v[0] as usize),
             model.vertices_2d.get(e.v[1] as usize),
         ) else {
             continue;
         };
-        let mut ent = Entity::new(EntityType::Line(Line::new(
-            Point::new(p.x, h - p.y, 0.0),
-            Point::new(q.x, h - q.y, 0.0),
-        )));
-        ent.common.layer = layer(e).into();
-        d.add_entity(ent);
+        let (a, b) = ([p.x, h - p.y], [q.x, h - q.y]);
+        if !a.iter().chain(&b).all(|c| c.is_finite()) {
+            return Err(FormatError::new(
+                "DXF export",
+                format!("edge {i}"),
+                "a vertex is not finite",
+            ));
+        }
+        lines.push((layer(e), a, b));
     }
-    d
+
+    let mut o = Out(String::with_capacity(4096 + 120 * lines.len()));
+    o.section("HEADER");
+    o.pairs(&[(9, "$ACADVER"), (1, VERSION), (9, "$INSBASE")]);
+    o.point(10, 0.0, 0.0, true);
+    o.pair(9, "$EXTMIN");
+    o.point(10, 0.0, 0.0, true);
+    o.pair(9, "$EXTMAX");
+    o.point(10, w, h, true);
+    o.pair(9, "$LIMMIN");
+    o.point(10, 0.0, 0.0, false);
+    o.pair(9, "$LIMMAX");
+    o.point(10, w, h, false);
+    o.pairs(&[
+        (9, "$LUNITS"),
+        (70, "2"),
+        (9, "$HANDLING"),
+        (70, "0"),
+        (9, "$MEASUREMENT"),
+        (70, "1"),
+        (9, "$INSUNITS"),
+        (70, "4"),
+        (0, "ENDSEC"),
+    ]);
+
+    o.section("TABLES");
+    // The view at opening: the sheet, with a margin of 5 % of its height.
+    o.table("VPORT", 1);
+    o.pairs(&[(0, "VPORT"), (2, "*ACTIVE"), (70, "0")]);
+    o.point(10, 0.0, 0.0, false); // lower-left and upper-right corners on the screen
+    o.point(11, 1.0, 1.0, false);
+    o.point(12, 0.5 * w, 0.5 * h, false); // view centre
+    o.point(13, 0.0, 0.0, false); // snap base, snap spacing, grid spacing
+    o.point(14, 1.0, 1.0, false);
+    o.point(15, 10.0, 10.0, false);
+    o.pairs(&[(16, "0.0"), (26, "0.0"), (36, "1.0")]); // view direction: from +z
+    o.point(17, 0.0, 0.0, true); // target
+    o.pair(40, real(1.05 * h.max(f64::MIN_POSITIVE))); // view height
+    o.pair(41, real(if h > 0.0 { w / h } else { 1.0 })); // aspect ratio
+    o.pairs(&[
+        (42, "50.0"), // lens, front and back clip, snap rotation, view twist
+        (43, "0.0"),
+        (44, "0.0"),
+        (50, "0.0"),
+        (51, "0.0"),
+        (71, "0"),   // view mode
+        (72, "100"), // circle zoom
+        (73, "1"),   // fast zoom
+        (74, "1"),   // UCS icon
+        (75, "0"),   // snap, grid, snap style, isometric pair
+        (76, "0"),
+        (77, "0"),
+        (78, "0"),
+    ]);
+    o.end_table();
+    o.table("LTYPE", 1);
+    o.pairs(&[
+        (0, "LTYPE"),
+        (2, "CONTINUOUS"),
+        (70, "0"),
+        (3, "Solid line"),
+        (72, "65"),
+        (73, "0"),
+        (40, "0.0"),
+    ]);
+    o.end_table();
+    o.table("LAYER", 1 + LAYERS.len());
+    for (name, colour) in [("0", 7)].into_iter().chain(LAYERS) {
+        o.pairs(&[(0, "LAYER"), (2, name), (70, "0")]);
+        o.pair(62, colour);
+        o.pair(6, "CONTINUOUS");
+    }
+    o.end_table();
+    o.table("STYLE", 1);
+    o.pairs(&[
+        (0, "STYLE"),
+        (2, "STANDARD"),
+        (70, "0"),
+        (40, "0.0"),
+        (41, "1.0"),
+        (50, "0.0"),
+        (71, "0"),
+        (42, "2.5"),
+        (3, "txt"),
+        (4, ""),
+    ]);
+    o.end_table();
+    for name in ["VIEW", "UCS"] {
+        o.table(name, 0);
+        o.end_table();
+    }
+    o.table("APPID", 1);
+    o.pairs(&[(0, "APPID"), (2, "ACAD"), (70, "0")]);
+    o.end_table();
+    o.table("DIMSTYLE", 0);
+    o.end_table();
+    o.pair(0, "ENDSEC");
+
+    o.section("BLOCKS");
+    for name in ["$MODEL_SPACE", "$PAPER_SPACE"] {
+        o.pairs(&[(0, "BLOCK"), (8, "0"), (2, name), (70, "0")]);
+        o.point(10, 0.0, 0.0, true);
+        o.pairs(&[(3, name), (1, ""), (0, "ENDBLK"), (8, "0")]);
+    }
+    o.pair(0, "ENDSEC");
+
+    o.section("ENTITIES");
+    for (layer, a, b) in lines {
+        o.pairs(&[(0, "LINE"), (8, layer)]);
+        o.point(10, a[0], a[1], true);
+        o.point(11, b[0], b[1], true);
+    }
+    o.pairs(&[(0, "ENDSEC"), (0, "EOF")]);
+    Ok(o.0)
 }
 
-/// The DXF file bytes (ASCII) of the crease pattern.
+/// The DXF file bytes (R12, ASCII) of the crease pattern.
 pub fn to_bytes(model: &Model) -> Result<Vec<u8>, FormatError> {
-    let mut out = Vec::new();
-    drawing(model)
-        .save(&mut out)
-        .map_err(|e| FormatError::new("DXF export", "", e.to_string()))?;
-    Ok(out)
+    to_string(model).map(String::into_bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::real;
+
+    #[test]
+    fn reals_are_plain_decimals() {
+        assert_eq!(real(200.0), "200.0");
+        assert_eq!(real(0.0), "0.0");
+        assert_eq!(real(-0.0), "0.0");
+        assert_eq!(real(-1e-12), "0.0");
+        assert_eq!(real(4.998767233383), "4.998767233");
+        assert_eq!(real(1.8e-9), "0.000000002");
+        assert_eq!(real(-12.5), "-12.5");
+        assert_eq!(real(1e20), "100000000000000000000.0");
+    }
 }
