@@ -273,6 +273,7 @@ fn dxf_reads_back_with_dxf() {
         let p = tmp("m.dxf");
         write_atomic(&p, &dxf::to_bytes(&m).unwrap()).unwrap();
         let d = ::dxf::Drawing::load_file(&p).unwrap();
+        assert_eq!(d.header.version, ::dxf::enums::AcadVersion::R12, "{name}");
         let layers: Vec<String> = d.layers().map(|l| l.name.clone()).collect();
         for (l, _) in dxf::LAYERS {
             assert!(layers.iter().any(|x| x == l), "{name}: no layer {l}");
@@ -314,5 +315,198 @@ fn dxf_reads_back_with_dxf() {
             d.header.default_drawing_units,
             ::dxf::enums::Units::Millimeters
         );
+    }
+}
+
+/// The group code / value pairs of a DXF text, checking the lines are CRLF pairs.
+fn dxf_pairs(text: &str) -> Vec<(i32, &str)> {
+    let body = text.strip_suffix("\r\n").expect("ends with CRLF");
+    let lines: Vec<&str> = body.split("\r\n").collect();
+    assert_eq!(lines.len() % 2, 0, "odd number of lines");
+    assert!(
+        !body.replace("\r\n", "").contains(['\r', '\n']),
+        "a bare CR or LF"
+    );
+    lines
+        .chunks(2)
+        .map(|c| (c[0].trim().parse().expect("a group code"), c[1]))
+        .collect()
+}
+
+/// The pairs of one section, between `0 SECTION / 2 name` and `0 ENDSEC`.
+fn dxf_section<'a>(pairs: &'a [(i32, &'a str)], name: &str) -> &'a [(i32, &'a str)] {
+    let start = pairs
+        .windows(2)
+        .position(|w| w[0] == (0, "SECTION") && w[1] == (2, name))
+        .unwrap_or_else(|| panic!("no {name} section"))
+        + 2;
+    let len = pairs[start..]
+        .iter()
+        .position(|&p| p == (0, "ENDSEC"))
+        .expect("ENDSEC");
+    &pairs[start..start + len]
+}
+
+/// The value pairs of a header variable.
+fn dxf_var<'a>(header: &'a [(i32, &'a str)], name: &str) -> Vec<(i32, &'a str)> {
+    let i = header
+        .iter()
+        .position(|&p| p == (9, name))
+        .unwrap_or_else(|| panic!("no {name}"));
+    header[i + 1..]
+        .iter()
+        .take_while(|p| p.0 != 9)
+        .copied()
+        .collect()
+}
+
+/// The records (a `0` pair and what follows up to the next) of a group of pairs.
+fn dxf_records<'a>(pairs: &'a [(i32, &'a str)]) -> Vec<&'a [(i32, &'a str)]> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for i in 1..=pairs.len() {
+        if i == pairs.len() || pairs[i].0 == 0 {
+            out.push(&pairs[start..i]);
+            start = i;
+        }
+    }
+    out
+}
+
+fn dxf_get<'a>(record: &[(i32, &'a str)], code: i32) -> Option<&'a str> {
+    record.iter().find(|p| p.0 == code).map(|p| p.1)
+}
+
+/// A complete R12 file (the old R2000 output failed this: version, zero extents, handles,
+/// subclass markers, no BLOCKS): header, every table, blocks, only LINEs, EOF.
+#[test]
+fn dxf_is_a_complete_r12_file() {
+    for (name, m) in models() {
+        let text = String::from_utf8(dxf::to_bytes(&m).unwrap()).unwrap();
+        assert!(text.is_ascii(), "{name}");
+        let pairs = dxf_pairs(&text);
+        assert_eq!(pairs.last(), Some(&(0, "EOF")), "{name}");
+        // Sections in R12's order.
+        let sections: Vec<&str> = pairs
+            .windows(2)
+            .filter(|w| w[0] == (0, "SECTION"))
+            .map(|w| w[1].1)
+            .collect();
+        assert_eq!(
+            sections,
+            ["HEADER", "TABLES", "BLOCKS", "ENTITIES"],
+            "{name}"
+        );
+        // No handles (`$HANDLING` 0) and no R13+ subclass markers or owners.
+        assert!(
+            pairs
+                .iter()
+                .all(|p| ![5, 100, 105, 330, 360].contains(&p.0)),
+            "{name}: R13+ group codes"
+        );
+        let header = dxf_section(&pairs, "HEADER");
+        assert_eq!(dxf_var(header, "$ACADVER"), [(1, "AC1009")], "{name}");
+        assert_eq!(dxf_var(header, "$HANDLING"), [(70, "0")], "{name}");
+        assert_eq!(dxf_var(header, "$INSUNITS"), [(70, "4")], "{name}");
+        assert_eq!(dxf_var(header, "$MEASUREMENT"), [(70, "1")], "{name}");
+        let point = |var: &str| -> Vec<(i32, f64)> {
+            dxf_var(header, var)
+                .into_iter()
+                .map(|(c, v)| (c, v.parse().unwrap()))
+                .collect()
+        };
+        let (w, h) = (m.sheet.w, m.sheet.h);
+        let near = |got: Vec<(i32, f64)>, want: &[(i32, f64)]| {
+            got.len() == want.len()
+                && got
+                    .iter()
+                    .zip(want)
+                    .all(|(a, b)| a.0 == b.0 && (a.1 - b.1).abs() < 1e-9)
+        };
+        let zero3 = [(10, 0.0), (20, 0.0), (30, 0.0)];
+        assert!(near(point("$EXTMIN"), &zero3), "{name}: $EXTMIN");
+        assert!(
+            near(point("$EXTMAX"), &[(10, w), (20, h), (30, 0.0)]),
+            "{name}: $EXTMAX {:?}",
+            point("$EXTMAX")
+        );
+        assert!(near(point("$LIMMIN"), &zero3[..2]), "{name}: $LIMMIN");
+        assert!(near(point("$LIMMAX"), &[(10, w), (20, h)]), "{name}");
+        // Every table, with as many entries as its head says.
+        let mut tables = std::collections::BTreeMap::new();
+        let records = dxf_records(dxf_section(&pairs, "TABLES"));
+        let mut i = 0;
+        while i < records.len() {
+            let head = records[i];
+            assert_eq!(head[0], (0, "TABLE"), "{name}");
+            let table = dxf_get(head, 2).unwrap();
+            let count: usize = dxf_get(head, 70).unwrap().trim().parse().unwrap();
+            let end = i
+                + 1
+                + records[i + 1..]
+                    .iter()
+                    .position(|r| r[0] == (0, "ENDTAB"))
+                    .expect("ENDTAB");
+            let entries = &records[i + 1..end];
+            assert_eq!(entries.len(), count, "{name}: table {table}");
+            assert!(entries.iter().all(|e| e[0] == (0, table)), "{name}");
+            tables.insert(table, entries.to_vec());
+            i = end + 1;
+        }
+        let names: Vec<&str> = tables.keys().copied().collect();
+        assert_eq!(
+            names,
+            [
+                "APPID", "DIMSTYLE", "LAYER", "LTYPE", "STYLE", "UCS", "VIEW", "VPORT"
+            ],
+            "{name}"
+        );
+        let entry_names = |t: &str| -> Vec<&str> {
+            tables[t]
+                .iter()
+                .map(|e| dxf_get(e, 2).expect("a name"))
+                .collect()
+        };
+        assert_eq!(entry_names("VPORT"), ["*ACTIVE"]);
+        assert_eq!(entry_names("LTYPE"), ["CONTINUOUS"]);
+        let layers: Vec<(&str, u8, &str)> = tables["LAYER"]
+            .iter()
+            .map(|e| {
+                let colour = dxf_get(e, 62).unwrap().trim().parse().unwrap();
+                (dxf_get(e, 2).unwrap(), colour, dxf_get(e, 6).unwrap())
+            })
+            .collect();
+        let want: Vec<(&str, u8, &str)> = [("0", 7)]
+            .into_iter()
+            .chain(dxf::LAYERS)
+            .map(|(l, c)| (l, c, "CONTINUOUS"))
+            .collect();
+        assert_eq!(layers, want, "{name}");
+        // The two blocks of an R12 file, empty.
+        let blocks: Vec<&str> = dxf_records(dxf_section(&pairs, "BLOCKS"))
+            .iter()
+            .filter(|r| r[0] == (0, "BLOCK"))
+            .map(|r| dxf_get(r, 2).unwrap())
+            .collect();
+        assert_eq!(blocks, ["$MODEL_SPACE", "$PAPER_SPACE"], "{name}");
+        // One LINE per edge, on a layer of the table, inside the sheet.
+        let entities = dxf_records(dxf_section(&pairs, "ENTITIES"));
+        assert_eq!(entities.len(), m.edges.len(), "{name}");
+        for e in entities {
+            assert_eq!(e[0], (0, "LINE"), "{name}");
+            let layer = dxf_get(e, 8).unwrap();
+            assert!(dxf::LAYERS.iter().any(|l| l.0 == layer), "{name}: {layer}");
+            let codes: Vec<i32> = e[1..].iter().map(|p| p.0).collect();
+            assert_eq!(codes, [8, 10, 20, 30, 11, 21, 31], "{name}");
+            for &(c, v) in &e[2..] {
+                let v: f64 = v.parse().unwrap();
+                let max = match c {
+                    10 | 11 => w,
+                    20 | 21 => h,
+                    _ => 0.0,
+                };
+                assert!((-1e-9..=max + 1e-9).contains(&v), "{name}: {c} {v}");
+            }
+        }
     }
 }
