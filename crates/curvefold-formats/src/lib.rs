@@ -223,8 +223,14 @@ pub fn with_bspline(mut design: Design, path: &Path) -> Result<Design, FormatErr
 
 /// Writes `bytes` to `path` atomically: into a temporary file in the same folder, flushed
 /// to disk, then renamed over `path`. An interrupted write leaves the old file intact.
+///
+/// A `path` that is a symbolic link is written through: the file it points to (followed
+/// link by link, [`resolve_links`]) is replaced and the link is kept, the temporary file
+/// being made in that file's folder. An existing file keeps its permissions (a file of mode
+/// 600 stays 600; a new file gets the usual mode under the umask).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
+    let path = resolve_links(path)?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -233,17 +239,78 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
+    // The permissions of the file replaced (not of a link: `metadata` follows links, and
+    // `path` is resolved anyway).
+    let permissions = std::fs::metadata(&path).ok().map(|m| m.permissions());
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = create_temporary(&tmp, permissions.as_ref())?;
         f.write_all(bytes)?;
+        if let Some(p) = &permissions {
+            // Exactly the old mode: the umask may have taken bits off at creation.
+            f.set_permissions(p.clone())?;
+        }
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        std::fs::rename(&tmp, &path)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// The temporary file of [`write_atomic`], new (an old one of a crashed run with the same
+/// process id is removed first; a link planted at its name is not followed). On unix it is
+/// created with the mode of the file it replaces, so its content is never more readable
+/// than the old file's.
+fn create_temporary(
+    tmp: &Path,
+    permissions: Option<&std::fs::Permissions>,
+) -> std::io::Result<std::fs::File> {
+    let open = || {
+        let mut o = std::fs::OpenOptions::new();
+        o.write(true).create_new(true);
+        #[cfg(unix)]
+        if let Some(p) = permissions {
+            use std::os::unix::fs::{OpenOptionsExt, PermissionsExt};
+            o.mode(p.mode() & 0o7777);
+        }
+        #[cfg(not(unix))]
+        let _ = permissions;
+        o.open(tmp)
+    };
+    match open() {
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            std::fs::remove_file(tmp)?;
+            open()
+        }
+        r => r,
+    }
+}
+
+/// `path` with every symbolic link at its end followed: the file a write to `path` reaches
+/// (which need not exist yet: a dangling link gives its target). A relative link target is
+/// taken from the link's folder. Links in the folders above are left as they are (a rename
+/// within a linked folder is fine). More than 40 links in a row is an error, as for the
+/// system (a loop).
+pub fn resolve_links(path: &Path) -> std::io::Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let target = std::fs::read_link(&p)?;
+                p = match p.parent() {
+                    Some(dir) if target.is_relative() => dir.join(target),
+                    _ => target,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(std::io::Error::other(format!(
+        "{}: too many levels of symbolic links",
+        path.display()
+    )))
 }
 
 #[cfg(test)]
@@ -288,6 +355,79 @@ mod tests {
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
         assert_eq!(left.len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn atomic_write_goes_through_a_symbolic_link() {
+        let dir = std::env::temp_dir().join(format!("cf-atomic-link-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("real")).unwrap();
+        let target = dir.join("real/design.json");
+        std::fs::write(&target, "old").unwrap();
+        // A relative link to a link to the file, in another folder than the file.
+        let hop = dir.join("hop.json");
+        std::os::unix::fs::symlink("real/design.json", &hop).unwrap();
+        let link = dir.join("link.json");
+        std::os::unix::fs::symlink(&hop, &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert!(
+            std::fs::symlink_metadata(&hop)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        // No temporary left beside the link or the file.
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
+        assert_eq!(std::fs::read_dir(dir.join("real")).unwrap().count(), 1);
+        // A dangling link: its target is created.
+        let dangling = dir.join("dangling.json");
+        std::os::unix::fs::symlink("real/new.json", &dangling).unwrap();
+        write_atomic(&dangling, b"made").unwrap();
+        assert_eq!(std::fs::read(dir.join("real/new.json")).unwrap(), b"made");
+        assert!(
+            std::fs::symlink_metadata(&dangling)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        // A loop is an error, not a hang, and writes nothing.
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        std::os::unix::fs::symlink(&b, &a).unwrap();
+        std::os::unix::fs::symlink(&a, &b).unwrap();
+        assert!(write_atomic(&a, b"x").is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn atomic_write_keeps_the_permissions_of_the_file_it_replaces() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("cf-atomic-mode-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o7777;
+        for m in [0o600, 0o640, 0o666, 0o755] {
+            let p = dir.join(format!("f{m:o}"));
+            std::fs::write(&p, "old").unwrap();
+            std::fs::set_permissions(&p, std::fs::Permissions::from_mode(m)).unwrap();
+            write_atomic(&p, b"new").unwrap();
+            assert_eq!(std::fs::read(&p).unwrap(), b"new");
+            assert_eq!(mode(&p), m, "{}", p.display());
+        }
+        // Through a link, the file's mode is kept (not the link's).
+        let link = dir.join("link");
+        std::os::unix::fs::symlink(dir.join("f600"), &link).unwrap();
+        write_atomic(&link, b"again").unwrap();
+        assert_eq!(mode(&dir.join("f600")), 0o600);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
