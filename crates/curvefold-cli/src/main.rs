@@ -166,7 +166,7 @@ enum Command {
     Render {
         /// Design file.
         design: PathBuf,
-        /// Output .png.
+        /// Output .png (another extension, or none, is refused: only PNG is written).
         #[arg(short, long)]
         output: PathBuf,
         /// What to show.
@@ -175,7 +175,8 @@ enum Command {
         /// Folding-motion position T in [-1, 1].
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         fold: f64,
-        /// Image width, pixels.
+        /// Image width, pixels, 64 to 8192 (the height is half of it for "both", three
+        /// quarters for the others).
         #[arg(long, default_value_t = 1600)]
         width: u32,
     },
@@ -769,6 +770,23 @@ fn run(cli: Cli) -> Result<()> {
             fold: t,
             width,
         } => {
+            use curvefold_formats::render::{MAX_WIDTH, MIN_WIDTH};
+            if !output
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+            {
+                return Err(BadInput(format!(
+                    "{}: render writes PNG images only: name the output .png",
+                    output.display()
+                ))
+                .into());
+            }
+            if !(MIN_WIDTH..=MAX_WIDTH).contains(&width) {
+                return Err(BadInput(format!(
+                    "--width {width}: must be {MIN_WIDTH} to {MAX_WIDTH} pixels"
+                ))
+                .into());
+            }
             let d = read_design(&design)?;
             let model = build_model(&design, &d, t)?;
             let v = match view {

@@ -787,6 +787,62 @@ fn render_writes_a_png_without_a_window() {
     }
 }
 
+/// `render` writes PNG only, at a width it can draw: another extension (which would hold PNG
+/// data under a wrong name) and a width it would change are refused, before anything is
+/// written.
+#[test]
+fn render_refuses_another_format_and_a_width_it_cannot_draw() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let cases: [(&str, &[&str], &str); 5] = [
+        (
+            "render.jpg",
+            &[],
+            "render.jpg: render writes PNG images only",
+        ),
+        ("render-no-extension", &[], "name the output .png"),
+        (
+            "render-0.png",
+            &["--width", "0"],
+            "--width 0: must be 64 to 8192 pixels",
+        ),
+        ("render-63.png", &["--width", "63"], "--width 63"),
+        ("render-big.png", &["--width", "100000"], "--width 100000"),
+    ];
+    for (name, args, want) in cases {
+        let out = tmp(name);
+        let o = bin()
+            .arg("render")
+            .arg(&d)
+            .args(args)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(want), "{name}: {err}");
+        assert!(!out.exists(), "{name}");
+    }
+    // The limits themselves and an upper-case extension are fine.
+    for (name, w) in [("render-64.PNG", "64"), ("render-8192.png", "8192")] {
+        let out = tmp(name);
+        let o = bin()
+            .arg("render")
+            .arg(&d)
+            .args(["--view", "pattern", "--width", w, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let png = std::fs::read(&out).unwrap();
+        assert_eq!(
+            u32::from_be_bytes(png[16..20].try_into().unwrap()).to_string(),
+            w
+        );
+    }
+}
+
 #[test]
 fn batch_exports_every_example_in_parallel() {
     let out = tmp("batch");

@@ -361,9 +361,15 @@ fn folded(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
     }
 }
 
-/// PNG bytes of `model`, `width` pixels wide (the height follows the view).
+/// Narrowest image [`png`] draws, pixels.
+pub const MIN_WIDTH: u32 = 64;
+/// Widest image [`png`] draws, pixels.
+pub const MAX_WIDTH: u32 = 8192;
+
+/// PNG bytes of `model`, `width` pixels wide (the height follows the view; a width outside
+/// [`MIN_WIDTH`]..=[`MAX_WIDTH`] is taken as the nearer of the two).
 pub fn png(model: &Model, view: View, width: u32) -> Result<Vec<u8>, String> {
-    let width = width.clamp(64, 8192);
+    let width = width.clamp(MIN_WIDTH, MAX_WIDTH);
     let (w, h) = match view {
         View::Both => (width, width / 2),
         _ => (width, width * 3 / 4),
