@@ -34,17 +34,13 @@ struct Cli {
     command: Command,
 }
 
-/// A crease's or a trim's curve on the sheet (`crease`, `trim`).
+/// A crease's or a trim's curve on the sheet (`crease`, `trim`): one of `--through` and
+/// `--control-points`.
 #[derive(Args)]
+#[group(id = "curve", required = true, multiple = false)]
 struct CurveArgs {
     /// Points the curve passes near, mm, from one end to the other, e.g. "68,200 73,141 53,98 -6,94" (at least two; fewer than 64 are first joined by a smooth curve through them; then a least-squares fit with the ends kept).
-    #[arg(
-        long,
-        value_name = "\"X,Y X,Y …\"",
-        allow_hyphen_values = true,
-        required_unless_present = "control_points",
-        conflicts_with = "control_points"
-    )]
+    #[arg(long, value_name = "\"X,Y X,Y …\"", allow_hyphen_values = true)]
     through: Option<String>,
     /// The curve's six B-spline control points, mm, as in the design file: "X,Y X,Y X,Y X,Y X,Y X,Y".
     #[arg(long, value_name = "\"X,Y ×6\"", allow_hyphen_values = true)]
@@ -1124,27 +1120,91 @@ fn print_metrics(m: &Metrics) {
 }
 
 /// A command-line mistake as one line (clap writes a block with the usage): the message up
-/// to its usage part, joined, with where to find help; status 2 like any bad input. Help
-/// and version requests print as clap writes them.
+/// to its usage part, joined, with where to find help (the subcommand's, when one was
+/// named); status 2 like any bad input. Help and version requests print as clap writes them.
 fn usage_error(e: clap::Error) -> ExitCode {
-    use clap::error::ErrorKind;
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
     if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
         || e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
     {
         let _ = e.print();
         return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
     }
-    let text = e.render().to_string();
-    let message: Vec<&str> = text
-        .lines()
-        .map(str::trim)
-        .take_while(|l| !l.starts_with("Usage:"))
-        .filter(|l| !l.is_empty() && !l.starts_with("tip:"))
-        .collect();
-    let message = message.join(" ");
-    let message = message.strip_prefix("error: ").unwrap_or(&message);
-    eprintln!("curvefold: {message} (see curvefold --help)");
+    let missing = match (e.kind(), e.get(ContextKind::InvalidArg)) {
+        (ErrorKind::MissingRequiredArgument, Some(ContextValue::Strings(args))) => {
+            Some(missing_arguments(args))
+        }
+        _ => None,
+    };
+    let message = missing.unwrap_or_else(|| {
+        let text = e.render().to_string();
+        let lines: Vec<&str> = text
+            .lines()
+            .map(str::trim)
+            .take_while(|l| !l.starts_with("Usage:"))
+            .filter(|l| {
+                !l.is_empty() && !l.starts_with("tip:") && !l.starts_with("For more information")
+            })
+            .collect();
+        let message = lines.join(" ");
+        message
+            .strip_prefix("error: ")
+            .unwrap_or(&message)
+            .to_string()
+    });
+    let help = match subcommand_named() {
+        Some(sub) => format!("curvefold {sub} --help"),
+        None => "curvefold --help".into(),
+    };
+    eprintln!("curvefold: {message} (see {help})");
     ExitCode::from(2)
+}
+
+/// clap's missing arguments `args` in words: an argument group (`<--a <A>|--b <B>>`, as
+/// `crease`'s and `trim`'s curve) as "one of --a or --b is required".
+fn missing_arguments(args: &[String]) -> String {
+    let (groups, single): (Vec<&String>, Vec<&String>) = args
+        .iter()
+        .partition(|a| a.starts_with('<') && a.ends_with('>') && a.contains('|'));
+    let mut parts: Vec<String> = groups
+        .iter()
+        .map(|g| {
+            let names: Vec<&str> = g[1..g.len() - 1]
+                .split('|')
+                .map(|o| o.split_whitespace().next().unwrap_or(o))
+                .collect();
+            match names.split_last() {
+                Some((last, rest)) if !rest.is_empty() => {
+                    format!("one of {} or {last} is required", rest.join(", "))
+                }
+                _ => format!("{} is required", names.join("")),
+            }
+        })
+        .collect();
+    if !single.is_empty() {
+        let names: Vec<&str> = single.iter().map(|s| s.as_str()).collect();
+        parts.insert(
+            0,
+            format!(
+                "the following required arguments were not provided: {}",
+                names.join(", ")
+            ),
+        );
+    }
+    parts.join("; ")
+}
+
+/// The subcommand named on the command line (the first argument that is one), for the
+/// help pointer of a usage mistake.
+fn subcommand_named() -> Option<String> {
+    use clap::CommandFactory;
+    let cmd = Cli::command();
+    std::env::args_os().skip(1).find_map(|a| {
+        let a = a.to_str()?;
+        cmd.get_subcommands()
+            .find(|s| s.get_name() == a)
+            .map(|s| s.get_name().to_string())
+    })
 }
 
 fn main() -> ExitCode {

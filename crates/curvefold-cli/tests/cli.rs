@@ -1186,8 +1186,24 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 fn usage_mistakes_are_one_line() {
     let d = repo().join("examples/fig10d.json");
     let d = d.to_str().unwrap();
-    let cases: [(&[&str], &str); 4] = [
-        (&["trim", d, "-o", "x.json"], "--through"),
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &["trim", d, "-o", "x.json"],
+            "one of --through or --control-points is required (see curvefold trim --help)",
+        ),
+        (
+            &["crease", d, "-o", "x.json"],
+            "one of --through or --control-points is required (see curvefold crease --help)",
+        ),
+        // An invalid value: clap's reason, then where to look, nothing run together.
+        (
+            &["export", d, "-o", "x.glb", "--thickness", "x"],
+            "\"x\" is not a number of mm (see curvefold export --help)",
+        ),
+        (
+            &["export", d, "-o", "x.svg", "--dash", "1"],
+            "expected DASH,GAP in mm, e.g. 3,2 (see curvefold export --help)",
+        ),
         (
             &[
                 "crease",
@@ -1213,6 +1229,8 @@ fn usage_mistakes_are_one_line() {
             err.starts_with("curvefold: ") && err.contains(names),
             "{err}"
         );
+        assert!(!err.contains("For more information"), "{err}");
+        assert_eq!(err.matches("--help").count(), 1, "{err}");
     }
     let o = bin().args(["crease", "--help"]).output().unwrap();
     assert!(o.status.success());
