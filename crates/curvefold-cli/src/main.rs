@@ -279,12 +279,16 @@ fn design_output(command: &str, output: &Path) -> Result<(), BadInput> {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match ext.as_deref() {
-        Some(e @ ("fold" | "svg" | "dxf" | "obj" | "stl" | "gltf" | "png" | "txt")) => {
+        Some(e @ ("fold" | "svg" | "dxf" | "obj" | "stl" | "gltf" | "png")) => {
             Err(BadInput(format!(
                 "{}: {command} writes a design JSON (.json); to write a .{e} file use `curvefold export`",
                 output.display()
             )))
         }
+        Some("txt") => Err(BadInput(format!(
+            "{}: {command} writes a design JSON (.json); curvefold reads the original system's P.txt and bspline.txt but writes no .txt files",
+            output.display()
+        ))),
         _ => Ok(()),
     }
 }
@@ -652,14 +656,17 @@ fn run(cli: Cli) -> Result<()> {
                 .iter()
                 .position(|c| c.id == crease)
                 .ok_or_else(|| {
-                    BadInput(format!(
-                        "--crease {crease}: the design has no such additional crease (it has: {})",
-                        d.creases
-                            .iter()
-                            .map(|c| c.id.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ))
+                    let ids: Vec<&str> = d.creases.iter().map(|c| c.id.as_str()).collect();
+                    BadInput(if ids.is_empty() {
+                        format!(
+                            "--crease {crease}: the design has no additional creases (add one with `curvefold crease`)"
+                        )
+                    } else {
+                        format!(
+                            "--crease {crease}: the design has no such additional crease (it has: {})",
+                            ids.join(", ")
+                        )
+                    })
                 })?;
             let kind = match cost {
                 CostArg::Torsion => CostKind::Torsion,

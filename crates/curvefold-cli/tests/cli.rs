@@ -1180,6 +1180,58 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     assert!(!wrong.exists());
 }
 
+/// Runs the CLI with `args`, expects bad input (status 2, one line) and returns that line.
+fn bad_input(args: &[&std::ffi::OsStr]) -> String {
+    let o = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    err
+}
+
+/// The messages say what is so: `.txt` is not something `export` writes, and a design with
+/// no additional creases is said to have none.
+#[test]
+fn messages_name_what_is_there() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let out = tmp("design-out.txt");
+    let err = bad_input(&[
+        "import".as_ref(),
+        d.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        err.contains("design-out.txt: import writes a design JSON (.json)")
+            && err.contains("writes no .txt files")
+            && !err.contains("export"),
+        "{err}"
+    );
+    let out = tmp("optimized.json");
+    let err = bad_input(&[
+        "optimize".as_ref(),
+        d.as_os_str(),
+        "--crease".as_ref(),
+        "L1".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        err.contains("--crease L1: the design has no additional creases") && !err.contains("()"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let err = bad_input(&[
+        "optimize".as_ref(),
+        repo().join("examples/fig10d.json").as_os_str(),
+        "--crease".as_ref(),
+        "L7".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(err.contains("(it has: L1, R1)"), "{err}");
+}
+
 /// A command-line mistake is one line naming it, exit status 2, like any bad input; help
 /// is printed whole.
 #[test]
