@@ -405,7 +405,31 @@ fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> 
     if !(-1.0..=1.0).contains(&t) || !t.is_finite() {
         return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
     }
-    build(design, t).map_err(|e| BadInput(format!("{}: {e}", path.display())))
+    build(design, t).map_err(|e| build_error(path, None, e))
+}
+
+/// A build error of the design read from `path` as one line: an additional crease's error
+/// names the `bspline.txt` it came from (`bspline`, or the folder's) and its line there; a
+/// FOLD file's field is named under `curvefold:design`.
+fn build_error(path: &Path, bspline: Option<&Path>, e: curvefold_engine::BuildError) -> BadInput {
+    let message = e.to_string();
+    let from_bspline = bspline
+        .map(Path::to_path_buf)
+        .or_else(|| curvefold_formats::bspline_of(path));
+    if let Some(e) = from_bspline.and_then(|b| curvefold_formats::bspline_error(&b, &message)) {
+        return e.into();
+    }
+    // A field of the design, or a crease or trim named by its place in the design.
+    let names_a_field = matches!(e, curvefold_engine::BuildError::Design(_))
+        || ["creases[", "trims["]
+            .iter()
+            .any(|p| message.starts_with(p));
+    let fold_file =
+        curvefold_formats::design_file(path) == Some(curvefold_formats::DesignFile::Fold);
+    if fold_file && names_a_field {
+        return BadInput(format!("{}: curvefold:design.{message}", path.display()));
+    }
+    BadInput(format!("{}: {message}", path.display()))
 }
 
 /// The models of the motion frames at `ts`, built on all cores (every frame is built from
@@ -416,7 +440,7 @@ fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, 
     if let Some(t) = ts.iter().find(|t| !(-1.0..=1.0).contains(*t)) {
         return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
     }
-    let bad = |e: curvefold_engine::BuildError| BadInput(format!("{}: {e}", path.display()));
+    let bad = |e| build_error(path, None, e);
     // The T-independent part (the 2D crease, the clipped curves) once for all frames. The
     // frames keep every core busy, so each is built on one thread (`par::serial`).
     let prep = curvefold_engine::Prepared::new(design).map_err(bad)?;
@@ -440,10 +464,10 @@ fn run(cli: Cli) -> Result<()> {
             // A FOLD or design JSON re-opens as its design, a folder is the original's P.txt
             // and bspline.txt (`read_design`, as every command reads a design).
             let mut design = read_design(&input)?;
-            if let Some(b) = bspline {
-                design = curvefold_formats::with_bspline(design, &b).map_err(BadInput::from)?;
+            if let Some(b) = &bspline {
+                design = curvefold_formats::with_bspline(design, b).map_err(BadInput::from)?;
             }
-            build_model(&input, &design, 0.0)?;
+            build(&design, 0.0).map_err(|e| build_error(&input, bspline.as_deref(), e))?;
             write_design(&output, &design)?;
         }
         Command::Export {

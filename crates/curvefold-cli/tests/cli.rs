@@ -760,6 +760,92 @@ fn bad_additional_creases_get_clear_errors() {
     assert!(err.contains("inside the sheet"), "{err}");
 }
 
+/// An additional crease of the original system's bspline.txt that does not build is named
+/// by that file and the crease's line (not as a field of the P.txt's design); a bspline.txt
+/// given as the design is told to need its P.txt.
+#[test]
+fn bspline_errors_name_the_bspline_file_and_line() {
+    let dir = tmp("orig-corner");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("P.txt"), FIG10D_P).unwrap();
+    // A crease cutting only a corner of the sheet meets no rulings.
+    let b = dir.join("bspline.txt");
+    std::fs::write(
+        &b,
+        "1 0\n1 -1 0\n-1 199\n0 199.5\n0.2 199.8\n0.4 200.1\n0.7 200.4\n1 201\n",
+    )
+    .unwrap();
+    let out = tmp("never-corner.json");
+    let want = format!(
+        "curvefold: {}: line 2: crease L1: it meets 0 ruling(s)",
+        b.display()
+    );
+    let p = dir.join("P.txt");
+    let runs: [&[&std::ffi::OsStr]; 3] = [
+        &[
+            "import".as_ref(),
+            p.as_os_str(),
+            b.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ],
+        &[
+            "import".as_ref(),
+            dir.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ],
+        &["metrics".as_ref(), dir.as_os_str()],
+    ];
+    for args in runs {
+        let err = bad_input(args);
+        assert!(err.starts_with(&want), "{args:?}: {err}");
+        assert!(!err.contains("creases[0]"), "{err}");
+    }
+    assert!(!out.exists());
+    let err = bad_input(&["metrics".as_ref(), b.as_os_str()]);
+    assert!(
+        err.contains("bspline.txt (additional creases), not a design")
+            && err.contains("needs its P.txt")
+            && !err.contains("file type"),
+        "{err}"
+    );
+}
+
+/// A FOLD design's errors name the field under `curvefold:design`, where it is in the file.
+#[test]
+fn fold_design_errors_name_the_field_in_the_fold_file() {
+    let good = export(
+        &repo().join("examples/fig10d.json"),
+        "fig10d-for-errors.fold",
+        &[],
+    );
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&good).unwrap()).unwrap();
+    v["curvefold:design"]["creases"][0]["control_points"] = serde_json::json!([
+        [-1.0, 199.0],
+        [0.0, 199.5],
+        [0.2, 199.8],
+        [0.4, 200.1],
+        [0.7, 200.4],
+        [1.0, 201.0]
+    ]);
+    let corner = tmp("corner.fold");
+    std::fs::write(&corner, v.to_string()).unwrap();
+    let err = bad_input(&["metrics".as_ref(), corner.as_os_str()]);
+    assert!(
+        err.contains("corner.fold: curvefold:design.creases[0] (L1): it meets 0 ruling(s)"),
+        "{err}"
+    );
+    v["curvefold:design"]["sheet"]["width"] = serde_json::json!(-5);
+    let bad = tmp("bad-sheet.fold");
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let err = bad_input(&["metrics".as_ref(), bad.as_os_str()]);
+    assert!(
+        err.contains("bad-sheet.fold: field curvefold:design.sheet.width: "),
+        "{err}"
+    );
+}
+
 #[test]
 fn render_writes_a_png_without_a_window() {
     let d = repo().join("examples/fig10d-primary.json");

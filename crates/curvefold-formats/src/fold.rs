@@ -174,7 +174,15 @@ pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
             "missing: this FOLD file was not written by curvefold, so it holds no editable design",
         )
     })?;
-    crate::design_json::from_str(file, &d.to_string())
+    // The design's fields are named as paths in this file: under `curvefold:design`.
+    crate::design_json::from_str(file, &d.to_string()).map_err(|mut e| {
+        e.location = match e.location.strip_prefix("field ") {
+            Some(field) => format!("field curvefold:design.{field}"),
+            None if e.location.is_empty() => "field curvefold:design".into(),
+            None => e.location,
+        };
+        e
+    })
 }
 
 /// A FOLD animation (`file_classes: ["animation"]`) of the models at successive folding
@@ -227,4 +235,26 @@ pub fn animation(design: &Design, models: &[Model]) -> Value {
     top["file_classes"] = json!(["animation"]);
     top["file_frames"] = Value::Array(frames);
     top
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The design's fields are named by their path in the FOLD file, under
+    /// `curvefold:design`, as a design JSON's are in that file.
+    #[test]
+    fn design_errors_name_the_field_under_curvefold_design() {
+        let mut design = serde_json::to_value(Design::default()).unwrap();
+        design["sheet"]["width"] = serde_json::json!(-5.0);
+        let fold = serde_json::json!({"file_spec": 1.2, "curvefold:design": design});
+        let e = design_from_str("m.fold", &fold.to_string()).unwrap_err();
+        assert_eq!(e.location, "field curvefold:design.sheet.width", "{e}");
+        let fold = serde_json::json!({"file_spec": 1.2, "curvefold:design": {"format": "x"}});
+        let e = design_from_str("m.fold", &fold.to_string()).unwrap_err();
+        assert_eq!(e.location, "field curvefold:design.format", "{e}");
+        let fold = serde_json::json!({"file_spec": 1.2, "curvefold:design": "x"});
+        let e = design_from_str("m.fold", &fold.to_string()).unwrap_err();
+        assert_eq!(e.location, "field curvefold:design", "{e}");
+    }
 }

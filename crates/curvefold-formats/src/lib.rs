@@ -135,7 +135,17 @@ pub fn read_design(path: &Path) -> Result<Design, FormatError> {
 fn read_design_text(kind: DesignFile, name: &str, text: &str) -> Result<Design, FormatError> {
     match kind {
         DesignFile::Fold => fold::design_from_str(name, text),
-        DesignFile::PTxt => original::parse_p_txt(name, text),
+        DesignFile::PTxt => original::parse_p_txt(name, text).map_err(|e| {
+            if original::parse_bspline_txt(name, text).is_ok() {
+                FormatError::new(
+                    name,
+                    "",
+                    "this is the original system's bspline.txt (additional creases), not a design: it needs its P.txt (`curvefold import P.txt bspline.txt -o design.json`, or give the folder holding both)",
+                )
+            } else {
+                e
+            }
+        }),
         DesignFile::Json | DesignFile::Folder => design_json::from_str(name, text),
     }
 }
@@ -212,13 +222,35 @@ fn read_original_folder(path: &Path) -> Result<Design, FormatError> {
 /// `design` with its additional creases replaced by those of the original system's
 /// `bspline.txt` at `path` (ids `L1`, `L2`, … and `R1`, `R2`, …), checked against the
 /// design's sheet and limits. On any error the file is named and nothing is changed.
+///
+/// A crease that is wrong is named with its line in the `bspline.txt` (not as a field of the
+/// design, which the file does not have).
 pub fn with_bspline(mut design: Design, path: &Path) -> Result<Design, FormatError> {
     let name = path.display().to_string();
-    design.creases = original::parse_bspline_txt(&name, &read_text(path)?)?;
-    design
-        .validate()
-        .map_err(|e| FormatError::new(&name, format!("field {}", e.field), e.reason))?;
+    let creases = original::parse_bspline_txt_lines(&name, &read_text(path)?)?;
+    design.creases = creases.iter().map(|(c, _)| c.clone()).collect();
+    design.validate().map_err(|e| {
+        original::crease_error(&name, &creases, &e.to_string())
+            .unwrap_or_else(|| FormatError::new(&name, format!("field {}", e.field), e.reason))
+    })?;
     Ok(design)
+}
+
+/// The original system's `bspline.txt` that [`read_design`] takes the additional creases of
+/// a design at `path` from: a folder's `bspline.txt`, when it has one.
+pub fn bspline_of(path: &Path) -> Option<PathBuf> {
+    let b = path.join("bspline.txt");
+    (path.is_dir() && b.is_file()).then_some(b)
+}
+
+/// An error about an additional crease (`message` as the engine words it: "creases[0]
+/// (L1): reason" or "creases[0].control_points[2][1]: reason") of a design whose creases
+/// were read from the `bspline.txt` at `bspline`, placed on that crease's line there. `None`
+/// when the message is not about one of its creases or the file no longer reads.
+pub fn bspline_error(bspline: &Path, message: &str) -> Option<FormatError> {
+    let name = bspline.display().to_string();
+    let creases = original::parse_bspline_txt_lines(&name, &read_text(bspline).ok()?).ok()?;
+    original::crease_error(&name, &creases, message)
 }
 
 /// Writes `bytes` to `path` atomically: into a temporary file in the same folder, flushed
@@ -355,6 +387,63 @@ mod tests {
         assert_eq!(std::fs::read(&p).unwrap(), b"two");
         let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
         assert_eq!(left.len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    const P_TXT: &str = "10 0\n2\n0.01 0.001 0.6 0.008\n0.01 0.002 0.5 0.0088\n";
+
+    /// A bspline.txt given where a design is expected is named as such, with what to do.
+    #[test]
+    fn a_bspline_txt_as_the_design_is_told_to_need_its_p_txt() {
+        let dir = std::env::temp_dir().join(format!("cf-bspline-design-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let b = dir.join("bspline.txt");
+        std::fs::write(&b, "0 0\n").unwrap();
+        let e = read_design(&b).unwrap_err();
+        assert!(
+            e.reason
+                .contains("bspline.txt (additional creases), not a design")
+                && e.reason.contains("import P.txt bspline.txt")
+                && !e.reason.contains("file type"),
+            "{e}"
+        );
+        // Without an extension (read by its content) too; a broken P.txt keeps its error.
+        let c = dir.join("creases");
+        std::fs::write(&c, "0 0\n").unwrap();
+        assert!(
+            read_design(&c)
+                .unwrap_err()
+                .reason
+                .contains("needs its P.txt")
+        );
+        let p = dir.join("P.txt");
+        std::fs::write(&p, "11 0\n").unwrap();
+        assert!(read_design(&p).unwrap_err().reason.contains("file type 11"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A crease of a bspline.txt that the design refuses is named by its line there (the
+    /// file has no fields).
+    #[test]
+    fn a_bad_bspline_crease_is_named_by_its_line() {
+        let dir = std::env::temp_dir().join(format!("cf-bspline-line-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let b = dir.join("bspline.txt");
+        let text = "# creases\n0 1\n1 1 1\n1 2\n3 4\n-2e5 6\n7 8\n9 10\n11 12\n";
+        std::fs::write(&b, text).unwrap();
+        let d = original::parse_p_txt("P.txt", P_TXT).unwrap();
+        let e = with_bspline(d, &b).unwrap_err();
+        assert_eq!(e.file, b.display().to_string());
+        assert_eq!(e.location, "line 6", "{e}");
+        assert!(e.reason.starts_with("crease R1 control point 2 x: "), "{e}");
+        // A build error of that crease, as the engine words it, lands on its header line.
+        let e = bspline_error(&b, "creases[0] (R1): it meets 0 ruling(s)").unwrap();
+        assert_eq!(
+            e.to_string(),
+            format!("{}: line 3: crease R1: it meets 0 ruling(s)", b.display())
+        );
+        assert_eq!(bspline_error(&b, "creases[1] (R2): x"), None);
+        assert_eq!(bspline_error(&b, "trims[0]: x"), None);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

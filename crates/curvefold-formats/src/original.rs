@@ -166,6 +166,27 @@ pub const MAX_COORD_MM: f64 = 1e6;
 /// The original's "left" is the side towards +N2d, which curvefold also calls
 /// [`Side::Left`]; the creases get the ids `L1`, `L2`, … and `R1`, `R2`, … in file order.
 pub fn parse_bspline_txt(file: &str, text: &str) -> Result<Vec<AdditionalCrease>, FormatError> {
+    Ok(parse_bspline_txt_lines(file, text)?
+        .into_iter()
+        .map(|(c, _)| c)
+        .collect())
+}
+
+/// Where a crease of a `bspline.txt` is written: the lines (from 1) of its header and of
+/// its six control points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CreaseLines {
+    /// The header line `flag side index`.
+    pub header: usize,
+    /// The control points' lines.
+    pub control_points: [usize; CONTROL_POINTS],
+}
+
+/// [`parse_bspline_txt`] with the lines each crease is written on.
+pub fn parse_bspline_txt_lines(
+    file: &str,
+    text: &str,
+) -> Result<Vec<(AdditionalCrease, CreaseLines)>, FormatError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -231,6 +252,10 @@ pub fn parse_bspline_txt(file: &str, text: &str) -> Result<Vec<AdditionalCrease>
             ));
         }
         let mut pts = [[0.0; 2]; CONTROL_POINTS];
+        let mut at = CreaseLines {
+            header: hl,
+            control_points: [0; CONTROL_POINTS],
+        };
         for (i, p) in pts.iter_mut().enumerate() {
             let (pl, l) = lines.next().ok_or_else(|| {
                 FormatError::new(
@@ -249,6 +274,7 @@ pub fn parse_bspline_txt(file: &str, text: &str) -> Result<Vec<AdditionalCrease>
                     ),
                 ));
             }
+            at.control_points[i] = pl;
             p[0] = number(file, pl, "x", t.first())?;
             p[1] = number(file, pl, "y", t.get(1))?;
             if p[0].abs() > MAX_COORD_MM || p[1].abs() > MAX_COORD_MM {
@@ -262,11 +288,14 @@ pub fn parse_bspline_txt(file: &str, text: &str) -> Result<Vec<AdditionalCrease>
                 ));
             }
         }
-        out.push(AdditionalCrease {
-            id,
-            side,
-            control_points: pts,
-        });
+        out.push((
+            AdditionalCrease {
+                id,
+                side,
+                control_points: pts,
+            },
+            at,
+        ));
     }
     if let Some((ln, _)) = lines.next() {
         return Err(FormatError::new(
@@ -276,6 +305,48 @@ pub fn parse_bspline_txt(file: &str, text: &str) -> Result<Vec<AdditionalCrease>
         ));
     }
     Ok(out)
+}
+
+/// An error of the additional crease `creases[k]` of a design whose creases were read from
+/// the `bspline.txt` named `file` (`creases`: what [`parse_bspline_txt_lines`] read),
+/// placed on the crease's line there: `message` is a build error or a design field as the
+/// engine words them ("creases[0] (L1): reason", "creases[0].control_points[2][1]: reason",
+/// or the field alone with `reason` given). `None` when it is not about one of these creases.
+pub fn crease_error(
+    file: &str,
+    creases: &[(AdditionalCrease, CreaseLines)],
+    message: &str,
+) -> Option<FormatError> {
+    let rest = message.strip_prefix("creases[")?;
+    let (k, rest) = rest.split_once(']')?;
+    let (crease, at) = creases.get(k.parse::<usize>().ok()?)?;
+    let id = &crease.id;
+    // The control point a field names: ".control_points[i]" (and perhaps "[axis]").
+    let point = rest
+        .strip_prefix(".control_points[")
+        .and_then(|r| r.split_once(']'))
+        .and_then(|(i, r)| Some((i.parse::<usize>().ok()?, r)))
+        .filter(|(i, _)| *i < CONTROL_POINTS);
+    let reason = match rest.split_once(": ") {
+        Some((_, reason)) => reason,
+        None => return None,
+    };
+    Some(match point {
+        Some((i, axis)) => FormatError::new(
+            file,
+            format!("line {}", at.control_points[i]),
+            match axis.split(": ").next() {
+                Some("[0]") => format!("crease {id} control point {i} x: {reason}"),
+                Some("[1]") => format!("crease {id} control point {i} y: {reason}"),
+                _ => format!("crease {id} control point {i}: {reason}"),
+            },
+        ),
+        None => FormatError::new(
+            file,
+            format!("line {}", at.header),
+            format!("crease {id}: {reason}"),
+        ),
+    })
 }
 
 #[cfg(test)]
