@@ -91,7 +91,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The folding motion: the foldable range, or frames exported as FOLD files.
+    /// The folding motion: the foldable range, or frames exported as FOLD files (a note names
+    /// frames past the foldable range, where rulings cross or the mesh tears).
     Motion {
         /// Design file.
         design: PathBuf,
@@ -114,7 +115,13 @@ enum Command {
         /// glTF: paper thickness in mm (as for `export`).
         #[arg(long, default_value_t = 0.0, value_parser = parse_thickness)]
         thickness: f64,
-        /// Print JSON.
+        /// With -o DIR: remove the frame_NNN.fold files of an earlier, longer run that this
+        /// run does not overwrite. Without it such a folder is refused (a viewer would play
+        /// the two runs mixed); no other file is ever touched.
+        #[arg(long)]
+        clean: bool,
+        /// Print JSON: the foldable range, and with --frames what was written (each frame's
+        /// T and file, the frames past the foldable range, older frame files removed).
         #[arg(long)]
         json: bool,
     },
@@ -597,21 +604,15 @@ fn run(cli: Cli) -> Result<()> {
             output,
             json,
             thickness,
+            clean,
         } => {
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
             let r = curvefold_engine::motion::foldable_range(&d, 1e-4);
-            if range || frames.is_none() {
+            // With --frames, --json prints one summary (the range in it).
+            if (range || frames.is_none()) && !(json && frames.is_some()) {
                 if json {
-                    out!(
-                        "{}",
-                        serde_json::json!({
-                            "fold_min": r.fold_min,
-                            "fold_max": r.fold_max,
-                            "limited_by": r.limited_max,
-                            "limited_by_min": r.limited_min,
-                        })
-                    );
+                    out!("{}", range_json(&r));
                 } else {
                     out!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
                     out!("  unfolding ends at {}", r.limited_min.describe());
@@ -622,45 +623,16 @@ fn run(cli: Cli) -> Result<()> {
                 let out = output.ok_or_else(|| {
                     BadInput("--frames needs -o DIR, -o FILE.fold or -o FILE.gltf".into())
                 })?;
-                if n == 0 || n > 10_000 {
-                    return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
-                }
-                let t1 = to.unwrap_or(r.fold_max);
-                for (name, t) in [("--from", from), ("--to", t1)] {
-                    if !(-1.0..=1.0).contains(&t) {
-                        return Err(BadInput(format!("{name} {t} is outside [-1, 1]")).into());
-                    }
-                }
-                let ts = curvefold_engine::motion::frames(from, t1, n);
-                let models = build_frames(&design, &d, &ts)?;
-                let is_file = out
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("fold"));
-                let is_gltf = out
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
-                if is_gltf {
-                    let opt = gltf::GltfOptions {
-                        thickness_mm: thickness,
-                    };
-                    let text = gltf::motion(&d, &models, &opt).map_err(BadInput::from)?;
-                    write(&out, text.as_bytes())?;
-                } else if is_file {
-                    let v = fold::animation(&d, &models);
-                    write(&out, (serde_json::to_string(&v)? + "\n").as_bytes())?;
-                } else {
-                    std::fs::create_dir_all(&out)
-                        .with_context(|| format!("{}: cannot create", out.display()))?;
-                    for (k, m) in models.iter().enumerate() {
-                        let p = out.join(format!("frame_{k:03}.fold"));
-                        write(&p, fold::to_string(&d, m).as_bytes())?;
-                    }
-                }
-                eprintln!(
-                    "wrote {} frame(s), T = {from:.4} .. {t1:.4}, to {}",
-                    models.len(),
-                    out.display()
-                );
+                let job = FramesJob {
+                    n,
+                    from,
+                    to,
+                    out,
+                    thickness,
+                    clean,
+                    json,
+                };
+                motion_frames(&design, &d, &r, job)?;
             }
         }
         Command::Optimize {
@@ -1084,6 +1056,252 @@ fn run(cli: Cli) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The foldable range as `motion --range --json` prints it.
+fn range_json(r: &curvefold_engine::motion::FoldRange) -> serde_json::Value {
+    serde_json::json!({
+        "fold_min": r.fold_min,
+        "fold_max": r.fold_max,
+        "limited_by": r.limited_max,
+        "limited_by_min": r.limited_min,
+    })
+}
+
+/// What `motion --frames` is asked to write.
+struct FramesJob {
+    n: usize,
+    from: f64,
+    to: Option<f64>,
+    out: PathBuf,
+    thickness: f64,
+    clean: bool,
+    json: bool,
+}
+
+/// The file name of motion frame `k` in an output folder.
+fn frame_name(k: usize) -> String {
+    format!("frame_{k:03}.fold")
+}
+
+/// The frame files (`frame_NNN.fold`, any number of digits) in `dir` that a run of `n`
+/// frames does not overwrite: left by an earlier, longer run. None when `dir` does not
+/// exist yet.
+fn older_frames(dir: &Path, n: usize) -> Result<Vec<PathBuf>, BadInput> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(BadInput(format!("{}: {e}", dir.display()))),
+    };
+    let mut older: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .filter(|e| e.file_type().is_ok_and(|t| !t.is_dir()))
+        .filter(|e| {
+            let name = e.file_name();
+            let Some(digits) = name
+                .to_str()
+                .and_then(|n| n.strip_prefix("frame_"))
+                .and_then(|n| n.strip_suffix(".fold"))
+            else {
+                return false;
+            };
+            let is_frame = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+            let written = digits
+                .parse::<usize>()
+                .is_ok_and(|k| k < n && frame_name(k) == name.to_string_lossy());
+            is_frame && !written
+        })
+        .map(|e| e.path())
+        .collect();
+    older.sort();
+    Ok(older)
+}
+
+/// "frame_003.fold .. frame_009.fold" (or the one name) of sorted `files`.
+fn file_span(files: &[PathBuf]) -> String {
+    let name = |p: &PathBuf| {
+        p.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    match files {
+        [] => String::new(),
+        [one] => name(one),
+        [first, .., last] => format!("{} .. {}", name(first), name(last)),
+    }
+}
+
+/// `motion --frames`: builds the frames, writes them (a folder of FOLD files, one FOLD
+/// animation or one glTF animation), and notes the frames past the foldable range `r`
+/// (as `export` notes what is wrong at its T).
+fn motion_frames(
+    design: &Path,
+    d: &Design,
+    r: &curvefold_engine::motion::FoldRange,
+    job: FramesJob,
+) -> Result<()> {
+    let FramesJob {
+        n,
+        from,
+        to,
+        out,
+        thickness,
+        clean,
+        json,
+    } = job;
+    if n == 0 || n > 10_000 {
+        return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
+    }
+    let t1 = to.unwrap_or(r.fold_max);
+    for (name, t) in [("--from", from), ("--to", t1)] {
+        if !(-1.0..=1.0).contains(&t) {
+            return Err(BadInput(format!("{name} {t} is outside [-1, 1]")).into());
+        }
+    }
+    let ext = out
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let kind = match ext.as_deref() {
+        Some("gltf") => "gltf_animation",
+        Some("fold") => "fold_animation",
+        _ => "folder",
+    };
+    // An earlier, longer run's frames would be played after these: refused unless --clean.
+    let older = if kind == "folder" {
+        older_frames(&out, n)?
+    } else {
+        Vec::new()
+    };
+    if !older.is_empty() && !clean {
+        return Err(BadInput(format!(
+            "{}: holds {} frame file(s) of an earlier run that {n} frame(s) would not overwrite ({}): a viewer would play them after the new ones; add --clean to remove them, or write to another folder",
+            out.display(),
+            older.len(),
+            file_span(&older)
+        ))
+        .into());
+    }
+    let ts = curvefold_engine::motion::frames(from, t1, n);
+    let models = build_frames(design, d, &ts)?;
+    match kind {
+        "gltf_animation" => {
+            let opt = gltf::GltfOptions {
+                thickness_mm: thickness,
+            };
+            let text = gltf::motion(d, &models, &opt).map_err(BadInput::from)?;
+            write(&out, text.as_bytes())?;
+        }
+        "fold_animation" => {
+            let v = fold::animation(d, &models);
+            write(&out, (serde_json::to_string(&v)? + "\n").as_bytes())?;
+        }
+        _ => {
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("{}: cannot create", out.display()))?;
+            for (k, m) in models.iter().enumerate() {
+                write(&out.join(frame_name(k)), fold::to_string(d, m).as_bytes())?;
+            }
+            for p in &older {
+                std::fs::remove_file(p)
+                    .with_context(|| format!("{}: cannot remove", p.display()))?;
+            }
+        }
+    }
+    let invalid = invalid_frames(d, r, &ts);
+    let problem = |k: usize| invalid.iter().find(|(j, _)| *j == k).map(|(_, l)| l);
+    if json {
+        let mut v = range_json(r);
+        v["output"] = out.display().to_string().into();
+        v["kind"] = kind.into();
+        v["frames"] = ts
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| {
+                let mut f =
+                    serde_json::json!({"index": k, "fold": t, "valid": problem(k).is_none()});
+                if kind == "folder" {
+                    f["file"] = out.join(frame_name(k)).display().to_string().into();
+                }
+                if let Some(l) = problem(k) {
+                    f["problem"] = l.describe().into();
+                }
+                f
+            })
+            .collect();
+        v["invalid_frames"] = invalid.len().into();
+        v["removed_older_frames"] = older
+            .iter()
+            .map(|p| serde_json::Value::from(p.display().to_string()))
+            .collect();
+        out!("{}", serde_json::to_string_pretty(&v)?);
+    }
+    eprintln!(
+        "wrote {} frame(s), T = {from:.4} .. {t1:.4}, to {}",
+        models.len(),
+        out.display()
+    );
+    if !older.is_empty() {
+        eprintln!(
+            "removed {} older frame file(s) ({})",
+            older.len(),
+            file_span(&older)
+        );
+    }
+    // Invalid frames on either side of the range, each side in one note with what is wrong
+    // at the first of them, and what `export --fold T` notes there.
+    let (below, above): (Vec<_>, Vec<_>) = invalid.iter().partition(|(k, _)| ts[*k] < 0.0);
+    for side in [below, above] {
+        let (Some(&&(first, ref limit)), Some(&&(last, _))) = (side.first(), side.last()) else {
+            continue;
+        };
+        let which = if first == last {
+            format!("frame {first} (T = {:.4}) lies", ts[first])
+        } else {
+            format!(
+                "{} frames from {first} to {last} (T = {:.4} .. {:.4}) lie",
+                side.len(),
+                ts[first],
+                ts[last]
+            )
+        };
+        eprintln!(
+            "note: {which} past the foldable range T = {:.4} .. {:.4} with no valid folded form (the sheet is shown torn or crossing itself): {}",
+            r.fold_min,
+            r.fold_max,
+            limit.describe()
+        );
+        for g in &models[first].diagnostics {
+            eprintln!("note: frame {first} (T = {:.4}): {}", ts[first], g.message);
+        }
+    }
+    Ok(())
+}
+
+/// The frames at `ts` past the foldable range `r` that are not valid, with why (the motion's
+/// check of each; a frame inside the range is valid, and one past it may be too, as the flat
+/// sheet at T = −1 beyond a short invalid stretch).
+fn invalid_frames(
+    d: &Design,
+    r: &curvefold_engine::motion::FoldRange,
+    ts: &[f64],
+) -> Vec<(usize, curvefold_engine::motion::Limit)> {
+    use rayon::prelude::*;
+    let past: Vec<usize> = (0..ts.len())
+        .filter(|&k| !(r.fold_min..=r.fold_max).contains(&ts[k]))
+        .collect();
+    if past.is_empty() {
+        return Vec::new();
+    }
+    let Ok(prep) = curvefold_engine::Prepared::new(d) else {
+        return Vec::new();
+    };
+    past.par_iter()
+        .filter_map(|&k| {
+            curvefold_engine::par::serial(|| curvefold_engine::motion::check_prepared(&prep, ts[k]))
+                .err()
+                .map(|l| (k, l))
+        })
+        .collect()
 }
 
 /// One RESTRICT drag of `curvefold bench`.

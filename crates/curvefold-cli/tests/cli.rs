@@ -582,6 +582,163 @@ fn motion_range_and_frames() {
     }
 }
 
+/// `motion DESIGN ARGS… -o OUT`, successful: its stdout and stderr.
+fn motion_output(design: &Path, args: &[&str], out: &Path) -> (String, String) {
+    let o = bin()
+        .arg("motion")
+        .arg(design)
+        .args(args)
+        .arg("-o")
+        .arg(out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    (String::from_utf8_lossy(&o.stdout).into_owned(), err)
+}
+
+/// Frames past the foldable range with no valid folded form are noted, as `export` notes
+/// what is wrong at its T; frames up to the range's end are not.
+#[test]
+fn motion_notes_frames_past_the_foldable_range() {
+    let d = repo().join("examples/fig10d-primary.json");
+    for out in [
+        tmp("past-range"),
+        tmp("past-range.fold"),
+        tmp("past-range.gltf"),
+    ] {
+        let (_, err) = motion_output(&d, &["--frames", "3", "--to", "0.6"], &out);
+        assert!(
+            err.contains("note: frame 2 (T = 0.6000) lies past the foldable range T = -1.0000 .. 0.5043 with no valid folded form")
+                && err.contains("rulings of crease P cross near"),
+            "{err}"
+        );
+        assert!(!err.contains("frame 1 "), "{err}");
+    }
+    // Several frames on the folding side: one note for them.
+    let (_, err) = motion_output(
+        &d,
+        &["--frames", "5", "--from", "0", "--to", "0.8"],
+        &tmp("past-range-5.fold"),
+    );
+    assert!(
+        err.contains(
+            "note: 2 frames from 3 to 4 (T = 0.6000 .. 0.8000) lie past the foldable range"
+        ),
+        "{err}"
+    );
+    // To the range's end (the default --to): nothing to note.
+    let (_, err) = motion_output(&d, &["--frames", "3"], &tmp("in-range.fold"));
+    assert!(!err.contains("note:"), "{err}");
+    // fig10d is valid again at the flat sheet (T = -1), beyond its range's end at -0.9992.
+    let (_, err) = motion_output(
+        &repo().join("examples/fig10d.json"),
+        &["--frames", "3"],
+        &tmp("fig10d-in-range.fold"),
+    );
+    assert!(!err.contains("past the foldable range"), "{err}");
+}
+
+/// A second run into a folder of frames never leaves frames of the first one to be played
+/// after its own: a folder with more frames than the run writes is refused, and `--clean`
+/// removes those (only `frame_NNN.fold` files), saying so.
+#[test]
+fn motion_into_a_folder_of_older_frames_is_refused_unless_clean() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let dir = tmp("rerun-frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    motion_output(&d, &["--frames", "5"], &dir);
+    let keep = ["notes.txt", "frame_x.fold", "frame_001.json"];
+    for k in keep {
+        std::fs::write(dir.join(k), "mine").unwrap();
+    }
+    let first_run = std::fs::read(dir.join("frame_000.fold")).unwrap();
+    let err = bad_input(&[
+        "motion".as_ref(),
+        d.as_os_str(),
+        "--frames".as_ref(),
+        "2".as_ref(),
+        "--from".as_ref(),
+        "0".as_ref(),
+        "-o".as_ref(),
+        dir.as_os_str(),
+    ]);
+    assert!(
+        err.contains("holds 3 frame file(s) of an earlier run")
+            && err.contains("(frame_002.fold .. frame_004.fold)")
+            && err.contains("--clean"),
+        "{err}"
+    );
+    // Nothing written or removed.
+    assert_eq!(
+        std::fs::read(dir.join("frame_000.fold")).unwrap(),
+        first_run
+    );
+    assert!(dir.join("frame_004.fold").exists());
+    let (_, err) = motion_output(&d, &["--frames", "2", "--from", "0", "--clean"], &dir);
+    assert!(
+        err.contains("removed 3 older frame file(s) (frame_002.fold .. frame_004.fold)"),
+        "{err}"
+    );
+    let mut left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(
+        left,
+        [
+            "frame_000.fold",
+            "frame_001.fold",
+            "frame_001.json",
+            "frame_x.fold",
+            "notes.txt"
+        ]
+    );
+    assert_ne!(
+        std::fs::read(dir.join("frame_000.fold")).unwrap(),
+        first_run
+    );
+    // The same number of frames again overwrites them: no refusal.
+    motion_output(&d, &["--frames", "2"], &dir);
+    let o = bin().args(["motion", "--help"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stdout).contains("--clean"));
+}
+
+/// `motion --frames --json` prints what it wrote: the range, each frame's T, file and
+/// validity, as one JSON document.
+#[test]
+fn motion_frames_json_summarises_what_was_written() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let dir = tmp("json-frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    let args = [
+        "--frames", "3", "--from", "0", "--to", "0.6", "--json", "--range",
+    ];
+    let (stdout, _) = motion_output(&d, &args, &dir);
+    let v: Value = serde_json::from_str(&stdout).expect(&stdout);
+    assert_eq!(v["kind"], "folder");
+    assert_eq!(v["limited_by"]["reason"], "crossing");
+    assert!(v["fold_max"].as_f64().unwrap() > 0.5);
+    let frames = v["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 3);
+    for (k, f) in frames.iter().enumerate() {
+        let file = PathBuf::from(f["file"].as_str().unwrap());
+        assert_eq!(file, dir.join(format!("frame_{k:03}.fold")));
+        assert!(file.exists());
+    }
+    assert_eq!(frames[2]["fold"], 0.6);
+    assert_eq!(frames[2]["valid"], false);
+    assert!(frames[2]["problem"].as_str().unwrap().contains("cross"));
+    assert_eq!(frames[0]["valid"], true);
+    assert_eq!(v["invalid_frames"], 1);
+    let (stdout, _) = motion_output(&d, &["--frames", "2", "--json"], &tmp("json.gltf"));
+    let v: Value = serde_json::from_str(&stdout).expect(&stdout);
+    assert_eq!(v["kind"], "gltf_animation");
+    assert_eq!(v["frames"].as_array().unwrap().len(), 2);
+    assert!(v["frames"][0].get("file").is_none());
+}
+
 /// Every frame of fig10d's motion, from the flat sheet to the end of its foldable range
 /// (`motion --frames 100`), passes fold-check at the additional-crease issue's thresholds:
 /// isometry and angle sums as for the design (1e-9 mm, 1e-6°), no overlap, no gap, flatness
