@@ -59,11 +59,11 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
-    /// Build the model and write it; the format follows the extension: .fold, .svg, .dxf, .obj, .stl, .gltf.
+    /// Build the model and write it; the format follows the extension: .fold, .svg, .dxf, .obj, .stl, .gltf, .png (as `render --view both`).
     Export {
         /// Design file (.json, a .fold written by curvefold, the original system's P.txt, or a folder with its P.txt and bspline.txt).
         design: PathBuf,
-        /// Output file.
+        /// Output file: .fold, .svg, .dxf, .obj, .stl, .gltf or .png.
         #[arg(short, long)]
         output: PathBuf,
         /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat.
@@ -823,6 +823,14 @@ fn run(cli: Cli) -> Result<()> {
                 })
                 .collect();
             designs.sort();
+            if designs.is_empty() {
+                out!(
+                    "no design files (*.json) in {}: nothing exported ({} not created)",
+                    dir.display(),
+                    out.display()
+                );
+                return Ok(());
+            }
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create", out.display()))?;
             let bar = indicatif::ProgressBar::new(designs.len() as u64);

@@ -1128,6 +1128,45 @@ fn batch_exports_every_example_in_parallel() {
     assert!(bad.join("export/good.fold").exists());
 }
 
+/// A folder with no designs: nothing to export, said so, and no export folder made.
+#[test]
+fn batch_of_a_folder_without_designs_creates_nothing() {
+    let empty = tmp("batch-empty");
+    let _ = std::fs::remove_dir_all(&empty);
+    std::fs::create_dir_all(&empty).unwrap();
+    std::fs::write(empty.join("notes.txt"), "not a design").unwrap();
+    let o = bin().arg("batch").arg(&empty).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("no design files (*.json) in") && text.contains("nothing exported"),
+        "{text}"
+    );
+    assert!(!empty.join("export").exists());
+    let elsewhere = tmp("batch-empty-out");
+    let o = bin()
+        .arg("batch")
+        .arg(&empty)
+        .arg("-o")
+        .arg(&elsewhere)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(!elsewhere.exists());
+}
+
+/// `export --help` names every extension export writes, .png too.
+#[test]
+fn export_help_lists_every_format() {
+    let o = bin().args(["export", "--help"]).output().unwrap();
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    for ext in [".fold", ".svg", ".dxf", ".obj", ".stl", ".gltf", ".png"] {
+        assert!(help.contains(ext), "{ext}: {help}");
+    }
+    assert!(help.contains(".gltf, .png"), "{help}");
+}
+
 #[test]
 fn every_example_builds_with_its_expected_crossing() {
     // (example, crosses as drawn?)
