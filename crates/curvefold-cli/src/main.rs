@@ -34,17 +34,13 @@ struct Cli {
     command: Command,
 }
 
-/// A crease's or a trim's curve on the sheet (`crease`, `trim`).
+/// A crease's or a trim's curve on the sheet (`crease`, `trim`): one of `--through` and
+/// `--control-points`.
 #[derive(Args)]
+#[group(id = "curve", required = true, multiple = false)]
 struct CurveArgs {
     /// Points the curve passes near, mm, from one end to the other, e.g. "68,200 73,141 53,98 -6,94" (at least two; fewer than 64 are first joined by a smooth curve through them; then a least-squares fit with the ends kept).
-    #[arg(
-        long,
-        value_name = "\"X,Y X,Y …\"",
-        allow_hyphen_values = true,
-        required_unless_present = "control_points",
-        conflicts_with = "control_points"
-    )]
+    #[arg(long, value_name = "\"X,Y X,Y …\"", allow_hyphen_values = true)]
     through: Option<String>,
     /// The curve's six B-spline control points, mm, as in the design file: "X,Y X,Y X,Y X,Y X,Y X,Y".
     #[arg(long, value_name = "\"X,Y ×6\"", allow_hyphen_values = true)]
@@ -63,11 +59,11 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
-    /// Build the model and write it; the format follows the extension: .fold, .svg, .dxf, .obj, .stl, .gltf.
+    /// Build the model and write it; the format follows the extension: .fold, .svg, .dxf, .obj, .stl, .gltf, .png (as `render --view both`).
     Export {
         /// Design file (.json, a .fold written by curvefold, the original system's P.txt, or a folder with its P.txt and bspline.txt).
         design: PathBuf,
-        /// Output file.
+        /// Output file: .fold, .svg, .dxf, .obj, .stl, .gltf or .png.
         #[arg(short, long)]
         output: PathBuf,
         /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat.
@@ -95,7 +91,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The folding motion: the foldable range, or frames exported as FOLD files.
+    /// The folding motion: the foldable range, or frames exported as FOLD files (a note names
+    /// frames past the foldable range, where rulings cross or the mesh tears).
     Motion {
         /// Design file.
         design: PathBuf,
@@ -118,7 +115,13 @@ enum Command {
         /// glTF: paper thickness in mm (as for `export`).
         #[arg(long, default_value_t = 0.0, value_parser = parse_thickness)]
         thickness: f64,
-        /// Print JSON.
+        /// With -o DIR: remove the frame_NNN.fold files of an earlier, longer run that this
+        /// run does not overwrite. Without it such a folder is refused (a viewer would play
+        /// the two runs mixed); no other file is ever touched.
+        #[arg(long)]
+        clean: bool,
+        /// Print JSON: the foldable range, and with --frames what was written (each frame's
+        /// T and file, the frames past the foldable range, older frame files removed).
         #[arg(long)]
         json: bool,
     },
@@ -166,7 +169,7 @@ enum Command {
     Render {
         /// Design file.
         design: PathBuf,
-        /// Output .png.
+        /// Output .png (another extension, or none, is refused: only PNG is written).
         #[arg(short, long)]
         output: PathBuf,
         /// What to show.
@@ -175,7 +178,8 @@ enum Command {
         /// Folding-motion position T in [-1, 1].
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         fold: f64,
-        /// Image width, pixels.
+        /// Image width, pixels, 64 to 8192 (the height is half of it for "both", three
+        /// quarters for the others).
         #[arg(long, default_value_t = 1600)]
         width: u32,
     },
@@ -282,12 +286,16 @@ fn design_output(command: &str, output: &Path) -> Result<(), BadInput> {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     match ext.as_deref() {
-        Some(e @ ("fold" | "svg" | "dxf" | "obj" | "stl" | "gltf" | "png" | "txt")) => {
+        Some(e @ ("fold" | "svg" | "dxf" | "obj" | "stl" | "gltf" | "png")) => {
             Err(BadInput(format!(
                 "{}: {command} writes a design JSON (.json); to write a .{e} file use `curvefold export`",
                 output.display()
             )))
         }
+        Some("txt") => Err(BadInput(format!(
+            "{}: {command} writes a design JSON (.json); curvefold reads the original system's P.txt and bspline.txt but writes no .txt files",
+            output.display()
+        ))),
         _ => Ok(()),
     }
 }
@@ -404,7 +412,31 @@ fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> 
     if !(-1.0..=1.0).contains(&t) || !t.is_finite() {
         return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
     }
-    build(design, t).map_err(|e| BadInput(format!("{}: {e}", path.display())))
+    build(design, t).map_err(|e| build_error(path, None, e))
+}
+
+/// A build error of the design read from `path` as one line: an additional crease's error
+/// names the `bspline.txt` it came from (`bspline`, or the folder's) and its line there; a
+/// FOLD file's field is named under `curvefold:design`.
+fn build_error(path: &Path, bspline: Option<&Path>, e: curvefold_engine::BuildError) -> BadInput {
+    let message = e.to_string();
+    let from_bspline = bspline
+        .map(Path::to_path_buf)
+        .or_else(|| curvefold_formats::bspline_of(path));
+    if let Some(e) = from_bspline.and_then(|b| curvefold_formats::bspline_error(&b, &message)) {
+        return e.into();
+    }
+    // A field of the design, or a crease or trim named by its place in the design.
+    let names_a_field = matches!(e, curvefold_engine::BuildError::Design(_))
+        || ["creases[", "trims["]
+            .iter()
+            .any(|p| message.starts_with(p));
+    let fold_file =
+        curvefold_formats::design_file(path) == Some(curvefold_formats::DesignFile::Fold);
+    if fold_file && names_a_field {
+        return BadInput(format!("{}: curvefold:design.{message}", path.display()));
+    }
+    BadInput(format!("{}: {message}", path.display()))
 }
 
 /// The models of the motion frames at `ts`, built on all cores (every frame is built from
@@ -415,7 +447,7 @@ fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, 
     if let Some(t) = ts.iter().find(|t| !(-1.0..=1.0).contains(*t)) {
         return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
     }
-    let bad = |e: curvefold_engine::BuildError| BadInput(format!("{}: {e}", path.display()));
+    let bad = |e| build_error(path, None, e);
     // The T-independent part (the 2D crease, the clipped curves) once for all frames. The
     // frames keep every core busy, so each is built on one thread (`par::serial`).
     let prep = curvefold_engine::Prepared::new(design).map_err(bad)?;
@@ -439,10 +471,10 @@ fn run(cli: Cli) -> Result<()> {
             // A FOLD or design JSON re-opens as its design, a folder is the original's P.txt
             // and bspline.txt (`read_design`, as every command reads a design).
             let mut design = read_design(&input)?;
-            if let Some(b) = bspline {
-                design = curvefold_formats::with_bspline(design, &b).map_err(BadInput::from)?;
+            if let Some(b) = &bspline {
+                design = curvefold_formats::with_bspline(design, b).map_err(BadInput::from)?;
             }
-            build_model(&input, &design, 0.0)?;
+            build(&design, 0.0).map_err(|e| build_error(&input, bspline.as_deref(), e))?;
             write_design(&output, &design)?;
         }
         Command::Export {
@@ -572,21 +604,15 @@ fn run(cli: Cli) -> Result<()> {
             output,
             json,
             thickness,
+            clean,
         } => {
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
             let r = curvefold_engine::motion::foldable_range(&d, 1e-4);
-            if range || frames.is_none() {
+            // With --frames, --json prints one summary (the range in it).
+            if (range || frames.is_none()) && !(json && frames.is_some()) {
                 if json {
-                    out!(
-                        "{}",
-                        serde_json::json!({
-                            "fold_min": r.fold_min,
-                            "fold_max": r.fold_max,
-                            "limited_by": r.limited_max,
-                            "limited_by_min": r.limited_min,
-                        })
-                    );
+                    out!("{}", range_json(&r));
                 } else {
                     out!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
                     out!("  unfolding ends at {}", r.limited_min.describe());
@@ -597,45 +623,16 @@ fn run(cli: Cli) -> Result<()> {
                 let out = output.ok_or_else(|| {
                     BadInput("--frames needs -o DIR, -o FILE.fold or -o FILE.gltf".into())
                 })?;
-                if n == 0 || n > 10_000 {
-                    return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
-                }
-                let t1 = to.unwrap_or(r.fold_max);
-                for (name, t) in [("--from", from), ("--to", t1)] {
-                    if !(-1.0..=1.0).contains(&t) {
-                        return Err(BadInput(format!("{name} {t} is outside [-1, 1]")).into());
-                    }
-                }
-                let ts = curvefold_engine::motion::frames(from, t1, n);
-                let models = build_frames(&design, &d, &ts)?;
-                let is_file = out
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("fold"));
-                let is_gltf = out
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
-                if is_gltf {
-                    let opt = gltf::GltfOptions {
-                        thickness_mm: thickness,
-                    };
-                    let text = gltf::motion(&d, &models, &opt).map_err(BadInput::from)?;
-                    write(&out, text.as_bytes())?;
-                } else if is_file {
-                    let v = fold::animation(&d, &models);
-                    write(&out, (serde_json::to_string(&v)? + "\n").as_bytes())?;
-                } else {
-                    std::fs::create_dir_all(&out)
-                        .with_context(|| format!("{}: cannot create", out.display()))?;
-                    for (k, m) in models.iter().enumerate() {
-                        let p = out.join(format!("frame_{k:03}.fold"));
-                        write(&p, fold::to_string(&d, m).as_bytes())?;
-                    }
-                }
-                eprintln!(
-                    "wrote {} frame(s), T = {from:.4} .. {t1:.4}, to {}",
-                    models.len(),
-                    out.display()
-                );
+                let job = FramesJob {
+                    n,
+                    from,
+                    to,
+                    out,
+                    thickness,
+                    clean,
+                    json,
+                };
+                motion_frames(&design, &d, &r, job)?;
             }
         }
         Command::Optimize {
@@ -655,14 +652,17 @@ fn run(cli: Cli) -> Result<()> {
                 .iter()
                 .position(|c| c.id == crease)
                 .ok_or_else(|| {
-                    BadInput(format!(
-                        "--crease {crease}: the design has no such additional crease (it has: {})",
-                        d.creases
-                            .iter()
-                            .map(|c| c.id.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ))
+                    let ids: Vec<&str> = d.creases.iter().map(|c| c.id.as_str()).collect();
+                    BadInput(if ids.is_empty() {
+                        format!(
+                            "--crease {crease}: the design has no additional creases (add one with `curvefold crease`)"
+                        )
+                    } else {
+                        format!(
+                            "--crease {crease}: the design has no such additional crease (it has: {})",
+                            ids.join(", ")
+                        )
+                    })
                 })?;
             let kind = match cost {
                 CostArg::Torsion => CostKind::Torsion,
@@ -769,6 +769,23 @@ fn run(cli: Cli) -> Result<()> {
             fold: t,
             width,
         } => {
+            use curvefold_formats::render::{MAX_WIDTH, MIN_WIDTH};
+            if !output
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+            {
+                return Err(BadInput(format!(
+                    "{}: render writes PNG images only: name the output .png",
+                    output.display()
+                ))
+                .into());
+            }
+            if !(MIN_WIDTH..=MAX_WIDTH).contains(&width) {
+                return Err(BadInput(format!(
+                    "--width {width}: must be {MIN_WIDTH} to {MAX_WIDTH} pixels"
+                ))
+                .into());
+            }
             let d = read_design(&design)?;
             let model = build_model(&design, &d, t)?;
             let v = match view {
@@ -806,6 +823,14 @@ fn run(cli: Cli) -> Result<()> {
                 })
                 .collect();
             designs.sort();
+            if designs.is_empty() {
+                out!(
+                    "no design files (*.json) in {}: nothing exported ({} not created)",
+                    dir.display(),
+                    out.display()
+                );
+                return Ok(());
+            }
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create", out.display()))?;
             let bar = indicatif::ProgressBar::new(designs.len() as u64);
@@ -1041,6 +1066,252 @@ fn run(cli: Cli) -> Result<()> {
     Ok(())
 }
 
+/// The foldable range as `motion --range --json` prints it.
+fn range_json(r: &curvefold_engine::motion::FoldRange) -> serde_json::Value {
+    serde_json::json!({
+        "fold_min": r.fold_min,
+        "fold_max": r.fold_max,
+        "limited_by": r.limited_max,
+        "limited_by_min": r.limited_min,
+    })
+}
+
+/// What `motion --frames` is asked to write.
+struct FramesJob {
+    n: usize,
+    from: f64,
+    to: Option<f64>,
+    out: PathBuf,
+    thickness: f64,
+    clean: bool,
+    json: bool,
+}
+
+/// The file name of motion frame `k` in an output folder.
+fn frame_name(k: usize) -> String {
+    format!("frame_{k:03}.fold")
+}
+
+/// The frame files (`frame_NNN.fold`, any number of digits) in `dir` that a run of `n`
+/// frames does not overwrite: left by an earlier, longer run. None when `dir` does not
+/// exist yet.
+fn older_frames(dir: &Path, n: usize) -> Result<Vec<PathBuf>, BadInput> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(BadInput(format!("{}: {e}", dir.display()))),
+    };
+    let mut older: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .filter(|e| e.file_type().is_ok_and(|t| !t.is_dir()))
+        .filter(|e| {
+            let name = e.file_name();
+            let Some(digits) = name
+                .to_str()
+                .and_then(|n| n.strip_prefix("frame_"))
+                .and_then(|n| n.strip_suffix(".fold"))
+            else {
+                return false;
+            };
+            let is_frame = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+            let written = digits
+                .parse::<usize>()
+                .is_ok_and(|k| k < n && frame_name(k) == name.to_string_lossy());
+            is_frame && !written
+        })
+        .map(|e| e.path())
+        .collect();
+    older.sort();
+    Ok(older)
+}
+
+/// "frame_003.fold .. frame_009.fold" (or the one name) of sorted `files`.
+fn file_span(files: &[PathBuf]) -> String {
+    let name = |p: &PathBuf| {
+        p.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    match files {
+        [] => String::new(),
+        [one] => name(one),
+        [first, .., last] => format!("{} .. {}", name(first), name(last)),
+    }
+}
+
+/// `motion --frames`: builds the frames, writes them (a folder of FOLD files, one FOLD
+/// animation or one glTF animation), and notes the frames past the foldable range `r`
+/// (as `export` notes what is wrong at its T).
+fn motion_frames(
+    design: &Path,
+    d: &Design,
+    r: &curvefold_engine::motion::FoldRange,
+    job: FramesJob,
+) -> Result<()> {
+    let FramesJob {
+        n,
+        from,
+        to,
+        out,
+        thickness,
+        clean,
+        json,
+    } = job;
+    if n == 0 || n > 10_000 {
+        return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
+    }
+    let t1 = to.unwrap_or(r.fold_max);
+    for (name, t) in [("--from", from), ("--to", t1)] {
+        if !(-1.0..=1.0).contains(&t) {
+            return Err(BadInput(format!("{name} {t} is outside [-1, 1]")).into());
+        }
+    }
+    let ext = out
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let kind = match ext.as_deref() {
+        Some("gltf") => "gltf_animation",
+        Some("fold") => "fold_animation",
+        _ => "folder",
+    };
+    // An earlier, longer run's frames would be played after these: refused unless --clean.
+    let older = if kind == "folder" {
+        older_frames(&out, n)?
+    } else {
+        Vec::new()
+    };
+    if !older.is_empty() && !clean {
+        return Err(BadInput(format!(
+            "{}: holds {} frame file(s) of an earlier run that {n} frame(s) would not overwrite ({}): a viewer would play them after the new ones; add --clean to remove them, or write to another folder",
+            out.display(),
+            older.len(),
+            file_span(&older)
+        ))
+        .into());
+    }
+    let ts = curvefold_engine::motion::frames(from, t1, n);
+    let models = build_frames(design, d, &ts)?;
+    match kind {
+        "gltf_animation" => {
+            let opt = gltf::GltfOptions {
+                thickness_mm: thickness,
+            };
+            let text = gltf::motion(d, &models, &opt).map_err(BadInput::from)?;
+            write(&out, text.as_bytes())?;
+        }
+        "fold_animation" => {
+            let v = fold::animation(d, &models);
+            write(&out, (serde_json::to_string(&v)? + "\n").as_bytes())?;
+        }
+        _ => {
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("{}: cannot create", out.display()))?;
+            for (k, m) in models.iter().enumerate() {
+                write(&out.join(frame_name(k)), fold::to_string(d, m).as_bytes())?;
+            }
+            for p in &older {
+                std::fs::remove_file(p)
+                    .with_context(|| format!("{}: cannot remove", p.display()))?;
+            }
+        }
+    }
+    let invalid = invalid_frames(d, r, &ts);
+    let problem = |k: usize| invalid.iter().find(|(j, _)| *j == k).map(|(_, l)| l);
+    if json {
+        let mut v = range_json(r);
+        v["output"] = out.display().to_string().into();
+        v["kind"] = kind.into();
+        v["frames"] = ts
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| {
+                let mut f =
+                    serde_json::json!({"index": k, "fold": t, "valid": problem(k).is_none()});
+                if kind == "folder" {
+                    f["file"] = out.join(frame_name(k)).display().to_string().into();
+                }
+                if let Some(l) = problem(k) {
+                    f["problem"] = l.describe().into();
+                }
+                f
+            })
+            .collect();
+        v["invalid_frames"] = invalid.len().into();
+        v["removed_older_frames"] = older
+            .iter()
+            .map(|p| serde_json::Value::from(p.display().to_string()))
+            .collect();
+        out!("{}", serde_json::to_string_pretty(&v)?);
+    }
+    eprintln!(
+        "wrote {} frame(s), T = {from:.4} .. {t1:.4}, to {}",
+        models.len(),
+        out.display()
+    );
+    if !older.is_empty() {
+        eprintln!(
+            "removed {} older frame file(s) ({})",
+            older.len(),
+            file_span(&older)
+        );
+    }
+    // Invalid frames on either side of the range, each side in one note with what is wrong
+    // at the first of them, and what `export --fold T` notes there.
+    let (below, above): (Vec<_>, Vec<_>) = invalid.iter().partition(|(k, _)| ts[*k] < 0.0);
+    for side in [below, above] {
+        let (Some(&&(first, ref limit)), Some(&&(last, _))) = (side.first(), side.last()) else {
+            continue;
+        };
+        let which = if first == last {
+            format!("frame {first} (T = {:.4}) lies", ts[first])
+        } else {
+            format!(
+                "{} frames from {first} to {last} (T = {:.4} .. {:.4}) lie",
+                side.len(),
+                ts[first],
+                ts[last]
+            )
+        };
+        eprintln!(
+            "note: {which} past the foldable range T = {:.4} .. {:.4} with no valid folded form (the sheet is shown torn or crossing itself): {}",
+            r.fold_min,
+            r.fold_max,
+            limit.describe()
+        );
+        for g in &models[first].diagnostics {
+            eprintln!("note: frame {first} (T = {:.4}): {}", ts[first], g.message);
+        }
+    }
+    Ok(())
+}
+
+/// The frames at `ts` past the foldable range `r` that are not valid, with why (the motion's
+/// check of each; a frame inside the range is valid, and one past it may be too, as the flat
+/// sheet at T = −1 beyond a short invalid stretch).
+fn invalid_frames(
+    d: &Design,
+    r: &curvefold_engine::motion::FoldRange,
+    ts: &[f64],
+) -> Vec<(usize, curvefold_engine::motion::Limit)> {
+    use rayon::prelude::*;
+    let past: Vec<usize> = (0..ts.len())
+        .filter(|&k| !(r.fold_min..=r.fold_max).contains(&ts[k]))
+        .collect();
+    if past.is_empty() {
+        return Vec::new();
+    }
+    let Ok(prep) = curvefold_engine::Prepared::new(d) else {
+        return Vec::new();
+    };
+    past.par_iter()
+        .filter_map(|&k| {
+            curvefold_engine::par::serial(|| curvefold_engine::motion::check_prepared(&prep, ts[k]))
+                .err()
+                .map(|l| (k, l))
+        })
+        .collect()
+}
+
 /// One RESTRICT drag of `curvefold bench`.
 struct RestrictBench {
     what: String,
@@ -1106,27 +1377,91 @@ fn print_metrics(m: &Metrics) {
 }
 
 /// A command-line mistake as one line (clap writes a block with the usage): the message up
-/// to its usage part, joined, with where to find help; status 2 like any bad input. Help
-/// and version requests print as clap writes them.
+/// to its usage part, joined, with where to find help (the subcommand's, when one was
+/// named); status 2 like any bad input. Help and version requests print as clap writes them.
 fn usage_error(e: clap::Error) -> ExitCode {
-    use clap::error::ErrorKind;
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
     if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
         || e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
     {
         let _ = e.print();
         return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
     }
-    let text = e.render().to_string();
-    let message: Vec<&str> = text
-        .lines()
-        .map(str::trim)
-        .take_while(|l| !l.starts_with("Usage:"))
-        .filter(|l| !l.is_empty() && !l.starts_with("tip:"))
-        .collect();
-    let message = message.join(" ");
-    let message = message.strip_prefix("error: ").unwrap_or(&message);
-    eprintln!("curvefold: {message} (see curvefold --help)");
+    let missing = match (e.kind(), e.get(ContextKind::InvalidArg)) {
+        (ErrorKind::MissingRequiredArgument, Some(ContextValue::Strings(args))) => {
+            Some(missing_arguments(args))
+        }
+        _ => None,
+    };
+    let message = missing.unwrap_or_else(|| {
+        let text = e.render().to_string();
+        let lines: Vec<&str> = text
+            .lines()
+            .map(str::trim)
+            .take_while(|l| !l.starts_with("Usage:"))
+            .filter(|l| {
+                !l.is_empty() && !l.starts_with("tip:") && !l.starts_with("For more information")
+            })
+            .collect();
+        let message = lines.join(" ");
+        message
+            .strip_prefix("error: ")
+            .unwrap_or(&message)
+            .to_string()
+    });
+    let help = match subcommand_named() {
+        Some(sub) => format!("curvefold {sub} --help"),
+        None => "curvefold --help".into(),
+    };
+    eprintln!("curvefold: {message} (see {help})");
     ExitCode::from(2)
+}
+
+/// clap's missing arguments `args` in words: an argument group (`<--a <A>|--b <B>>`, as
+/// `crease`'s and `trim`'s curve) as "one of --a or --b is required".
+fn missing_arguments(args: &[String]) -> String {
+    let (groups, single): (Vec<&String>, Vec<&String>) = args
+        .iter()
+        .partition(|a| a.starts_with('<') && a.ends_with('>') && a.contains('|'));
+    let mut parts: Vec<String> = groups
+        .iter()
+        .map(|g| {
+            let names: Vec<&str> = g[1..g.len() - 1]
+                .split('|')
+                .map(|o| o.split_whitespace().next().unwrap_or(o))
+                .collect();
+            match names.split_last() {
+                Some((last, rest)) if !rest.is_empty() => {
+                    format!("one of {} or {last} is required", rest.join(", "))
+                }
+                _ => format!("{} is required", names.join("")),
+            }
+        })
+        .collect();
+    if !single.is_empty() {
+        let names: Vec<&str> = single.iter().map(|s| s.as_str()).collect();
+        parts.insert(
+            0,
+            format!(
+                "the following required arguments were not provided: {}",
+                names.join(", ")
+            ),
+        );
+    }
+    parts.join("; ")
+}
+
+/// The subcommand named on the command line (the first argument that is one), for the
+/// help pointer of a usage mistake.
+fn subcommand_named() -> Option<String> {
+    use clap::CommandFactory;
+    let cmd = Cli::command();
+    std::env::args_os().skip(1).find_map(|a| {
+        let a = a.to_str()?;
+        cmd.get_subcommands()
+            .find(|s| s.get_name() == a)
+            .map(|s| s.get_name().to_string())
+    })
 }
 
 fn main() -> ExitCode {

@@ -582,6 +582,163 @@ fn motion_range_and_frames() {
     }
 }
 
+/// `motion DESIGN ARGS… -o OUT`, successful: its stdout and stderr.
+fn motion_output(design: &Path, args: &[&str], out: &Path) -> (String, String) {
+    let o = bin()
+        .arg("motion")
+        .arg(design)
+        .args(args)
+        .arg("-o")
+        .arg(out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(o.status.success(), "{err}");
+    (String::from_utf8_lossy(&o.stdout).into_owned(), err)
+}
+
+/// Frames past the foldable range with no valid folded form are noted, as `export` notes
+/// what is wrong at its T; frames up to the range's end are not.
+#[test]
+fn motion_notes_frames_past_the_foldable_range() {
+    let d = repo().join("examples/fig10d-primary.json");
+    for out in [
+        tmp("past-range"),
+        tmp("past-range.fold"),
+        tmp("past-range.gltf"),
+    ] {
+        let (_, err) = motion_output(&d, &["--frames", "3", "--to", "0.6"], &out);
+        assert!(
+            err.contains("note: frame 2 (T = 0.6000) lies past the foldable range T = -1.0000 .. 0.5043 with no valid folded form")
+                && err.contains("rulings of crease P cross near"),
+            "{err}"
+        );
+        assert!(!err.contains("frame 1 "), "{err}");
+    }
+    // Several frames on the folding side: one note for them.
+    let (_, err) = motion_output(
+        &d,
+        &["--frames", "5", "--from", "0", "--to", "0.8"],
+        &tmp("past-range-5.fold"),
+    );
+    assert!(
+        err.contains(
+            "note: 2 frames from 3 to 4 (T = 0.6000 .. 0.8000) lie past the foldable range"
+        ),
+        "{err}"
+    );
+    // To the range's end (the default --to): nothing to note.
+    let (_, err) = motion_output(&d, &["--frames", "3"], &tmp("in-range.fold"));
+    assert!(!err.contains("note:"), "{err}");
+    // fig10d is valid again at the flat sheet (T = -1), beyond its range's end at -0.9992.
+    let (_, err) = motion_output(
+        &repo().join("examples/fig10d.json"),
+        &["--frames", "3"],
+        &tmp("fig10d-in-range.fold"),
+    );
+    assert!(!err.contains("past the foldable range"), "{err}");
+}
+
+/// A second run into a folder of frames never leaves frames of the first one to be played
+/// after its own: a folder with more frames than the run writes is refused, and `--clean`
+/// removes those (only `frame_NNN.fold` files), saying so.
+#[test]
+fn motion_into_a_folder_of_older_frames_is_refused_unless_clean() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let dir = tmp("rerun-frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    motion_output(&d, &["--frames", "5"], &dir);
+    let keep = ["notes.txt", "frame_x.fold", "frame_001.json"];
+    for k in keep {
+        std::fs::write(dir.join(k), "mine").unwrap();
+    }
+    let first_run = std::fs::read(dir.join("frame_000.fold")).unwrap();
+    let err = bad_input(&[
+        "motion".as_ref(),
+        d.as_os_str(),
+        "--frames".as_ref(),
+        "2".as_ref(),
+        "--from".as_ref(),
+        "0".as_ref(),
+        "-o".as_ref(),
+        dir.as_os_str(),
+    ]);
+    assert!(
+        err.contains("holds 3 frame file(s) of an earlier run")
+            && err.contains("(frame_002.fold .. frame_004.fold)")
+            && err.contains("--clean"),
+        "{err}"
+    );
+    // Nothing written or removed.
+    assert_eq!(
+        std::fs::read(dir.join("frame_000.fold")).unwrap(),
+        first_run
+    );
+    assert!(dir.join("frame_004.fold").exists());
+    let (_, err) = motion_output(&d, &["--frames", "2", "--from", "0", "--clean"], &dir);
+    assert!(
+        err.contains("removed 3 older frame file(s) (frame_002.fold .. frame_004.fold)"),
+        "{err}"
+    );
+    let mut left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(
+        left,
+        [
+            "frame_000.fold",
+            "frame_001.fold",
+            "frame_001.json",
+            "frame_x.fold",
+            "notes.txt"
+        ]
+    );
+    assert_ne!(
+        std::fs::read(dir.join("frame_000.fold")).unwrap(),
+        first_run
+    );
+    // The same number of frames again overwrites them: no refusal.
+    motion_output(&d, &["--frames", "2"], &dir);
+    let o = bin().args(["motion", "--help"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stdout).contains("--clean"));
+}
+
+/// `motion --frames --json` prints what it wrote: the range, each frame's T, file and
+/// validity, as one JSON document.
+#[test]
+fn motion_frames_json_summarises_what_was_written() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let dir = tmp("json-frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    let args = [
+        "--frames", "3", "--from", "0", "--to", "0.6", "--json", "--range",
+    ];
+    let (stdout, _) = motion_output(&d, &args, &dir);
+    let v: Value = serde_json::from_str(&stdout).expect(&stdout);
+    assert_eq!(v["kind"], "folder");
+    assert_eq!(v["limited_by"]["reason"], "crossing");
+    assert!(v["fold_max"].as_f64().unwrap() > 0.5);
+    let frames = v["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 3);
+    for (k, f) in frames.iter().enumerate() {
+        let file = PathBuf::from(f["file"].as_str().unwrap());
+        assert_eq!(file, dir.join(format!("frame_{k:03}.fold")));
+        assert!(file.exists());
+    }
+    assert_eq!(frames[2]["fold"], 0.6);
+    assert_eq!(frames[2]["valid"], false);
+    assert!(frames[2]["problem"].as_str().unwrap().contains("cross"));
+    assert_eq!(frames[0]["valid"], true);
+    assert_eq!(v["invalid_frames"], 1);
+    let (stdout, _) = motion_output(&d, &["--frames", "2", "--json"], &tmp("json.gltf"));
+    let v: Value = serde_json::from_str(&stdout).expect(&stdout);
+    assert_eq!(v["kind"], "gltf_animation");
+    assert_eq!(v["frames"].as_array().unwrap().len(), 2);
+    assert!(v["frames"][0].get("file").is_none());
+}
+
 /// Every frame of fig10d's motion, from the flat sheet to the end of its foldable range
 /// (`motion --frames 100`), passes fold-check at the additional-crease issue's thresholds:
 /// isometry and angle sums as for the design (1e-9 mm, 1e-6°), no overlap, no gap, flatness
@@ -760,6 +917,92 @@ fn bad_additional_creases_get_clear_errors() {
     assert!(err.contains("inside the sheet"), "{err}");
 }
 
+/// An additional crease of the original system's bspline.txt that does not build is named
+/// by that file and the crease's line (not as a field of the P.txt's design); a bspline.txt
+/// given as the design is told to need its P.txt.
+#[test]
+fn bspline_errors_name_the_bspline_file_and_line() {
+    let dir = tmp("orig-corner");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("P.txt"), FIG10D_P).unwrap();
+    // A crease cutting only a corner of the sheet meets no rulings.
+    let b = dir.join("bspline.txt");
+    std::fs::write(
+        &b,
+        "1 0\n1 -1 0\n-1 199\n0 199.5\n0.2 199.8\n0.4 200.1\n0.7 200.4\n1 201\n",
+    )
+    .unwrap();
+    let out = tmp("never-corner.json");
+    let want = format!(
+        "curvefold: {}: line 2: crease L1: it meets 0 ruling(s)",
+        b.display()
+    );
+    let p = dir.join("P.txt");
+    let runs: [&[&std::ffi::OsStr]; 3] = [
+        &[
+            "import".as_ref(),
+            p.as_os_str(),
+            b.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ],
+        &[
+            "import".as_ref(),
+            dir.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ],
+        &["metrics".as_ref(), dir.as_os_str()],
+    ];
+    for args in runs {
+        let err = bad_input(args);
+        assert!(err.starts_with(&want), "{args:?}: {err}");
+        assert!(!err.contains("creases[0]"), "{err}");
+    }
+    assert!(!out.exists());
+    let err = bad_input(&["metrics".as_ref(), b.as_os_str()]);
+    assert!(
+        err.contains("bspline.txt (additional creases), not a design")
+            && err.contains("needs its P.txt")
+            && !err.contains("file type"),
+        "{err}"
+    );
+}
+
+/// A FOLD design's errors name the field under `curvefold:design`, where it is in the file.
+#[test]
+fn fold_design_errors_name_the_field_in_the_fold_file() {
+    let good = export(
+        &repo().join("examples/fig10d.json"),
+        "fig10d-for-errors.fold",
+        &[],
+    );
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&good).unwrap()).unwrap();
+    v["curvefold:design"]["creases"][0]["control_points"] = serde_json::json!([
+        [-1.0, 199.0],
+        [0.0, 199.5],
+        [0.2, 199.8],
+        [0.4, 200.1],
+        [0.7, 200.4],
+        [1.0, 201.0]
+    ]);
+    let corner = tmp("corner.fold");
+    std::fs::write(&corner, v.to_string()).unwrap();
+    let err = bad_input(&["metrics".as_ref(), corner.as_os_str()]);
+    assert!(
+        err.contains("corner.fold: curvefold:design.creases[0] (L1): it meets 0 ruling(s)"),
+        "{err}"
+    );
+    v["curvefold:design"]["sheet"]["width"] = serde_json::json!(-5);
+    let bad = tmp("bad-sheet.fold");
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let err = bad_input(&["metrics".as_ref(), bad.as_os_str()]);
+    assert!(
+        err.contains("bad-sheet.fold: field curvefold:design.sheet.width: "),
+        "{err}"
+    );
+}
+
 #[test]
 fn render_writes_a_png_without_a_window() {
     let d = repo().join("examples/fig10d-primary.json");
@@ -784,6 +1027,62 @@ fn render_writes_a_png_without_a_window() {
         assert_eq!((width, height), (w, h), "{view}");
         // A real picture compresses far worse than a blank one.
         assert!(png.len() > 20_000, "{view}: only {} bytes", png.len());
+    }
+}
+
+/// `render` writes PNG only, at a width it can draw: another extension (which would hold PNG
+/// data under a wrong name) and a width it would change are refused, before anything is
+/// written.
+#[test]
+fn render_refuses_another_format_and_a_width_it_cannot_draw() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let cases: [(&str, &[&str], &str); 5] = [
+        (
+            "render.jpg",
+            &[],
+            "render.jpg: render writes PNG images only",
+        ),
+        ("render-no-extension", &[], "name the output .png"),
+        (
+            "render-0.png",
+            &["--width", "0"],
+            "--width 0: must be 64 to 8192 pixels",
+        ),
+        ("render-63.png", &["--width", "63"], "--width 63"),
+        ("render-big.png", &["--width", "100000"], "--width 100000"),
+    ];
+    for (name, args, want) in cases {
+        let out = tmp(name);
+        let o = bin()
+            .arg("render")
+            .arg(&d)
+            .args(args)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(want), "{name}: {err}");
+        assert!(!out.exists(), "{name}");
+    }
+    // The limits themselves and an upper-case extension are fine.
+    for (name, w) in [("render-64.PNG", "64"), ("render-8192.png", "8192")] {
+        let out = tmp(name);
+        let o = bin()
+            .arg("render")
+            .arg(&d)
+            .args(["--view", "pattern", "--width", w, "-o"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let png = std::fs::read(&out).unwrap();
+        assert_eq!(
+            u32::from_be_bytes(png[16..20].try_into().unwrap()).to_string(),
+            w
+        );
     }
 }
 
@@ -827,6 +1126,45 @@ fn batch_exports_every_example_in_parallel() {
     let o = bin().arg("batch").arg(&bad).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(bad.join("export/good.fold").exists());
+}
+
+/// A folder with no designs: nothing to export, said so, and no export folder made.
+#[test]
+fn batch_of_a_folder_without_designs_creates_nothing() {
+    let empty = tmp("batch-empty");
+    let _ = std::fs::remove_dir_all(&empty);
+    std::fs::create_dir_all(&empty).unwrap();
+    std::fs::write(empty.join("notes.txt"), "not a design").unwrap();
+    let o = bin().arg("batch").arg(&empty).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("no design files (*.json) in") && text.contains("nothing exported"),
+        "{text}"
+    );
+    assert!(!empty.join("export").exists());
+    let elsewhere = tmp("batch-empty-out");
+    let o = bin()
+        .arg("batch")
+        .arg(&empty)
+        .arg("-o")
+        .arg(&elsewhere)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(!elsewhere.exists());
+}
+
+/// `export --help` names every extension export writes, .png too.
+#[test]
+fn export_help_lists_every_format() {
+    let o = bin().args(["export", "--help"]).output().unwrap();
+    assert!(o.status.success());
+    let help = String::from_utf8_lossy(&o.stdout);
+    for ext in [".fold", ".svg", ".dxf", ".obj", ".stl", ".gltf", ".png"] {
+        assert!(help.contains(ext), "{ext}: {help}");
+    }
+    assert!(help.contains(".gltf, .png"), "{help}");
 }
 
 #[test]
@@ -1124,14 +1462,82 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     assert!(!wrong.exists());
 }
 
+/// Runs the CLI with `args`, expects bad input (status 2, one line) and returns that line.
+fn bad_input(args: &[&std::ffi::OsStr]) -> String {
+    let o = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    err
+}
+
+/// The messages say what is so: `.txt` is not something `export` writes, and a design with
+/// no additional creases is said to have none.
+#[test]
+fn messages_name_what_is_there() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let out = tmp("design-out.txt");
+    let err = bad_input(&[
+        "import".as_ref(),
+        d.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        err.contains("design-out.txt: import writes a design JSON (.json)")
+            && err.contains("writes no .txt files")
+            && !err.contains("export"),
+        "{err}"
+    );
+    let out = tmp("optimized.json");
+    let err = bad_input(&[
+        "optimize".as_ref(),
+        d.as_os_str(),
+        "--crease".as_ref(),
+        "L1".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        err.contains("--crease L1: the design has no additional creases") && !err.contains("()"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let err = bad_input(&[
+        "optimize".as_ref(),
+        repo().join("examples/fig10d.json").as_os_str(),
+        "--crease".as_ref(),
+        "L7".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(err.contains("(it has: L1, R1)"), "{err}");
+}
+
 /// A command-line mistake is one line naming it, exit status 2, like any bad input; help
 /// is printed whole.
 #[test]
 fn usage_mistakes_are_one_line() {
     let d = repo().join("examples/fig10d.json");
     let d = d.to_str().unwrap();
-    let cases: [(&[&str], &str); 4] = [
-        (&["trim", d, "-o", "x.json"], "--through"),
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &["trim", d, "-o", "x.json"],
+            "one of --through or --control-points is required (see curvefold trim --help)",
+        ),
+        (
+            &["crease", d, "-o", "x.json"],
+            "one of --through or --control-points is required (see curvefold crease --help)",
+        ),
+        // An invalid value: clap's reason, then where to look, nothing run together.
+        (
+            &["export", d, "-o", "x.glb", "--thickness", "x"],
+            "\"x\" is not a number of mm (see curvefold export --help)",
+        ),
+        (
+            &["export", d, "-o", "x.svg", "--dash", "1"],
+            "expected DASH,GAP in mm, e.g. 3,2 (see curvefold export --help)",
+        ),
         (
             &[
                 "crease",
@@ -1157,6 +1563,8 @@ fn usage_mistakes_are_one_line() {
             err.starts_with("curvefold: ") && err.contains(names),
             "{err}"
         );
+        assert!(!err.contains("For more information"), "{err}");
+        assert_eq!(err.matches("--help").count(), 1, "{err}");
     }
     let o = bin().args(["crease", "--help"]).output().unwrap();
     assert!(o.status.success());
