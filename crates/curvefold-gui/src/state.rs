@@ -323,6 +323,8 @@ impl AppState {
         if let Some(prev) = self.undo_stack.pop() {
             let cur = self.restore(prev);
             self.redo_stack.push(cur);
+            // An error shown was about the state left: it no longer applies.
+            self.last_error = None;
             self.fix_selection();
             self.refresh();
         }
@@ -334,6 +336,8 @@ impl AppState {
         if let Some(next) = self.redo_stack.pop() {
             let cur = self.restore(next);
             self.undo_stack.push(cur);
+            // An error shown was about the state left: it no longer applies.
+            self.last_error = None;
             self.fix_selection();
             self.refresh();
         }

@@ -137,6 +137,8 @@ fn a_stroke_that_does_not_reach_the_edge_shows_the_engines_error_and_undo_remove
     let st = &h.state().state;
     assert_eq!(st.design, design);
     assert!(st.model.is_some() && st.build_error.is_none());
+    // The banner went with the trim (it stayed up after the undo).
+    assert!(st.last_error.is_none(), "{:?}", st.last_error);
 }
 
 #[test]
