@@ -367,21 +367,33 @@ fn metrics_and_bench_print_real_figures() {
     assert!(us > 0.0 && us.is_finite());
 }
 
+/// The default design's JSON with the top-level keys of `over` replaced.
+fn design_with(over: Value) -> String {
+    let d = curvefold_engine::Design::default();
+    let mut v = serde_json::to_value(&d).unwrap();
+    for (k, x) in over.as_object().unwrap() {
+        v[k] = x.clone();
+    }
+    v.to_string()
+}
+
 #[test]
 fn bad_input_gets_one_line_and_status_2() {
+    let bad = design_with(serde_json::json!({"sheet": {"width": -5, "height": 200}}));
+    let bad4 = design_with(serde_json::json!({"sampling": {"spacing": 1e-9}}));
+    let bad6 = design_with(serde_json::json!({"Primary": {}}));
     let cases: Vec<(&str, &str, &str)> = vec![
-        (
-            "bad.json",
-            "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": -5, \"height\": 200}}",
-            "field sheet.width",
-        ),
+        ("bad.json", &bad, "field sheet.width"),
         ("bad2.json", "{\"format\": \"other\"}", "field format"),
         ("bad3.json", "not json", "line 1 column"),
+        ("bad4.json", &bad4, "field sampling.spacing"),
+        // A required section missing, or a key misspelt: not silently the default.
         (
-            "bad4.json",
-            "{\"format\": \"curvefold-design\", \"version\": 1, \"sampling\": {\"spacing\": 1e-9}}",
-            "field sampling.spacing",
+            "bad5.json",
+            "{\"format\": \"curvefold-design\", \"version\": 1}",
+            "sheet",
         ),
+        ("bad6.json", &bad6, "unknown field `Primary`"),
     ];
     for (name, text, want) in cases {
         let p = tmp(name);
@@ -466,7 +478,7 @@ fn oversized_input_is_refused_with_a_limit_message() {
     // A design with 10⁶ primary control points (50 MB of JSON).
     let d = tmp("million-design.json");
     let mut json = String::from(
-        "{\"format\": \"curvefold-design\", \"version\": 1, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 195, \"control_mode\": \"derive_k2d\", \"control_points\": [",
+        "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": 200, \"height\": 200}, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 195, \"control_mode\": \"derive_k2d\", \"control_points\": [",
     );
     for i in 0..1_000_000 {
         if i > 0 {
@@ -493,7 +505,7 @@ fn oversized_input_is_refused_with_a_limit_message() {
     let s = tmp("absurd.json");
     std::fs::write(
         &s,
-        "{\"format\": \"curvefold-design\", \"version\": 1, \"sampling\": {\"spacing\": 0.02}, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 1000, \"control_mode\": \"derive_k2d\", \"control_points\": [{\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}, {\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}]}}",
+        "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": 200, \"height\": 200}, \"sampling\": {\"spacing\": 0.02}, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 1000, \"control_mode\": \"derive_k2d\", \"control_points\": [{\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}, {\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}]}}",
     )
     .unwrap();
     one_line(

@@ -39,16 +39,16 @@ pub mod limits {
 
 /// A complete curved-fold design.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Design {
     /// Always [`FORMAT_NAME`].
     pub format: String,
     /// Document version, [`FORMAT_VERSION`] when written by this build.
     pub version: u32,
-    /// The paper sheet.
-    #[serde(default)]
+    /// The paper sheet (required, like the primary crease: a document without them is not
+    /// a design, and a misspelt key must not silently become the default).
     pub sheet: Sheet,
     /// The primary crease (paper §3.2.1).
-    #[serde(default)]
     pub primary: PrimaryCrease,
     /// How finely the creases are sampled.
     #[serde(default)]
@@ -65,6 +65,7 @@ pub struct Design {
 
 /// A trim curve: a clamped cubic B-spline like an additional crease, from edge to edge.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Trim {
     /// Control points, mm.
     pub control_points: [[f64; 2]; crate::bspline::CONTROL_POINTS],
@@ -74,6 +75,7 @@ pub struct Trim {
 /// points and knots {0,0,0,0,1,2,3,3,3,3} ([`crate::bspline`]), running from the sheet's
 /// edge to its edge on one side of the primary crease.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AdditionalCrease {
     /// Identifier: `L1`, `L2`, … on the left, `R1`, … on the right, by convention.
     pub id: String,
@@ -85,6 +87,7 @@ pub struct AdditionalCrease {
 
 /// A rectangular sheet `[0, width] × [0, height]`, mm, origin top-left, y down.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Sheet {
     /// Width along x, mm.
     pub width: f64,
@@ -151,6 +154,7 @@ impl Param {
 /// Control values at one control point. All four are stored; the one the control mode
 /// derives is informative and is recomputed by [`PrimaryCrease::normalize`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ControlPoint {
     /// 3D curvature, 1/mm (eq. 3.1: `|X''|`).
     pub k: f64,
@@ -190,6 +194,7 @@ impl ControlPoint {
 /// described by control values at control points evenly spaced in arc length (the first at
 /// s = 0, the last at s = `length`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PrimaryCrease {
     /// Start point on the sheet, mm.
     pub start: [f64; 2],
@@ -253,6 +258,7 @@ impl PrimaryCrease {
 
 /// Sampling of the creases.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Sampling {
     /// Largest distance in arc length between two crease vertices, mm. The original
     /// system uses 5 mm.

@@ -69,7 +69,13 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
     let design: Design = serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner().to_string();
-        FormatError::new(file, format!("field {path}"), inner)
+        // A field missing at the top level has the path ".": name the document instead.
+        let at = if path == "." {
+            "the design".to_string()
+        } else {
+            format!("field {path}")
+        };
+        FormatError::new(file, at, inner)
     })?;
     design
         .validate()
