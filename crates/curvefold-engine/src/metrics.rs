@@ -120,6 +120,18 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         .map(|v| (corner_sum[v] - TAU).abs().to_degrees())
         .collect();
     let crossed = model.crossed_area();
+    // Without crossings the faces' areas add up to what they cover; with them, the area
+    // the faces cover is their exact union (each face as the polygon it is). What is missing
+    // is a hole (a far ruling that runs back across its own crease leaves one on fig12's
+    // L2); it used to be reported as 0 wherever rulings crossed.
+    let covered = if crossed == 0.0 {
+        face_area
+    } else {
+        let faces: Vec<Vec<crate::overlap::Tri>> = (0..model.faces.len())
+            .map(|i| crate::overlap::fan(&model.face_polygon(i)).collect())
+            .collect();
+        crate::overlap::winding_area(&faces, |w| w != 0)
+    };
     let sheet_area = if model.kept_area.is_finite() {
         model.kept_area
     } else {
@@ -144,6 +156,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
             ruling_dev = ruling_dev.max(angle(r, c.rulings_3d[si][i]).to_degrees());
         }
     }
+    let gap = (sheet_area - covered).max(0.0);
     Metrics {
         vertices: v2.len(),
         edges: model.edges.len(),
@@ -163,11 +176,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         },
         isometry_max_mm: iso,
         crossed_area_mm2: crossed,
-        gap_area_mm2: if crossed == 0.0 {
-            (sheet_area - face_area).max(0.0)
-        } else {
-            0.0
-        },
+        gap_area_mm2: gap,
         crease_deviation_mm: crease_dev,
         ruling_deviation_deg: ruling_dev,
         closure_miss_rad: model.closure_miss,

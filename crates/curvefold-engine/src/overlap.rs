@@ -314,6 +314,13 @@ fn bound_of(flipped: &[Tri]) -> f64 {
 /// Area (mm²) of the union over the faces `faces` (each as its fan triangles, of either
 /// orientation) of the region where the face's winding number is negative.
 pub fn negative_winding_area(faces: &[Vec<Tri>]) -> f64 {
+    winding_area(faces, |w| w < 0)
+}
+
+/// Area (mm²) of the union over the faces `faces` (each as its fan triangles) of the region
+/// where the face's winding number `w` has `keep(w)`: with `w != 0`, the area the faces
+/// cover (each as the polygon it is, bow ties included).
+pub fn winding_area(faces: &[Vec<Tri>], keep: impl Fn(i32) -> bool) -> f64 {
     let faces: Vec<Vec<Tri>> = (faces.iter())
         .map(|f| {
             (f.iter().copied())
@@ -356,9 +363,9 @@ pub fn negative_winding_area(faces: &[Vec<Tri>]) -> f64 {
             let mut from = 0.0;
             for &(y, d) in &events {
                 let next = wind + d;
-                if wind >= 0 && next < 0 {
+                if !keep(wind) && keep(next) {
                     from = y;
-                } else if wind < 0 && next >= 0 && y > from {
+                } else if keep(wind) && !keep(next) && y > from {
                     negative.push((from, y));
                 }
                 wind = next;

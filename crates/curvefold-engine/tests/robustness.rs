@@ -46,8 +46,11 @@ fn assert_valid_and_exact(name: &str, d: &Design) {
                 m.diagnostics
             );
         }
+        // The sheet is covered wherever rulings do not cross. (Where they cross badly, as
+        // when L1 is dragged into the corner below, far rulings can run back across their
+        // own crease and leave a hole, reported as uncovered area.)
         assert!(
-            mt.gap_area_mm2.abs() < 1e-6,
+            mt.gap_area_mm2.abs() < 1e-6 || mt.crossed_area_mm2 > 0.0,
             "{name} at T = {t}: gap {}",
             mt.gap_area_mm2
         );
