@@ -384,7 +384,8 @@ pub struct Report {
     pub passes_through: [bool; 2],
 }
 
-/// OPTIMIZE `design.creases[k]` for `kind` with `method`, at most `max_evals` evaluations.
+/// OPTIMIZE `design.creases[k]` for `kind` with `method`, at most `max_evals` evaluations
+/// (at least one: the start's; the last round of trials is cut short to the budget).
 pub fn optimize(
     design: &Design,
     k: usize,
@@ -458,16 +459,21 @@ pub fn optimize_with(
                 });
                 (design.clone(), full)
             });
-        let onwards = search(
-            &rebuilder,
-            &first.design,
-            (k, kind, method, terms),
-            (max_evals, progress),
-            true,
-            (&mut evals, &mut moves, &mut Vec::new()),
-        );
-        d = if onwards.cost <= fallback.1 {
-            onwards.design
+        // (With the budget spent, the fallback: the evaluation count stays within it.)
+        d = if evals < max_evals {
+            let onwards = search(
+                &rebuilder,
+                &first.design,
+                (k, kind, method, terms),
+                (max_evals, progress),
+                true,
+                (&mut evals, &mut moves, &mut Vec::new()),
+            );
+            if onwards.cost <= fallback.1 {
+                onwards.design
+            } else {
+                fallback.0
+            }
         } else {
             fallback.0
         };
@@ -571,6 +577,8 @@ fn search(
                     trials.push(t);
                 }
             }
+            // No more trials than the budget has left (the last round is cut short).
+            trials.truncate(max_evals - *evals);
             // The round's trials are independent (each against the round's start): half on
             // the helper thread with a rebuilder of its own (module `par`), and the best
             // taken in the order of the trials, as one after the other would.
@@ -632,6 +640,9 @@ fn search(
                     let mut improved = false;
                     for i in 0..n {
                         for sgn in [1.0, -1.0] {
+                            if *evals >= max_evals {
+                                break;
+                            }
                             let mut t = at.design.clone();
                             set(&mut t, i, get(&at.design, i) + sgn * step);
                             if try_move(&mut at, t, evals, moves, trail) {
@@ -640,7 +651,7 @@ fn search(
                             }
                         }
                     }
-                    if improved {
+                    if improved && *evals < max_evals {
                         // Pattern move: continue in the direction that just paid off.
                         let mut t = at.design.clone();
                         for i in 0..n {
@@ -656,7 +667,7 @@ fn search(
                 compass(&mut at, 2.0, evals, moves, trail, progress);
                 // And where both stall in the same valley, the compass search from the start
                 // (a second start, not a second opinion): the better result is kept.
-                if at.cost > 0.0 {
+                if at.cost > 0.0 && *evals < max_evals {
                     let (cost, pierced) = eval(design, evals, f64::INFINITY);
                     let mut again = Step {
                         design: design.clone(),

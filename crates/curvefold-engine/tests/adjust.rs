@@ -300,3 +300,26 @@ fn optimize_for_torsion_or_angle_keeps_a_valid_design_valid() {
         assert!(!r.passes_through[1], "crease {k} {kind:?}");
     }
 }
+
+/// The evaluation budget is a maximum: a round of trials is cut short to what is left (10
+/// used to give 27 evaluations, 4000 gave 4033).
+#[test]
+fn optimize_keeps_to_its_evaluation_budget() {
+    let d = perturbed();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    for method in [Method::Search, Method::Best] {
+        for budget in [1, 10, 50] {
+            let (_, r) = optimize(&d, r1, CostKind::Area, method, budget);
+            assert!(
+                r.evaluations <= budget,
+                "{method:?} {budget}: {}",
+                r.evaluations
+            );
+            assert!(
+                r.evaluations >= budget.min(10),
+                "{method:?} {budget}: {}",
+                r.evaluations
+            );
+        }
+    }
+}
