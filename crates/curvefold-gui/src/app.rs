@@ -65,6 +65,8 @@ pub struct CurvefoldApp {
     /// The document and view state.
     pub state: AppState,
     autosave: Option<Autosave>,
+    /// The lock of the autosave's slot, held while the app runs.
+    autosave_lock: Option<std::fs::File>,
     last_autosave: Option<f64>,
     autosaved: Option<Design>,
     recover: Option<PathBuf>,
@@ -89,6 +91,7 @@ impl CurvefoldApp {
         Self {
             state: AppState::new(design),
             autosave: None,
+            autosave_lock: None,
             last_autosave: None,
             autosaved: None,
             recover: None,
@@ -107,9 +110,11 @@ impl CurvefoldApp {
     /// Enables autosave into `dir`; if an autosave newer than the last clean exit is there,
     /// the app offers to recover it.
     pub fn with_autosave(mut self, dir: PathBuf) -> Self {
-        let a = Autosave { dir };
+        // A slot of its own while it runs ([`Autosave::claim`]).
+        let (a, lock) = Autosave::claim(dir);
         self.recover = a.recoverable();
         self.autosave = Some(a);
+        self.autosave_lock = lock;
         self
     }
 

@@ -181,22 +181,65 @@ pub fn state_dir() -> Option<PathBuf> {
         .map(|h| PathBuf::from(h).join(".local/state/curvefold"))
 }
 
-/// Autosave file and clean-exit marker in a state directory.
+/// Autosave file and clean-exit marker in a state directory, in one of its slots: each
+/// running app holds a slot of its own ([`Autosave::claim`]), so that two windows neither
+/// overwrite each other's autosave nor offer a live window's work for recovery.
 #[derive(Clone, Debug)]
 pub struct Autosave {
     /// The directory.
     pub dir: PathBuf,
+    /// The slot: 0 for the first app running (its files have the plain names), 1, 2, … for
+    /// more at the same time.
+    pub slot: usize,
 }
 
+/// Slots tried for apps running at the same time.
+const SLOTS: usize = 16;
+
 impl Autosave {
+    /// Slot 0 of `dir` (without holding it).
+    pub fn new(dir: PathBuf) -> Self {
+        Self { dir, slot: 0 }
+    }
+
+    /// The first slot of `dir` that no running app holds, and its lock (held while the file
+    /// stays open: the operating system releases it when the app ends, even in a crash).
+    /// Slot 0 without a lock where the directory cannot hold lock files.
+    pub fn claim(dir: PathBuf) -> (Self, Option<std::fs::File>) {
+        if std::fs::create_dir_all(&dir).is_ok() {
+            for slot in 0..SLOTS {
+                let path = dir.join(format!("slot-{slot}.lock"));
+                let Ok(f) = std::fs::OpenOptions::new()
+                    .create(true)
+                    .truncate(false)
+                    .write(true)
+                    .open(&path)
+                else {
+                    break;
+                };
+                if f.try_lock().is_ok() {
+                    return (Self { dir, slot }, Some(f));
+                }
+            }
+        }
+        (Self::new(dir), None)
+    }
+
+    fn name(&self, stem: &str, ext: &str) -> PathBuf {
+        match self.slot {
+            0 => self.dir.join(format!("{stem}{ext}")),
+            k => self.dir.join(format!("{stem}-{k}{ext}")),
+        }
+    }
+
     /// The autosave file.
     pub fn file(&self) -> PathBuf {
-        self.dir.join("autosave.json")
+        self.name("autosave", ".json")
     }
 
     /// The marker touched on every clean exit and every save.
     pub fn marker(&self) -> PathBuf {
-        self.dir.join("clean-exit")
+        self.name("clean-exit", "")
     }
 
     /// Writes the design to the autosave file (atomically).
@@ -265,7 +308,7 @@ mod tests {
     fn autosave_recovery_follows_the_clean_exit_marker() {
         let dir = std::env::temp_dir().join(format!("cf-gui-files-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        let a = Autosave { dir: dir.clone() };
+        let a = Autosave::new(dir.clone());
         assert!(a.recoverable().is_none(), "nothing saved yet");
         a.write(&Design::default()).expect("write");
         assert_eq!(a.recoverable(), Some(a.file()));
@@ -293,6 +336,28 @@ mod tests {
         save_png(&dir.join("x.png"), &img).expect("png");
         let back = image::open(dir.join("x.png")).expect("decode").to_rgba8();
         assert_eq!(back.dimensions(), (4, 3));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// Two apps at once take two slots (the second does not write over the first's autosave
+    /// nor see it as recoverable); a slot is free again once its app is gone.
+    #[test]
+    fn running_apps_take_slots_of_their_own() {
+        let dir = std::env::temp_dir().join(format!("cf-gui-slots-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let (a, lock_a) = Autosave::claim(dir.clone());
+        let (b, lock_b) = Autosave::claim(dir.clone());
+        assert!(lock_a.is_some() && lock_b.is_some());
+        assert_eq!((a.slot, b.slot), (0, 1));
+        assert_ne!(a.file(), b.file());
+        assert_ne!(a.marker(), b.marker());
+        a.write(&Design::default()).expect("write");
+        assert!(b.recoverable().is_none(), "not the other app's work");
+        drop(lock_a);
+        let (c, _lock_c) = Autosave::claim(dir.clone());
+        assert_eq!(c.slot, 0, "free again");
+        assert_eq!(c.recoverable(), Some(a.file()));
+        drop(lock_b);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -84,7 +84,7 @@ fn a_killed_app_leaves_a_complete_autosave_that_the_next_start_offers() {
             .expect("chmod runtime dir");
     }
     let dir = state_home.join("curvefold");
-    let autosave = Autosave { dir: dir.clone() };
+    let autosave = Autosave::new(dir.clone());
 
     let (_xvfb, display) = start_xvfb(&xvfb);
     let child = Command::new(env!("CARGO_BIN_EXE_curvefold-gui"))
@@ -144,7 +144,10 @@ fn a_killed_app_leaves_a_complete_autosave_that_the_next_start_offers() {
         names.iter().all(|n| !n.contains(".tmp-")),
         "temporary file left behind: {names:?}"
     );
-    assert_eq!(names, ["autosave.json"], "{names:?}");
+    // (And the lock file of the slot the app held, free again now.)
+    let mut names = names;
+    names.sort();
+    assert_eq!(names, ["autosave.json", "slot-0.lock"], "{names:?}");
 
     // The next start offers recovery, and recovering gives the edited design, unsaved.
     assert_eq!(autosave.recoverable(), Some(autosave.file()));

@@ -407,7 +407,7 @@ fn autosave_is_written_and_offered_for_recovery() {
     let file = dir.join("saved.json");
     assert!(h.state_mut().save_to(file.clone()));
     drop(h);
-    let autosave = curvefold_gui::files::Autosave { dir: dir.clone() };
+    let autosave = curvefold_gui::files::Autosave::new(dir.clone());
     assert!(autosave.recoverable().is_none());
     // Edited again: the newer autosave is offered.
     std::thread::sleep(std::time::Duration::from_millis(20));
@@ -419,7 +419,7 @@ fn autosave_is_written_and_offered_for_recovery() {
     // After a clean exit nothing is offered.
     h.state_mut().on_clean_exit();
     drop(h);
-    let autosave = curvefold_gui::files::Autosave { dir: dir.clone() };
+    let autosave = curvefold_gui::files::Autosave::new(dir.clone());
     assert!(autosave.recoverable().is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
