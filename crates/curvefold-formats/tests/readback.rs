@@ -5,7 +5,7 @@ use base64::Engine as _;
 use curvefold_engine::model::{EdgeKind, Model};
 use curvefold_engine::{Design, build};
 use curvefold_formats::gltf::GltfOptions;
-use curvefold_formats::{design_json, dxf, gltf, mesh, write_atomic};
+use curvefold_formats::{design_json, dxf, gltf, mesh, svg, write_atomic};
 use std::path::{Path, PathBuf};
 
 fn example(name: &str) -> Design {
@@ -509,4 +509,164 @@ fn dxf_is_a_complete_r12_file() {
             }
         }
     }
+}
+
+/// A segment as the SVG writes its end points (6 decimals), its ends in order.
+type Segment = (String, String);
+
+fn segment(a: String, b: String) -> Segment {
+    if a <= b { (a, b) } else { (b, a) }
+}
+
+/// A chain read back from an SVG layer: its points and whether it is a `<polygon>`.
+struct SvgChain {
+    points: Vec<String>,
+    closed: bool,
+}
+
+impl SvgChain {
+    /// Its segments: consecutive points, and the last to the first when closed.
+    fn segments(&self) -> Vec<Segment> {
+        let p = &self.points;
+        let mut s: Vec<Segment> = p
+            .windows(2)
+            .map(|w| segment(w[0].clone(), w[1].clone()))
+            .collect();
+        if self.closed {
+            s.push(segment(p[p.len() - 1].clone(), p[0].clone()));
+        }
+        s
+    }
+}
+
+/// The SVG's layers in order, each with its chains (`<polyline>` / `<polygon>`, the only
+/// elements a layer may hold).
+fn svg_layers(svg: &str) -> Vec<(String, Vec<SvgChain>)> {
+    let mut out = Vec::new();
+    for group in svg.split("<g id=\"").skip(1) {
+        let (name, rest) = group.split_once('"').unwrap();
+        let body = &rest[rest.find(">\n").unwrap() + 2..rest.find("  </g>").unwrap()];
+        let mut chains = Vec::new();
+        for line in body.lines() {
+            let (closed, points) = if let Some(p) = line.strip_prefix("    <polyline points=\"") {
+                (false, p)
+            } else if let Some(p) = line.strip_prefix("    <polygon points=\"") {
+                (true, p)
+            } else {
+                panic!("{name}: not a polyline or polygon: {line}");
+            };
+            let points = points.strip_suffix("\"/>").unwrap();
+            let points: Vec<String> = points.split(' ').map(str::to_owned).collect();
+            for p in &points {
+                let (x, y) = p.split_once(',').unwrap();
+                for c in [x, y] {
+                    assert_eq!(c.split_once('.').unwrap().1.len(), 6, "{p}");
+                    c.parse::<f64>().unwrap();
+                }
+            }
+            assert!(points.len() >= if closed { 3 } else { 2 }, "{line}");
+            chains.push(SvgChain { points, closed });
+        }
+        out.push((name.to_owned(), chains));
+    }
+    out
+}
+
+/// The SVG layer of an edge (as `svg` decides it: valley as seen on the page, a crease
+/// that is not a valley on `mountain`).
+fn svg_layer(e: &curvefold_engine::model::Edge) -> &'static str {
+    match e.kind {
+        EdgeKind::Boundary => "cut",
+        EdgeKind::Ruling(_) => "rulings",
+        EdgeKind::Crease if curvefold_formats::fold::assignment(e) == "V" => "valley",
+        EdgeKind::Crease => "mountain",
+    }
+}
+
+fn model_segment(m: &Model, e: &curvefold_engine::model::Edge) -> Segment {
+    let p = |v: u32| {
+        let p = m.vertices_2d[v as usize];
+        format!("{:.6},{:.6}", p.x, p.y)
+    };
+    segment(p(e.v[0]), p(e.v[1]))
+}
+
+#[test]
+fn svg_chains_hold_exactly_the_model_edges_per_layer() {
+    let mut all = models();
+    let flat = build(&example("fig10d.json"), -1.0).unwrap();
+    all.push(("fig10d.json T=-1".into(), flat));
+    for (name, m) in all {
+        for rulings in [true, false] {
+            let opt = svg::SvgOptions {
+                rulings,
+                ..Default::default()
+            };
+            let layers = svg_layers(&svg::to_string(&m, &opt));
+            let names: Vec<&str> = layers.iter().map(|l| &l.0[..]).collect();
+            let want_names: &[&str] = if rulings {
+                &["rulings", "valley", "mountain", "cut"]
+            } else {
+                &["valley", "mountain", "cut"]
+            };
+            assert_eq!(names, want_names, "{name}");
+            let written: usize = layers.iter().map(|l| l.1.len()).sum();
+            assert!(written > 0, "{name}");
+            for (layer, chains) in &layers {
+                let mut got: Vec<Segment> = chains.iter().flat_map(SvgChain::segments).collect();
+                let mut want: Vec<Segment> = m
+                    .edges
+                    .iter()
+                    .filter(|e| svg_layer(e) == layer)
+                    .map(|e| model_segment(&m, e))
+                    .collect();
+                got.sort();
+                want.sort();
+                // The same segments, each once: none added, none lost, none doubled.
+                assert_eq!(got, want, "{name}: {layer}");
+                // Chained: fewer elements than edges wherever a crease has several.
+                if layer != "rulings" && !want.is_empty() {
+                    assert!(chains.len() < want.len(), "{name}: {layer}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn svg_writes_each_crease_as_one_polyline() {
+    let m = build(&example("fig10d.json"), 0.0).unwrap();
+    let layers = svg_layers(&svg::to_string(&m, &Default::default()));
+    let layer = |n: &str| &layers.iter().find(|l| l.0 == n).unwrap().1;
+    for (k, id) in m.crease_ids.iter().enumerate() {
+        let edges: Vec<_> = m
+            .edges
+            .iter()
+            .filter(|e| e.kind == EdgeKind::Crease && e.crease as usize == k)
+            .collect();
+        assert!(edges.len() > 10, "{id}");
+        let l = svg_layer(edges[0]);
+        assert!(edges.iter().all(|e| svg_layer(e) == l), "{id}");
+        let mut want: Vec<Segment> = edges.iter().map(|e| model_segment(&m, e)).collect();
+        want.sort();
+        let mine: Vec<&SvgChain> = layer(l)
+            .iter()
+            .filter(|c| c.segments().iter().any(|s| want.contains(s)))
+            .collect();
+        assert_eq!(mine.len(), 1, "{id}: one chain on {l}");
+        let c = mine[0];
+        assert!(!c.closed, "{id}");
+        assert_eq!(c.points.len(), edges.len() + 1, "{id}");
+        let mut got = c.segments();
+        got.sort();
+        assert_eq!(got, want, "{id}");
+    }
+    assert_eq!(m.crease_ids[0], "P");
+    assert_eq!(layer("mountain").len(), 1, "P alone on mountain");
+    // The untrimmed sheet's outline: one closed loop.
+    let cut = layer("cut");
+    assert_eq!(cut.len(), 1);
+    assert!(cut[0].closed);
+    let boundary = m.edges.iter().filter(|e| e.kind == EdgeKind::Boundary);
+    assert_eq!(cut[0].points.len(), boundary.count());
 }
