@@ -66,7 +66,8 @@ enum Command {
         /// Output file: .fold, .svg, .dxf, .obj, .stl, .gltf or .png.
         #[arg(short, long)]
         output: PathBuf,
-        /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat.
+        /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat. A T with no
+        /// valid folded form (past the foldable range) is written too, with a note saying why.
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         fold: f64,
         /// SVG: leave out the rulings layer.
@@ -415,6 +416,24 @@ fn build_model(path: &Path, design: &Design, t: f64) -> Result<Model, BadInput> 
     build(design, t).map_err(|e| build_error(path, None, e))
 }
 
+/// [`build_model`], and why T is not a valid folded form of the design when it is not (the
+/// motion's check: rulings cross, no folded form, an open far side, or the folded sheet
+/// passes through itself); the model is built either way.
+fn build_checked(
+    path: &Path,
+    design: &Design,
+    t: f64,
+) -> Result<(Model, Option<curvefold_engine::motion::Limit>), BadInput> {
+    if !(-1.0..=1.0).contains(&t) {
+        return build_model(path, design, t).map(|m| (m, None));
+    }
+    match curvefold_engine::motion::check(design, t) {
+        Ok(m) => Ok((m, None)),
+        // Not valid, or not built: the model as `build` makes it, or its error.
+        Err(limit) => build_model(path, design, t).map(|m| (m, Some(limit))),
+    }
+}
+
 /// A build error of the design read from `path` as one line: an additional crease's error
 /// names the `bspline.txt` it came from (`bspline`, or the folder's) and its line there; a
 /// FOLD file's field is named under `curvefold:design`.
@@ -486,7 +505,7 @@ fn run(cli: Cli) -> Result<()> {
             thickness,
         } => {
             let d = read_design(&design)?;
-            let model = build_model(&design, &d, t)?;
+            let (model, invalid) = build_checked(&design, &d, t)?;
             let ext = output
                 .extension()
                 .map(|e| e.to_string_lossy().to_ascii_lowercase())
@@ -530,6 +549,12 @@ fn run(cli: Cli) -> Result<()> {
             write(&output, &bytes)?;
             for d in &model.diagnostics {
                 eprintln!("note: {}", d.message);
+            }
+            if let Some(limit) = invalid {
+                eprintln!(
+                    "note: the exported position is not a valid folded form (the sheet is written torn or crossing itself): {}",
+                    limit.describe()
+                );
             }
             eprintln!("wrote {}", output.display());
         }

@@ -549,6 +549,61 @@ fn other_formats_are_written() {
     assert_eq!(stl.len(), 84 + 50 * n);
 }
 
+/// `export --fold T` at a position that is not a valid folded form (past the foldable
+/// range) still writes the model, and says why in one note, as `motion` does for its frames;
+/// inside the range it notes nothing.
+#[test]
+fn export_notes_a_position_that_is_not_a_valid_folded_form() {
+    let run = |design: &str, t: &str, name: &str| -> String {
+        let out = tmp(name);
+        let o = bin()
+            .arg("export")
+            .arg(repo().join("examples").join(design))
+            .arg("-o")
+            .arg(&out)
+            .args(["--fold", t])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(o.status.success() && out.exists(), "{err}");
+        err
+    };
+    let ours = |err: &str| -> Vec<String> {
+        err.lines()
+            .filter(|l| l.starts_with("note: the exported position is not a valid folded form"))
+            .map(str::to_owned)
+            .collect()
+    };
+    // Rulings cross past fig10d-primary's range (T = 0.5043), and the model has no
+    // diagnostics to say so.
+    for name in ["past.svg", "past.fold", "past.stl"] {
+        let err = run("fig10d-primary.json", "0.6", name);
+        let notes: Vec<&str> = err.lines().filter(|l| l.starts_with("note:")).collect();
+        assert_eq!(notes.len(), 1, "{err}");
+        assert_eq!(ours(&err).len(), 1, "{err}");
+        assert!(
+            notes[0].contains(": rulings of crease P cross near (")
+                && notes[0].ends_with(" mm at T = 0.6000"),
+            "{err}"
+        );
+    }
+    let err = run("fig10d-primary.json", "0.5", "inside.svg");
+    assert!(!err.contains("note:"), "{err}");
+    // An open far side: noted once, beside the model's own diagnostics.
+    let err = run("fig12-two-creases-one-side.json", "0.9", "open.svg");
+    let notes = ours(&err);
+    assert_eq!(notes.len(), 1, "{err}");
+    assert!(
+        notes[0].contains("the far side of crease L1 cannot be closed"),
+        "{err}"
+    );
+    // fig10d's design and its flat sheet are valid.
+    for t in ["0", "-1"] {
+        let err = run("fig10d.json", t, &format!("valid{t}.svg"));
+        assert!(ours(&err).is_empty(), "{err}");
+    }
+}
+
 #[test]
 fn motion_range_and_frames() {
     let d = repo().join("examples/fig10d-primary.json");
