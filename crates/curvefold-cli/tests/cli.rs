@@ -1,5 +1,5 @@
 //! End-to-end tests of the `curvefold` binary: the CLI contract, parity with the original
-//! system on its fig10d sample, bad input, and the FOLD golden file.
+//! system on its fig10d sample, bad input, and the FOLD and SVG golden files.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -311,6 +311,208 @@ fn fold_export_matches_the_golden_file() {
     let want: Value =
         serde_json::from_str(&std::fs::read_to_string(&golden_path).unwrap()).unwrap();
     compare(&want, &got, "$");
+}
+
+/// A segment as the SVG writes its ends ("x,y", 6 decimals), in order.
+type Segment = (String, String);
+
+fn segment(a: &str, b: &str) -> Segment {
+    let (a, b) = if a <= b { (a, b) } else { (b, a) };
+    (a.to_owned(), b.to_owned())
+}
+
+/// A chain of an SVG layer: its points and whether it is closed (a `<polygon>`).
+type SvgChain = (Vec<String>, bool);
+
+/// An SVG's layers in order, each with its chains (`<polyline>` / `<polygon>`, the only
+/// elements a layer holds).
+fn svg_chains(svg: &str) -> Vec<(String, Vec<SvgChain>)> {
+    let mut out = Vec::new();
+    for group in svg.split("<g id=\"").skip(1) {
+        let (name, rest) = group.split_once('"').unwrap();
+        let body = &rest[rest.find(">\n").unwrap() + 2..rest.find("  </g>").unwrap()];
+        let chains = body
+            .lines()
+            .map(|l| {
+                let (closed, p) = match l.strip_prefix("    <polyline points=\"") {
+                    Some(p) => (false, p),
+                    None => (true, l.strip_prefix("    <polygon points=\"").unwrap()),
+                };
+                let p = p.strip_suffix("\"/>").unwrap();
+                (p.split(' ').map(str::to_owned).collect(), closed)
+            })
+            .collect();
+        out.push((name.to_owned(), chains));
+    }
+    out
+}
+
+/// The segments of a chain: consecutive points, and the last to the first when closed.
+fn chain_segments(points: &[String], closed: bool) -> Vec<Segment> {
+    let mut s: Vec<Segment> = points.windows(2).map(|w| segment(&w[0], &w[1])).collect();
+    if closed {
+        s.push(segment(&points[points.len() - 1], &points[0]));
+    }
+    s
+}
+
+/// The SVG `export` writes holds the FOLD's edges, edge for edge: each layer's chains,
+/// read back as segments, are that layer's FOLD edges (each once), and each crease is one
+/// polyline of its edge count + 1 points.
+#[test]
+fn svg_chains_hold_the_fold_edges_per_layer() {
+    for (name, t) in [
+        ("fig10d.json", "0"),
+        ("fig10d.json", "-1"),
+        ("fig10d-primary.json", "0.3"),
+        ("fig10d-trimmed.json", "0"),
+        ("fig10e.json", "0"),
+        ("fig12-two-creases-one-side.json", "0"),
+    ] {
+        let d = repo().join("examples").join(name);
+        let tag = format!("{name} T={t}");
+        let stem = format!("chains-{}-{t}", name.trim_end_matches(".json"));
+        let svg =
+            std::fs::read_to_string(export(&d, &format!("{stem}.svg"), &["--fold", t])).unwrap();
+        let fold: Value = serde_json::from_str(
+            &std::fs::read_to_string(export(&d, &format!("{stem}.fold"), &["--fold", t])).unwrap(),
+        )
+        .unwrap();
+        let xy = |v: &Value| {
+            let p = &fold["vertices_coords"][v.as_u64().unwrap() as usize];
+            format!(
+                "{:.6},{:.6}",
+                p[0].as_f64().unwrap(),
+                p[1].as_f64().unwrap()
+            )
+        };
+        // The FOLD's edges: (layer, crease id or "" for the outline, segment).
+        let edges: Vec<(&str, String, Segment)> =
+            (0..fold["edges_vertices"].as_array().unwrap().len())
+                .map(|i| {
+                    let ev = &fold["edges_vertices"][i];
+                    let id = fold["curvefold:edges_crease"][i].as_str().unwrap_or("");
+                    let layer = match fold["edges_assignment"][i].as_str().unwrap() {
+                        "B" => "cut",
+                        _ if id.contains(':') => "rulings",
+                        "V" => "valley",
+                        _ => "mountain",
+                    };
+                    (layer, id.to_owned(), segment(&xy(&ev[0]), &xy(&ev[1])))
+                })
+                .collect();
+        let layers = svg_chains(&svg);
+        let names: Vec<&str> = layers.iter().map(|l| &l.0[..]).collect();
+        assert_eq!(names, ["rulings", "valley", "mountain", "cut"], "{tag}");
+        for (layer, chains) in &layers {
+            let mut got: Vec<Segment> = chains
+                .iter()
+                .flat_map(|(p, closed)| chain_segments(p, *closed))
+                .collect();
+            let mut want: Vec<Segment> = edges
+                .iter()
+                .filter(|e| e.0 == layer)
+                .map(|e| e.2.clone())
+                .collect();
+            got.sort();
+            want.sort();
+            assert_eq!(got, want, "{tag}: {layer}");
+        }
+        // Each crease: one polyline, its edges + 1 points, holding exactly its edges.
+        let mut ids: Vec<&String> = edges
+            .iter()
+            .filter(|e| e.0 == "mountain" || e.0 == "valley")
+            .map(|e| &e.1)
+            .collect();
+        ids.sort();
+        ids.dedup();
+        assert!(!ids.is_empty(), "{tag}");
+        for id in ids {
+            let mut want: Vec<Segment> = edges
+                .iter()
+                .filter(|e| &e.1 == id)
+                .map(|e| e.2.clone())
+                .collect();
+            want.sort();
+            let holding: Vec<&SvgChain> = layers
+                .iter()
+                .flat_map(|l| &l.1)
+                .filter(|(p, closed)| {
+                    chain_segments(p, *closed)
+                        .iter()
+                        .any(|s| want.binary_search(s).is_ok())
+                })
+                .collect();
+            assert_eq!(holding.len(), 1, "{tag}: crease {id}");
+            let (points, closed) = holding[0];
+            assert!(!closed, "{tag}: crease {id}");
+            assert_eq!(points.len(), want.len() + 1, "{tag}: crease {id}");
+            let mut got = chain_segments(points, false);
+            got.sort();
+            assert_eq!(got, want, "{tag}: crease {id}");
+        }
+    }
+}
+
+/// fig10d's primary crease P: one mountain polyline, 40 edges, 41 points.
+#[test]
+fn svg_primary_crease_is_one_polyline() {
+    let svg = std::fs::read_to_string(export(
+        &repo().join("examples/fig10d.json"),
+        "fig10d-p.svg",
+        &[],
+    ))
+    .unwrap();
+    let layers = svg_chains(&svg);
+    let mountain = &layers.iter().find(|l| l.0 == "mountain").unwrap().1;
+    assert_eq!(mountain.len(), 1);
+    assert_eq!(mountain[0].0.len(), 41);
+    assert!(!mountain[0].1);
+    assert_eq!(svg.matches("<line").count(), 0);
+}
+
+/// The SVG of fig10d-primary against its golden file: the same elements and text, numbers
+/// within 2e-6 (the last written digit; libm may differ in the last bits). Pins the chains'
+/// order and direction (UPDATE_GOLDEN=1 rewrites it).
+#[test]
+fn svg_export_matches_the_golden_file() {
+    let design = repo().join("examples/fig10d-primary.json");
+    let got = std::fs::read_to_string(export(&design, "golden.svg", &[])).unwrap();
+    let golden_path = repo().join("crates/curvefold-cli/tests/golden/fig10d-primary.svg");
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&golden_path, &got).unwrap();
+    }
+    let want = std::fs::read_to_string(&golden_path).unwrap();
+    let (w, g): (Vec<&str>, Vec<&str>) = (want.lines().collect(), got.lines().collect());
+    assert_eq!(w.len(), g.len(), "line count");
+    // A line as text between numbers, and its numbers.
+    fn split(line: &str) -> (String, Vec<f64>) {
+        let (mut text, mut nums, mut num) = (String::new(), Vec::new(), String::new());
+        for c in line.chars().chain(std::iter::once(' ')) {
+            if c.is_ascii_digit() || c == '.' || (c == '-' && num.is_empty()) {
+                num.push(c);
+            } else {
+                match num.parse::<f64>() {
+                    Ok(v) => {
+                        nums.push(v);
+                        text.push('#');
+                    }
+                    Err(_) => text.push_str(&num),
+                }
+                num.clear();
+                text.push(c);
+            }
+        }
+        (text, nums)
+    }
+    for (k, (a, b)) in w.iter().zip(&g).enumerate() {
+        let ((ta, na), (tb, nb)) = (split(a), split(b));
+        assert_eq!(ta, tb, "line {}", k + 1);
+        assert_eq!(na.len(), nb.len(), "line {}", k + 1);
+        for (p, q) in na.iter().zip(&nb) {
+            assert!((p - q).abs() <= 2e-6, "line {}: {p} vs {q}", k + 1);
+        }
+    }
 }
 
 /// Equal structure, strings and integers; floats within 1e-9 (libm may differ in the last bits).
