@@ -223,8 +223,9 @@ impl Raster {
 }
 
 fn folded(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
-    // Isometric-ish orthographic camera looking down at the sheet's +z side.
-    let view = DVec3::new(-0.55, 0.65, 0.52).normalize();
+    // Isometric-ish orthographic camera looking at the sheet's front (its −z side, which
+    // the crease pattern shows).
+    let view = DVec3::new(-0.55, 0.65, -0.52).normalize();
     let right = DVec3::Z.cross(view).normalize_or(DVec3::X);
     let up = view.cross(right);
     let proj = |p: DVec3| DVec2::new(p.dot(right), -p.dot(up));
