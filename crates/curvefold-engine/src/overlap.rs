@@ -211,12 +211,6 @@ pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
     if turned.is_empty() {
         return 0.0;
     }
-    let flipped: Vec<Tri> = turned
-        .iter()
-        .flatten()
-        .copied()
-        .filter(Tri::is_flipped)
-        .collect();
     let all: usize = turned.iter().map(Vec::len).sum();
     // (A bow tie is two fan triangles, one turned over: twice the turned-over triangles'
     // bound of [`turned_over_area`].)
@@ -224,6 +218,9 @@ pub fn crossed_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64 {
         // Rulings cross nearly everywhere: the exact union would cost O(n²) edge
         // intersections and slabs; the summed area of the flipped triangles bounds it from
         // above (and the sheet's area does too).
+        let flipped: Vec<Tri> = (turned.iter().flatten().copied())
+            .filter(Tri::is_flipped)
+            .collect();
         return bound_of(&flipped);
     }
     negative_winding_area(&turned)
