@@ -139,9 +139,9 @@ enum Command {
         /// search: the paper's search to convergence; best: pattern search on all coordinates.
         #[arg(long, value_enum, default_value = "search")]
         method: MethodArg,
-        /// Most model evaluations.
-        #[arg(long, default_value_t = 4000)]
-        max_evals: usize,
+        /// Most model evaluations (at least 1: the start's).
+        #[arg(long, default_value_t = 4000, value_parser = clap::value_parser!(u64).range(1..))]
+        max_evals: u64,
         /// Output design.
         #[arg(short, long)]
         output: PathBuf,
@@ -698,7 +698,7 @@ fn run(cli: Cli) -> Result<()> {
                 MethodArg::Search => Method::Search,
                 MethodArg::Best => Method::Best,
             };
-            let (out, report) = optimize(&d, k, kind, m, max_evals);
+            let (out, report) = optimize(&d, k, kind, m, max_evals as usize);
             let show = |c: &Option<curvefold_engine::adjust::Costs>| match c {
                 Some(c) => costs_text(c),
                 None => "no model".into(),

@@ -1789,7 +1789,21 @@ fn messages_name_what_is_there() {
 fn usage_mistakes_are_one_line() {
     let d = repo().join("examples/fig10d.json");
     let d = d.to_str().unwrap();
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
+        // No evaluation at all cannot be asked for (it still made one).
+        (
+            &[
+                "optimize",
+                d,
+                "--crease",
+                "L1",
+                "--max-evals",
+                "0",
+                "-o",
+                "x.json",
+            ],
+            "0 is not in 1..",
+        ),
         (
             &["trim", d, "-o", "x.json"],
             "one of --through or --control-points is required (see curvefold trim --help)",

@@ -76,15 +76,44 @@ fn mean_of(along: &[[f64; 3]], col: usize) -> f64 {
 }
 
 /// What OPTIMIZE with the torsion or angle cost must not make worse on the way to a lower
-/// cost: the crease's crossed area and its mirrored far strips, as they were at its start
-/// (without this guard the search traded a valid design for a lower torsion cost with
-/// 11 813 mm² of crossings).
+/// cost, on the side of the primary crease its crease lies on (a move of the crease changes
+/// its own far strip and those of the creases beyond it): the strips' crossed area, their
+/// mirrored strips and far sides left open, as they were at its start. Without it the search
+/// traded a valid design for a lower torsion cost with 11 813 mm² of crossings (fig10d's
+/// L1), and on fig12 L1's torsion for 1 240 mm² of crossings and a 55 mm tear in L2.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Guard {
-    /// The crossed area of the crease's far strip allowed, mm².
+    /// The creases of the side, as bits of their indices in [`Model::crease_ids`].
+    pub creases: u64,
+    /// The crossed area of their far strips allowed, mm².
     pub area: f64,
     /// Whether far strips placed as mirror images are allowed.
     pub mirrored: bool,
+    /// Whether a far side that is not closed is allowed.
+    pub open: bool,
+}
+
+impl Guard {
+    /// Whether crease index `index` ([`Model::crease_ids`]) is one of the guard's.
+    fn holds(&self, index: u16) -> bool {
+        index < 64 && self.creases >> index & 1 == 1
+    }
+}
+
+/// The guard's figures of a side: the crossed area of the strips of its creases, whether
+/// any has mirrored strips, whether any far side is open.
+fn side_figures<'a>(
+    g: &Guard,
+    polygons: Vec<Vec<DVec2>>,
+    creases: impl IntoIterator<Item = &'a AdditionalCreaseData>,
+) -> (f64, bool, bool) {
+    let area = crate::overlap::crossed_area(polygons.iter().map(Vec::as_slice));
+    let (mut mirrored, mut open) = (false, false);
+    for c in creases.into_iter().filter(|c| g.holds(c.index)) {
+        mirrored |= !c.far_mirrored.is_empty();
+        open |= !c.closed;
+    }
+    (area, mirrored, open)
 }
 
 /// Added to a cost (with the crossed area) where it breaks its [`Guard`].
@@ -114,20 +143,18 @@ fn area_of(terms: Terms, strip: &[Vec<DVec2>]) -> f64 {
     }
 }
 
-/// The penalty of `guard` for a crease whose far strip has the polygons `strip` and mirrored
-/// strips where `mirrored`; 0 without a guard, and for the area cost (its own measure).
+/// The penalty of `guard` for a side with the figures `figures` ([`side_figures`], taken
+/// only with a guard); 0 without a guard, and for the area cost (its own measure).
 fn guard_penalty(
     guard: Option<Guard>,
     kind: CostKind,
-    strip: impl FnOnce() -> Vec<Vec<DVec2>>,
-    mirrored: bool,
+    figures: impl FnOnce(&Guard) -> (f64, bool, bool),
 ) -> f64 {
     let Some(g) = guard.filter(|_| kind != CostKind::Area) else {
         return 0.0;
     };
-    let polys = strip();
-    let area = crate::overlap::crossed_area(polys.iter().map(Vec::as_slice));
-    if area > g.area + 1e-9 || (mirrored && !g.mirrored) {
+    let (area, mirrored, open) = figures(&g);
+    if area > g.area + 1e-9 || (mirrored && !g.mirrored) || (open && !g.open) {
         GUARD_PENALTY + area
     } else {
         0.0
@@ -153,12 +180,9 @@ fn side_cost(view: &CreaseView<'_>, kind: CostKind, terms: Terms) -> f64 {
         CostKind::Angle => mean_of(&along(c), 2),
         CostKind::Area => area_of(terms, &view.strip_polygons()),
     };
-    let guarded = guard_penalty(
-        terms.guard,
-        kind,
-        || view.strip_polygons(),
-        !c.far_mirrored.is_empty(),
-    );
+    let guarded = guard_penalty(terms.guard, kind, |g| {
+        side_figures(g, view.side_polygons(|i| g.holds(i)), view.side_creases())
+    });
     cost + if c.closed { 0.0 } else { OPEN_PENALTY } + guarded
 }
 
@@ -246,11 +270,16 @@ fn assess(
 ) -> (f64, Option<bool>) {
     let data = model.creases.iter().find(|c| c.index as usize == k + 1);
     let open = data.is_some_and(|c| !c.closed);
-    let mirrored = data.is_some_and(|c| !c.far_mirrored.is_empty());
     let Some(c) = costs(model, k) else {
         return (f64::INFINITY, None);
     };
-    let guarded = guard_penalty(terms.guard, kind, || strip_of(model, k), mirrored);
+    let guarded = guard_penalty(terms.guard, kind, |g| {
+        let polygons = (0..model.faces.len())
+            .filter(|&i| g.holds(model.faces[i].crease))
+            .map(|i| model.face_polygon(i))
+            .collect();
+        side_figures(g, polygons, &model.creases)
+    });
     let measure = match kind {
         CostKind::Area if terms.steer => area_of(terms, &strip_of(model, k)),
         _ => c.get(kind),
@@ -421,13 +450,24 @@ pub fn optimize_with(
     // The torsion and angle costs are lowered without adding crossings or mirrored strips
     // to the crease's far side (the area cost lowers the crossings themselves).
     let guard = (kind != CostKind::Area).then(|| {
-        let data = start
-            .as_ref()
-            .and_then(|m| m.creases.iter().find(|c| c.index as usize == k + 1));
-        Guard {
-            area: before.as_ref().map_or(f64::INFINITY, |c| c.area),
-            mirrored: data.is_none_or(|c| !c.far_mirrored.is_empty()),
+        let side = design.creases.get(k).map(|c| c.side);
+        let creases = (design.creases.iter().enumerate())
+            .filter(|(i, c)| Some(c.side) == side && *i < 63)
+            .fold(0u64, |m, (i, _)| m | 1 << (i + 1));
+        let mut g = Guard {
+            creases,
+            area: f64::INFINITY,
+            mirrored: true,
+            open: true,
+        };
+        if let Some(m) = &start {
+            let polygons = (0..m.faces.len())
+                .filter(|&i| g.holds(m.faces[i].crease))
+                .map(|i| m.face_polygon(i))
+                .collect();
+            (g.area, g.mirrored, g.open) = side_figures(&g, polygons, &m.creases);
         }
+        g
     });
     let terms = Terms { guard, steer: true };
     let (mut evals, mut moves) = (0usize, 0usize);
@@ -725,10 +765,15 @@ mod tests {
                 };
                 // OPTIMIZE's terms (a strict guard: no crossings, no mirrored strips; the
                 // steering area measure) are decided alike.
+                let side = d.creases[k].side;
                 let strict = Terms {
                     guard: Some(Guard {
+                        creases: (d.creases.iter().enumerate())
+                            .filter(|(_, c)| c.side == side)
+                            .fold(0, |m, (i, _)| m | 1 << (i + 1)),
                         area: 0.0,
                         mirrored: false,
+                        open: false,
                     }),
                     steer: true,
                 };

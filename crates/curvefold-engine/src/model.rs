@@ -459,7 +459,15 @@ impl<'a> Prepared<'a> {
             lay_flat(&mut m);
             return Ok(m);
         }
-        self.build_refined(fold)
+        let mut m = self.build_refined(fold)?;
+        if fold <= -1.0 {
+            // The primary alone, flat: its exact limit pattern, whose creases have no fold
+            // angle; they keep the direction they fold in as the motion starts.
+            if let Ok(probe) = self.build_refined(-1.0 + FLAT_PROBE) {
+                keep_directions(&mut m, &probe);
+            }
+        }
+        Ok(m)
     }
 }
 
@@ -591,6 +599,33 @@ fn weld_flat(m: &mut Model) {
     m.edges = edges;
 }
 
+/// The assignments of `probe`'s crease edges given to the unfolded crease edges of `flat`
+/// between the same flat points (the creases do not move on the sheet as the motion goes).
+fn keep_directions(flat: &mut Model, probe: &Model) {
+    let at = |m: &Model, v: VertexId| {
+        let p = m.vertices_2d[v as usize];
+        ((p.x * 1e9).round() as i64, (p.y * 1e9).round() as i64)
+    };
+    let mut by_points: FastMap<[(i64, i64); 2], Assignment> = FastMap::default();
+    for e in probe.edges.iter().filter(|e| e.kind == EdgeKind::Crease) {
+        let (a, b) = (at(probe, e.v[0]), at(probe, e.v[1]));
+        by_points.insert([a.min(b), a.max(b)], e.assignment);
+    }
+    let keys: Vec<Option<[(i64, i64); 2]>> = (flat.edges.iter())
+        .map(|e| {
+            (e.kind == EdgeKind::Crease && e.assignment == Assignment::Flat).then(|| {
+                let (a, b) = (at(flat, e.v[0]), at(flat, e.v[1]));
+                [a.min(b), a.max(b)]
+            })
+        })
+        .collect();
+    for (e, key) in flat.edges.iter_mut().zip(keys) {
+        if let Some(&a) = key.and_then(|k| by_points.get(&k)) {
+            e.assignment = a;
+        }
+    }
+}
+
 /// The model laid flat: every vertex at its crease-pattern position, every face in the plane.
 fn lay_flat(m: &mut Model) {
     m.fold = -1.0;
@@ -669,6 +704,21 @@ pub(crate) struct CreaseView<'s> {
 }
 
 impl CreaseView<'_> {
+    /// The flat outlines of the faces of this side whose crease index (in
+    /// [`Model::crease_ids`]) passes `pick`, in the model's order.
+    pub(crate) fn side_polygons(&self, pick: impl Fn(u16) -> bool) -> Vec<Vec<DVec2>> {
+        let mesh = &self.side.mesh;
+        (mesh.faces.iter())
+            .filter(|f| pick(f.crease))
+            .map(|f| f.vertices.iter().map(|&v| mesh.v2[v as usize]).collect())
+            .collect()
+    }
+
+    /// The additional creases of this side, as the model would have them.
+    pub(crate) fn side_creases(&self) -> &[AdditionalCreaseData] {
+        &self.side.crease_data
+    }
+
     /// The flat outlines of the crease's strip (its faces, in the model's order), as
     /// [`Model::face_polygon`] gives them.
     pub(crate) fn strip_polygons(&self) -> Vec<Vec<DVec2>> {
@@ -1548,17 +1598,19 @@ fn edge_slots(faces: &[Face]) -> Vec<EdgeSlot> {
     slots
 }
 
-/// For each vertex, the first vertex at the same flat position, bit for bit: its own id, or
+/// For each vertex, the first vertex at the same flat position (to 1e-9 mm): its own id, or
 /// the vertex it is a copy of (where two faces placed a shared vertex differently, a tear,
 /// the later face got a copy: [`Mesh::face_with_crease`], [`Mesh::absorb`]). Distinct
 /// vertices of a mesh never share a flat position.
 fn twins(v2: &[DVec2]) -> Vec<VertexId> {
-    let mut first: FastMap<(u64, u64), VertexId> =
+    // On a 1e-9 mm grid ([`crate::region`]'s merge distance): a trim cuts the two copies of
+    // a torn edge at points that round differently (7e-15 mm apart).
+    let mut first: FastMap<(i64, i64), VertexId> =
         FastMap::with_capacity_and_hasher(v2.len(), Default::default());
     (v2.iter().enumerate())
         .map(|(i, p)| {
             *first
-                .entry((p.x.to_bits(), p.y.to_bits()))
+                .entry(((p.x * 1e9).round() as i64, (p.y * 1e9).round() as i64))
                 .or_insert(i as VertexId)
         })
         .collect()

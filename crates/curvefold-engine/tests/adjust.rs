@@ -301,6 +301,35 @@ fn optimize_for_torsion_or_angle_keeps_a_valid_design_valid() {
     }
 }
 
+/// The guard covers the crease's whole side: on fig12 (L1 and L2 on one side) OPTIMIZE of
+/// L1's torsion used to leave L2 crossing over 1 240 mm², open and torn by 55 mm.
+#[test]
+fn optimize_for_torsion_does_not_break_a_later_crease_on_its_side() {
+    let d: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    let start = build(&d, 0.0).unwrap();
+    let l1 = d.creases.iter().position(|c| c.id == "L1").unwrap();
+    for kind in [CostKind::Torsion, CostKind::Angle] {
+        let (out, r) = optimize(&d, l1, kind, Method::Search, 2000);
+        let m = build(&out, 0.0).unwrap();
+        assert!(
+            m.crossed_area() <= start.crossed_area() + 1e-9,
+            "{kind:?}: {}",
+            m.crossed_area()
+        );
+        assert!(
+            m.tear_mm <= start.tear_mm + 1e-9,
+            "{kind:?}: tear {}",
+            m.tear_mm
+        );
+        assert!(m.creases.iter().all(|c| c.closed), "{kind:?}");
+        let (b, a) = (r.before.unwrap().get(kind), r.after.unwrap().get(kind));
+        assert!(a <= b, "{kind:?}: {b} → {a}");
+    }
+}
+
 /// The evaluation budget is a maximum: a round of trials is cut short to what is left (10
 /// used to give 27 evaluations, 4000 gave 4033).
 #[test]

@@ -515,3 +515,70 @@ fn a_fold_angle_that_eq_3_3_cannot_give_is_refused() {
     let e = build(&d, 0.0).unwrap_err().to_string();
     assert!(e.contains("too close to 90°"), "{e}");
 }
+
+/// The primary crease alone, flat (T = −1, its exact limit pattern): its crease keeps the
+/// direction it folds in (it was all `F`: the FOLD export had no mountain).
+#[test]
+fn the_flat_primary_alone_keeps_its_fold_direction() {
+    use curvefold_engine::model::{Assignment, EdgeKind};
+    let mut d = fig10d();
+    d.creases.clear();
+    let folded = build(&d, 0.0).unwrap();
+    let flat = build(&d, -1.0).unwrap();
+    let of = |m: &curvefold_engine::Model| {
+        let mut v: Vec<Assignment> = (m.edges.iter())
+            .filter(|e| e.kind == EdgeKind::Crease)
+            .map(|e| e.assignment)
+            .collect();
+        v.sort_by_key(|a| *a as u8);
+        v
+    };
+    assert!(flat.edges.iter().all(|e| e.fold_angle == 0.0));
+    assert!(
+        of(&flat).iter().all(|a| *a != Assignment::Flat),
+        "{:?}",
+        of(&flat)
+    );
+    assert_eq!(of(&flat), of(&folded));
+}
+
+/// A trimmed design near and at the flat sheet, where its far sides tear: every boundary
+/// edge lies on the sheet's outline or on the trim (the torn rulings' copies used to be cut
+/// lines from the crease to the trim), and the flat sheet has no doubled vertices.
+#[test]
+fn a_torn_trimmed_design_has_cuts_only_along_its_outline_and_trim() {
+    use curvefold_engine::DVec2;
+    use curvefold_engine::bspline::BSpline;
+    use curvefold_engine::model::EdgeKind;
+    let d: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d-trimmed.json")).unwrap();
+    let trim = BSpline::new(d.trims[0].control_points.map(DVec2::from));
+    let line: Vec<DVec2> = (0..=4000)
+        .map(|i| trim.point(3.0 * i as f64 / 4000.0))
+        .collect();
+    let near_trim = |p: DVec2| {
+        line.windows(2).any(|w| {
+            let (a, b) = (w[0], w[1]);
+            let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+            (a + t * (b - a) - p).length() < 1e-3
+        })
+    };
+    for t in [-1.0, -0.999] {
+        let m = build(&d, t).unwrap();
+        let ok = |v: u32| {
+            let p = m.vertices_2d[v as usize];
+            m.sheet.on_boundary(p) || near_trim(p)
+        };
+        let bad: Vec<_> = (m.edges.iter())
+            .filter(|e| e.kind == EdgeKind::Boundary && !(ok(e.v[0]) && ok(e.v[1])))
+            .map(|e| {
+                (
+                    m.vertices_2d[e.v[0] as usize],
+                    m.vertices_2d[e.v[1] as usize],
+                )
+            })
+            .collect();
+        assert!(bad.is_empty(), "T = {t}: {bad:?}");
+    }
+    assert_eq!(duplicated_vertices(&build(&d, -1.0).unwrap()), 0);
+}

@@ -228,7 +228,8 @@ fn materials(opt: &GltfOptions) -> Value {
     if opt.thickness_mm > 0.0 {
         json!([
             mat("paper front", [0.95, 0.94, 0.90], false),
-            mat("paper back", [0.85, 0.30, 0.25], false),
+            // The GUI's and render's back colour.
+            mat("paper back", [0.59, 0.75, 0.90], false),
         ])
     } else {
         json!([mat("paper", [0.95, 0.94, 0.90], true)])

@@ -234,6 +234,16 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             m.crossed_area_mm2
         ));
     }
+    // A hole (more than fold-check's 0.1 % of the sheet: a trim's cut follows its curve by
+    // chords, which leaves a few mm² uncovered).
+    if let Some(m) = &st.metrics
+        && m.gap_area_mm2 > 1e-3 * sheet.width * sheet.height
+    {
+        warnings.push(format!(
+            "Warning: {:.1} mm² of the sheet is covered by no face (a hole where rulings cross)",
+            m.gap_area_mm2
+        ));
+    }
     // Where the folded sheet passes through itself (paper cannot): ringed on the pattern.
     if let Some(m) = &st.metrics
         && let Some([x, y]) = m.self_intersection_at
