@@ -412,7 +412,15 @@ impl AppState {
         }
         let (lo, hi) = match self.crease_ui.range_for(&self.design) {
             Some(r) if r.fold_min < r.fold_max => (r.fold_min, r.fold_max),
-            Some(r) => (r.fold_min, r.fold_min),
+            Some(r) => {
+                // Nothing to play: say why instead of sitting still.
+                self.playing = false;
+                self.last_info = Some(format!(
+                    "Nothing to play: the design has no foldable range ({})",
+                    r.limited_max.describe()
+                ));
+                return;
+            }
             None => (-1.0, 1.0),
         };
         let mut t = self.fold_t.clamp(lo, hi) + self.play_dir * dt * 0.5;
@@ -583,6 +591,27 @@ mod tests {
         assert!(
             seen_lo < -0.75 && seen_hi > 0.15,
             "sweeps the range: {seen_lo} … {seen_hi}"
+        );
+        // An empty range: Play stops and says why (it used to sit at T = 0 as "Pause").
+        let empty = FoldRange {
+            fold_min: 0.0,
+            fold_max: 0.0,
+            limited_min: end(0.0),
+            limited_max: Limit {
+                crease: "R1".into(),
+                reason: "crossing".into(),
+                at: None,
+                fold: 0.0,
+            },
+        };
+        s.crease_ui.range = Some((s.design.clone(), empty));
+        s.fold_t = 0.0;
+        s.animate(0.1);
+        assert!(!s.playing && s.fold_t == 0.0);
+        let info = s.last_info.clone().unwrap_or_default();
+        assert!(
+            info.contains("no foldable range") && info.contains("R1 cross"),
+            "{info}"
         );
     }
 
