@@ -431,16 +431,20 @@ mod tests {
         count as f64 * d.x * d.y
     }
 
-    #[test]
-    fn sweep_agrees_with_sampling_on_random_triangles() {
-        // A small deterministic generator (no dependency for one test).
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut rnd = || {
+    /// A small deterministic generator of numbers in [0, 1) (xorshift; no dependency for the
+    /// tests).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        }
+    }
+
+    #[test]
+    fn sweep_agrees_with_sampling_on_random_triangles() {
+        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
         for case in 0..6 {
             let tris: Vec<Tri> = (0..8 + 4 * case)
                 .map(|_| {
@@ -522,13 +526,7 @@ mod tests {
     /// agrees with grid sampling of the winding numbers.
     #[test]
     fn negative_winding_area_agrees_with_sampling_on_random_polygons() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
         for case in 0..12 {
             let polys: Vec<Vec<DVec2>> = (0..3)
                 .map(|_| {
