@@ -602,10 +602,7 @@ fn weld_flat(m: &mut Model) {
 /// The assignments of `probe`'s crease edges given to the unfolded crease edges of `flat`
 /// between the same flat points (the creases do not move on the sheet as the motion goes).
 fn keep_directions(flat: &mut Model, probe: &Model) {
-    let at = |m: &Model, v: VertexId| {
-        let p = m.vertices_2d[v as usize];
-        ((p.x * 1e9).round() as i64, (p.y * 1e9).round() as i64)
-    };
+    let at = |m: &Model, v: VertexId| grid_key(m.vertices_2d[v as usize]);
     let mut by_points: FastMap<[(i64, i64); 2], Assignment> = FastMap::default();
     for e in probe.edges.iter().filter(|e| e.kind == EdgeKind::Crease) {
         let (a, b) = (at(probe, e.v[0]), at(probe, e.v[1]));
@@ -1608,12 +1605,14 @@ fn twins(v2: &[DVec2]) -> Vec<VertexId> {
     let mut first: FastMap<(i64, i64), VertexId> =
         FastMap::with_capacity_and_hasher(v2.len(), Default::default());
     (v2.iter().enumerate())
-        .map(|(i, p)| {
-            *first
-                .entry(((p.x * 1e9).round() as i64, (p.y * 1e9).round() as i64))
-                .or_insert(i as VertexId)
-        })
+        .map(|(i, p)| *first.entry(grid_key(*p)).or_insert(i as VertexId))
         .collect()
+}
+
+/// A flat point on the 1e-9 mm grid on which [`twins`] and [`keep_directions`] match
+/// points.
+fn grid_key(p: DVec2) -> (i64, i64) {
+    ((p.x * 1e9).round() as i64, (p.y * 1e9).round() as i64)
 }
 
 /// The edges along a tear. There the faces on the two sides hold different copies of the

@@ -100,6 +100,17 @@ pub fn chains(model: &Model, edges: &[usize]) -> Vec<Chain> {
         let [a, b] = edge(i).v;
         if a == v { b } else { a }
     };
+    // The vertices after `v` on the walk from edge `from` through `v`, marking the edges.
+    let walk = |used: &mut [bool], from: usize, v: VertexId| {
+        let (mut e, mut v, mut seen) = (from, v, Vec::new());
+        while let Some(n) = next(used, e, v) {
+            used[n] = true;
+            v = far(n, v);
+            e = n;
+            seen.push(v);
+        }
+        seen
+    };
     let mut out = Vec::new();
     for first in 0..edges.len() {
         if used[first] {
@@ -107,27 +118,12 @@ pub fn chains(model: &Model, edges: &[usize]) -> Vec<Chain> {
         }
         used[first] = true;
         let [a, b] = edge(first).v;
-        let mut count = 1;
         // Forward from the first edge's end (round a loop back to its start)...
         let mut forward = vec![a, b];
-        let (mut e, mut v) = (first, b);
-        while let Some(n) = next(&used, e, v) {
-            used[n] = true;
-            count += 1;
-            v = far(n, v);
-            e = n;
-            forward.push(v);
-        }
+        forward.extend(walk(&mut used, first, b));
         // ... then backward from its start.
-        let mut backward = Vec::new();
-        let (mut e, mut v) = (first, a);
-        while let Some(n) = next(&used, e, v) {
-            used[n] = true;
-            count += 1;
-            v = far(n, v);
-            e = n;
-            backward.push(v);
-        }
+        let mut backward = walk(&mut used, first, a);
+        let count = forward.len() - 1 + backward.len();
         backward.reverse();
         backward.extend(forward);
         let mut vertices = backward;
