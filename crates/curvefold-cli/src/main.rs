@@ -710,21 +710,35 @@ fn run(cli: Cli) -> Result<()> {
                     ""
                 }
             };
+            let open = |o: bool| {
+                if o {
+                    "; its far side is open (not closed exactly: the mesh tears there)"
+                } else {
+                    ""
+                }
+            };
             out!(
-                "before: {}{}",
+                "before: {}{}{}",
                 show(&report.before),
+                open(report.open[0]),
                 through(report.passes_through[0])
             );
             out!(
-                "after:  {}{}",
+                "after:  {}{}{}",
                 show(&report.after),
+                open(report.open[1]),
                 through(report.passes_through[1])
             );
             out!(
-                "{} evaluations, {} accepted moves, {:.1} ms",
+                "{} evaluations, {} accepted moves, {:.1} ms{}",
                 report.evaluations,
                 report.moves,
-                report.millis
+                report.millis,
+                if report.moves == 0 {
+                    " (no move lowered the cost: the design is unchanged)"
+                } else {
+                    ""
+                }
             );
             write_design(&output, &out)?;
         }

@@ -407,10 +407,13 @@ pub struct Report {
     pub before: Option<Costs>,
     /// Costs after.
     pub after: Option<Costs>,
-    /// Accepted moves.
+    /// Accepted moves on the way from the start to the design returned (0: it is the start).
     pub moves: usize,
     /// Whether the folded sheet passed through itself before, and after.
     pub passes_through: [bool; 2],
+    /// Whether the crease's far side was left open (not closed exactly: the mesh tears
+    /// there) before, and after.
+    pub open: [bool; 2],
 }
 
 /// OPTIMIZE `design.creases[k]` for `kind` with `method`, at most `max_evals` evaluations
@@ -447,6 +450,10 @@ pub fn optimize_with(
             .is_some_and(|m| crate::collide::first_piercing(m).is_some())
     };
     let through_before = through(&start);
+    let open = |m: &Option<Model>| {
+        m.as_ref()
+            .is_some_and(|m| (m.creases.iter()).any(|c| c.index as usize == k + 1 && !c.closed))
+    };
     // The torsion and angle costs are lowered without adding crossings or mirrored strips
     // to the crease's far side (the area cost lowers the crossings themselves).
     let guard = (kind != CostKind::Area).then(|| {
@@ -470,18 +477,18 @@ pub fn optimize_with(
         g
     });
     let terms = Terms { guard, steer: true };
-    let (mut evals, mut moves) = (0usize, 0usize);
+    let mut evals = 0usize;
     // First on the costs without the self-intersection test (its penalty walls off paths
     // that pass through piercing designs on the way to ones that do not); where the faces the
     // crease's moves place anew and the sheet pass through each other, on from there with it.
     let mut trail = Vec::new();
     let first = search(
         &rebuilder,
-        design,
+        (design, 0),
         (k, kind, method, terms),
         (max_evals, progress),
         false,
-        (&mut evals, &mut moves, &mut trail),
+        (&mut evals, &mut trail),
     );
     let mut d = first.design.clone();
     // (`first.pierced` is tested wherever the search ends, the start included.)
@@ -503,11 +510,11 @@ pub fn optimize_with(
         d = if evals < max_evals {
             let onwards = search(
                 &rebuilder,
-                &first.design,
+                (&first.design, first.depth),
                 (k, kind, method, terms),
                 (max_evals, progress),
                 true,
-                (&mut evals, &mut moves, &mut Vec::new()),
+                (&mut evals, &mut trail),
             );
             if onwards.cost <= fallback.1 {
                 onwards.design
@@ -517,6 +524,13 @@ pub fn optimize_with(
         } else {
             fallback.0
         };
+    }
+    debug_assert!(d == *design || trail.iter().any(|s| s.design == d));
+    // The moves reported are those on the way to the design returned (a search that ends
+    // back at its start, or at a design on its way, made others too).
+    let mut moves = (trail.iter().rposition(|s| s.design == d)).map_or(0, |i| trail[i].depth);
+    if kind == CostKind::Area {
+        (d, moves) = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail);
     }
     let end = rebuilder.borrow_mut().build(&d, 0.0).ok();
     let after = end.as_ref().and_then(|m| costs(m, k));
@@ -529,8 +543,50 @@ pub fn optimize_with(
             after,
             moves,
             passes_through: [through_before, through(&end)],
+            open: [open(&start), open(&end)],
         },
     )
+}
+
+/// The design OPTIMIZE for the area cost returns, and the number of moves that led to it
+/// ([`Step::depth`]):
+/// of the start and the designs on the search's way (`trail`, in order; where it ended is
+/// one of them), the one with the least crossed area as reported ([`costs`]: exact), with
+/// [`OPEN_PENALTY`] where its far side is open and [`THROUGH_PENALTY`] where the folded
+/// sheet passes through itself anywhere (as the report says); the later one of equals.
+///
+/// The search steers by an upper bound of the crossed area ([`Terms::steer`]) that can fall
+/// while the exact area rises: on fig10d-perturbed, the pattern search cut short at 40
+/// evaluations ended at 1 843 mm² with a design of 19 mm² on its way. (One more build per
+/// move, not counted as an evaluation.)
+fn least_exact_area(
+    rebuilder: &mut Rebuilder,
+    k: usize,
+    start: &Design,
+    trail: &[Step],
+) -> (Design, usize) {
+    let mut score = |d: &Design| {
+        let Ok(m) = rebuilder.build(d, 0.0) else {
+            return f64::INFINITY;
+        };
+        let open = (m.creases.iter()).any(|c| c.index as usize == k + 1 && !c.closed);
+        let through = crate::collide::first_piercing(&m).is_some();
+        costs(&m, k).map_or(f64::INFINITY, |c| c.area)
+            + if open { OPEN_PENALTY } else { 0.0 }
+            + if through { THROUGH_PENALTY } else { 0.0 }
+    };
+    let ways = std::iter::once(start).chain(trail.iter().map(|s| &s.design));
+    let (mut best, mut at) = (f64::INFINITY, 0);
+    for (i, d) in ways.enumerate() {
+        let c = score(d);
+        if c <= best {
+            (best, at) = (c, i);
+        }
+    }
+    match at {
+        0 => (start.clone(), 0),
+        i => (trail[i - 1].design.clone(), trail[i - 1].depth),
+    }
 }
 
 /// A design on OPTIMIZE's way: its cost (in the search's terms) and whether it passes
@@ -540,18 +596,20 @@ struct Step {
     design: Design,
     cost: f64,
     pierced: Option<bool>,
+    /// Moves from OPTIMIZE's start to it.
+    depth: usize,
 }
 
 /// One search of [`optimize_with`] from `design`, with the self-intersection penalty or
-/// without (`through`): the design it ends at. Counts into `evals` and `moves`, and
-/// appends every design it moves to onto `trail`.
+/// without (`through`): the design it ends at. `design` is `depth` moves from OPTIMIZE's
+/// start. Counts into `evals`, and appends every design it moves to onto `trail`.
 fn search(
     rebuilder: &RefCell<Rebuilder>,
-    design: &Design,
+    (design, depth): (&Design, usize),
     (k, kind, method, terms): (usize, CostKind, Method, Terms),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
     through: bool,
-    (evals, moves, trail): (&mut usize, &mut usize, &mut Vec<Step>),
+    (evals, trail): (&mut usize, &mut Vec<Step>),
 ) -> Step {
     // A trial's cost, exact where it is at most `bound` (the best so far: above it, it is
     // rejected whatever its exact value).
@@ -564,30 +622,31 @@ fn search(
         design: design.clone(),
         cost,
         pierced,
+        depth,
     };
     let dirs: Vec<DVec2> = (0..8)
         .map(|i| DVec2::from_angle(i as f64 * std::f64::consts::FRAC_PI_4))
         .collect();
-    let accept = |at: &mut Step, next: Step, moves: &mut usize, trail: &mut Vec<Step>| {
+    let accept = |at: &mut Step, mut next: Step, trail: &mut Vec<Step>| {
+        next.depth = at.depth + 1;
         trail.push(next.clone());
         *at = next;
-        *moves += 1;
     };
     // Moves to `t` if it costs less than `at`; whether it did.
-    let try_move =
-        |at: &mut Step, t: Design, evals: &mut usize, moves: &mut usize, trail: &mut Vec<Step>| {
-            let (cost, pierced) = eval(&t, evals, at.cost);
-            let better = cost < at.cost;
-            if better {
-                let next = Step {
-                    design: t,
-                    cost,
-                    pierced,
-                };
-                accept(at, next, moves, trail);
-            }
-            better
-        };
+    let try_move = |at: &mut Step, t: Design, evals: &mut usize, trail: &mut Vec<Step>| {
+        let (cost, pierced) = eval(&t, evals, at.cost);
+        let better = cost < at.cost;
+        if better {
+            let next = Step {
+                design: t,
+                cost,
+                pierced,
+                depth: 0,
+            };
+            accept(at, next, trail);
+        }
+        better
+    };
     // What the progress callback is shown: the cost without the self-intersection penalty
     // (the penalty steers the search; the user chose the cost).
     let shown = |at: &Step| {
@@ -603,7 +662,6 @@ fn search(
     let mut compass = |at: &mut Step,
                        mut step: f64,
                        evals: &mut usize,
-                       moves: &mut usize,
                        trail: &mut Vec<Step>,
                        progress: &mut dyn FnMut(usize, f64) -> bool| {
         let helper_rebuilder = &mut helper_rebuilder;
@@ -652,18 +710,19 @@ fn search(
                         design: t,
                         cost: c,
                         pierced,
+                        depth: 0,
                     });
                 }
             }
             match cand {
-                Some(next) => accept(at, next, moves, trail),
+                Some(next) => accept(at, next, trail),
                 None => step *= 0.5,
             }
         }
     };
     if k < design.creases.len() {
         match method {
-            Method::Search => compass(&mut at, 4.0, evals, moves, trail, progress),
+            Method::Search => compass(&mut at, 4.0, evals, trail, progress),
             Method::Best => {
                 let get = |d: &Design, i: usize| d.creases[k].control_points[i / 2][i % 2];
                 let set = |d: &mut Design, i: usize, v: f64| {
@@ -685,7 +744,7 @@ fn search(
                             }
                             let mut t = at.design.clone();
                             set(&mut t, i, get(&at.design, i) + sgn * step);
-                            if try_move(&mut at, t, evals, moves, trail) {
+                            if try_move(&mut at, t, evals, trail) {
                                 improved = true;
                                 break;
                             }
@@ -697,14 +756,14 @@ fn search(
                         for i in 0..n {
                             set(&mut t, i, 2.0 * get(&at.design, i) - get(&base, i));
                         }
-                        try_move(&mut at, t, evals, moves, trail);
+                        try_move(&mut at, t, evals, trail);
                     } else {
                         step *= 0.5;
                     }
                 }
                 // Where the coordinate moves stall short of the goal, the compass moves of
                 // whole control points (diagonals included) often still find a way down.
-                compass(&mut at, 2.0, evals, moves, trail, progress);
+                compass(&mut at, 2.0, evals, trail, progress);
                 // And where both stall in the same valley, the compass search from the start
                 // (a second start, not a second opinion): the better result is kept.
                 if at.cost > 0.0 && *evals < max_evals {
@@ -713,8 +772,9 @@ fn search(
                         design: design.clone(),
                         cost,
                         pierced,
+                        depth,
                     };
-                    compass(&mut again, 4.0, evals, moves, trail, progress);
+                    compass(&mut again, 4.0, evals, trail, progress);
                     if again.cost < at.cost {
                         at = again;
                     }

@@ -327,6 +327,8 @@ fn optimize_for_torsion_does_not_break_a_later_crease_on_its_side() {
         assert!(m.creases.iter().all(|c| c.closed), "{kind:?}");
         let (b, a) = (r.before.unwrap().get(kind), r.after.unwrap().get(kind));
         assert!(a <= b, "{kind:?}: {b} → {a}");
+        // The moves reported are those to the design returned: none if it is the start.
+        assert_eq!(r.moves == 0, out == d, "{kind:?}: {} moves", r.moves);
     }
 }
 
@@ -349,6 +351,48 @@ fn optimize_keeps_to_its_evaluation_budget() {
                 "{method:?} {budget}: {}",
                 r.evaluations
             );
+        }
+    }
+}
+
+/// OPTIMIZE steers the area cost by an upper bound of the crossed area, which can fall while
+/// the exact area rises; it returns the design on its way with the least exact crossed area
+/// (the pattern search cut short at 40 evaluations used to end at 1 843 mm² of the start's
+/// 6 098, with a design of 19 mm² on its way), and never one that is worse than the start on
+/// the figures it reports: the crossed area, a far side left open, a folded sheet that
+/// passes through itself.
+#[test]
+fn optimize_for_area_returns_the_least_crossed_area_on_its_way() {
+    let d = perturbed();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let score = |area: f64, open: bool, through: bool| {
+        area + if open { 1e4 } else { 0.0 } + if through { 1e4 } else { 0.0 }
+    };
+    for method in [Method::Search, Method::Best] {
+        for budget in [5, 20, 40, 60] {
+            let (out, r) = optimize(&d, r1, CostKind::Area, method, budget);
+            let (before, after) = (r.before.unwrap().area, r.after.unwrap().area);
+            let (b, a) = (
+                score(before, r.open[0], r.passes_through[0]),
+                score(after, r.open[1], r.passes_through[1]),
+            );
+            assert!(a <= b, "{method:?} {budget}: {b} → {a}");
+            // The report is of the design returned.
+            let m = build(&out, 0.0).unwrap();
+            assert_eq!(costs(&m, r1).unwrap().area, after);
+            assert_eq!(
+                r.open[1],
+                m.creases.iter().any(|c| c.id == "R1" && !c.closed)
+            );
+            assert_eq!(
+                r.moves == 0,
+                out == d,
+                "{method:?} {budget}: {} moves",
+                r.moves
+            );
+            if method == Method::Best && budget >= 40 {
+                assert!(after < 0.01 * before, "{budget}: {before} → {after}");
+            }
         }
     }
 }

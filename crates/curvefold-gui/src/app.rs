@@ -1220,7 +1220,17 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             } else {
                 "—".into()
             };
-            ui.label(format!("{evals} evaluations, best {best}"));
+            if job.kind == CostKind::Area {
+                // The search steers by an upper bound of the crossed area (engine `adjust`).
+                ui.label(format!("{evals} evaluations, search measure {best}"))
+                    .on_hover_text(
+                        "The area measure the search steers by: an upper bound of the crossed area, zero where it is. \
+                         The design returned is the one on the search's way with the least exact crossed area \
+                         (one whose far side closes and whose folded sheet does not pass through itself preferred).",
+                    );
+            } else {
+                ui.label(format!("{evals} evaluations, best {best}"));
+            }
             stop = ui.button(STOP).clicked();
         });
         if stop {

@@ -487,14 +487,28 @@ impl AppState {
             [_, true] => "; the folded sheet passes through itself",
             _ => "",
         };
-        self.last_info = Some(format!(
-            "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves{through}",
-            cost_label(kind),
-            fmt(before),
-            fmt(after),
-            report.evaluations,
-            report.moves
-        ));
+        let open = match report.open {
+            [true, false] => "; its far side now closes",
+            [_, true] => "; its far side is open (the mesh tears there)",
+            _ => "",
+        };
+        self.last_info = Some(if report.moves == 0 {
+            format!(
+                "OPTIMIZE ({}): no move lowered {} in {} evaluations; the design is unchanged{open}{through}",
+                cost_label(kind),
+                fmt(before),
+                report.evaluations,
+            )
+        } else {
+            format!(
+                "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves{open}{through}",
+                cost_label(kind),
+                fmt(before),
+                fmt(after),
+                report.evaluations,
+                report.moves
+            )
+        });
     }
 
     /// Blocks until OPTIMIZE finishes and applies its result (for tests and scripts; the
