@@ -172,17 +172,19 @@ impl CurvefoldApp {
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
         self.banners(ui);
+        // At the smallest window (800 × 500) the views keep most of the room.
+        let screen = ctx.content_rect().size();
         egui::Panel::left("controls")
             .resizable(true)
-            .default_size(300.0)
-            .min_size(250.0)
+            .default_size((0.3 * screen.x).clamp(230.0, 300.0))
+            .min_size(230.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
         self.state.refresh();
         egui::Panel::bottom("graphs")
             .resizable(false)
-            .exact_size(GRAPHS_HEIGHT)
+            .exact_size(GRAPHS_HEIGHT.min((0.3 * screen.y).max(120.0)))
             .show(ui, |ui| crate::plots::show(ui, &self.state));
         egui::CentralPanel::default().show(ui, |ui| {
             let w = ui.available_width();
@@ -674,7 +676,10 @@ impl CurvefoldApp {
             egui::Slider::new(&mut v, param_range(p))
                 .text(PARAMETER_VALUE)
                 .clamping(egui::SliderClamping::Never)
-                .fixed_decimals(decimals),
+                .fixed_decimals(decimals)
+                // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
+                // built k = 0 on the way, and undo stepped through "0", "0.0", …).
+                .update_while_editing(false),
         );
         ui.horizontal(|ui| {
             let l = ui.label(format!("{} =", param_label(p)));
@@ -1254,7 +1259,7 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             (n, Some(m)) => format!(
                 "{n} trim{}, sheet left {:.0} mm²",
                 if n == 1 { "" } else { "s" },
-                crate::trims::faces_area(m)
+                crate::trims::sheet_left(m)
             ),
             (n, None) => format!("{n} trim{}", if n == 1 { "" } else { "s" }),
         };

@@ -332,6 +332,7 @@ impl AppState {
 
     /// REMOVE: deletes the selected crease (one undo step).
     pub fn remove_selected_crease(&mut self) {
+        self.crease_ui.note = None;
         let k = self.crease_ui.selected;
         if k < self.design.creases.len() {
             self.commit();
@@ -344,6 +345,7 @@ impl AppState {
     /// RESET: restores the selected crease's control points as drawn or loaded (one undo
     /// step).
     pub fn reset_selected_crease(&mut self) {
+        self.crease_ui.note = None;
         let k = self.crease_ui.selected;
         let Some(c) = self.design.creases.get(k) else {
             return;
@@ -360,6 +362,7 @@ impl AppState {
         if self.crease_ui.optimize.is_some() {
             return;
         }
+        self.crease_ui.note = None;
         let k = self.crease_ui.selected;
         if k >= self.design.creases.len() {
             return;

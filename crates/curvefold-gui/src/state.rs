@@ -37,6 +37,9 @@ pub struct ViewSettings {
     pub fit_pending: bool,
     /// Draw the rulings (both views).
     pub show_rulings: bool,
+    /// Size of the 3D canvas the zoom and pan were last set for, points: when the canvas
+    /// is resized, both are scaled with it, so the model keeps its place in the view.
+    pub canvas_size: Option<[f32; 2]>,
 }
 
 impl Default for ViewSettings {
@@ -50,6 +53,7 @@ impl Default for ViewSettings {
             pan: [0.0; 2],
             fit_pending: true,
             show_rulings: true,
+            canvas_size: None,
         }
     }
 }
@@ -323,8 +327,10 @@ impl AppState {
         if let Some(prev) = self.undo_stack.pop() {
             let cur = self.restore(prev);
             self.redo_stack.push(cur);
-            // An error shown was about the state left: it no longer applies.
+            // An error or a RESTRICT note shown was about the state left: it no longer
+            // applies.
             self.last_error = None;
+            self.crease_ui.note = None;
             self.fix_selection();
             self.refresh();
         }
@@ -336,8 +342,10 @@ impl AppState {
         if let Some(next) = self.redo_stack.pop() {
             let cur = self.restore(next);
             self.undo_stack.push(cur);
-            // An error shown was about the state left: it no longer applies.
+            // An error or a RESTRICT note shown was about the state left: it no longer
+            // applies.
             self.last_error = None;
+            self.crease_ui.note = None;
             self.fix_selection();
             self.refresh();
         }
@@ -366,10 +374,25 @@ impl AppState {
     }
 
     /// Changes the control mode, re-deriving the dependent parameter.
+    ///
+    /// The control points keep their values (they satisfy eq. 3.3 in every mode), but
+    /// between them the two parameters the mode sets are the ones interpolated, so the
+    /// crease between the control points changes a little: how far it moves on the sheet is
+    /// said in [`AppState::last_info`] (undo restores it).
     pub fn set_control_mode(&mut self, mode: ControlMode) {
+        let before = crate::view2d::primary_from_design(&self.design);
         self.design.primary.control_mode = mode;
         self.design.primary.normalize();
         self.fix_selection();
+        let after = crate::view2d::primary_from_design(&self.design);
+        let moved = (before.iter().zip(&after))
+            .map(|((_, a), (_, b))| (a[0] - b[0]).hypot(a[1] - b[1]))
+            .fold(0.0_f64, f64::max);
+        self.last_info = Some(format!(
+            "CONTROL MODE: {} is now derived; the control points keep their values, and between them the crease \
+             follows the interpolation of the other two: it moved by up to {moved:.2} mm on the sheet (Undo restores it)",
+            param_label(mode.derived())
+        ));
     }
 
     /// The selected parameter's value at the selected control point, in UI units

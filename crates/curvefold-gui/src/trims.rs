@@ -31,7 +31,18 @@ pub fn trim_summary(i: usize, trim: &Trim) -> String {
     )
 }
 
-/// Area of the model's faces in the crease pattern, mm² (the sheet left after trimming).
+/// The sheet left after trimming, mm²: the kept region's area (one trim), else the faces'
+/// area (several trims), which counts twice what crossed rulings cover twice.
+pub fn sheet_left(model: &Model) -> f64 {
+    if model.kept_area.is_finite() {
+        model.kept_area
+    } else {
+        faces_area(model)
+    }
+}
+
+/// Area of the model's faces in the crease pattern, mm² (what they cover twice where rulings
+/// cross counts twice).
 pub fn faces_area(model: &Model) -> f64 {
     model
         .faces

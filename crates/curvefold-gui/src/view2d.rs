@@ -24,6 +24,16 @@ pub const DIRECTION_HANDLE: &str = "Start direction";
 /// Accessible label of the crease-pattern canvas.
 pub const CANVAS_2D: &str = "Crease pattern view";
 
+/// Margin of the sheet at the sides of the crease-pattern canvas, points.
+pub const MARGIN: f32 = 24.0;
+/// Margin above the sheet (the notes of FOLD, TRIM and RESTRICT), points.
+pub const MARGIN_TOP: f32 = 26.0;
+/// Margin below the sheet (the warnings and the build error), points.
+pub const MARGIN_BOTTOM: f32 = 44.0;
+
+/// Size of the view's texts (notes, warnings, errors), points.
+const TEXT_SIZE: f32 = 14.0;
+
 /// Appends a straight line to `mesh`, anti-aliased like egui's own strokes: a solid core
 /// `feather` narrower than the stroke, fading to transparent `feather / 2` outside it; a
 /// stroke thinner than `feather` is drawn `feather` wide with its alpha scaled down.
@@ -79,14 +89,19 @@ pub struct SheetTransform {
 }
 
 impl SheetTransform {
-    /// Fits a `w × h` mm sheet into `rect` with a margin.
+    /// Fits a `w × h` mm sheet into `rect` with margins: [`MARGIN`] at the sides,
+    /// [`MARGIN_TOP`] above (a line of notes) and [`MARGIN_BOTTOM`] below (two lines of
+    /// warnings), so that the view's texts are not drawn over the sheet.
     pub fn fit(rect: Rect, w: f64, h: f64) -> Self {
-        let margin = 24.0;
-        let avail = (rect.size() - Vec2::splat(2.0 * margin)).max(Vec2::splat(10.0));
+        let inner = Rect::from_min_max(
+            rect.min + Vec2::new(MARGIN, MARGIN_TOP),
+            rect.max - Vec2::new(MARGIN, MARGIN_BOTTOM),
+        );
+        let avail = inner.size().max(Vec2::splat(10.0));
         let scale = (avail.x / w.max(1e-9) as f32).min(avail.y / h.max(1e-9) as f32);
         let size = Vec2::new(w as f32, h as f32) * scale;
         Self {
-            origin: rect.center() - size / 2.0,
+            origin: inner.center() - size / 2.0,
             scale,
         }
     }
@@ -105,7 +120,7 @@ impl SheetTransform {
 
 /// Draws the crease-pattern view into the remaining space of `ui` and handles its drags.
 pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Crease pattern:");
         for (name, c) in [
             ("mountain", MOUNTAIN),
@@ -135,6 +150,11 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         tf.to_screen([0.0, 0.0]),
         tf.to_screen([sheet.width, sheet.height]),
     );
+    let fallback = if st.model.is_none() {
+        primary_from_design(&st.design)
+    } else {
+        Vec::new()
+    };
     if let Some(model) = &st.model {
         let v = &model.vertices_2d;
         let pos = |i: u32| {
@@ -214,17 +234,24 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             Stroke::new(1.5, Color32::BLACK),
             egui::StrokeKind::Middle,
         );
+        // Without a model the primary crease is still drawn, from the design (its flat form
+        // does not depend on the fold), so that the edit that broke the build can be seen
+        // and undone by dragging.
+        let pts: Vec<Pos2> = fallback.iter().map(|&(_, p)| tf.to_screen(p)).collect();
+        painter.add(egui::Shape::dashed_line(
+            &pts,
+            Stroke::new(2.0, MOUNTAIN),
+            6.0,
+            4.0,
+        ));
     }
+    // Texts go last, over everything else (see the end of this function): the build error
+    // (wrapped: an engine error is one long line) and the warnings, stacked up from the
+    // canvas's bottom left into the margin below the sheet.
+    let mut bottom_texts: Vec<(String, Color32)> = Vec::new();
     if let Some(err) = &st.build_error {
-        // Wrapped to the canvas (an engine error is one long line).
-        let text = format!("Cannot build the model:\n{err}");
-        let font = egui::FontId::proportional(14.0);
-        let wrap = (rect.width() - 24.0).max(40.0);
-        let galley = painter.layout(text, font, Color32::from_rgb(255, 90, 90), wrap);
-        let at = rect.center() - 0.5 * galley.size();
-        painter.galley(at, galley, Color32::from_rgb(255, 90, 90));
+        bottom_texts.push((format!("Cannot build the model: {err}"), ERROR));
     }
-    // Warnings, stacked up from the canvas's bottom left.
     let mut warnings: Vec<String> = Vec::new();
     if let Some(m) = &st.metrics
         && m.crossed_area_mm2 > 1e-3
@@ -276,50 +303,35 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             ));
         }
     }
-    let mut bottom = rect.bottom() - 4.0;
-    for w in warnings {
-        let font = egui::FontId::proportional(14.0);
-        let wrap = (rect.width() - 12.0).max(40.0);
-        let galley = painter.layout(w, font, WARNING, wrap);
-        bottom -= galley.size().y;
-        let at = Pos2::new(rect.left() + 6.0, bottom);
-        // On a dark band, readable over the pattern.
-        let band = Rect::from_min_size(at, galley.size()).expand(2.0);
-        painter.rect_filled(band, 3.0, Color32::from_black_alpha(170));
-        painter.galley(at, galley, WARNING);
-        bottom -= 2.0;
-    }
-
-    trims(st, &painter, &tf);
-    additional_creases(ui, st, &painter, &tf);
-    if drawing {
-        fold_stroke(ui, st, &canvas, &tf);
-    }
-    let mut y = rect.top() + 6.0;
-    for note in [
+    bottom_texts.extend(warnings.into_iter().map(|w| (w, WARNING)));
+    let top_texts: Vec<(String, Color32)> = [
         fold_mode.then_some("FOLD: drag on the sheet to draw a crease"),
         trim_mode.then_some(TRIM_NOTE),
         st.crease_ui.note.as_deref(),
     ]
     .into_iter()
     .flatten()
-    {
-        painter.text(
-            egui::pos2(rect.left() + 6.0, y),
-            egui::Align2::LEFT_TOP,
-            note,
-            egui::FontId::proportional(14.0),
-            Color32::from_rgb(255, 200, 60),
-        );
-        y += 18.0;
+    .map(|t| (t.to_string(), NOTE))
+    .collect();
+
+    trims(st, &painter, &tf);
+    additional_creases(ui, st, &painter, &tf);
+    if drawing {
+        fold_stroke(ui, st, &canvas, &tf);
     }
 
-    // Control points: select by click.
+    // Control points: select by click (on the model's crease, or on the design's where the
+    // model cannot be built).
     let n = st.design.primary.control_points.len();
-    if let Some(model) = &st.model {
+    {
         let mut clicked = None;
         for i in 0..n {
-            let Some(p) = crease_point_at(model, st.control_s(i)) else {
+            let s = st.control_s(i);
+            let at = match &st.model {
+                Some(model) => crease_point_at(model, s),
+                None => point_at(&fallback, s),
+            };
+            let Some(p) = at else {
                 continue;
             };
             let c = tf.to_screen(p);
@@ -403,6 +415,66 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     if start_resp.hovered() || dir_resp.hovered() {
         ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
     }
+
+    // The texts, over everything, each on a dark band: notes from the top left, the error
+    // and warnings up from the bottom left, wrapped to the canvas.
+    let wrap = (rect.width() - 12.0).max(40.0);
+    let band = |at: Pos2, galley: &std::sync::Arc<egui::Galley>, color: Color32| {
+        let r = Rect::from_min_size(at, galley.size()).expand(2.0);
+        painter.rect_filled(r, 3.0, Color32::from_black_alpha(170));
+        painter.galley(at, galley.clone(), color);
+    };
+    let mut y = rect.top() + 5.0;
+    for (t, color) in top_texts {
+        let galley = painter.layout(t, egui::FontId::proportional(TEXT_SIZE), color, wrap);
+        band(Pos2::new(rect.left() + 6.0, y), &galley, color);
+        y += galley.size().y + 4.0;
+    }
+    let mut bottom = rect.bottom() - 4.0;
+    for (t, color) in bottom_texts.into_iter().rev() {
+        let galley = painter.layout(t, egui::FontId::proportional(TEXT_SIZE), color, wrap);
+        bottom -= galley.size().y;
+        band(Pos2::new(rect.left() + 6.0, bottom), &galley, color);
+        bottom -= 4.0;
+    }
+}
+
+/// The primary crease on the sheet from the design alone, as (arc length, point) about
+/// every millimetre: its flat form follows from k2D (eq. 3.3), whatever the fold. Empty
+/// where the design cannot give one (fewer than two control points, a length that is not
+/// positive); points that are not finite are left out.
+pub fn primary_from_design(design: &curvefold_engine::Design) -> Vec<(f64, [f64; 2])> {
+    use curvefold_engine::crease::{CreaseFunctions, integrate_2d};
+    let p = &design.primary;
+    let len = p.length;
+    if p.control_points.len() < 2 || !(len.is_finite() && len > 0.0) {
+        return Vec::new();
+    }
+    let f = CreaseFunctions::new(p);
+    let n = (len.ceil() as usize).clamp(2, 4000);
+    let at: Vec<f64> = (0..=n).map(|i| len * i as f64 / n as f64).collect();
+    let start = curvefold_engine::DVec2::from(p.start);
+    integrate_2d(&f, start, p.direction, &at)
+        .into_iter()
+        .zip(&at)
+        .filter(|(q, _)| q.pos.is_finite())
+        .map(|(q, &s)| (s, [q.pos.x, q.pos.y]))
+        .collect()
+}
+
+/// The point at arc length `s` of a polyline given as (arc length, point), increasing;
+/// clamped to its ends.
+fn point_at(line: &[(f64, [f64; 2])], s: f64) -> Option<[f64; 2]> {
+    let i = line.partition_point(|&(x, _)| x < s);
+    match (line.get(i.wrapping_sub(1)), line.get(i)) {
+        (Some(&(s0, a)), Some(&(s1, b))) => {
+            let u = if s1 > s0 { (s - s0) / (s1 - s0) } else { 0.0 };
+            Some([a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])])
+        }
+        (None, Some(&(_, b))) => Some(b),
+        (Some(&(_, a)), None) => Some(a),
+        (None, None) => None,
+    }
 }
 
 /// Colour of an additional crease's control polygon.
@@ -424,6 +496,10 @@ const MIRRORED: Color32 = Color32::from_rgb(240, 150, 140);
 const CROSSED: Color32 = Color32::from_rgba_premultiplied(150, 40, 150, 150);
 /// Colour of the warnings on the canvas.
 const WARNING: Color32 = Color32::from_rgb(255, 120, 60);
+/// Colour of the build error on the canvas.
+const ERROR: Color32 = Color32::from_rgb(255, 90, 90);
+/// Colour of the notes (FOLD, TRIM, RESTRICT) on the canvas.
+const NOTE: Color32 = Color32::from_rgb(255, 200, 60);
 
 /// Dots on the crease vertices whose rulings cross another ruling of the same strip (the
 /// primary's on either side, an additional crease's on its far side): where the crossings

@@ -142,7 +142,15 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     if view.fit_pending {
         fit(view, model, rect);
         view.fit_pending = false;
+    } else if let Some([w, h]) = view.canvas_size
+        && (w - rect.width()).abs() + (h - rect.height()).abs() > 0.5
+    {
+        // A resized canvas (window, panels): zoom and pan scale with its smaller side.
+        let k = (rect.width() / w.max(1.0)).min(rect.height() / h.max(1.0));
+        view.zoom = (view.zoom * k).clamp(1e-3, 1e3);
+        view.pan = [view.pan[0] * k, view.pan[1] * k];
     }
+    view.canvas_size = Some([rect.width(), rect.height()]);
 
     let rot = rotation(view);
     let target = DVec3::from(view.target);
@@ -247,13 +255,15 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         egui::FontId::proportional(13.0),
         Color32::from_gray(200),
     );
-    painter.text(
-        rect.left_bottom() + Vec2::new(6.0, -4.0),
-        egui::Align2::LEFT_BOTTOM,
-        "drag: orbit · right/shift-drag: pan · scroll: zoom · double-click: fit",
+    // Wrapped to the canvas, from its bottom left.
+    let hint = painter.layout(
+        "drag: orbit · right/shift-drag: pan · scroll: zoom · double-click: fit".into(),
         egui::FontId::proportional(11.0),
         Color32::from_gray(150),
+        (rect.width() - 12.0).max(40.0),
     );
+    let at = rect.left_bottom() + Vec2::new(6.0, -4.0 - hint.size().y);
+    painter.galley(at, hint, Color32::from_gray(150));
 }
 
 /// Appends a line of `width` points from `a` to `b` as a quad.

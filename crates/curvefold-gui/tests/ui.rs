@@ -867,3 +867,87 @@ fn reset_after_undoing_an_import_restores_the_crease_as_it_was_loaded() {
     assert_eq!(h.state().state.design.creases, moved.creases);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// fig10d with control point 3's k doubled: L1 then crosses P and the model cannot be built.
+fn broken_design() -> curvefold_engine::Design {
+    let mut d = state::default_design();
+    let cp = &mut d.primary.control_points[3];
+    cp.k = 0.02;
+    d.primary.normalize();
+    d
+}
+
+/// Where the model cannot be built, the primary crease is still drawn from the design, and
+/// its control points can still be picked to undo the edit (they used to vanish with it).
+#[test]
+fn without_a_model_the_primary_crease_s_control_points_can_still_be_picked() {
+    let mut h = harness_with(broken_design());
+    h.run();
+    let st = &h.state().state;
+    assert!(
+        st.model.is_none() && st.build_error.is_some(),
+        "premise: no model"
+    );
+    h.get_by_label("Control point 4").click();
+    h.run();
+    assert_eq!(h.state().state.selected_cp, 4);
+    h.get_by_label("Control point 2").click();
+    h.run();
+    assert_eq!(h.state().state.selected_cp, 2);
+}
+
+/// The design's flat primary crease (drawn without a model) is the model's own.
+#[test]
+fn the_primary_crease_from_the_design_is_the_models() {
+    let d = state::default_design();
+    let m = curvefold_engine::build(&d, 0.0).unwrap();
+    let line = curvefold_gui::view2d::primary_from_design(&d);
+    assert!(line.len() > 100);
+    let mut worst = 0.0_f64;
+    for (s, p) in &line {
+        if let Some(q) = state::crease_point_at(&m, *s) {
+            worst = worst.max((p[0] - q[0]).hypot(p[1] - q[1]));
+        }
+    }
+    // The model's crease is a polygon through points of the same curve, 5 mm apart: its
+    // chords are within k·h²/8 = 0.03 mm of it.
+    assert!(worst < 0.05, "{worst} mm");
+}
+
+/// Switching the control mode keeps the control points' values but changes what is
+/// interpolated between them, so the crease moves a little: the app says how far.
+#[test]
+fn switching_control_mode_says_how_far_the_crease_moved() {
+    let mut h = harness();
+    h.get_by_label(CONTROL_MODE).click();
+    h.run();
+    h.get_by_label("derive α").click();
+    h.run();
+    let info = h.state().state.last_info.clone().unwrap_or_default();
+    let moved: f64 = info
+        .split("moved by up to ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no distance in {info:?}"));
+    assert!(moved > 0.0 && moved < 50.0, "{info}");
+}
+
+/// A RESTRICT refusal is about the drag it refused: undo, redo, OPTIMIZE, REMOVE and RESET
+/// clear it (it used to stay on the canvas through all of them).
+#[test]
+fn undo_clears_a_restrict_note() {
+    let mut h = harness_with(state::default_design());
+    let st = &mut h.state_mut().state;
+    st.design.primary.control_points[0].tau = 0.0015;
+    st.commit();
+    st.crease_ui.note = Some("RESTRICT: move refused".into());
+    st.undo();
+    assert_eq!(st.crease_ui.note, None);
+    st.crease_ui.note = Some("RESTRICT: move refused".into());
+    st.redo();
+    assert_eq!(st.crease_ui.note, None);
+    st.crease_ui.note = Some("RESTRICT: move refused".into());
+    st.reset_selected_crease();
+    assert_eq!(st.crease_ui.note, None);
+}
