@@ -1391,9 +1391,10 @@ fn print_metrics(m: &Metrics) {
         m.interior_vertices
     );
     out!(
-        "flatness: max {:.3e} mm, mean {:.3e} mm",
+        "flatness: max {:.3e} mm, mean {:.3e} mm (paper Table 2: each vertex from the plane through three others); from the faces' own planes: max {:.3e} mm",
         m.flatness_max_mm,
-        m.flatness_mean_mm
+        m.flatness_mean_mm,
+        m.plane_deviation_max_mm
     );
     out!("isometry |2D − 3D|: max {:.3e} mm", m.isometry_max_mm);
     out!("crossed area: {:.6} mm²", m.crossed_area_mm2);

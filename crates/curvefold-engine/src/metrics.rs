@@ -28,6 +28,12 @@ pub struct Metrics {
     pub flatness_max_mm: f64,
     /// Mean of the same, mm.
     pub flatness_mean_mm: f64,
+    /// Largest distance of a face's vertex from the plane the face's rigid placement puts it
+    /// in, mm: the same flatness without the paper's measure's ill-conditioning (the plane
+    /// through three vertices of which two nearly coincide, as where two rulings end
+    /// 0.01 mm apart on the sheet's edge, is barely defined: that measure then reads 1e-7 mm
+    /// on a face within 1e-11 mm of its plane).
+    pub plane_deviation_max_mm: f64,
     /// Largest |distance in the crease pattern − distance folded| between two vertices of
     /// one face, mm.
     pub isometry_max_mm: f64,
@@ -88,6 +94,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
     }
     let mut corner_sum = vec![0.0; v2.len()];
     let (mut iso, mut flat_max, mut flat_sum, mut nflat) = (0.0_f64, 0.0_f64, 0.0, 0usize);
+    let mut plane_dev = 0.0_f64;
     let mut face_area = 0.0;
     for f in &model.faces {
         let p2: Vec<DVec3> = f
@@ -97,6 +104,10 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
             .collect();
         let p3: Vec<DVec3> = f.vertices.iter().map(|&v| v3[v as usize]).collect();
         let m = p2.len();
+        let (o, n) = (f.placement.o3, f.placement.normal());
+        for p in &p3 {
+            plane_dev = plane_dev.max((*p - o).dot(n).abs());
+        }
         for i in 0..m {
             for j in i + 1..m {
                 iso = iso.max(((p2[i] - p2[j]).length() - (p3[i] - p3[j]).length()).abs());
@@ -174,6 +185,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         } else {
             flat_sum / nflat as f64
         },
+        plane_deviation_max_mm: plane_dev,
         isometry_max_mm: iso,
         crossed_area_mm2: crossed,
         gap_area_mm2: gap,

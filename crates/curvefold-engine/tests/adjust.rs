@@ -298,6 +298,14 @@ fn optimize_for_torsion_or_angle_keeps_a_valid_design_valid() {
                 .all(|c| c.closed && c.far_mirrored.is_empty())
         );
         assert!(!r.passes_through[1], "crease {k} {kind:?}");
+        // Exact: every vertex within 1e-9 mm of its faces' planes (the paper's Table 2
+        // measure reads 1.4e-7 mm on L1's torsion result, from a sliver face whose two
+        // vertices 0.01 mm apart make its three-point plane ill-conditioned).
+        let mt = evaluate(&out, &m);
+        assert!(
+            mt.plane_deviation_max_mm < 1e-9,
+            "crease {k} {kind:?}: {mt:?}"
+        );
     }
 }
 

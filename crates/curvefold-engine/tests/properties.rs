@@ -63,6 +63,7 @@ proptest! {
                 if m.closure_miss == 0.0 && mt.crossed_area_mm2 == 0.0 {
                     prop_assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
                     prop_assert!(mt.flatness_max_mm < 1e-9, "{mt:?}");
+                    prop_assert!(mt.plane_deviation_max_mm < 1e-9, "{mt:?}");
                     prop_assert!(mt.angle_sum_max_deg < 1e-6, "{mt:?}");
                     prop_assert!(mt.tear_mm == 0.0, "{mt:?}");
                 }
