@@ -14,6 +14,7 @@ pub mod app;
 pub mod creases;
 pub mod files;
 pub mod plots;
+pub mod portal;
 pub mod state;
 pub mod trims;
 pub mod view2d;
