@@ -12,6 +12,7 @@
 
 pub mod app;
 pub mod creases;
+pub mod filedialog;
 pub mod files;
 pub mod plots;
 pub mod portal;
