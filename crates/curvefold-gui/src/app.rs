@@ -1,7 +1,9 @@
 //! The app: menus, panels, prompts, files, autosave and the screenshot mode, around an
 //! [`AppState`].
 
+use crate::filedialog::{self, FileDialog, Outcome};
 use crate::files::{self, Autosave, ExportKind};
+use crate::portal;
 use crate::state::{
     AppState, PendingAction, ViewPreset, mode_label, param_label, param_range, param_unit,
 };
@@ -59,6 +61,91 @@ struct ScreenshotJob {
 /// A PNG export waiting for its screenshot.
 type PngResult = Arc<Mutex<Option<Result<PathBuf, String>>>>;
 
+/// Which file dialogs the app shows.
+#[derive(Debug)]
+pub enum FileDialogs {
+    /// The system's file dialog if the portal check ([`portal::Probe`]) says it is usable,
+    /// else the built-in one; decided when the first dialog is needed.
+    Auto(portal::Probe),
+    /// The system's file dialog (rfd through xdg-desktop-portal), modal and synchronous.
+    System,
+    /// The app's own dialog ([`crate::filedialog`]), drawn in the window; the file action
+    /// completes once a file is chosen.
+    Builtin,
+    /// No dialog, for tests and scripts: an open is cancelled, a save takes
+    /// [`CurvefoldApp::next_save_path`].
+    Scripted,
+}
+
+impl FileDialogs {
+    /// What the app uses: as [`portal::ENV`] forces, else [`FileDialogs::Auto`] with the
+    /// portal check started now (on a thread).
+    pub fn from_env() -> Self {
+        match portal::forced_from_env() {
+            Some(portal::Forced::Builtin) => FileDialogs::Builtin,
+            Some(portal::Forced::System) => FileDialogs::System,
+            None => FileDialogs::Auto(portal::Probe::spawn()),
+        }
+    }
+}
+
+/// What a file is asked for; the request completes when the file is chosen.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FilePurpose {
+    /// File > Open (after the unsaved-changes prompt).
+    Open,
+    /// File > Import P.txt (the unsaved-changes prompt follows).
+    ImportPrimary,
+    /// File > Import bspline.txt.
+    ImportCreases,
+    /// Save As (or Save of a design without a file), then `then` if it was saved (the
+    /// unsaved-changes prompt's Save).
+    SaveDesign {
+        /// The action that waited for the save.
+        then: Option<PendingAction>,
+    },
+    /// File > Export.
+    Export(ExportKind),
+}
+
+impl FilePurpose {
+    /// The dialog's title.
+    pub fn title(&self) -> String {
+        match self {
+            FilePurpose::Open => "Open design".into(),
+            FilePurpose::ImportPrimary => "Import P.txt".into(),
+            FilePurpose::ImportCreases => "Import bspline.txt".into(),
+            FilePurpose::SaveDesign { .. } => "Save design as".into(),
+            FilePurpose::Export(k) => format!("Export {}", k.name()),
+        }
+    }
+
+    /// Whether the file is written (else read).
+    pub fn saves(&self) -> bool {
+        matches!(
+            self,
+            FilePurpose::SaveDesign { .. } | FilePurpose::Export(_)
+        )
+    }
+
+    /// The files offered: (name, extensions), the first for the built-in dialog, all as
+    /// the system dialog's filters.
+    fn filters(&self) -> Vec<(&'static str, Vec<&'static str>)> {
+        match self {
+            FilePurpose::Open => vec![
+                ("designs (.json, .fold, P.txt)", vec!["json", "fold", "txt"]),
+                ("curvefold design", vec!["json"]),
+                ("FOLD written by curvefold", vec!["fold"]),
+                ("original system P.txt", vec!["txt"]),
+            ],
+            FilePurpose::ImportPrimary => vec![("original system P.txt", vec!["txt"])],
+            FilePurpose::ImportCreases => vec![("original system bspline.txt", vec!["txt"])],
+            FilePurpose::SaveDesign { .. } => vec![("curvefold design", vec!["json"])],
+            FilePurpose::Export(k) => vec![(k.label(), vec![k.extension()])],
+        }
+    }
+}
+
 /// The curvefold app. Construct with [`CurvefoldApp::new`] and call [`CurvefoldApp::ui`]
 /// every frame (eframe does this through [`eframe::App`]; tests through egui_kittest).
 pub struct CurvefoldApp {
@@ -76,11 +163,17 @@ pub struct CurvefoldApp {
     allow_close: bool,
     quit_ctx_pending: bool,
     title: String,
-    /// Use native file dialogs (off in tests).
-    pub dialogs: bool,
-    /// With dialogs off: the answer of the next save dialog (taken once; for tests and
-    /// scripts).
+    /// The file dialogs ([`FileDialogs::Scripted`] from [`CurvefoldApp::new`]; the binary
+    /// sets [`FileDialogs::from_env`]).
+    pub dialogs: FileDialogs,
+    /// With [`FileDialogs::Scripted`]: the answer of the next save dialog (taken once; for
+    /// tests and scripts).
     pub next_save_path: Option<PathBuf>,
+    /// The built-in file dialog while it is open, and what it is for.
+    file_dialog: Option<(FilePurpose, FileDialog)>,
+    /// Whether the built-in file dialog was drawn this frame (a PNG export waits for a
+    /// frame without it).
+    dialog_drawn: bool,
     /// The (design, T) at the start of the last frame.
     last_input: Option<(Design, f64)>,
 }
@@ -101,8 +194,10 @@ impl CurvefoldApp {
             allow_close: false,
             quit_ctx_pending: false,
             title: String::new(),
-            dialogs: false,
+            dialogs: FileDialogs::Scripted,
             next_save_path: None,
+            file_dialog: None,
+            dialog_drawn: false,
             last_input: None,
         }
     }
@@ -147,6 +242,7 @@ impl CurvefoldApp {
     /// Draws the whole app into `ui` (the root ui of the window) and handles its input.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        self.dialog_drawn = false;
         self.shortcuts(&ctx);
         self.close_request(&ctx);
         let dropped: Vec<PathBuf> = ctx.input(|i| {
@@ -246,8 +342,9 @@ impl CurvefoldApp {
         let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
         let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
         let open = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
-        if ctx.egui_wants_keyboard_input() {
-            // A text field has the keyboard: its own Ctrl+Z etc. win.
+        if ctx.egui_wants_keyboard_input() || self.file_dialog.is_some() {
+            // A text field has the keyboard: its own Ctrl+Z etc. win. The built-in file
+            // dialog is modal: no other file action until it is closed.
             return;
         }
         if ctx.input_mut(|i| i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y)) {
@@ -290,14 +387,7 @@ impl CurvefoldApp {
                     .load(Design::default(), None, "New design".into());
             }
             PendingAction::Open => {
-                if let Some(p) = self.pick_open(&[
-                    ("designs (.json, .fold, P.txt)", &["json", "fold", "txt"]),
-                    ("curvefold design", &["json"]),
-                    ("FOLD written by curvefold", &["fold"]),
-                    ("original system P.txt", &["txt"]),
-                ]) {
-                    self.open_path(p);
-                }
+                self.ask_file(FilePurpose::Open);
             }
             PendingAction::OpenPath(p) => self.open_path(p),
             PendingAction::OpenWithCreases(p, b) => self.open_with_creases(p, b),
@@ -373,8 +463,9 @@ impl CurvefoldApp {
     /// Files dropped on the window: one design (JSON, FOLD, P.txt), optionally with a
     /// `bspline.txt`, opens (after the unsaved-changes prompt); a `bspline.txt` alone
     /// replaces the additional creases.
+    /// Ignored while the built-in file dialog is open (it is modal).
     pub fn drop_files(&mut self, paths: Vec<PathBuf>) {
-        if paths.is_empty() {
+        if paths.is_empty() || self.file_dialog.is_some() {
             return;
         }
         let (mut docs, mut creases, mut bad) = (Vec::new(), Vec::new(), None);
@@ -402,43 +493,127 @@ impl CurvefoldApp {
         }
     }
 
-    fn pick_open(&self, filters: &[(&str, &[&str])]) -> Option<PathBuf> {
-        if !self.dialogs {
-            return None;
-        }
-        let mut d = rfd::FileDialog::new();
-        for (name, ext) in filters {
-            d = d.add_filter(*name, ext);
-        }
-        d.pick_file()
+    /// The built-in file dialog if it is open: its purpose and state.
+    pub fn file_dialog(&self) -> Option<(&FilePurpose, &FileDialog)> {
+        self.file_dialog.as_ref().map(|(p, d)| (p, d))
     }
 
-    fn pick_save(&mut self, name: &str, ext: &str) -> Option<PathBuf> {
-        if !self.dialogs {
-            return self.next_save_path.take();
+    /// Settles [`FileDialogs::Auto`] into the system or built-in dialog, waiting for the
+    /// portal check if it has not answered yet (at most [`portal::WAIT`]).
+    fn settle_dialogs(&mut self) {
+        if let FileDialogs::Auto(probe) = &mut self.dialogs {
+            self.dialogs = if probe.usable() {
+                FileDialogs::System
+            } else {
+                eprintln!(
+                    "curvefold-gui: no file chooser portal on the session bus; using the built-in file dialog ({}=system forces the system's)",
+                    portal::ENV
+                );
+                FileDialogs::Builtin
+            };
         }
+    }
+
+    /// Asks for the file of `purpose` and completes the request with it: at once with the
+    /// system dialog or in scripted mode (`Some(completed)`: false when none was chosen or
+    /// the action failed), later with the built-in dialog (`None`; see [`Self::complete`]).
+    fn ask_file(&mut self, purpose: FilePurpose) -> Option<bool> {
+        self.settle_dialogs();
         let from = self.state.path.as_ref().or(self.state.source.as_ref());
         let (dir, stem) = files::suggested_name(from.map(PathBuf::as_path));
-        let mut d = rfd::FileDialog::new()
-            .add_filter(name, &[ext])
-            .set_file_name(format!("{stem}.{ext}"));
-        if let Some(dir) = dir {
-            d = d.set_directory(dir);
+        let filters = purpose.filters();
+        let path = match &self.dialogs {
+            FileDialogs::Scripted if purpose.saves() => self.next_save_path.take(),
+            FileDialogs::Scripted => None,
+            FileDialogs::System | FileDialogs::Auto(_) if purpose.saves() => {
+                let (name, ext) = (filters[0].0, filters[0].1[0]);
+                let mut d = rfd::FileDialog::new()
+                    .add_filter(name, &[ext])
+                    .set_file_name(format!("{stem}.{ext}"));
+                if let Some(dir) = dir {
+                    d = d.set_directory(dir);
+                }
+                d.save_file()
+            }
+            FileDialogs::System | FileDialogs::Auto(_) => {
+                let mut d = rfd::FileDialog::new();
+                for (name, ext) in &filters {
+                    d = d.add_filter(*name, ext);
+                }
+                d.pick_file()
+            }
+            FileDialogs::Builtin => {
+                let start = filedialog::start_dir(dir.as_deref());
+                let (name, ext) = (filters[0].0, &filters[0].1);
+                // The menu's "PNG screenshot…" without its ellipsis.
+                let filter = format!(
+                    "{} ({})",
+                    name.trim_end_matches('…'),
+                    (ext.iter().map(|e| format!(".{e}")))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                );
+                let title = purpose.title();
+                let d = if purpose.saves() {
+                    let file = format!("{stem}.{}", ext[0]);
+                    FileDialog::save(&title, &filter, ext[0], start, &file)
+                } else {
+                    FileDialog::open(&title, &filter, ext, start)
+                };
+                self.file_dialog = Some((purpose, d));
+                return None;
+            }
+        };
+        Some(match path {
+            Some(p) => self.complete(purpose, p),
+            None => false,
+        })
+    }
+
+    /// Completes the request for `purpose` with the chosen `path`; whether it worked (a
+    /// save followed by its action only if it was saved).
+    fn complete(&mut self, purpose: FilePurpose, path: PathBuf) -> bool {
+        match purpose {
+            FilePurpose::Open => {
+                self.open_path(path);
+                true
+            }
+            FilePurpose::ImportPrimary => {
+                self.request(PendingAction::OpenPath(path));
+                true
+            }
+            FilePurpose::ImportCreases => {
+                self.import_creases(&path);
+                true
+            }
+            FilePurpose::SaveDesign { then } => {
+                let saved = self.save_to(path);
+                if saved && let Some(action) = then {
+                    self.perform(action);
+                }
+                saved
+            }
+            FilePurpose::Export(kind) => self.export_to(kind, path),
         }
-        d.save_file()
     }
 
     /// Saves the design (to its file, or asks where if `as_new` or it has none).
-    /// Returns whether it was saved.
+    /// Returns whether it was saved now: with the built-in dialog, a save that asks where
+    /// completes later (false here).
     pub fn save(&mut self, as_new: bool) -> bool {
-        let path = match (&self.state.path, as_new) {
-            (Some(p), false) => Some(p.clone()),
-            _ => self.pick_save("curvefold design", "json"),
-        };
-        let Some(path) = path else {
-            return false;
-        };
-        self.save_to(path)
+        self.save_then(as_new, None)
+    }
+
+    /// [`Self::save`], then `then` once the design is saved (never if the save is
+    /// cancelled or fails).
+    fn save_then(&mut self, as_new: bool, then: Option<PendingAction>) -> bool {
+        match (&self.state.path, as_new) {
+            (Some(p), false) => {
+                let p = p.clone();
+                self.complete(FilePurpose::SaveDesign { then }, p)
+            }
+            _ => self.ask_file(FilePurpose::SaveDesign { then }) == Some(true),
+        }
     }
 
     /// Saves the design to `path`; returns whether it worked.
@@ -460,28 +635,52 @@ impl CurvefoldApp {
         }
     }
 
-    fn export(&mut self, kind: ExportKind, ctx: &egui::Context) {
-        let Some(path) = self.pick_save(kind.label(), kind.extension()) else {
-            return;
-        };
+    fn export(&mut self, kind: ExportKind) {
+        self.ask_file(FilePurpose::Export(kind));
+    }
+
+    /// Writes the export `kind` to `path` (a PNG on the next frame without the dialog);
+    /// whether it worked (or was scheduled).
+    fn export_to(&mut self, kind: ExportKind, path: PathBuf) -> bool {
         if kind == ExportKind::Png {
             self.png_pending = Some(path);
-            ctx.request_repaint();
-            return;
+            return true;
         }
         let Some(model) = &self.state.model else {
             self.state.last_error = Some("There is no model to export".into());
-            return;
+            return false;
         };
         match files::export(kind, &path, &self.state.design, model) {
-            Ok(()) => self.state.last_info = Some(format!("Exported {}", path.display())),
-            Err(e) => self.state.last_error = Some(format!("{e:#}")),
+            Ok(()) => {
+                self.state.last_info = Some(format!("Exported {}", path.display()));
+                true
+            }
+            Err(e) => {
+                self.state.last_error = Some(format!("{e:#}"));
+                false
+            }
         }
     }
 
-    fn import_p_txt(&mut self) {
-        if let Some(p) = self.pick_open(&[("original system P.txt", &["txt"])]) {
-            self.request(PendingAction::OpenPath(p));
+    /// Draws the built-in file dialog, if open, and completes its request once a file is
+    /// chosen (nothing happens if it is cancelled).
+    fn file_dialog_frame(&mut self, ctx: &egui::Context) {
+        let Some((_, d)) = &mut self.file_dialog else {
+            return;
+        };
+        self.dialog_drawn = true;
+        match filedialog::show(ctx, d) {
+            Some(Outcome::Chosen(path)) => {
+                if let Some((purpose, _)) = self.file_dialog.take() {
+                    self.complete(purpose, path);
+                }
+                ctx.request_repaint();
+            }
+            Some(Outcome::Cancelled) => {
+                self.file_dialog = None;
+                ctx.request_repaint();
+            }
+            None => {}
         }
     }
 
@@ -509,7 +708,7 @@ impl CurvefoldApp {
                 }
                 ui.separator();
                 if ui.button("Import P.txt…").clicked() {
-                    self.import_p_txt();
+                    self.ask_file(FilePurpose::ImportPrimary);
                 }
                 if ui
                     .button("Import bspline.txt…")
@@ -517,14 +716,13 @@ impl CurvefoldApp {
                         "Replace the additional creases with those of the original system's bspline.txt",
                     )
                     .clicked()
-                    && let Some(p) = self.pick_open(&[("original system bspline.txt", &["txt"])])
                 {
-                    self.import_creases(&p);
+                    self.ask_file(FilePurpose::ImportCreases);
                 }
                 ui.menu_button("Export", |ui| {
                     for kind in ExportKind::ALL {
                         if ui.button(kind.label()).clicked() {
-                            self.export(kind, &ctx);
+                            self.export(kind);
                         }
                     }
                 });
@@ -896,6 +1094,24 @@ impl CurvefoldApp {
             }
         }
 
+        // The built-in file dialog under the unsaved-changes prompt when both are open (the
+        // window's close asked for while the dialog was open); one opened by the prompt's
+        // Save is drawn at once.
+        let drawn = self.file_dialog.is_some();
+        self.file_dialog_frame(ctx);
+        self.unsaved_prompt(ctx);
+        if !drawn {
+            self.file_dialog_frame(ctx);
+        }
+        if self.quit_ctx_pending {
+            self.quit_ctx_pending = false;
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    /// The "Unsaved changes" prompt of a pending action: Save (then the action, once
+    /// saved), Discard changes (the action), Cancel.
+    fn unsaved_prompt(&mut self, ctx: &egui::Context) {
         let Some(action) = self.state.pending.clone() else {
             return;
         };
@@ -921,9 +1137,8 @@ impl CurvefoldApp {
         match choice {
             Some(0) => {
                 self.state.pending = None;
-                if self.save(false) {
-                    self.perform(action);
-                }
+                // With the built-in dialog the save, and so the action, may complete later.
+                self.save_then(false, Some(action));
             }
             Some(1) => {
                 self.state.pending = None;
@@ -931,10 +1146,6 @@ impl CurvefoldApp {
             }
             Some(2) => self.state.pending = None,
             _ => {}
-        }
-        if self.quit_ctx_pending {
-            self.quit_ctx_pending = false;
-            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
     }
 
@@ -964,7 +1175,11 @@ impl CurvefoldApp {
     }
 
     fn png_tick(&mut self, ctx: &egui::Context) {
-        if let Some(path) = self.png_pending.take() {
+        if self.dialog_drawn && self.png_pending.is_some() {
+            // The screenshot is of the next frame, without the built-in file dialog.
+            ctx.request_repaint();
+        } else if let Some(path) = self.png_pending.take() {
+            ctx.request_repaint();
             let slot = self.png_export.clone();
             let c = ctx.clone();
             ctx.request_screenshot(move |img| {

@@ -122,6 +122,19 @@ impl ExportKind {
         }
     }
 
+    /// Short name of the format ("SVG", "glTF" …), as in "Export SVG".
+    pub fn name(self) -> &'static str {
+        match self {
+            ExportKind::Fold => "FOLD",
+            ExportKind::Svg => "SVG",
+            ExportKind::Dxf => "DXF",
+            ExportKind::Obj => "OBJ",
+            ExportKind::Stl => "STL",
+            ExportKind::Gltf => "glTF",
+            ExportKind::Png => "PNG",
+        }
+    }
+
     /// Menu label.
     pub fn label(self) -> &'static str {
         match self {

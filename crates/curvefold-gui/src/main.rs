@@ -5,8 +5,13 @@
 //! after start (`AppState::test_edit`: τ of control point 0 := 0.0042), so that the design
 //! is dirty and gets autosaved; the crash-recovery test (tests/crash.rs) uses it. It is not
 //! in the usage text.
+//!
+//! File dialogs: the system's (xdg-desktop-portal) when its FileChooser answers on the
+//! session bus, else the app's own; `CURVEFOLD_FILE_DIALOG=builtin|system` forces one
+//! (`curvefold_gui::portal`).
 
 use anyhow::{Context as _, Result, bail};
+use curvefold_gui::app::FileDialogs;
 use curvefold_gui::state::ViewPreset;
 use curvefold_gui::{CurvefoldApp, files, state};
 use std::path::PathBuf;
@@ -29,13 +34,20 @@ struct Args {
 
 const USAGE: &str = "usage: curvefold-gui [DESIGN.json | DESIGN.fold | P.txt [bspline.txt]] [--fold T] [--view top|front|iso] [--screenshot PATH.png]";
 
+/// The environment variables, shown by `--help` after the usage.
+const ENVIRONMENT: &str = "environment:
+  CURVEFOLD_FILE_DIALOG=builtin|system
+      the file dialog: builtin = the app's own, system = the desktop's (xdg-desktop-portal);
+      unset: the desktop's if its file chooser portal answers on the session bus, else
+      the app's own";
+
 fn parse_args() -> Result<Args> {
     let mut args = Args::default();
     let mut it = std::env::args_os().skip(1);
     while let Some(a) = it.next() {
         match a.to_str() {
             Some("--help" | "-h") => {
-                println!("{USAGE}");
+                println!("{USAGE}\n\n{ENVIRONMENT}");
                 std::process::exit(0);
             }
             Some("--fold") => {
@@ -88,7 +100,8 @@ fn parse_args() -> Result<Args> {
 fn main() -> Result<()> {
     let args = parse_args()?;
     let mut app = CurvefoldApp::new(state::default_design());
-    app.dialogs = true;
+    // The portal check runs on a thread while the window starts.
+    app.dialogs = FileDialogs::from_env();
     if let Some(p) = &args.design {
         match files::load_design_with(p, args.creases.as_deref()) {
             Ok(d) => app.opened(d, p.clone(), args.creases.as_deref()),
