@@ -12,8 +12,10 @@
 
 pub mod app;
 pub mod creases;
+pub mod filedialog;
 pub mod files;
 pub mod plots;
+pub mod portal;
 pub mod state;
 pub mod trims;
 pub mod view2d;
