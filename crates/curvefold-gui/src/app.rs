@@ -1065,12 +1065,16 @@ impl CurvefoldApp {
     fn prompts(&mut self, ctx: &egui::Context) {
         if let Some(path) = self.recover.clone() {
             let mut choice = None;
+            let document = self.autosave.as_ref().and_then(Autosave::document);
             egui::Modal::new(egui::Id::unique("recover")).show(ctx, |ui| {
                 ui.heading("Recover unsaved work?");
                 ui.label(format!(
                     "An autosave newer than the last clean exit exists:\n{}",
                     path.display()
                 ));
+                if let Some(doc) = &document {
+                    ui.label(format!("It is unsaved work on {}", doc.display()));
+                }
                 ui.horizontal(|ui| {
                     if ui.button("Recover").clicked() {
                         choice = Some(true);
@@ -1085,7 +1089,13 @@ impl CurvefoldApp {
                     self.recover = None;
                     match files::load_design(&path) {
                         Ok(d) => {
-                            self.state.load(d, None, "Recovered the autosave".into());
+                            // Back on its document (Save writes there), as unsaved work.
+                            let doc = document.filter(|p| files::saves_back(p));
+                            let info = match &doc {
+                                Some(p) => format!("Recovered the autosave of {}", p.display()),
+                                None => "Recovered the autosave".into(),
+                            };
+                            self.state.load(d, doc, info);
                             self.state.mark_unsaved();
                         }
                         Err(e) => self.state.last_error = Some(format!("{e:#}")),
@@ -1170,7 +1180,7 @@ impl CurvefoldApp {
             .is_none_or(|t| now - t >= AUTOSAVE_INTERVAL.as_secs_f64());
         if due {
             self.last_autosave = Some(now);
-            match a.write(&self.state.design) {
+            match a.write(&self.state.design, self.state.path.as_deref()) {
                 Ok(()) => self.autosaved = Some(self.state.design.clone()),
                 Err(e) => self.state.last_error = Some(format!("autosave failed: {e:#}")),
             }

@@ -255,11 +255,35 @@ impl Autosave {
         self.name("clean-exit", "")
     }
 
-    /// Writes the design to the autosave file (atomically).
-    pub fn write(&self, design: &Design) -> Result<()> {
+    /// The file beside the autosave naming the document it is the work of (the design JSON
+    /// Save writes to), if it has one.
+    pub fn document_file(&self) -> PathBuf {
+        self.name("autosave", ".document")
+    }
+
+    /// Writes the design to the autosave file (atomically), and beside it the path of the
+    /// document it is the work of (`document`: the file Save writes to), so that recovered
+    /// work is saved back to its file.
+    pub fn write(&self, design: &Design, document: Option<&Path>) -> Result<()> {
         std::fs::create_dir_all(&self.dir)
             .with_context(|| format!("cannot create {}", self.dir.display()))?;
+        let side = self.document_file();
+        match document {
+            Some(p) => curvefold_formats::write_atomic(&side, p.as_os_str().as_encoded_bytes())
+                .with_context(|| format!("cannot write {}", side.display()))?,
+            None => {
+                let _ = std::fs::remove_file(&side);
+            }
+        }
         save_design(&self.file(), design)
+    }
+
+    /// The document the autosave is the work of, as [`Autosave::write`] recorded it (`None`
+    /// for untitled work, or an unreadable record).
+    pub fn document(&self) -> Option<PathBuf> {
+        let bytes = std::fs::read(self.document_file()).ok()?;
+        let text = String::from_utf8(bytes).ok()?;
+        (!text.is_empty()).then(|| PathBuf::from(text))
     }
 
     /// Records a clean exit.
@@ -323,7 +347,7 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         let a = Autosave::new(dir.clone());
         assert!(a.recoverable().is_none(), "nothing saved yet");
-        a.write(&Design::default()).expect("write");
+        a.write(&Design::default(), None).expect("write");
         assert_eq!(a.recoverable(), Some(a.file()));
         a.mark_clean_exit().expect("marker");
         assert!(a.recoverable().is_none());
@@ -364,7 +388,7 @@ mod tests {
         assert_eq!((a.slot, b.slot), (0, 1));
         assert_ne!(a.file(), b.file());
         assert_ne!(a.marker(), b.marker());
-        a.write(&Design::default()).expect("write");
+        a.write(&Design::default(), None).expect("write");
         assert!(b.recoverable().is_none(), "not the other app's work");
         drop(lock_a);
         let (c, _lock_c) = Autosave::claim(dir.clone());

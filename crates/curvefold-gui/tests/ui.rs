@@ -951,3 +951,44 @@ fn undo_clears_a_restrict_note() {
     st.reset_selected_crease();
     assert_eq!(st.crease_ui.note, None);
 }
+
+/// Recovered work goes back on the document it was made on: Save writes to that file (it
+/// used to come back untitled, asking where to save).
+#[test]
+fn recovered_work_is_on_its_document_again() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-recover-doc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let doc = dir.join("my design.json");
+    curvefold_gui::files::save_design(&doc, &state::default_design()).unwrap();
+    let state_dir = dir.join("state");
+    let start = || {
+        let app = CurvefoldApp::new(state::default_design()).with_autosave(state_dir.clone());
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+        h.run();
+        h
+    };
+    let mut h = start();
+    h.state_mut().open_path(doc.clone());
+    h.run();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.025);
+    h.run();
+    let edited = h.state().state.design.clone();
+    assert!(h.state().state.dirty);
+    // A crash: no clean exit.
+    drop(h);
+    let mut h = start();
+    h.get_by_label_contains("unsaved work on");
+    h.get_by_label("Recover").click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design, edited);
+    assert!(st.dirty, "recovered work is unsaved");
+    assert_eq!(st.path.as_deref(), Some(doc.as_path()));
+    // Save writes it to its document.
+    assert!(h.state_mut().save(false));
+    assert_eq!(curvefold_gui::files::load_design(&doc).unwrap(), edited);
+    let _ = std::fs::remove_dir_all(&dir);
+}
