@@ -808,6 +808,10 @@ impl CurvefoldApp {
 
     fn controls(&mut self, ui: &mut egui::Ui) {
         let st = &mut self.state;
+        // Narrow windows: shorter sliders, so the panel leaves the views their room.
+        if ui.ctx().content_rect().width() < 1100.0 {
+            ui.spacing_mut().slider_width = 70.0;
+        }
         ui.horizontal(|ui| {
             if ui
                 .add_enabled(st.can_undo(), egui::Button::new("Undo"))

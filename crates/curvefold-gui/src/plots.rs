@@ -100,7 +100,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
         for (id, title, series) in graphs {
             ui.vertical(|ui| {
                 ui.set_width(width);
-                ui.horizontal(|ui| {
+                ui.horizontal_wrapped(|ui| {
                     ui.label(egui::RichText::new(title).small().strong());
                     for ser in &series {
                         ui.label(
@@ -182,7 +182,7 @@ pub const DBETA_COLOR: Color32 = Color32::from_rgb(240, 160, 40);
 fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
     let k = st.crease_ui.selected;
     let id = st.design.creases.get(k).map(|c| c.id.as_str());
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let title = match id {
             Some(id) => format!("cost along {id}:"),
             None => "cost along a crease:".to_string(),

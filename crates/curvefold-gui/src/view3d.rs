@@ -70,7 +70,7 @@ pub fn fit(view: &mut ViewSettings, model: &Model, rect: Rect) {
 
 /// The preset and fit buttons above the 3D view.
 pub fn toolbar(ui: &mut egui::Ui, view: &mut ViewSettings) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("View:");
         for (name, p) in [
             ("Top", ViewPreset::Top),
