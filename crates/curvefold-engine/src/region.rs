@@ -955,10 +955,20 @@ struct FarSolution {
 }
 
 /// Largest planarity residual |(f_j × f_{j+1}) · e_j| accepted as closed. Gauss–Newton
-/// reaches 1e-13 on the default sampling (5 mm) but stalls near 1e-11 with 100–250 vertices
-/// per crease (1.25–0.6 mm sampling); the model's measured flatness is then ~1e-8 mm, and is
-/// reported as such.
-const ACCEPT_RESIDUAL: f64 = 1e-9;
+/// reaches 1e-13 on the default sampling (5 mm), but its noise floor rises as the crease
+/// vertices close up (the two-cone solve at a vertex whose crease edges turn by κh is
+/// conditioned like 1/(κh), and the edges' directions carry the rounding of their
+/// endpoints over h): ~1e-11 at 1.25–0.6 mm, 9e-10 (R1) and 3e-9 (L1) at fig10d's 0.1 mm,
+/// where 1e-9 used to call L1 open and fall back to a mesh torn by 4.9e-3 mm with 14 mm² of
+/// crossings. A residual r leaves far strips a ruling of length L apart from planar by about
+/// r·L (2e-6 mm at 200 mm); what is left is welded or reported as a tear by the mesh
+/// (`WELD`), and the measured flatness says what it is.
+const ACCEPT_RESIDUAL: f64 = 1e-8;
+
+/// Gauss–Newton also stops after this many steps in a row that do not halve the residual:
+/// it is in its noise floor, whatever that floor is (above [`NOISE_REGIME`] on finely
+/// sampled creases, where it used to run all its steps).
+const STALLED_STEPS: usize = 3;
 
 /// Gauss–Newton stops at this planarity residual (round-off), or earlier once it stalls in
 /// its noise floor (~1e-12). Stopping at a few times the floor instead saves a step but
@@ -1314,12 +1324,15 @@ impl FarProblem {
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
+        // Steps in a row that did not halve the residual.
+        let mut stalled = 0;
         // The last Jacobian (band rows) and the Cholesky factor of J W⁻¹ Jᵀ.
         let mut last: Option<(Vec<JacobianRow>, Vec<[f64; 4]>)> = None;
         while iterations < 16 {
             let r = norm(&at.g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
-            if r <= STOP_RESIDUAL || (r >= best * 0.5 && r < NOISE_REGIME) {
+            stalled = if r >= best * 0.5 { stalled + 1 } else { 0 };
+            if r <= STOP_RESIDUAL || (stalled > 0 && r < NOISE_REGIME) || stalled >= STALLED_STEPS {
                 break;
             }
             best = best.min(r);

@@ -582,3 +582,23 @@ fn a_torn_trimmed_design_has_cuts_only_along_its_outline_and_trim() {
     }
     assert_eq!(duplicated_vertices(&build(&d, -1.0).unwrap()), 0);
 }
+
+/// A finely sampled fig10d (0.1 mm, 1 565 vertices on L1): Gauss–Newton's noise floor rises
+/// as the crease vertices close up (3e-9 on L1 here), and the far side used to be called
+/// open, falling back to a mesh torn by 4.9e-3 mm. It closes, and the mesh holds together
+/// within the weld tolerance.
+#[test]
+fn a_finely_sampled_far_side_closes() {
+    let mut d = fig10d();
+    d.sampling.spacing = 0.1;
+    let m = build(&d, 0.0).unwrap();
+    assert!(m.creases.iter().all(|c| c.closed), "far sides closed");
+    assert!(
+        m.tear_mm <= curvefold_engine::region::WELD,
+        "tear {}",
+        m.tear_mm
+    );
+    let mt = evaluate(&d, &m);
+    assert!(mt.plane_deviation_max_mm < 1e-6, "{mt:?}");
+    assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
+}
