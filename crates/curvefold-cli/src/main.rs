@@ -517,6 +517,7 @@ fn run(cli: Cli) -> Result<()> {
                     &svg::SvgOptions {
                         rulings: !no_rulings,
                         dash,
+                        outline: curvefold_formats::cut_outline(&d, &model),
                         ..Default::default()
                     },
                 )
@@ -529,7 +530,11 @@ fn run(cli: Cli) -> Result<()> {
                     1600,
                 )
                 .map_err(|e| BadInput(format!("{}: cannot render: {e}", output.display())))?,
-                "dxf" => dxf::to_bytes(&model).map_err(BadInput::from)?,
+                "dxf" => dxf::to_bytes_with(
+                    &model,
+                    curvefold_formats::cut_outline(&d, &model).as_deref(),
+                )
+                .map_err(BadInput::from)?,
                 "gltf" => gltf::to_string(
                     &model,
                     &gltf::GltfOptions {
@@ -555,6 +560,9 @@ fn run(cli: Cli) -> Result<()> {
                     "note: the exported position is not a valid folded form (the sheet is written torn or crossing itself): {}",
                     limit.describe()
                 );
+            }
+            if let Some(note) = gap_note(&d, &model) {
+                eprintln!("note: {note}");
             }
             eprintln!("wrote {}", output.display());
         }
@@ -835,6 +843,9 @@ fn run(cli: Cli) -> Result<()> {
             let bytes = curvefold_formats::render::png(&model, v, width)
                 .map_err(|e| anyhow::anyhow!("{}: cannot render: {e}", output.display()))?;
             write(&output, &bytes)?;
+            if let Some(note) = gap_note(&d, &model) {
+                eprintln!("note: {note}");
+            }
             eprintln!("wrote {}", output.display());
         }
         Command::Batch {
@@ -877,10 +888,10 @@ fn run(cli: Cli) -> Result<()> {
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
-            let results: Vec<(PathBuf, Result<(), String>)> = designs
+            let results: Vec<(PathBuf, Result<Vec<String>, String>)> = designs
                 .par_iter()
                 .map(|p| {
-                    let r = (|| -> Result<(), String> {
+                    let r = (|| -> Result<Vec<String>, String> {
                         let d = read_design(p).map_err(|e| e.to_string())?;
                         let m = curvefold_engine::par::serial(|| build(&d, 0.0))
                             .map_err(|e| format!("{}: {e}", p.display()))?;
@@ -891,9 +902,14 @@ fn run(cli: Cli) -> Result<()> {
                         for f in &formats {
                             let bytes = match f.as_str() {
                                 "fold" => fold::to_string(&d, &m).into_bytes(),
-                                "svg" => {
-                                    svg::to_string(&m, &svg::SvgOptions::default()).into_bytes()
-                                }
+                                "svg" => svg::to_string(
+                                    &m,
+                                    &svg::SvgOptions {
+                                        outline: curvefold_formats::cut_outline(&d, &m),
+                                        ..Default::default()
+                                    },
+                                )
+                                .into_bytes(),
                                 "obj" => mesh::obj(&m).into_bytes(),
                                 "stl" => mesh::stl(&m),
                                 "png" => curvefold_formats::render::png(
@@ -907,7 +923,7 @@ fn run(cli: Cli) -> Result<()> {
                             write_atomic(&target, &bytes)
                                 .map_err(|e| format!("{}: {e}", target.display()))?;
                         }
-                        Ok(())
+                        Ok(gap_note(&d, &m).into_iter().collect())
                     })();
                     bar.inc(1);
                     (p.clone(), r)
@@ -917,7 +933,12 @@ fn run(cli: Cli) -> Result<()> {
             let failed: Vec<_> = results.iter().filter(|r| r.1.is_err()).collect();
             for (p, r) in &results {
                 match r {
-                    Ok(()) => out!("ok     {}", p.display()),
+                    Ok(notes) => {
+                        out!("ok     {}", p.display());
+                        for n in notes {
+                            eprintln!("note: {}: {n}", p.display());
+                        }
+                    }
                     Err(e) => out!("FAILED {e}"),
                 }
             }
@@ -1362,14 +1383,28 @@ struct RestrictBench {
 }
 
 /// The batch export of the formats that need more than the model (glTF, DXF).
-fn batch_other(format: &str, _d: &Design, m: &Model) -> Result<Vec<u8>, String> {
+fn batch_other(format: &str, d: &Design, m: &Model) -> Result<Vec<u8>, String> {
     match format {
-        "dxf" => dxf::to_bytes(m).map_err(|e| e.to_string()),
+        "dxf" => dxf::to_bytes_with(m, curvefold_formats::cut_outline(d, m).as_deref())
+            .map_err(|e| e.to_string()),
         "gltf" => gltf::to_string(m, &gltf::GltfOptions { thickness_mm: 0.0 })
             .map(String::into_bytes)
             .map_err(|e| e.to_string()),
         other => Err(format!("unknown format {other}")),
     }
+}
+
+/// The note that the model's faces leave part of the sheet uncovered, when they leave more
+/// than 0.1 % of it (as the GUI warns; a trim's cut follows its curve by chords, which
+/// leaves a few mm²): the area, in mm².
+fn gap_note(d: &Design, model: &Model) -> Option<String> {
+    let sheet = d.sheet.width * d.sheet.height;
+    let gap = evaluate(d, model).gap_area_mm2;
+    (gap > 1e-3 * sheet).then(|| {
+        format!(
+            "the model's faces leave {gap:.1} mm² of the sheet uncovered (a hole where rulings cross): the folded form has no surface there; the cut outline (SVG, DXF) is the whole sheet minus its trims"
+        )
+    })
 }
 
 /// One full recompute: the model and its crossed area.

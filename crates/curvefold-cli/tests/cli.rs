@@ -405,6 +405,12 @@ fn svg_chains_hold_the_fold_edges_per_layer() {
         let names: Vec<&str> = layers.iter().map(|l| &l.0[..]).collect();
         assert_eq!(names, ["rulings", "valley", "mountain", "cut"], "{tag}");
         for (layer, chains) in &layers {
+            if layer == "cut" {
+                // The cut layer is the design's outline, not the model's boundary edges
+                // (`export_cuts_the_design_outline_and_notes_an_uncovered_sheet`).
+                assert!(chains.len() == 1 && chains[0].1, "{tag}: one polygon");
+                continue;
+            }
             let mut got: Vec<Segment> = chains
                 .iter()
                 .flat_map(|(p, closed)| chain_segments(p, *closed))
@@ -452,6 +458,112 @@ fn svg_chains_hold_the_fold_edges_per_layer() {
             assert_eq!(got, want, "{tag}: crease {id}");
         }
     }
+}
+
+/// The length of an SVG layer's chains, mm.
+fn layer_length(layer: &[SvgChain]) -> f64 {
+    let xy = |p: &str| {
+        let (x, y) = p.split_once(',').unwrap();
+        (x.parse::<f64>().unwrap(), y.parse::<f64>().unwrap())
+    };
+    layer
+        .iter()
+        .flat_map(|(p, closed)| chain_segments(p, *closed))
+        .map(|(a, b)| {
+            let (a, b) = (xy(&a), xy(&b));
+            (b.0 - a.0).hypot(b.1 - a.1)
+        })
+        .sum()
+}
+
+/// The SVG and DXF cut layers are the sheet minus its trims, from the design: fig12's faces
+/// miss ~1263 mm² beyond L2 (its boundary edges cut that corner off), fig10d-perturbed's
+/// mesh tears (its boundary edges ran 1343 mm in 23 elements for an 800 mm outline). A
+/// sheet the model leaves uncovered is noted, by export, batch and render.
+#[test]
+fn export_cuts_the_design_outline_and_notes_an_uncovered_sheet() {
+    for name in ["fig12-two-creases-one-side", "fig10d-perturbed"] {
+        let d = repo().join(format!("examples/{name}.json"));
+        let out = tmp(&format!("outline-{name}.svg"));
+        let o = bin()
+            .arg("export")
+            .arg(&d)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        let layers = svg_chains(&std::fs::read_to_string(&out).unwrap());
+        let cut = &layers.iter().find(|l| l.0 == "cut").unwrap().1;
+        assert_eq!(cut.len(), 1, "{name}");
+        assert!(cut[0].1 && cut[0].0.contains(&"0.000000,200.000000".to_string()));
+        assert!(
+            (layer_length(cut) - 800.0).abs() < 1e-6,
+            "{name}: {}",
+            layer_length(cut)
+        );
+        // The DXF's CUT layer: the four sides.
+        let dxf = std::fs::read_to_string(export(&d, &format!("outline-{name}.dxf"), &[])).unwrap();
+        assert_eq!(dxf.matches("LINE\r\n  8\r\nCUT\r\n").count(), 4, "{name}");
+        let gap = err.lines().find(|l| l.contains("uncovered"));
+        if name.starts_with("fig12") {
+            let gap = gap.unwrap_or_else(|| panic!("{err}"));
+            assert!(
+                gap.starts_with("note: ") && gap.contains(" 1263.2 mm² of the sheet uncovered"),
+                "{err}"
+            );
+        } else {
+            assert!(gap.is_none(), "{err}");
+        }
+    }
+    // The trimmed design's cut follows its trim: 240 segments of it, and three corners.
+    let layers = svg_chains(
+        &std::fs::read_to_string(export(
+            &repo().join("examples/fig10d-trimmed.json"),
+            "outline-trimmed.svg",
+            &[],
+        ))
+        .unwrap(),
+    );
+    let cut = &layers.iter().find(|l| l.0 == "cut").unwrap().1;
+    assert_eq!(cut.len(), 1);
+    assert_eq!(cut[0].0.len(), 241 + 3);
+    assert!(layer_length(cut) < 800.0);
+    // batch and render note the uncovered sheet too.
+    let dir = tmp("outline-batch");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        repo().join("examples/fig12-two-creases-one-side.json"),
+        dir.join("fig12.json"),
+    )
+    .unwrap();
+    let o = bin()
+        .arg("batch")
+        .arg(&dir)
+        .args(["--formats", "dxf"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.lines().any(|l| l.starts_with("note: ")
+            && l.contains("fig12.json: ")
+            && l.contains(" 1263.2 mm² of the sheet uncovered")),
+        "{err}"
+    );
+    let dxf = std::fs::read_to_string(dir.join("export/fig12.dxf")).unwrap();
+    assert_eq!(dxf.matches("LINE\r\n  8\r\nCUT\r\n").count(), 4);
+    let png = tmp("outline-fig12.png");
+    let o = bin()
+        .arg("render")
+        .arg(repo().join("examples/fig12-two-creases-one-side.json"))
+        .arg("-o")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains(" 1263.2 mm² of the sheet uncovered"));
 }
 
 /// fig10d's primary crease P: one mountain polyline, 40 edges, 41 points.

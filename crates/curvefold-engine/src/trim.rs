@@ -67,6 +67,26 @@ pub fn kept_region(
     Ok((region, line))
 }
 
+/// The flat outline of the sheet after its trims, as a cutter cuts it: the sheet rectangle
+/// cut by the trim curves `trims`, keeping the part that holds `keep` (the primary crease's
+/// middle, as the build keeps), counter-clockwise in the sheet's coordinates (positive
+/// signed area), a trim followed as the polyline [`kept_region`] makes of it. It is made
+/// from the design alone, whatever the model's faces cover.
+///
+/// No trim: the sheet's four corners. One trim: [`kept_region`]'s polygon. Two or more:
+/// `Ok(None)`. They are not cut successively here: each trim's kept region shares stretches
+/// of the sheet's edge with the others' (collinear, overlapping boundaries, the degenerate
+/// case of polygon intersection), and a later trim may cut an earlier one's region into
+/// several pieces; the caller falls back to the model's boundary edges. `Err` as
+/// [`kept_region`] when a trim does not cross the sheet from edge to edge.
+pub fn outline(sheet: &Rect, trims: &[BSpline], keep: DVec2) -> Result<Option<Vec<DVec2>>, String> {
+    match trims {
+        [] => Ok(Some(sheet.corners().iter().map(|c| c.1).collect())),
+        [one] => kept_region(one, sheet, keep).map(|(region, _)| Some(region)),
+        _ => Ok(None),
+    }
+}
+
 /// Even-odd point-in-polygon test.
 pub fn point_in(p: DVec2, poly: &[DVec2]) -> bool {
     let mut c = false;

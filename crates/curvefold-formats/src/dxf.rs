@@ -1,5 +1,6 @@
 //! DXF crease pattern at true size (mm), for cutters, plotters and CAD: one `LINE` per edge
-//! on the layers `CUT` (the sheet's boundary), `MOUNTAIN`, `VALLEY` and `RULINGS`, with the
+//! on the layers `CUT` (the sheet's boundary, or one `LINE` per side of the design's outline,
+//! [`to_string_with`]), `MOUNTAIN`, `VALLEY` and `RULINGS`, with the
 //! same assignment as the SVG ([`crate::fold::assignment`]: a crease edge is `VALLEY` when
 //! it is folded as a valley as seen in the drawing, the sheet's front, `MOUNTAIN`
 //! otherwise).
@@ -36,6 +37,7 @@
 
 use crate::FormatError;
 use crate::fold::assignment;
+use curvefold_engine::DVec2;
 use curvefold_engine::model::{Edge, EdgeKind, Model};
 use std::fmt::Write as _;
 
@@ -105,8 +107,16 @@ impl Out {
     }
 }
 
-/// The DXF text (R12, ASCII, CRLF) of the crease pattern.
+/// The DXF text (R12, ASCII, CRLF) of the crease pattern, the `CUT` layer made of the
+/// model's boundary edges ([`to_string_with`] with no outline).
 pub fn to_string(model: &Model) -> Result<String, FormatError> {
+    to_string_with(model, None)
+}
+
+/// The DXF text of the crease pattern with the `CUT` layer `outline` when given: one
+/// `LINE` per side of that closed polygon of the sheet ([`crate::cut_outline`]: the sheet
+/// minus its trims, from the design); without it the model's boundary edges.
+pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String, FormatError> {
     let (w, h) = (model.sheet.w, model.sheet.h);
     if !(w.is_finite() && h.is_finite()) {
         return Err(FormatError::new(
@@ -116,22 +126,39 @@ pub fn to_string(model: &Model) -> Result<String, FormatError> {
         ));
     }
     let mut lines = Vec::with_capacity(model.edges.len());
+    let mut push = |what: &dyn Fn() -> String, layer, p: DVec2, q: DVec2| {
+        let (a, b) = ([p.x, h - p.y], [q.x, h - q.y]);
+        if !a.iter().chain(&b).all(|c| c.is_finite()) {
+            return Err(FormatError::new(
+                "DXF export",
+                what(),
+                "a vertex is not finite",
+            ));
+        }
+        lines.push((layer, a, b));
+        Ok(())
+    };
     for (i, e) in model.edges.iter().enumerate() {
-        let (Some(p), Some(q)) = (
+        let (Some(&p), Some(&q)) = (
             model.vertices_2d.get(e.v[0] as usize),
             model.vertices_2d.get(e.v[1] as usize),
         ) else {
             continue;
         };
-        let (a, b) = ([p.x, h - p.y], [q.x, h - q.y]);
-        if !a.iter().chain(&b).all(|c| c.is_finite()) {
-            return Err(FormatError::new(
-                "DXF export",
-                format!("edge {i}"),
-                "a vertex is not finite",
-            ));
+        let layer = layer(e);
+        if !(outline.is_some() && layer == "CUT") {
+            push(&|| format!("edge {i}"), layer, p, q)?;
         }
-        lines.push((layer(e), a, b));
+    }
+    if let Some(o) = outline {
+        for i in 0..o.len() {
+            push(
+                &|| format!("outline point {i}"),
+                "CUT",
+                o[i],
+                o[(i + 1) % o.len()],
+            )?;
+        }
     }
 
     let mut o = Out(String::with_capacity(4096 + 120 * lines.len()));
@@ -252,6 +279,11 @@ pub fn to_string(model: &Model) -> Result<String, FormatError> {
 /// The DXF file bytes (R12, ASCII) of the crease pattern.
 pub fn to_bytes(model: &Model) -> Result<Vec<u8>, FormatError> {
     to_string(model).map(String::into_bytes)
+}
+
+/// The DXF file bytes of [`to_string_with`].
+pub fn to_bytes_with(model: &Model, outline: Option<&[DVec2]>) -> Result<Vec<u8>, FormatError> {
+    to_string_with(model, outline).map(String::into_bytes)
 }
 
 #[cfg(test)]

@@ -16,7 +16,8 @@ pub mod original;
 pub mod render;
 pub mod svg;
 
-use curvefold_engine::Design;
+use curvefold_engine::bspline::BSpline;
+use curvefold_engine::{DVec2, Design, Model};
 use std::path::{Path, PathBuf};
 
 /// Largest input file any reader accepts, bytes (64 MiB).
@@ -111,6 +112,25 @@ pub(crate) fn json_reason(e: &serde_json::Error) -> String {
         Some(reason) => reason.to_string(),
         None => full,
     }
+}
+
+/// The sheet's flat outline after its trims (`curvefold_engine::trim::outline`): what a
+/// cutter cuts, made from the design, not from the model's boundary edges (where the model's
+/// faces leave part of the sheet uncovered, as fig12's L2 does, those edges miss a corner;
+/// where the mesh tears they run twice). `None` for a design of two or more trims (not cut
+/// successively, see there): the SVG and DXF cut layers then fall back to the model's
+/// boundary edges.
+pub fn cut_outline(design: &Design, model: &Model) -> Option<Vec<DVec2>> {
+    let p = &model.primary.points_2d;
+    let keep = *p.get(p.len() / 2)?;
+    let trims: Vec<BSpline> = design
+        .trims
+        .iter()
+        .map(|t| BSpline::new(t.control_points.map(DVec2::from)))
+        .collect();
+    curvefold_engine::trim::outline(&model.sheet, &trims, keep)
+        .ok()
+        .flatten()
 }
 
 /// Reads a design from a file: a folder as the original system's sample folders are laid

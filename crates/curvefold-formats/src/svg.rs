@@ -1,6 +1,8 @@
 //! SVG crease pattern at true size (mm), for cutters and plotters: a group per layer
 //! (`cut` = sheet outline, `mountain`, `valley`, `rulings`), Origami Simulator's colours
-//! (black boundary, red mountain, blue valley, grey rulings). Mountain and valley are as
+//! (black boundary, red mountain, blue valley, grey rulings). The `cut` layer is
+//! [`SvgOptions::outline`] when given (the sheet minus its trims, [`crate::cut_outline`]:
+//! what the CLI writes), else the model's boundary edges. Mountain and valley are as
 //! seen on the page (the sheet's front, [`curvefold_engine::model::Assignment`]): printed
 //! and folded as marked, the sheet takes the model's shape, not its mirror image.
 //!
@@ -26,8 +28,8 @@
 //! decides, so the file is stable.
 
 use crate::fold::assignment;
-use curvefold_engine::Side;
 use curvefold_engine::model::{Edge, EdgeKind, Model, VertexId};
+use curvefold_engine::{DVec2, Side};
 use std::collections::HashMap;
 use std::fmt::Write;
 
@@ -40,6 +42,10 @@ pub struct SvgOptions {
     pub dash: Option<(f64, f64)>,
     /// Stroke width, mm.
     pub stroke: f64,
+    /// The `cut` layer: this closed polygon of the sheet (mm), one `<polygon>`
+    /// ([`crate::cut_outline`]: the sheet minus its trims, from the design); `None`: the
+    /// model's boundary edges, chained.
+    pub outline: Option<Vec<DVec2>>,
 }
 
 impl Default for SvgOptions {
@@ -48,6 +54,7 @@ impl Default for SvgOptions {
             rulings: true,
             dash: None,
             stroke: 0.3,
+            outline: None,
         }
     }
 }
@@ -170,6 +177,11 @@ pub fn to_string(model: &Model, opt: &SvgOptions) -> String {
             "  <g id=\"{name}\" inkscape:label=\"{name}\" inkscape:groupmode=\"layer\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" stroke=\"{colour}\" stroke-width=\"{}\" fill=\"none\"{dash}>",
             opt.stroke
         );
+        if let (Some(outline), "cut") = (&opt.outline, name) {
+            write_points(&mut s, "polygon", outline.iter().copied());
+            s.push_str("  </g>\n");
+            continue;
+        }
         let edges: Vec<usize> = (0..model.edges.len())
             .filter(|&i| {
                 let e = &model.edges[i];
@@ -178,18 +190,26 @@ pub fn to_string(model: &Model, opt: &SvgOptions) -> String {
             .collect();
         for chain in chains(model, &edges) {
             let element = if chain.closed { "polygon" } else { "polyline" };
-            let _ = write!(s, "    <{element} points=\"");
-            for (k, &v) in chain.vertices.iter().enumerate() {
-                let p = model.vertices_2d[v as usize];
-                let sep = if k == 0 { "" } else { " " };
-                let _ = write!(s, "{sep}{:.6},{:.6}", p.x, p.y);
-            }
-            s.push_str("\"/>\n");
+            let points = chain
+                .vertices
+                .iter()
+                .map(|&v| model.vertices_2d[v as usize]);
+            write_points(&mut s, element, points);
         }
         s.push_str("  </g>\n");
     }
     s.push_str("</svg>\n");
     s
+}
+
+/// One `<polyline>` or `<polygon>` (`element`) through `points`, 6 decimals.
+fn write_points(s: &mut String, element: &str, points: impl Iterator<Item = DVec2>) {
+    let _ = write!(s, "    <{element} points=\"");
+    for (k, p) in points.enumerate() {
+        let sep = if k == 0 { "" } else { " " };
+        let _ = write!(s, "{sep}{:.6},{:.6}", p.x, p.y);
+    }
+    s.push_str("\"/>\n");
 }
 
 #[cfg(test)]
