@@ -123,10 +123,16 @@ fn imported_fig10d_sits_where_the_original_put_it() {
         .iter()
         .map(|v| v.as_u64().unwrap() as usize)
         .collect();
+    // FOLD's coordinates are y up, (x, 200 − y): back to the sheet's (the original's), y down.
     let xy = fold["vertices_coords"].as_array().unwrap();
     let pts: Vec<(f64, f64)> = ids
         .iter()
-        .map(|&i| (xy[i][0].as_f64().unwrap(), xy[i][1].as_f64().unwrap()))
+        .map(|&i| {
+            (
+                xy[i][0].as_f64().unwrap(),
+                200.0 - xy[i][1].as_f64().unwrap(),
+            )
+        })
         .collect();
     let dist_to_polyline = |q: (f64, f64)| -> f64 {
         pts.windows(2)
@@ -171,7 +177,10 @@ fn imported_fig10d_sits_where_the_original_put_it() {
         .map(|(e, _)| e[1].as_u64().unwrap() as usize)
         .unwrap();
     let (x, y) = (xy[ext][0].as_f64().unwrap(), xy[ext][1].as_f64().unwrap());
-    assert_eq!(y, 200.0);
+    assert_eq!(
+        y, 0.0,
+        "the sheet's bottom edge is y = 0 in FOLD's coordinates"
+    );
     assert!(
         (x - 101.5).abs() < 1.0,
         "continuation meets the bottom edge at x = {x}"
@@ -217,8 +226,9 @@ fn exported_fold_is_exact_and_complete() {
     }
     assert!(assign.iter().filter(|a| **a == "M" || **a == "V").count() >= 40);
     // FOLD's valley: the two faces' normals (right-hand rule over `faces_vertices`, in the
-    // folded frame) point into each other. With the faces counter-clockwise as seen on the
-    // page (checked below), M / V are the folds as a printed crease pattern shows them.
+    // folded frame) point into each other. With the faces counter-clockwise in FOLD's
+    // coordinates (checked below), the sheet turned over so that its front, which the
+    // printed crease pattern shows, faces +z, M / V are the folds as that pattern shows them.
     let p3: Vec<[f64; 3]> = (v["file_frames"][0]["vertices_coords"].as_array().unwrap())
         .iter()
         .map(|p| [0, 1, 2].map(|k| p[k].as_f64().unwrap()))
@@ -267,9 +277,24 @@ fn exported_fold_is_exact_and_complete() {
         checked += 1;
     }
     assert!(checked >= 40, "{checked}");
-    // Faces counter-clockwise as seen on the page (y down as written): negative signed area
-    // in the raw coordinates.
+    // Faces counter-clockwise, as the FOLD spec orders them: positive signed area in
+    // `vertices_coords` (y up: the sheet's top-left corner is at (0, 200)).
     let xy = v["vertices_coords"].as_array().unwrap();
+    let start = v["curvefold:creases"]["P"]["vertices"][0].as_u64().unwrap() as usize;
+    assert_eq!(xy[start], serde_json::json!([0.0, 200.0]));
+    // Flat on the crease pattern, each face's normal points to +z (towards the front).
+    let p2: Vec<[f64; 3]> = xy
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), 0.0])
+        .collect();
+    for f in &faces {
+        let mut nz = 0.0;
+        for i in 0..f.len() {
+            let (a, b) = (p2[f[i]], p2[f[(i + 1) % f.len()]]);
+            nz += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        assert!(nz > 0.0, "face {f:?}: normal z {nz}");
+    }
     let mut total = 0.0;
     for face in v["faces_vertices"].as_array().unwrap() {
         let f: Vec<(f64, f64)> = face
@@ -287,8 +312,8 @@ fn exported_fold_is_exact_and_complete() {
                 p.0 * q.1 - q.0 * p.1
             })
             .sum::<f64>()
-            / -2.0;
-        assert!(a > 0.0);
+            / 2.0;
+        assert!(a > 0.0, "face {face}: signed area {a}");
         total += a;
     }
     assert!(
@@ -379,11 +404,12 @@ fn svg_chains_hold_the_fold_edges_per_layer() {
         )
         .unwrap();
         let xy = |v: &Value| {
+            // FOLD's (x, 200 − y) back to the sheet's coordinates, as the SVG writes them.
             let p = &fold["vertices_coords"][v.as_u64().unwrap() as usize];
             format!(
                 "{:.6},{:.6}",
                 p[0].as_f64().unwrap(),
-                p[1].as_f64().unwrap()
+                200.0 - p[1].as_f64().unwrap()
             )
         };
         // The FOLD's edges: (layer, crease id or "" for the outline, segment).
@@ -1197,9 +1223,10 @@ fn additional_creases_of_fig10d_import_and_build() {
     let f = export(&d, "creases.fold", &[]);
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
     let xy = v["vertices_coords"].as_array().unwrap();
+    // FOLD's (x, 200 − y) back to the sheet's coordinates (the original's, y down).
     let at = |i: &Value| {
         let p = &xy[i.as_u64().unwrap() as usize];
-        (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())
+        (p[0].as_f64().unwrap(), 200.0 - p[1].as_f64().unwrap())
     };
     let on_edge = |p: (f64, f64)| p.0 == 0.0 || p.1 == 0.0 || p.0 == 200.0 || p.1 == 200.0;
     // The original's L1 runs (0, 92.4) → (68.2, 200), R1 (128.0, 0) → (129.7, 200).

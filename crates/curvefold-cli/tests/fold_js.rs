@@ -27,10 +27,10 @@ FOLD.convert.edges_vertices_to_faces_vertices(g);
 const key = (a) => { const m = a.indexOf(Math.min(...a)); return a.slice(m).concat(a.slice(0, m)).join(','); };
 const lib = new Set(g.faces_vertices.map(key));
 out.faces_from_edges = g.faces_vertices.length;
-// The library walks faces counter-clockwise in the raw coordinates (y up); ours are
-// counter-clockwise as seen on the page (y down, the sheet's front): the same faces reversed.
-out.our_faces_found = f.faces_vertices.filter((fv) => lib.has(key(fv.slice().reverse()))).length;
-out.our_faces_found_unreversed = f.faces_vertices.filter((fv) => lib.has(key(fv))).length;
+// The library walks faces counter-clockwise in the raw coordinates (y up), as the spec
+// orders them; ours are too (the sheet turned over the x axis, y up, its front towards +z).
+out.our_faces_found = f.faces_vertices.filter((fv) => lib.has(key(fv))).length;
+out.our_faces_found_reversed = f.faces_vertices.filter((fv) => lib.has(key(fv.slice().reverse()))).length;
 // The edges implied by our faces.
 const h = {faces_vertices: f.faces_vertices};
 FOLD.convert.faces_vertices_to_edges(h);
@@ -208,9 +208,9 @@ fn the_fold_library_reads_our_files_alike() {
                     "{name}: {lib}"
                 );
             }
-            // None in the library's orientation (raw y up): ours face the page.
+            // None clockwise: every face is in the spec's (and the library's) orientation.
             if touching == 0 {
-                assert_eq!(lib["our_faces_found_unreversed"], 0, "{name}: {lib}");
+                assert_eq!(lib["our_faces_found_reversed"], 0, "{name}: {lib}");
             }
             let found = lib["our_faces_found"].as_u64().unwrap();
             assert!(

@@ -1,11 +1,20 @@
 //! FOLD 1.2 export: frame 0 is the crease pattern (2D, mm), `file_frames[0]` the folded
 //! form (3D) over the same vertices, edges and faces.
 //!
+//! # Orientation
+//!
 //! The front of the sheet is the side its crease pattern shows: with the sheet's y axis
 //! down (as on a page, in the SVG and in the original system) that is the −z side of the
-//! folded form. Faces are counter-clockwise as seen from there (clockwise in the raw
-//! coordinates), so FOLD's normals point to −z on the flat sheet, and `M` / `V` are the
-//! folds as seen from the front: the same as the SVG, DXF and GUI show.
+//! model's folded form. FOLD wants `faces_vertices` counter-clockwise, with y up: its
+//! coordinates are the model's turned by 180° about the x axis and moved up by the sheet's
+//! height H, (x, y, z) → (x, H − y, −z) ([`fold_xy`], [`fold_xyz`]), in every frame (the
+//! crease pattern, the folded form, an animation's frames). That is a rotation plus a
+//! translation, so nothing is mirrored: the crease pattern still shows the front, now the
+//! +z side; the sheet's top-left corner is at (0, H); and the faces, counter-clockwise as
+//! seen from the front, have positive signed area in `vertices_coords`, their normals
+//! (right-hand rule) pointing to +z on the flat sheet. `M` / `V` are the folds as seen
+//! from the front: the same as the SVG, DXF and GUI show, and FOLD's own (the normals of a
+//! valley's two faces point into each other).
 //!
 //! Edges: `B` the sheet's boundary, `M` / `V` crease segments (`edges_foldAngle` in degrees,
 //! positive for valleys, negative for mountains, as FOLD defines them for these normals), `F` rulings (FOLD wants
@@ -13,18 +22,33 @@
 //! sign, is in `edges_curvefold:bend`). On the flat sheet (T = −1) every fold angle is 0
 //! and the creases keep `M` / `V`. curvefold's own data lives under `curvefold:` keys: the
 //! design that made the model (so the file re-opens as the same editable design), the
-//! folding position, each edge's crease or ruling id and the per-vertex crease values.
+//! folding position, each edge's crease or ruling id and the per-vertex crease values
+//! (these are in the design's own coordinates, y down, as the design is).
 
 use crate::FormatError;
 use curvefold_engine::crease::Side;
 use curvefold_engine::design::Design;
 use curvefold_engine::model::{Assignment, Edge, EdgeKind, Model};
+use curvefold_engine::{DVec2, DVec3};
 use serde_json::{Value, json};
 
 fn round(v: f64) -> f64 {
     // Keep files stable and readable: 1e-12 mm is far below any meaningful length.
     let r = (v * 1e12).round() / 1e12;
     if r == 0.0 { 0.0 } else { r }
+}
+
+/// A crease-pattern point (mm, the sheet's y down) in FOLD's coordinates: (x, H − y) for a
+/// sheet of height `h` (module docs, "Orientation").
+pub fn fold_xy(p: DVec2, h: f64) -> [f64; 2] {
+    [round(p.x), round(h - p.y)]
+}
+
+/// A folded point (mm) in FOLD's coordinates: (x, H − y, −z), the model turned by 180°
+/// about the x axis (module docs, "Orientation").
+pub fn fold_xyz(p: DVec3, h: f64) -> [f64; 3] {
+    // `+ 0.0`: no "-0.0" for z = 0.
+    [p.x, h - p.y, -p.z + 0.0]
 }
 
 /// The FOLD assignment letter of an edge ([`Edge::assignment`]).
@@ -39,15 +63,12 @@ pub fn assignment(e: &Edge) -> &'static str {
 
 /// The FOLD document of `model` (built from `design`).
 pub fn to_value(design: &Design, model: &Model) -> Value {
-    let coords2: Vec<Value> = model
-        .vertices_2d
-        .iter()
-        .map(|p| json!([round(p.x), round(p.y)]))
+    let h = model.sheet.h;
+    let coords2: Vec<Value> = (model.vertices_2d.iter())
+        .map(|&p| json!(fold_xy(p, h)))
         .collect();
-    let coords3: Vec<Value> = model
-        .vertices_3d
-        .iter()
-        .map(|p| json!([p.x, p.y, p.z]))
+    let coords3: Vec<Value> = (model.vertices_3d.iter())
+        .map(|&p| json!(fold_xyz(p, h)))
         .collect();
     let mut ev = Vec::new();
     let mut ea = Vec::new();
@@ -83,8 +104,8 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             EdgeKind::Ruling(Side::Right) => json!(format!("{crease}:R")),
         });
     }
-    // Counter-clockwise as seen from the front (the −z side, which the crease pattern
-    // shows): the engine's faces reversed.
+    // Counter-clockwise as seen from the front (the model's −z side, which the crease
+    // pattern shows; +z in FOLD's coordinates): the engine's faces reversed.
     let faces: Vec<Value> = (model.faces.iter())
         .map(|f| json!(f.vertices.iter().rev().collect::<Vec<_>>()))
         .collect();
