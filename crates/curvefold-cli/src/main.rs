@@ -646,6 +646,11 @@ fn run(cli: Cli) -> Result<()> {
             if (range || frames.is_none()) && !(json && frames.is_some()) {
                 if json {
                     out!("{}", range_json(&r));
+                } else if let Some(l) = r.design_invalid() {
+                    out!(
+                        "no foldable range: the design itself is not valid at T = 0 ({})",
+                        l.describe()
+                    );
                 } else {
                     out!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
                     out!("  unfolding ends at {}", r.limited_min.describe());
@@ -1126,14 +1131,22 @@ fn run(cli: Cli) -> Result<()> {
     Ok(())
 }
 
-/// The foldable range as `motion --range --json` prints it.
+/// The foldable range as `motion --range --json` prints it: with a design that is not
+/// valid at T = 0 a null range (`fold_min`, `fold_max`) and the reason in words.
 fn range_json(r: &curvefold_engine::motion::FoldRange) -> serde_json::Value {
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "fold_min": r.fold_min,
         "fold_max": r.fold_max,
         "limited_by": r.limited_max,
         "limited_by_min": r.limited_min,
-    })
+    });
+    if let Some(l) = r.design_invalid() {
+        v["fold_min"] = serde_json::Value::Null;
+        v["fold_max"] = serde_json::Value::Null;
+        v["no_range_reason"] =
+            format!("the design itself is not valid at T = 0 ({})", l.describe()).into();
+    }
+    v
 }
 
 /// What `motion --frames` is asked to write.
@@ -1275,7 +1288,7 @@ fn motion_frames(
             }
         }
     }
-    let invalid = invalid_frames(d, r, &ts);
+    let invalid = invalid_frames(&models, &ts);
     let problem = |k: usize| invalid.iter().find(|(j, _)| *j == k).map(|(_, l)| l);
     if json {
         let mut v = range_json(r);
@@ -1315,27 +1328,35 @@ fn motion_frames(
             file_span(&older)
         );
     }
-    // Invalid frames on either side of the range, each side in one note with what is wrong
-    // at the first of them, and what `export --fold T` notes there.
+    // Invalid frames on either side of T = 0, each side in one note with what is wrong at
+    // the first of them, and what `export --fold T` notes there.
     let (below, above): (Vec<_>, Vec<_>) = invalid.iter().partition(|(k, _)| ts[*k] < 0.0);
     for side in [below, above] {
         let (Some(&&(first, ref limit)), Some(&&(last, _))) = (side.first(), side.last()) else {
             continue;
         };
-        let which = if first == last {
-            format!("frame {first} (T = {:.4}) lies", ts[first])
+        let (which, verb) = if first == last {
+            (format!("frame {first} (T = {:.4})", ts[first]), "lies")
         } else {
-            format!(
-                "{} frames from {first} to {last} (T = {:.4} .. {:.4}) lie",
+            let which = format!(
+                "{} frames from {first} to {last} (T = {:.4} .. {:.4})",
                 side.len(),
                 ts[first],
                 ts[last]
-            )
+            );
+            (which, "lie")
+        };
+        let place = match r.design_invalid() {
+            Some(_) => {
+                "outside any foldable range (the design itself is not valid at T = 0)".to_string()
+            }
+            None => format!(
+                "past the foldable range T = {:.4} .. {:.4}",
+                r.fold_min, r.fold_max
+            ),
         };
         eprintln!(
-            "note: {which} past the foldable range T = {:.4} .. {:.4} with no valid folded form (the sheet is shown torn or crossing itself): {}",
-            r.fold_min,
-            r.fold_max,
+            "note: {which} {verb} {place} with no valid folded form (the sheet is shown torn or crossing itself): {}",
             limit.describe()
         );
         for g in &models[first].diagnostics {
@@ -1345,27 +1366,15 @@ fn motion_frames(
     Ok(())
 }
 
-/// The frames at `ts` past the foldable range `r` that are not valid, with why (the motion's
-/// check of each; a frame inside the range is valid, and one past it may be too, as the flat
-/// sheet at T = −1 beyond a short invalid stretch).
-fn invalid_frames(
-    d: &Design,
-    r: &curvefold_engine::motion::FoldRange,
-    ts: &[f64],
-) -> Vec<(usize, curvefold_engine::motion::Limit)> {
+/// The frames (`models`, built at `ts`) that are not valid folded forms, with why: each
+/// frame's own check ([`curvefold_engine::motion::validate`], the check `export` notes and
+/// the foldable range ends at), inside the range or past it.
+fn invalid_frames(models: &[Model], ts: &[f64]) -> Vec<(usize, curvefold_engine::motion::Limit)> {
     use rayon::prelude::*;
-    let past: Vec<usize> = (0..ts.len())
-        .filter(|&k| !(r.fold_min..=r.fold_max).contains(&ts[k]))
-        .collect();
-    if past.is_empty() {
-        return Vec::new();
-    }
-    let Ok(prep) = curvefold_engine::Prepared::new(d) else {
-        return Vec::new();
-    };
-    past.par_iter()
-        .filter_map(|&k| {
-            curvefold_engine::par::serial(|| curvefold_engine::motion::check_prepared(&prep, ts[k]))
+    (0..models.len())
+        .into_par_iter()
+        .filter_map(|k| {
+            curvefold_engine::par::serial(|| curvefold_engine::motion::validate(&models[k], ts[k]))
                 .err()
                 .map(|l| (k, l))
         })

@@ -1046,6 +1046,85 @@ fn motion_notes_frames_past_the_foldable_range() {
     assert!(!err.contains("past the foldable range"), "{err}");
 }
 
+/// A frame is valid only where `export` notes nothing wrong: fig12 crosses and fig10e has
+/// mirrored far strips (a 0.22 mm tear) at T = 0 itself, inside the (empty) range that
+/// `motion` used to trust. Such designs have no foldable range, said so.
+#[test]
+fn motion_checks_every_frame_and_names_a_design_with_no_range() {
+    let fig12 = repo().join("examples/fig12-two-creases-one-side.json");
+    let o = bin()
+        .arg("motion")
+        .arg(&fig12)
+        .args(["--frames", "5", "--json", "-o"])
+        .arg(tmp("fig12-frames"))
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let last = &v["frames"][4];
+    assert_eq!(last["fold"], 0.0);
+    assert_eq!(last["valid"], false, "{v}");
+    assert!(
+        last["problem"]
+            .as_str()
+            .unwrap()
+            .contains("rulings of crease L2 cross"),
+        "{v}"
+    );
+    assert_eq!(v["invalid_frames"], 5);
+    let (_, err) = motion_output(
+        &repo().join("examples/fig10e.json"),
+        &["--frames", "3", "--from", "0", "--to", "0"],
+        &tmp("fig10e-frames"),
+    );
+    assert!(
+        err.contains("note: 3 frames from 0 to 2 (T = 0.0000 .. 0.0000) lie outside any foldable range (the design itself is not valid at T = 0)")
+            && err.contains("the far side of crease L1 cannot be closed"),
+        "{err}"
+    );
+    for (name, why) in [
+        (
+            "fig10d-perturbed",
+            "the far side of crease R1 cannot be closed",
+        ),
+        ("fig10e", "the far side of crease L1 cannot be closed"),
+        ("fig12-two-creases-one-side", "rulings of crease L2 cross"),
+    ] {
+        let d = repo().join(format!("examples/{name}.json"));
+        let o = bin().arg("motion").arg(&d).arg("--range").output().unwrap();
+        assert!(o.status.success());
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.starts_with("no foldable range: the design itself is not valid at T = 0 (")
+                && text.contains(why)
+                && !text.contains("foldable range: T ="),
+            "{name}: {text}"
+        );
+        let o = bin()
+            .arg("motion")
+            .arg(&d)
+            .args(["--range", "--json"])
+            .output()
+            .unwrap();
+        let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(
+            v["fold_min"].is_null() && v["fold_max"].is_null(),
+            "{name}: {v}"
+        );
+        assert!(
+            v["no_range_reason"].as_str().unwrap().contains(why),
+            "{name}: {v}"
+        );
+    }
+    // A design valid at T = 0 keeps its range, and its in-range frames are valid.
+    let d = repo().join("examples/fig10d.json");
+    let (r, lo, hi) = motion_range(&d);
+    assert!(
+        lo < -0.99 && hi > 0.004 && r.get("no_range_reason").is_none(),
+        "{r}"
+    );
+}
+
 /// A second run into a folder of frames never leaves frames of the first one to be played
 /// after its own: a folder with more frames than the run writes is refused, and `--clean`
 /// removes those (only `frame_NNN.fold` files), saying so.

@@ -17,7 +17,8 @@ pub struct Limit {
     /// `crossing` (rulings cross: crossed area > 0), `no_folded_form` (the degree-4
     /// vertices cannot close in space), `open_far_side` (an additional crease's far side
     /// cannot be closed exactly), `self_intersection` (the folded sheet passes through
-    /// itself, [`crate::collide`]), `no_geometry` (the model cannot be built) or `end` (the
+    /// itself, [`crate::collide`]), `tear` (the mesh tears: faces disagree about a shared
+    /// vertex by more than [`crate::region::WELD`]), `no_geometry` (the model cannot be built) or `end` (the
     /// motion's end, T = ±1, is reached and valid).
     pub reason: String,
     /// Where on the sheet (mm), when known.
@@ -39,6 +40,7 @@ impl Limit {
                 "no_folded_form" => format!("crease {c} has no folded form"),
                 "open_far_side" => format!("the far side of crease {c} cannot be closed"),
                 "self_intersection" => "the folded sheet passes through itself".to_string(),
+                "tear" => "the mesh tears (faces disagree about a shared vertex)".to_string(),
                 "no_geometry" => format!("crease {c} cannot be built"),
                 other => format!("{other} on crease {c}"),
             },
@@ -62,6 +64,19 @@ pub struct FoldRange {
     pub limited_min: Limit,
     /// What ends the range on the folding side.
     pub limited_max: Limit,
+}
+
+impl FoldRange {
+    /// Why the design itself (T = 0) is not valid, when it is not: the range is then empty
+    /// (`fold_min = fold_max = 0`, [`foldable_range`]) and both limits are this one, at T = 0.
+    pub fn design_invalid(&self) -> Option<&Limit> {
+        let at_zero = |l: &Limit| l.fold == 0.0 && l.reason != "end";
+        (self.fold_min == 0.0
+            && self.fold_max == 0.0
+            && at_zero(&self.limited_min)
+            && at_zero(&self.limited_max))
+        .then_some(&self.limited_max)
+    }
 }
 
 /// Whether the model at `t` is valid; the limit when not.
@@ -96,57 +111,73 @@ fn no_geometry(design: &Design, e: BuildError, t: f64) -> Limit {
 
 /// [`check`] of a design prepared once for many positions.
 pub fn check_prepared(prep: &Prepared, t: f64) -> Result<Model, Limit> {
-    let at = |p: Option<DVec2>| p.map(|p| [p.x, p.y]);
     match prep.build(t) {
         Err(e) => Err(no_geometry(prep.design(), e, t)),
-        Ok(m) => {
-            if m.closure_miss > 1e-12 {
-                return Err(Limit {
-                    crease: "P".into(),
-                    reason: "no_folded_form".into(),
-                    at: at(m.closure_miss_at),
-                    fold: t,
-                });
-            }
-            if let Some(c) = m.creases.iter().find(|c| !c.closed) {
-                return Err(Limit {
-                    crease: c.id.clone(),
-                    reason: "open_far_side".into(),
-                    // Where a strip came out mirrored, else the crease's first vertex.
-                    at: c
-                        .points_2d
-                        .get(c.far_mirrored.first().copied().unwrap_or(0))
-                        .map(|p| [p.x, p.y]),
-                    fold: t,
-                });
-            }
-            if m.crossed_area() > 0.0 {
-                let loc = m.crossing_location();
-                return Err(Limit {
-                    crease: loc
-                        .and_then(|(_, k)| m.crease_ids.get(k as usize).cloned())
-                        .unwrap_or_else(|| "P".into()),
-                    reason: "crossing".into(),
-                    at: at(loc.map(|l| l.0)),
-                    fold: t,
-                });
-            }
-            if let Some(p) = crate::collide::first_piercing(&m) {
-                let crease = m.faces[p.edge_face].crease as usize;
-                return Err(Limit {
-                    crease: m
-                        .crease_ids
-                        .get(crease)
-                        .cloned()
-                        .unwrap_or_else(|| "P".into()),
-                    reason: "self_intersection".into(),
-                    at: at(Some(p.at)),
-                    fold: t,
-                });
-            }
-            Ok(m)
-        }
+        Ok(m) => validate(&m, t).map(|()| m),
     }
+}
+
+/// Whether a built model is a valid folded form, the one check of [`check`] (and so of
+/// the foldable range, `export`'s note and every motion frame): its degree-4 vertices
+/// close in space, every additional crease's far side is closed (no mirrored strip), no
+/// rulings cross (crossed area 0), the mesh does not tear (faces agree about every shared
+/// vertex to within [`crate::region::WELD`]) and the folded sheet does not pass through
+/// itself. The limit, at `t` (the position the model was built at), when not.
+pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
+    let at = |p: Option<DVec2>| p.map(|p| [p.x, p.y]);
+    if m.closure_miss > 1e-12 {
+        return Err(Limit {
+            crease: "P".into(),
+            reason: "no_folded_form".into(),
+            at: at(m.closure_miss_at),
+            fold: t,
+        });
+    }
+    if let Some(c) = m.creases.iter().find(|c| !c.closed) {
+        return Err(Limit {
+            crease: c.id.clone(),
+            reason: "open_far_side".into(),
+            // Where a strip came out mirrored, else the crease's first vertex.
+            at: c
+                .points_2d
+                .get(c.far_mirrored.first().copied().unwrap_or(0))
+                .map(|p| [p.x, p.y]),
+            fold: t,
+        });
+    }
+    if m.crossed_area() > 0.0 {
+        let loc = m.crossing_location();
+        return Err(Limit {
+            crease: loc
+                .and_then(|(_, k)| m.crease_ids.get(k as usize).cloned())
+                .unwrap_or_else(|| "P".into()),
+            reason: "crossing".into(),
+            at: at(loc.map(|l| l.0)),
+            fold: t,
+        });
+    }
+    if m.tear_mm > crate::region::WELD {
+        return Err(Limit {
+            crease: "P".into(),
+            reason: "tear".into(),
+            at: None,
+            fold: t,
+        });
+    }
+    if let Some(p) = crate::collide::first_piercing(m) {
+        let crease = m.faces[p.edge_face].crease as usize;
+        return Err(Limit {
+            crease: m
+                .crease_ids
+                .get(crease)
+                .cloned()
+                .unwrap_or_else(|| "P".into()),
+            reason: "self_intersection".into(),
+            at: at(Some(p.at)),
+            fold: t,
+        });
+    }
+    Ok(())
 }
 
 /// Finds the foldable range to within `tol` in T: scans outwards from 0 in steps of 1/128
@@ -340,6 +371,50 @@ mod tests {
             }
             assert!(prep.build(1.5).is_err());
         }
+    }
+
+    fn example(name: &str) -> Design {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../examples/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        serde_json::from_str(&text).unwrap()
+    }
+
+    #[test]
+    fn a_torn_mesh_is_not_a_valid_folded_form() {
+        let d = example("fig10d");
+        let mut m = build(&d, 0.0).unwrap();
+        assert_eq!(validate(&m, 0.0), Ok(()));
+        m.tear_mm = 0.22;
+        let l = validate(&m, 0.0).unwrap_err();
+        assert_eq!(l.reason, "tear");
+        assert!(l.describe().contains("the mesh tears"), "{}", l.describe());
+        // Welded round-off is no tear.
+        m.tear_mm = 0.5 * crate::region::WELD;
+        assert_eq!(validate(&m, 0.0), Ok(()));
+    }
+
+    #[test]
+    fn a_design_invalid_at_zero_has_no_range_and_says_why() {
+        for (name, reason) in [
+            ("fig10e", "open_far_side"),
+            ("fig12-two-creases-one-side", "crossing"),
+            ("fig10d-perturbed", "open_far_side"),
+        ] {
+            let d = example(name);
+            let r = foldable_range(&d, 1e-4);
+            let l = r
+                .design_invalid()
+                .unwrap_or_else(|| panic!("{name}: {r:?}"));
+            assert_eq!(l.reason, reason, "{name}");
+            assert_eq!(Some(l.clone()), check(&d, 0.0).err(), "{name}");
+        }
+        assert_eq!(
+            foldable_range(&example("fig10d"), 1e-4).design_invalid(),
+            None
+        );
     }
 
     #[test]
