@@ -93,7 +93,8 @@ enum Command {
         json: bool,
     },
     /// The folding motion: the foldable range, or frames exported as FOLD files (a note names
-    /// frames past the foldable range, where rulings cross or the mesh tears).
+    /// frames that are not valid folded forms, where rulings cross or the mesh tears; a frame
+    /// that does not build at all, as T = 1, is left out with a note, the others written).
     Motion {
         /// Design file.
         design: PathBuf,
@@ -460,8 +461,13 @@ fn build_error(path: &Path, bspline: Option<&Path>, e: curvefold_engine::BuildEr
 
 /// The models of the motion frames at `ts`, built on all cores (every frame is built from
 /// the design and its T-independent preparation only, so the result does not depend on the
-/// order or the thread count).
-fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, BadInput> {
+/// order or the thread count); a frame that does not build is its error, in words. `Err`
+/// when a T is outside [−1, 1] or the design itself cannot be prepared.
+fn build_frames(
+    path: &Path,
+    design: &Design,
+    ts: &[f64],
+) -> Result<Vec<Result<Model, String>>, BadInput> {
     use rayon::prelude::*;
     if let Some(t) = ts.iter().find(|t| !(-1.0..=1.0).contains(*t)) {
         return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
@@ -470,9 +476,10 @@ fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, 
     // The T-independent part (the 2D crease, the clipped curves) once for all frames. The
     // frames keep every core busy, so each is built on one thread (`par::serial`).
     let prep = curvefold_engine::Prepared::new(design).map_err(bad)?;
-    ts.par_iter()
-        .map(|&t| curvefold_engine::par::serial(|| prep.build(t)).map_err(bad))
-        .collect()
+    Ok(ts
+        .par_iter()
+        .map(|&t| curvefold_engine::par::serial(|| prep.build(t)).map_err(|e| e.to_string()))
+        .collect())
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -1247,23 +1254,46 @@ fn motion_frames(
         Some("fold") => "fold_animation",
         _ => "folder",
     };
+    let ts = curvefold_engine::motion::frames(from, t1, n);
+    // The frames that build are written (a folder's files numbered in order, with no gap);
+    // each one that does not is noted.
+    let (mut built, mut models, mut failed) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, r) in build_frames(design, d, &ts)?.into_iter().enumerate() {
+        match r {
+            Ok(m) => {
+                built.push(k);
+                models.push(m);
+            }
+            Err(e) => failed.push((k, e)),
+        }
+    }
+    if built.is_empty() {
+        let (k, why) = &failed[0];
+        return Err(BadInput(format!(
+            "{}: none of the {n} frame(s) builds, nothing written (frame {k}, T = {:.4}: {why})",
+            design.display(),
+            ts[*k]
+        ))
+        .into());
+    }
+    let written = built.len();
     // An earlier, longer run's frames would be played after these: refused unless --clean.
     let older = if kind == "folder" {
-        older_frames(&out, n)?
+        older_frames(&out, written)?
     } else {
         Vec::new()
     };
     if !older.is_empty() && !clean {
         return Err(BadInput(format!(
-            "{}: holds {} frame file(s) of an earlier run that {n} frame(s) would not overwrite ({}): a viewer would play them after the new ones; add --clean to remove them, or write to another folder",
+            "{}: holds {} frame file(s) of an earlier run that {written} frame(s) would not overwrite ({}): a viewer would play them after the new ones; add --clean to remove them, or write to another folder",
             out.display(),
             older.len(),
             file_span(&older)
         ))
         .into());
     }
-    let ts = curvefold_engine::motion::frames(from, t1, n);
-    let models = build_frames(design, d, &ts)?;
+    // Frame k's place among the frames written (its file's number), if it was written.
+    let file_of = |k: usize| built.iter().position(|&j| j == k);
     match kind {
         "gltf_animation" => {
             let opt = gltf::GltfOptions {
@@ -1288,8 +1318,18 @@ fn motion_frames(
             }
         }
     }
-    let invalid = invalid_frames(&models, &ts);
-    let problem = |k: usize| invalid.iter().find(|(j, _)| *j == k).map(|(_, l)| l);
+    let built_ts: Vec<f64> = built.iter().map(|&k| ts[k]).collect();
+    let invalid: Vec<(usize, curvefold_engine::motion::Limit)> = invalid_frames(&models, &built_ts)
+        .into_iter()
+        .map(|(i, l)| (built[i], l))
+        .collect();
+    let problem = |k: usize| {
+        invalid
+            .iter()
+            .find(|(j, _)| *j == k)
+            .map(|(_, l)| l.describe())
+    };
+    let not_built = |k: usize| failed.iter().find(|(j, _)| *j == k).map(|(_, e)| e);
     if json {
         let mut v = range_json(r);
         v["output"] = out.display().to_string().into();
@@ -1298,18 +1338,28 @@ fn motion_frames(
             .iter()
             .enumerate()
             .map(|(k, &t)| {
-                let mut f =
-                    serde_json::json!({"index": k, "fold": t, "valid": problem(k).is_none()});
+                let why = not_built(k)
+                    .map(|e| format!("not written: it does not build ({e})"))
+                    .or_else(|| problem(k));
+                let mut f = serde_json::json!({
+                    "index": k,
+                    "fold": t,
+                    "valid": why.is_none(),
+                    "written": not_built(k).is_none(),
+                });
                 if kind == "folder" {
-                    f["file"] = out.join(frame_name(k)).display().to_string().into();
+                    f["file"] = file_of(k).map_or(serde_json::Value::Null, |i| {
+                        out.join(frame_name(i)).display().to_string().into()
+                    });
                 }
-                if let Some(l) = problem(k) {
-                    f["problem"] = l.describe().into();
+                if let Some(why) = why {
+                    f["problem"] = why.into();
                 }
                 f
             })
             .collect();
-        v["invalid_frames"] = invalid.len().into();
+        v["invalid_frames"] = (invalid.len() + failed.len()).into();
+        v["frames_not_written"] = failed.len().into();
         v["removed_older_frames"] = older
             .iter()
             .map(|p| serde_json::Value::from(p.display().to_string()))
@@ -1317,10 +1367,15 @@ fn motion_frames(
         out!("{}", serde_json::to_string_pretty(&v)?);
     }
     eprintln!(
-        "wrote {} frame(s), T = {from:.4} .. {t1:.4}, to {}",
-        models.len(),
+        "wrote {written} frame(s), T = {from:.4} .. {t1:.4}, to {}",
         out.display()
     );
+    for (k, e) in &failed {
+        eprintln!(
+            "note: frame {k} (T = {:.4}) is not written: it does not build ({e})",
+            ts[*k]
+        );
+    }
     if !older.is_empty() {
         eprintln!(
             "removed {} older frame file(s) ({})",
@@ -1359,7 +1414,8 @@ fn motion_frames(
             "note: {which} {verb} {place} with no valid folded form (the sheet is shown torn or crossing itself): {}",
             limit.describe()
         );
-        for g in &models[first].diagnostics {
+        let model = file_of(first).map(|i| &models[i]);
+        for g in model.iter().flat_map(|m| &m.diagnostics) {
             eprintln!("note: frame {first} (T = {:.4}): {}", ts[first], g.message);
         }
     }

@@ -1125,6 +1125,72 @@ fn motion_checks_every_frame_and_names_a_design_with_no_range() {
     );
 }
 
+/// A frame that does not build (fig10d has no folded form at T = 1) is noted and left out;
+/// the others are written (a folder's files numbered without a gap), status 0. Nothing
+/// builds: status 2, nothing written.
+#[test]
+fn motion_writes_the_frames_that_build_and_notes_the_others() {
+    let d = repo().join("examples/fig10d.json");
+    let dir = tmp("to1");
+    let _ = std::fs::remove_dir_all(&dir);
+    for out in [dir.clone(), tmp("to1.gltf"), tmp("to1.fold")] {
+        let _ = std::fs::remove_file(&out);
+        let (_, err) = motion_output(&d, &["--frames", "5", "--to", "1"], &out);
+        assert!(
+            err.contains("wrote 4 frame(s), T = -1.0000 .. 1.0000")
+                && err.contains("note: frame 4 (T = 1.0000) is not written: it does not build (no folded form at T = 1"),
+            "{err}"
+        );
+        assert!(out.exists());
+    }
+    let files: Vec<String> = (0..4).map(|k| format!("frame_{k:03}.fold")).collect();
+    for f in &files {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    assert!(!dir.join("frame_004.fold").exists());
+    let anim: Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp("to1.fold")).unwrap()).unwrap();
+    assert_eq!(anim["file_frames"].as_array().unwrap().len(), 4);
+    // --json: the frame that was not written, with why.
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "5", "--to", "1", "--json", "--clean", "-o"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["frames"][4]["written"], false, "{v}");
+    assert!(v["frames"][4]["file"].is_null(), "{v}");
+    assert!(
+        v["frames"][4]["problem"]
+            .as_str()
+            .unwrap()
+            .contains("does not build"),
+        "{v}"
+    );
+    assert_eq!(v["frames"][3]["written"], true);
+    assert_eq!(v["frames_not_written"], 1);
+    // No frame builds: an error, and no folder.
+    let none = tmp("to1-none");
+    let _ = std::fs::remove_dir_all(&none);
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "2", "--from", "1", "--to", "1", "-o"])
+        .arg(&none)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("none of the 2 frame(s) builds, nothing written"),
+        "{err}"
+    );
+    assert!(!none.exists());
+}
+
 /// A second run into a folder of frames never leaves frames of the first one to be played
 /// after its own: a folder with more frames than the run writes is refused, and `--clean`
 /// removes those (only `frame_NNN.fold` files), saying so.
