@@ -559,16 +559,7 @@ fn run(cli: Cli) -> Result<()> {
                 }
             };
             write(&output, &bytes)?;
-            for d in &model.diagnostics {
-                eprintln!("note: {}", d.message);
-            }
-            if let Some(limit) = invalid {
-                eprintln!(
-                    "note: the exported position is not a valid folded form (the sheet is written torn or crossing itself): {}",
-                    limit.describe()
-                );
-            }
-            if let Some(note) = gap_note(&d, &model) {
+            for note in notes_of(&d, &model, invalid.as_ref()) {
                 eprintln!("note: {note}");
             }
             eprintln!("wrote {}", output.display());
@@ -846,7 +837,7 @@ fn run(cli: Cli) -> Result<()> {
                 .into());
             }
             let d = read_design(&design)?;
-            let model = build_model(&design, &d, t)?;
+            let (model, invalid) = build_checked(&design, &d, t)?;
             let v = match view {
                 ViewArg::Folded => curvefold_formats::render::View::Folded,
                 ViewArg::Pattern => curvefold_formats::render::View::Pattern,
@@ -855,7 +846,7 @@ fn run(cli: Cli) -> Result<()> {
             let bytes = curvefold_formats::render::png(&model, v, width)
                 .map_err(|e| anyhow::anyhow!("{}: cannot render: {e}", output.display()))?;
             write(&output, &bytes)?;
-            if let Some(note) = gap_note(&d, &model) {
+            for note in notes_of(&d, &model, invalid.as_ref()) {
                 eprintln!("note: {note}");
             }
             eprintln!("wrote {}", output.display());
@@ -905,8 +896,9 @@ fn run(cli: Cli) -> Result<()> {
                 .map(|p| {
                     let r = (|| -> Result<Vec<String>, String> {
                         let d = read_design(p).map_err(|e| e.to_string())?;
-                        let m = curvefold_engine::par::serial(|| build(&d, 0.0))
-                            .map_err(|e| format!("{}: {e}", p.display()))?;
+                        let (m, invalid) =
+                            curvefold_engine::par::serial(|| build_checked(p, &d, 0.0))
+                                .map_err(|e| e.to_string())?;
                         let stem = p
                             .file_stem()
                             .map(|s| s.to_string_lossy().into_owned())
@@ -935,7 +927,7 @@ fn run(cli: Cli) -> Result<()> {
                             write_atomic(&target, &bytes)
                                 .map_err(|e| format!("{}: {e}", target.display()))?;
                         }
-                        Ok(gap_note(&d, &m).into_iter().collect())
+                        Ok(notes_of(&d, &m, invalid.as_ref()))
                     })();
                     bar.inc(1);
                     (p.clone(), r)
@@ -1459,17 +1451,27 @@ fn batch_other(format: &str, d: &Design, m: &Model) -> Result<Vec<u8>, String> {
     }
 }
 
-/// The note that the model's faces leave part of the sheet uncovered, when they leave more
-/// than 0.1 % of it (as the GUI warns; a trim's cut follows its curve by chords, which
-/// leaves a few mm²): the area, in mm².
-fn gap_note(d: &Design, model: &Model) -> Option<String> {
-    let sheet = d.sheet.width * d.sheet.height;
-    let gap = evaluate(d, model).gap_area_mm2;
-    (gap > 1e-3 * sheet).then(|| {
-        format!(
-            "the model's faces leave {gap:.1} mm² of the sheet uncovered (a hole where rulings cross): the folded form has no surface there; the cut outline (SVG, DXF) is the whole sheet minus its trims"
-        )
-    })
+/// What `export`, `render` and `batch` note about a model: the engine's diagnostics, why
+/// its position is not a valid folded form (`invalid`, from [`build_checked`]) and a sheet
+/// its faces leave uncovered ([`curvefold_formats::gap_note`]), one line each.
+fn notes_of(
+    d: &Design,
+    model: &Model,
+    invalid: Option<&curvefold_engine::motion::Limit>,
+) -> Vec<String> {
+    let mut notes: Vec<String> = model
+        .diagnostics
+        .iter()
+        .map(|g| g.message.clone())
+        .collect();
+    if let Some(limit) = invalid {
+        notes.push(format!(
+            "the exported position is not a valid folded form (the sheet is written torn or crossing itself): {}",
+            limit.describe()
+        ));
+    }
+    notes.extend(curvefold_formats::gap_note(d, model));
+    notes
 }
 
 /// One full recompute: the model and its crossed area.

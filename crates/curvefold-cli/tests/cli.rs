@@ -1191,6 +1191,105 @@ fn motion_writes_the_frames_that_build_and_notes_the_others() {
     assert!(!none.exists());
 }
 
+/// Invalid states are marked in the FOLD file (FOLD's `selfIntersecting` frame attribute,
+/// `curvefold:notes`), and `batch` and `render` note what `export` notes.
+#[test]
+fn invalid_states_are_marked_in_fold_files_and_noted_by_batch_and_render() {
+    let folded = |design: &str, name: &str| -> Value {
+        let f = export(&repo().join("examples").join(design), name, &[]);
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+        v["file_frames"][0].clone()
+    };
+    let f = folded("fig12-two-creases-one-side.json", "marked-fig12.fold");
+    assert_eq!(
+        f["frame_attributes"],
+        serde_json::json!(["3D", "selfIntersecting"])
+    );
+    let notes: Vec<&str> = (f["curvefold:notes"].as_array().unwrap().iter())
+        .map(|n| n.as_str().unwrap())
+        .collect();
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("rulings of crease L2 cross")),
+        "{notes:?}"
+    );
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("1263.2 mm² of the sheet uncovered")),
+        "{notes:?}"
+    );
+    let f = folded("fig10e.json", "marked-fig10e.fold");
+    assert!(
+        f["curvefold:notes"][0]
+            .as_str()
+            .unwrap()
+            .contains("the far side of crease L1 cannot be closed"),
+        "{f}"
+    );
+    let f = folded("fig10d.json", "marked-fig10d.fold");
+    assert_eq!(f["frame_attributes"], serde_json::json!(["3D"]));
+    assert!(f.get("curvefold:notes").is_none(), "{f}");
+    // An animation: the frame past the range carries its notes, the others none.
+    let anim = motion_frames(
+        &repo().join("examples/fig10d-primary.json"),
+        &["--frames", "3", "--to", "0.6"],
+        tmp("marked.fold"),
+    );
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(anim).unwrap()).unwrap();
+    let frames = v["file_frames"].as_array().unwrap();
+    assert!(
+        frames[2]["curvefold:notes"][0]
+            .as_str()
+            .unwrap()
+            .contains("rulings of crease P cross"),
+        "{}",
+        frames[2]
+    );
+    assert!(
+        frames[0].get("curvefold:notes").is_none() && frames[1].get("curvefold:notes").is_none()
+    );
+    // batch: the notes export prints, per file.
+    let dir = tmp("marked-batch");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(repo().join("examples/fig10e.json"), dir.join("fig10e.json")).unwrap();
+    let o = bin()
+        .arg("batch")
+        .arg(&dir)
+        .args(["--formats", "fold"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.lines().any(|l| l.starts_with("note: ")
+            && l.contains("fig10e.json: the exported position is not a valid folded form")
+            && l.contains("crease L1")),
+        "{err}"
+    );
+    assert!(
+        err.contains("fig10e.json: faces disagree about shared vertices"),
+        "{err}"
+    );
+    // render: as export.
+    let o = bin()
+        .arg("render")
+        .args(["--fold", "0.5"])
+        .arg(repo().join("examples/fig10d.json"))
+        .arg("-o")
+        .arg(tmp("marked.png"))
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("note: the exported position is not a valid folded form")
+            && err.contains("at T = 0.5000"),
+        "{err}"
+    );
+}
+
 /// A second run into a folder of frames never leaves frames of the first one to be played
 /// after its own: a folder with more frames than the run writes is refused, and `--clean`
 /// removes those (only `frame_NNN.fold` files), saying so.

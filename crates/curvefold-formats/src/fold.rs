@@ -24,6 +24,12 @@
 //! design that made the model (so the file re-opens as the same editable design), the
 //! folding position, each edge's crease or ruling id and the per-vertex crease values
 //! (these are in the design's own coordinates, y down, as the design is).
+//!
+//! A folded frame whose sheet passes through itself has `selfIntersecting` in its
+//! `frame_attributes` (FOLD's attribute); one that is not a valid folded form (rulings
+//! cross, the mesh tears, a far side is open, no folded form) or whose faces leave part of
+//! the sheet uncovered carries what is wrong, in words, in `curvefold:notes`
+//! ([`crate::model_notes`]); a valid frame has neither.
 
 use crate::FormatError;
 use curvefold_engine::crease::Side;
@@ -142,6 +148,25 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             "far_strips_mirrored": a.far_mirrored,
         });
     }
+    // The folded frame: "selfIntersecting" (FOLD's frame attribute) where the folded sheet
+    // passes through itself, and what is wrong with it as a folded form.
+    let mut attributes = vec!["3D"];
+    if curvefold_engine::collide::first_piercing(model).is_some() {
+        attributes.push("selfIntersecting");
+    }
+    let mut folded = json!({
+        "frame_title": "folded form",
+        "frame_classes": ["foldedForm"],
+        "frame_attributes": attributes,
+        "frame_unit": "mm",
+        "frame_parent": 0,
+        "frame_inherit": true,
+        "vertices_coords": coords3,
+    });
+    let notes = crate::model_notes(design, model);
+    if !notes.is_empty() {
+        folded["curvefold:notes"] = json!(notes);
+    }
     json!({
         "file_spec": 1.2,
         "file_creator": concat!("curvefold ", env!("CARGO_PKG_VERSION")),
@@ -156,15 +181,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
         "edges_foldAngle": fa,
         "edges_curvefold:bend": bend,
         "faces_vertices": faces,
-        "file_frames": [{
-            "frame_title": "folded form",
-            "frame_classes": ["foldedForm"],
-            "frame_attributes": ["3D"],
-            "frame_unit": "mm",
-            "frame_parent": 0,
-            "frame_inherit": true,
-            "vertices_coords": coords3,
-        }],
+        "file_frames": [folded],
         "curvefold:fold": model.fold,
         "curvefold:edges_crease": ids,
         "curvefold:creases": creases,
@@ -231,17 +248,21 @@ pub fn animation(design: &Design, models: &[Model]) -> Value {
         .iter()
         .map(|m| {
             let v = to_value(design, m);
-            let coords3 = v["file_frames"][0]["vertices_coords"].clone();
+            let folded = &v["file_frames"][0];
+            let coords3 = folded["vertices_coords"].clone();
             let mut f = json!({
                 "frame_title": format!("T = {:.4}", m.fold),
                 "frame_classes": ["foldedForm"],
-                "frame_attributes": ["3D"],
+                "frame_attributes": folded["frame_attributes"],
                 "frame_unit": "mm",
                 "vertices_coords": coords3,
                 "edges_foldAngle": v["edges_foldAngle"],
                 "curvefold:fold": m.fold,
                 "curvefold:vertices_coords_2d": v["vertices_coords"],
             });
+            if let Some(notes) = folded.get("curvefold:notes") {
+                f["curvefold:notes"] = notes.clone();
+            }
             if same_mesh(m) {
                 f["frame_parent"] = json!(0);
                 f["frame_inherit"] = json!(true);

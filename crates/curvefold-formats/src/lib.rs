@@ -133,6 +133,32 @@ pub fn cut_outline(design: &Design, model: &Model) -> Option<Vec<DVec2>> {
         .flatten()
 }
 
+/// The note that the model's faces leave part of the sheet uncovered, when they leave more
+/// than 0.1 % of it (as the GUI warns; a trim's cut follows its curve by chords, which
+/// leaves a few mm²), naming the area in mm².
+pub fn gap_note(design: &Design, model: &Model) -> Option<String> {
+    let sheet = design.sheet.width * design.sheet.height;
+    let gap = curvefold_engine::metrics::evaluate(design, model).gap_area_mm2;
+    (gap > 1e-3 * sheet).then(|| {
+        format!(
+            "the model's faces leave {gap:.1} mm² of the sheet uncovered (a hole where rulings cross): the folded form has no surface there; the cut outline (SVG, DXF) is the whole sheet minus its trims"
+        )
+    })
+}
+
+/// What is wrong with `model` as a folded form, one note each (empty for a valid one): why
+/// it is not valid (`curvefold_engine::motion::validate`: rulings cross, a tear, an open
+/// far side, no folded form, the sheet passing through itself) and a sheet its faces
+/// leave uncovered ([`gap_note`]). The FOLD export's `curvefold:notes`.
+pub fn model_notes(design: &Design, model: &Model) -> Vec<String> {
+    let mut notes = Vec::new();
+    if let Err(l) = curvefold_engine::motion::validate(model, model.fold) {
+        notes.push(format!("not a valid folded form: {}", l.describe()));
+    }
+    notes.extend(gap_note(design, model));
+    notes
+}
+
 /// Reads a design from a file: a folder as the original system's sample folders are laid
 /// out (its `P.txt`, with the additional creases of its `bspline.txt` when there is one);
 /// by the extension `.json` the design JSON, `.fold` a FOLD file written by curvefold (its
