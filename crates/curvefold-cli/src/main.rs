@@ -511,6 +511,13 @@ fn run(cli: Cli) -> Result<()> {
             dash,
             thickness,
         } => {
+            if output.is_dir() {
+                return Err(BadInput(format!(
+                    "{}: is a directory (export writes one file: name it .fold, .svg, .dxf, .obj, .stl, .gltf or .png)",
+                    output.display()
+                ))
+                .into());
+            }
             let d = read_design(&design)?;
             let (model, invalid) = build_checked(&design, &d, t)?;
             let ext = output

@@ -1290,6 +1290,24 @@ fn invalid_states_are_marked_in_fold_files_and_noted_by_batch_and_render() {
     );
 }
 
+/// `export -o` an existing directory says so (it said `unknown output format ""`).
+#[test]
+fn export_to_a_directory_says_it_is_one() {
+    let dir = tmp("an-existing-dir");
+    std::fs::create_dir_all(&dir).unwrap();
+    let err = bad_input(&[
+        "export".as_ref(),
+        repo().join("examples/fig10d.json").as_os_str(),
+        "-o".as_ref(),
+        dir.as_os_str(),
+    ]);
+    assert!(
+        err.contains(&format!("{}: is a directory", dir.display())),
+        "{err}"
+    );
+    assert!(!err.contains("unknown output format"), "{err}");
+}
+
 /// A second run into a folder of frames never leaves frames of the first one to be played
 /// after its own: a folder with more frames than the run writes is refused, and `--clean`
 /// removes those (only `frame_NNN.fold` files), saying so.
