@@ -355,12 +355,7 @@ mod tests {
             "fig12-two-creases-one-side",
             "fig11b-torsion-varying-alpha",
         ] {
-            let text = std::fs::read_to_string(format!(
-                "{}/../../examples/{name}.json",
-                env!("CARGO_MANIFEST_DIR")
-            ))
-            .unwrap();
-            let d: Design = serde_json::from_str(&text).unwrap();
+            let d = example(name);
             let prep = Prepared::new(&d).unwrap();
             for t in [0.0, -1.0, 0.004, -0.5, -0.9999, 0.0] {
                 assert_eq!(
