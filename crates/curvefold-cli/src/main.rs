@@ -93,7 +93,8 @@ enum Command {
         json: bool,
     },
     /// The folding motion: the foldable range, or frames exported as FOLD files (a note names
-    /// frames past the foldable range, where rulings cross or the mesh tears).
+    /// frames that are not valid folded forms, where rulings cross or the mesh tears; a frame
+    /// that does not build at all, as T = 1, is left out with a note, the others written).
     Motion {
         /// Design file.
         design: PathBuf,
@@ -460,8 +461,13 @@ fn build_error(path: &Path, bspline: Option<&Path>, e: curvefold_engine::BuildEr
 
 /// The models of the motion frames at `ts`, built on all cores (every frame is built from
 /// the design and its T-independent preparation only, so the result does not depend on the
-/// order or the thread count).
-fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, BadInput> {
+/// order or the thread count); a frame that does not build is its error, in words. `Err`
+/// when a T is outside [−1, 1] or the design itself cannot be prepared.
+fn build_frames(
+    path: &Path,
+    design: &Design,
+    ts: &[f64],
+) -> Result<Vec<Result<Model, String>>, BadInput> {
     use rayon::prelude::*;
     if let Some(t) = ts.iter().find(|t| !(-1.0..=1.0).contains(*t)) {
         return Err(BadInput(format!("--fold: {t} is outside [-1, 1]")));
@@ -470,9 +476,10 @@ fn build_frames(path: &Path, design: &Design, ts: &[f64]) -> Result<Vec<Model>, 
     // The T-independent part (the 2D crease, the clipped curves) once for all frames. The
     // frames keep every core busy, so each is built on one thread (`par::serial`).
     let prep = curvefold_engine::Prepared::new(design).map_err(bad)?;
-    ts.par_iter()
-        .map(|&t| curvefold_engine::par::serial(|| prep.build(t)).map_err(bad))
-        .collect()
+    Ok(ts
+        .par_iter()
+        .map(|&t| curvefold_engine::par::serial(|| prep.build(t)).map_err(|e| e.to_string()))
+        .collect())
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
@@ -504,6 +511,13 @@ fn run(cli: Cli) -> Result<()> {
             dash,
             thickness,
         } => {
+            if output.is_dir() {
+                return Err(BadInput(format!(
+                    "{}: is a directory (export writes one file: name it .fold, .svg, .dxf, .obj, .stl, .gltf or .png)",
+                    output.display()
+                ))
+                .into());
+            }
             let d = read_design(&design)?;
             let (model, invalid) = build_checked(&design, &d, t)?;
             let ext = output
@@ -517,6 +531,7 @@ fn run(cli: Cli) -> Result<()> {
                     &svg::SvgOptions {
                         rulings: !no_rulings,
                         dash,
+                        outline: curvefold_formats::cut_outline(&d, &model),
                         ..Default::default()
                     },
                 )
@@ -529,7 +544,11 @@ fn run(cli: Cli) -> Result<()> {
                     1600,
                 )
                 .map_err(|e| BadInput(format!("{}: cannot render: {e}", output.display())))?,
-                "dxf" => dxf::to_bytes(&model).map_err(BadInput::from)?,
+                "dxf" => dxf::to_bytes_with(
+                    &model,
+                    curvefold_formats::cut_outline(&d, &model).as_deref(),
+                )
+                .map_err(BadInput::from)?,
                 "gltf" => gltf::to_string(
                     &model,
                     &gltf::GltfOptions {
@@ -547,14 +566,8 @@ fn run(cli: Cli) -> Result<()> {
                 }
             };
             write(&output, &bytes)?;
-            for d in &model.diagnostics {
-                eprintln!("note: {}", d.message);
-            }
-            if let Some(limit) = invalid {
-                eprintln!(
-                    "note: the exported position is not a valid folded form (the sheet is written torn or crossing itself): {}",
-                    limit.describe()
-                );
+            for note in notes_of(&d, &model, invalid.as_ref()) {
+                eprintln!("note: {note}");
             }
             eprintln!("wrote {}", output.display());
         }
@@ -638,6 +651,11 @@ fn run(cli: Cli) -> Result<()> {
             if (range || frames.is_none()) && !(json && frames.is_some()) {
                 if json {
                     out!("{}", range_json(&r));
+                } else if let Some(l) = r.design_invalid() {
+                    out!(
+                        "no foldable range: the design itself is not valid at T = 0 ({})",
+                        l.describe()
+                    );
                 } else {
                     out!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
                     out!("  unfolding ends at {}", r.limited_min.describe());
@@ -826,7 +844,7 @@ fn run(cli: Cli) -> Result<()> {
                 .into());
             }
             let d = read_design(&design)?;
-            let model = build_model(&design, &d, t)?;
+            let (model, invalid) = build_checked(&design, &d, t)?;
             let v = match view {
                 ViewArg::Folded => curvefold_formats::render::View::Folded,
                 ViewArg::Pattern => curvefold_formats::render::View::Pattern,
@@ -835,6 +853,9 @@ fn run(cli: Cli) -> Result<()> {
             let bytes = curvefold_formats::render::png(&model, v, width)
                 .map_err(|e| anyhow::anyhow!("{}: cannot render: {e}", output.display()))?;
             write(&output, &bytes)?;
+            for note in notes_of(&d, &model, invalid.as_ref()) {
+                eprintln!("note: {note}");
+            }
             eprintln!("wrote {}", output.display());
         }
         Command::Batch {
@@ -877,13 +898,14 @@ fn run(cli: Cli) -> Result<()> {
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
-            let results: Vec<(PathBuf, Result<(), String>)> = designs
+            let results: Vec<(PathBuf, Result<Vec<String>, String>)> = designs
                 .par_iter()
                 .map(|p| {
-                    let r = (|| -> Result<(), String> {
+                    let r = (|| -> Result<Vec<String>, String> {
                         let d = read_design(p).map_err(|e| e.to_string())?;
-                        let m = curvefold_engine::par::serial(|| build(&d, 0.0))
-                            .map_err(|e| format!("{}: {e}", p.display()))?;
+                        let (m, invalid) =
+                            curvefold_engine::par::serial(|| build_checked(p, &d, 0.0))
+                                .map_err(|e| e.to_string())?;
                         let stem = p
                             .file_stem()
                             .map(|s| s.to_string_lossy().into_owned())
@@ -891,9 +913,14 @@ fn run(cli: Cli) -> Result<()> {
                         for f in &formats {
                             let bytes = match f.as_str() {
                                 "fold" => fold::to_string(&d, &m).into_bytes(),
-                                "svg" => {
-                                    svg::to_string(&m, &svg::SvgOptions::default()).into_bytes()
-                                }
+                                "svg" => svg::to_string(
+                                    &m,
+                                    &svg::SvgOptions {
+                                        outline: curvefold_formats::cut_outline(&d, &m),
+                                        ..Default::default()
+                                    },
+                                )
+                                .into_bytes(),
                                 "obj" => mesh::obj(&m).into_bytes(),
                                 "stl" => mesh::stl(&m),
                                 "png" => curvefold_formats::render::png(
@@ -907,7 +934,7 @@ fn run(cli: Cli) -> Result<()> {
                             write_atomic(&target, &bytes)
                                 .map_err(|e| format!("{}: {e}", target.display()))?;
                         }
-                        Ok(())
+                        Ok(notes_of(&d, &m, invalid.as_ref()))
                     })();
                     bar.inc(1);
                     (p.clone(), r)
@@ -917,7 +944,12 @@ fn run(cli: Cli) -> Result<()> {
             let failed: Vec<_> = results.iter().filter(|r| r.1.is_err()).collect();
             for (p, r) in &results {
                 match r {
-                    Ok(()) => out!("ok     {}", p.display()),
+                    Ok(notes) => {
+                        out!("ok     {}", p.display());
+                        for n in notes {
+                            eprintln!("note: {}: {n}", p.display());
+                        }
+                    }
                     Err(e) => out!("FAILED {e}"),
                 }
             }
@@ -1105,14 +1137,22 @@ fn run(cli: Cli) -> Result<()> {
     Ok(())
 }
 
-/// The foldable range as `motion --range --json` prints it.
+/// The foldable range as `motion --range --json` prints it: with a design that is not
+/// valid at T = 0 a null range (`fold_min`, `fold_max`) and the reason in words.
 fn range_json(r: &curvefold_engine::motion::FoldRange) -> serde_json::Value {
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "fold_min": r.fold_min,
         "fold_max": r.fold_max,
         "limited_by": r.limited_max,
         "limited_by_min": r.limited_min,
-    })
+    });
+    if let Some(l) = r.design_invalid() {
+        v["fold_min"] = serde_json::Value::Null;
+        v["fold_max"] = serde_json::Value::Null;
+        v["no_range_reason"] =
+            format!("the design itself is not valid at T = 0 ({})", l.describe()).into();
+    }
+    v
 }
 
 /// What `motion --frames` is asked to write.
@@ -1213,23 +1253,46 @@ fn motion_frames(
         Some("fold") => "fold_animation",
         _ => "folder",
     };
+    let ts = curvefold_engine::motion::frames(from, t1, n);
+    // The frames that build are written (a folder's files numbered in order, with no gap);
+    // each one that does not is noted.
+    let (mut built, mut models, mut failed) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, r) in build_frames(design, d, &ts)?.into_iter().enumerate() {
+        match r {
+            Ok(m) => {
+                built.push(k);
+                models.push(m);
+            }
+            Err(e) => failed.push((k, e)),
+        }
+    }
+    if built.is_empty() {
+        let (k, why) = &failed[0];
+        return Err(BadInput(format!(
+            "{}: none of the {n} frame(s) builds, nothing written (frame {k}, T = {:.4}: {why})",
+            design.display(),
+            ts[*k]
+        ))
+        .into());
+    }
+    let written = built.len();
     // An earlier, longer run's frames would be played after these: refused unless --clean.
     let older = if kind == "folder" {
-        older_frames(&out, n)?
+        older_frames(&out, written)?
     } else {
         Vec::new()
     };
     if !older.is_empty() && !clean {
         return Err(BadInput(format!(
-            "{}: holds {} frame file(s) of an earlier run that {n} frame(s) would not overwrite ({}): a viewer would play them after the new ones; add --clean to remove them, or write to another folder",
+            "{}: holds {} frame file(s) of an earlier run that {written} frame(s) would not overwrite ({}): a viewer would play them after the new ones; add --clean to remove them, or write to another folder",
             out.display(),
             older.len(),
             file_span(&older)
         ))
         .into());
     }
-    let ts = curvefold_engine::motion::frames(from, t1, n);
-    let models = build_frames(design, d, &ts)?;
+    // Frame k's place among the frames written (its file's number), if it was written.
+    let file_of = |k: usize| built.iter().position(|&j| j == k);
     match kind {
         "gltf_animation" => {
             let opt = gltf::GltfOptions {
@@ -1254,8 +1317,18 @@ fn motion_frames(
             }
         }
     }
-    let invalid = invalid_frames(d, r, &ts);
-    let problem = |k: usize| invalid.iter().find(|(j, _)| *j == k).map(|(_, l)| l);
+    let built_ts: Vec<f64> = built.iter().map(|&k| ts[k]).collect();
+    let invalid: Vec<(usize, curvefold_engine::motion::Limit)> = invalid_frames(&models, &built_ts)
+        .into_iter()
+        .map(|(i, l)| (built[i], l))
+        .collect();
+    let problem = |k: usize| {
+        invalid
+            .iter()
+            .find(|(j, _)| *j == k)
+            .map(|(_, l)| l.describe())
+    };
+    let not_built = |k: usize| failed.iter().find(|(j, _)| *j == k).map(|(_, e)| e);
     if json {
         let mut v = range_json(r);
         v["output"] = out.display().to_string().into();
@@ -1264,18 +1337,28 @@ fn motion_frames(
             .iter()
             .enumerate()
             .map(|(k, &t)| {
-                let mut f =
-                    serde_json::json!({"index": k, "fold": t, "valid": problem(k).is_none()});
+                let why = not_built(k)
+                    .map(|e| format!("not written: it does not build ({e})"))
+                    .or_else(|| problem(k));
+                let mut f = serde_json::json!({
+                    "index": k,
+                    "fold": t,
+                    "valid": why.is_none(),
+                    "written": not_built(k).is_none(),
+                });
                 if kind == "folder" {
-                    f["file"] = out.join(frame_name(k)).display().to_string().into();
+                    f["file"] = file_of(k).map_or(serde_json::Value::Null, |i| {
+                        out.join(frame_name(i)).display().to_string().into()
+                    });
                 }
-                if let Some(l) = problem(k) {
-                    f["problem"] = l.describe().into();
+                if let Some(why) = why {
+                    f["problem"] = why.into();
                 }
                 f
             })
             .collect();
-        v["invalid_frames"] = invalid.len().into();
+        v["invalid_frames"] = (invalid.len() + failed.len()).into();
+        v["frames_not_written"] = failed.len().into();
         v["removed_older_frames"] = older
             .iter()
             .map(|p| serde_json::Value::from(p.display().to_string()))
@@ -1283,10 +1366,15 @@ fn motion_frames(
         out!("{}", serde_json::to_string_pretty(&v)?);
     }
     eprintln!(
-        "wrote {} frame(s), T = {from:.4} .. {t1:.4}, to {}",
-        models.len(),
+        "wrote {written} frame(s), T = {from:.4} .. {t1:.4}, to {}",
         out.display()
     );
+    for (k, e) in &failed {
+        eprintln!(
+            "note: frame {k} (T = {:.4}) is not written: it does not build ({e})",
+            ts[*k]
+        );
+    }
     if !older.is_empty() {
         eprintln!(
             "removed {} older frame file(s) ({})",
@@ -1294,57 +1382,54 @@ fn motion_frames(
             file_span(&older)
         );
     }
-    // Invalid frames on either side of the range, each side in one note with what is wrong
-    // at the first of them, and what `export --fold T` notes there.
+    // Invalid frames on either side of T = 0, each side in one note with what is wrong at
+    // the first of them, and what `export --fold T` notes there.
     let (below, above): (Vec<_>, Vec<_>) = invalid.iter().partition(|(k, _)| ts[*k] < 0.0);
     for side in [below, above] {
         let (Some(&&(first, ref limit)), Some(&&(last, _))) = (side.first(), side.last()) else {
             continue;
         };
-        let which = if first == last {
-            format!("frame {first} (T = {:.4}) lies", ts[first])
+        let (which, verb) = if first == last {
+            (format!("frame {first} (T = {:.4})", ts[first]), "lies")
         } else {
-            format!(
-                "{} frames from {first} to {last} (T = {:.4} .. {:.4}) lie",
+            let which = format!(
+                "{} frames from {first} to {last} (T = {:.4} .. {:.4})",
                 side.len(),
                 ts[first],
                 ts[last]
-            )
+            );
+            (which, "lie")
+        };
+        let place = match r.design_invalid() {
+            Some(_) => {
+                "outside any foldable range (the design itself is not valid at T = 0)".to_string()
+            }
+            None => format!(
+                "past the foldable range T = {:.4} .. {:.4}",
+                r.fold_min, r.fold_max
+            ),
         };
         eprintln!(
-            "note: {which} past the foldable range T = {:.4} .. {:.4} with no valid folded form (the sheet is shown torn or crossing itself): {}",
-            r.fold_min,
-            r.fold_max,
+            "note: {which} {verb} {place} with no valid folded form (the sheet is shown torn or crossing itself): {}",
             limit.describe()
         );
-        for g in &models[first].diagnostics {
+        let model = file_of(first).map(|i| &models[i]);
+        for g in model.iter().flat_map(|m| &m.diagnostics) {
             eprintln!("note: frame {first} (T = {:.4}): {}", ts[first], g.message);
         }
     }
     Ok(())
 }
 
-/// The frames at `ts` past the foldable range `r` that are not valid, with why (the motion's
-/// check of each; a frame inside the range is valid, and one past it may be too, as the flat
-/// sheet at T = −1 beyond a short invalid stretch).
-fn invalid_frames(
-    d: &Design,
-    r: &curvefold_engine::motion::FoldRange,
-    ts: &[f64],
-) -> Vec<(usize, curvefold_engine::motion::Limit)> {
+/// The frames (`models`, built at `ts`) that are not valid folded forms, with why: each
+/// frame's own check ([`curvefold_engine::motion::validate`], the check `export` notes and
+/// the foldable range ends at), inside the range or past it.
+fn invalid_frames(models: &[Model], ts: &[f64]) -> Vec<(usize, curvefold_engine::motion::Limit)> {
     use rayon::prelude::*;
-    let past: Vec<usize> = (0..ts.len())
-        .filter(|&k| !(r.fold_min..=r.fold_max).contains(&ts[k]))
-        .collect();
-    if past.is_empty() {
-        return Vec::new();
-    }
-    let Ok(prep) = curvefold_engine::Prepared::new(d) else {
-        return Vec::new();
-    };
-    past.par_iter()
-        .filter_map(|&k| {
-            curvefold_engine::par::serial(|| curvefold_engine::motion::check_prepared(&prep, ts[k]))
+    (0..models.len())
+        .into_par_iter()
+        .filter_map(|k| {
+            curvefold_engine::par::serial(|| curvefold_engine::motion::validate(&models[k], ts[k]))
                 .err()
                 .map(|l| (k, l))
         })
@@ -1362,14 +1447,38 @@ struct RestrictBench {
 }
 
 /// The batch export of the formats that need more than the model (glTF, DXF).
-fn batch_other(format: &str, _d: &Design, m: &Model) -> Result<Vec<u8>, String> {
+fn batch_other(format: &str, d: &Design, m: &Model) -> Result<Vec<u8>, String> {
     match format {
-        "dxf" => dxf::to_bytes(m).map_err(|e| e.to_string()),
+        "dxf" => dxf::to_bytes_with(m, curvefold_formats::cut_outline(d, m).as_deref())
+            .map_err(|e| e.to_string()),
         "gltf" => gltf::to_string(m, &gltf::GltfOptions { thickness_mm: 0.0 })
             .map(String::into_bytes)
             .map_err(|e| e.to_string()),
         other => Err(format!("unknown format {other}")),
     }
+}
+
+/// What `export`, `render` and `batch` note about a model: the engine's diagnostics, why
+/// its position is not a valid folded form (`invalid`, from [`build_checked`]) and a sheet
+/// its faces leave uncovered ([`curvefold_formats::gap_note`]), one line each.
+fn notes_of(
+    d: &Design,
+    model: &Model,
+    invalid: Option<&curvefold_engine::motion::Limit>,
+) -> Vec<String> {
+    let mut notes: Vec<String> = model
+        .diagnostics
+        .iter()
+        .map(|g| g.message.clone())
+        .collect();
+    if let Some(limit) = invalid {
+        notes.push(format!(
+            "the exported position is not a valid folded form (the sheet is written torn or crossing itself): {}",
+            limit.describe()
+        ));
+    }
+    notes.extend(curvefold_formats::gap_note(d, model));
+    notes
 }
 
 /// One full recompute: the model and its crossed area.

@@ -123,10 +123,16 @@ fn imported_fig10d_sits_where_the_original_put_it() {
         .iter()
         .map(|v| v.as_u64().unwrap() as usize)
         .collect();
+    // FOLD's coordinates are y up, (x, 200 − y): back to the sheet's (the original's), y down.
     let xy = fold["vertices_coords"].as_array().unwrap();
     let pts: Vec<(f64, f64)> = ids
         .iter()
-        .map(|&i| (xy[i][0].as_f64().unwrap(), xy[i][1].as_f64().unwrap()))
+        .map(|&i| {
+            (
+                xy[i][0].as_f64().unwrap(),
+                200.0 - xy[i][1].as_f64().unwrap(),
+            )
+        })
         .collect();
     let dist_to_polyline = |q: (f64, f64)| -> f64 {
         pts.windows(2)
@@ -171,7 +177,10 @@ fn imported_fig10d_sits_where_the_original_put_it() {
         .map(|(e, _)| e[1].as_u64().unwrap() as usize)
         .unwrap();
     let (x, y) = (xy[ext][0].as_f64().unwrap(), xy[ext][1].as_f64().unwrap());
-    assert_eq!(y, 200.0);
+    assert_eq!(
+        y, 0.0,
+        "the sheet's bottom edge is y = 0 in FOLD's coordinates"
+    );
     assert!(
         (x - 101.5).abs() < 1.0,
         "continuation meets the bottom edge at x = {x}"
@@ -217,8 +226,9 @@ fn exported_fold_is_exact_and_complete() {
     }
     assert!(assign.iter().filter(|a| **a == "M" || **a == "V").count() >= 40);
     // FOLD's valley: the two faces' normals (right-hand rule over `faces_vertices`, in the
-    // folded frame) point into each other. With the faces counter-clockwise as seen on the
-    // page (checked below), M / V are the folds as a printed crease pattern shows them.
+    // folded frame) point into each other. With the faces counter-clockwise in FOLD's
+    // coordinates (checked below), the sheet turned over so that its front, which the
+    // printed crease pattern shows, faces +z, M / V are the folds as that pattern shows them.
     let p3: Vec<[f64; 3]> = (v["file_frames"][0]["vertices_coords"].as_array().unwrap())
         .iter()
         .map(|p| [0, 1, 2].map(|k| p[k].as_f64().unwrap()))
@@ -267,9 +277,24 @@ fn exported_fold_is_exact_and_complete() {
         checked += 1;
     }
     assert!(checked >= 40, "{checked}");
-    // Faces counter-clockwise as seen on the page (y down as written): negative signed area
-    // in the raw coordinates.
+    // Faces counter-clockwise, as the FOLD spec orders them: positive signed area in
+    // `vertices_coords` (y up: the sheet's top-left corner is at (0, 200)).
     let xy = v["vertices_coords"].as_array().unwrap();
+    let start = v["curvefold:creases"]["P"]["vertices"][0].as_u64().unwrap() as usize;
+    assert_eq!(xy[start], serde_json::json!([0.0, 200.0]));
+    // Flat on the crease pattern, each face's normal points to +z (towards the front).
+    let p2: Vec<[f64; 3]> = xy
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), 0.0])
+        .collect();
+    for f in &faces {
+        let mut nz = 0.0;
+        for i in 0..f.len() {
+            let (a, b) = (p2[f[i]], p2[f[(i + 1) % f.len()]]);
+            nz += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        assert!(nz > 0.0, "face {f:?}: normal z {nz}");
+    }
     let mut total = 0.0;
     for face in v["faces_vertices"].as_array().unwrap() {
         let f: Vec<(f64, f64)> = face
@@ -287,8 +312,8 @@ fn exported_fold_is_exact_and_complete() {
                 p.0 * q.1 - q.0 * p.1
             })
             .sum::<f64>()
-            / -2.0;
-        assert!(a > 0.0);
+            / 2.0;
+        assert!(a > 0.0, "face {face}: signed area {a}");
         total += a;
     }
     assert!(
@@ -379,11 +404,12 @@ fn svg_chains_hold_the_fold_edges_per_layer() {
         )
         .unwrap();
         let xy = |v: &Value| {
+            // FOLD's (x, 200 − y) back to the sheet's coordinates, as the SVG writes them.
             let p = &fold["vertices_coords"][v.as_u64().unwrap() as usize];
             format!(
                 "{:.6},{:.6}",
                 p[0].as_f64().unwrap(),
-                p[1].as_f64().unwrap()
+                200.0 - p[1].as_f64().unwrap()
             )
         };
         // The FOLD's edges: (layer, crease id or "" for the outline, segment).
@@ -405,6 +431,12 @@ fn svg_chains_hold_the_fold_edges_per_layer() {
         let names: Vec<&str> = layers.iter().map(|l| &l.0[..]).collect();
         assert_eq!(names, ["rulings", "valley", "mountain", "cut"], "{tag}");
         for (layer, chains) in &layers {
+            if layer == "cut" {
+                // The cut layer is the design's outline, not the model's boundary edges
+                // (`export_cuts_the_design_outline_and_notes_an_uncovered_sheet`).
+                assert!(chains.len() == 1 && chains[0].1, "{tag}: one polygon");
+                continue;
+            }
             let mut got: Vec<Segment> = chains
                 .iter()
                 .flat_map(|(p, closed)| chain_segments(p, *closed))
@@ -452,6 +484,112 @@ fn svg_chains_hold_the_fold_edges_per_layer() {
             assert_eq!(got, want, "{tag}: crease {id}");
         }
     }
+}
+
+/// The length of an SVG layer's chains, mm.
+fn layer_length(layer: &[SvgChain]) -> f64 {
+    let xy = |p: &str| {
+        let (x, y) = p.split_once(',').unwrap();
+        (x.parse::<f64>().unwrap(), y.parse::<f64>().unwrap())
+    };
+    layer
+        .iter()
+        .flat_map(|(p, closed)| chain_segments(p, *closed))
+        .map(|(a, b)| {
+            let (a, b) = (xy(&a), xy(&b));
+            (b.0 - a.0).hypot(b.1 - a.1)
+        })
+        .sum()
+}
+
+/// The SVG and DXF cut layers are the sheet minus its trims, from the design: fig12's faces
+/// miss ~1263 mm² beyond L2 (its boundary edges cut that corner off), fig10d-perturbed's
+/// mesh tears (its boundary edges ran 1343 mm in 23 elements for an 800 mm outline). A
+/// sheet the model leaves uncovered is noted, by export, batch and render.
+#[test]
+fn export_cuts_the_design_outline_and_notes_an_uncovered_sheet() {
+    for name in ["fig12-two-creases-one-side", "fig10d-perturbed"] {
+        let d = repo().join(format!("examples/{name}.json"));
+        let out = tmp(&format!("outline-{name}.svg"));
+        let o = bin()
+            .arg("export")
+            .arg(&d)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        let layers = svg_chains(&std::fs::read_to_string(&out).unwrap());
+        let cut = &layers.iter().find(|l| l.0 == "cut").unwrap().1;
+        assert_eq!(cut.len(), 1, "{name}");
+        assert!(cut[0].1 && cut[0].0.contains(&"0.000000,200.000000".to_string()));
+        assert!(
+            (layer_length(cut) - 800.0).abs() < 1e-6,
+            "{name}: {}",
+            layer_length(cut)
+        );
+        // The DXF's CUT layer: the four sides.
+        let dxf = std::fs::read_to_string(export(&d, &format!("outline-{name}.dxf"), &[])).unwrap();
+        assert_eq!(dxf.matches("LINE\r\n  8\r\nCUT\r\n").count(), 4, "{name}");
+        let gap = err.lines().find(|l| l.contains("uncovered"));
+        if name.starts_with("fig12") {
+            let gap = gap.unwrap_or_else(|| panic!("{err}"));
+            assert!(
+                gap.starts_with("note: ") && gap.contains(" 1263.2 mm² of the sheet uncovered"),
+                "{err}"
+            );
+        } else {
+            assert!(gap.is_none(), "{err}");
+        }
+    }
+    // The trimmed design's cut follows its trim: 240 segments of it, and three corners.
+    let layers = svg_chains(
+        &std::fs::read_to_string(export(
+            &repo().join("examples/fig10d-trimmed.json"),
+            "outline-trimmed.svg",
+            &[],
+        ))
+        .unwrap(),
+    );
+    let cut = &layers.iter().find(|l| l.0 == "cut").unwrap().1;
+    assert_eq!(cut.len(), 1);
+    assert_eq!(cut[0].0.len(), 241 + 3);
+    assert!(layer_length(cut) < 800.0);
+    // batch and render note the uncovered sheet too.
+    let dir = tmp("outline-batch");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        repo().join("examples/fig12-two-creases-one-side.json"),
+        dir.join("fig12.json"),
+    )
+    .unwrap();
+    let o = bin()
+        .arg("batch")
+        .arg(&dir)
+        .args(["--formats", "dxf"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.lines().any(|l| l.starts_with("note: ")
+            && l.contains("fig12.json: ")
+            && l.contains(" 1263.2 mm² of the sheet uncovered")),
+        "{err}"
+    );
+    let dxf = std::fs::read_to_string(dir.join("export/fig12.dxf")).unwrap();
+    assert_eq!(dxf.matches("LINE\r\n  8\r\nCUT\r\n").count(), 4);
+    let png = tmp("outline-fig12.png");
+    let o = bin()
+        .arg("render")
+        .arg(repo().join("examples/fig12-two-creases-one-side.json"))
+        .arg("-o")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains(" 1263.2 mm² of the sheet uncovered"));
 }
 
 /// fig10d's primary crease P: one mountain polyline, 40 edges, 41 points.
@@ -908,6 +1046,268 @@ fn motion_notes_frames_past_the_foldable_range() {
     assert!(!err.contains("past the foldable range"), "{err}");
 }
 
+/// A frame is valid only where `export` notes nothing wrong: fig12 crosses and fig10e has
+/// mirrored far strips (a 0.22 mm tear) at T = 0 itself, inside the (empty) range that
+/// `motion` used to trust. Such designs have no foldable range, said so.
+#[test]
+fn motion_checks_every_frame_and_names_a_design_with_no_range() {
+    let fig12 = repo().join("examples/fig12-two-creases-one-side.json");
+    let o = bin()
+        .arg("motion")
+        .arg(&fig12)
+        .args(["--frames", "5", "--json", "-o"])
+        .arg(tmp("fig12-frames"))
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let last = &v["frames"][4];
+    assert_eq!(last["fold"], 0.0);
+    assert_eq!(last["valid"], false, "{v}");
+    assert!(
+        last["problem"]
+            .as_str()
+            .unwrap()
+            .contains("rulings of crease L2 cross"),
+        "{v}"
+    );
+    assert_eq!(v["invalid_frames"], 5);
+    let (_, err) = motion_output(
+        &repo().join("examples/fig10e.json"),
+        &["--frames", "3", "--from", "0", "--to", "0"],
+        &tmp("fig10e-frames"),
+    );
+    assert!(
+        err.contains("note: 3 frames from 0 to 2 (T = 0.0000 .. 0.0000) lie outside any foldable range (the design itself is not valid at T = 0)")
+            && err.contains("the far side of crease L1 cannot be closed"),
+        "{err}"
+    );
+    for (name, why) in [
+        (
+            "fig10d-perturbed",
+            "the far side of crease R1 cannot be closed",
+        ),
+        ("fig10e", "the far side of crease L1 cannot be closed"),
+        ("fig12-two-creases-one-side", "rulings of crease L2 cross"),
+    ] {
+        let d = repo().join(format!("examples/{name}.json"));
+        let o = bin().arg("motion").arg(&d).arg("--range").output().unwrap();
+        assert!(o.status.success());
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.starts_with("no foldable range: the design itself is not valid at T = 0 (")
+                && text.contains(why)
+                && !text.contains("foldable range: T ="),
+            "{name}: {text}"
+        );
+        let o = bin()
+            .arg("motion")
+            .arg(&d)
+            .args(["--range", "--json"])
+            .output()
+            .unwrap();
+        let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(
+            v["fold_min"].is_null() && v["fold_max"].is_null(),
+            "{name}: {v}"
+        );
+        assert!(
+            v["no_range_reason"].as_str().unwrap().contains(why),
+            "{name}: {v}"
+        );
+    }
+    // A design valid at T = 0 keeps its range, and its in-range frames are valid.
+    let d = repo().join("examples/fig10d.json");
+    let (r, lo, hi) = motion_range(&d);
+    assert!(
+        lo < -0.99 && hi > 0.004 && r.get("no_range_reason").is_none(),
+        "{r}"
+    );
+}
+
+/// A frame that does not build (fig10d has no folded form at T = 1) is noted and left out;
+/// the others are written (a folder's files numbered without a gap), status 0. Nothing
+/// builds: status 2, nothing written.
+#[test]
+fn motion_writes_the_frames_that_build_and_notes_the_others() {
+    let d = repo().join("examples/fig10d.json");
+    let dir = tmp("to1");
+    let _ = std::fs::remove_dir_all(&dir);
+    for out in [dir.clone(), tmp("to1.gltf"), tmp("to1.fold")] {
+        let _ = std::fs::remove_file(&out);
+        let (_, err) = motion_output(&d, &["--frames", "5", "--to", "1"], &out);
+        assert!(
+            err.contains("wrote 4 frame(s), T = -1.0000 .. 1.0000")
+                && err.contains("note: frame 4 (T = 1.0000) is not written: it does not build (no folded form at T = 1"),
+            "{err}"
+        );
+        assert!(out.exists());
+    }
+    let files: Vec<String> = (0..4).map(|k| format!("frame_{k:03}.fold")).collect();
+    for f in &files {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    assert!(!dir.join("frame_004.fold").exists());
+    let anim: Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp("to1.fold")).unwrap()).unwrap();
+    assert_eq!(anim["file_frames"].as_array().unwrap().len(), 4);
+    // --json: the frame that was not written, with why.
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "5", "--to", "1", "--json", "--clean", "-o"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["frames"][4]["written"], false, "{v}");
+    assert!(v["frames"][4]["file"].is_null(), "{v}");
+    assert!(
+        v["frames"][4]["problem"]
+            .as_str()
+            .unwrap()
+            .contains("does not build"),
+        "{v}"
+    );
+    assert_eq!(v["frames"][3]["written"], true);
+    assert_eq!(v["frames_not_written"], 1);
+    // No frame builds: an error, and no folder.
+    let none = tmp("to1-none");
+    let _ = std::fs::remove_dir_all(&none);
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "2", "--from", "1", "--to", "1", "-o"])
+        .arg(&none)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("none of the 2 frame(s) builds, nothing written"),
+        "{err}"
+    );
+    assert!(!none.exists());
+}
+
+/// Invalid states are marked in the FOLD file (FOLD's `selfIntersecting` frame attribute,
+/// `curvefold:notes`), and `batch` and `render` note what `export` notes.
+#[test]
+fn invalid_states_are_marked_in_fold_files_and_noted_by_batch_and_render() {
+    let folded = |design: &str, name: &str| -> Value {
+        let f = export(&repo().join("examples").join(design), name, &[]);
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+        v["file_frames"][0].clone()
+    };
+    let f = folded("fig12-two-creases-one-side.json", "marked-fig12.fold");
+    assert_eq!(
+        f["frame_attributes"],
+        serde_json::json!(["3D", "selfIntersecting"])
+    );
+    let notes: Vec<&str> = (f["curvefold:notes"].as_array().unwrap().iter())
+        .map(|n| n.as_str().unwrap())
+        .collect();
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("rulings of crease L2 cross")),
+        "{notes:?}"
+    );
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("1263.2 mm² of the sheet uncovered")),
+        "{notes:?}"
+    );
+    let f = folded("fig10e.json", "marked-fig10e.fold");
+    assert!(
+        f["curvefold:notes"][0]
+            .as_str()
+            .unwrap()
+            .contains("the far side of crease L1 cannot be closed"),
+        "{f}"
+    );
+    let f = folded("fig10d.json", "marked-fig10d.fold");
+    assert_eq!(f["frame_attributes"], serde_json::json!(["3D"]));
+    assert!(f.get("curvefold:notes").is_none(), "{f}");
+    // An animation: the frame past the range carries its notes, the others none.
+    let anim = motion_frames(
+        &repo().join("examples/fig10d-primary.json"),
+        &["--frames", "3", "--to", "0.6"],
+        tmp("marked.fold"),
+    );
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(anim).unwrap()).unwrap();
+    let frames = v["file_frames"].as_array().unwrap();
+    assert!(
+        frames[2]["curvefold:notes"][0]
+            .as_str()
+            .unwrap()
+            .contains("rulings of crease P cross"),
+        "{}",
+        frames[2]
+    );
+    assert!(
+        frames[0].get("curvefold:notes").is_none() && frames[1].get("curvefold:notes").is_none()
+    );
+    // batch: the notes export prints, per file.
+    let dir = tmp("marked-batch");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(repo().join("examples/fig10e.json"), dir.join("fig10e.json")).unwrap();
+    let o = bin()
+        .arg("batch")
+        .arg(&dir)
+        .args(["--formats", "fold"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.lines().any(|l| l.starts_with("note: ")
+            && l.contains("fig10e.json: the exported position is not a valid folded form")
+            && l.contains("crease L1")),
+        "{err}"
+    );
+    assert!(
+        err.contains("fig10e.json: faces disagree about shared vertices"),
+        "{err}"
+    );
+    // render: as export.
+    let o = bin()
+        .arg("render")
+        .args(["--fold", "0.5"])
+        .arg(repo().join("examples/fig10d.json"))
+        .arg("-o")
+        .arg(tmp("marked.png"))
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("note: the exported position is not a valid folded form")
+            && err.contains("at T = 0.5000"),
+        "{err}"
+    );
+}
+
+/// `export -o` an existing directory says so (it said `unknown output format ""`).
+#[test]
+fn export_to_a_directory_says_it_is_one() {
+    let dir = tmp("an-existing-dir");
+    std::fs::create_dir_all(&dir).unwrap();
+    let err = bad_input(&[
+        "export".as_ref(),
+        repo().join("examples/fig10d.json").as_os_str(),
+        "-o".as_ref(),
+        dir.as_os_str(),
+    ]);
+    assert!(
+        err.contains(&format!("{}: is a directory", dir.display())),
+        "{err}"
+    );
+    assert!(!err.contains("unknown output format"), "{err}");
+}
+
 /// A second run into a folder of frames never leaves frames of the first one to be played
 /// after its own: a folder with more frames than the run writes is refused, and `--clean`
 /// removes those (only `frame_NNN.fold` files), saying so.
@@ -1085,9 +1485,10 @@ fn additional_creases_of_fig10d_import_and_build() {
     let f = export(&d, "creases.fold", &[]);
     let v: Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
     let xy = v["vertices_coords"].as_array().unwrap();
+    // FOLD's (x, 200 − y) back to the sheet's coordinates (the original's, y down).
     let at = |i: &Value| {
         let p = &xy[i.as_u64().unwrap() as usize];
-        (p[0].as_f64().unwrap(), p[1].as_f64().unwrap())
+        (p[0].as_f64().unwrap(), 200.0 - p[1].as_f64().unwrap())
     };
     let on_edge = |p: (f64, f64)| p.0 == 0.0 || p.1 == 0.0 || p.0 == 200.0 || p.1 == 200.0;
     // The original's L1 runs (0, 92.4) → (68.2, 200), R1 (128.0, 0) → (129.7, 200).

@@ -1,11 +1,20 @@
 //! FOLD 1.2 export: frame 0 is the crease pattern (2D, mm), `file_frames[0]` the folded
 //! form (3D) over the same vertices, edges and faces.
 //!
+//! # Orientation
+//!
 //! The front of the sheet is the side its crease pattern shows: with the sheet's y axis
 //! down (as on a page, in the SVG and in the original system) that is the −z side of the
-//! folded form. Faces are counter-clockwise as seen from there (clockwise in the raw
-//! coordinates), so FOLD's normals point to −z on the flat sheet, and `M` / `V` are the
-//! folds as seen from the front: the same as the SVG, DXF and GUI show.
+//! model's folded form. FOLD wants `faces_vertices` counter-clockwise, with y up: its
+//! coordinates are the model's turned by 180° about the x axis and moved up by the sheet's
+//! height H, (x, y, z) → (x, H − y, −z) ([`fold_xy`], [`fold_xyz`]), in every frame (the
+//! crease pattern, the folded form, an animation's frames). That is a rotation plus a
+//! translation, so nothing is mirrored: the crease pattern still shows the front, now the
+//! +z side; the sheet's top-left corner is at (0, H); and the faces, counter-clockwise as
+//! seen from the front, have positive signed area in `vertices_coords`, their normals
+//! (right-hand rule) pointing to +z on the flat sheet. `M` / `V` are the folds as seen
+//! from the front: the same as the SVG, DXF and GUI show, and FOLD's own (the normals of a
+//! valley's two faces point into each other).
 //!
 //! Edges: `B` the sheet's boundary, `M` / `V` crease segments (`edges_foldAngle` in degrees,
 //! positive for valleys, negative for mountains, as FOLD defines them for these normals), `F` rulings (FOLD wants
@@ -13,18 +22,39 @@
 //! sign, is in `edges_curvefold:bend`). On the flat sheet (T = −1) every fold angle is 0
 //! and the creases keep `M` / `V`. curvefold's own data lives under `curvefold:` keys: the
 //! design that made the model (so the file re-opens as the same editable design), the
-//! folding position, each edge's crease or ruling id and the per-vertex crease values.
+//! folding position, each edge's crease or ruling id and the per-vertex crease values
+//! (these are in the design's own coordinates, y down, as the design is).
+//!
+//! A folded frame whose sheet passes through itself has `selfIntersecting` in its
+//! `frame_attributes` (FOLD's attribute); one that is not a valid folded form (rulings
+//! cross, the mesh tears, a far side is open, no folded form) or whose faces leave part of
+//! the sheet uncovered carries what is wrong, in words, in `curvefold:notes`
+//! ([`crate::model_notes`]); a valid frame has neither.
 
 use crate::FormatError;
 use curvefold_engine::crease::Side;
 use curvefold_engine::design::Design;
 use curvefold_engine::model::{Assignment, Edge, EdgeKind, Model};
+use curvefold_engine::{DVec2, DVec3};
 use serde_json::{Value, json};
 
 fn round(v: f64) -> f64 {
     // Keep files stable and readable: 1e-12 mm is far below any meaningful length.
     let r = (v * 1e12).round() / 1e12;
     if r == 0.0 { 0.0 } else { r }
+}
+
+/// A crease-pattern point (mm, the sheet's y down) in FOLD's coordinates: (x, H − y) for a
+/// sheet of height `h` (module docs, "Orientation").
+pub fn fold_xy(p: DVec2, h: f64) -> [f64; 2] {
+    [round(p.x), round(h - p.y)]
+}
+
+/// A folded point (mm) in FOLD's coordinates: (x, H − y, −z), the model turned by 180°
+/// about the x axis (module docs, "Orientation").
+pub fn fold_xyz(p: DVec3, h: f64) -> [f64; 3] {
+    // `+ 0.0`: no "-0.0" for z = 0.
+    [p.x, h - p.y, -p.z + 0.0]
 }
 
 /// The FOLD assignment letter of an edge ([`Edge::assignment`]).
@@ -39,15 +69,12 @@ pub fn assignment(e: &Edge) -> &'static str {
 
 /// The FOLD document of `model` (built from `design`).
 pub fn to_value(design: &Design, model: &Model) -> Value {
-    let coords2: Vec<Value> = model
-        .vertices_2d
-        .iter()
-        .map(|p| json!([round(p.x), round(p.y)]))
+    let h = model.sheet.h;
+    let coords2: Vec<Value> = (model.vertices_2d.iter())
+        .map(|&p| json!(fold_xy(p, h)))
         .collect();
-    let coords3: Vec<Value> = model
-        .vertices_3d
-        .iter()
-        .map(|p| json!([p.x, p.y, p.z]))
+    let coords3: Vec<Value> = (model.vertices_3d.iter())
+        .map(|&p| json!(fold_xyz(p, h)))
         .collect();
     let mut ev = Vec::new();
     let mut ea = Vec::new();
@@ -83,8 +110,8 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             EdgeKind::Ruling(Side::Right) => json!(format!("{crease}:R")),
         });
     }
-    // Counter-clockwise as seen from the front (the −z side, which the crease pattern
-    // shows): the engine's faces reversed.
+    // Counter-clockwise as seen from the front (the model's −z side, which the crease
+    // pattern shows; +z in FOLD's coordinates): the engine's faces reversed.
     let faces: Vec<Value> = (model.faces.iter())
         .map(|f| json!(f.vertices.iter().rev().collect::<Vec<_>>()))
         .collect();
@@ -121,6 +148,25 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             "far_strips_mirrored": a.far_mirrored,
         });
     }
+    // The folded frame: "selfIntersecting" (FOLD's frame attribute) where the folded sheet
+    // passes through itself, and what is wrong with it as a folded form.
+    let mut attributes = vec!["3D"];
+    if curvefold_engine::collide::first_piercing(model).is_some() {
+        attributes.push("selfIntersecting");
+    }
+    let mut folded = json!({
+        "frame_title": "folded form",
+        "frame_classes": ["foldedForm"],
+        "frame_attributes": attributes,
+        "frame_unit": "mm",
+        "frame_parent": 0,
+        "frame_inherit": true,
+        "vertices_coords": coords3,
+    });
+    let notes = crate::model_notes(design, model);
+    if !notes.is_empty() {
+        folded["curvefold:notes"] = json!(notes);
+    }
     json!({
         "file_spec": 1.2,
         "file_creator": concat!("curvefold ", env!("CARGO_PKG_VERSION")),
@@ -135,15 +181,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
         "edges_foldAngle": fa,
         "edges_curvefold:bend": bend,
         "faces_vertices": faces,
-        "file_frames": [{
-            "frame_title": "folded form",
-            "frame_classes": ["foldedForm"],
-            "frame_attributes": ["3D"],
-            "frame_unit": "mm",
-            "frame_parent": 0,
-            "frame_inherit": true,
-            "vertices_coords": coords3,
-        }],
+        "file_frames": [folded],
         "curvefold:fold": model.fold,
         "curvefold:edges_crease": ids,
         "curvefold:creases": creases,
@@ -210,17 +248,21 @@ pub fn animation(design: &Design, models: &[Model]) -> Value {
         .iter()
         .map(|m| {
             let v = to_value(design, m);
-            let coords3 = v["file_frames"][0]["vertices_coords"].clone();
+            let folded = &v["file_frames"][0];
+            let coords3 = folded["vertices_coords"].clone();
             let mut f = json!({
                 "frame_title": format!("T = {:.4}", m.fold),
                 "frame_classes": ["foldedForm"],
-                "frame_attributes": ["3D"],
+                "frame_attributes": folded["frame_attributes"],
                 "frame_unit": "mm",
                 "vertices_coords": coords3,
                 "edges_foldAngle": v["edges_foldAngle"],
                 "curvefold:fold": m.fold,
                 "curvefold:vertices_coords_2d": v["vertices_coords"],
             });
+            if let Some(notes) = folded.get("curvefold:notes") {
+                f["curvefold:notes"] = notes.clone();
+            }
             if same_mesh(m) {
                 f["frame_parent"] = json!(0);
                 f["frame_inherit"] = json!(true);

@@ -16,7 +16,8 @@ pub mod original;
 pub mod render;
 pub mod svg;
 
-use curvefold_engine::Design;
+use curvefold_engine::bspline::BSpline;
+use curvefold_engine::{DVec2, Design, Model};
 use std::path::{Path, PathBuf};
 
 /// Largest input file any reader accepts, bytes (64 MiB).
@@ -111,6 +112,51 @@ pub(crate) fn json_reason(e: &serde_json::Error) -> String {
         Some(reason) => reason.to_string(),
         None => full,
     }
+}
+
+/// The sheet's flat outline after its trims (`curvefold_engine::trim::outline`): what a
+/// cutter cuts, made from the design, not from the model's boundary edges (where the model's
+/// faces leave part of the sheet uncovered, as fig12's L2 does, those edges miss a corner;
+/// where the mesh tears they run twice). `None` for a design of two or more trims (not cut
+/// successively, see there): the SVG and DXF cut layers then fall back to the model's
+/// boundary edges.
+pub fn cut_outline(design: &Design, model: &Model) -> Option<Vec<DVec2>> {
+    let p = &model.primary.points_2d;
+    let keep = *p.get(p.len() / 2)?;
+    let trims: Vec<BSpline> = design
+        .trims
+        .iter()
+        .map(|t| BSpline::new(t.control_points.map(DVec2::from)))
+        .collect();
+    curvefold_engine::trim::outline(&model.sheet, &trims, keep)
+        .ok()
+        .flatten()
+}
+
+/// The note that the model's faces leave part of the sheet uncovered, when they leave more
+/// than 0.1 % of it (as the GUI warns; a trim's cut follows its curve by chords, which
+/// leaves a few mm²), naming the area in mm².
+pub fn gap_note(design: &Design, model: &Model) -> Option<String> {
+    let sheet = design.sheet.width * design.sheet.height;
+    let gap = curvefold_engine::metrics::evaluate(design, model).gap_area_mm2;
+    (gap > 1e-3 * sheet).then(|| {
+        format!(
+            "the model's faces leave {gap:.1} mm² of the sheet uncovered (a hole where rulings cross): the folded form has no surface there; the cut outline (SVG, DXF) is the whole sheet minus its trims"
+        )
+    })
+}
+
+/// What is wrong with `model` as a folded form, one note each (empty for a valid one): why
+/// it is not valid (`curvefold_engine::motion::validate`: rulings cross, a tear, an open
+/// far side, no folded form, the sheet passing through itself) and a sheet its faces
+/// leave uncovered ([`gap_note`]). The FOLD export's `curvefold:notes`.
+pub fn model_notes(design: &Design, model: &Model) -> Vec<String> {
+    let mut notes = Vec::new();
+    if let Err(l) = curvefold_engine::motion::validate(model, model.fold) {
+        notes.push(format!("not a valid folded form: {}", l.describe()));
+    }
+    notes.extend(gap_note(design, model));
+    notes
 }
 
 /// Reads a design from a file: a folder as the original system's sample folders are laid
