@@ -758,6 +758,22 @@ fn run(cli: Cli) -> Result<()> {
                     ""
                 }
             );
+            // A lower cost can come with a shorter folding motion (fig10d's L1 torsion:
+            // unfolding from T = −0.999 to −0.002): say so.
+            if report.moves > 0 {
+                let range = |d: &curvefold_engine::Design| {
+                    let r = curvefold_engine::motion::foldable_range(d, 1e-4);
+                    match r.design_invalid() {
+                        Some(_) => "none".to_string(),
+                        None => format!("T = {:.4} .. {:.4}", r.fold_min, r.fold_max),
+                    }
+                };
+                out!(
+                    "foldable range: before {}, after {}",
+                    range(&d),
+                    range(&out)
+                );
+            }
             write_design(&output, &out)?;
         }
         Command::Crease {

@@ -153,11 +153,19 @@ impl ExportKind {
 pub fn export(kind: ExportKind, path: &Path, design: &Design, model: &Model) -> Result<()> {
     let bytes: Vec<u8> = match kind {
         ExportKind::Fold => curvefold_formats::fold::to_string(design, model).into_bytes(),
+        // The cut layer is the design's outline (the sheet minus its trim), whatever the
+        // model's faces cover.
         ExportKind::Svg => {
-            curvefold_formats::svg::to_string(model, &curvefold_formats::svg::SvgOptions::default())
-                .into_bytes()
+            let options = curvefold_formats::svg::SvgOptions {
+                outline: curvefold_formats::cut_outline(design, model),
+                ..Default::default()
+            };
+            curvefold_formats::svg::to_string(model, &options).into_bytes()
         }
-        ExportKind::Dxf => curvefold_formats::dxf::to_bytes(model)?,
+        ExportKind::Dxf => {
+            let outline = curvefold_formats::cut_outline(design, model);
+            curvefold_formats::dxf::to_bytes_with(model, outline.as_deref())?
+        }
         ExportKind::Obj => curvefold_formats::mesh::obj(model).into_bytes(),
         ExportKind::Stl => curvefold_formats::mesh::stl(model),
         ExportKind::Gltf => curvefold_formats::gltf::to_string(

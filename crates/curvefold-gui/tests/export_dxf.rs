@@ -47,3 +47,48 @@ fn dxf_export_from_the_menu_writes_layered_entities() {
         "{on_crease_layers} < {creases}"
     );
 }
+
+/// The GUI's SVG and DXF exports cut the design's outline, as the CLI's do: fig12's faces
+/// miss a corner beyond L2, and the cut used to follow the faces (a chord across the sheet).
+#[test]
+fn svg_and_dxf_exports_from_the_menu_cut_the_sheets_outline() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-outline-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let design: curvefold_engine::Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    let mut h = common::harness_with(design, false);
+    let svg_path = dir.join("fig12.svg");
+    common::export_via_menu(&mut h, ExportKind::Svg, &svg_path);
+    assert_eq!(h.state().state.last_error, None);
+    let svg = std::fs::read_to_string(&svg_path).expect("the SVG is written");
+    let start = svg.find("<g id=\"cut\"").expect("a cut layer");
+    let layer = &svg[start..start + svg[start..].find("</g>").unwrap()];
+    let shapes: Vec<&str> = layer.lines().filter(|l| l.contains("points=")).collect();
+    assert_eq!(shapes.len(), 1, "one outline: {shapes:?}");
+    let pts: Vec<(f64, f64)> = (shapes[0].split('"').nth(1).unwrap().split(' '))
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect();
+    // The sheet's four corners, nothing across it.
+    assert_eq!(pts.len(), 4, "{pts:?}");
+    for (x, y) in &pts {
+        assert!(
+            (*x == 0.0 || *x == 200.0) && (*y == 0.0 || *y == 200.0),
+            "{pts:?}"
+        );
+    }
+    let dxf_path = dir.join("fig12.dxf");
+    common::export_via_menu(&mut h, ExportKind::Dxf, &dxf_path);
+    let dxf = std::fs::read_to_string(&dxf_path).expect("the DXF is written");
+    let lines: Vec<&str> = dxf.lines().map(str::trim).collect();
+    let cut_lines = lines
+        .windows(3)
+        .filter(|w| w[0] == "LINE" && w[1] == "8" && w[2] == "CUT")
+        .count();
+    assert_eq!(cut_lines, 4, "the DXF cuts the four sides");
+    let _ = std::fs::remove_dir_all(&dir);
+}
