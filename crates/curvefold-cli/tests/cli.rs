@@ -2258,3 +2258,30 @@ fn usage_mistakes_are_one_line() {
         "{help}"
     );
 }
+
+/// A FOLD file named .json is recognised as one, and a huge value is shown compactly (it
+/// used to be printed with all 301 digits).
+#[test]
+fn a_fold_named_json_and_a_huge_value_get_clear_messages() {
+    let fold = export(&repo().join("examples/fig10d.json"), "named-json.fold", &[]);
+    let json = tmp("named-json-really-fold.json");
+    std::fs::copy(&fold, &json).unwrap();
+    let err = bad_input(&["metrics".as_ref(), json.as_os_str()]);
+    assert!(
+        err.contains("this is a FOLD file") && err.contains(".fold"),
+        "{err}"
+    );
+    let mut d: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("examples/fig10d.json")).unwrap(),
+    )
+    .unwrap();
+    d["sheet"]["width"] = serde_json::json!(1e300);
+    let huge = tmp("huge-sheet.json");
+    std::fs::write(&huge, serde_json::to_string(&d).unwrap()).unwrap();
+    let err = bad_input(&["metrics".as_ref(), huge.as_os_str()]);
+    assert!(
+        err.contains("sheet.width") && err.contains("got 1e300"),
+        "{err}"
+    );
+    assert!(err.len() < 200, "{err}");
+}

@@ -327,7 +327,10 @@ fn finite_at(field: impl FnOnce() -> String, v: f64) -> Result<(), DesignError> 
     if v.is_finite() {
         Ok(())
     } else {
-        Err(err(field(), format!("must be a finite number, got {v}")))
+        Err(err(
+            field(),
+            format!("must be a finite number, got {}", shown(v)),
+        ))
     }
 }
 
@@ -380,7 +383,11 @@ impl Design {
             if v <= 0.0 || v > limits::MAX_SHEET_MM {
                 return Err(err(
                     name,
-                    format!("must be in (0, {}] mm, got {v}", limits::MAX_SHEET_MM),
+                    format!(
+                        "must be in (0, {}] mm, got {}",
+                        limits::MAX_SHEET_MM,
+                        shown(v)
+                    ),
                 ));
             }
         }
@@ -410,7 +417,7 @@ impl Design {
                 format!(
                     "must be in (0, {longest:.0}] mm (10 sheet diagonals, at most {} m), got {}",
                     limits::MAX_CREASE_LENGTH_MM / 1000.0,
-                    p.length
+                    shown(p.length)
                 ),
             ));
         }
@@ -609,5 +616,15 @@ impl Design {
             ));
         }
         Ok(())
+    }
+}
+
+/// A value as an error message shows it: in full up to 1e6 in magnitude, else in scientific
+/// notation (`1e300`, not 301 digits).
+fn shown(v: f64) -> String {
+    if v.is_finite() && v.abs() > 1e6 {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }

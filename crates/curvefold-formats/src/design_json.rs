@@ -41,6 +41,14 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
                 format!("is {other:?}, expected {FORMAT_NAME:?}"),
             ));
         }
+        // A FOLD file (curvefold's own exports carry the design) named .json.
+        None if obj.contains_key("file_spec") || obj.contains_key("vertices_coords") => {
+            return Err(FormatError::new(
+                file,
+                "field format",
+                "missing: this is a FOLD file, not a design JSON; name it .fold to open it as one",
+            ));
+        }
         None => {
             return Err(FormatError::new(
                 file,
