@@ -566,6 +566,16 @@ fn run(cli: Cli) -> Result<()> {
                 }
             };
             write(&output, &bytes)?;
+            // Options of other formats are not silently dropped.
+            if dash.is_some() && ext != "svg" {
+                eprintln!("note: --dash applies to .svg only; not used for .{ext}");
+            }
+            if no_rulings && ext != "svg" {
+                eprintln!("note: --no-rulings applies to .svg only; not used for .{ext}");
+            }
+            if thickness > 0.0 && ext != "gltf" {
+                eprintln!("note: --thickness applies to .gltf only; not used for .{ext}");
+            }
             for note in notes_of(&d, &model, invalid.as_ref()) {
                 eprintln!("note: {note}");
             }

@@ -2285,3 +2285,34 @@ fn a_fold_named_json_and_a_huge_value_get_clear_messages() {
     );
     assert!(err.len() < 200, "{err}");
 }
+
+/// An option of another format is not dropped silently: `--dash` on a DXF and `--thickness`
+/// on an SVG are noted (the file is still written).
+#[test]
+fn options_of_other_formats_are_noted() {
+    let out = tmp("dash-on-dxf.dxf");
+    let o = bin()
+        .arg("export")
+        .arg(repo().join("examples/fig10d.json"))
+        .arg("-o")
+        .arg(&out)
+        .args(["--dash", "1,2", "--thickness", "0.3"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--dash applies to .svg only"), "{err}");
+    assert!(err.contains("--thickness applies to .gltf only"), "{err}");
+    assert!(out.exists());
+    let svg = tmp("plain.svg");
+    let o = bin()
+        .arg("export")
+        .arg(repo().join("examples/fig10d.json"))
+        .arg("-o")
+        .arg(&svg)
+        .args(["--dash", "1,2"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && !err.contains("applies to"), "{err}");
+}
