@@ -112,6 +112,8 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                     }
                 });
                 Plot::new(id)
+                    .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
+                    .y_axis_formatter(y_label)
                     .height((height - 20.0).max(40.0))
                     .width(width)
                     .link_axis(group, [true, false])
@@ -203,6 +205,8 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
     });
     let along = st.crease_ui.costs_of(k).map(|c| c.along.as_slice());
     Plot::new("plot_crease_cost")
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
+        .y_axis_formatter(y_label)
         .height((height - 20.0).max(40.0))
         .width(width)
         .x_axis_label("s along the crease (mm)")
@@ -247,4 +251,26 @@ mod tests {
             .fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p[1]), h.max(p[1])));
         assert_eq!((lo, hi), (-50.0, 50.0));
     }
+}
+
+/// The y grid's three step sizes: the smallest 1, 2 or 5 × 10ⁿ at or above egui_plot's
+/// minimal step, then multiples of it (1 → 5 → 10, 2 → 10 → 20, 5 → 10 → 50), so that the
+/// labelled ticks are evenly spaced. Its default (steps of 10ⁿ only) left the graphs' short
+/// y axes one tick label ("0.0") on a torsion range of 0.001–0.014.
+fn steps_125(input: egui_plot::GridInput) -> [f64; 3] {
+    let base = input.base_step_size.max(f64::MIN_POSITIVE);
+    let decade = 10f64.powf(base.log10().floor());
+    let (m, k) = [(1.0, [5.0, 10.0]), (2.0, [5.0, 10.0]), (5.0, [2.0, 10.0])]
+        .into_iter()
+        .find(|&(m, _)| m * decade >= base * (1.0 - 1e-9))
+        .unwrap_or((10.0, [5.0, 10.0]));
+    let a = m * decade;
+    [a, k[0] * a, k[1] * a]
+}
+
+/// A y tick label with as many decimals as its step needs (0.0095 at a step of 0.0005, where
+/// egui_plot's default rounds to 3 decimals and labels two ticks "0.010").
+fn y_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let decimals = (-mark.step_size.log10() - 1e-9).ceil().clamp(0.0, 12.0) as usize;
+    format!("{:.*}", decimals, mark.value)
 }
