@@ -225,9 +225,31 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
         });
 }
 
+/// The y grid's three step sizes: the smallest 1, 2 or 5 × 10ⁿ at or above egui_plot's
+/// minimal step, then multiples of it (1 → 5 → 10, 2 → 10 → 20, 5 → 10 → 50), so that the
+/// labelled ticks are evenly spaced. Its default (steps of 10ⁿ only) left the graphs' short
+/// y axes one tick label ("0.0") on a torsion range of 0.001–0.014.
+fn steps_125(input: egui_plot::GridInput) -> [f64; 3] {
+    let base = input.base_step_size.max(f64::MIN_POSITIVE);
+    let decade = 10f64.powf(base.log10().floor());
+    let (m, k) = [(1.0, [5.0, 10.0]), (2.0, [5.0, 10.0]), (5.0, [2.0, 10.0])]
+        .into_iter()
+        .find(|&(m, _)| m * decade >= base * (1.0 - 1e-9))
+        .unwrap_or((10.0, [5.0, 10.0]));
+    let a = m * decade;
+    [a, k[0] * a, k[1] * a]
+}
+
+/// A y tick label with as many decimals as its step needs (0.0095 at a step of 0.0005, where
+/// egui_plot's default rounds to 3 decimals and labels two ticks "0.010").
+fn y_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let decimals = (-mark.step_size.log10() - 1e-9).ceil().clamp(0.0, 12.0) as usize;
+    format!("{:.*}", decimals, mark.value)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::envelope;
+    use super::{envelope, steps_125, y_label};
 
     #[test]
     fn envelope_keeps_short_lines_and_the_extremes_of_long_ones() {
@@ -251,26 +273,29 @@ mod tests {
             .fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p[1]), h.max(p[1])));
         assert_eq!((lo, hi), (-50.0, 50.0));
     }
-}
 
-/// The y grid's three step sizes: the smallest 1, 2 or 5 × 10ⁿ at or above egui_plot's
-/// minimal step, then multiples of it (1 → 5 → 10, 2 → 10 → 20, 5 → 10 → 50), so that the
-/// labelled ticks are evenly spaced. Its default (steps of 10ⁿ only) left the graphs' short
-/// y axes one tick label ("0.0") on a torsion range of 0.001–0.014.
-fn steps_125(input: egui_plot::GridInput) -> [f64; 3] {
-    let base = input.base_step_size.max(f64::MIN_POSITIVE);
-    let decade = 10f64.powf(base.log10().floor());
-    let (m, k) = [(1.0, [5.0, 10.0]), (2.0, [5.0, 10.0]), (5.0, [2.0, 10.0])]
-        .into_iter()
-        .find(|&(m, _)| m * decade >= base * (1.0 - 1e-9))
-        .unwrap_or((10.0, [5.0, 10.0]));
-    let a = m * decade;
-    [a, k[0] * a, k[1] * a]
-}
-
-/// A y tick label with as many decimals as its step needs (0.0095 at a step of 0.0005, where
-/// egui_plot's default rounds to 3 decimals and labels two ticks "0.010").
-fn y_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
-    let decimals = (-mark.step_size.log10() - 1e-9).ceil().clamp(0.0, 12.0) as usize;
-    format!("{:.*}", decimals, mark.value)
+    #[test]
+    fn y_grid_steps_are_1_2_5_and_multiples_of_each_other() {
+        let at = |base: f64| {
+            steps_125(egui_plot::GridInput {
+                bounds: (0.0, 1.0),
+                base_step_size: base,
+            })
+        };
+        for (base, want) in [
+            (0.0009, [0.001, 0.005, 0.01]),
+            (0.0011, [0.002, 0.01, 0.02]),
+            (3.0, [5.0, 10.0, 50.0]),
+            (7.0, [10.0, 50.0, 100.0]),
+        ] {
+            let got = at(base);
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() < 1e-12 * w, "{base}: {got:?}");
+            }
+        }
+        let mark = |value, step_size| egui_plot::GridMark { value, step_size };
+        assert_eq!(y_label(mark(0.0095, 0.0005), &(0.0..=1.0)), "0.0095");
+        assert_eq!(y_label(mark(0.005, 0.005), &(0.0..=1.0)), "0.005");
+        assert_eq!(y_label(mark(50.0, 10.0), &(0.0..=1.0)), "50");
+    }
 }
