@@ -111,7 +111,19 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                         );
                     }
                 });
+                // A constant series (Fig. 11 a's α, τ = 0) gets a range around its value:
+                // egui_plot's own spans hundreds of units around a flat line.
+                let (lo, hi) = (series.iter().flat_map(|ser| ser.ys.iter()))
+                    .filter(|v| v.is_finite())
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                        (a.min(v), b.max(v))
+                    });
+                let pad = (0.1 * hi.abs().max(lo.abs())).max(1e-3);
+                let flat = lo.is_finite() && hi - lo < 1e-9 * (1.0 + hi.abs());
+                let (y0, y1) = if flat { (lo - pad, hi + pad) } else { (lo, hi) };
                 Plot::new(id)
+                    .include_y(if y0.is_finite() { y0 } else { 0.0 })
+                    .include_y(if y1.is_finite() { y1 } else { 0.0 })
                     .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
                     .y_axis_formatter(y_label)
                     .height((height - 20.0).max(40.0))
