@@ -965,10 +965,15 @@ struct FarSolution {
 /// (`WELD`), and the measured flatness says what it is.
 const ACCEPT_RESIDUAL: f64 = 1e-8;
 
-/// Gauss–Newton also stops after this many steps in a row that do not halve the residual:
-/// it is in its noise floor, whatever that floor is (above [`NOISE_REGIME`] on finely
-/// sampled creases, where it used to run all its steps).
+/// Gauss–Newton also stops after this many steps in a row that do not halve the residual
+/// once the residual is below [`STALL_REGIME`]: it is in its noise floor, whatever that
+/// floor is (above [`NOISE_REGIME`] on finely sampled creases, where it used to run all its
+/// steps). Above it a slow solve goes on: stopping there left past-the-range states of
+/// fig10e and fig10d-trimmed torn by 1.4 mm where they had been by 0.02–0.2 mm.
 const STALLED_STEPS: usize = 3;
+
+/// See [`STALLED_STEPS`].
+const STALL_REGIME: f64 = 1e-7;
 
 /// Gauss–Newton stops at this planarity residual (round-off), or earlier once it stalls in
 /// its noise floor (~1e-12). Stopping at a few times the floor instead saves a step but
@@ -1332,7 +1337,10 @@ impl FarProblem {
             let r = norm(&at.g);
             // Done at round-off, or once it stalls (the residual's noise floor is ~1e-12).
             stalled = if r >= best * 0.5 { stalled + 1 } else { 0 };
-            if r <= STOP_RESIDUAL || (stalled > 0 && r < NOISE_REGIME) || stalled >= STALLED_STEPS {
+            if r <= STOP_RESIDUAL
+                || (stalled > 0 && r < NOISE_REGIME)
+                || (stalled >= STALLED_STEPS && r < STALL_REGIME)
+            {
                 break;
             }
             best = best.min(r);

@@ -277,8 +277,12 @@ impl Autosave {
             .with_context(|| format!("cannot create {}", self.dir.display()))?;
         let side = self.document_file();
         match document {
-            Some(p) => curvefold_formats::write_atomic(&side, p.as_os_str().as_encoded_bytes())
-                .with_context(|| format!("cannot write {}", side.display()))?,
+            // Absolute: the app may be started again from another folder.
+            Some(p) => {
+                let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+                curvefold_formats::write_atomic(&side, p.as_os_str().as_encoded_bytes())
+                    .with_context(|| format!("cannot write {}", side.display()))?
+            }
             None => {
                 let _ = std::fs::remove_file(&side);
             }
@@ -381,6 +385,25 @@ mod tests {
         save_png(&dir.join("x.png"), &img).expect("png");
         let back = image::open(dir.join("x.png")).expect("decode").to_rgba8();
         assert_eq!(back.dimensions(), (4, 3));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// The autosave's document is recorded absolute (a relative one, as typed, made Save
+    /// after a recovery started elsewhere write a new file in that folder).
+    #[test]
+    fn the_autosave_records_its_document_as_an_absolute_path() {
+        let dir = std::env::temp_dir().join(format!("cf-autosave-doc-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let a = Autosave::new(dir.clone());
+        // A document opened by a relative path (the app started in its folder): the record
+        // must not depend on the folder the next start is made in.
+        a.write(&Design::default(), Some(Path::new("work.json")))
+            .expect("write");
+        let doc = a.document().expect("recorded");
+        assert!(doc.is_absolute(), "{}", doc.display());
+        assert_eq!(doc, std::env::current_dir().unwrap().join("work.json"));
+        a.write(&Design::default(), None).expect("write");
+        assert_eq!(a.document(), None, "untitled work records no document");
         let _ = std::fs::remove_dir_all(&dir);
     }
 
