@@ -768,6 +768,24 @@ fn run(cli: Cli) -> Result<()> {
                     ""
                 }
             );
+            // The chosen cost can rise where the start was worse in what counts first: a far
+            // side left open (a torn mesh) or a folded sheet passing through itself.
+            if let (Some(b), Some(a)) = (&report.before, &report.after)
+                && a.get(kind) > b.get(kind)
+            {
+                let why = match (report.open, report.passes_through) {
+                    ([true, false], _) => {
+                        "the start's far side was open (a torn mesh) and this one closes"
+                    }
+                    (_, [true, false]) => {
+                        "the start's folded sheet passed through itself and this one does not"
+                    }
+                    _ => {
+                        "the start was worse in what counts first (an open far side, a folded sheet passing through itself)"
+                    }
+                };
+                out!("note: the cost rose: {why}, which counts before the cost");
+            }
             // A lower cost can come with a shorter folding motion (fig10d's L1 torsion:
             // unfolding from T = −0.999 to −0.002): say so.
             if report.moves > 0 {

@@ -381,6 +381,7 @@ impl AppState {
     /// said in [`AppState::last_info`] (undo restores it).
     pub fn set_control_mode(&mut self, mode: ControlMode) {
         let before = crate::view2d::primary_from_design(&self.design);
+        let old = self.design.primary.clone();
         self.design.primary.control_mode = mode;
         self.design.primary.normalize();
         self.fix_selection();
@@ -388,10 +389,30 @@ impl AppState {
         let moved = (before.iter().zip(&after))
             .map(|((_, a), (_, b))| (a[0] - b[0]).hypot(a[1] - b[1]))
             .fold(0.0_f64, f64::max);
+        // What the additional creases see: the fold angle and its rate along the crease
+        // (their far rulings follow α′): a crease that barely moves can fold differently.
+        let (f0, f1) = (
+            curvefold_engine::crease::CreaseFunctions::new(&old),
+            curvefold_engine::crease::CreaseFunctions::new(&self.design.primary),
+        );
+        let (mut d_alpha, mut d_rate, mut rate) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for (s, _) in &after {
+            let (a, b) = (f0.design_sample(*s), f1.design_sample(*s));
+            d_alpha = d_alpha.max((a.alpha - b.alpha).abs());
+            d_rate = d_rate.max((a.dalpha - b.dalpha).abs());
+            rate = rate.max(a.dalpha.abs());
+        }
+        let rate_pct = if rate > 0.0 {
+            100.0 * d_rate / rate
+        } else {
+            0.0
+        };
         self.last_info = Some(format!(
             "CONTROL MODE: {} is now derived; the control points keep their values, and between them the crease \
-             follows the interpolation of the other two: it moved by up to {moved:.2} mm on the sheet (Undo restores it)",
-            param_label(mode.derived())
+             follows the interpolation of the other two: it moved by up to {moved:.2} mm on the sheet, α changed by up to \
+             {:.2}° and dα/ds by up to {rate_pct:.0} % of its largest value (additional creases fold by dα/ds; Undo restores it)",
+            param_label(mode.derived()),
+            d_alpha.to_degrees(),
         ));
     }
 

@@ -28,8 +28,8 @@ pub const CANVAS_2D: &str = "Crease pattern view";
 pub const MARGIN: f32 = 24.0;
 /// Margin above the sheet (the notes of FOLD, TRIM and RESTRICT), points.
 pub const MARGIN_TOP: f32 = 26.0;
-/// Margin below the sheet (the warnings and the build error), points.
-pub const MARGIN_BOTTOM: f32 = 44.0;
+/// Margin below the sheet (three lines of warnings, or the build error), points.
+pub const MARGIN_BOTTOM: f32 = 62.0;
 
 /// Size of the view's texts (notes, warnings, errors), points.
 const TEXT_SIZE: f32 = 14.0;
@@ -257,7 +257,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         && m.crossed_area_mm2 > 1e-3
     {
         warnings.push(format!(
-            "Warning: rulings cross (shaded, crease vertices dotted): {:.1} mm² of the sheet is covered twice",
+            "Rulings cross: {:.1} mm² covered twice (shaded; their vertices dotted)",
             m.crossed_area_mm2
         ));
     }
@@ -267,7 +267,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         && m.gap_area_mm2 > 1e-3 * sheet.width * sheet.height
     {
         warnings.push(format!(
-            "Warning: {:.1} mm² of the sheet is covered by no face (a hole where rulings cross)",
+            "A hole: {:.1} mm² of the sheet covered by no face",
             m.gap_area_mm2
         ));
     }
@@ -278,7 +278,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         let c = tf.to_screen([x, y]);
         painter.circle_stroke(c, 11.0, Stroke::new(2.0, Color32::from_rgb(255, 120, 60)));
         warnings.push(format!(
-            "Warning: the folded sheet passes through itself at ({x:.1}, {y:.1}) mm"
+            "The folded sheet passes through itself at ({x:.1}, {y:.1}) mm (ringed)"
         ));
     }
     if let Some(model) = &st.model {
@@ -298,9 +298,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                     }
                 }
             }
-            warnings.push(format!(
-                "Warning: {n} far strip(s) (red rings) have no folded form"
-            ));
+            warnings.push(format!("{n} far strip(s) with no folded form (red rings)"));
         }
     }
     bottom_texts.extend(warnings.into_iter().map(|w| (w, WARNING)));
