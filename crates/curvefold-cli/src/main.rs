@@ -1522,6 +1522,7 @@ fn notes_of(
         ));
     }
     notes.extend(curvefold_formats::gap_note(d, model));
+    notes.extend(curvefold_formats::hole_note(d, model));
     notes
 }
 

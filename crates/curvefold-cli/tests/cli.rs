@@ -2316,3 +2316,45 @@ fn options_of_other_formats_are_noted() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success() && !err.contains("applies to"), "{err}");
 }
+
+/// With two trims the cut layer follows the faces and the uncovered area is not measured:
+/// a hole in the faces (fig12's, beyond L2) is still noted, from the boundary edges inside
+/// the sheet; a valid design with two trims gets no such note.
+#[test]
+fn a_hole_is_noted_with_two_trims() {
+    let two_trims = |example: &str, name: &str| {
+        let one = tmp(&format!("{name}-1.json"));
+        let two = tmp(&format!("{name}-2.json"));
+        for (from, to, through) in [
+            (
+                repo().join("examples").join(example),
+                &one,
+                "150,-5 175,30 205,60",
+            ),
+            (one.clone(), &two, "205,150 180,180 150,205"),
+        ] {
+            let o = bin()
+                .arg("trim")
+                .arg(&from)
+                .args(["--through", through, "-o"])
+                .arg(to)
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        }
+        let out = tmp(&format!("{name}.svg"));
+        let o = bin()
+            .arg("export")
+            .arg(&two)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let err = two_trims("fig12-two-creases-one-side.json", "fig12-two-trims");
+    assert!(err.contains("leave a hole in the sheet"), "{err}");
+    let err = two_trims("fig10d.json", "fig10d-two-trims");
+    assert!(!err.contains("hole"), "{err}");
+}

@@ -146,6 +146,60 @@ pub fn gap_note(design: &Design, model: &Model) -> Option<String> {
     })
 }
 
+/// With two or more trims, where the cut layer falls back to the model's boundary edges
+/// ([`cut_outline`]) and the uncovered area is not measured (the kept region's area is not
+/// either): the note that the faces leave a hole, from the boundary edges that lie neither
+/// on the sheet's edge nor on a trim curve (within 1e-6 mm), with their length.
+pub fn hole_note(design: &Design, model: &Model) -> Option<String> {
+    use curvefold_engine::model::EdgeKind;
+    if design.trims.len() < 2 {
+        return None;
+    }
+    let p = &model.primary.points_2d;
+    let keep = *p.get(p.len() / 2)?;
+    let lines: Vec<Vec<DVec2>> = (design.trims.iter())
+        .filter_map(|t| {
+            let curve = BSpline::new(t.control_points.map(DVec2::from));
+            curvefold_engine::trim::kept_region(&curve, &model.sheet, keep)
+                .ok()
+                .map(|(_, line)| line)
+        })
+        .collect();
+    let (w, h) = (model.sheet.w, model.sheet.h);
+    let tol = 1e-6;
+    let on_edge = |q: DVec2| {
+        q.x.abs() < tol || q.y.abs() < tol || (q.x - w).abs() < tol || (q.y - h).abs() < tol
+    };
+    let off = |q: DVec2, a: DVec2, b: DVec2| {
+        let ab = b - a;
+        let t = ((q - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+        (a + t * ab - q).length()
+    };
+    let on_trim = |q: DVec2, l: &[DVec2]| l.windows(2).any(|s| off(q, s[0], s[1]) < tol);
+    let v = &model.vertices_2d;
+    // A boundary edge belongs to the outline if it runs along the sheet's edge, or cuts a
+    // face along a trim (a chord: both ends on that trim's curve, or one on it and one on
+    // the sheet's edge where the trim leaves the sheet).
+    let inside: f64 = (model.edges.iter())
+        .filter(|e| e.kind == EdgeKind::Boundary)
+        .filter_map(|e| {
+            let (a, b) = (v[e.v[0] as usize], v[e.v[1] as usize]);
+            let along_edge = on_edge(0.5 * (a + b));
+            let cut = lines.iter().any(|l| {
+                (on_trim(a, l) || on_edge(a))
+                    && (on_trim(b, l) || on_edge(b))
+                    && (on_trim(a, l) || on_trim(b, l))
+            });
+            (!along_edge && !cut).then(|| (b - a).length())
+        })
+        .sum();
+    (inside > 1e-3).then(|| {
+        format!(
+            "the model's faces leave a hole in the sheet (boundary edges {inside:.1} mm long inside it): the folded form has no surface there; with two or more trims the cut outline (SVG, DXF) follows the faces"
+        )
+    })
+}
+
 /// What is wrong with `model` as a folded form, one note each (empty for a valid one): why
 /// it is not valid (`curvefold_engine::motion::validate`: rulings cross, a tear, an open
 /// far side, no folded form, the sheet passing through itself) and a sheet its faces
@@ -156,6 +210,7 @@ pub fn model_notes(design: &Design, model: &Model) -> Vec<String> {
         notes.push(format!("not a valid folded form: {}", l.describe()));
     }
     notes.extend(gap_note(design, model));
+    notes.extend(hole_note(design, model));
     notes
 }
 
