@@ -1556,7 +1556,11 @@ fn print_metrics(m: &Metrics) {
         "mesh tear (faces disagreeing about a shared vertex): {:.3e} mm",
         m.tear_mm
     );
-    out!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
+    if m.gap_measured {
+        out!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
+    } else {
+        out!("uncovered area: not measured (rulings cross nearly everywhere)");
+    }
     match m.self_intersection_at {
         Some([x, y]) => {
             out!("self-intersection: the folded sheet passes through itself at ({x:.1}, {y:.1}) mm")

@@ -40,8 +40,11 @@ pub struct Metrics {
     /// Crease-pattern area covered more than once (crossed rulings), mm².
     pub crossed_area_mm2: f64,
     /// Sheet area not covered by any face, mm² (sheet area − face area when nothing
-    /// overlaps).
+    /// overlaps); 0 where it is not measured ([`Metrics::gap_measured`]).
     pub gap_area_mm2: f64,
+    /// Whether `gap_area_mm2` was measured: not where rulings cross nearly everywhere
+    /// ([`uncovered_area`]), whose exact union took seconds.
+    pub gap_measured: bool,
     /// Largest distance between the folded primary crease and the Frenet–Serret
     /// integration of its k and τ (eq. 3.2), mm.
     pub crease_deviation_mm: f64,
@@ -70,6 +73,57 @@ fn plane_distance(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
     } else {
         (p - a).dot(n).abs() / l
     }
+}
+
+/// The part of the sheet (after its trims) that no face of `model` covers, mm²: a hole
+/// (fig12's L2 leaves one, where a far ruling runs back across its own crease). What
+/// [`evaluate`] reports as `gap_area_mm2`, without the rest of its work (the exports' notes
+/// need only this); `None` where rulings cross nearly everywhere (more turned-over fan
+/// triangles than the crossed area measures exactly, [`crate::overlap::MAX_EXACT_TRIANGLES`]
+/// twice over): the exact union then costs seconds (4 s on a fuzzed 1 mm coil).
+pub fn uncovered_area(model: &Model) -> Option<f64> {
+    let v2 = &model.vertices_2d;
+    if too_crossed(model) {
+        return None;
+    }
+    let face_area: f64 = (model.faces.iter())
+        .map(|f| {
+            let poly: Vec<DVec2> = f.vertices.iter().map(|&v| v2[v as usize]).collect();
+            signed_area(&poly)
+        })
+        .sum();
+    Some(uncovered(model, face_area, model.crossed_area()))
+}
+
+/// Whether rulings cross nearly everywhere: more turned-over fan triangles than the crossed
+/// area measures exactly, twice over (see [`uncovered_area`]).
+fn too_crossed(model: &Model) -> bool {
+    let flipped = (0..model.faces.len())
+        .flat_map(|i| crate::overlap::fan(&model.face_polygon(i)).collect::<Vec<_>>())
+        .filter(crate::overlap::Tri::is_flipped)
+        .count();
+    flipped > 2 * crate::overlap::MAX_EXACT_TRIANGLES
+}
+
+/// [`uncovered_area`] given the faces' summed signed area and the crossed area.
+fn uncovered(model: &Model, face_area: f64, crossed: f64) -> f64 {
+    // Without crossings the faces' areas add up to what they cover; with them, the area
+    // the faces cover is their exact union (each face as the polygon it is). What is missing
+    // is a hole; it used to be reported as 0 wherever rulings crossed.
+    let covered = if crossed == 0.0 {
+        face_area
+    } else {
+        let faces: Vec<Vec<crate::overlap::Tri>> = (0..model.faces.len())
+            .map(|i| crate::overlap::fan(&model.face_polygon(i)).collect())
+            .collect();
+        crate::overlap::winding_area(&faces, |w| w != 0)
+    };
+    let sheet_area = if model.kept_area.is_finite() {
+        model.kept_area
+    } else {
+        face_area
+    };
+    (sheet_area - covered).max(0.0)
 }
 
 /// Measures `model`, built from `design`.
@@ -131,22 +185,10 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         .map(|v| (corner_sum[v] - TAU).abs().to_degrees())
         .collect();
     let crossed = model.crossed_area();
-    // Without crossings the faces' areas add up to what they cover; with them, the area
-    // the faces cover is their exact union (each face as the polygon it is). What is missing
-    // is a hole (a far ruling that runs back across its own crease leaves one on fig12's
-    // L2); it used to be reported as 0 wherever rulings crossed.
-    let covered = if crossed == 0.0 {
-        face_area
+    let gap = if too_crossed(model) {
+        None
     } else {
-        let faces: Vec<Vec<crate::overlap::Tri>> = (0..model.faces.len())
-            .map(|i| crate::overlap::fan(&model.face_polygon(i)).collect())
-            .collect();
-        crate::overlap::winding_area(&faces, |w| w != 0)
-    };
-    let sheet_area = if model.kept_area.is_finite() {
-        model.kept_area
-    } else {
-        face_area
+        Some(uncovered(model, face_area, crossed))
     };
 
     // Reference: the Frenet–Serret crease from the same start frame (the build starts its
@@ -167,7 +209,6 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
             ruling_dev = ruling_dev.max(angle(r, c.rulings_3d[si][i]).to_degrees());
         }
     }
-    let gap = (sheet_area - covered).max(0.0);
     Metrics {
         vertices: v2.len(),
         edges: model.edges.len(),
@@ -188,7 +229,8 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         plane_deviation_max_mm: plane_dev,
         isometry_max_mm: iso,
         crossed_area_mm2: crossed,
-        gap_area_mm2: gap,
+        gap_area_mm2: gap.unwrap_or(0.0),
+        gap_measured: gap.is_some(),
         crease_deviation_mm: crease_dev,
         ruling_deviation_deg: ruling_dev,
         closure_miss_rad: model.closure_miss,

@@ -124,3 +124,28 @@ fn a_design_the_join_rejects_has_an_infinite_cost_and_is_never_moved_into() {
         assert!(c >= 0.0, "{kind:?}: {c}");
     }
 }
+
+/// A 915 mm primary crease with a control point of k = 1.01 /mm (a 1 mm coil) on a
+/// 200 mm sheet: rulings cross everywhere, and the exact union of its faces for the
+/// uncovered area took 4 s (two minutes under the fuzzer's sanitizer, a timeout). The
+/// uncovered area is then not measured; everything else stays finite.
+#[test]
+fn a_sheet_crossed_everywhere_has_its_uncovered_area_unmeasured() {
+    let d: Design = serde_json::from_str(include_str!(
+        "../../../fuzz/corpus/design_json/coil-1mm-crossing-everywhere.json"
+    ))
+    .unwrap();
+    let m = build(&d, 0.0).unwrap();
+    let mt = curvefold_engine::metrics::evaluate(&d, &m);
+    assert!(!mt.gap_measured && mt.gap_area_mm2 == 0.0, "{mt:?}");
+    assert!(mt.crossed_area_mm2 > 0.0 && mt.crossed_area_mm2.is_finite());
+    assert_eq!(curvefold_engine::metrics::uncovered_area(&m), None);
+    // A design that crosses a little is measured (fig12: its hole beyond L2).
+    let f12: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    let m = build(&f12, 0.0).unwrap();
+    let mt = curvefold_engine::metrics::evaluate(&f12, &m);
+    assert!(mt.gap_measured && mt.gap_area_mm2 > 1000.0, "{mt:?}");
+}

@@ -150,8 +150,12 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
     }
     // The folded frame: "selfIntersecting" (FOLD's frame attribute) where the folded sheet
     // passes through itself, and what is wrong with it as a folded form.
+    // (Tested only where the sheet has a folded form: a torn mesh, or one whose sector
+    // angles cannot close, has none to pass through itself, and testing one took seconds
+    // on a fuzzed 1 mm coil.)
     let mut attributes = vec!["3D"];
-    if curvefold_engine::collide::first_piercing(model).is_some() {
+    let has_form = model.closure_miss <= 1e-12 && model.tear_mm <= curvefold_engine::region::WELD;
+    if has_form && curvefold_engine::collide::first_piercing(model).is_some() {
         attributes.push("selfIntersecting");
     }
     let mut folded = json!({

@@ -138,7 +138,8 @@ pub fn cut_outline(design: &Design, model: &Model) -> Option<Vec<DVec2>> {
 /// leaves a few mm²), naming the area in mm².
 pub fn gap_note(design: &Design, model: &Model) -> Option<String> {
     let sheet = design.sheet.width * design.sheet.height;
-    let gap = curvefold_engine::metrics::evaluate(design, model).gap_area_mm2;
+    // (Not measured where rulings cross nearly everywhere: the notes say they cross.)
+    let gap = curvefold_engine::metrics::uncovered_area(model)?;
     (gap > 1e-3 * sheet).then(|| {
         format!(
             "the model's faces leave {gap:.1} mm² of the sheet uncovered (a hole where rulings cross): the folded form has no surface there; the cut outline (SVG, DXF) is the whole sheet minus its trims"

@@ -1009,7 +1009,18 @@ impl CurvefoldApp {
                         ("flatness max", format!("{:.3e} mm", m.flatness_max_mm)),
                         ("isometry max", format!("{:.3e} mm", m.isometry_max_mm)),
                         ("crossed area", format!("{:.2} mm²", m.crossed_area_mm2)),
-                        ("gap area", format!("{:.2} mm²", m.gap_area_mm2)),
+                        (
+                            "gap area",
+                            if m.gap_measured {
+                                format!("{:.2} mm²", m.gap_area_mm2)
+                            } else {
+                                "not measured".into()
+                            },
+                        ),
+                        (
+                            "plane deviation",
+                            format!("{:.3e} mm", m.plane_deviation_max_mm),
+                        ),
                         (
                             "crease deviation",
                             format!("{:.3e} mm", m.crease_deviation_mm),
