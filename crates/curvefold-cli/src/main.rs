@@ -1433,8 +1433,16 @@ fn motion_frames(
         let (Some(&&(first, ref limit)), Some(&&(last, _))) = (side.first(), side.last()) else {
             continue;
         };
+        // Once a frame is left out, the files are numbered without it: say which is which.
+        let written_as = |k: usize| match file_of(k) {
+            Some(i) if !failed.is_empty() => format!(", written as frame {i}"),
+            _ => String::new(),
+        };
         let (which, verb) = if first == last {
-            (format!("frame {first} (T = {:.4})", ts[first]), "lies")
+            (
+                format!("frame {first} (T = {:.4}{})", ts[first], written_as(first)),
+                "lies",
+            )
         } else {
             let which = format!(
                 "{} frames from {first} to {last} (T = {:.4} .. {:.4})",
@@ -1459,7 +1467,12 @@ fn motion_frames(
         );
         let model = file_of(first).map(|i| &models[i]);
         for g in model.iter().flat_map(|m| &m.diagnostics) {
-            eprintln!("note: frame {first} (T = {:.4}): {}", ts[first], g.message);
+            eprintln!(
+                "note: frame {first} (T = {:.4}{}): {}",
+                ts[first],
+                written_as(first),
+                g.message
+            );
         }
     }
     Ok(())

@@ -1148,6 +1148,14 @@ fn motion_writes_the_frames_that_build_and_notes_the_others() {
         assert!(dir.join(f).exists(), "{f}");
     }
     assert!(!dir.join("frame_004.fold").exists());
+    // Frames after one left out are written under other numbers: the notes say which.
+    let back = tmp("from1");
+    let _ = std::fs::remove_dir_all(&back);
+    let (_, err) = motion_output(&d, &["--frames", "5", "--from", "1", "--to", "-1"], &back);
+    assert!(
+        err.contains("frame 1 (T = 0.5000, written as frame 0)"),
+        "{err}"
+    );
     let anim: Value =
         serde_json::from_str(&std::fs::read_to_string(tmp("to1.fold")).unwrap()).unwrap();
     assert_eq!(anim["file_frames"].as_array().unwrap().len(), 4);
