@@ -790,10 +790,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn example(name: &str) -> Design {
-        let path = format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
-        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
-    }
+    use crate::test_util::example;
 
     const KINDS: [CostKind; 3] = [CostKind::Torsion, CostKind::Angle, CostKind::Area];
 

@@ -260,16 +260,8 @@ fn inside_face(m: &Model, gi: usize, x: DVec3, eps: f64) -> bool {
 mod tests {
     use super::*;
     use crate::build;
-    use crate::design::Design;
 
-    fn example(name: &str) -> Design {
-        let text = std::fs::read_to_string(format!(
-            "{}/../../examples/{name}.json",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap();
-        serde_json::from_str(&text).unwrap()
-    }
+    use crate::test_util::example;
 
     /// Fig. 11 (a) rolls into a cone as it folds: it clears itself at T = 0.3 and passes
     /// through itself at T = 0.9 (found first in its render); the flat sheet and the design

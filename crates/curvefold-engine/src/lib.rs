@@ -35,3 +35,13 @@ pub use glam::{DVec2, DVec3};
 pub use metrics::Metrics;
 pub use model::{BuildError, Model, Prepared, build};
 pub use rebuild::Rebuilder;
+
+/// Helpers shared by the modules' unit tests.
+#[cfg(test)]
+pub(crate) mod test_util {
+    /// The repository's example design `examples/NAME.json`.
+    pub fn example(name: &str) -> crate::Design {
+        let path = format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
+    }
+}

@@ -368,14 +368,7 @@ mod tests {
         }
     }
 
-    fn example(name: &str) -> Design {
-        let text = std::fs::read_to_string(format!(
-            "{}/../../examples/{name}.json",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap();
-        serde_json::from_str(&text).unwrap()
-    }
+    use crate::test_util::example;
 
     #[test]
     fn a_torn_mesh_is_not_a_valid_folded_form() {
