@@ -278,6 +278,10 @@ impl From<FormatError> for BadInput {
 }
 
 fn read_design(path: &Path) -> Result<Design, BadInput> {
+    // `-`: standard input (read by its content, like any file without a known extension).
+    if path == Path::new("-") {
+        return Ok(curvefold_formats::read_design(Path::new("/dev/stdin"))?);
+    }
     Ok(curvefold_formats::read_design(path)?)
 }
 

@@ -2366,3 +2366,23 @@ fn a_hole_is_noted_with_two_trims() {
     let err = two_trims("fig10d.json", "fig10d-two-trims");
     assert!(!err.contains("hole"), "{err}");
 }
+
+/// `-` reads the design from standard input (it used to be taken as a file named "-").
+#[test]
+fn a_design_is_read_from_standard_input_as_dash() {
+    use std::io::Write;
+    let mut child = bin()
+        .args(["metrics", "-", "--json"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let text = std::fs::read(repo().join("examples/fig10d.json")).unwrap();
+    child.stdin.take().unwrap().write_all(&text).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["crossed_area_mm2"], 0.0);
+    assert_eq!(v["faces"], 137);
+}
