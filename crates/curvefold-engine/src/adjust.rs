@@ -161,6 +161,12 @@ fn guard_penalty(
     }
 }
 
+/// Whether the far side of `design.creases[k]` is left open in `model` (not closed exactly:
+/// the mesh tears there).
+fn far_side_open(model: &Model, k: usize) -> bool {
+    (model.creases.iter()).any(|c| c.index as usize == k + 1 && !c.closed)
+}
+
 /// The polygons of crease `k`'s far strip in `model`.
 fn strip_of(model: &Model, k: usize) -> Vec<Vec<DVec2>> {
     (0..model.faces.len())
@@ -268,8 +274,7 @@ fn assess(
     (k, kind, terms): (usize, CostKind, Terms),
     bound: f64,
 ) -> (f64, Option<bool>) {
-    let data = model.creases.iter().find(|c| c.index as usize == k + 1);
-    let open = data.is_some_and(|c| !c.closed);
+    let open = far_side_open(model, k);
     let Some(c) = costs(model, k) else {
         return (f64::INFINITY, None);
     };
@@ -450,10 +455,7 @@ pub fn optimize_with(
             .is_some_and(|m| crate::collide::first_piercing(m).is_some())
     };
     let through_before = through(&start);
-    let open = |m: &Option<Model>| {
-        m.as_ref()
-            .is_some_and(|m| (m.creases.iter()).any(|c| c.index as usize == k + 1 && !c.closed))
-    };
+    let open = |m: &Option<Model>| m.as_ref().is_some_and(|m| far_side_open(m, k));
     // The torsion and angle costs are lowered without adding crossings or mirrored strips
     // to the crease's far side (the area cost lowers the crossings themselves).
     let guard = (kind != CostKind::Area).then(|| {
@@ -569,7 +571,7 @@ fn least_exact_area(
         let Ok(m) = rebuilder.build(d, 0.0) else {
             return f64::INFINITY;
         };
-        let open = (m.creases.iter()).any(|c| c.index as usize == k + 1 && !c.closed);
+        let open = far_side_open(&m, k);
         let through = crate::collide::first_piercing(&m).is_some();
         costs(&m, k).map_or(f64::INFINITY, |c| c.area)
             + if open { OPEN_PENALTY } else { 0.0 }

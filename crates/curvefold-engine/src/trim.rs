@@ -201,10 +201,12 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
 
 fn on_polygon(p: DVec2, poly: &[DVec2]) -> bool {
     let n = poly.len();
-    (0..n).any(|i| {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        let ab = b - a;
-        let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-        (a + t * ab - p).length() < 1e-9
-    })
+    (0..n).any(|i| segment_distance(p, poly[i], poly[(i + 1) % n]) < 1e-9)
+}
+
+/// Distance (mm) from `p` to the segment `a`–`b`.
+pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+    (a + t * ab - p).length()
 }

@@ -171,12 +171,9 @@ pub fn hole_note(design: &Design, model: &Model) -> Option<String> {
     let on_edge = |q: DVec2| {
         q.x.abs() < tol || q.y.abs() < tol || (q.x - w).abs() < tol || (q.y - h).abs() < tol
     };
-    let off = |q: DVec2, a: DVec2, b: DVec2| {
-        let ab = b - a;
-        let t = ((q - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-        (a + t * ab - q).length()
+    let on_trim = |q: DVec2, l: &[DVec2]| {
+        (l.windows(2)).any(|s| curvefold_engine::trim::segment_distance(q, s[0], s[1]) < tol)
     };
-    let on_trim = |q: DVec2, l: &[DVec2]| l.windows(2).any(|s| off(q, s[0], s[1]) < tol);
     let v = &model.vertices_2d;
     // A boundary edge belongs to the outline if it runs along the sheet's edge, or cuts a
     // face along a trim (a chord: both ends on that trim's curve, or one on it and one on
