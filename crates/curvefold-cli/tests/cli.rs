@@ -1856,6 +1856,8 @@ fn every_example_builds_with_its_expected_crossing() {
         ("fig10d-perturbed", true),
         ("fig10d-perturbed-optimized", false),
         ("fig10d-trimmed", false),
+        ("fig10d-bottom-cut", false),
+        ("fig10e-trimmed", false),
         ("fig12-two-creases-one-side", true),
         ("fig11a-constant-alpha-zero-torsion", false),
         ("fig11b-torsion-varying-alpha", false),

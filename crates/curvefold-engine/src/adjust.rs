@@ -12,7 +12,8 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CostKind {
-    /// eq. 3.13: mean |τ of the incoming crease − τ of this crease|.
+    /// eq. 3.13: mean |τ of the incoming crease − τ of this crease| (over the vertices a
+    /// trim leaves, as the other two).
     Torsion,
     /// eq. 3.14: mean |β near − β far| (difference of the ruling angles on its two sides).
     Angle,
@@ -57,9 +58,16 @@ pub fn costs(model: &Model, k: usize) -> Option<Costs> {
     })
 }
 
-/// Arc length (mm), |Δτ| (1/mm) and |Δβ| (radians) at each vertex of crease `c`.
+/// Arc length (mm), |Δτ| (1/mm) and |Δβ| (radians) at each vertex of crease `c` that a trim
+/// has not cut away.
 fn along(c: &AdditionalCreaseData) -> Vec<[f64; 3]> {
+    let kept = |i: usize| {
+        c.vertex_ids
+            .get(i)
+            .is_none_or(|&v| v != crate::model::VertexId::MAX)
+    };
     (0..c.tau.len())
+        .filter(|&i| kept(i))
         .map(|i| {
             [
                 c.s[i],

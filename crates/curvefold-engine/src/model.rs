@@ -171,6 +171,12 @@ pub struct AdditionalCreaseData {
     /// The far strips (between the far rulings of vertices j and j + 1) that the closing
     /// made planar but mirrored in space: no folded form there (the rest is exact).
     pub far_mirrored: Vec<usize>,
+    /// When the closing failed: the far strip it left least planar (between the far
+    /// rulings of vertices j and j + 1), where the far side has no folded form.
+    pub far_open_at: Option<usize>,
+    /// Crease vertices whose far faces the trims cut away, left out of the closing (their
+    /// far rulings are eqs 3.4–3.7's; 0 without trims).
+    pub far_left_open: usize,
     /// When closed: the largest slide of a crease vertex along its incoming ruling, mm.
     pub far_slide: f64,
     /// When closed: the largest turn of a far ruling from eqs 3.4–3.7, radians.
@@ -259,6 +265,8 @@ pub struct Model {
     pub crease_ids: Vec<String>,
     /// Largest disagreement between faces about a shared vertex, mm (0 for an intact mesh).
     pub tear_mm: f64,
+    /// Where on the sheet the largest disagreement is (the vertex), when there is one.
+    pub tear_at: Option<DVec2>,
     /// The additional creases, as built, in design order.
     pub creases: Vec<AdditionalCreaseData>,
     /// Area of the sheet left after trimming, mm² (NaN when several trims overlap in ways
@@ -387,6 +395,9 @@ impl PrimaryPrep {
     }
 }
 
+/// A trim's kept region (a polygon, counter-clockwise) and the polyline of its cut, mm.
+type KeptRegion = (Vec<DVec2>, Vec<DVec2>);
+
 /// The additional creases as the two sides of a build use them: ids, sides, curves and
 /// their in-sheet parameter intervals (or why they have none, reported when the build
 /// reaches that crease).
@@ -398,6 +409,12 @@ struct CreaseSet {
     clips: Vec<Result<(f64, f64), String>>,
     /// `Sampling::smoothing`, mm.
     smoothing: f64,
+    /// Each trim's kept region and its polyline ([`crate::trim::kept_region`], keeping the
+    /// primary crease's middle), or why it has none (reported by the build's last part).
+    trims: Vec<Result<KeptRegion, String>>,
+    /// The kept regions of the trims that have one: a far side is closed only where its
+    /// faces reach into all of them ([`crate::region::far_source`]).
+    kept: Vec<Vec<DVec2>>,
 }
 
 impl<'a> Prepared<'a> {
@@ -430,12 +447,24 @@ impl<'a> Prepared<'a> {
             .map(|c| BSpline::new(c.control_points.map(DVec2::from)))
             .collect();
         let clips = curves.iter().map(|c| clip_to_sheet(c, &sheet)).collect();
+        // The part of the sheet each trim keeps: the side of its curve that holds the
+        // primary crease's middle (the same at every T: eq. 3.3 keeps k2D).
+        let keep = prim.pts[prim.pts.len() / 2].pos;
+        let trims: Vec<_> = (design.trims.iter())
+            .map(|t| {
+                let curve = BSpline::new(t.control_points.map(DVec2::from));
+                crate::trim::kept_region(&curve, &sheet, keep)
+            })
+            .collect();
+        let kept = (trims.iter().flatten()).map(|(r, _)| r.clone()).collect();
         let creases = Arc::new(CreaseSet {
             ids: design.creases.iter().map(|c| c.id.clone()).collect(),
             sides: design.creases.iter().map(|c| c.side).collect(),
             curves,
             clips,
             smoothing: design.sampling.smoothing,
+            trims,
+            kept,
         });
         Self {
             design,
@@ -663,6 +692,7 @@ fn lay_flat(m: &mut Model) {
         c.far_mirrored.clear();
     }
     m.tear_mm = 0.0;
+    m.tear_at = None;
     m.closure_miss = 0.0;
     m.closure_miss_at = None;
     m.diagnostics.retain(|d| {
@@ -1215,7 +1245,6 @@ impl Prepared<'_> {
             base_vertices,
             base_edge_info,
         } = rest;
-        let n = points_2d.len();
         let mut crease_names = vec!["P".to_string()];
         crease_names.extend(design.creases.iter().map(|c| c.id.clone()));
 
@@ -1267,12 +1296,33 @@ impl Prepared<'_> {
             ),
         });
         }
+        // Trims: cut the faces to the part of the sheet that holds the primary crease's middle.
+        let mut kept_area = sheet.w * sheet.h;
+        for (i, t) in self.creases.trims.iter().enumerate() {
+            let (region, line) =
+                (t.as_ref()).map_err(|e| BuildError::Geometry(format!("trims[{i}]: {e}")))?;
+            crate::trim::apply(&mut mesh, region, line);
+            kept_area = if design.trims.len() == 1 {
+                signed_area(region).abs()
+            } else {
+                f64::NAN
+            };
+        }
+        // What is cut away may have torn (a far side is closed only where it is kept): the
+        // tear is that of the faces left.
+        if !design.trims.is_empty() {
+            (mesh.tear, mesh.tear_at) = mesh.tear_of_faces();
+        }
         if mesh.tear > crate::region::WELD {
             diagnostics.push(Diagnostic {
             code: "torn",
             message: format!(
-                "faces disagree about shared vertices by up to {:.3e} mm (crossed rulings or an open far side)",
-                mesh.tear
+                "faces disagree about shared vertices by up to {:.3e} mm{} (crossed rulings or an open far side)",
+                mesh.tear,
+                match mesh.tear_at {
+                    Some(p) => format!(" near ({:.1}, {:.1}) mm", p.x, p.y),
+                    None => String::new(),
+                }
             ),
         });
         } else if mesh.tear > 1e-9 {
@@ -1283,20 +1333,6 @@ impl Prepared<'_> {
                     mesh.tear
                 ),
             });
-        }
-        // Trims: cut the faces to the part of the sheet that holds the primary crease's middle.
-        let mut kept_area = sheet.w * sheet.h;
-        let keep = points_2d[n / 2];
-        for (i, t) in design.trims.iter().enumerate() {
-            let curve = BSpline::new(t.control_points.map(DVec2::from));
-            let (region, line) = crate::trim::kept_region(&curve, &sheet, keep)
-                .map_err(|e| BuildError::Geometry(format!("trims[{i}]: {e}")))?;
-            crate::trim::apply(&mut mesh, &region, &line);
-            kept_area = if design.trims.len() == 1 {
-                signed_area(&region).abs()
-            } else {
-                f64::NAN
-            };
         }
         // Vertices no face uses are placed flat by the first strip.
         for (id, slot) in mesh.v3.iter_mut().enumerate() {
@@ -1382,6 +1418,12 @@ impl Prepared<'_> {
                 &mut edges,
                 &mut chains,
             );
+            // A vertex the trims cut away has no rulings left to cross.
+            for c in &mut crease_data {
+                for (x, &v) in c.crossing.iter_mut().zip(&c.vertex_ids) {
+                    *x &= v != VertexId::MAX;
+                }
+            }
         }
 
         // Folding keeps lengths, so any two points of the folded sheet are at most as far apart
@@ -1426,6 +1468,7 @@ impl Prepared<'_> {
             closure_miss,
             closure_miss_at: miss_at,
             tear_mm: mesh.tear,
+            tear_at: mesh.tear_at,
             kept_area,
             creases: {
                 let mut c = crease_data;
@@ -1824,6 +1867,7 @@ fn build_side(
                         curve: &creases.curves[k],
                         t,
                         smoothing: creases.smoothing,
+                        kept: &creases.kept,
                     },
                 ))
             }
@@ -1849,8 +1893,8 @@ fn build_side(
             data.far_turn = st.max_turn;
             data.far_mirrored = st.mirrored.clone();
         }
+        diagnostics.push(far_side_diagnostic(&src, &data));
         crease_data.push(data);
-        diagnostics.push(far_side_diagnostic(&src));
         level += 1;
     }
     let edges = with_edges.then(|| {
@@ -1877,12 +1921,19 @@ fn build_side(
 }
 
 /// How the far side of the additional crease `src` came out.
-fn far_side_diagnostic(src: &Source) -> Diagnostic {
+fn far_side_diagnostic(src: &Source, data: &AdditionalCreaseData) -> Diagnostic {
+    let trimmed = match data.far_left_open {
+        0 => String::new(),
+        k => format!(
+            " ({k} of its {} vertices left open: the trims cut their far faces away)",
+            data.points_2d.len()
+        ),
+    };
     match &src.far {
         Some(st) if !st.mirrored.is_empty() => Diagnostic {
             code: "far_side_mirrored",
             message: format!(
-                "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears",
+                "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears{trimmed}",
                 src.id,
                 st.mirrored.len(),
                 src.p2[st.mirrored[0]].x,
@@ -1892,7 +1943,7 @@ fn far_side_diagnostic(src: &Source) -> Diagnostic {
         Some(st) => Diagnostic {
             code: "far_side_closed",
             message: format!(
-                "crease {}: far side closed exactly in {} Gauss–Newton step(s), vertices slid ≤ {:.2e} mm along their rulings, far rulings turned ≤ {:.3}° from eqs 3.4–3.7",
+                "crease {}: far side closed exactly in {} Gauss–Newton step(s), vertices slid ≤ {:.2e} mm along their rulings, far rulings turned ≤ {:.3}° from eqs 3.4–3.7{trimmed}",
                 src.id,
                 st.iterations,
                 st.max_slide,
@@ -1902,8 +1953,12 @@ fn far_side_diagnostic(src: &Source) -> Diagnostic {
         None => Diagnostic {
             code: "far_side_open",
             message: format!(
-                "crease {}: its far side could not be closed exactly; the far rulings follow eqs 3.4–3.7 and the mesh tears",
-                src.id
+                "crease {}: its far side could not be closed exactly{}; the far rulings follow eqs 3.4–3.7 and the mesh tears{trimmed}",
+                src.id,
+                match data.far_open_at.and_then(|j| data.points_2d.get(j)) {
+                    Some(p) => format!(" (least planar near ({:.1}, {:.1}) mm)", p.x, p.y),
+                    None => String::new(),
+                }
             ),
         },
     }

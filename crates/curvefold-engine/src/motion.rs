@@ -137,10 +137,10 @@ pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
         return Err(Limit {
             crease: c.id.clone(),
             reason: "open_far_side".into(),
-            // Where a strip came out mirrored, else the crease's first vertex.
-            at: c
-                .points_2d
-                .get(c.far_mirrored.first().copied().unwrap_or(0))
+            // Where a strip came out mirrored, or the closing left it least planar.
+            at: (c.far_mirrored.first().copied())
+                .or(c.far_open_at)
+                .and_then(|j| c.points_2d.get(j))
                 .map(|p| [p.x, p.y]),
             fold: t,
         });
@@ -160,7 +160,7 @@ pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
         return Err(Limit {
             crease: "P".into(),
             reason: "tear".into(),
-            at: None,
+            at: at(m.tear_at),
             fold: t,
         });
     }

@@ -164,14 +164,16 @@ pub(crate) struct StageKey {
 }
 
 /// What a side depends on besides its stage: the side's additional creases (their indices
-/// in the design, ids and control points as bits), the smoothing (bits), and whether it
-/// makes its edges.
+/// in the design, ids and control points as bits), the smoothing (bits), whether it makes
+/// its edges, and the trims (bits).
 #[derive(Debug, PartialEq)]
 pub(crate) struct SideKey {
     pub(crate) side: Side,
     pub(crate) creases: Vec<(usize, String, [[u64; 2]; CONTROL_POINTS])>,
     pub(crate) smoothing: u64,
     pub(crate) with_edges: bool,
+    /// The trims' control points: a far side is closed only where they keep it.
+    pub(crate) trims: Vec<[[u64; 2]; CONTROL_POINTS]>,
 }
 
 impl SideKey {
@@ -191,6 +193,9 @@ impl SideKey {
                 .collect(),
             smoothing: design.sampling.smoothing.to_bits(),
             with_edges,
+            trims: (design.trims.iter())
+                .map(|t| t.control_points.map(|p| p.map(f64::to_bits)))
+                .collect(),
         }
     }
 }

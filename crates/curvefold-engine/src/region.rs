@@ -92,6 +92,10 @@ pub struct NextCrease<'a> {
     pub t: (f64, f64),
     /// Window for the fold-angle rate of its far rulings, mm (`Sampling::smoothing`).
     pub smoothing: f64,
+    /// The regions of the sheet the design's trims keep (none without trims): its far side
+    /// is closed only where its far faces reach into them, as what is cut away has no
+    /// folded form to keep.
+    pub kept: &'a [Vec<DVec2>],
 }
 
 /// Kind and crease index of crease and ruling edges, by unordered vertex pair.
@@ -114,6 +118,8 @@ pub struct Mesh {
     boundary: Vec<(u64, VertexId)>,
     /// Largest disagreement between two faces about a shared vertex, mm (a tear).
     pub tear: f64,
+    /// Where on the sheet [`Mesh::tear`] is (the vertex), when it is above 0.
+    pub tear_at: Option<DVec2>,
     /// The crease whose region is being meshed.
     current_crease: u16,
 }
@@ -134,6 +140,7 @@ impl Mesh {
             edge_info: FastMap::default(),
             boundary: Vec::new(),
             tear: 0.0,
+            tear_at: None,
             current_crease: 0,
         };
         for (_, c) in sheet.corners() {
@@ -158,6 +165,7 @@ impl Mesh {
             edge_info: self.edge_info.clone(),
             boundary: self.boundary.clone(),
             tear: self.tear,
+            tear_at: self.tear_at,
             current_crease: self.current_crease,
         }
     }
@@ -262,8 +270,8 @@ impl Mesh {
                 self.v3[*id as usize] = p3;
             } else {
                 let gap = (slot - p3).length();
-                if gap > MERGE {
-                    self.tear = self.tear.max(gap);
+                if gap > MERGE && gap > self.tear {
+                    (self.tear, self.tear_at) = (gap, Some(p2));
                 }
                 if gap > WELD {
                     *id = self.inner(p2, p3);
@@ -276,6 +284,28 @@ impl Mesh {
             placement,
             crease,
         });
+    }
+
+    /// The largest disagreement about a shared vertex among the faces the mesh has now, mm:
+    /// a vertex off a face's own rigid placement, or two copies of one flat point (made
+    /// where faces disagreed by more than [`WELD`]) both used. What [`Mesh::tear`] records
+    /// while the faces are made, measured again after a trim has cut some away; and where.
+    pub fn tear_of_faces(&self) -> (f64, Option<DVec2>) {
+        let mut tear = (0.0_f64, None);
+        let mut first: FastMap<[u64; 2], DVec3> = FastMap::default();
+        for f in &self.faces {
+            for &v in &f.vertices {
+                let (p2, p3) = (self.v2[v as usize], self.v3[v as usize]);
+                let own = (f.placement.apply(p2) - p3).length();
+                let other = *first.entry([p2.x.to_bits(), p2.y.to_bits()]).or_insert(p3);
+                for gap in [own, (other - p3).length()] {
+                    if gap > MERGE && gap > tear.0 {
+                        tear = (gap, Some(p2));
+                    }
+                }
+            }
+        }
+        tear
     }
 
     /// Cuts the source's rulings at `next` (or the sheet's edge), makes the region's faces,
@@ -490,8 +520,8 @@ impl Mesh {
                 self.v3[id] = theirs;
             } else if !theirs.is_nan() && mine != theirs {
                 let gap = (mine - theirs).length();
-                if gap > MERGE {
-                    self.tear = self.tear.max(gap);
+                if gap > MERGE && gap > self.tear {
+                    (self.tear, self.tear_at) = (gap, Some(self.v2[id]));
                 }
                 if gap > WELD {
                     copies.push((id as VertexId, VertexId::MAX));
@@ -520,7 +550,9 @@ impl Mesh {
                 self.insert_boundary(k, renumber(id));
             }
         }
-        self.tear = self.tear.max(other.tear);
+        if other.tear > self.tear {
+            (self.tear, self.tear_at) = (other.tear, other.tear_at);
+        }
         !copies.is_empty()
     }
 
@@ -707,6 +739,7 @@ pub fn far_source(
     let alpha: Vec<f64> = geo.iter().map(|g| g.alpha).collect();
     let mut dir2: Vec<DVec2> = Vec::with_capacity(m);
     let mut dir3: Vec<DVec3> = Vec::with_capacity(m);
+    let mut misses: Vec<f64> = Vec::with_capacity(m);
     for jj in 0..m {
         let (t, n, u) = frames[jj];
         let u_far = u - 2.0 * u.dot(n) * n;
@@ -755,49 +788,91 @@ pub fn far_source(
             let (d2, hint) = at(beta);
             (d2, meet_cones(ea3, d2.dot(ea2), eb3, d2.dot(eb2), hint))
         };
-        if sol.miss > miss.0 {
-            *miss = (sol.miss, Some(p2[jj]));
-        }
+        misses.push(sol.miss);
         dir2.push(d2);
         dir3.push(sol.dir);
     }
-    // Close the far side exactly: slide the crease's vertices a little along their incoming
-    // rulings and turn the far rulings a little, so that every far strip is planar.
-    let problem = FarProblem {
-        s2: hits.iter().map(|h| near.p2[h.1]).collect(),
-        d2: hits.iter().map(|h| near.dir2[h.1]).collect(),
-        s3: hits.iter().map(|h| near.p3[h.1]).collect(),
-        d3: hits.iter().map(|h| near.dir3[h.1]).collect(),
-        ends2: [a2, b2],
-        ends3: [a3, b3],
-        far_left: geo.iter().map(|g| g.far_left).collect(),
-        d0: dir2.clone(),
+    // With trims, only what is kept needs a folded form: the vertices whose far faces reach
+    // into the kept regions (`None`: none do). Beyond them the far rulings are those of eqs
+    // 3.4–3.7, placed but not closed, and the trim cuts their faces away.
+    let range = if nc.kept.is_empty() {
+        Some((0, m - 1))
+    } else {
+        kept_range(&p2, &dir2, [a2, b2], &mesh.sheet, nc.kept)
     };
-    let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
-    let mut stats = problem.solve(&lam0, &dir3);
+    let solved = |jj: usize| range.is_some_and(|(lo, hi)| (lo..=hi).contains(&jj));
+    for (jj, &ms) in misses.iter().enumerate() {
+        if solved(jj) && ms > miss.0 {
+            *miss = (ms, Some(p2[jj]));
+        }
+    }
+    let (lo, hi) = range.unwrap_or((0, m - 1));
+    let sub = lo..hi + 1;
+    // Close the far side exactly: slide the crease's vertices a little along their incoming
+    // rulings and turn the far rulings a little, so that every far strip is planar. A
+    // vertex left out holds its place as the end of the part solved.
+    let problem = FarProblem {
+        s2: hits[sub.clone()].iter().map(|h| near.p2[h.1]).collect(),
+        d2: hits[sub.clone()].iter().map(|h| near.dir2[h.1]).collect(),
+        s3: hits[sub.clone()].iter().map(|h| near.p3[h.1]).collect(),
+        d3: hits[sub.clone()].iter().map(|h| near.dir3[h.1]).collect(),
+        ends2: [
+            if lo == 0 { a2 } else { p2[lo - 1] },
+            if hi + 1 == m { b2 } else { p2[hi + 1] },
+        ],
+        ends3: [
+            if lo == 0 { a3 } else { p3[lo - 1] },
+            if hi + 1 == m { b3 } else { p3[hi + 1] },
+        ],
+        far_left: geo[sub.clone()].iter().map(|g| g.far_left).collect(),
+        d0: dir2[sub.clone()].to_vec(),
+    };
+    let lam0: Vec<f64> = hits[sub.clone()].iter().map(|h| ends[h.1].len).collect();
+    let (mut stats, open_at) = match range.map(|_| problem.solve(&lam0, &dir3[sub.clone()])) {
+        Some(Ok(sol)) => (Some(sol), None),
+        Some(Err(strip)) => (None, Some(lo + strip)),
+        // All cut away: nothing to close.
+        None => (
+            Some(FarSolution {
+                mirrored: Vec::new(),
+                lam: lam0.clone(),
+                dirs: dir2.clone(),
+                f: dir3.clone(),
+                max_slide: 0.0,
+                max_turn: 0.0,
+                residual: 0.0,
+                iterations: 0,
+            }),
+            None,
+        ),
+    };
     // The turn is reported against the rulings of eqs 3.4–3.5, including any turn that made
     // a ruling placeable.
     if let Some(sol) = stats.as_mut() {
         sol.max_turn = sol
             .dirs
             .iter()
-            .zip(&geo)
+            .zip(&geo[sub.clone()])
             .map(|(d, g)| g.far_dir.angle_to(*d).abs())
             .fold(0.0_f64, f64::max);
+        for j in &mut sol.mirrored {
+            *j += lo;
+        }
     }
     let mut p2 = p2;
     let mut p3 = p3;
-    if let Some(sol) = &stats {
-        for jj in 0..m {
-            let (c2, c3) = problem.vertex(jj, sol.lam[jj]);
+    if let (Some(sol), Some(_)) = (&stats, range) {
+        for (i, jj) in sub.clone().enumerate() {
+            let (c2, c3) = problem.vertex(i, sol.lam[i]);
             p2[jj] = c2;
             p3[jj] = c3;
             mesh.v2[ids[jj] as usize] = c2;
             mesh.v3[ids[jj] as usize] = c3;
-            dir2[jj] = sol.dirs[jj];
-            dir3[jj] = sol.f[jj];
+            dir2[jj] = sol.dirs[i];
+            dir3[jj] = sol.f[i];
         }
     }
+    let left_open = m - range.map_or(0, |(lo, hi)| hi + 1 - lo);
     let region_left = geo.first().is_none_or(|g| g.far_left);
     let edge = |j: usize, to2: DVec2, to3: DVec3| -> (DVec2, DVec3) {
         ((to2 - p2[j]).normalize(), (to3 - p3[j]).normalize())
@@ -835,6 +910,8 @@ pub fn far_source(
             .collect(),
         s: s_flat,
         closed: stats.as_ref().is_some_and(|s| s.mirrored.is_empty()),
+        far_open_at: open_at,
+        far_left_open: left_open,
         crossing: Vec::new(),
         origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
         ..Default::default()
@@ -855,6 +932,7 @@ pub fn far_source(
         region_left,
         ruling_kind: EdgeKind::Ruling(side),
         far: stats.map(|s| FarStats {
+            left_open,
             mirrored: s.mirrored,
             max_slide: s.max_slide,
             max_turn: s.max_turn,
@@ -863,6 +941,45 @@ pub fn far_source(
         }),
     };
     Ok((source, data))
+}
+
+/// The first and last crease vertices whose far faces reach into every region of `kept`
+/// (the regions the trims keep): the faces between consecutive far rulings `dir2` from the
+/// crease vertices `p2` (flat, mm), and the two end faces at the crease's ends `ends` (A and
+/// B on the sheet's edge), each taken out to the sheet's edge (the face a next crease cuts
+/// shorter lies inside that). At least two vertices (a far side is solved over two or
+/// more); `None` when no face reaches in. An approximation only in what it spares: a face
+/// of the kept part that it missed would tear, and the tear is measured after the trim.
+fn kept_range(
+    p2: &[DVec2],
+    dir2: &[DVec2],
+    ends: [DVec2; 2],
+    sheet: &Rect,
+    kept: &[Vec<DVec2>],
+) -> Option<(usize, usize)> {
+    let m = p2.len();
+    let far = |j: usize| p2[j] + sheet.ray_exit(p2[j], dir2[j]) * dir2[j];
+    let reaches = |poly: &[DVec2]| kept.iter().all(|r| crate::trim::touches(poly, r));
+    let mut range: Option<(usize, usize)> = None;
+    let mut take = |a: usize, b: usize| {
+        range = Some(range.map_or((a, b), |(lo, hi)| (lo.min(a), hi.max(b))));
+    };
+    if reaches(&[ends[0], p2[0], far(0)]) {
+        take(0, 0);
+    }
+    if reaches(&[p2[m - 1], ends[1], far(m - 1)]) {
+        take(m - 1, m - 1);
+    }
+    for j in 0..m.saturating_sub(1) {
+        if reaches(&[p2[j], p2[j + 1], far(j + 1), far(j)]) {
+            take(j, j + 1);
+        }
+    }
+    range.map(|(lo, hi)| match () {
+        _ if hi > lo => (lo, hi),
+        _ if hi + 1 < m => (lo, hi + 1),
+        _ => (lo - 1, hi),
+    })
 }
 
 /// Where the part of crease `nc` on the sheet crosses the crease of `near` (flat, mm, its
@@ -896,6 +1013,9 @@ fn crossing_of(nc: &NextCrease, near: &Source) -> Option<String> {
 /// How the far side of an additional crease was closed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FarStats {
+    /// Crease vertices left out of the closure because the trims cut their far faces away
+    /// (0 without trims).
+    pub left_open: usize,
     /// The far strips (between far rulings j and j + 1) that are planar but mirrored in
     /// space: there the far side has no folded form and the mesh tears.
     pub mirrored: Vec<usize>,
@@ -937,6 +1057,8 @@ struct Eval {
     f: Vec<DVec3>,
     g: Vec<f64>,
     miss: f64,
+    /// The vertex of the largest cone miss.
+    miss_at: usize,
     dirs: Vec<DVec2>,
     v: Vec<(DVec2, DVec3)>,
 }
@@ -1059,16 +1181,16 @@ impl FarProblem {
     /// Whether every far ruling leaves its vertex strictly on the far side of both crease
     /// edges there, flat. The two-cone solve sees only the cosines of the flat angles to the
     /// edges: a nearly tangent ruling turned across an edge would still "close".
-    fn rulings_on_far_side(&self, at: &Eval) -> bool {
+    fn ruling_off_far_side(&self, at: &Eval) -> Option<usize> {
         let v = &at.v;
-        (0..v.len()).all(|j| {
+        (0..v.len()).find(|&j| {
             // The crease edges' directions (their lengths do not change the signs below).
             let ((prev, _), (next, _)) = self.neighbours(v, j);
             let (a2, b2) = (next - v[j].0, prev - v[j].0);
             let d = at.dirs[j];
             let side = if self.far_left[j] { 1.0 } else { -1.0 };
             // Left of the forward edge a, right of the backward edge b (or the mirror).
-            side * a2.perp_dot(d) > 0.0 && side * b2.perp_dot(d) < 0.0
+            !(side * a2.perp_dot(d) > 0.0 && side * b2.perp_dot(d) < 0.0)
         })
     }
 
@@ -1110,7 +1232,7 @@ impl FarProblem {
             })
             .collect();
         let dirs: Vec<DVec2> = (0..m).map(|j| self.direction(j, psi[j])).collect();
-        let mut miss = 0.0_f64;
+        let (mut miss, mut miss_at) = (0.0_f64, 0);
         let f: Vec<DVec3> = (0..m)
             .map(|j| {
                 let e = Edges {
@@ -1120,7 +1242,9 @@ impl FarProblem {
                     b3: -unit[j].1,
                 };
                 let (d, ms) = Self::cone_at(&e, dirs[j], hints[j]);
-                miss = miss.max(ms);
+                if ms > miss {
+                    (miss, miss_at) = (ms, j);
+                }
                 d
             })
             .collect();
@@ -1132,6 +1256,7 @@ impl FarProblem {
             f,
             g,
             miss,
+            miss_at,
             dirs,
             v,
         }
@@ -1308,11 +1433,13 @@ impl FarProblem {
 
     /// Projects the paper's far side onto the planar ones: Gauss–Newton steps of least
     /// weighted norm, `Δ = W⁻¹Jᵀ (J W⁻¹ Jᵀ)⁻¹ (−g)`, with slides of 0.01 mm weighed like
-    /// turns of 1°. `None` when it does not converge.
-    fn solve(&self, lam0: &[f64], hints0: &[DVec3]) -> Option<FarSolution> {
+    /// turns of 1°. When it does not converge, where: the far strip it left least planar
+    /// (its first vertex), else the vertex whose far ruling cannot be placed (the two cones
+    /// miss) or turns off the far side.
+    fn solve(&self, lam0: &[f64], hints0: &[DVec3]) -> Result<FarSolution, usize> {
         let m = lam0.len();
         if m < 2 {
-            return None;
+            return Err(0);
         }
         let (mut lam, mut psi) = (lam0.to_vec(), vec![0.0; m]);
         let mut at = self.eval(&lam, &psi, hints0);
@@ -1325,6 +1452,19 @@ impl FarProblem {
                     f64::INFINITY
                 }
             })
+        };
+        // The least planar strip (a residual that is not finite first).
+        let worst = |g: &[f64]| {
+            let size = |v: f64| {
+                if v.is_finite() {
+                    v.abs()
+                } else {
+                    f64::INFINITY
+                }
+            };
+            (0..g.len())
+                .max_by(|&a, &b| size(g[a]).total_cmp(&size(g[b])))
+                .unwrap_or(0)
         };
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
@@ -1352,7 +1492,7 @@ impl FarProblem {
                 _ => {
                     let jac = self.jacobian_exact(&lam, &psi, &at);
                     let band = Self::normal_band(&jac, m);
-                    let factor = factor_band(band)?;
+                    let factor = factor_band(band).ok_or_else(|| worst(&at.g))?;
                     (jac, factor)
                 }
             };
@@ -1368,7 +1508,7 @@ impl FarProblem {
                 }
             };
             let rhs: Vec<f64> = at.g.iter().map(|v| -v).collect();
-            let mu = solve_factored(&factor, rhs)?;
+            let mu = solve_factored(&factor, rhs).ok_or_else(|| worst(&at.g))?;
             let (mut dl, mut dp) = (vec![0.0; m], vec![0.0; m]);
             for (i, (row, mu_i)) in jac.iter().zip(&mu).enumerate() {
                 for (c, jv) in row.iter().enumerate() {
@@ -1398,12 +1538,15 @@ impl FarProblem {
             last = Some((jac, factor));
         }
         let residual = norm(&at.g);
-        if residual > ACCEPT_RESIDUAL
-            || at.miss > 0.0
-            || !lam.iter().chain(&psi).all(|v| v.is_finite())
-            || !self.rulings_on_far_side(&at)
-        {
-            return None;
+        let finite = lam.iter().chain(&psi).all(|v| v.is_finite());
+        if residual > ACCEPT_RESIDUAL || !finite {
+            return Err(worst(&at.g));
+        }
+        if at.miss > 0.0 {
+            return Err(at.miss_at);
+        }
+        if let Some(j) = self.ruling_off_far_side(&at) {
+            return Err(j);
         }
         let max_slide = lam
             .iter()
@@ -1412,7 +1555,7 @@ impl FarProblem {
             .fold(0.0, f64::max);
         let max_turn = psi.iter().fold(0.0, |a: f64, b| a.max(b.abs()));
         let mirrored = self.mirrored_strips(&lam, &at.f);
-        Some(FarSolution {
+        Ok(FarSolution {
             mirrored,
             lam,
             dirs: at.dirs,

@@ -103,6 +103,23 @@ pub fn point_in(p: DVec2, poly: &[DVec2]) -> bool {
     c
 }
 
+/// Whether polygons `a` and `b` (either orientation) share a point: a vertex of one inside
+/// the other, or two of their edges crossing (touching counts).
+pub fn touches(a: &[DVec2], b: &[DVec2]) -> bool {
+    fn edges(p: &[DVec2]) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
+        let n = p.len();
+        (0..n).map(move |i| (p[i], p[(i + 1) % n]))
+    }
+    let within = |t: f64| (-1e-12..=1.0 + 1e-12).contains(&t);
+    a.iter().any(|&p| point_in(p, b))
+        || b.iter().any(|&p| point_in(p, a))
+        || edges(a).any(|e| {
+            edges(b).any(|f| {
+                crate::overlap::segment_params(e, f).is_some_and(|(t, u)| within(t) && within(u))
+            })
+        })
+}
+
 /// Where segment a–b first crosses the polyline.
 fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<DVec2> {
     let r = b - a;

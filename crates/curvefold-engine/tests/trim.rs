@@ -91,3 +91,101 @@ fn a_trim_that_does_not_cross_the_sheet_is_an_error() {
         "{e}"
     );
 }
+
+fn example(name: &str) -> Design {
+    let path = format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A straight trim across the sheet at height `y` (mm), keeping the part above it.
+fn cut_below(y: f64) -> Trim {
+    Trim {
+        control_points: [
+            [-5.0, y],
+            [40.0, y],
+            [80.0, y],
+            [120.0, y],
+            [160.0, y],
+            [205.0, y],
+        ],
+    }
+}
+
+#[test]
+fn a_trim_that_cuts_away_what_cannot_fold_lets_the_rest_fold() {
+    use curvefold_engine::motion::{check, foldable_range};
+    // fig10d stops folding at T = 0.0048, where L1's far rulings near its end on the
+    // bottom edge turn onto the crease. Cut the sheet's bottom 50 mm away.
+    let whole = example("fig10d");
+    let before = foldable_range(&whole, 1e-4);
+    assert!(before.fold_max < 0.01, "{before:?}");
+    let mut d = whole.clone();
+    d.trims = vec![cut_below(150.0)];
+    let after = foldable_range(&d, 1e-4);
+    assert!(after.fold_max > 0.1, "{after:?}");
+    assert_eq!(after.fold_min, -1.0, "{after:?}");
+    // Folded well past the untrimmed sheet's end: exact where it is kept ...
+    let t = 0.1;
+    assert!(check(&whole, t).is_err());
+    let m = check(&d, t).unwrap();
+    let l1 = m.creases.iter().find(|c| c.id == "L1").unwrap();
+    assert!(l1.closed && l1.far_left_open > 0, "{l1:?}");
+    assert!(m.tear_mm <= 1e-9, "{}", m.tear_mm);
+    let e = evaluate(&d, &m);
+    assert!(e.plane_deviation_max_mm < 1e-9, "{e:?}");
+    assert!(e.isometry_max_mm < 1e-9, "{e:?}");
+    assert_eq!(e.crossed_area_mm2, 0.0);
+    // ... and nothing is left below the cut.
+    assert!(m.vertices_2d.iter().all(|p| p.y <= 150.0 + 1e-9));
+    // The costs are those of the crease that is left.
+    let k = d.creases.iter().position(|c| c.id == "L1").unwrap();
+    let costs = curvefold_engine::adjust::costs(&m, k).unwrap();
+    let kept = l1.vertex_ids.iter().filter(|&&v| v != u32::MAX).count();
+    assert!(kept < l1.vertex_ids.len());
+    assert_eq!(costs.along.len(), kept);
+}
+
+#[test]
+fn fig10e_folds_once_its_bottom_edge_is_cut_away() {
+    use curvefold_engine::motion::{check, validate};
+    // As drawn, L1's and R1's far sides have no folded form near the bottom edge (y ≈ 186).
+    let whole = example("fig10e");
+    let l = validate(&build(&whole, 0.0).unwrap(), 0.0).unwrap_err();
+    assert_eq!(l.reason, "open_far_side", "{l:?}");
+    let at = l.at.unwrap();
+    assert!(at[1] > 180.0, "{l:?}");
+    let mut d = whole;
+    d.trims = vec![cut_below(180.0)];
+    let m = check(&d, 0.0).unwrap();
+    assert!(m.creases.iter().all(|c| c.closed && c.far_left_open > 0));
+    assert!(m.tear_mm <= 1e-9, "{}", m.tear_mm);
+}
+
+#[test]
+fn a_trim_away_from_a_tear_leaves_it_as_it_was() {
+    // fig10e tears near its bottom edge; a trim of the top-right corner does not touch
+    // that, and the tear measured after the trim is the tear made while meshing.
+    let whole = example("fig10e");
+    let torn = build(&whole, 0.0).unwrap();
+    assert!(torn.tear_mm > 0.1, "{}", torn.tear_mm);
+    let mut d = whole;
+    d.trims = vec![Trim {
+        control_points: [
+            [150.0, -5.0],
+            [165.0, 10.0],
+            [180.0, 20.0],
+            [190.0, 30.0],
+            [200.0, 40.0],
+            [210.0, 45.0],
+        ],
+    }];
+    let m = build(&d, 0.0).unwrap();
+    assert!(
+        (m.tear_mm - torn.tear_mm).abs() < 1e-12,
+        "{} {}",
+        m.tear_mm,
+        torn.tear_mm
+    );
+    assert_eq!(m.tear_at, torn.tear_at);
+    assert!(m.creases.iter().all(|c| c.far_left_open == 0));
+}
