@@ -12,8 +12,8 @@ use std::time::Instant;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CostKind {
-    /// eq. 3.13: mean |τ of the incoming crease − τ of this crease| (over the vertices a
-    /// trim leaves, as the other two).
+    /// eq. 3.13: mean |τ of the primary crease (where the ruling chain to each vertex starts)
+    /// − τ of this crease| (over the vertices a trim leaves, as the other two).
     Torsion,
     /// eq. 3.14: mean |β near − β far| (difference of the ruling angles on its two sides).
     Angle,
@@ -71,7 +71,7 @@ fn along(c: &AdditionalCreaseData) -> Vec<[f64; 3]> {
         .map(|i| {
             [
                 c.s[i],
-                (c.tau_near[i] - c.tau[i]).abs(),
+                (c.tau_primary[i] - c.tau[i]).abs(),
                 (c.beta_near[i] - c.beta_far[i]).abs(),
             ]
         })

@@ -154,9 +154,12 @@ pub struct AdditionalCreaseData {
     /// Torsion of the folded crease, 1/mm: τ = τ_g + α′ from the near surface's Darboux
     /// frame (module [`crate::darboux`]; the paper takes it from eqs 3.8–3.12).
     pub tau: Vec<f64>,
-    /// Torsion of the crease the incoming rulings come from, at the ruling that meets
-    /// each vertex, 1/mm (the first term of eq. 3.13).
-    pub tau_near: Vec<f64>,
+    /// Torsion of the primary crease at the vertex the ruling chain that meets each vertex
+    /// starts from (at `origin_s`), 1/mm: the first term of eq. 3.13, "the difference of
+    /// torsion between the primary crease curve and the additional crease curve". For the
+    /// first additional crease on a side that is the crease its incoming rulings come from;
+    /// for a second one (whose rulings come from the first's far side) still the primary's.
+    pub tau_primary: Vec<f64>,
     /// Fold angle α at each vertex, radians.
     pub alpha: Vec<f64>,
     /// Angle between the crease tangent and the incoming ruling, radians (β on the near
@@ -686,7 +689,7 @@ fn lay_flat(m: &mut Model) {
         }
         c.alpha.iter_mut().for_each(|a| *a = 0.0);
         c.tau.iter_mut().for_each(|t| *t = 0.0);
-        c.tau_near.iter_mut().for_each(|t| *t = 0.0);
+        c.tau_primary.iter_mut().for_each(|t| *t = 0.0);
         // Flat, every far side is exact, whether or not the probe's closed.
         c.closed = true;
         c.far_mirrored.clear();
@@ -1188,6 +1191,7 @@ impl Prepared<'_> {
                 ruling_kind: EdgeKind::Ruling(side),
                 far: None,
                 tau: samples.iter().map(|q| q.tau).collect(),
+                tau_primary: samples.iter().map(|q| q.tau).collect(),
                 origin_s: s.clone(),
             }
         };

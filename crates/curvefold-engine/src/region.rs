@@ -64,6 +64,9 @@ pub struct Source {
     pub far: Option<FarStats>,
     /// Torsion of the crease at each vertex, 1/mm.
     pub tau: Vec<f64>,
+    /// Torsion of the primary crease at the vertex each vertex's ruling chain starts from
+    /// (at `origin_s`), 1/mm: eq. 3.13's τ_i.
+    pub tau_primary: Vec<f64>,
     /// Arc length on the primary crease of the ruling each vertex descends from, mm.
     pub origin_s: Vec<f64>,
 }
@@ -900,7 +903,7 @@ pub fn far_source(
         points_3d: p3.clone(),
         vertex_ids: ids.clone(),
         tau: taus.clone(),
-        tau_near: hits.iter().map(|h| near.tau[h.1]).collect(),
+        tau_primary: hits.iter().map(|h| near.tau_primary[h.1]).collect(),
         alpha: alpha.clone(),
         beta_near: (0..m)
             .map(|j| geo[j].tangent.angle_to(-near.dir2[hits[j].1]).abs())
@@ -919,6 +922,7 @@ pub fn far_source(
     let source = Source {
         tau: taus,
         origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
+        tau_primary: hits.iter().map(|h| near.tau_primary[h.1]).collect(),
         crease,
         id: nc.id.to_string(),
         ids,

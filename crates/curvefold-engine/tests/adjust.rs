@@ -114,13 +114,23 @@ fn two_creases_on_one_side_build_exactly_and_optimise() {
         mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9,
         "{mt:?}"
     );
-    // L2's vertices come from L1's far rulings: its incoming torsion is L1's.
+    // L2's vertices come from L1's far rulings, which come from L1's vertices on the
+    // primary's rulings: eq. 3.13 compares L2's torsion with the primary's where each chain
+    // starts, as L1's.
     let l1 = m.creases.iter().find(|c| c.id == "L1").unwrap();
     let c2 = m.creases.iter().find(|c| c.id == "L2").unwrap();
+    for (t, o) in c2.tau_primary.iter().zip(&c2.origin_s) {
+        let j = m.primary.s.iter().position(|s| s == o).unwrap();
+        assert_eq!(*t, m.primary.samples[j].tau);
+        let i = l1.origin_s.iter().position(|s| s == o).unwrap();
+        assert_eq!(*t, l1.tau_primary[i]);
+    }
     assert!(
-        c2.tau_near
-            .iter()
-            .all(|t| l1.tau.iter().any(|u| (u - t).abs() < 1e-15))
+        c2.tau_primary.iter().zip(&c2.origin_s).any(|(t, o)| {
+            let i = l1.origin_s.iter().position(|s| s == o).unwrap();
+            (t - l1.tau[i]).abs() > 1e-6
+        }),
+        "premise: L1's own torsion differs from the primary's"
     );
     let before = costs(&m, l2).unwrap().area;
     assert!(before > 0.0, "premise: L2's far rulings cross as drawn");

@@ -139,7 +139,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             "s": a.s,
             "vertices": a.vertex_ids.iter().map(|&v| if v == u32::MAX { Value::Null } else { json!(v) }).collect::<Vec<_>>(),
             "tau": a.tau,
-            "tau_near": a.tau_near,
+            "tau_primary": a.tau_primary,
             "alpha": a.alpha,
             "beta_near": a.beta_near,
             "beta_far": a.beta_far,
