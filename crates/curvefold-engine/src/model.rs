@@ -1934,6 +1934,13 @@ fn far_side_diagnostic(src: &Source, data: &AdditionalCreaseData) -> Diagnostic 
         ),
     };
     match &src.far {
+        Some(_) if data.far_left_open == data.points_2d.len() => Diagnostic {
+            code: "far_side_closed",
+            message: format!(
+                "crease {}: its far side is cut away by the trims (nothing to close)",
+                src.id
+            ),
+        },
         Some(st) if !st.mirrored.is_empty() => Diagnostic {
             code: "far_side_mirrored",
             message: format!(

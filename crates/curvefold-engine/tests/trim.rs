@@ -189,3 +189,34 @@ fn a_trim_away_from_a_tear_leaves_it_as_it_was() {
     assert_eq!(m.tear_at, torn.tear_at);
     assert!(m.creases.iter().all(|c| c.far_left_open == 0));
 }
+
+#[test]
+fn a_crease_the_trims_cut_away_whole_has_nothing_to_close() {
+    // A trim between the primary crease and fig10d's L1 takes L1 and its far side.
+    let mut d = example("fig10d");
+    d.trims = vec![Trim {
+        control_points: [
+            [-5.0, 75.0],
+            [3.7, 76.3],
+            [52.3, 72.6],
+            [94.6, 127.6],
+            [83.4, 207.0],
+            [85.0, 205.0],
+        ],
+    }];
+    let m = curvefold_engine::motion::check(&d, 0.0).unwrap();
+    let l1 = m.creases.iter().find(|c| c.id == "L1").unwrap();
+    assert!(l1.closed);
+    assert_eq!(l1.far_left_open, l1.points_2d.len());
+    assert!(
+        l1.vertex_ids.iter().all(|&v| v == u32::MAX),
+        "L1 is cut away"
+    );
+    let note = m
+        .diagnostics
+        .iter()
+        .find(|g| g.message.contains("L1"))
+        .unwrap();
+    assert!(note.message.contains("cut away by the trims"), "{note:?}");
+    assert_eq!(m.tear_mm, 0.0);
+}
