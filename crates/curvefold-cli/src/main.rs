@@ -671,7 +671,8 @@ fn run(cli: Cli) -> Result<()> {
                         l.describe()
                     );
                 } else {
-                    out!("foldable range: T = {:.4} .. {:.4}", r.fold_min, r.fold_max);
+                    let (lo, hi) = r.rounded(4);
+                    out!("foldable range: T = {lo:.4} .. {hi:.4}");
                     out!("  unfolding ends at {}", r.limited_min.describe());
                     out!("  folding ends at {}", r.limited_max.describe());
                 }
@@ -855,17 +856,28 @@ fn run(cli: Cli) -> Result<()> {
                     design.display()
                 ))
             })?;
+            // What the sheet kept before it, to tell a trim that removes nothing.
+            let mut without = d.clone();
+            without.trims.pop();
+            let unchanged = build(&without, 0.0)
+                .is_ok_and(|b| b.vertices_2d == m.vertices_2d && b.faces.len() == m.faces.len());
             write_design(&output, &d)?;
             let sheet = d.sheet.width * d.sheet.height;
-            if m.kept_area.is_finite() {
-                out!(
-                    "added trim {}: {:.1} mm² of the {sheet:.1} mm² sheet kept",
-                    d.trims.len(),
-                    m.kept_area
-                );
+            let of = if d.trims.len() > 1 {
+                " (the faces' area: with several trims, what they cover)"
             } else {
-                out!("added trim {}", d.trims.len());
-            }
+                ""
+            };
+            out!(
+                "added trim {}: {:.1} mm² of the {sheet:.1} mm² sheet kept{of}{}",
+                d.trims.len(),
+                m.kept_area,
+                if unchanged {
+                    "; it removes nothing (that part of the sheet is cut away already)"
+                } else {
+                    ""
+                }
+            );
         }
         Command::Render {
             design,

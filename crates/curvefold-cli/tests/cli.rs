@@ -2092,6 +2092,23 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     let want = std::fs::read(export(&example, "fig10d-trimmed.svg", &[])).unwrap();
     assert_eq!(got, want, "the same model as the example");
 
+    // A second trim says what is kept, and when it removes nothing.
+    let both = tmp("two-trims.json");
+    for (curve, nothing) in [("-5,175 20,190 35,205", true), ("150,-5 205,60", false)] {
+        let o = edit("trim", &trimmed, "--through", curve, &both);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("added trim 2: ") && text.contains("mm² sheet kept"),
+            "{text}"
+        );
+        assert_eq!(
+            text.contains("it removes nothing"),
+            nothing,
+            "{curve}: {text}"
+        );
+    }
+
     // Bad curves: one line naming what is wrong, nothing written.
     let cases: [(&str, &str, &str, &str); 8] = [
         ("crease", "--through", "190,10 195,12", "does not build"),

@@ -177,6 +177,10 @@ pub struct AdditionalCreaseData {
     /// When the closing failed: the far strip it left least planar (between the far
     /// rulings of vertices j and j + 1), where the far side has no folded form.
     pub far_open_at: Option<usize>,
+    /// Where on the sheet the far side has no folded form (the first mirrored strip, else
+    /// where the closing failed), mm: on the crease, moved along it into the part the trims
+    /// keep when they cut that vertex away. `None` when the far side is closed.
+    pub far_problem_at: Option<DVec2>,
     /// Crease vertices whose far faces the trims cut away, left out of the closing (their
     /// far rulings are eqs 3.4–3.7's; 0 without trims).
     pub far_left_open: usize,
@@ -272,8 +276,10 @@ pub struct Model {
     pub tear_at: Option<DVec2>,
     /// The additional creases, as built, in design order.
     pub creases: Vec<AdditionalCreaseData>,
-    /// Area of the sheet left after trimming, mm² (NaN when several trims overlap in ways
-    /// not measured).
+    /// Area of the sheet left after trimming, mm²: the sheet's without trims, the kept
+    /// region's with one; with several (their regions are not intersected) the faces'
+    /// signed area, |Σ signed areas|, which is the kept part where the faces cover it
+    /// (crossed rulings do not count twice: the faces wind once around every point of it).
     pub kept_area: f64,
 }
 
@@ -693,6 +699,7 @@ fn lay_flat(m: &mut Model) {
         // Flat, every far side is exact, whether or not the probe's closed.
         c.closed = true;
         c.far_mirrored.clear();
+        c.far_problem_at = None;
     }
     m.tear_mm = 0.0;
     m.tear_at = None;
@@ -1260,7 +1267,7 @@ impl Prepared<'_> {
         diagnostics.extend(left.diagnostics);
         diagnostics.extend(right.diagnostics.iter().cloned());
         let ruling_len = [left.ruling_len, right.ruling_len.clone()];
-        let primary_crossing = [left.crossing, right.crossing.clone()];
+        let mut primary_crossing = [left.crossing, right.crossing.clone()];
         let mut crease_data = left.crease_data;
         let mut mesh = left.mesh;
         let shift = mesh.v2.len() - base_vertices;
@@ -1306,11 +1313,7 @@ impl Prepared<'_> {
             let (region, line) =
                 (t.as_ref()).map_err(|e| BuildError::Geometry(format!("trims[{i}]: {e}")))?;
             crate::trim::apply(&mut mesh, region, line);
-            kept_area = if design.trims.len() == 1 {
-                signed_area(region).abs()
-            } else {
-                f64::NAN
-            };
+            kept_area = signed_area(region).abs();
         }
         // What is cut away may have torn (a far side is closed only where it is kept): the
         // tear is that of the faces left.
@@ -1422,10 +1425,45 @@ impl Prepared<'_> {
                 &mut edges,
                 &mut chains,
             );
-            // A vertex the trims cut away has no rulings left to cross.
+            // The rulings' crossings were found before the trims: a vertex they cut away has
+            // no rulings left to cross, and where what is left of a strip does not cross, its
+            // rulings crossed only in the part cut away.
+            let strip_crosses = |crease: u16| {
+                let polys: Vec<Vec<DVec2>> = (faces.iter())
+                    .filter(|f| f.crease == crease)
+                    .map(|f| {
+                        f.vertices
+                            .iter()
+                            .map(|&v| vertices_2d[v as usize])
+                            .collect()
+                    })
+                    .collect();
+                crate::overlap::crossed_area(polys.iter().map(Vec::as_slice)) > 0.0
+            };
             for c in &mut crease_data {
                 for (x, &v) in c.crossing.iter_mut().zip(&c.vertex_ids) {
                     *x &= v != VertexId::MAX;
+                }
+                if c.crossing.contains(&true) && !strip_crosses(c.index) {
+                    c.crossing.iter_mut().for_each(|x| *x = false);
+                }
+            }
+            if design.trims.len() > 1 {
+                let signed: f64 = (faces.iter())
+                    .map(|f| {
+                        let poly: Vec<DVec2> = f
+                            .vertices
+                            .iter()
+                            .map(|&v| vertices_2d[v as usize])
+                            .collect();
+                        signed_area(&poly)
+                    })
+                    .sum();
+                kept_area = signed.abs();
+            }
+            if primary_crossing.iter().flatten().any(|&x| x) && !strip_crosses(0) {
+                for side in &mut primary_crossing {
+                    side.iter_mut().for_each(|x| *x = false);
                 }
             }
         }
@@ -1947,8 +1985,8 @@ fn far_side_diagnostic(src: &Source, data: &AdditionalCreaseData) -> Diagnostic 
                 "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears{trimmed}",
                 src.id,
                 st.mirrored.len(),
-                src.p2[st.mirrored[0]].x,
-                src.p2[st.mirrored[0]].y,
+                data.far_problem_at.unwrap_or(src.p2[st.mirrored[0]]).x,
+                data.far_problem_at.unwrap_or(src.p2[st.mirrored[0]]).y,
             ),
         },
         Some(st) => Diagnostic {
@@ -1966,7 +2004,7 @@ fn far_side_diagnostic(src: &Source, data: &AdditionalCreaseData) -> Diagnostic 
             message: format!(
                 "crease {}: its far side could not be closed exactly{}; the far rulings follow eqs 3.4–3.7 and the mesh tears{trimmed}",
                 src.id,
-                match data.far_open_at.and_then(|j| data.points_2d.get(j)) {
+                match data.far_problem_at {
                     Some(p) => format!(" (least planar near ({:.1}, {:.1}) mm)", p.x, p.y),
                     None => String::new(),
                 }

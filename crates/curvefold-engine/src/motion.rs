@@ -67,6 +67,17 @@ pub struct FoldRange {
 }
 
 impl FoldRange {
+    /// The range's ends rounded inwards to `decimals` places, so that both printed values
+    /// are valid positions (fig10d-bottom-cut's 0.18988 printed as 0.1899 was past the end).
+    pub fn rounded(&self, decimals: i32) -> (f64, f64) {
+        let f = 10f64.powi(decimals);
+        // (+ 0.0 turns −0 into 0.)
+        (
+            (self.fold_min * f - 1e-9).ceil() / f + 0.0,
+            (self.fold_max * f + 1e-9).floor() / f + 0.0,
+        )
+    }
+
     /// Why the design itself (T = 0) is not valid, when it is not: the range is then empty
     /// (`fold_min = fold_max = 0`, [`foldable_range`]) and both limits are this one, at T = 0.
     pub fn design_invalid(&self) -> Option<&Limit> {
@@ -137,11 +148,8 @@ pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
         return Err(Limit {
             crease: c.id.clone(),
             reason: "open_far_side".into(),
-            // Where a strip came out mirrored, or the closing left it least planar.
-            at: (c.far_mirrored.first().copied())
-                .or(c.far_open_at)
-                .and_then(|j| c.points_2d.get(j))
-                .map(|p| [p.x, p.y]),
+            // Where a strip came out mirrored, or the closing failed.
+            at: at(c.far_problem_at),
             fold: t,
         });
     }
@@ -273,6 +281,30 @@ pub fn frames(t0: f64, t1: f64, n: usize) -> Vec<f64> {
 mod tests {
     use super::*;
     use crate::model::build;
+
+    #[test]
+    fn a_range_is_rounded_inwards() {
+        let end = Limit {
+            crease: "P".into(),
+            reason: "end".into(),
+            at: None,
+            fold: 1.0,
+        };
+        let r = |lo: f64, hi: f64| FoldRange {
+            fold_min: lo,
+            fold_max: hi,
+            limited_min: end.clone(),
+            limited_max: end.clone(),
+        };
+        assert_eq!(r(-0.50057, 0.18988).rounded(4), (-0.5005, 0.1898));
+        assert_eq!(r(-1.0, 1.0).rounded(3), (-1.0, 1.0));
+        assert_eq!(r(-0.5, 0.0048).rounded(4), (-0.5, 0.0048));
+        let (lo, hi) = r(-0.00001, 0.00001).rounded(3);
+        assert_eq!(
+            (lo.to_bits(), hi.to_bits()),
+            (0.0f64.to_bits(), 0.0f64.to_bits())
+        );
+    }
 
     #[test]
     fn limits_are_described_in_words_with_where_and_when() {

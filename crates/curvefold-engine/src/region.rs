@@ -914,6 +914,10 @@ pub fn far_source(
         s: s_flat,
         closed: stats.as_ref().is_some_and(|s| s.mirrored.is_empty()),
         far_open_at: open_at,
+        far_problem_at: (stats.as_ref())
+            .and_then(|s| s.mirrored.first().copied())
+            .or(open_at)
+            .map(|j| kept_location(&p2, j, nc.kept)),
         far_left_open: left_open,
         crossing: Vec::new(),
         origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
@@ -945,6 +949,41 @@ pub fn far_source(
         }),
     };
     Ok((source, data))
+}
+
+/// Crease vertex `p2[j]` (flat, mm), or, when the trims' kept regions `kept` do not hold
+/// it, where the crease polyline leaves them on its way from the kept vertex nearest to
+/// `j` (in order along the crease) to `j`: a problem the trims leave is reported where it
+/// meets the paper that is left. `p2[j]` when no vertex is kept.
+fn kept_location(p2: &[DVec2], j: usize, kept: &[Vec<DVec2>]) -> DVec2 {
+    let inside = |p: DVec2| kept.iter().all(|r| crate::trim::point_in(p, r));
+    if inside(p2[j]) {
+        return p2[j];
+    }
+    let Some(i) = (0..p2.len())
+        .filter(|&i| inside(p2[i]))
+        .min_by_key(|&i| i.abs_diff(j))
+    else {
+        return p2[j];
+    };
+    let mut a = i;
+    loop {
+        let b = if j > a { a + 1 } else { a - 1 };
+        if !inside(p2[b]) {
+            // Bisect the crease edge a–b for the cut.
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if inside(p2[a].lerp(p2[b], mid)) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            return p2[a].lerp(p2[b], lo);
+        }
+        a = b;
+    }
 }
 
 /// The first and last crease vertices whose far faces reach into every region of `kept`

@@ -18,7 +18,8 @@ const SEGMENTS: usize = 240;
 
 /// The kept region of the sheet: the polygon bounded by the trim curve (clipped to the
 /// sheet) and the sheet's edge on the side of `keep`. `Err` when the curve does not cross
-/// the sheet from edge to edge.
+/// the sheet from edge to edge, or crosses itself (its two sides are then no two parts of
+/// the sheet).
 pub fn kept_region(
     curve: &BSpline,
     sheet: &Rect,
@@ -36,6 +37,12 @@ pub fn kept_region(
             }
         })
         .collect();
+    if let Some(p) = self_crossing(&line) {
+        return Err(format!(
+            "the curve crosses itself near ({:.1}, {:.1}) mm: a trim must cut the sheet along a curve that does not loop",
+            p.x, p.y
+        ));
+    }
     let per = sheet.perimeter();
     let (a, b) = (line[0], line[SEGMENTS]);
     let (ua, ub) = (sheet.perimeter_u(a), sheet.perimeter_u(b));
@@ -101,6 +108,43 @@ pub fn point_in(p: DVec2, poly: &[DVec2]) -> bool {
         }
     }
     c
+}
+
+/// Where the polyline `line` crosses itself (two segments that are not neighbours meet), if
+/// it does: a sweep along its longer axis, testing the segments whose extents overlap.
+fn self_crossing(line: &[DVec2]) -> Option<DVec2> {
+    let n = line.len().saturating_sub(1);
+    let (lo, hi) = line
+        .iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
+        });
+    let along_x = hi.x - lo.x >= hi.y - lo.y;
+    let key = |p: DVec2| if along_x { p.x } else { p.y };
+    let mut segs: Vec<(f64, f64, usize)> = (0..n)
+        .map(|i| {
+            let (a, b) = (key(line[i]), key(line[i + 1]));
+            (a.min(b), a.max(b), i)
+        })
+        .collect();
+    segs.sort_by(|p, q| p.0.total_cmp(&q.0));
+    for (k, &(_, end, i)) in segs.iter().enumerate() {
+        for &(start, _, j) in &segs[k + 1..] {
+            if start > end {
+                break;
+            }
+            if i.abs_diff(j) < 2 {
+                continue;
+            }
+            let (a, b) = (line[i], line[i + 1]);
+            let hit = crate::overlap::segment_params((a, b), (line[j], line[j + 1]))
+                .filter(|&(t, u)| (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u));
+            if let Some((t, _)) = hit {
+                return Some(a + t * (b - a));
+            }
+        }
+    }
+    None
 }
 
 /// Whether polygons `a` and `b` (either orientation) share a point: a vertex of one inside

@@ -220,3 +220,44 @@ fn a_crease_the_trims_cut_away_whole_has_nothing_to_close() {
     assert!(note.message.contains("cut away by the trims"), "{note:?}");
     assert_eq!(m.tear_mm, 0.0);
 }
+
+#[test]
+fn a_trim_curve_that_loops_is_an_error() {
+    let mut d = primary();
+    d.trims = vec![Trim {
+        control_points: [
+            [-5.0, 100.0],
+            [250.0, 40.0],
+            [60.0, -40.0],
+            [40.0, 240.0],
+            [150.0, 60.0],
+            [205.0, 100.0],
+        ],
+    }];
+    let e = build(&d, 0.0).unwrap_err().to_string();
+    assert!(
+        e.contains("trims[0]") && e.contains("crosses itself near"),
+        "{e}"
+    );
+}
+
+#[test]
+fn two_trims_keep_the_area_their_faces_cover() {
+    let mut d = example("fig10d");
+    d.trims = vec![cut_below(150.0)];
+    let one = build(&d, 0.0).unwrap().kept_area;
+    assert!((one - 200.0 * 150.0).abs() < 1e-6, "{one}");
+    // A second cut of the right 20 mm.
+    d.trims.push(Trim {
+        control_points: [
+            [180.0, -5.0],
+            [180.0, 40.0],
+            [180.0, 80.0],
+            [180.0, 120.0],
+            [180.0, 160.0],
+            [180.0, 205.0],
+        ],
+    });
+    let two = build(&d, 0.0).unwrap().kept_area;
+    assert!((two - 180.0 * 150.0).abs() < 0.5, "{two}");
+}

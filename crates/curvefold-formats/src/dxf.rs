@@ -21,8 +21,9 @@
 //!
 //! The file has the sections and tables of an R12 file as ezdxf writes one, in their order
 //! (ezdxf's audit of it finds nothing to fix):
-//! - `HEADER`: `$ACADVER` AC1009; `$EXTMIN`/`$EXTMAX` and `$LIMMIN`/`$LIMMAX` the sheet,
-//!   (0, 0)–(width, height), so zoom-extents shows it; `$HANDLING` 0 (no handles);
+//! - `HEADER`: `$ACADVER` AC1009; `$EXTMIN`/`$EXTMAX` the bounds of the lines drawn (the
+//!   sheet, or what its trims leave), `$LIMMIN`/`$LIMMAX` the sheet, (0, 0)–(width,
+//!   height); `$HANDLING` 0 (no handles);
 //!   decimal units (`$LUNITS` 2). R12 has no unit variable: `$MEASUREMENT` 1 (metric) and
 //!   `$INSUNITS` 4 (mm) are R2000 variables, written anyway for the readers that look for
 //!   them in any version (ezdxf and the `dxf` crate do); readers skip header variables they
@@ -161,14 +162,30 @@ pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String
         }
     }
 
+    // The drawing's extents: the bounds of its lines (the sheet with nothing drawn).
+    let ends = lines.iter().flat_map(|(_, a, b)| [a, b]);
+    let (lo, hi) = ends.fold(
+        ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+        |(lo, hi), p| {
+            (
+                [lo[0].min(p[0]), lo[1].min(p[1])],
+                [hi[0].max(p[0]), hi[1].max(p[1])],
+            )
+        },
+    );
+    let (lo, hi) = if lo[0] <= hi[0] {
+        (lo, hi)
+    } else {
+        ([0.0, 0.0], [w, h])
+    };
     let mut o = Out(String::with_capacity(4096 + 120 * lines.len()));
     o.section("HEADER");
     o.pairs(&[(9, "$ACADVER"), (1, VERSION), (9, "$INSBASE")]);
     o.point(10, 0.0, 0.0, true);
     o.pair(9, "$EXTMIN");
-    o.point(10, 0.0, 0.0, true);
+    o.point(10, lo[0], lo[1], true);
     o.pair(9, "$EXTMAX");
-    o.point(10, w, h, true);
+    o.point(10, hi[0], hi[1], true);
     o.pair(9, "$LIMMIN");
     o.point(10, 0.0, 0.0, false);
     o.pair(9, "$LIMMAX");

@@ -23,7 +23,12 @@ fn tmp(name: &str) -> PathBuf {
 
 fn models() -> Vec<(String, Model)> {
     let mut out = Vec::new();
-    for name in ["fig10d-primary.json", "fig10d.json", "fig10d-trimmed.json"] {
+    for name in [
+        "fig10d-primary.json",
+        "fig10d.json",
+        "fig10d-trimmed.json",
+        "fig10d-bottom-cut.json",
+    ] {
         let d = example(name);
         for t in [0.0, 0.5] {
             if let Ok(m) = build(&d, t) {
@@ -424,12 +429,36 @@ fn dxf_is_a_complete_r12_file() {
                     .all(|(a, b)| a.0 == b.0 && (a.1 - b.1).abs() < 1e-9)
         };
         let zero3 = [(10, 0.0), (20, 0.0), (30, 0.0)];
-        assert!(near(point("$EXTMIN"), &zero3), "{name}: $EXTMIN");
+        // The extents are the bounds of the lines drawn (less than the sheet once a trim cuts
+        // a whole side away).
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for r in dxf_records(dxf_section(&pairs, "ENTITIES")) {
+            for (cx, cy) in [(10, 20), (11, 21)] {
+                if let (Some(x), Some(y)) = (dxf_get(r, cx), dxf_get(r, cy)) {
+                    let (x, y): (f64, f64) = (x.trim().parse().unwrap(), y.trim().parse().unwrap());
+                    lo = [lo[0].min(x), lo[1].min(y)];
+                    hi = [hi[0].max(x), hi[1].max(y)];
+                }
+            }
+        }
         assert!(
-            near(point("$EXTMAX"), &[(10, w), (20, h), (30, 0.0)]),
-            "{name}: $EXTMAX {:?}",
+            near(point("$EXTMIN"), &[(10, lo[0]), (20, lo[1]), (30, 0.0)]),
+            "{name}: $EXTMIN {:?} {lo:?}",
+            point("$EXTMIN")
+        );
+        assert!(
+            near(point("$EXTMAX"), &[(10, hi[0]), (20, hi[1]), (30, 0.0)]),
+            "{name}: $EXTMAX {:?} {hi:?}",
             point("$EXTMAX")
         );
+        if name.starts_with("fig10d-bottom-cut") {
+            assert!(
+                (lo[1] - 50.0).abs() < 1e-9 && hi[1] == h,
+                "{name}: {lo:?} {hi:?}"
+            );
+        } else {
+            assert_eq!((lo, hi), ([0.0, 0.0], [w, h]), "{name}");
+        }
         assert!(near(point("$LIMMIN"), &zero3[..2]), "{name}: $LIMMIN");
         assert!(near(point("$LIMMAX"), &[(10, w), (20, h)]), "{name}");
         // Every table, with as many entries as its head says.

@@ -1297,7 +1297,10 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
             "foldable T: none, the design is not valid: {}",
             r.limited_max.describe()
         ),
-        Some(r) => format!("foldable T = {:.3} .. {:.3}", r.fold_min, r.fold_max),
+        Some(r) => {
+            let (lo, hi) = r.rounded(3);
+            format!("foldable T = {lo:.3} .. {hi:.3}")
+        }
         None if st.crease_ui.range_running() => "foldable T: computing…".to_string(),
         None => "foldable T: not computed".to_string(),
     };

@@ -421,8 +421,11 @@ impl AppState {
 
     /// Takes the result of a finished OPTIMIZE (one undo step), and of a finished
     /// foldable-range computation; starts the latter when the design changed and no edit
-    /// is in progress. Returns whether a background job is still running.
+    /// is in progress. Returns whether another frame is wanted soon: a background job is
+    /// still running, one has just finished (the panels this frame were drawn before its
+    /// result came in), or a range computation waits for the edit to end.
     pub fn poll_jobs(&mut self, editing: bool) -> bool {
+        let mut finished = false;
         // An edit while OPTIMIZE runs (of anything: the search's result is for the design it
         // started from) stops it at once; the edit stays.
         if (self.crease_ui.optimize.as_ref()).is_some_and(|j| j.start != self.design)
@@ -440,6 +443,7 @@ impl AppState {
             && let Some(mut job) = self.crease_ui.optimize.take()
             && let Some(h) = job.handle.take()
         {
+            finished = true;
             match h.join() {
                 Ok((d, report)) => self.apply_optimized(&job, d, &report),
                 Err(_) => self.last_error = Some("OPTIMIZE failed (the search panicked)".into()),
@@ -450,12 +454,14 @@ impl AppState {
             && j.handle.is_finished()
             && let Some(j) = self.crease_ui.range_job.take()
         {
+            finished = true;
             match j.handle.join() {
                 Ok(r) => self.crease_ui.range = Some((j.design, r)),
                 Err(_) => self.last_error = Some("The foldable range could not be found".into()),
             }
         }
         let stale = self.crease_ui.range_for(&self.design).is_none();
+        let deferred = self.crease_ui.range_enabled && stale && editing;
         if self.crease_ui.range_enabled && stale && !editing && self.crease_ui.range_job.is_none() {
             let design = self.design.clone();
             let d = design.clone();
@@ -466,7 +472,10 @@ impl AppState {
                 self.crease_ui.range_job = Some(RangeJob { design, handle });
             }
         }
-        self.crease_ui.optimize.is_some() || self.crease_ui.range_job.is_some()
+        finished
+            || deferred
+            || self.crease_ui.optimize.is_some()
+            || self.crease_ui.range_job.is_some()
     }
 
     fn apply_optimized(&mut self, job: &OptimizeJob, d: Design, report: &Report) {

@@ -31,14 +31,9 @@ pub fn trim_summary(i: usize, trim: &Trim) -> String {
     )
 }
 
-/// The sheet left after trimming, mm²: the kept region's area (one trim), else the faces'
-/// area (several trims), which counts twice what crossed rulings cover twice.
+/// The sheet left after trimming, mm² ([`Model::kept_area`]).
 pub fn sheet_left(model: &Model) -> f64 {
-    if model.kept_area.is_finite() {
-        model.kept_area
-    } else {
-        faces_area(model)
-    }
+    model.kept_area
 }
 
 /// Area of the model's faces in the crease pattern, mm² (what they cover twice where rulings

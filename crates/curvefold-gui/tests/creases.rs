@@ -577,6 +577,33 @@ fn an_edit_stops_a_running_optimize_and_is_kept() {
 }
 
 #[test]
+fn the_frame_that_takes_a_finished_range_asks_for_one_more_to_show_it() {
+    // The panels are drawn before the jobs are polled: the frame that takes the result still
+    // shows "computing…", and without another frame it stayed so until the mouse moved.
+    let mut design = state::default_design();
+    design.creases.truncate(1);
+    let mut h = harness_with(design, true);
+    let st = &mut h.state_mut().state;
+    st.design.creases.pop();
+    let t0 = Instant::now();
+    loop {
+        let again = st.poll_jobs(false);
+        if st.crease_ui.range_for(&st.design).is_some() {
+            assert!(
+                again,
+                "the range came in and no frame is asked for to show it"
+            );
+            break;
+        }
+        assert!(again, "a range job is running");
+        assert!(t0.elapsed() < Duration::from_secs(300), "timed out");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    // Nothing running, nothing new: no more frames.
+    assert!(!st.poll_jobs(false));
+}
+
+#[test]
 fn the_foldable_range_is_computed_in_the_background_and_shown() {
     // fig10d's creases cross at T = 0 already (so its range is empty): the primary alone.
     let mut design = state::default_design();
@@ -589,10 +616,10 @@ fn the_foldable_range_is_computed_in_the_background_and_shown() {
     let r = st.crease_ui.range_for(&st.design).expect("range").clone();
     assert!(r.fold_min <= 0.0 && 0.0 <= r.fold_max, "{r:?}");
     assert!(r.fold_max - r.fold_min > 0.1, "{r:?}");
-    h.get_by_label(&format!(
-        "foldable T = {:.3} .. {:.3}",
-        r.fold_min, r.fold_max
-    ));
+    // Rounded inwards: both ends shown are valid positions.
+    let (lo, hi) = r.rounded(3);
+    assert!(r.fold_min <= lo && hi <= r.fold_max, "{r:?}");
+    h.get_by_label(&format!("foldable T = {lo:.3} .. {hi:.3}"));
     // An edit makes it stale and it is recomputed.
     h.state_mut().state.design.creases.pop();
     h.step();
