@@ -1867,13 +1867,52 @@ fn finish_edge(mesh: &Mesh, slot: &EdgeSlot) -> Edge {
 /// Meshes one side of the primary crease: the primary's strip, cut by the side's first
 /// additional crease, then that crease's far strip (eqs 3.4–3.7, closed exactly), cut by
 /// the next, and so on outwards.
+///
+/// With trims, each far side is closed only where the trims keep its faces
+/// ([`crate::region::far_source`]). A crease beyond another may then fail where its incoming
+/// rulings are those of the first crease's part left open (its vertices lie there, though
+/// its own far faces reach into the kept part): if a far side does not close that way, the
+/// side is built again with every far side closed whole, as without trims, and that one is
+/// taken if all its far sides close.
 fn build_side(
+    creases: &CreaseSet,
+    side: Side,
+    mesh: Mesh,
+    primary: Source,
+    miss: (f64, Option<DVec2>),
+    with_edges: bool,
+) -> Result<SideOutput, BuildError> {
+    if creases.kept.is_empty() {
+        return build_side_with(creases, side, mesh, primary, miss, with_edges, &[]);
+    }
+    let trimmed = build_side_with(
+        creases,
+        side,
+        mesh.clone(),
+        primary.clone(),
+        miss,
+        with_edges,
+        &creases.kept,
+    )?;
+    if trimmed.crease_data.iter().all(|c| c.closed) {
+        return Ok(trimmed);
+    }
+    match build_side_with(creases, side, mesh, primary, miss, with_edges, &[]) {
+        Ok(whole) if whole.crease_data.iter().all(|c| c.closed) => Ok(whole),
+        _ => Ok(trimmed),
+    }
+}
+
+/// [`build_side`] with far sides closed only where their faces reach into the regions
+/// `kept` (none: closed whole).
+fn build_side_with(
     creases: &CreaseSet,
     side: Side,
     mut mesh: Mesh,
     primary: Source,
     miss: (f64, Option<DVec2>),
     with_edges: bool,
+    kept: &[Vec<DVec2>],
 ) -> Result<SideOutput, BuildError> {
     let base = mesh.v2.len();
     let mut miss = miss;
@@ -1909,7 +1948,7 @@ fn build_side(
                         curve: &creases.curves[k],
                         t,
                         smoothing: creases.smoothing,
-                        kept: &creases.kept,
+                        kept,
                     },
                 ))
             }

@@ -795,45 +795,39 @@ pub fn far_source(
         dir2.push(d2);
         dir3.push(sol.dir);
     }
-    // With trims, only what is kept needs a folded form: the vertices whose far faces reach
-    // into the kept regions (`None`: none do). Beyond them the far rulings are those of eqs
-    // 3.4–3.7, placed but not closed, and the trim cuts their faces away.
-    let range = if nc.kept.is_empty() {
+    // With trims, only what is kept needs a folded form: the far strips whose faces reach
+    // into the kept regions are made planar (`None`: none do). Beyond them the far rulings
+    // are those of eqs 3.4–3.7 where the solve leaves them, and the trim cuts their faces
+    // away.
+    let rows = if nc.kept.is_empty() {
         Some((0, m - 1))
     } else {
-        kept_range(&p2, &dir2, [a2, b2], &mesh.sheet, nc.kept)
+        kept_rows(&p2, &dir2, &mesh.sheet, nc.kept)
     };
-    let solved = |jj: usize| range.is_some_and(|(lo, hi)| (lo..=hi).contains(&jj));
+    // The vertices of the strips solved.
+    let solved = |jj: usize| rows.is_some_and(|(r0, r1)| jj >= r0 && jj <= r1);
     for (jj, &ms) in misses.iter().enumerate() {
         if solved(jj) && ms > miss.0 {
             *miss = (ms, Some(p2[jj]));
         }
     }
-    let (lo, hi) = range.unwrap_or((0, m - 1));
-    let sub = lo..hi + 1;
     // Close the far side exactly: slide the crease's vertices a little along their incoming
-    // rulings and turn the far rulings a little, so that every far strip is planar. A
-    // vertex left out holds its place as the end of the part solved.
+    // rulings and turn the far rulings a little, so that every far strip is planar.
     let problem = FarProblem {
-        s2: hits[sub.clone()].iter().map(|h| near.p2[h.1]).collect(),
-        d2: hits[sub.clone()].iter().map(|h| near.dir2[h.1]).collect(),
-        s3: hits[sub.clone()].iter().map(|h| near.p3[h.1]).collect(),
-        d3: hits[sub.clone()].iter().map(|h| near.dir3[h.1]).collect(),
-        ends2: [
-            if lo == 0 { a2 } else { p2[lo - 1] },
-            if hi + 1 == m { b2 } else { p2[hi + 1] },
-        ],
-        ends3: [
-            if lo == 0 { a3 } else { p3[lo - 1] },
-            if hi + 1 == m { b3 } else { p3[hi + 1] },
-        ],
-        far_left: geo[sub.clone()].iter().map(|g| g.far_left).collect(),
-        d0: dir2[sub.clone()].to_vec(),
+        s2: hits.iter().map(|h| near.p2[h.1]).collect(),
+        d2: hits.iter().map(|h| near.dir2[h.1]).collect(),
+        s3: hits.iter().map(|h| near.p3[h.1]).collect(),
+        d3: hits.iter().map(|h| near.dir3[h.1]).collect(),
+        ends2: [a2, b2],
+        ends3: [a3, b3],
+        far_left: geo.iter().map(|g| g.far_left).collect(),
+        d0: dir2.clone(),
+        rows: rows.unwrap_or((0, 0)),
     };
-    let lam0: Vec<f64> = hits[sub.clone()].iter().map(|h| ends[h.1].len).collect();
-    let (mut stats, open_at) = match range.map(|_| problem.solve(&lam0, &dir3[sub.clone()])) {
+    let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
+    let (mut stats, open_at) = match rows.map(|_| problem.solve(&lam0, &dir3)) {
         Some(Ok(sol)) => (Some(sol), None),
-        Some(Err(strip)) => (None, Some(lo + strip)),
+        Some(Err(at)) => (None, Some(at)),
         // All cut away: nothing to close.
         None => (
             Some(FarSolution {
@@ -855,27 +849,24 @@ pub fn far_source(
         sol.max_turn = sol
             .dirs
             .iter()
-            .zip(&geo[sub.clone()])
+            .zip(&geo)
             .map(|(d, g)| g.far_dir.angle_to(*d).abs())
             .fold(0.0_f64, f64::max);
-        for j in &mut sol.mirrored {
-            *j += lo;
-        }
     }
     let mut p2 = p2;
     let mut p3 = p3;
-    if let (Some(sol), Some(_)) = (&stats, range) {
-        for (i, jj) in sub.clone().enumerate() {
-            let (c2, c3) = problem.vertex(i, sol.lam[i]);
+    if let (Some(sol), Some(_)) = (&stats, rows) {
+        for jj in 0..m {
+            let (c2, c3) = problem.vertex(jj, sol.lam[jj]);
             p2[jj] = c2;
             p3[jj] = c3;
             mesh.v2[ids[jj] as usize] = c2;
             mesh.v3[ids[jj] as usize] = c3;
-            dir2[jj] = sol.dirs[i];
-            dir3[jj] = sol.f[i];
+            dir2[jj] = sol.dirs[jj];
+            dir3[jj] = sol.f[jj];
         }
     }
-    let left_open = m - range.map_or(0, |(lo, hi)| hi + 1 - lo);
+    let left_open = (0..m).filter(|&jj| !solved(jj)).count();
     let region_left = geo.first().is_none_or(|g| g.far_left);
     let edge = |j: usize, to2: DVec2, to3: DVec3| -> (DVec2, DVec3) {
         ((to2 - p2[j]).normalize(), (to3 - p3[j]).normalize())
@@ -986,43 +977,28 @@ fn kept_location(p2: &[DVec2], j: usize, kept: &[Vec<DVec2>]) -> DVec2 {
     }
 }
 
-/// The first and last crease vertices whose far faces reach into every region of `kept`
-/// (the regions the trims keep): the faces between consecutive far rulings `dir2` from the
-/// crease vertices `p2` (flat, mm), and the two end faces at the crease's ends `ends` (A and
-/// B on the sheet's edge), each taken out to the sheet's edge (the face a next crease cuts
-/// shorter lies inside that). At least two vertices (a far side is solved over two or
-/// more); `None` when no face reaches in. An approximation only in what it spares: a face
-/// of the kept part that it missed would tear, and the tear is measured after the trim.
-fn kept_range(
+/// The far strips (j: between the far rulings of crease vertices j and j + 1) whose faces
+/// reach into every region of `kept` (the regions the trims keep), as `first .. last + 1`:
+/// the faces between consecutive far rulings `dir2` from the crease vertices `p2` (flat,
+/// mm), each taken out to the sheet's edge (the face a next crease cuts shorter lies inside
+/// that), and one strip more at each end (a face that only just misses may reach in once
+/// the solve has turned its rulings). `None` when no strip reaches in (the end faces at the
+/// crease's ends are planar whatever the rulings). An approximation only in what it spares:
+/// a kept face it missed would tear, and the tear is measured after the trim.
+fn kept_rows(
     p2: &[DVec2],
     dir2: &[DVec2],
-    ends: [DVec2; 2],
     sheet: &Rect,
     kept: &[Vec<DVec2>],
 ) -> Option<(usize, usize)> {
     let m = p2.len();
     let far = |j: usize| p2[j] + sheet.ray_exit(p2[j], dir2[j]) * dir2[j];
     let reaches = |poly: &[DVec2]| kept.iter().all(|r| crate::trim::touches(poly, r));
-    let mut range: Option<(usize, usize)> = None;
-    let mut take = |a: usize, b: usize| {
-        range = Some(range.map_or((a, b), |(lo, hi)| (lo.min(a), hi.max(b))));
-    };
-    if reaches(&[ends[0], p2[0], far(0)]) {
-        take(0, 0);
-    }
-    if reaches(&[p2[m - 1], ends[1], far(m - 1)]) {
-        take(m - 1, m - 1);
-    }
-    for j in 0..m.saturating_sub(1) {
-        if reaches(&[p2[j], p2[j + 1], far(j + 1), far(j)]) {
-            take(j, j + 1);
-        }
-    }
-    range.map(|(lo, hi)| match () {
-        _ if hi > lo => (lo, hi),
-        _ if hi + 1 < m => (lo, hi + 1),
-        _ => (lo - 1, hi),
-    })
+    let touching: Vec<usize> = (0..m.saturating_sub(1))
+        .filter(|&j| reaches(&[p2[j], p2[j + 1], far(j + 1), far(j)]))
+        .collect();
+    let (first, last) = (*touching.first()?, *touching.last()?);
+    Some((first, last + 1))
 }
 
 /// Where the part of crease `nc` on the sheet crosses the crease of `near` (flat, mm, its
@@ -1084,6 +1060,11 @@ struct FarProblem {
     /// The far rulings' flat directions at the start (unit): the unknown ψ_j is the turn from
     /// `d0[j]`, radians.
     d0: Vec<DVec2>,
+    /// The far strips (j: between the far rulings of vertices j and j + 1) to make planar,
+    /// `rows.0 .. rows.1`: all of them, or those whose faces the trims keep. Every vertex
+    /// stays an unknown (the least-norm step leaves those no kept strip needs where they
+    /// are), so the part solved has no fixed end inside the crease.
+    rows: (usize, usize),
 }
 
 /// Unit crease edges at a far-side vertex.
@@ -1226,7 +1207,7 @@ impl FarProblem {
     /// edges: a nearly tangent ruling turned across an edge would still "close".
     fn ruling_off_far_side(&self, at: &Eval) -> Option<usize> {
         let v = &at.v;
-        (0..v.len()).find(|&j| {
+        (self.rows.0..(self.rows.1 + 1).min(v.len())).find(|&j| {
             // The crease edges' directions (their lengths do not change the signs below).
             let ((prev, _), (next, _)) = self.neighbours(v, j);
             let (a2, b2) = (next - v[j].0, prev - v[j].0);
@@ -1242,8 +1223,7 @@ impl FarProblem {
     /// placement of the flat strip exists (where eqs 3.4–3.5 ask for nearly tangent rulings
     /// that cross).
     fn mirrored_strips(&self, lam: &[f64], f: &[DVec3]) -> Vec<usize> {
-        let m = lam.len();
-        (0..m - 1)
+        (self.rows.0..self.rows.1)
             .filter(|&j| {
                 let e = self.vertex(j + 1, lam[j + 1]).1 - self.vertex(j, lam[j]).1;
                 e.cross(f[j]).dot(e.cross(f[j + 1])) <= 0.0
@@ -1285,7 +1265,8 @@ impl FarProblem {
                     b3: -unit[j].1,
                 };
                 let (d, ms) = Self::cone_at(&e, dirs[j], hints[j]);
-                if ms > miss {
+                // Only the vertices of the strips solved count.
+                if ms > miss && j >= self.rows.0 && j <= self.rows.1 {
                     (miss, miss_at) = (ms, j);
                 }
                 d
@@ -1449,12 +1430,12 @@ impl FarProblem {
         jac
     }
 
-    /// A = J W⁻¹ Jᵀ for the band Jacobian `jac` (m − 1 rows), as its upper band
+    /// A = J W⁻¹ Jᵀ for the band Jacobian `jac` (consecutive rows), as its upper band
     /// (|i − k| ≤ 3): rows i and k = i + d share ψ_{i+1} (d = 1), ψ_i, ψ_{i+1} (d = 0) and
     /// λ_{i−1+a} = λ_{k−1+(a−d)}.
-    fn normal_band(jac: &[[f64; 6]], m: usize) -> Vec<[f64; 4]> {
+    fn normal_band(jac: &[[f64; 6]]) -> Vec<[f64; 4]> {
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
-        let nr = m - 1;
+        let nr = jac.len();
         let mut band = vec![[0.0f64; 4]; nr];
         for i in 0..nr {
             for d in 0..4usize.min(nr - i) {
@@ -1484,11 +1465,13 @@ impl FarProblem {
         if m < 2 {
             return Err(0);
         }
+        let (r0, r1) = self.rows;
         let (mut lam, mut psi) = (lam0.to_vec(), vec![0.0; m]);
         let mut at = self.eval(&lam, &psi, hints0);
-        // The largest |residual|; infinite when any is not finite (f64::max would skip NaN).
+        // The largest |residual| of the strips solved; infinite when any is not finite
+        // (f64::max would skip NaN).
         let norm = |g: &[f64]| {
-            g.iter().fold(0.0_f64, |a, v| {
+            g[r0..r1].iter().fold(0.0_f64, |a, v| {
                 if v.is_finite() {
                     a.max(v.abs())
                 } else {
@@ -1505,9 +1488,9 @@ impl FarProblem {
                     f64::INFINITY
                 }
             };
-            (0..g.len())
+            (r0..r1)
                 .max_by(|&a, &b| size(g[a]).total_cmp(&size(g[b])))
-                .unwrap_or(0)
+                .unwrap_or(r0)
         };
         let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
         let mut iterations = 0;
@@ -1534,7 +1517,7 @@ impl FarProblem {
                 Some(jf) if r < NOISE_REGIME => jf,
                 _ => {
                     let jac = self.jacobian_exact(&lam, &psi, &at);
-                    let band = Self::normal_band(&jac, m);
+                    let band = Self::normal_band(&jac[r0..r1]);
                     let factor = factor_band(band).ok_or_else(|| worst(&at.g))?;
                     (jac, factor)
                 }
@@ -1550,12 +1533,12 @@ impl FarProblem {
                     }
                 }
             };
-            let rhs: Vec<f64> = at.g.iter().map(|v| -v).collect();
+            let rhs: Vec<f64> = at.g[r0..r1].iter().map(|v| -v).collect();
             let mu = solve_factored(&factor, rhs).ok_or_else(|| worst(&at.g))?;
             let (mut dl, mut dp) = (vec![0.0; m], vec![0.0; m]);
-            for (i, (row, mu_i)) in jac.iter().zip(&mu).enumerate() {
+            for (i, (row, mu_i)) in jac[r0..r1].iter().zip(&mu).enumerate() {
                 for (c, jv) in row.iter().enumerate() {
-                    if let Some((is_psi, j)) = col(i, c) {
+                    if let Some((is_psi, j)) = col(r0 + i, c) {
                         if is_psi {
                             dp[j] += wp * jv * mu_i;
                         } else {
@@ -1741,6 +1724,7 @@ mod tests {
                 .iter()
                 .map(|&j| DVec2::from_angle(FRAC_PI_2 + 0.05 * j))
                 .collect(),
+            rows: (0, m - 1),
         };
         let lam: Vec<f64> = idx.iter().map(|&j| 0.01 * j).collect();
         let psi: Vec<f64> = idx.iter().map(|&j| 0.03 * (j * 1.7).sin()).collect();

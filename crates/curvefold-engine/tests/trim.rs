@@ -261,3 +261,58 @@ fn two_trims_keep_the_area_their_faces_cover() {
     let two = build(&d, 0.0).unwrap().kept_area;
     assert!((two - 180.0 * 150.0).abs() < 0.5, "{two}");
 }
+
+/// fig10d with a third crease L2 drawn in L1's far fan (a GUI stroke), exact as drawn.
+fn with_l2() -> Design {
+    let mut d = example("fig10d");
+    let mut l2 = d.creases[0].clone();
+    assert_eq!(l2.id, "L1");
+    l2.id = "L2".into();
+    l2.control_points = [
+        [34.725849, 205.221939],
+        [34.450003, 192.171145],
+        [45.844274, 155.461211],
+        [17.490631, 141.787843],
+        [0.248505, 136.648554],
+        [-6.005222, 136.292435],
+    ];
+    d.creases.push(l2);
+    d
+}
+
+#[test]
+fn a_trim_does_not_break_a_crease_beyond_another_that_closed() {
+    // L2's vertices lie on L1's far rulings near L1's end; a cut at y ≈ 170 leaves those
+    // of L1 open (their faces are cut away), and L2's far side, part of which is kept,
+    // could then not close. The side is built again with L1 closed whole.
+    let whole = with_l2();
+    let m = curvefold_engine::motion::check(&whole, 0.0).unwrap();
+    assert!(m.creases.iter().all(|c| c.closed));
+    let mut d = whole;
+    d.trims = vec![Trim {
+        control_points: [
+            [-10.0, 168.0],
+            [31.3, 171.1],
+            [48.7, 173.8],
+            [151.3, 166.2],
+            [168.7, 168.9],
+            [210.0, 172.0],
+        ],
+    }];
+    let m = curvefold_engine::motion::check(&d, 0.0).unwrap();
+    assert!(m.creases.iter().all(|c| c.closed), "{:?}", m.diagnostics);
+    assert!(m.tear_mm <= 1e-9, "{}", m.tear_mm);
+}
+
+#[test]
+fn a_trimmed_design_unfolds_to_the_flat_sheet() {
+    // fig10d-bottom-cut with τ raised at the first control point and L1's point 3 moved
+    // (a GUI session's OPTIMIZE result): its unfolding used to stop at T = −0.124, where the
+    // part solved had a fixed end inside the crease and tore by 1e-4 mm.
+    let mut d = example("fig10d-bottom-cut");
+    d.primary.control_points[0].tau = 0.0012;
+    d.creases[0].control_points[3] = [60.055937193378725, 92.51547088478497];
+    let r = curvefold_engine::motion::foldable_range(&d, 1e-3);
+    assert_eq!(r.fold_min, -1.0, "{r:?}");
+    assert!(r.fold_max > 0.18, "{r:?}");
+}
