@@ -124,6 +124,62 @@ fn side_figures<'a>(
     (area, mirrored, open)
 }
 
+/// The [`Guard`] of crease `k`'s side of `design`, with the figures of its model `start`
+/// (everything allowed without one).
+fn side_guard(design: &Design, k: usize, start: Option<&Model>) -> Guard {
+    let side = design.creases.get(k).map(|c| c.side);
+    let creases = (design.creases.iter().enumerate())
+        .filter(|(i, c)| Some(c.side) == side && *i < 63)
+        .fold(0u64, |m, (i, _)| m | 1 << (i + 1));
+    let mut g = Guard {
+        creases,
+        area: f64::INFINITY,
+        mirrored: true,
+        open: true,
+    };
+    if let Some(m) = start {
+        (g.area, g.mirrored, g.open) = figures_of(&g, m);
+    }
+    g
+}
+
+/// The guard's figures of `model` ([`side_figures`]).
+fn figures_of(g: &Guard, model: &Model) -> (f64, bool, bool) {
+    let polygons = (0..model.faces.len())
+        .filter(|&i| g.holds(model.faces[i].crease))
+        .map(|i| model.face_polygon(i))
+        .collect();
+    side_figures(g, polygons, &model.creases)
+}
+
+/// Whether RESTRICT's move of crease `k` from `design` to `moved` keeps its side's
+/// [`Guard`]: for the torsion and angle costs (the crossed area is the area cost itself), no
+/// more crossed area on the far strips of its side, no mirrored strip or open far side that
+/// was not there. Without it a drag lowering L1's torsion cost on fig10d-bottom-cut was
+/// taken into 826 mm² of crossings, a 19.5 mm tear and a sheet through itself.
+fn keeps_guard(
+    rebuilder: &mut Rebuilder,
+    design: &Design,
+    moved: &Design,
+    k: usize,
+    kind: CostKind,
+) -> bool {
+    if kind == CostKind::Area {
+        return true;
+    }
+    let Ok(now) = rebuilder.build(design, 0.0) else {
+        return true;
+    };
+    let g = side_guard(design, k, Some(&now));
+    match rebuilder.build(moved, 0.0) {
+        Ok(next) => {
+            let (area, mirrored, open) = figures_of(&g, &next);
+            area <= g.area + 1e-9 && (!mirrored || g.mirrored) && (!open || g.open)
+        }
+        Err(_) => false,
+    }
+}
+
 /// Added to a cost (with the crossed area) where it breaks its [`Guard`].
 pub const GUARD_PENALTY: f64 = 1e4;
 
@@ -336,7 +392,9 @@ fn trial_cost(
 }
 
 /// RESTRICT: moves control point `cp` of `design.creases[k]` to `to` (mm) only if the
-/// chosen cost does not rise (no margin: repeated moves cannot drift upwards). Returns the
+/// chosen cost does not rise (no margin: repeated moves cannot drift upwards) and, for the
+/// torsion and angle costs, the move adds no crossing, mirrored strip or open far side on
+/// the crease's side (OPTIMIZE's guard). Returns the
 /// new design, or the design unchanged and `false`.
 pub fn restrict_move(
     design: &Design,
@@ -386,7 +444,7 @@ pub fn restrict_move_with(
     let mut moved = design.clone();
     moved.creases[k].control_points[cp] = to;
     let after = cost_with(rebuilder, &moved, k, kind, before);
-    if after.is_finite() && after <= before {
+    if after.is_finite() && after <= before && keeps_guard(rebuilder, design, &moved, k, kind) {
         Ok((moved, true, after))
     } else {
         Ok((design.clone(), false, before))
@@ -466,26 +524,7 @@ pub fn optimize_with(
     let open = |m: &Option<Model>| m.as_ref().is_some_and(|m| far_side_open(m, k));
     // The torsion and angle costs are lowered without adding crossings or mirrored strips
     // to the crease's far side (the area cost lowers the crossings themselves).
-    let guard = (kind != CostKind::Area).then(|| {
-        let side = design.creases.get(k).map(|c| c.side);
-        let creases = (design.creases.iter().enumerate())
-            .filter(|(i, c)| Some(c.side) == side && *i < 63)
-            .fold(0u64, |m, (i, _)| m | 1 << (i + 1));
-        let mut g = Guard {
-            creases,
-            area: f64::INFINITY,
-            mirrored: true,
-            open: true,
-        };
-        if let Some(m) = &start {
-            let polygons = (0..m.faces.len())
-                .filter(|&i| g.holds(m.faces[i].crease))
-                .map(|i| m.face_polygon(i))
-                .collect();
-            (g.area, g.mirrored, g.open) = side_figures(&g, polygons, &m.creases);
-        }
-        g
-    });
+    let guard = (kind != CostKind::Area).then(|| side_guard(design, k, start.as_ref()));
     let terms = Terms { guard, steer: true };
     let mut evals = 0usize;
     // First on the costs without the self-intersection test (its penalty walls off paths

@@ -414,3 +414,40 @@ fn optimize_for_area_returns_the_least_crossed_area_on_its_way() {
         }
     }
 }
+
+#[test]
+fn restrict_refuses_a_torsion_move_that_makes_the_rulings_cross() {
+    // A GUI session: fig10d-bottom-cut with τ = 0.0012 at the first control point, L1's
+    // point 3 dragged 12 mm with RESTRICT on the torsion cost. The cost falls, but the
+    // rulings then cross over 826 mm² and the mesh tears.
+    let mut d: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d-bottom-cut.json")).unwrap();
+    d.primary.control_points[0].tau = 0.0012;
+    let k = d.creases.iter().position(|c| c.id == "L1").unwrap();
+    let before = build(&d, 0.0).unwrap();
+    assert_eq!(before.crossed_area(), 0.0, "premise: valid before");
+    let to = [69.71, 98.17];
+    let mut moved = d.clone();
+    moved.creases[k].control_points[3] = to;
+    assert!(
+        cost(&moved, k, CostKind::Torsion) < cost(&d, k, CostKind::Torsion),
+        "premise: the move lowers the torsion cost"
+    );
+    assert!(
+        build(&moved, 0.0).unwrap().crossed_area() > 100.0,
+        "premise: and crosses"
+    );
+    let (out, taken) = restrict_move(&d, k, 3, to, CostKind::Torsion).unwrap();
+    assert!(!taken);
+    assert_eq!(out, d);
+    // A small move that keeps the design valid is still taken.
+    let near = [59.6, 91.8];
+    let (_, taken) = restrict_move(&d, k, 3, near, CostKind::Torsion).unwrap();
+    let mut small = d.clone();
+    small.creases[k].control_points[3] = near;
+    let valid = build(&small, 0.0).unwrap().crossed_area() == 0.0;
+    assert_eq!(
+        taken,
+        valid && cost(&small, k, CostKind::Torsion) <= cost(&d, k, CostKind::Torsion)
+    );
+}

@@ -21,7 +21,8 @@ pub type ControlPolygon = [[f64; 2]; CONTROL_POINTS];
 pub type Originals = BTreeMap<String, ControlPolygon>;
 
 /// Note shown when RESTRICT refuses a move.
-pub const RESTRICT_REFUSED: &str = "RESTRICT: move refused (cost would rise)";
+pub const RESTRICT_REFUSED: &str =
+    "RESTRICT: move refused (the cost would rise, or rulings cross or a far side open)";
 
 /// Default evaluation budget of OPTIMIZE.
 pub const DEFAULT_MAX_EVALS: usize = 600;

@@ -577,9 +577,12 @@ fn additional_creases(
     tf: &SheetTransform,
 ) {
     use curvefold_engine::bspline::BSpline;
-    let fold_mode = st.crease_ui.fold_mode || st.crease_ui.trim_mode;
-    // While OPTIMIZE runs the creases are not edited (its result would be discarded).
-    let sense = if fold_mode || st.crease_ui.optimizing() {
+    // In TRIM mode a drag draws the cut, wherever it starts; in FOLD mode a drag that
+    // starts on a control point moves it (the points' widgets lie over the canvas and take
+    // the drag), anywhere else it draws a crease: reshaping the crease just drawn used to
+    // draw a tiny new one. While OPTIMIZE runs the creases are not edited (its result would
+    // be discarded).
+    let sense = if st.crease_ui.trim_mode || st.crease_ui.optimizing() {
         Sense::hover()
     } else {
         Sense::click_and_drag()

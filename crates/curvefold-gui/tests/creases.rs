@@ -239,7 +239,12 @@ fn probe_move(
         let mut moved = design.clone();
         moved.creases[1].control_points[cp] = to;
         let after = adjust::cost(&moved, 1, kind);
-        if after.is_finite() && ok(before, after) && pick.is_none_or(|p| better(after, p.0)) {
+        // A lowering move RESTRICT takes: one that also keeps the side's guard (no new
+        // crossing, mirrored strip or open far side).
+        let kept = after >= before
+            || adjust::restrict_move(design, 1, cp, to, kind).is_ok_and(|(_, taken)| taken);
+        if after.is_finite() && kept && ok(before, after) && pick.is_none_or(|p| better(after, p.0))
+        {
             pick = Some((after, off, to));
         }
     }
@@ -263,9 +268,9 @@ fn rising_move(
     .expect("some move raises the cost")
 }
 
-/// A move of R1's point 4 that lowers `kind` (the largest drop of 32 directions; point 4,
-/// as most moves of point 2 that lower the torsion cost make R1's far rulings cross and its
-/// far side pass through itself, which RESTRICT refuses).
+/// A move of R1's point 0 that RESTRICT takes and that lowers `kind` (the largest drop of
+/// 32 directions; point 0, as most moves of the others by a few millimetres that lower the
+/// torsion cost make R1's far rulings cross, which RESTRICT refuses).
 fn lowering_move(
     h: &Harness<'static, CurvefoldApp>,
     design: &Design,
@@ -274,7 +279,7 @@ fn lowering_move(
     probe_move(
         h,
         design,
-        (4, kind),
+        (0, kind),
         // Beyond egui's 6-point drag threshold.
         (32, 8.0),
         |b, a| a < b * 0.999,
@@ -319,7 +324,7 @@ fn restrict_accepts_a_move_that_lowers_the_cost_as_one_undo_step() {
     h.get_by_label(RESTRICT).click();
     h.run();
     let (off, to) = lowering_move(&h, &design, CostKind::Torsion);
-    let c = h.get_by_label(&crease_point_label("R1", 4)).rect().center();
+    let c = h.get_by_label(&crease_point_label("R1", 0)).rect().center();
     let counts = h.state().state.rebuild_counts();
     drag_through(&mut h, &[c, c + off]);
     let st = &h.state().state;
@@ -333,7 +338,7 @@ fn restrict_accepts_a_move_that_lowers_the_cost_as_one_undo_step() {
         format!("{:?}", st.model),
         format!("{:?}", curvefold_engine::build(&st.design, st.fold_t).ok())
     );
-    let p = st.design.creases[1].control_points[4];
+    let p = st.design.creases[1].control_points[0];
     assert!(
         (p[0] - to[0]).abs() < 0.05 && (p[1] - to[1]).abs() < 0.05,
         "{p:?} vs {to:?}; note {:?}",
@@ -627,4 +632,43 @@ fn the_foldable_range_is_computed_in_the_background_and_shown() {
     wait_for(&mut h, |a| {
         a.state.crease_ui.range_for(&a.state.design).is_some()
     });
+}
+
+#[test]
+fn in_fold_mode_a_drag_from_a_control_point_moves_it_instead_of_drawing() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(FOLD).click();
+    h.run();
+    assert!(h.state().state.crease_ui.fold_mode);
+    let tf = common::sheet_transform(&h);
+    let from = design.creases[0].control_points[3];
+    let to = [from[0] + 6.0, from[1] + 4.0];
+    let pts: Vec<egui::Pos2> = (0..=6)
+        .map(|i| {
+            let u = i as f64 / 6.0;
+            tf.to_screen([
+                from[0] + u * (to[0] - from[0]),
+                from[1] + u * (to[1] - from[1]),
+            ])
+        })
+        .collect();
+    common::drag_through(&mut h, &pts);
+    let st = &h.state().state;
+    assert_eq!(
+        st.design.creases.len(),
+        design.creases.len(),
+        "no new crease"
+    );
+    let got = st.design.creases[0].control_points[3];
+    assert!(
+        (got[0] - to[0]).abs() < 0.5 && (got[1] - to[1]).abs() < 0.5,
+        "{got:?} {to:?}"
+    );
+    // Elsewhere a drag still draws a crease.
+    common::draw(&mut h, &[[150.0, 205.0], [160.0, 150.0], [205.0, 120.0]]);
+    assert_eq!(
+        h.state().state.design.creases.len(),
+        design.creases.len() + 1
+    );
 }
