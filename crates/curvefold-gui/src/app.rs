@@ -654,7 +654,17 @@ impl CurvefoldApp {
         };
         match files::export(kind, &path, &self.state.design, model) {
             Ok(()) => {
-                self.state.last_info = Some(format!("Exported {}", path.display()));
+                // The model shown is exported: say so when it is not the design's own
+                // position (the rulings of a crease pattern move with T).
+                let at = if model.fold == 0.0 {
+                    String::new()
+                } else {
+                    format!(
+                        " (the folding motion's position T = {:.3}; Reset T exports the design at T = 0)",
+                        model.fold
+                    )
+                };
+                self.state.last_info = Some(format!("Exported {}{at}", path.display()));
                 true
             }
             Err(e) => {

@@ -131,6 +131,10 @@ pub struct CreaseTools {
     range_job: Option<RangeJob>,
     /// Compute the foldable range in the background (off in tests that do not need it).
     pub range_enabled: bool,
+    /// After OPTIMIZE: its result, the foldable range of the design it started from (if it
+    /// was known) and its message, to tell how the range changed once the result's range
+    /// comes in (a lower cost can cost the unfolding).
+    range_note: Option<(Design, Option<FoldRange>, String)>,
 }
 
 impl Default for CreaseTools {
@@ -153,6 +157,7 @@ impl Default for CreaseTools {
             range: None,
             range_job: None,
             range_enabled: true,
+            range_note: None,
         }
     }
 }
@@ -457,7 +462,10 @@ impl AppState {
         {
             finished = true;
             match j.handle.join() {
-                Ok(r) => self.crease_ui.range = Some((j.design, r)),
+                Ok(r) => {
+                    self.note_range_change(&j.design, &r);
+                    self.crease_ui.range = Some((j.design, r));
+                }
                 Err(_) => self.last_error = Some("The foldable range could not be found".into()),
             }
         }
@@ -477,6 +485,33 @@ impl AppState {
             || deferred
             || self.crease_ui.optimize.is_some()
             || self.crease_ui.range_job.is_some()
+    }
+
+    /// Appends to OPTIMIZE's message how the foldable range changed, when the range of its
+    /// result `design` comes in and the message is still shown.
+    fn note_range_change(&mut self, design: &Design, after: &FoldRange) {
+        let Some((d, before, message)) = self.crease_ui.range_note.take() else {
+            return;
+        };
+        if d != *design || self.last_info.as_deref() != Some(message.as_str()) {
+            return;
+        }
+        let show = |r: &FoldRange| match r.design_invalid() {
+            Some(_) => "none".to_string(),
+            None => {
+                let (lo, hi) = r.rounded(3);
+                format!("{lo:.3} .. {hi:.3}")
+            }
+        };
+        let mut text = format!("{message}; foldable T = {}", show(after));
+        if let Some(b) = &before {
+            text.push_str(&format!(" (was {})", show(b)));
+            let flat = |r: &FoldRange| r.design_invalid().is_none() && r.fold_min <= -1.0;
+            if flat(b) && !flat(after) {
+                text.push_str(": it no longer unfolds to the flat sheet");
+            }
+        }
+        self.last_info = Some(text);
     }
 
     fn apply_optimized(&mut self, job: &OptimizeJob, d: Design, report: &Report) {
@@ -505,7 +540,7 @@ impl AppState {
             [_, true] => "; its far side is open (the mesh tears there)",
             _ => "",
         };
-        self.last_info = Some(if report.moves == 0 {
+        let message = if report.moves == 0 {
             format!(
                 "OPTIMIZE ({}): no move lowered {} in {} evaluations; the design is unchanged{open}{through}",
                 cost_label(kind),
@@ -521,7 +556,12 @@ impl AppState {
                 report.evaluations,
                 report.moves
             )
-        });
+        };
+        if report.moves > 0 {
+            let before = self.crease_ui.range_for(&job.start).cloned();
+            self.crease_ui.range_note = Some((self.design.clone(), before, message.clone()));
+        }
+        self.last_info = Some(message);
     }
 
     /// Blocks until OPTIMIZE finishes and applies its result (for tests and scripts; the

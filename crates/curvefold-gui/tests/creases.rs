@@ -672,3 +672,35 @@ fn in_fold_mode_a_drag_from_a_control_point_moves_it_instead_of_drawing() {
         design.creases.len() + 1
     );
 }
+
+#[test]
+fn optimize_says_how_the_foldable_range_changed() {
+    // fig10d unfolds to the flat sheet; OPTIMIZE of L1's torsion lowers the cost and costs
+    // the unfolding (the CLI says the same).
+    let design = state::default_design();
+    let mut h = harness_with(design, true);
+    wait_for(&mut h, |a| {
+        a.state.crease_ui.range_for(&a.state.design).is_some()
+    });
+    let st = &mut h.state_mut().state;
+    st.crease_ui.selected = 0;
+    st.crease_ui.cost_kind = CostKind::Torsion;
+    st.start_optimize();
+    assert!(st.wait_optimize());
+    wait_for(&mut h, |a| {
+        a.state.crease_ui.range_for(&a.state.design).is_some()
+    });
+    let st = &h.state().state;
+    let info = st.last_info.clone().unwrap_or_default();
+    let r = st.crease_ui.range_for(&st.design).unwrap();
+    assert!(info.starts_with("OPTIMIZE (torsion)"), "{info}");
+    assert!(
+        info.contains("foldable T = ") && info.contains("(was -1.000 .. "),
+        "{info}"
+    );
+    assert_eq!(
+        info.contains("it no longer unfolds to the flat sheet"),
+        r.fold_min > -1.0,
+        "{info} {r:?}"
+    );
+}

@@ -549,9 +549,16 @@ fn gltf_export_from_the_menu_writes_a_gltf_2_file() {
     common::export_via_menu(&mut h, ExportKind::Gltf, &path);
     let st = &h.state().state;
     assert_eq!(st.last_error, None);
+    // The model shown is written, at the motion's T, and the message says so.
     assert_eq!(
         st.last_info.as_deref(),
-        Some(format!("Exported {}", path.display()).as_str())
+        Some(
+            format!(
+                "Exported {} (the folding motion's position T = 0.500; Reset T exports the design at T = 0)",
+                path.display()
+            )
+            .as_str()
+        )
     );
     let text = std::fs::read_to_string(&path).expect("the glTF file is written");
     let doc: serde_json::Value = serde_json::from_str(&text).expect("JSON");
