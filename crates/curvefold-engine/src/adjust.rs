@@ -106,6 +106,12 @@ impl Guard {
     fn holds(&self, index: u16) -> bool {
         index < 64 && self.creases >> index & 1 == 1
     }
+
+    /// Whether a side's figures ([`side_figures`]) break the guard: more crossed area, or a
+    /// mirrored strip or open far side where none was allowed.
+    fn broken_by(&self, (area, mirrored, open): (f64, bool, bool)) -> bool {
+        area > self.area + 1e-9 || (mirrored && !self.mirrored) || (open && !self.open)
+    }
 }
 
 /// The guard's figures of a side: the crossed area of the strips of its creases, whether
@@ -172,10 +178,7 @@ fn keeps_guard(
     };
     let g = side_guard(design, k, Some(&now));
     match rebuilder.build(moved, 0.0) {
-        Ok(next) => {
-            let (area, mirrored, open) = figures_of(&g, &next);
-            area <= g.area + 1e-9 && (!mirrored || g.mirrored) && (!open || g.open)
-        }
+        Ok(next) => !g.broken_by(figures_of(&g, &next)),
         Err(_) => false,
     }
 }
@@ -217,9 +220,9 @@ fn guard_penalty(
     let Some(g) = guard.filter(|_| kind != CostKind::Area) else {
         return 0.0;
     };
-    let (area, mirrored, open) = figures(&g);
-    if area > g.area + 1e-9 || (mirrored && !g.mirrored) || (open && !g.open) {
-        GUARD_PENALTY + area
+    let f = figures(&g);
+    if g.broken_by(f) {
+        GUARD_PENALTY + f.0
     } else {
         0.0
     }
@@ -342,13 +345,7 @@ fn assess(
     let Some(c) = costs(model, k) else {
         return (f64::INFINITY, None);
     };
-    let guarded = guard_penalty(terms.guard, kind, |g| {
-        let polygons = (0..model.faces.len())
-            .filter(|&i| g.holds(model.faces[i].crease))
-            .map(|i| model.face_polygon(i))
-            .collect();
-        side_figures(g, polygons, &model.creases)
-    });
+    let guarded = guard_penalty(terms.guard, kind, |g| figures_of(g, model));
     let measure = match kind {
         CostKind::Area if terms.steer => area_of(terms, &strip_of(model, k)),
         _ => c.get(kind),

@@ -981,10 +981,11 @@ fn kept_location(p2: &[DVec2], j: usize, kept: &[Vec<DVec2>]) -> DVec2 {
 /// reach into every region of `kept` (the regions the trims keep), as `first .. last + 1`:
 /// the faces between consecutive far rulings `dir2` from the crease vertices `p2` (flat,
 /// mm), each taken out to the sheet's edge (the face a next crease cuts shorter lies inside
-/// that), and one strip more at each end (a face that only just misses may reach in once
-/// the solve has turned its rulings). `None` when no strip reaches in (the end faces at the
-/// crease's ends are planar whatever the rulings). An approximation only in what it spares:
-/// a kept face it missed would tear, and the tear is measured after the trim.
+/// that). `None` when no strip reaches in (the end faces at the crease's ends are planar
+/// whatever the rulings). An approximation only in what it spares: a kept face it missed
+/// would tear, and the tear is measured after the trim. (One strip more at each end was
+/// tried: on fig10d-bottom-cut with τ raised and L1 moved it ended the folding at T = 0.157
+/// instead of 0.189, where that strip, cut away, had no folded form.)
 fn kept_rows(
     p2: &[DVec2],
     dir2: &[DVec2],
