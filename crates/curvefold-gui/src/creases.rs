@@ -274,6 +274,16 @@ impl AppState {
                 Some("FOLD: the primary crease must build before a crease can be added".into());
             return None;
         };
+        // A crease runs from the sheet's edge to its edge: a stroke that does not is not
+        // added (it would leave the design without a model until undone).
+        let sheet = curvefold_engine::sheet::Rect {
+            w: self.design.sheet.width,
+            h: self.design.sheet.height,
+        };
+        if let Err(e) = curvefold_engine::region::clip_to_sheet(&curve, &sheet) {
+            self.last_error = Some(format!("FOLD: the stroke was not added: {e}"));
+            return None;
+        }
         let side = model.side_of(curve.point(1.5))?;
         let originals = &self.crease_ui.originals;
         let id = self

@@ -91,9 +91,13 @@ fn a_fold_stroke_from_the_start_handle_does_not_move_the_start() {
     let mut h = harness_with(design, false);
     h.get_by_label(FOLD).click();
     h.run();
+    // From the handle (at the primary's start, the sheet's corner) to beyond the bottom
+    // edge: a crease from edge to edge.
     let c = h.get_by_label(START_HANDLE).rect().center();
+    let tf = sheet_transform(&h);
+    assert!((tf.to_screen([0.0, 0.0]) - c).length() < 1.0);
     let pts: Vec<egui::Pos2> = (0..=10)
-        .map(|k| c + egui::vec2(4.0 * k as f32, 25.0 * k as f32))
+        .map(|k| tf.to_screen([2.0 * k as f64, 20.5 * k as f64]))
         .collect();
     drag_through(&mut h, &pts);
     let st = &h.state().state;
@@ -703,4 +707,22 @@ fn optimize_says_how_the_foldable_range_changed() {
         r.fold_min > -1.0,
         "{info} {r:?}"
     );
+}
+
+#[test]
+fn a_fold_stroke_that_does_not_run_edge_to_edge_is_not_added() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(FOLD).click();
+    h.run();
+    draw(&mut h, &[[150.0, 150.0], [160.0, 140.0], [175.0, 120.0]]);
+    let st = &h.state().state;
+    assert_eq!(st.design, design, "nothing added");
+    assert!(st.undo_stack.is_empty());
+    let e = st.last_error.clone().unwrap_or_default();
+    assert!(
+        e.starts_with("FOLD: the stroke was not added") && e.contains("edge"),
+        "{e}"
+    );
+    assert!(st.model.is_some(), "the model stays");
 }
