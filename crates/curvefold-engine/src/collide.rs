@@ -271,10 +271,7 @@ mod tests {
         let d = example("fig11a-constant-alpha-zero-torsion");
         assert_eq!(first_piercing(&build(&d, 0.3).unwrap()), None);
         let p = first_piercing(&build(&d, 0.9).unwrap()).expect("T = 0.9 pierces");
-        let sheet = crate::sheet::Rect {
-            w: d.sheet.width,
-            h: d.sheet.height,
-        };
+        let sheet = crate::sheet::Rect::of(&d.sheet);
         assert!(sheet.contains(p.at, 0.0), "{p:?}");
         for name in [
             "fig10d",

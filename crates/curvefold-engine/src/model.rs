@@ -174,9 +174,6 @@ pub struct AdditionalCreaseData {
     /// The far strips (between the far rulings of vertices j and j + 1) that the closing
     /// made planar but mirrored in space: no folded form there (the rest is exact).
     pub far_mirrored: Vec<usize>,
-    /// When the closing failed: the far strip it left least planar (between the far
-    /// rulings of vertices j and j + 1), where the far side has no folded form.
-    pub far_open_at: Option<usize>,
     /// Where on the sheet the far side has no folded form (the first mirrored strip, else
     /// where the closing failed), mm: on the crease, moved along it into the part the trims
     /// keep when they cut that vertex away. `None` when the far side is closed.
@@ -371,10 +368,7 @@ pub(crate) struct PrimaryPrep {
 impl PrimaryPrep {
     /// The primary crease of a validated `design` on its sheet.
     pub(crate) fn new(design: &Design) -> Result<Self, BuildError> {
-        let sheet = Rect {
-            w: design.sheet.width,
-            h: design.sheet.height,
-        };
+        let sheet = Rect::of(&design.sheet);
         let p = &design.primary;
         let f = CreaseFunctions::new(p);
         let start = DVec2::from(p.start);
@@ -446,10 +440,7 @@ impl<'a> Prepared<'a> {
         prim: Arc<PrimaryPrep>,
         cache: Option<&'a Mutex<StageCache>>,
     ) -> Self {
-        let sheet = Rect {
-            w: design.sheet.width,
-            h: design.sheet.height,
-        };
+        let sheet = Rect::of(&design.sheet);
         let curves: Vec<BSpline> = design
             .creases
             .iter()
@@ -1428,15 +1419,16 @@ impl Prepared<'_> {
             // The rulings' crossings were found before the trims: a vertex they cut away has
             // no rulings left to cross, and where what is left of a strip does not cross, its
             // rulings crossed only in the part cut away.
+            let polygon = |f: &Face| -> Vec<DVec2> {
+                f.vertices
+                    .iter()
+                    .map(|&v| vertices_2d[v as usize])
+                    .collect()
+            };
             let strip_crosses = |crease: u16| {
                 let polys: Vec<Vec<DVec2>> = (faces.iter())
                     .filter(|f| f.crease == crease)
-                    .map(|f| {
-                        f.vertices
-                            .iter()
-                            .map(|&v| vertices_2d[v as usize])
-                            .collect()
-                    })
+                    .map(polygon)
                     .collect();
                 crate::overlap::crossed_area(polys.iter().map(Vec::as_slice)) > 0.0
             };
@@ -1449,16 +1441,7 @@ impl Prepared<'_> {
                 }
             }
             if design.trims.len() > 1 {
-                let signed: f64 = (faces.iter())
-                    .map(|f| {
-                        let poly: Vec<DVec2> = f
-                            .vertices
-                            .iter()
-                            .map(|&v| vertices_2d[v as usize])
-                            .collect();
-                        signed_area(&poly)
-                    })
-                    .sum();
+                let signed: f64 = faces.iter().map(|f| signed_area(&polygon(f))).sum();
                 kept_area = signed.abs();
             }
             if primary_crossing.iter().flatten().any(|&x| x) && !strip_crosses(0) {
@@ -2020,13 +2003,16 @@ fn far_side_diagnostic(src: &Source, data: &AdditionalCreaseData) -> Diagnostic 
         },
         Some(st) if !st.mirrored.is_empty() => Diagnostic {
             code: "far_side_mirrored",
-            message: format!(
-                "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears{trimmed}",
-                src.id,
-                st.mirrored.len(),
-                data.far_problem_at.unwrap_or(src.p2[st.mirrored[0]]).x,
-                data.far_problem_at.unwrap_or(src.p2[st.mirrored[0]]).y,
-            ),
+            message: {
+                let at = data.far_problem_at.unwrap_or(src.p2[st.mirrored[0]]);
+                format!(
+                    "crease {}: far side closed exactly except {} strip(s) near ({:.1}, {:.1}) mm, which come out as mirror images in space (the far rulings eqs 3.4–3.5 ask for there are nearly tangent and cross): no folded form there, the mesh tears{trimmed}",
+                    src.id,
+                    st.mirrored.len(),
+                    at.x,
+                    at.y,
+                )
+            },
         },
         Some(st) => Diagnostic {
             code: "far_side_closed",

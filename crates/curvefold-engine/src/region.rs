@@ -887,6 +887,9 @@ pub fn far_source(
     for j in 1..m {
         s_flat[j] = s_flat[j - 1] + (p2[j] - p2[j - 1]).length();
     }
+    // Along the ruling chains: where each starts on the primary crease, and its torsion there.
+    let origin_s: Vec<f64> = hits.iter().map(|h| near.origin_s[h.1]).collect();
+    let tau_primary: Vec<f64> = hits.iter().map(|h| near.tau_primary[h.1]).collect();
     let data = crate::model::AdditionalCreaseData {
         id: nc.id.to_string(),
         index: crease,
@@ -894,7 +897,7 @@ pub fn far_source(
         points_3d: p3.clone(),
         vertex_ids: ids.clone(),
         tau: taus.clone(),
-        tau_primary: hits.iter().map(|h| near.tau_primary[h.1]).collect(),
+        tau_primary: tau_primary.clone(),
         alpha: alpha.clone(),
         beta_near: (0..m)
             .map(|j| geo[j].tangent.angle_to(-near.dir2[hits[j].1]).abs())
@@ -904,20 +907,19 @@ pub fn far_source(
             .collect(),
         s: s_flat,
         closed: stats.as_ref().is_some_and(|s| s.mirrored.is_empty()),
-        far_open_at: open_at,
         far_problem_at: (stats.as_ref())
             .and_then(|s| s.mirrored.first().copied())
             .or(open_at)
             .map(|j| kept_location(&p2, j, nc.kept)),
         far_left_open: left_open,
         crossing: Vec::new(),
-        origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
+        origin_s: origin_s.clone(),
         ..Default::default()
     };
     let source = Source {
         tau: taus,
-        origin_s: hits.iter().map(|h| near.origin_s[h.1]).collect(),
-        tau_primary: hits.iter().map(|h| near.tau_primary[h.1]).collect(),
+        origin_s,
+        tau_primary,
         crease,
         id: nc.id.to_string(),
         ids,
@@ -931,7 +933,6 @@ pub fn far_source(
         region_left,
         ruling_kind: EdgeKind::Ruling(side),
         far: stats.map(|s| FarStats {
-            left_open,
             mirrored: s.mirrored,
             max_slide: s.max_slide,
             max_turn: s.max_turn,
@@ -1033,9 +1034,6 @@ fn crossing_of(nc: &NextCrease, near: &Source) -> Option<String> {
 /// How the far side of an additional crease was closed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FarStats {
-    /// Crease vertices left out of the closure because the trims cut their far faces away
-    /// (0 without trims).
-    pub left_open: usize,
     /// The far strips (between far rulings j and j + 1) that are planar but mirrored in
     /// space: there the far side has no folded form and the mesh tears.
     pub mirrored: Vec<usize>,

@@ -16,6 +16,14 @@ pub struct Rect {
 }
 
 impl Rect {
+    /// The design's sheet.
+    pub fn of(sheet: &crate::design::Sheet) -> Self {
+        Self {
+            w: sheet.width,
+            h: sheet.height,
+        }
+    }
+
     /// Whether `p` is inside or on the boundary, within `tol`.
     pub fn contains(&self, p: DVec2, tol: f64) -> bool {
         p.x >= -tol && p.y >= -tol && p.x <= self.w + tol && p.y <= self.h + tol

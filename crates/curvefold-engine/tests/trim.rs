@@ -72,20 +72,23 @@ fn a_trim_cuts_off_a_corner_exactly() {
     assert_eq!(rulings(&m), rulings(&untrimmed));
 }
 
+/// The build error of fig10d's primary crease trimmed by the curve with `control_points`.
+fn trim_error(control_points: [[f64; 2]; 6]) -> String {
+    let mut d = primary();
+    d.trims = vec![Trim { control_points }];
+    build(&d, 0.0).unwrap_err().to_string()
+}
+
 #[test]
 fn a_trim_that_does_not_cross_the_sheet_is_an_error() {
-    let mut d = primary();
-    d.trims = vec![Trim {
-        control_points: [
-            [50.0, 50.0],
-            [60.0, 55.0],
-            [70.0, 60.0],
-            [80.0, 65.0],
-            [90.0, 70.0],
-            [100.0, 75.0],
-        ],
-    }];
-    let e = build(&d, 0.0).unwrap_err().to_string();
+    let e = trim_error([
+        [50.0, 50.0],
+        [60.0, 55.0],
+        [70.0, 60.0],
+        [80.0, 65.0],
+        [90.0, 70.0],
+        [100.0, 75.0],
+    ]);
     assert!(
         e.contains("trims[0]") && e.contains("inside the sheet"),
         "{e}"
@@ -223,18 +226,14 @@ fn a_crease_the_trims_cut_away_whole_has_nothing_to_close() {
 
 #[test]
 fn a_trim_curve_that_loops_is_an_error() {
-    let mut d = primary();
-    d.trims = vec![Trim {
-        control_points: [
-            [-5.0, 100.0],
-            [250.0, 40.0],
-            [60.0, -40.0],
-            [40.0, 240.0],
-            [150.0, 60.0],
-            [205.0, 100.0],
-        ],
-    }];
-    let e = build(&d, 0.0).unwrap_err().to_string();
+    let e = trim_error([
+        [-5.0, 100.0],
+        [250.0, 40.0],
+        [60.0, -40.0],
+        [40.0, 240.0],
+        [150.0, 60.0],
+        [205.0, 100.0],
+    ]);
     assert!(
         e.contains("trims[0]") && e.contains("crosses itself near"),
         "{e}"

@@ -276,10 +276,7 @@ impl AppState {
         };
         // A crease runs from the sheet's edge to its edge: a stroke that does not is not
         // added (it would leave the design without a model until undone).
-        let sheet = curvefold_engine::sheet::Rect {
-            w: self.design.sheet.width,
-            h: self.design.sheet.height,
-        };
+        let sheet = curvefold_engine::sheet::Rect::of(&self.design.sheet);
         if let Err(e) = curvefold_engine::region::clip_to_sheet(&curve, &sheet) {
             self.last_error = Some(format!("FOLD: the stroke was not added: {e}"));
             return None;
