@@ -1311,6 +1311,15 @@ fn motion_frames(
     let kind = match ext.as_deref() {
         Some("gltf") => "gltf_animation",
         Some("fold") => "fold_animation",
+        // A folder named with a dot is taken where it exists already; a new one is refused
+        // (`-o frames.obj` made a folder of FOLD files named like an OBJ file).
+        Some(e) if !out.is_dir() => {
+            return Err(BadInput(format!(
+                "{}: motion writes a folder of FOLD frames (a path without an extension), a .fold animation or a .gltf animation, not .{e}",
+                out.display()
+            ))
+            .into());
+        }
         _ => "folder",
     };
     let ts = curvefold_engine::motion::frames(from, t1, n);

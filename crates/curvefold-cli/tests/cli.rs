@@ -1382,6 +1382,35 @@ fn motion_into_a_folder_of_older_frames_is_refused_unless_clean() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("--clean"));
 }
 
+/// `motion -o` with a file extension that is not an animation's is refused (it made a
+/// folder of FOLD frames named `x.obj`); a folder named with a dot that exists is taken.
+#[test]
+fn motion_output_with_another_format_s_extension_is_refused() {
+    let d = repo().join("examples/fig10d-primary.json");
+    for ext in ["obj", "svg", "json"] {
+        let out = tmp(&format!("frames-as.{ext}"));
+        let _ = std::fs::remove_dir_all(&out);
+        let err = bad_input(&[
+            "motion".as_ref(),
+            d.as_os_str(),
+            "--frames".as_ref(),
+            "2".as_ref(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ]);
+        assert!(
+            err.contains(&format!("not .{ext}")) && err.contains("a .fold animation"),
+            "{err}"
+        );
+        assert!(!out.exists(), "{} was made", out.display());
+    }
+    let dotted = tmp("frames.v2");
+    let _ = std::fs::remove_dir_all(&dotted);
+    std::fs::create_dir_all(&dotted).unwrap();
+    motion_output(&d, &["--frames", "2"], &dotted);
+    assert!(dotted.join("frame_001.fold").is_file());
+}
+
 /// `motion --frames --json` prints what it wrote: the range, each frame's T, file and
 /// validity, as one JSON document.
 #[test]

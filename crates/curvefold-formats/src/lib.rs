@@ -359,9 +359,22 @@ pub fn bspline_error(bspline: &Path, message: &str) -> Option<FormatError> {
 /// link by link, [`resolve_links`]) is replaced and the link is kept, the temporary file
 /// being made in that file's folder. An existing file keeps its permissions (a file of mode
 /// 600 stays 600; a new file gets the usual mode under the umask).
+///
+/// A `path` that is (or links to) something other than a regular file or a folder, a
+/// named pipe or a device such as `/dev/stdout`, is written into as it is: renaming a
+/// file over it would replace the pipe or the device with that file. (A file with other
+/// hard links is replaced like any other: the other links keep the old content.)
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     use std::io::Write;
     let path = resolve_links(path)?;
+    if let Ok(m) = std::fs::metadata(&path)
+        && !m.is_file()
+        && !m.is_dir()
+    {
+        let mut f = std::fs::OpenOptions::new().write(true).open(&path)?;
+        f.write_all(bytes)?;
+        return f.flush();
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -592,6 +605,35 @@ mod tests {
         std::os::unix::fs::symlink(&b, &a).unwrap();
         std::os::unix::fs::symlink(&a, &b).unwrap();
         assert!(write_atomic(&a, b"x").is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn atomic_write_into_a_named_pipe_keeps_the_pipe() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = std::env::temp_dir().join(format!("cf-atomic-fifo-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("out.svg");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            eprintln!("skipped: no mkfifo here");
+            return;
+        }
+        // Written through a link too, as `-o link.svg` with the link pointing at the pipe.
+        let link = dir.join("link.svg");
+        std::os::unix::fs::symlink(&fifo, &link).unwrap();
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        write_atomic(&link, b"<svg/>").unwrap();
+        let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+        assert!(kind.is_fifo(), "the pipe was replaced by a {kind:?}");
+        assert_eq!(reader.join().unwrap(), b"<svg/>");
+        // Nothing else made beside it (no temporary).
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

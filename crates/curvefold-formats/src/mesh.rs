@@ -29,21 +29,28 @@ pub fn obj(model: &Model) -> String {
     s
 }
 
-/// Binary STL: every face fanned into triangles, normals from the face placement.
+/// Binary STL: every face fanned into triangles, normals from the face placement, turned
+/// to agree with the triangle's winding (right-handed, as STL readers take it) where the
+/// two disagree: on a face the model places as a mirror image (an invalid folded form, as
+/// where rulings cross) the placement's normal points the other way.
 pub fn stl(model: &Model) -> Vec<u8> {
-    let tris: Vec<[u32; 3]> = model
-        .faces
-        .iter()
-        .flat_map(|f| {
-            (1..f.vertices.len().saturating_sub(1))
-                .map(move |i| [f.vertices[0], f.vertices[i], f.vertices[i + 1]])
-        })
-        .collect();
-    let normals: Vec<_> = model
-        .faces
-        .iter()
-        .flat_map(|f| std::iter::repeat_n(f.placement.normal(), f.vertices.len().saturating_sub(2)))
-        .collect();
+    let at = |v: u32| {
+        model
+            .vertices_3d
+            .get(v as usize)
+            .copied()
+            .unwrap_or_default()
+    };
+    let (mut tris, mut normals) = (Vec::new(), Vec::new());
+    for f in &model.faces {
+        let n = f.placement.normal();
+        for i in 1..f.vertices.len().saturating_sub(1) {
+            let t = [f.vertices[0], f.vertices[i], f.vertices[i + 1]];
+            let winding = (at(t[1]) - at(t[0])).cross(at(t[2]) - at(t[0]));
+            tris.push(t);
+            normals.push(if winding.dot(n) < 0.0 { -n } else { n });
+        }
+    }
     let mut out = Vec::with_capacity(84 + 50 * tris.len());
     let mut header = [0u8; 80];
     let title = b"curvefold folded form (mm)";
@@ -55,11 +62,7 @@ pub fn stl(model: &Model) -> Vec<u8> {
             out.extend_from_slice(&(c as f32).to_le_bytes());
         }
         for &v in t {
-            let p = model
-                .vertices_3d
-                .get(v as usize)
-                .copied()
-                .unwrap_or_default();
+            let p = at(v);
             for c in [p.x, p.y, p.z] {
                 out.extend_from_slice(&(c as f32).to_le_bytes());
             }

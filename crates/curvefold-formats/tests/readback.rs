@@ -28,9 +28,11 @@ fn models() -> Vec<(String, Model)> {
         "fig10d.json",
         "fig10d-trimmed.json",
         "fig10d-bottom-cut.json",
+        // Invalid folded forms too (crossed rulings: faces placed as mirror images).
+        "fig10d-perturbed.json",
     ] {
         let d = example(name);
-        for t in [0.0, 0.5] {
+        for t in [0.0, 0.5, 1.0] {
             if let Ok(m) = build(&d, t) {
                 out.push((format!("{name} T={t}"), m));
             }
@@ -109,6 +111,23 @@ fn stl_reads_back_with_stl_io() {
             let n = t.normal;
             let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
             assert!((len - 1.0).abs() < 1e-5, "{name}: normal length {len}");
+            // The normal agrees with the winding (where the triangle is not a sliver).
+            let [a, b, c] = t.vertices.map(|v| [v[0] as f64, v[1] as f64, v[2] as f64]);
+            let (u, w) = (
+                [0, 1, 2].map(|i| b[i] - a[i]),
+                [0, 1, 2].map(|i| c[i] - a[i]),
+            );
+            let cross = [
+                u[1] * w[2] - u[2] * w[1],
+                u[2] * w[0] - u[0] * w[2],
+                u[0] * w[1] - u[1] * w[0],
+            ];
+            let area2 = cross.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let along: f64 = (0..3).map(|i| cross[i] * n[i] as f64).sum();
+            assert!(
+                area2 < 1e-3 || along > 0.0,
+                "{name}: a facet's normal against its winding ({along} of {area2})"
+            );
             assert!(
                 t.vertices
                     .iter()

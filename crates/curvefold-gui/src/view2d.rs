@@ -34,6 +34,9 @@ pub const MARGIN_BOTTOM: f32 = 62.0;
 /// Size of the view's texts (notes, warnings, errors), points.
 const TEXT_SIZE: f32 = 14.0;
 
+/// What a pointer position on the crease-pattern view is rounded to, mm (1 µm).
+pub const POINTER_RESOLUTION: f64 = 1e-3;
+
 /// Appends a straight line to `mesh`, anti-aliased like egui's own strokes: a solid core
 /// `feather` narrower than the stroke, fading to transparent `feather / 2` outside it; a
 /// stroke thinner than `feather` is drawn `feather` wide with its alpha scaled down.
@@ -111,10 +114,16 @@ impl SheetTransform {
         self.origin + Vec2::new(p[0] as f32, p[1] as f32) * self.scale
     }
 
-    /// Screen point to sheet (mm).
+    /// Screen point to sheet (mm), rounded to [`POINTER_RESOLUTION`]: what the pointer gives
+    /// is far coarser (a point of the screen is 0.1 mm or more of the sheet), and a saved
+    /// design then reads `69.713`, not the `69.7127914428711` of an f32 division.
     pub fn to_sheet(&self, p: Pos2) -> [f64; 2] {
-        let d = (p - self.origin) / self.scale;
-        [d.x as f64, d.y as f64]
+        let scale = self.scale as f64;
+        let at = |screen: f32, origin: f32| {
+            let mm = (screen as f64 - origin as f64) / scale;
+            (mm / POINTER_RESOLUTION).round() * POINTER_RESOLUTION
+        };
+        [at(p.x, self.origin.x), at(p.y, self.origin.y)]
     }
 }
 
@@ -735,6 +744,35 @@ fn fold_stroke(ui: &egui::Ui, st: &mut AppState, canvas: &egui::Response, tf: &S
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pointer_positions_become_whole_micrometres() {
+        let tf = SheetTransform::fit(
+            Rect::from_min_size(Pos2::ZERO, Vec2::new(613.0, 577.0)),
+            200.0,
+            200.0,
+        );
+        for (x, y) in [(123.456_f32, 321.987_f32), (300.3, 41.7), (77.77, 500.01)] {
+            let q = tf.to_sheet(Pos2::new(x, y));
+            for v in q {
+                let um = v * 1e3;
+                assert!(
+                    (um - um.round()).abs() < 1e-6,
+                    "{v} is not a whole number of µm"
+                );
+                // Printed as a design file prints it: at most three decimals.
+                let text = format!("{v}");
+                let decimals = text.split('.').nth(1).map_or(0, str::len);
+                assert!(decimals <= 3, "{text}");
+            }
+            // Still where the pointer is, to within the rounding.
+            let back = tf.to_screen(q);
+            assert!(
+                (back.x - x).abs() < 0.01 && (back.y - y).abs() < 0.01,
+                "{back:?}"
+            );
+        }
+    }
 
     #[test]
     fn mirrored_far_strips_are_the_faces_drawn_red() {
