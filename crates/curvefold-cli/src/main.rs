@@ -143,6 +143,11 @@ enum Command {
         /// Most model evaluations (at least 1: the start's).
         #[arg(long, default_value_t = 4000, value_parser = clap::value_parser!(u64).range(1..))]
         max_evals: u64,
+        /// Let the foldable range shrink. By default a move is taken only where the moved
+        /// design still folds and unfolds at least as far as the start (to 3 decimals of T;
+        /// checked at 7 positions per move, and whole at the end).
+        #[arg(long)]
+        any_range: bool,
         /// Output design.
         #[arg(short, long)]
         output: PathBuf,
@@ -699,9 +704,10 @@ fn run(cli: Cli) -> Result<()> {
             cost,
             method,
             max_evals,
+            any_range,
             output,
         } => {
-            use curvefold_engine::adjust::{CostKind, Method, optimize};
+            use curvefold_engine::adjust::{CostKind, Method, Options, optimize};
             design_output("optimize", &output)?;
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
@@ -731,7 +737,11 @@ fn run(cli: Cli) -> Result<()> {
                 MethodArg::Search => Method::Search,
                 MethodArg::Best => Method::Best,
             };
-            let (out, report) = optimize(&d, k, kind, m, max_evals as usize);
+            let options = Options {
+                keep_range: !any_range,
+                ..Options::new(m, max_evals as usize)
+            };
+            let (out, report) = optimize(&d, k, kind, options);
             let show = |c: &Option<curvefold_engine::adjust::Costs>| match c {
                 Some(c) => costs_text(c),
                 None => "no model".into(),
@@ -791,14 +801,33 @@ fn run(cli: Cli) -> Result<()> {
                 };
                 out!("note: the cost rose: {why}, which counts before the cost");
             }
-            // A lower cost can come with a shorter folding motion (fig10d's L1 torsion:
-            // unfolding from T = −0.999 to −0.002): say so.
-            if report.moves > 0 {
+            if let Some(r) = &report.range {
+                out!(
+                    "foldable range kept: T = {:.3} .. {:.3} (after: {:.3} .. {:.3}; {} builds at other T, {} range(s) searched whole{})",
+                    r.before[0],
+                    r.before[1],
+                    r.after[0],
+                    r.after[1],
+                    r.builds,
+                    r.whole_checks,
+                    match r.undone {
+                        0 => String::new(),
+                        n => format!(
+                            "; {n} move(s) of the search taken back: its end did not keep the range"
+                        ),
+                    }
+                );
+            } else if report.moves > 0 {
+                // A lower cost can come with a shorter folding motion (fig10d's L1 torsion
+                // with --any-range: unfolding from T = −1 to −0.0018): say so.
                 let range = |d: &curvefold_engine::Design| {
                     let r = curvefold_engine::motion::foldable_range(d, 1e-4);
                     match r.design_invalid() {
                         Some(_) => "none".to_string(),
-                        None => format!("T = {:.4} .. {:.4}", r.fold_min, r.fold_max),
+                        None => {
+                            let (lo, hi) = r.rounded(4);
+                            format!("T = {lo:.4} .. {hi:.4}")
+                        }
                     }
                 };
                 out!(

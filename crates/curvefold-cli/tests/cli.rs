@@ -2240,6 +2240,48 @@ fn messages_name_what_is_there() {
     assert!(err.contains("(it has: L1, R1)"), "{err}");
 }
 
+/// `optimize` keeps the foldable range and says so; `--any-range` lets it shrink and says
+/// how it changed.
+#[test]
+fn optimize_keeps_the_foldable_range_and_says_so() {
+    let d = repo().join("examples/fig10d.json");
+    let run = |extra: &[&str], name: &str| {
+        let out = tmp(name);
+        let o = bin()
+            .args([
+                "optimize",
+                d.to_str().unwrap(),
+                "--crease",
+                "L1",
+                "--cost",
+                "torsion",
+            ])
+            .args(extra)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (String::from_utf8_lossy(&o.stdout).into_owned(), out)
+    };
+    let (text, out) = run(&[], "optimized-kept.json");
+    assert!(
+        text.contains("foldable range kept: T = -1.000 .. 0.004 (after: -1.000 .. 0.00"),
+        "{text}"
+    );
+    let (v, lo, _) = motion_range(&out);
+    assert_eq!(lo, -1.0, "{v}");
+    let (text, _) = run(
+        &["--any-range", "--max-evals", "200"],
+        "optimized-loose.json",
+    );
+    assert!(!text.contains("kept"), "{text}");
+    assert!(
+        text.contains("foldable range: before T = -1.0000 .. 0.0047, after T = "),
+        "{text}"
+    );
+}
+
 /// A command-line mistake is one line naming it, exit status 2, like any bad input; help
 /// is printed whole.
 #[test]

@@ -80,10 +80,17 @@ fn fig10d_restrict_move(bencher: divan::Bencher) {
 
 #[divan::bench(sample_count = 10)]
 fn optimize_perturbed_fig10d(bencher: divan::Bencher) {
-    use curvefold_engine::adjust::{CostKind, Method, optimize};
+    use curvefold_engine::adjust::{CostKind, Method, Options, optimize};
     let mut d = fig10d_creases();
     d.creases[1].control_points[3][0] -= 20.0;
-    bencher.bench(|| optimize(divan::black_box(&d), 1, CostKind::Area, Method::Best, 3000));
+    bencher.bench(|| {
+        optimize(
+            divan::black_box(&d),
+            1,
+            CostKind::Area,
+            Options::new(Method::Best, 3000),
+        )
+    });
 }
 
 #[divan::bench]

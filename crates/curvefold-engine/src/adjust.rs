@@ -463,6 +463,59 @@ pub enum Method {
     Best,
 }
 
+/// How OPTIMIZE searches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// The search.
+    pub method: Method,
+    /// Most cost evaluations (at least one: the start's; the last round of trials is cut
+    /// short to the budget).
+    pub max_evals: usize,
+    /// Keep the start's foldable range ([`crate::motion::foldable_range`], to
+    /// [`RANGE_DECIMALS`] decimals of T): a move is taken only where the moved design is
+    /// valid at 7 positions of that range, then at steps of 1/32 of T across it (a position
+    /// where a move fails is tried first from then on), and the design returned folds and
+    /// unfolds at least as far as the start (its range searched whole; where the search's
+    /// end does not, the last design on its way that does). Without it, lowering the
+    /// torsion or angle cost of fig10d's creases left designs that no longer unfold to the
+    /// flat sheet (rulings crossing at T = −0.0001 to −0.38) in 7 runs of 8; with it, all
+    /// 8 keep T = −1 .. 0.004, 7 of them at costs within 0.00015 1/mm or 2.8° of the loose
+    /// search's (L1's torsion 0.00492 → 0.00336 1/mm, where the loose search ends at
+    /// 0.00340 unfolding only to T = −0.0018), at 2–5 times the time.
+    pub keep_range: bool,
+}
+
+impl Options {
+    /// `method` with at most `max_evals` evaluations, keeping the foldable range.
+    pub fn new(method: Method, max_evals: usize) -> Self {
+        Self {
+            method,
+            max_evals,
+            keep_range: true,
+        }
+    }
+}
+
+/// The decimals of T to which [`Options::keep_range`] keeps the foldable range (as the GUI
+/// shows it).
+pub const RANGE_DECIMALS: i32 = 3;
+
+/// The foldable range OPTIMIZE kept ([`Options::keep_range`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct RangeKept {
+    /// The start's range, rounded inwards to [`RANGE_DECIMALS`]: what was kept.
+    pub before: [f64; 2],
+    /// The returned design's range, rounded the same way.
+    pub after: [f64; 2],
+    /// Builds at other positions than T = 0 that the moves' checks made (not evaluations).
+    pub builds: usize,
+    /// Foldable ranges searched whole at the end (each ~150 builds more).
+    pub whole_checks: usize,
+    /// Moves taken back at the end: the search's end (or a design on its way) did not
+    /// keep the range when checked whole.
+    pub undone: usize,
+}
+
 /// What OPTIMIZE did.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Report {
@@ -482,18 +535,14 @@ pub struct Report {
     /// Whether the crease's far side was left open (not closed exactly: the mesh tears
     /// there) before, and after.
     pub open: [bool; 2],
+    /// The foldable range kept, with [`Options::keep_range`] where the start has one (is
+    /// valid at T = 0).
+    pub range: Option<RangeKept>,
 }
 
-/// OPTIMIZE `design.creases[k]` for `kind` with `method`, at most `max_evals` evaluations
-/// (at least one: the start's; the last round of trials is cut short to the budget).
-pub fn optimize(
-    design: &Design,
-    k: usize,
-    kind: CostKind,
-    method: Method,
-    max_evals: usize,
-) -> (Design, Report) {
-    optimize_with(design, k, kind, method, max_evals, &mut |_, _| true)
+/// OPTIMIZE `design.creases[k]` for `kind` as `options` say.
+pub fn optimize(design: &Design, k: usize, kind: CostKind, options: Options) -> (Design, Report) {
+    optimize_with(design, k, kind, options, &mut |_, _| true)
 }
 
 /// [`optimize`] with a progress callback, called before every round with (evaluations so
@@ -504,11 +553,23 @@ pub fn optimize_with(
     design: &Design,
     k: usize,
     kind: CostKind,
-    method: Method,
-    max_evals: usize,
+    options: Options,
     progress: &mut dyn FnMut(usize, f64) -> bool,
 ) -> (Design, Report) {
     let t0 = Instant::now();
+    let Options {
+        method,
+        max_evals,
+        keep_range,
+    } = options;
+    // The range to keep: none where the start is not valid at T = 0 (nothing folds yet).
+    let range = keep_range
+        .then(|| crate::motion::foldable_range(design, 1e-4))
+        .filter(|r| r.design_invalid().is_none())
+        .map(|r| {
+            let (lo, hi) = r.rounded(RANGE_DECIMALS);
+            Keep::new(lo, hi)
+        });
     // One rebuilder for every trial: they all differ from the start in crease k only.
     let rebuilder = RefCell::new(Rebuilder::new());
     let start = rebuilder.borrow_mut().build(design, 0.0).ok();
@@ -533,7 +594,7 @@ pub fn optimize_with(
         (design, 0),
         (k, kind, method, terms),
         (max_evals, progress),
-        false,
+        (false, range.as_ref()),
         (&mut evals, &mut trail),
     );
     let mut d = first.design.clone();
@@ -559,7 +620,7 @@ pub fn optimize_with(
                 (&first.design, first.depth),
                 (k, kind, method, terms),
                 (max_evals, progress),
-                true,
+                (true, range.as_ref()),
                 (&mut evals, &mut trail),
             );
             if onwards.cost <= fallback.1 {
@@ -578,6 +639,38 @@ pub fn optimize_with(
     if kind == CostKind::Area {
         (d, moves) = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail);
     }
+    // The range checked whole: where the design found does not keep it, the last design on
+    // the way to it that does (or the start).
+    let kept = range.as_ref().map(|keep| {
+        let mut undone = 0;
+        let mut after = [keep.lo, keep.hi];
+        if d != *design {
+            let mut found = None;
+            for s in way_to(&trail, &d).into_iter().take(MAX_WHOLE_CHECKS) {
+                if let Some(r) = keep.whole(&s.design) {
+                    found = Some((s.design.clone(), s.depth, r));
+                    break;
+                }
+            }
+            match found {
+                Some((ok, depth, r)) => {
+                    undone = moves.saturating_sub(depth);
+                    (d, moves, after) = (ok, depth, r);
+                }
+                None => {
+                    undone = moves;
+                    (d, moves) = (design.clone(), 0);
+                }
+            }
+        }
+        RangeKept {
+            before: [keep.lo, keep.hi],
+            after,
+            builds: keep.builds.get(),
+            whole_checks: keep.whole_checks.get(),
+            undone,
+        }
+    });
     let end = rebuilder.borrow_mut().build(&d, 0.0).ok();
     let after = end.as_ref().and_then(|m| costs(m, k));
     (
@@ -590,8 +683,147 @@ pub fn optimize_with(
             moves,
             passes_through: [through_before, through(&end)],
             open: [open(&start), open(&end)],
+            range: kept,
         },
     )
+}
+
+/// The designs on the way from OPTIMIZE's start to `d` (one of `trail`'s), `d` first, back
+/// to the first move (the start not included; none where `d` is not on the trail). Each
+/// move follows the design one move nearer the start that was moved to last before it: a
+/// second search from the start (the pattern search's) begins a new way on the trail.
+fn way_to<'t>(trail: &'t [Step], d: &Design) -> Vec<&'t Step> {
+    let Some(mut i) = trail.iter().rposition(|s| s.design == *d) else {
+        return Vec::new();
+    };
+    let mut way = vec![&trail[i]];
+    while let Some(j) = trail[..i]
+        .iter()
+        .rposition(|s| s.depth + 1 == trail[i].depth)
+    {
+        way.push(&trail[j]);
+        i = j;
+    }
+    way
+}
+
+/// Most designs on OPTIMIZE's way whose foldable range is checked whole at its end (each
+/// check is a range search, ~150 builds), from the search's end backwards.
+const MAX_WHOLE_CHECKS: usize = 8;
+
+/// The positions T ≠ 0 at which every move is first checked to keep the foldable range
+/// [`lo`, `hi`] ([`Options::keep_range`]), the nearest to T = 0 first (where the unfolding
+/// of a design lowered to its guard's edge ended, at T = −0.0004 and beyond): `lo` times
+/// 1/256, 1/32, 1/4, 3/4 and 1, and `hi` times 1/4 and 1.
+fn range_samples(lo: f64, hi: f64) -> Vec<f64> {
+    let mut ts: Vec<f64> = [1.0 / 256.0, 1.0 / 32.0, 0.25, 0.75, 1.0]
+        .iter()
+        .map(|f| f * lo)
+        .chain([0.25, 1.0].iter().map(|f| f * hi))
+        .filter(|t| *t != 0.0)
+        .collect();
+    ts.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+    ts.dedup();
+    ts
+}
+
+/// The steps per unit of T at which a move that passed the samples is checked.
+const GRID: usize = 32;
+
+/// The positions at which a move that passed the samples is checked before it is taken:
+/// steps of 1 / [`GRID`] from T = 0 outwards, both ways in turn, within [`lo`, `hi`], and
+/// its ends. (A quarter of the foldable range's scan, [`crate::motion::foldable_range`]:
+/// on fig10d's creases the designs taken at this spacing kept the range when it was
+/// searched whole at the end, in 8 runs of 8, at half the time of the full scan's spacing.)
+fn range_grid(lo: f64, hi: f64) -> Vec<f64> {
+    let mut ts = Vec::new();
+    for k in 1..GRID {
+        let t = k as f64 / GRID as f64;
+        ts.extend([-t, t].into_iter().filter(|t| (lo..=hi).contains(t)));
+    }
+    ts.extend([lo, hi].into_iter().filter(|t| *t != 0.0));
+    ts
+}
+
+/// Most positions a [`Keep`] learns (where a move that passed the samples failed).
+const MAX_LEARNED: usize = 16;
+
+/// OPTIMIZE's check of the foldable range it keeps: a move is taken where the moved design
+/// is valid at the samples (each with a rebuilder of its own, which keeps that position's
+/// stage and the unmoved side), then at every position of the scan; a position where the
+/// scan finds it invalid becomes a sample, so that the next trials failing there are
+/// rejected at once.
+struct Keep {
+    lo: f64,
+    hi: f64,
+    samples: RefCell<Vec<(f64, Rebuilder)>>,
+    learned: std::cell::Cell<usize>,
+    /// Builds made by the checks.
+    builds: std::cell::Cell<usize>,
+    /// Ranges searched whole.
+    whole_checks: std::cell::Cell<usize>,
+}
+
+impl Keep {
+    fn new(lo: f64, hi: f64) -> Self {
+        Self {
+            lo,
+            hi,
+            samples: RefCell::new(
+                (range_samples(lo, hi).into_iter())
+                    .map(|t| (t, Rebuilder::new()))
+                    .collect(),
+            ),
+            learned: Default::default(),
+            builds: Default::default(),
+            whole_checks: Default::default(),
+        }
+    }
+
+    fn count(&self) {
+        self.builds.set(self.builds.get() + 1);
+    }
+
+    /// Whether a move to `design` keeps the range: valid at every sample, then at every
+    /// position of the scan.
+    fn keeps(&self, design: &Design) -> bool {
+        let mut samples = self.samples.borrow_mut();
+        for (t, rb) in samples.iter_mut() {
+            self.count();
+            let valid = rb
+                .build(design, *t)
+                .is_ok_and(|m| crate::motion::validate(&m, *t).is_ok());
+            if !valid {
+                return false;
+            }
+        }
+        let Ok(prep) = crate::model::Prepared::new(design) else {
+            return false;
+        };
+        for t in range_grid(self.lo, self.hi) {
+            if samples.iter().any(|(s, _)| *s == t) {
+                continue;
+            }
+            self.count();
+            if crate::motion::check_prepared(&prep, t).is_err() {
+                if self.learned.get() < MAX_LEARNED {
+                    self.learned.set(self.learned.get() + 1);
+                    // Tried first from now on.
+                    samples.insert(0, (t, Rebuilder::new()));
+                }
+                return false;
+            }
+        }
+        true
+    }
+
+    /// `design`'s foldable range rounded as the kept one, where it holds the kept one.
+    fn whole(&self, design: &Design) -> Option<[f64; 2]> {
+        let r = crate::motion::foldable_range(design, 1e-4);
+        self.whole_checks.set(self.whole_checks.get() + 1);
+        let (lo, hi) = r.rounded(RANGE_DECIMALS);
+        (r.design_invalid().is_none() && lo <= self.lo && hi >= self.hi).then_some([lo, hi])
+    }
 }
 
 /// The design OPTIMIZE for the area cost returns, and the number of moves that led to it
@@ -654,9 +886,11 @@ fn search(
     (design, depth): (&Design, usize),
     (k, kind, method, terms): (usize, CostKind, Method, Terms),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
-    through: bool,
+    (through, range): (bool, Option<&Keep>),
     (evals, trail): (&mut usize, &mut Vec<Step>),
 ) -> Step {
+    // Whether a move to `d` keeps the foldable range (at its samples).
+    let keeps = |d: &Design| range.is_none_or(|r| r.keeps(d));
     // A trial's cost, exact where it is at most `bound` (the best so far: above it, it is
     // rejected whatever its exact value).
     let eval = |d: &Design, evals: &mut usize, bound: f64| {
@@ -681,7 +915,7 @@ fn search(
     // Moves to `t` if it costs less than `at`; whether it did.
     let try_move = |at: &mut Step, t: Design, evals: &mut usize, trail: &mut Vec<Step>| {
         let (cost, pierced) = eval(&t, evals, at.cost);
-        let better = cost < at.cost;
+        let better = cost < at.cost && keeps(&t);
         if better {
             let next = Step {
                 design: t,
@@ -749,17 +983,23 @@ fn search(
                 trials.extend(second);
                 mine.into_iter().chain(theirs_costs).collect::<Vec<_>>()
             };
-            let mut cand: Option<Step> = None;
-            for (t, (c, pierced)) in trials.into_iter().zip(costs) {
-                if c < at.cost && cand.as_ref().is_none_or(|b| c < b.cost) {
-                    cand = Some(Step {
-                        design: t,
-                        cost: c,
-                        pierced,
-                        depth: 0,
-                    });
-                }
-            }
+            // The best of the trials that lower the cost (the first of equals, in the
+            // trials' order) whose move keeps the foldable range.
+            let mut better: Vec<(usize, Design, f64, Option<bool>)> = (trials.into_iter())
+                .zip(costs)
+                .enumerate()
+                .filter(|(_, (_, (c, _)))| *c < at.cost)
+                .map(|(i, (t, (c, pierced)))| (i, t, c, pierced))
+                .collect();
+            better.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)));
+            let cand = (better.into_iter()).find(|(_, t, _, _)| keeps(t)).map(
+                |(_, design, cost, pierced)| Step {
+                    design,
+                    cost,
+                    pierced,
+                    depth: 0,
+                },
+            );
             match cand {
                 Some(next) => accept(at, next, trail),
                 None => step *= 0.5,

@@ -1,7 +1,7 @@
 //! RESTRICT and OPTIMIZE on the paper's Fig. 10 (d) with its two additional creases.
 
 use curvefold_engine::adjust::{
-    self, CostKind, Method, cost, costs, optimize, optimize_with, restrict_move,
+    self, CostKind, Method, Options, cost, costs, optimize, optimize_with, restrict_move,
 };
 use curvefold_engine::metrics::evaluate;
 use curvefold_engine::{Design, build};
@@ -72,7 +72,7 @@ fn optimize_removes_the_crossings_of_the_perturbed_design() {
     let d = perturbed();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
     for method in [Method::Search, Method::Best] {
-        let (out, report) = optimize(&d, r1, CostKind::Area, method, 3000);
+        let (out, report) = optimize(&d, r1, CostKind::Area, Options::new(method, 3000));
         let before = report.before.as_ref().unwrap().area;
         let after = report.after.as_ref().unwrap().area;
         assert!(before > 1000.0, "{method:?}: premise {before}");
@@ -134,7 +134,7 @@ fn two_creases_on_one_side_build_exactly_and_optimise() {
     );
     let before = costs(&m, l2).unwrap().area;
     assert!(before > 0.0, "premise: L2's far rulings cross as drawn");
-    let (out, report) = optimize(&d, l2, CostKind::Area, Method::Best, 3000);
+    let (out, report) = optimize(&d, l2, CostKind::Area, Options::new(Method::Best, 3000));
     assert_eq!(report.after.unwrap().area, 0.0);
     let m = build(&out, 0.0).unwrap();
     let mt = evaluate(&out, &m);
@@ -159,7 +159,7 @@ fn crossings_are_located_vertex_by_vertex() {
         area > 0.0 && data.crossing.iter().any(|&x| x),
         "R1 crosses once perturbed"
     );
-    let (out, _) = optimize(&d, r1, CostKind::Area, Method::Best, 3000);
+    let (out, _) = optimize(&d, r1, CostKind::Area, Options::new(Method::Best, 3000));
     let m = build(&out, 0.0).unwrap();
     let data = m.creases.iter().find(|c| c.id == "R1").unwrap();
     assert!(
@@ -189,7 +189,7 @@ fn optimize_clears_fig10e() {
     );
     for id in ["R1", "L1"] {
         let k = d.creases.iter().position(|c| c.id == id).unwrap();
-        let (out, report) = optimize(&d, k, CostKind::Area, Method::Best, 3000);
+        let (out, report) = optimize(&d, k, CostKind::Area, Options::new(Method::Best, 3000));
         assert_eq!(report.after.as_ref().unwrap().area, 0.0, "{id}: {report:?}");
         d = out;
     }
@@ -262,10 +262,16 @@ fn optimize_clears_a_sheet_that_passes_through_itself() {
     let d = passes_through();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
     let mut shown = Vec::new();
-    let (out, report) = optimize_with(&d, r1, CostKind::Area, Method::Best, 2000, &mut |e, c| {
-        shown.push((e, c));
-        true
-    });
+    let (out, report) = optimize_with(
+        &d,
+        r1,
+        CostKind::Area,
+        Options::new(Method::Best, 2000),
+        &mut |e, c| {
+            shown.push((e, c));
+            true
+        },
+    );
     assert_eq!(report.passes_through, [true, false], "{report:?}");
     // The progress shows the chosen cost (mm² here), never the penalty that steers the
     // second search.
@@ -293,7 +299,7 @@ fn optimize_for_torsion_or_angle_keeps_a_valid_design_valid() {
         (0, CostKind::Angle),
         (1, CostKind::Torsion),
     ] {
-        let (out, r) = optimize(&d, k, kind, Method::Search, 4000);
+        let (out, r) = optimize(&d, k, kind, Options::new(Method::Search, 4000));
         let (before, after) = (r.before.unwrap(), r.after.unwrap());
         assert!(
             after.get(kind) < 0.9 * before.get(kind),
@@ -319,6 +325,45 @@ fn optimize_for_torsion_or_angle_keeps_a_valid_design_valid() {
     }
 }
 
+/// OPTIMIZE keeps the foldable range unless told not to: lowering L1's torsion cost on
+/// fig10d left a design that no longer unfolds to the flat sheet (its rulings crossed at
+/// T = −0.002).
+#[test]
+fn optimize_keeps_the_foldable_range_unless_told_not_to() {
+    use curvefold_engine::motion::foldable_range;
+    let d = fig10d();
+    let range = |d: &Design| {
+        let (lo, hi) = foldable_range(d, 1e-4).rounded(3);
+        [lo, hi]
+    };
+    let start = range(&d);
+    assert_eq!(start[0], -1.0, "premise: fig10d unfolds to the flat sheet");
+    let (out, r) = optimize(&d, 0, CostKind::Torsion, Options::new(Method::Search, 4000));
+    let kept = r.range.clone().expect("a range to keep");
+    assert_eq!(kept.before, start);
+    let now = range(&out);
+    assert_eq!(kept.after, now);
+    assert!(
+        now[0] <= start[0] && now[1] >= start[1],
+        "{start:?} → {now:?}"
+    );
+    let (b, a) = (r.before.unwrap().torsion, r.after.unwrap().torsion);
+    assert!(a < 0.75 * b, "torsion {b} → {a}");
+    assert!(r.moves > 0 && kept.builds > 0);
+    // Told not to: what the search finds alone, which here costs the unfolding.
+    let loose = Options {
+        keep_range: false,
+        ..Options::new(Method::Search, 4000)
+    };
+    let (out, r) = optimize(&d, 0, CostKind::Torsion, loose);
+    assert!(r.range.is_none());
+    let now = range(&out);
+    assert!(
+        now[0] > -1.0,
+        "premise: the loose search loses the unfolding: {now:?}"
+    );
+}
+
 /// The guard covers the crease's whole side: on fig12 (L1 and L2 on one side) OPTIMIZE of
 /// L1's torsion used to leave L2 crossing over 1 240 mm², open and torn by 55 mm.
 #[test]
@@ -330,7 +375,7 @@ fn optimize_for_torsion_does_not_break_a_later_crease_on_its_side() {
     let start = build(&d, 0.0).unwrap();
     let l1 = d.creases.iter().position(|c| c.id == "L1").unwrap();
     for kind in [CostKind::Torsion, CostKind::Angle] {
-        let (out, r) = optimize(&d, l1, kind, Method::Search, 2000);
+        let (out, r) = optimize(&d, l1, kind, Options::new(Method::Search, 2000));
         let m = build(&out, 0.0).unwrap();
         assert!(
             m.crossed_area() <= start.crossed_area() + 1e-9,
@@ -358,7 +403,7 @@ fn optimize_keeps_to_its_evaluation_budget() {
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
     for method in [Method::Search, Method::Best] {
         for budget in [1, 10, 50] {
-            let (_, r) = optimize(&d, r1, CostKind::Area, method, budget);
+            let (_, r) = optimize(&d, r1, CostKind::Area, Options::new(method, budget));
             assert!(
                 r.evaluations <= budget,
                 "{method:?} {budget}: {}",
@@ -388,7 +433,7 @@ fn optimize_for_area_returns_the_least_crossed_area_on_its_way() {
     };
     for method in [Method::Search, Method::Best] {
         for budget in [5, 20, 40, 60] {
-            let (out, r) = optimize(&d, r1, CostKind::Area, method, budget);
+            let (out, r) = optimize(&d, r1, CostKind::Area, Options::new(method, budget));
             let (before, after) = (r.before.unwrap().area, r.after.unwrap().area);
             let (b, a) = (
                 score(before, r.open[0], r.passes_through[0]),

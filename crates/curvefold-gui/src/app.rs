@@ -36,6 +36,8 @@ pub const CREASE_INDEX: &str = "CREASE INDEX";
 pub const COST_FUNCTION: &str = "COST FUNCTION";
 /// Label of the OPTIMIZE button.
 pub const OPTIMIZE: &str = "OPTIMIZE";
+/// Label of OPTIMIZE's toggle that keeps the foldable range.
+pub const KEEP_RANGE: &str = "keep foldable range";
 /// Label of the button that stops OPTIMIZE.
 pub const STOP: &str = "STOP";
 /// Label of the button that enters FOLD mode.
@@ -1468,6 +1470,15 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
         )
         .labelled_by(l.id);
     });
+    ui.add_enabled(
+        !running,
+        egui::Checkbox::new(&mut st.crease_ui.keep_range, KEEP_RANGE),
+    )
+    .on_hover_text(
+        "Take a move only where the design still folds and unfolds at least as far as \
+         before (to 3 decimals of T). Off, a lower torsion or angle cost often costs the \
+         unfolding to the flat sheet.",
+    );
     if let Some(job) = &st.crease_ui.optimize {
         let (evals, best) = job.progress();
         let mut stop = false;

@@ -111,6 +111,8 @@ pub struct CreaseTools {
     pub method: Method,
     /// Evaluation budget of OPTIMIZE.
     pub max_evals: usize,
+    /// OPTIMIZE keeps the foldable range ([`adjust::Options::keep_range`]).
+    pub keep_range: bool,
     /// The free-hand stroke being drawn (FOLD or TRIM), mm.
     pub stroke: Vec<[f64; 2]>,
     /// Control points of each crease as drawn or loaded (for RESET), by id.
@@ -147,6 +149,7 @@ impl Default for CreaseTools {
             cost_kind: CostKind::Torsion,
             method: Method::Search,
             max_evals: DEFAULT_MAX_EVALS,
+            keep_range: true,
             stroke: Vec::new(),
             originals: BTreeMap::new(),
             note: None,
@@ -384,15 +387,17 @@ impl AppState {
         let start = self.design.clone();
         let d = start.clone();
         let kind = self.crease_ui.cost_kind;
-        let method = self.crease_ui.method;
-        let max_evals = self.crease_ui.max_evals;
+        let options = adjust::Options {
+            keep_range: self.crease_ui.keep_range,
+            ..adjust::Options::new(self.crease_ui.method, self.crease_ui.max_evals)
+        };
         let progress = Arc::new(Mutex::new((0usize, f64::INFINITY)));
         let stop = Arc::new(AtomicBool::new(false));
         let (p, s) = (progress.clone(), stop.clone());
         let spawned = std::thread::Builder::new()
             .name("curvefold-optimize".into())
             .spawn(move || {
-                adjust::optimize_with(&d, k, kind, method, max_evals, &mut |evals, best| {
+                adjust::optimize_with(&d, k, kind, options, &mut |evals, best| {
                     if let Ok(mut g) = p.lock() {
                         *g = (evals, best);
                     }
@@ -547,16 +552,25 @@ impl AppState {
             [_, true] => "; its far side is open (the mesh tears there)",
             _ => "",
         };
+        // With the foldable range kept: so, and the moves it took back at the end.
+        let kept = match &report.range {
+            None => String::new(),
+            Some(r) if r.undone > 0 => format!(
+                "; foldable range kept ({} moves of the search taken back for it)",
+                r.undone
+            ),
+            Some(_) => "; foldable range kept".into(),
+        };
         let message = if report.moves == 0 {
             format!(
-                "OPTIMIZE ({}): no move lowered {} in {} evaluations; the design is unchanged{open}{through}",
+                "OPTIMIZE ({}): no move lowered {} in {} evaluations; the design is unchanged{kept}{open}{through}",
                 cost_label(kind),
                 fmt(before),
                 report.evaluations,
             )
         } else {
             format!(
-                "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves{open}{through}",
+                "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves{kept}{open}{through}",
                 cost_label(kind),
                 fmt(before),
                 fmt(after),

@@ -5,7 +5,9 @@
 use curvefold_engine::adjust::{self, CostKind};
 use curvefold_engine::bspline::BSpline;
 use curvefold_engine::{DVec2, Design, Side};
-use curvefold_gui::app::{ADD, COST_FUNCTION, CREASE_INDEX, FOLD, OPTIMIZE, REMOVE, RESTRICT};
+use curvefold_gui::app::{
+    ADD, COST_FUNCTION, CREASE_INDEX, FOLD, KEEP_RANGE, OPTIMIZE, REMOVE, RESTRICT,
+};
 use curvefold_gui::creases::RESTRICT_REFUSED;
 use curvefold_gui::view2d::{START_HANDLE, crease_point_label};
 use curvefold_gui::{CurvefoldApp, state};
@@ -679,34 +681,45 @@ fn in_fold_mode_a_drag_from_a_control_point_moves_it_instead_of_drawing() {
 
 #[test]
 fn optimize_says_how_the_foldable_range_changed() {
-    // fig10d unfolds to the flat sheet; OPTIMIZE of L1's torsion lowers the cost and costs
-    // the unfolding (the CLI says the same).
-    let design = state::default_design();
-    let mut h = harness_with(design, true);
-    wait_for(&mut h, |a| {
-        a.state.crease_ui.range_for(&a.state.design).is_some()
-    });
-    let st = &mut h.state_mut().state;
-    st.crease_ui.selected = 0;
-    st.crease_ui.cost_kind = CostKind::Torsion;
-    st.start_optimize();
-    assert!(st.wait_optimize());
-    wait_for(&mut h, |a| {
-        a.state.crease_ui.range_for(&a.state.design).is_some()
-    });
-    let st = &h.state().state;
-    let info = st.last_info.clone().unwrap_or_default();
-    let r = st.crease_ui.range_for(&st.design).unwrap();
-    assert!(info.starts_with("OPTIMIZE (torsion)"), "{info}");
-    assert!(
-        info.contains("foldable T = ") && info.contains("(was -1.000 .. "),
-        "{info}"
-    );
-    assert_eq!(
-        info.contains("it no longer unfolds to the flat sheet"),
-        r.fold_min > -1.0,
-        "{info} {r:?}"
-    );
+    // fig10d unfolds to the flat sheet. OPTIMIZE of L1's torsion keeps that (the checkbox,
+    // on by default); with it off, the lower cost costs the unfolding (the CLI says the
+    // same).
+    for keep in [true, false] {
+        let design = state::default_design();
+        let mut h = harness_with(design, true);
+        wait_for(&mut h, |a| {
+            a.state.crease_ui.range_for(&a.state.design).is_some()
+        });
+        assert!(h.state().state.crease_ui.keep_range, "on by default");
+        if !keep {
+            h.get_by_label(KEEP_RANGE).click();
+            h.run();
+            assert!(!h.state().state.crease_ui.keep_range);
+        }
+        let st = &mut h.state_mut().state;
+        st.crease_ui.selected = 0;
+        st.crease_ui.cost_kind = CostKind::Torsion;
+        st.start_optimize();
+        assert!(st.wait_optimize());
+        wait_for(&mut h, |a| {
+            a.state.crease_ui.range_for(&a.state.design).is_some()
+        });
+        let st = &h.state().state;
+        let info = st.last_info.clone().unwrap_or_default();
+        let r = st.crease_ui.range_for(&st.design).unwrap();
+        assert!(info.starts_with("OPTIMIZE (torsion)"), "{info}");
+        assert!(
+            info.contains("foldable T = ") && info.contains("(was -1.000 .. "),
+            "{info}"
+        );
+        assert_eq!(info.contains("foldable range kept"), keep, "{info}");
+        assert_eq!(r.fold_min <= -1.0, keep, "{info} {r:?}");
+        assert_eq!(
+            info.contains("it no longer unfolds to the flat sheet"),
+            !keep,
+            "{info} {r:?}"
+        );
+    }
 }
 
 #[test]
