@@ -73,7 +73,8 @@ enum Command {
         /// SVG: leave out the rulings layer.
         #[arg(long)]
         no_rulings: bool,
-        /// SVG: dashed creases, "DASH,GAP" in mm.
+        /// SVG: dashed creases, "DASH,GAP" in mm: valley folds dashed, mountain folds
+        /// dash-dot (a dot of DASH/5), as origami diagrams draw them.
         #[arg(long, value_parser = parse_dash)]
         dash: Option<(f64, f64)>,
         /// glTF: paper thickness in mm (0: one double-sided surface; more: the two sides of

@@ -877,10 +877,21 @@ fn fold_file_round_trips_to_the_same_design() {
 fn other_formats_are_written() {
     let d = import_fig10d();
     let svg = std::fs::read_to_string(export(&d, "d.svg", &["--dash", "3,2"])).unwrap();
+    // Valley dashed, mountain dash-dot: told apart in black and white too.
+    let layer = |id: &str| {
+        let g = svg.find(&format!("<g id=\"{id}\"")).unwrap();
+        svg[g..g + svg[g..].find('>').unwrap()].to_string()
+    };
+    assert!(svg.contains("width=\"200mm\""), "{svg}");
     assert!(
-        svg.contains("width=\"200mm\"")
-            && svg.contains("id=\"valley\"")
-            && svg.contains("stroke-dasharray=\"3 2\"")
+        layer("valley").contains("stroke-dasharray=\"3 2\""),
+        "{}",
+        layer("valley")
+    );
+    assert!(
+        layer("mountain").contains("stroke-dasharray=\"3 2 0.6 2\""),
+        "{}",
+        layer("mountain")
     );
     let obj = std::fs::read_to_string(export(&d, "d.obj", &[])).unwrap();
     assert!(obj.lines().filter(|l| l.starts_with("f ")).count() > 50);

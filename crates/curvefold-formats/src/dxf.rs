@@ -1,9 +1,13 @@
-//! DXF crease pattern at true size (mm), for cutters, plotters and CAD: one `LINE` per edge
-//! on the layers `CUT` (the sheet's boundary, or one `LINE` per side of the design's outline,
-//! [`to_string_with`]), `MOUNTAIN`, `VALLEY` and `RULINGS`, with the
-//! same assignment as the SVG ([`crate::fold::assignment`]: a crease edge is `VALLEY` when
-//! it is folded as a valley as seen in the drawing, the sheet's front, `MOUNTAIN`
-//! otherwise).
+//! DXF crease pattern at true size (mm), for cutters, plotters and CAD, on the layers `CUT`
+//! (the sheet's boundary, or the design's outline, [`to_string_with`]), `MOUNTAIN`, `VALLEY`
+//! and `RULINGS`, with the same assignment as the SVG ([`crate::fold::assignment`]: a crease
+//! edge is `VALLEY` when it is folded as a valley as seen in the drawing, the sheet's front,
+//! `MOUNTAIN` otherwise). Each layer's edges are written as the SVG's chains
+//! ([`crate::svg::chains`]): a chain of one edge as a `LINE`, a longer one as a `POLYLINE`
+//! (closed where the chain is), so the sheet's outline is one closed polyline that a laser
+//! cutter's software can offset for the kerf and order inside-first, and a crease is one
+//! path (the file used to hold one `LINE` per edge: 244 loose segments for the outline of
+//! fig10d-trimmed).
 //!
 //! DXF's y axis points up, the sheet's down: a point (x, y) of the sheet is written as
 //! (x, height − y), so the drawing looks like the SVG and its origin is the sheet's
@@ -17,7 +21,8 @@
 //! (the `dxf` crate's R2000 output had table heads without handles and no `BLOCKS`; its R12
 //! output had R2000 tables and an entry ezdxf could not read), so the file is written here
 //! directly: group code / value line pairs, CRLF. A crease pattern needs nothing that R12
-//! lacks (only `LINE`s on coloured layers) but an official unit, see `$INSUNITS` below.
+//! lacks (only `LINE`s and `POLYLINE`s on coloured layers) but an official unit, see
+//! `$INSUNITS` below.
 //!
 //! The file has the sections and tables of an R12 file as ezdxf writes one, in their order
 //! (ezdxf's audit of it finds nothing to fix):
@@ -32,7 +37,8 @@
 //!   (`0` and the four layers with their colours, [`LAYERS`]), `STYLE` (`STANDARD`),
 //!   `VIEW`, `UCS` (empty), `APPID` (`ACAD`), `DIMSTYLE` (empty).
 //! - `BLOCKS`: the empty `$MODEL_SPACE` and `$PAPER_SPACE` blocks of an R12 file.
-//! - `ENTITIES`: the `LINE`s, colour by layer; then `EOF`.
+//! - `ENTITIES`: the `LINE`s and `POLYLINE`s (each with its `VERTEX`es and `SEQEND`),
+//!   colour by layer; then `EOF`.
 //!
 //! Coordinates are written with 9 decimals (no exponent); a non-finite one is an error.
 
@@ -114,9 +120,9 @@ pub fn to_string(model: &Model) -> Result<String, FormatError> {
     to_string_with(model, None)
 }
 
-/// The DXF text of the crease pattern with the `CUT` layer `outline` when given: one
-/// `LINE` per side of that closed polygon of the sheet ([`crate::cut_outline`]: the sheet
-/// minus its trims, from the design); without it the model's boundary edges.
+/// The DXF text of the crease pattern with the `CUT` layer `outline` when given: that
+/// closed polygon of the sheet as one closed `POLYLINE` ([`crate::cut_outline`]: the sheet
+/// minus its trims, from the design); without it the model's boundary edges, chained.
 pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String, FormatError> {
     let (w, h) = (model.sheet.w, model.sheet.h);
     if !(w.is_finite() && h.is_finite()) {
@@ -126,44 +132,47 @@ pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String
             format!("sheet {w} × {h} mm"),
         ));
     }
-    let mut lines = Vec::with_capacity(model.edges.len());
-    let mut push = |what: &dyn Fn() -> String, layer, p: DVec2, q: DVec2| {
-        let (a, b) = ([p.x, h - p.y], [q.x, h - q.y]);
-        if !a.iter().chain(&b).all(|c| c.is_finite()) {
-            return Err(FormatError::new(
+    // The paths drawn: (layer, points on the drawing, closed).
+    let mut paths: Vec<(&str, Vec<[f64; 2]>, bool)> = Vec::new();
+    let on_drawing = |what: &dyn Fn() -> String, p: DVec2| {
+        let a = [p.x, h - p.y];
+        if a.iter().all(|c| c.is_finite()) {
+            Ok(a)
+        } else {
+            Err(FormatError::new(
                 "DXF export",
                 what(),
                 "a vertex is not finite",
-            ));
+            ))
         }
-        lines.push((layer, a, b));
-        Ok(())
     };
-    for (i, e) in model.edges.iter().enumerate() {
-        let (Some(&p), Some(&q)) = (
-            model.vertices_2d.get(e.v[0] as usize),
-            model.vertices_2d.get(e.v[1] as usize),
-        ) else {
+    for (name, _) in LAYERS {
+        if outline.is_some() && name == "CUT" {
             continue;
-        };
-        let layer = layer(e);
-        if !(outline.is_some() && layer == "CUT") {
-            push(&|| format!("edge {i}"), layer, p, q)?;
+        }
+        let edges: Vec<usize> = (0..model.edges.len())
+            .filter(|&i| layer(&model.edges[i]) == name)
+            .filter(|&i| {
+                let v = model.edges[i].v;
+                v.iter().all(|&v| (v as usize) < model.vertices_2d.len())
+            })
+            .collect();
+        for c in crate::svg::chains(model, &edges) {
+            let points = (c.vertices.iter())
+                .map(|&v| on_drawing(&|| format!("vertex {v}"), model.vertices_2d[v as usize]))
+                .collect::<Result<Vec<_>, _>>()?;
+            paths.push((name, points, c.closed));
         }
     }
     if let Some(o) = outline {
-        for i in 0..o.len() {
-            push(
-                &|| format!("outline point {i}"),
-                "CUT",
-                o[i],
-                o[(i + 1) % o.len()],
-            )?;
-        }
+        let points = (o.iter().enumerate())
+            .map(|(i, &p)| on_drawing(&|| format!("outline point {i}"), p))
+            .collect::<Result<Vec<_>, _>>()?;
+        paths.push(("CUT", points, true));
     }
 
     // The drawing's extents: the bounds of its lines (the sheet with nothing drawn).
-    let ends = lines.iter().flat_map(|(_, a, b)| [a, b]);
+    let ends = paths.iter().flat_map(|(_, points, _)| points);
     let (lo, hi) = ends.fold(
         ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
         |(lo, hi), p| {
@@ -178,7 +187,7 @@ pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String
     } else {
         ([0.0, 0.0], [w, h])
     };
-    let mut o = Out(String::with_capacity(4096 + 120 * lines.len()));
+    let mut o = Out(String::with_capacity(4096 + 120 * model.edges.len()));
     o.section("HEADER");
     o.pairs(&[(9, "$ACADVER"), (1, VERSION), (9, "$INSBASE")]);
     o.point(10, 0.0, 0.0, true);
@@ -284,10 +293,26 @@ pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String
     o.pair(0, "ENDSEC");
 
     o.section("ENTITIES");
-    for (layer, a, b) in lines {
-        o.pairs(&[(0, "LINE"), (8, layer)]);
-        o.point(10, a[0], a[1], true);
-        o.point(11, b[0], b[1], true);
+    for (layer, points, closed) in paths {
+        match &points[..] {
+            [a, b] if !closed => {
+                o.pairs(&[(0, "LINE"), (8, layer)]);
+                o.point(10, a[0], a[1], true);
+                o.point(11, b[0], b[1], true);
+            }
+            _ => {
+                // (66: vertices follow; 10/20/30: the polyline's elevation point, zero;
+                // 70: 1 closed, 0 open.)
+                o.pairs(&[(0, "POLYLINE"), (8, layer), (66, "1")]);
+                o.point(10, 0.0, 0.0, true);
+                o.pair(70, if closed { "1" } else { "0" });
+                for p in &points {
+                    o.pairs(&[(0, "VERTEX"), (8, layer)]);
+                    o.point(10, p[0], p[1], true);
+                }
+                o.pairs(&[(0, "SEQEND"), (8, layer)]);
+            }
+        }
     }
     o.pairs(&[(0, "ENDSEC"), (0, "EOF")]);
     Ok(o.0)

@@ -38,7 +38,10 @@ use std::fmt::Write;
 pub struct SvgOptions {
     /// Include the rulings layer.
     pub rulings: bool,
-    /// Dash and gap lengths (mm) for crease lines; `None` draws them solid.
+    /// Dash and gap lengths (mm) for crease lines, as origami diagrams draw them: valley
+    /// folds dashed (dash, gap), mountain folds dash-dot (dash, gap, [`mountain_dot`], gap),
+    /// so the two differ in black and white too; `None` draws them solid (told apart by
+    /// colour only).
     pub dash: Option<(f64, f64)>,
     /// Stroke width, mm.
     pub stroke: f64,
@@ -57,6 +60,12 @@ impl Default for SvgOptions {
             outline: None,
         }
     }
+}
+
+/// The dot of a mountain fold's dash-dot pattern for dashes `dash` mm long: a fifth of the
+/// dash, mm.
+pub fn mountain_dot(dash: f64) -> f64 {
+    dash / 5.0
 }
 
 /// A chain of edges: its vertices in order and whether its last vertex joins its first.
@@ -169,7 +178,10 @@ pub fn to_string(model: &Model, opt: &SvgOptions) -> String {
             continue;
         }
         let dash = match (name, opt.dash) {
-            ("valley" | "mountain", Some((d, g))) => format!(" stroke-dasharray=\"{d} {g}\""),
+            ("valley", Some((d, g))) => format!(" stroke-dasharray=\"{d} {g}\""),
+            ("mountain", Some((d, g))) => {
+                format!(" stroke-dasharray=\"{d} {g} {} {g}\"", mountain_dot(d))
+            }
             _ => String::new(),
         };
         let _ = writeln!(

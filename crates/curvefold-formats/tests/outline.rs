@@ -47,6 +47,12 @@ fn svg_cut(svg: &str) -> (usize, Vec<(DVec2, DVec2)>) {
 
 /// The `LINE`s of the DXF's `CUT` layer, in the sheet's coordinates (y down).
 fn dxf_cut(text: &str, height: f64) -> Vec<(DVec2, DVec2)> {
+    dxf_cut_paths(text, height).into_iter().flatten().collect()
+}
+
+/// The segments of each `CUT` entity of a DXF text: a `LINE` one, a `POLYLINE` those between
+/// its `VERTEX`es (and from the last to the first where it is closed).
+fn dxf_cut_paths(text: &str, height: f64) -> Vec<Vec<(DVec2, DVec2)>> {
     let pairs: Vec<(&str, &str)> = text
         .split("\r\n")
         .collect::<Vec<_>>()
@@ -55,26 +61,41 @@ fn dxf_cut(text: &str, height: f64) -> Vec<(DVec2, DVec2)> {
         .map(|c| (c[0].trim(), c[1]))
         .collect();
     let mut out = Vec::new();
+    // The record's value of `want` (the pairs up to the next code 0).
+    let get = |k: usize, want: &str| -> Option<&str> {
+        pairs[k + 1..]
+            .iter()
+            .take_while(|p| p.0 != "0")
+            .find(|p| p.0 == want)
+            .map(|p| p.1)
+    };
+    let num = |k: usize, c: &str| get(k, c).unwrap().parse::<f64>().unwrap();
+    let point = |k: usize, x: &str, y: &str| DVec2::new(num(k, x), height - num(k, y));
     for (k, &(code, value)) in pairs.iter().enumerate() {
-        if code != "0" || value != "LINE" {
+        if code != "0" || get(k, "8") != Some("CUT") {
             continue;
         }
-        let get = |want: &str| -> &str {
-            pairs[k + 1..]
-                .iter()
-                .take_while(|p| p.0 != "0")
-                .find(|p| p.0 == want)
-                .unwrap()
-                .1
-        };
-        if get("8") != "CUT" {
-            continue;
+        match value {
+            "LINE" => out.push(vec![(point(k, "10", "20"), point(k, "11", "21"))]),
+            "POLYLINE" => {
+                let closed = get(k, "70") == Some("1");
+                let mut pts = Vec::new();
+                for (j, &(c, v)) in pairs.iter().enumerate().skip(k + 1) {
+                    match (c, v) {
+                        ("0", "VERTEX") => pts.push(point(j, "10", "20")),
+                        ("0", "SEQEND") => break,
+                        ("0", other) => panic!("{other} inside a POLYLINE"),
+                        _ => {}
+                    }
+                }
+                let mut segs: Vec<_> = pts.windows(2).map(|w| (w[0], w[1])).collect();
+                if closed {
+                    segs.push((pts[pts.len() - 1], pts[0]));
+                }
+                out.push(segs);
+            }
+            _ => {}
         }
-        let n = |c: &str| get(c).parse::<f64>().unwrap();
-        out.push((
-            DVec2::new(n("10"), height - n("20")),
-            DVec2::new(n("11"), height - n("21")),
-        ));
     }
     out
 }
@@ -178,8 +199,13 @@ fn the_cut_layer_of_a_trimmed_design_follows_the_trim() {
         line.len()
     );
     assert!((length(&cut) - perimeter(&outline)).abs() < 1e-4);
-    let lines = dxf_cut(&dxf::to_string_with(&m, Some(&outline)).unwrap(), 200.0);
-    assert_eq!(lines.len(), outline.len());
+    let paths = dxf_cut_paths(&dxf::to_string_with(&m, Some(&outline)).unwrap(), 200.0);
+    assert_eq!(
+        paths.len(),
+        1,
+        "one closed POLYLINE for a laser cutter's offset"
+    );
+    assert_eq!(paths[0].len(), outline.len());
 }
 
 #[test]

@@ -303,12 +303,26 @@ fn dxf_reads_back_with_dxf() {
             assert!(layers.iter().any(|x| x == l), "{name}: no layer {l}");
         }
         let mut count = std::collections::HashMap::<String, usize>::new();
+        // Edges per layer: one per LINE, n − 1 per open POLYLINE of n vertices, n per closed.
         for e in d.entities() {
-            let ::dxf::entities::EntityType::Line(line) = &e.specific else {
-                panic!("{name}: not a LINE");
+            let inside = |p: &::dxf::Point| {
+                assert!(p.y >= -1e-9 && p.y <= m.sheet.h + 1e-9, "{name}: {p:?}");
+                assert!(p.x >= -1e-9 && p.x <= m.sheet.w + 1e-9, "{name}: {p:?}");
             };
-            assert!(line.p1.y >= -1e-9 && line.p1.y <= m.sheet.h + 1e-9);
-            *count.entry(e.common.layer.clone()).or_default() += 1;
+            let edges = match &e.specific {
+                ::dxf::entities::EntityType::Line(line) => {
+                    inside(&line.p1);
+                    inside(&line.p2);
+                    1
+                }
+                ::dxf::entities::EntityType::Polyline(p) => {
+                    let n = p.vertices().inspect(|v| inside(&v.location)).count();
+                    assert!(n >= 3, "{name}: a POLYLINE of {n} vertices");
+                    if p.is_closed() { n } else { n - 1 }
+                }
+                other => panic!("{name}: not a LINE or POLYLINE: {other:?}"),
+            };
+            *count.entry(e.common.layer.clone()).or_default() += edges;
         }
         let want = |pick: &dyn Fn(EdgeKind, f64) -> bool| {
             m.edges
@@ -334,7 +348,7 @@ fn dxf_reads_back_with_dxf() {
             want(&|k, a| k == EdgeKind::Crease && a.to_degrees() < -1e-9),
             "{name}"
         );
-        assert_eq!(d.entities().count(), m.edges.len(), "{name}");
+        assert_eq!(count.values().sum::<usize>(), m.edges.len(), "{name}");
         assert_eq!(
             d.header.default_drawing_units,
             ::dxf::enums::Units::Millimeters
@@ -451,7 +465,9 @@ fn dxf_is_a_complete_r12_file() {
         // The extents are the bounds of the lines drawn (less than the sheet once a trim cuts
         // a whole side away).
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for r in dxf_records(dxf_section(&pairs, "ENTITIES")) {
+        // (A POLYLINE's own point is its elevation, not a point drawn: its VERTEXes are.)
+        let drawn = dxf_records(dxf_section(&pairs, "ENTITIES"));
+        for r in drawn.into_iter().filter(|r| r[0] != (0, "POLYLINE")) {
             for (cx, cy) in [(10, 20), (11, 21)] {
                 if let (Some(x), Some(y)) = (dxf_get(r, cx), dxf_get(r, cy)) {
                     let (x, y): (f64, f64) = (x.trim().parse().unwrap(), y.trim().parse().unwrap());
@@ -537,15 +553,11 @@ fn dxf_is_a_complete_r12_file() {
             .map(|r| dxf_get(r, 2).unwrap())
             .collect();
         assert_eq!(blocks, ["$MODEL_SPACE", "$PAPER_SPACE"], "{name}");
-        // One LINE per edge, on a layer of the table, inside the sheet.
+        // LINEs, and POLYLINEs with their VERTEXes and SEQEND, on the layers of the table,
+        // inside the sheet: as many edges as the model has (a LINE one, an open POLYLINE of
+        // n vertices n − 1, a closed one n), the sheet's outline one closed POLYLINE.
         let entities = dxf_records(dxf_section(&pairs, "ENTITIES"));
-        assert_eq!(entities.len(), m.edges.len(), "{name}");
-        for e in entities {
-            assert_eq!(e[0], (0, "LINE"), "{name}");
-            let layer = dxf_get(e, 8).unwrap();
-            assert!(dxf::LAYERS.iter().any(|l| l.0 == layer), "{name}: {layer}");
-            let codes: Vec<i32> = e[1..].iter().map(|p| p.0).collect();
-            assert_eq!(codes, [8, 10, 20, 30, 11, 21, 31], "{name}");
+        let inside = |e: &[(i32, &str)]| {
             for &(c, v) in &e[2..] {
                 let v: f64 = v.parse().unwrap();
                 let max = match c {
@@ -555,6 +567,51 @@ fn dxf_is_a_complete_r12_file() {
                 };
                 assert!((-1e-9..=max + 1e-9).contains(&v), "{name}: {c} {v}");
             }
+        };
+        let (mut edges, mut closed_cut, mut i) = (0, 0, 0);
+        while i < entities.len() {
+            let e = entities[i];
+            let layer = dxf_get(e, 8).unwrap();
+            assert!(dxf::LAYERS.iter().any(|l| l.0 == layer), "{name}: {layer}");
+            let codes: Vec<i32> = e[1..].iter().map(|p| p.0).collect();
+            i += 1;
+            match e[0].1 {
+                "LINE" => {
+                    assert_eq!(codes, [8, 10, 20, 30, 11, 21, 31], "{name}");
+                    inside(e);
+                    edges += 1;
+                }
+                "POLYLINE" => {
+                    assert_eq!(codes, [8, 66, 10, 20, 30, 70], "{name}");
+                    let closed = dxf_get(e, 70) == Some("1");
+                    let mut n = 0;
+                    while entities[i][0] == (0, "VERTEX") {
+                        let v = entities[i];
+                        let codes: Vec<i32> = v[1..].iter().map(|p| p.0).collect();
+                        assert_eq!(codes, [8, 10, 20, 30], "{name}");
+                        assert_eq!(dxf_get(v, 8), Some(layer), "{name}");
+                        inside(v);
+                        (n, i) = (n + 1, i + 1);
+                    }
+                    assert_eq!(entities[i][0], (0, "SEQEND"), "{name}");
+                    assert_eq!(dxf_get(entities[i], 8), Some(layer), "{name}");
+                    i += 1;
+                    assert!(n >= 3, "{name}: a POLYLINE of {n} vertices");
+                    edges += if closed { n } else { n - 1 };
+                    closed_cut += usize::from(closed && layer == "CUT");
+                }
+                other => panic!("{name}: entity {other}"),
+            }
+        }
+        assert_eq!(edges, m.edges.len(), "{name}");
+        // (On a valid, untrimmed model; a torn one's boundary runs in pieces, which the
+        // CLI and the GUI replace by the sheet's outline, `cut_outline`.)
+        let whole = ["fig10d-primary.json T=0", "fig10d.json T=0"];
+        if whole.contains(&name.as_str()) {
+            assert_eq!(
+                closed_cut, 1,
+                "{name}: the sheet's outline is one closed POLYLINE"
+            );
         }
     }
 }

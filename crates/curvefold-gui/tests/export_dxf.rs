@@ -85,10 +85,21 @@ fn svg_and_dxf_exports_from_the_menu_cut_the_sheets_outline() {
     common::export_via_menu(&mut h, ExportKind::Dxf, &dxf_path);
     let dxf = std::fs::read_to_string(&dxf_path).expect("the DXF is written");
     let lines: Vec<&str> = dxf.lines().map(str::trim).collect();
-    let cut_lines = lines
-        .windows(3)
-        .filter(|w| w[0] == "LINE" && w[1] == "8" && w[2] == "CUT")
-        .count();
-    assert_eq!(cut_lines, 4, "the DXF cuts the four sides");
+    // One closed POLYLINE on CUT through the sheet's four corners (and nothing else).
+    let cut: Vec<usize> = (0..lines.len().saturating_sub(2))
+        .filter(|&i| lines[i + 1] == "8" && lines[i + 2] == "CUT")
+        .collect();
+    let kinds: Vec<&str> = cut.iter().map(|&i| lines[i]).collect();
+    assert_eq!(
+        kinds.iter().filter(|k| **k == "POLYLINE").count(),
+        1,
+        "{kinds:?}"
+    );
+    assert!(!kinds.contains(&"LINE"), "{kinds:?}");
+    assert_eq!(
+        kinds.iter().filter(|k| **k == "VERTEX").count(),
+        4,
+        "the DXF cuts the four sides: {kinds:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
