@@ -529,9 +529,17 @@ fn export_cuts_the_design_outline_and_notes_an_uncovered_sheet() {
             "{name}: {}",
             layer_length(cut)
         );
-        // The DXF's CUT layer: the four sides.
+        // The DXF's CUT layer: the four sides, one closed POLYLINE.
         let dxf = std::fs::read_to_string(export(&d, &format!("outline-{name}.dxf"), &[])).unwrap();
-        assert_eq!(dxf.matches("LINE\r\n  8\r\nCUT\r\n").count(), 4, "{name}");
+        let count = |entity: &str| {
+            dxf.matches(&format!("\n{entity}\r\n  8\r\nCUT\r\n"))
+                .count()
+        };
+        assert_eq!(
+            [count("LINE"), count("POLYLINE"), count("VERTEX")],
+            [0, 1, 4],
+            "{name}"
+        );
         let gap = err.lines().find(|l| l.contains("uncovered"));
         if name.starts_with("fig12") {
             let gap = gap.unwrap_or_else(|| panic!("{err}"));
@@ -579,7 +587,8 @@ fn export_cuts_the_design_outline_and_notes_an_uncovered_sheet() {
         "{err}"
     );
     let dxf = std::fs::read_to_string(dir.join("export/fig12.dxf")).unwrap();
-    assert_eq!(dxf.matches("LINE\r\n  8\r\nCUT\r\n").count(), 4);
+    assert_eq!(dxf.matches("\nPOLYLINE\r\n  8\r\nCUT\r\n").count(), 1);
+    assert_eq!(dxf.matches("\nVERTEX\r\n  8\r\nCUT\r\n").count(), 4);
     let png = tmp("outline-fig12.png");
     let o = bin()
         .arg("render")

@@ -5,9 +5,14 @@ use curvefold_engine::model::Model;
 use std::fmt::Write;
 
 /// OBJ text: one `v` per model vertex (folded, mm), one `vt` per vertex (u = x / width,
-/// v = 1 − y / height), one polygon `f` per face.
+/// v = 1 − y / height), one polygon `f` per face. OBJ states no units nor up axis: the
+/// header comment says them (mm, Z up: the flat sheet lies in the XY plane, as in the STL;
+/// an importer that assumes metres and Y up, as Blender's does, needs scale 0.001 and
+/// Z up; the glTF export is in metres, Y up).
 pub fn obj(model: &Model) -> String {
-    let mut s = String::from("# curvefold folded form, mm\n");
+    let mut s = String::from(
+        "# curvefold folded form\n# units: mm; Z up (the flat sheet lies in the XY plane)\n",
+    );
     for p in &model.vertices_3d {
         let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
     }
