@@ -158,7 +158,7 @@ fn figures_of(g: &Guard, model: &Model) -> (f64, bool, bool) {
     side_figures(g, polygons, &model.creases)
 }
 
-/// Whether RESTRICT's move of crease `k` from `design` to `moved` keeps its side's
+/// Whether RESTRICT's move of crease `k` from `design` to the model `moved` keeps its side's
 /// [`Guard`]: for the torsion and angle costs (the crossed area is the area cost itself), no
 /// more crossed area on the far strips of its side, no mirrored strip or open far side that
 /// was not there. Without it a drag lowering L1's torsion cost on fig10d-bottom-cut was
@@ -166,7 +166,7 @@ fn figures_of(g: &Guard, model: &Model) -> (f64, bool, bool) {
 fn keeps_guard(
     rebuilder: &mut Rebuilder,
     design: &Design,
-    moved: &Design,
+    moved: &Model,
     k: usize,
     kind: CostKind,
 ) -> bool {
@@ -177,10 +177,7 @@ fn keeps_guard(
         return true;
     };
     let g = side_guard(design, k, Some(&now));
-    match rebuilder.build(moved, 0.0) {
-        Ok(next) => !g.broken_by(figures_of(&g, &next)),
-        Err(_) => false,
-    }
+    !g.broken_by(figures_of(&g, moved))
 }
 
 /// Added to a cost (with the crossed area) where it breaks its [`Guard`].
@@ -440,8 +437,18 @@ pub fn restrict_move_with(
     }
     let mut moved = design.clone();
     moved.creases[k].control_points[cp] = to;
-    let after = cost_with(rebuilder, &moved, k, kind, before);
-    if after.is_finite() && after <= before && keeps_guard(rebuilder, design, &moved, k, kind) {
+    // The moved design's cost, and its model where the cost is not decided before the join
+    // (the guard's figures are taken from it: no second build of the moved design).
+    let (after, model) =
+        match above_or_model(rebuilder, &moved, (k, kind, Terms::default()), before) {
+            Ok(Outcome::Early(base)) => (base, None),
+            Ok(Outcome::Model(m)) => (model_cost(&m, k, kind, before), Some(m)),
+            Err(_) => (f64::INFINITY, None),
+        };
+    let taken = after.is_finite()
+        && after <= before
+        && model.is_some_and(|m| keeps_guard(rebuilder, design, &m, k, kind));
+    if taken {
         Ok((moved, true, after))
     } else {
         Ok((design.clone(), false, before))
