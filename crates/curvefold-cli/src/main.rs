@@ -70,7 +70,7 @@ enum Command {
         /// valid folded form (past the foldable range) is written too, with a note saying why.
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         fold: f64,
-        /// SVG: leave out the rulings layer.
+        /// SVG, DXF: leave out the rulings (the cutter gets only the outline and the creases).
         #[arg(long)]
         no_rulings: bool,
         /// SVG: dashed creases, "DASH,GAP" in mm: valley folds dashed, mountain folds
@@ -145,7 +145,7 @@ enum Command {
         #[arg(long, default_value_t = 4000, value_parser = clap::value_parser!(u64).range(1..))]
         max_evals: u64,
         /// Let the foldable range shrink. By default a move is taken only where the moved
-        /// design still folds and unfolds at least as far as the start (to 3 decimals of T;
+        /// design still folds and unfolds at least as far as the start (to 4 decimals of T;
         /// checked at 7 positions per move, and whole at the end).
         #[arg(long)]
         any_range: bool,
@@ -554,9 +554,10 @@ fn run(cli: Cli) -> Result<()> {
                     1600,
                 )
                 .map_err(|e| BadInput(format!("{}: cannot render: {e}", output.display())))?,
-                "dxf" => dxf::to_bytes_with(
+                "dxf" => dxf::to_bytes_with_rulings(
                     &model,
                     curvefold_formats::cut_outline(&d, &model).as_deref(),
+                    !no_rulings,
                 )
                 .map_err(BadInput::from)?,
                 "gltf" => gltf::to_string(
@@ -580,8 +581,8 @@ fn run(cli: Cli) -> Result<()> {
             if dash.is_some() && ext != "svg" {
                 eprintln!("note: --dash applies to .svg only; not used for .{ext}");
             }
-            if no_rulings && ext != "svg" {
-                eprintln!("note: --no-rulings applies to .svg only; not used for .{ext}");
+            if no_rulings && ext != "svg" && ext != "dxf" {
+                eprintln!("note: --no-rulings applies to .svg and .dxf only; not used for .{ext}");
             }
             if thickness > 0.0 && ext != "gltf" {
                 eprintln!("note: --thickness applies to .gltf only; not used for .{ext}");
@@ -778,10 +779,16 @@ fn run(cli: Cli) -> Result<()> {
                 report.evaluations,
                 report.moves,
                 report.millis,
-                if report.moves == 0 {
-                    " (no move lowered the cost: the design is unchanged)"
-                } else {
-                    ""
+                match (report.moves, report.evaluations >= max_evals as usize) {
+                    (0, true) => format!(
+                        " (stopped at --max-evals {max_evals} before a move lowered the cost: the design is unchanged)"
+                    ),
+                    (0, false) => match &report.range {
+                        Some(_) => " (no move lowered the cost and kept the foldable range: the design is unchanged; --any-range lets the range shrink)".to_string(),
+                        None => " (no move lowered the cost: the design is unchanged)".to_string(),
+                    },
+                    (_, true) => format!(" (stopped at --max-evals {max_evals})"),
+                    _ => String::new(),
                 }
             );
             // The chosen cost can rise where the start was worse in what counts first: a far
@@ -804,7 +811,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             if let Some(r) = &report.range {
                 out!(
-                    "foldable range kept: T = {:.3} .. {:.3} (after: {:.3} .. {:.3}; {} builds at other T, {} range(s) searched whole{})",
+                    "foldable range kept: T = {:.4} .. {:.4} (after: {:.4} .. {:.4}; {} builds at other T, {} range(s) searched whole{})",
                     r.before[0],
                     r.before[1],
                     r.after[0],
@@ -821,20 +828,24 @@ fn run(cli: Cli) -> Result<()> {
             } else if report.moves > 0 {
                 // A lower cost can come with a shorter folding motion (fig10d's L1 torsion
                 // with --any-range: unfolding from T = −1 to −0.0018): say so.
-                let range = |d: &curvefold_engine::Design| {
-                    let r = curvefold_engine::motion::foldable_range(d, 1e-4);
-                    match r.design_invalid() {
-                        Some(_) => "none".to_string(),
-                        None => {
-                            let (lo, hi) = r.rounded(4);
-                            format!("T = {lo:.4} .. {hi:.4}")
-                        }
+                let range = |r: &curvefold_engine::motion::FoldRange| match r.design_invalid() {
+                    Some(_) => "none".to_string(),
+                    None => {
+                        let (lo, hi) = r.rounded(4);
+                        format!("T = {lo:.4} .. {hi:.4}")
                     }
                 };
+                let before = curvefold_engine::motion::foldable_range(&d, 1e-4);
+                let after = curvefold_engine::motion::foldable_range(&out, 1e-4);
                 out!(
-                    "foldable range: before {}, after {}",
-                    range(&d),
-                    range(&out)
+                    "foldable range: before {}, after {}{}",
+                    range(&before),
+                    range(&after),
+                    if after.design_invalid().is_none() && after.fold_min > -1.0 {
+                        ": it does not unfold to the flat sheet"
+                    } else {
+                        ""
+                    }
                 );
             }
             write_design(&output, &out)?;

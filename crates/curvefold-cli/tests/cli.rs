@@ -902,6 +902,13 @@ fn other_formats_are_written() {
         "{}",
         layer("mountain")
     );
+    // --no-rulings leaves them out of the DXF too (a laser cutter gets what it cuts).
+    let dxf = std::fs::read_to_string(export(&d, "d.dxf", &[])).unwrap();
+    let bare = std::fs::read_to_string(export(&d, "bare.dxf", &["--no-rulings"])).unwrap();
+    let on_rulings = |t: &str| t.matches("\r\n  8\r\nRULINGS\r\n").count();
+    assert!(on_rulings(&dxf) > 50, "{}", on_rulings(&dxf));
+    assert_eq!(on_rulings(&bare), 0);
+    assert!(bare.contains("\r\nVALLEY\r\n") && bare.contains("\r\nRULINGS\r\n"));
     let obj = std::fs::read_to_string(export(&d, "d.obj", &[])).unwrap();
     assert!(obj.lines().filter(|l| l.starts_with("f ")).count() > 50);
     let stl = std::fs::read(export(&d, "d.stl", &[])).unwrap();
@@ -2286,7 +2293,7 @@ fn optimize_keeps_the_foldable_range_and_says_so() {
     };
     let (text, out) = run(&[], "optimized-kept.json");
     assert!(
-        text.contains("foldable range kept: T = -1.000 .. 0.004 (after: -1.000 .. 0.00"),
+        text.contains("foldable range kept: T = -1.0000 .. 0.0047 (after: -1.0000 .. 0.00"),
         "{text}"
     );
     let (v, lo, _) = motion_range(&out);

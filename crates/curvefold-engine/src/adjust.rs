@@ -480,14 +480,15 @@ pub struct Options {
     pub max_evals: usize,
     /// Keep the start's foldable range ([`crate::motion::foldable_range`], to
     /// [`RANGE_DECIMALS`] decimals of T): a move is taken only where the moved design is
-    /// valid at 7 positions of that range, then at steps of 1/32 of T across it (a position
+    /// valid at 7 positions of that range, then at steps of 1/32 of T across it (where the
+    /// start is valid at those positions; a position
     /// where a move fails is tried first from then on), and the design returned folds and
     /// unfolds at least as far as the start (its range searched whole; where the search's
     /// end does not, the last design on its way that does). Without it, lowering the
     /// torsion or angle cost of fig10d's creases left designs that no longer unfold to the
     /// flat sheet (rulings crossing at T = −0.0001 to −0.38) in 7 runs of 8; with it, all
-    /// 8 keep T = −1 .. 0.004, 7 of them at costs within 0.00015 1/mm or 2.8° of the loose
-    /// search's (L1's torsion 0.00492 → 0.00336 1/mm, where the loose search ends at
+    /// 8 keep T = −1 .. 0.0047, 7 of them at costs within 0.00015 1/mm or 2.8° of the loose
+    /// search's (L1's torsion 0.00492 → 0.00339 1/mm, where the loose search ends at
     /// 0.00340 unfolding only to T = −0.0018), at 2–5 times the time.
     pub keep_range: bool,
 }
@@ -503,9 +504,13 @@ impl Options {
     }
 }
 
-/// The decimals of T to which [`Options::keep_range`] keeps the foldable range (as the GUI
-/// shows it).
-pub const RANGE_DECIMALS: i32 = 3;
+/// The decimals of T to which [`Options::keep_range`] keeps the foldable range (with 3, as
+/// the GUI shows it, a range ending at T = 0.0107 was "kept" ending at 0.0103).
+pub const RANGE_DECIMALS: i32 = 4;
+
+/// The tolerance in T of the foldable ranges [`Options::keep_range`] compares (a tenth of
+/// the last decimal kept).
+const RANGE_TOL: f64 = 1e-5;
 
 /// The foldable range OPTIMIZE kept ([`Options::keep_range`]).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -564,6 +569,13 @@ pub fn optimize_with(
     progress: &mut dyn FnMut(usize, f64) -> bool,
 ) -> (Design, Report) {
     let t0 = Instant::now();
+    // The callback is shown the best cost so far over all the searches (a second search from
+    // the start, the pattern search's, began by showing the start's cost again).
+    let mut best_shown = f64::INFINITY;
+    let progress = &mut |evals: usize, cost: f64| {
+        best_shown = best_shown.min(cost);
+        progress(evals, best_shown)
+    };
     let Options {
         method,
         max_evals,
@@ -571,11 +583,11 @@ pub fn optimize_with(
     } = options;
     // The range to keep: none where the start is not valid at T = 0 (nothing folds yet).
     let range = keep_range
-        .then(|| crate::motion::foldable_range(design, 1e-4))
+        .then(|| crate::motion::foldable_range(design, RANGE_TOL))
         .filter(|r| r.design_invalid().is_none())
         .map(|r| {
             let (lo, hi) = r.rounded(RANGE_DECIMALS);
-            Keep::new(lo, hi)
+            Keep::new(design, lo, hi)
         });
     // One rebuilder for every trial: they all differ from the start in crease k only.
     let rebuilder = RefCell::new(Rebuilder::new());
@@ -764,6 +776,8 @@ struct Keep {
     lo: f64,
     hi: f64,
     samples: RefCell<Vec<(f64, Rebuilder)>>,
+    /// The positions of the scan ([`range_grid`]) at which the start is valid.
+    grid: Vec<f64>,
     learned: std::cell::Cell<usize>,
     /// Builds made by the checks.
     builds: std::cell::Cell<usize>,
@@ -772,17 +786,31 @@ struct Keep {
 }
 
 impl Keep {
-    fn new(lo: f64, hi: f64) -> Self {
+    /// The check of the range [`lo`, `hi`] of `start`: only at positions where the start
+    /// itself is valid (its range, found by the range search's scan and bisections, can hold
+    /// a position where it is not: fig11b is invalid at T = −0.075, by 5e-6 mm² of crossed
+    /// rulings, inside its range T = −0.0755 .. 0.6677, and every move failed there).
+    fn new(start: &Design, lo: f64, hi: f64) -> Self {
+        let prep = crate::model::Prepared::new(start).ok();
+        let builds = std::cell::Cell::new(0);
+        let valid_counted = |t: f64| {
+            builds.set(builds.get() + 1);
+            (prep.as_ref()).is_some_and(|p| crate::motion::check_prepared(p, t).is_ok())
+        };
+        let samples = (range_samples(lo, hi).into_iter())
+            .filter(|&t| valid_counted(t))
+            .map(|t| (t, Rebuilder::new()))
+            .collect();
+        let grid = (range_grid(lo, hi).into_iter())
+            .filter(|&t| valid_counted(t))
+            .collect();
         Self {
             lo,
             hi,
-            samples: RefCell::new(
-                (range_samples(lo, hi).into_iter())
-                    .map(|t| (t, Rebuilder::new()))
-                    .collect(),
-            ),
+            samples: RefCell::new(samples),
+            grid,
             learned: Default::default(),
-            builds: Default::default(),
+            builds,
             whole_checks: Default::default(),
         }
     }
@@ -807,7 +835,7 @@ impl Keep {
         let Ok(prep) = crate::model::Prepared::new(design) else {
             return false;
         };
-        for t in range_grid(self.lo, self.hi) {
+        for &t in &self.grid {
             if samples.iter().any(|(s, _)| *s == t) {
                 continue;
             }
@@ -826,7 +854,7 @@ impl Keep {
 
     /// `design`'s foldable range rounded as the kept one, where it holds the kept one.
     fn whole(&self, design: &Design) -> Option<[f64; 2]> {
-        let r = crate::motion::foldable_range(design, 1e-4);
+        let r = crate::motion::foldable_range(design, RANGE_TOL);
         self.whole_checks.set(self.whole_checks.get() + 1);
         let (lo, hi) = r.rounded(RANGE_DECIMALS);
         (r.design_invalid().is_none() && lo <= self.lo && hi >= self.hi).then_some([lo, hi])

@@ -333,7 +333,7 @@ fn optimize_keeps_the_foldable_range_unless_told_not_to() {
     use curvefold_engine::motion::foldable_range;
     let d = fig10d();
     let range = |d: &Design| {
-        let (lo, hi) = foldable_range(d, 1e-4).rounded(3);
+        let (lo, hi) = foldable_range(d, 1e-5).rounded(adjust::RANGE_DECIMALS);
         [lo, hi]
     };
     let start = range(&d);

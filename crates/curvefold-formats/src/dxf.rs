@@ -124,6 +124,17 @@ pub fn to_string(model: &Model) -> Result<String, FormatError> {
 /// closed polygon of the sheet as one closed `POLYLINE` ([`crate::cut_outline`]: the sheet
 /// minus its trims, from the design); without it the model's boundary edges, chained.
 pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String, FormatError> {
+    to_string_with_rulings(model, outline, true)
+}
+
+/// [`to_string_with`], with the `RULINGS` layer's lines or without them (`rulings` false:
+/// the layer stays in the table, empty; a laser cutter is sent only what it cuts and
+/// scores).
+pub fn to_string_with_rulings(
+    model: &Model,
+    outline: Option<&[DVec2]>,
+    rulings: bool,
+) -> Result<String, FormatError> {
     let (w, h) = (model.sheet.w, model.sheet.h);
     if !(w.is_finite() && h.is_finite()) {
         return Err(FormatError::new(
@@ -147,7 +158,7 @@ pub fn to_string_with(model: &Model, outline: Option<&[DVec2]>) -> Result<String
         }
     };
     for (name, _) in LAYERS {
-        if outline.is_some() && name == "CUT" {
+        if (outline.is_some() && name == "CUT") || (!rulings && name == "RULINGS") {
             continue;
         }
         let edges: Vec<usize> = (0..model.edges.len())
@@ -326,6 +337,15 @@ pub fn to_bytes(model: &Model) -> Result<Vec<u8>, FormatError> {
 /// The DXF file bytes of [`to_string_with`].
 pub fn to_bytes_with(model: &Model, outline: Option<&[DVec2]>) -> Result<Vec<u8>, FormatError> {
     to_string_with(model, outline).map(String::into_bytes)
+}
+
+/// The DXF file bytes of [`to_string_with_rulings`].
+pub fn to_bytes_with_rulings(
+    model: &Model,
+    outline: Option<&[DVec2]>,
+    rulings: bool,
+) -> Result<Vec<u8>, FormatError> {
+    to_string_with_rulings(model, outline, rulings).map(String::into_bytes)
 }
 
 #[cfg(test)]

@@ -1476,13 +1476,15 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
     )
     .on_hover_text(
         "Take a move only where the design still folds and unfolds at least as far as \
-         before (to 3 decimals of T). Off, a lower torsion or angle cost often costs the \
+         before (to 4 decimals of T). Off, a lower torsion or angle cost often costs the \
          unfolding to the flat sheet.",
     );
     if let Some(job) = &st.crease_ui.optimize {
         let (evals, best) = job.progress();
         let mut stop = false;
         ui.horizontal(|ui| {
+            // STOP first: it stays where it is while the text beside it changes width.
+            stop = ui.button(STOP).clicked();
             ui.spinner();
             let best = if best.is_finite() {
                 cost_ui(job.kind, best)
@@ -1500,7 +1502,6 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             } else {
                 ui.label(format!("{evals} evaluations, best {best}"));
             }
-            stop = ui.button(STOP).clicked();
         });
         if stop {
             st.stop_optimize();

@@ -25,7 +25,7 @@ pub const RESTRICT_REFUSED: &str =
     "RESTRICT: move refused (the cost would rise, or rulings cross or a far side open)";
 
 /// Default evaluation budget of OPTIMIZE.
-pub const DEFAULT_MAX_EVALS: usize = 600;
+pub const DEFAULT_MAX_EVALS: usize = 4000;
 
 /// Tolerance in T of the foldable range.
 pub const RANGE_TOL: f64 = 1e-4;
@@ -561,16 +561,29 @@ impl AppState {
             ),
             Some(_) => "; foldable range kept".into(),
         };
+        // How it ended: STOP, the evaluation budget, or converged.
+        let ended = if job.stop.load(Ordering::Relaxed) {
+            " (stopped)"
+        } else if report.evaluations >= self.crease_ui.max_evals {
+            " (stopped at max evaluations)"
+        } else {
+            ""
+        };
         let message = if report.moves == 0 {
+            let with = if report.range.is_some() {
+                " and kept the foldable range"
+            } else {
+                ""
+            };
             format!(
-                "OPTIMIZE ({}): no move lowered {} in {} evaluations; the design is unchanged{kept}{open}{through}",
+                "OPTIMIZE ({}){ended}: no move lowered {}{with} in {} evaluations; the design is unchanged{kept}{open}{through}",
                 cost_label(kind),
                 fmt(before),
                 report.evaluations,
             )
         } else {
             format!(
-                "OPTIMIZE ({}): {} to {} in {} evaluations, {} moves{kept}{open}{through}",
+                "OPTIMIZE ({}){ended}: {} to {} in {} evaluations, {} moves{kept}{open}{through}",
                 cost_label(kind),
                 fmt(before),
                 fmt(after),

@@ -327,10 +327,11 @@ impl AppState {
         if let Some(prev) = self.undo_stack.pop() {
             let cur = self.restore(prev);
             self.redo_stack.push(cur);
-            // An error or a RESTRICT note shown was about the state left: it no longer
-            // applies.
+            // An error, a RESTRICT note or an edit's message (OPTIMIZE's) shown was about
+            // the state left: it no longer applies.
             self.last_error = None;
             self.crease_ui.note = None;
+            self.last_info = None;
             self.fix_selection();
             self.refresh();
         }
@@ -342,10 +343,11 @@ impl AppState {
         if let Some(next) = self.redo_stack.pop() {
             let cur = self.restore(next);
             self.undo_stack.push(cur);
-            // An error or a RESTRICT note shown was about the state left: it no longer
-            // applies.
+            // An error, a RESTRICT note or an edit's message (OPTIMIZE's) shown was about
+            // the state left: it no longer applies.
             self.last_error = None;
             self.crease_ui.note = None;
+            self.last_info = None;
             self.fix_selection();
             self.refresh();
         }

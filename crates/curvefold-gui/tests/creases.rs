@@ -490,6 +490,15 @@ fn stop_ends_optimize_early_with_its_best_design() {
     let after = adjust::cost(&st.design, 0, CostKind::Torsion);
     assert!(after <= adjust::cost(&design, 0, CostKind::Torsion));
     assert!(st.undo_stack.len() <= 1);
+    // Its message says it was stopped (it read like a finished search).
+    let info = st.last_info.clone().unwrap_or_default();
+    assert!(info.starts_with("OPTIMIZE (torsion) (stopped): "), "{info}");
+    // Undo takes the message about the undone result away with it.
+    if st.undo_stack.len() == 1 {
+        h.get_by_label("Undo").click();
+        h.run();
+        assert_eq!(h.state().state.last_info, None);
+    }
 }
 
 /// Clicks OPTIMIZE and returns the running job's stop flag and progress.
