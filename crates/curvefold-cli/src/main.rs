@@ -1522,10 +1522,11 @@ fn motion_frames(
             Some(_) => {
                 "outside any foldable range (the design itself is not valid at T = 0)".to_string()
             }
-            None => format!(
-                "past the foldable range T = {:.4} .. {:.4}",
-                r.fold_min, r.fold_max
-            ),
+            None => {
+                // Rounded inwards, as `motion --range` prints it.
+                let (lo, hi) = r.rounded(4);
+                format!("past the foldable range T = {lo:.4} .. {hi:.4}")
+            }
         };
         eprintln!(
             "note: {which} {verb} {place} with no valid folded form (the sheet is shown torn or crossing itself): {}",

@@ -1043,7 +1043,7 @@ fn motion_notes_frames_past_the_foldable_range() {
     ] {
         let (_, err) = motion_output(&d, &["--frames", "3", "--to", "0.6"], &out);
         assert!(
-            err.contains("note: frame 2 (T = 0.6000) lies past the foldable range T = -1.0000 .. 0.5043 with no valid folded form")
+            err.contains("note: frame 2 (T = 0.6000) lies past the foldable range T = -1.0000 .. 0.5042 with no valid folded form")
                 && err.contains("rulings of crease P cross near"),
             "{err}"
         );
