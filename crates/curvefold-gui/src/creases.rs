@@ -516,12 +516,17 @@ impl AppState {
             }
         };
         let mut text = format!("{message}; foldable T = {}", show(after));
+        let flat = |r: &FoldRange| r.design_invalid().is_none() && r.fold_min <= -1.0;
         if let Some(b) = &before {
             text.push_str(&format!(" (was {})", show(b)));
-            let flat = |r: &FoldRange| r.design_invalid().is_none() && r.fold_min <= -1.0;
-            if flat(b) && !flat(after) {
-                text.push_str(": it no longer unfolds to the flat sheet");
-            }
+        }
+        if after.design_invalid().is_none() && !flat(after) {
+            // A design that folds but not from the flat sheet cannot be made from one.
+            text.push_str(if before.as_ref().is_some_and(flat) {
+                ": it no longer unfolds to the flat sheet"
+            } else {
+                ": it does not unfold to the flat sheet"
+            });
         }
         self.last_info = Some(text);
     }

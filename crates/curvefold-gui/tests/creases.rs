@@ -731,6 +731,42 @@ fn optimize_says_how_the_foldable_range_changed() {
     }
 }
 
+/// A result that folds but not from the flat sheet says so, also where the start had no
+/// foldable range to lose (fig12's L2 on the area cost: its crossings go, and the result
+/// folds only over T = −0.048 .. 0).
+#[test]
+fn optimize_says_when_its_result_does_not_unfold_to_the_flat_sheet() {
+    let path = format!(
+        "{}/../../examples/fig12-two-creases-one-side.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let design = curvefold_formats::design_json::read(std::path::Path::new(&path)).unwrap();
+    let l2 = design.creases.iter().position(|c| c.id == "L2").unwrap();
+    let mut h = harness_with(design, true);
+    wait_for(&mut h, |a| {
+        a.state.crease_ui.range_for(&a.state.design).is_some()
+    });
+    let st = &mut h.state_mut().state;
+    st.crease_ui.selected = l2;
+    st.crease_ui.cost_kind = CostKind::Area;
+    st.start_optimize();
+    assert!(st.wait_optimize());
+    wait_for(&mut h, |a| {
+        a.state.crease_ui.range_for(&a.state.design).is_some()
+    });
+    let st = &h.state().state;
+    let info = st.last_info.clone().unwrap_or_default();
+    let r = st.crease_ui.range_for(&st.design).unwrap();
+    assert!(
+        r.design_invalid().is_none() && r.fold_min > -1.0,
+        "premise: {r:?}"
+    );
+    assert!(
+        info.contains("(was none): it does not unfold to the flat sheet"),
+        "{info}"
+    );
+}
+
 #[test]
 fn a_fold_stroke_that_does_not_run_edge_to_edge_is_not_added() {
     let design = state::default_design();
