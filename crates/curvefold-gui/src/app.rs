@@ -36,6 +36,10 @@ pub const CREASE_INDEX: &str = "CREASE INDEX";
 pub const COST_FUNCTION: &str = "COST FUNCTION";
 /// Label of the OPTIMIZE button.
 pub const OPTIMIZE: &str = "OPTIMIZE";
+/// Label of the Export menu's toggle of the rulings in SVG and DXF.
+pub const EXPORT_RULINGS: &str = "rulings in SVG / DXF";
+/// Label of the Export menu's toggle of dashed creases in SVG.
+pub const EXPORT_DASHED: &str = "dashed creases in SVG";
 /// Label of OPTIMIZE's toggle that keeps the foldable range.
 pub const KEEP_RANGE: &str = "keep foldable range";
 /// Label of the button that stops OPTIMIZE.
@@ -654,7 +658,7 @@ impl CurvefoldApp {
             self.state.last_error = Some("There is no model to export".into());
             return false;
         };
-        match files::export(kind, &path, &self.state.design, model) {
+        match files::export(kind, &path, &self.state.design, model, &self.state.export) {
             Ok(()) => {
                 // The model shown is exported: say so when it is not the design's own
                 // position (the rulings of a crease pattern move with T).
@@ -739,6 +743,13 @@ impl CurvefoldApp {
                             self.export(kind);
                         }
                     }
+                    ui.separator();
+                    let o = &mut self.state.export;
+                    ui.checkbox(&mut o.rulings, EXPORT_RULINGS)
+                        .on_hover_text("Off: the cutter gets only the outline and the creases");
+                    ui.checkbox(&mut o.dashed, EXPORT_DASHED).on_hover_text(
+                        "Valleys dashed, mountains dash-dot (3 mm dashes, 2 mm gaps), as origami diagrams draw them",
+                    );
                 });
                 ui.separator();
                 if ui.button("Quit").clicked() {

@@ -149,22 +149,58 @@ impl ExportKind {
     }
 }
 
+/// Options of the crease-pattern exports (SVG, DXF), as the CLI's `--no-rulings` and
+/// `--dash`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExportOptions {
+    /// Write the rulings (SVG and DXF); off, a laser cutter gets only what it cuts and
+    /// scores.
+    pub rulings: bool,
+    /// SVG: dashed creases ([`DASH`]): valleys dashed, mountains dash-dot, told apart in
+    /// black and white.
+    pub dashed: bool,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        Self {
+            rulings: true,
+            dashed: false,
+        }
+    }
+}
+
+/// Dash and gap of [`ExportOptions::dashed`], mm (as the CLI's `--dash 3,2`).
+pub const DASH: (f64, f64) = (3.0, 2.0);
+
 /// Writes a model export (not PNG, which needs the window).
-pub fn export(kind: ExportKind, path: &Path, design: &Design, model: &Model) -> Result<()> {
+pub fn export(
+    kind: ExportKind,
+    path: &Path,
+    design: &Design,
+    model: &Model,
+    options: &ExportOptions,
+) -> Result<()> {
     let bytes: Vec<u8> = match kind {
         ExportKind::Fold => curvefold_formats::fold::to_string(design, model).into_bytes(),
         // The cut layer is the design's outline (the sheet minus its trim), whatever the
         // model's faces cover.
         ExportKind::Svg => {
-            let options = curvefold_formats::svg::SvgOptions {
+            let svg = curvefold_formats::svg::SvgOptions {
                 outline: curvefold_formats::cut_outline(design, model),
+                rulings: options.rulings,
+                dash: options.dashed.then_some(DASH),
                 ..Default::default()
             };
-            curvefold_formats::svg::to_string(model, &options).into_bytes()
+            curvefold_formats::svg::to_string(model, &svg).into_bytes()
         }
         ExportKind::Dxf => {
             let outline = curvefold_formats::cut_outline(design, model);
-            curvefold_formats::dxf::to_bytes_with(model, outline.as_deref())?
+            curvefold_formats::dxf::to_bytes_with_rulings(
+                model,
+                outline.as_deref(),
+                options.rulings,
+            )?
         }
         ExportKind::Obj => curvefold_formats::mesh::obj(model).into_bytes(),
         ExportKind::Stl => curvefold_formats::mesh::stl(model),
@@ -377,10 +413,19 @@ mod tests {
             .filter(|&k| k != ExportKind::Png)
         {
             let p = dir.join(format!("x.{}", kind.extension()));
-            export(kind, &p, &d, &m).expect("export");
+            export(kind, &p, &d, &m, &ExportOptions::default()).expect("export");
             assert!(std::fs::metadata(&p).expect("file").len() > 100);
         }
-        assert!(export(ExportKind::Png, &dir.join("x.png"), &d, &m).is_err());
+        assert!(
+            export(
+                ExportKind::Png,
+                &dir.join("x.png"),
+                &d,
+                &m,
+                &ExportOptions::default()
+            )
+            .is_err()
+        );
         let img = egui::ColorImage::new([4, 3], vec![egui::Color32::RED; 12]);
         save_png(&dir.join("x.png"), &img).expect("png");
         let back = image::open(dir.join("x.png")).expect("decode").to_rgba8();

@@ -131,6 +131,8 @@ pub struct AppState {
     pub selected_param: Param,
     /// Camera and display options.
     pub view: ViewSettings,
+    /// Options of the SVG and DXF exports (the File ▸ Export menu).
+    pub export: crate::files::ExportOptions,
     /// The last error, shown in a banner until dismissed.
     pub last_error: Option<String>,
     /// The last informational message (saved, exported …).
@@ -179,6 +181,7 @@ impl AppState {
             selected_cp: 0,
             selected_param: Param::K,
             view: ViewSettings::default(),
+            export: Default::default(),
             last_error: None,
             last_info: None,
             model: None,

@@ -103,3 +103,50 @@ fn svg_and_dxf_exports_from_the_menu_cut_the_sheets_outline() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The Export menu's toggles: rulings left out of the SVG and the DXF (a laser cutter gets
+/// only what it cuts and scores), and dashed creases in the SVG, valleys dashed and
+/// mountains dash-dot (as the CLI's `--no-rulings` and `--dash 3,2`).
+#[test]
+fn the_export_menu_leaves_the_rulings_out_and_dashes_the_creases() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-export-opts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let mut h = common::harness_with(state::default_design(), false);
+    let on_rulings = |t: &str| t.matches("\r\n  8\r\nRULINGS\r\n").count();
+    let with = dir.join("with.dxf");
+    common::export_via_menu(&mut h, ExportKind::Dxf, &with);
+    assert!(on_rulings(&std::fs::read_to_string(&with).unwrap()) > 50);
+    // Both toggles are in File ▸ Export.
+    for label in [
+        curvefold_gui::app::EXPORT_RULINGS,
+        curvefold_gui::app::EXPORT_DASHED,
+    ] {
+        use egui_kittest::kittest::Queryable;
+        h.get_by_label("File").click();
+        h.run();
+        h.get_by_label("Export").click();
+        h.run();
+        h.get_by_label(label).click();
+        h.run();
+        h.key_press(egui::Key::Escape);
+        h.run();
+    }
+    let o = h.state().state.export;
+    assert!(!o.rulings && o.dashed, "{o:?}");
+    let without = dir.join("without.dxf");
+    common::export_via_menu(&mut h, ExportKind::Dxf, &without);
+    let text = std::fs::read_to_string(&without).unwrap();
+    assert_eq!(on_rulings(&text), 0);
+    assert!(text.contains("\r\nVALLEY\r\n"));
+    let svg_path = dir.join("dashed.svg");
+    common::export_via_menu(&mut h, ExportKind::Svg, &svg_path);
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    assert!(!svg.contains("id=\"rulings\""), "rulings layer written");
+    let layer = |id: &str| {
+        let g = svg.find(&format!("<g id=\"{id}\"")).unwrap();
+        svg[g..g + svg[g..].find('>').unwrap()].to_string()
+    };
+    assert!(layer("valley").contains("stroke-dasharray=\"3 2\""));
+    assert!(layer("mountain").contains("stroke-dasharray=\"3 2 0.6 2\""));
+    let _ = std::fs::remove_dir_all(&dir);
+}
