@@ -40,6 +40,8 @@ pub const OPTIMIZE: &str = "OPTIMIZE";
 pub const EXPORT_RULINGS: &str = "rulings in SVG / DXF";
 /// Label of the Export menu's toggle of dashed creases in SVG.
 pub const EXPORT_DASHED: &str = "dashed creases in SVG";
+/// What the foldable range's text adds where the design does not unfold to the flat sheet.
+pub const NOT_FROM_FLAT: &str = "does not unfold to the flat sheet";
 /// Label of OPTIMIZE's toggle that keeps the foldable range.
 pub const KEEP_RANGE: &str = "keep foldable range";
 /// Label of the button that stops OPTIMIZE.
@@ -1327,7 +1329,20 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
         None if st.crease_ui.range_running() => "foldable T: computing…".to_string(),
         None => "foldable T: not computed".to_string(),
     };
-    let label = ui.label(RichText::new(text).small());
+    // A design that folds but cannot be unfolded to the flat sheet cannot be made from one
+    // (an edit, a RESTRICT drag or OPTIMIZE without its range kept can lead there).
+    let not_flat = current.is_some_and(|r| r.design_invalid().is_none() && r.fold_min > -1.0);
+    let text = if not_flat {
+        format!("{text} · {NOT_FROM_FLAT}")
+    } else {
+        text
+    };
+    let rich = RichText::new(text).small();
+    let label = ui.label(if not_flat {
+        rich.color(Color32::from_rgb(255, 170, 60))
+    } else {
+        rich
+    });
     if let Some(r) = current {
         label.on_hover_text(format!(
             "unfolding ends at {}\nfolding ends at {}",

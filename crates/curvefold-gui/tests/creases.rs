@@ -767,6 +767,32 @@ fn optimize_says_when_its_result_does_not_unfold_to_the_flat_sheet() {
     );
 }
 
+/// The foldable range's text says when the design does not unfold to the flat sheet
+/// (fig10d-perturbed-optimized folds over T = −0.50 .. 0.002), and not where it does.
+#[test]
+fn the_range_text_says_when_the_design_does_not_unfold_to_the_flat_sheet() {
+    use curvefold_gui::app::NOT_FROM_FLAT;
+    for (name, not_flat) in [("fig10d-perturbed-optimized", true), ("fig10d", false)] {
+        let path = format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let design = curvefold_formats::design_json::read(std::path::Path::new(&path)).unwrap();
+        let mut h = harness_with(design, true);
+        wait_for(&mut h, |a| {
+            a.state.crease_ui.range_for(&a.state.design).is_some()
+        });
+        let r = h
+            .state()
+            .state
+            .crease_ui
+            .range_for(&h.state().state.design)
+            .cloned();
+        let (lo, hi) = r.expect("range").rounded(3);
+        let base = format!("foldable T = {lo:.3} .. {hi:.3}");
+        let warned = format!("{base} · {NOT_FROM_FLAT}");
+        assert_eq!(h.query_by_label(&warned).is_some(), not_flat, "{name}");
+        assert_eq!(h.query_by_label(&base).is_some(), !not_flat, "{name}");
+    }
+}
+
 #[test]
 fn a_fold_stroke_that_does_not_run_edge_to_edge_is_not_added() {
     let design = state::default_design();
