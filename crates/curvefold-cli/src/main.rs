@@ -841,7 +841,7 @@ fn run(cli: Cli) -> Result<()> {
                     "foldable range: before {}, after {}{}",
                     range(&before),
                     range(&after),
-                    if after.design_invalid().is_none() && after.fold_min > -1.0 {
+                    if after.design_invalid().is_none() && !after.unfolds_to_flat() {
                         ": it does not unfold to the flat sheet"
                     } else {
                         ""

@@ -78,6 +78,12 @@ impl FoldRange {
         )
     }
 
+    /// Whether the design unfolds to the flat sheet: it is valid at T = 0 and its range
+    /// reaches T = −1. A design that folds but does not cannot be folded from a flat sheet.
+    pub fn unfolds_to_flat(&self) -> bool {
+        self.design_invalid().is_none() && self.fold_min <= -1.0
+    }
+
     /// Why the design itself (T = 0) is not valid, when it is not: the range is then empty
     /// (`fold_min = fold_max = 0`, [`foldable_range`]) and both limits are this one, at T = 0.
     pub fn design_invalid(&self) -> Option<&Limit> {

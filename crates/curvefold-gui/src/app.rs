@@ -1331,7 +1331,7 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
     };
     // A design that folds but cannot be unfolded to the flat sheet cannot be made from one
     // (an edit, a RESTRICT drag or OPTIMIZE without its range kept can lead there).
-    let not_flat = current.is_some_and(|r| r.design_invalid().is_none() && r.fold_min > -1.0);
+    let not_flat = current.is_some_and(|r| r.design_invalid().is_none() && !r.unfolds_to_flat());
     let text = if not_flat {
         format!("{text} · {NOT_FROM_FLAT}")
     } else {

@@ -516,13 +516,12 @@ impl AppState {
             }
         };
         let mut text = format!("{message}; foldable T = {}", show(after));
-        let flat = |r: &FoldRange| r.design_invalid().is_none() && r.fold_min <= -1.0;
         if let Some(b) = &before {
             text.push_str(&format!(" (was {})", show(b)));
         }
-        if after.design_invalid().is_none() && !flat(after) {
+        if after.design_invalid().is_none() && !after.unfolds_to_flat() {
             // A design that folds but not from the flat sheet cannot be made from one.
-            text.push_str(if before.as_ref().is_some_and(flat) {
+            text.push_str(if before.as_ref().is_some_and(FoldRange::unfolds_to_flat) {
                 ": it no longer unfolds to the flat sheet"
             } else {
                 ": it does not unfold to the flat sheet"

@@ -688,6 +688,26 @@ fn in_fold_mode_a_drag_from_a_control_point_moves_it_instead_of_drawing() {
     );
 }
 
+/// Runs OPTIMIZE of crease `k` for `kind` to its end and waits for its result's foldable
+/// range: the message shown then, and the range.
+fn optimize_until_its_range_is_known(
+    h: &mut Harness<'static, CurvefoldApp>,
+    k: usize,
+    kind: CostKind,
+) -> (String, curvefold_engine::motion::FoldRange) {
+    let st = &mut h.state_mut().state;
+    st.crease_ui.selected = k;
+    st.crease_ui.cost_kind = kind;
+    st.start_optimize();
+    assert!(st.wait_optimize());
+    wait_for(h, |a| {
+        a.state.crease_ui.range_for(&a.state.design).is_some()
+    });
+    let st = &h.state().state;
+    let info = st.last_info.clone().unwrap_or_default();
+    (info, st.crease_ui.range_for(&st.design).unwrap().clone())
+}
+
 #[test]
 fn optimize_says_how_the_foldable_range_changed() {
     // fig10d unfolds to the flat sheet. OPTIMIZE of L1's torsion keeps that (the checkbox,
@@ -705,17 +725,7 @@ fn optimize_says_how_the_foldable_range_changed() {
             h.run();
             assert!(!h.state().state.crease_ui.keep_range);
         }
-        let st = &mut h.state_mut().state;
-        st.crease_ui.selected = 0;
-        st.crease_ui.cost_kind = CostKind::Torsion;
-        st.start_optimize();
-        assert!(st.wait_optimize());
-        wait_for(&mut h, |a| {
-            a.state.crease_ui.range_for(&a.state.design).is_some()
-        });
-        let st = &h.state().state;
-        let info = st.last_info.clone().unwrap_or_default();
-        let r = st.crease_ui.range_for(&st.design).unwrap();
+        let (info, r) = optimize_until_its_range_is_known(&mut h, 0, CostKind::Torsion);
         assert!(info.starts_with("OPTIMIZE (torsion)"), "{info}");
         assert!(
             info.contains("foldable T = ") && info.contains("(was -1.000 .. "),
@@ -746,17 +756,7 @@ fn optimize_says_when_its_result_does_not_unfold_to_the_flat_sheet() {
     wait_for(&mut h, |a| {
         a.state.crease_ui.range_for(&a.state.design).is_some()
     });
-    let st = &mut h.state_mut().state;
-    st.crease_ui.selected = l2;
-    st.crease_ui.cost_kind = CostKind::Area;
-    st.start_optimize();
-    assert!(st.wait_optimize());
-    wait_for(&mut h, |a| {
-        a.state.crease_ui.range_for(&a.state.design).is_some()
-    });
-    let st = &h.state().state;
-    let info = st.last_info.clone().unwrap_or_default();
-    let r = st.crease_ui.range_for(&st.design).unwrap();
+    let (info, r) = optimize_until_its_range_is_known(&mut h, l2, CostKind::Area);
     assert!(
         r.design_invalid().is_none() && r.fold_min > -1.0,
         "premise: {r:?}"
