@@ -138,8 +138,9 @@ enum Command {
         /// Cost to lower.
         #[arg(long, value_enum, default_value = "area")]
         cost: CostArg,
-        /// search: the paper's search to convergence; best: pattern search on all coordinates.
-        #[arg(long, value_enum, default_value = "search")]
+        /// search: the paper's search to convergence; best: the paper's search and a pattern
+        /// search on all coordinates, both from the start, the better result kept.
+        #[arg(long, value_enum, default_value = "best")]
         method: MethodArg,
         /// Most model evaluations (at least 1: the start's).
         #[arg(long, default_value_t = 4000, value_parser = clap::value_parser!(u64).range(1..))]
@@ -600,6 +601,7 @@ fn run(cli: Cli) -> Result<()> {
             let d = read_design(&design)?;
             let model = build_model(&design, &d, t)?;
             let m = evaluate(&d, &model);
+            let validity = curvefold_engine::motion::validate(&model, t);
             let per_crease: Vec<serde_json::Value> = (0..d.creases.len())
                 .filter_map(|k| {
                     curvefold_engine::adjust::costs(&model, k).map(|c| {
@@ -636,9 +638,25 @@ fn run(cli: Cli) -> Result<()> {
                     .iter()
                     .map(|d| serde_json::json!({"code": d.code, "message": d.message}))
                     .collect();
+                // One field a script can test: a valid folded form at this T (the check of
+                // the foldable range and of every motion frame), and what is wrong if not.
+                v["valid"] = validity.is_ok().into();
+                v["invalid"] = match &validity {
+                    Ok(()) => serde_json::Value::Null,
+                    Err(l) => serde_json::json!({
+                        "reason": l.reason,
+                        "crease": l.crease,
+                        "at": l.at,
+                        "message": l.describe(),
+                    }),
+                };
                 out!("{}", serde_json::to_string_pretty(&v)?);
             } else {
                 print_metrics(&m);
+                match &validity {
+                    Ok(()) => out!("valid folded form at T = {t}"),
+                    Err(l) => out!("not a valid folded form: {}", l.describe()),
+                }
                 for c in &per_crease {
                     out!(
                         "crease {}: cost torsion {:.6} 1/mm, angle {:.4}°, crossed area {:.4} mm², {} vertices with crossing far rulings",
@@ -667,7 +685,8 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
-            let r = curvefold_engine::motion::foldable_range(&d, 1e-4);
+            let r =
+                curvefold_engine::motion::foldable_range(&d, curvefold_engine::motion::RANGE_TOL);
             // With --frames, --json prints one summary (the range in it).
             if (range || frames.is_none()) && !(json && frames.is_some()) {
                 if json {
@@ -835,8 +854,14 @@ fn run(cli: Cli) -> Result<()> {
                         format!("T = {lo:.4} .. {hi:.4}")
                     }
                 };
-                let before = curvefold_engine::motion::foldable_range(&d, 1e-4);
-                let after = curvefold_engine::motion::foldable_range(&out, 1e-4);
+                let before = curvefold_engine::motion::foldable_range(
+                    &d,
+                    curvefold_engine::motion::RANGE_TOL,
+                );
+                let after = curvefold_engine::motion::foldable_range(
+                    &out,
+                    curvefold_engine::motion::RANGE_TOL,
+                );
                 out!(
                     "foldable range: before {}, after {}{}",
                     range(&before),
@@ -1089,7 +1114,8 @@ fn run(cli: Cli) -> Result<()> {
             let q = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
             let median = q(0.5);
             // The folding motion: 100 frames from the flat sheet to the design's range end.
-            let range = curvefold_engine::motion::foldable_range(&d, 1e-4);
+            let range =
+                curvefold_engine::motion::foldable_range(&d, curvefold_engine::motion::RANGE_TOL);
             let ts = curvefold_engine::motion::frames(-1.0, range.fold_max, 100);
             let mut frame_times = Vec::with_capacity(ts.len() * 5);
             for _ in 0..5 {
@@ -1340,7 +1366,9 @@ fn motion_frames(
     if n == 0 || n > 10_000 {
         return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
     }
-    let t1 = to.unwrap_or(r.fold_max);
+    // To the range's end as `motion --range` prints it (rounded inwards to 4 decimals: the
+    // last frame at 0.004766 was summed up as "T = … .. 0.0048", past the printed 0.0047).
+    let t1 = to.unwrap_or_else(|| r.rounded(4).1);
     for (name, t) in [("--from", from), ("--to", t1)] {
         if !(-1.0..=1.0).contains(&t) {
             return Err(BadInput(format!("{name} {t} is outside [-1, 1]")).into());
@@ -1475,8 +1503,10 @@ fn motion_frames(
             .collect();
         out!("{}", serde_json::to_string_pretty(&v)?);
     }
+    // The span of the frames written (with T = 1 not built, `--to 1` said "T = … .. 1.0000").
+    let (t_first, t_last) = (built_ts[0], built_ts[built_ts.len() - 1]);
     eprintln!(
-        "wrote {written} frame(s), T = {from:.4} .. {t1:.4}, to {}",
+        "wrote {written} frame(s), T = {t_first:.4} .. {t_last:.4}, to {}",
         out.display()
     );
     for (k, e) in &failed {

@@ -49,6 +49,12 @@ fn fold_check(fold: &Path, extra: &[&str]) -> bool {
     true
 }
 
+/// The upper end `hi` of a foldable range as the CLI prints it and `motion --frames` runs
+/// to: rounded inwards to 4 decimals.
+fn printed_end(hi: f64) -> f64 {
+    (hi * 1e4 + 1e-9).floor() / 1e4 + 0.0
+}
+
 const FIG10D_P: &str = "10 0 # file type, mode\n7 # plot count\n0.010000\t0.001000\t0.698132\t0.007906\n0.010000\t0.002000\t0.610865\t0.008216\n0.010000\t0.003000\t0.523599\t0.008637\n0.010000\t0.004000\t0.436332\t0.009062\n0.010000\t0.005000\t0.349066\t0.009410\n0.010000\t0.006000\t0.261799\t0.009645\n0.010000\t0.007000\t0.174533\t0.009741\n";
 
 fn import_fig10d() -> PathBuf {
@@ -704,6 +710,38 @@ fn metrics_and_bench_print_real_figures() {
     assert!(m["angle_sum_max_deg"].as_f64().unwrap() < 1e-6);
     assert_eq!(m["crossed_area_mm2"].as_f64().unwrap(), 0.0);
     assert_eq!(m["interior_vertices"].as_u64().unwrap(), 39);
+    assert_eq!(m["valid"], true, "{m}");
+    assert!(m["invalid"].is_null());
+    // fig10e as drawn crosses: one field says so, with what and where.
+    let o = bin()
+        .args([
+            "metrics",
+            repo().join("examples/fig10e.json").to_str().unwrap(),
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let e: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(e["valid"], false, "{e}");
+    assert!(e["crossed_area_mm2"].as_f64().unwrap() > 0.0);
+    assert!(
+        !e["invalid"]["reason"].as_str().unwrap().is_empty()
+            && e["invalid"]["message"]
+                .as_str()
+                .unwrap()
+                .contains("at T = 0"),
+        "{e}"
+    );
+    let o = bin()
+        .args([
+            "metrics",
+            repo().join("examples/fig10e.json").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("not a valid folded form: "), "{text}");
     let o = bin()
         .arg("bench")
         .arg(&d)
@@ -1001,7 +1039,8 @@ fn motion_range_and_frames() {
     let frames = a["file_frames"].as_array().unwrap();
     assert_eq!(frames.len(), 4);
     assert_eq!(frames[0]["curvefold:fold"], -1.0);
-    assert!((frames[3]["curvefold:fold"].as_f64().unwrap() - hi).abs() < 1e-12);
+    // The last frame at the range's end as `motion --range` prints it (4 decimals, inwards).
+    assert!((frames[3]["curvefold:fold"].as_f64().unwrap() - printed_end(hi)).abs() < 1e-12);
     for f in frames {
         assert_eq!(f["frame_classes"][0], "foldedForm");
         assert!(f["curvefold:vertices_coords_2d"].is_array());
@@ -1164,7 +1203,7 @@ fn motion_writes_the_frames_that_build_and_notes_the_others() {
         let _ = std::fs::remove_file(&out);
         let (_, err) = motion_output(&d, &["--frames", "5", "--to", "1"], &out);
         assert!(
-            err.contains("wrote 4 frame(s), T = -1.0000 .. 1.0000")
+            err.contains("wrote 4 frame(s), T = -1.0000 .. 0.5000")
                 && err.contains("note: frame 4 (T = 1.0000) is not written: it does not build (no folded form at T = 1"),
             "{err}"
         );
@@ -1530,7 +1569,7 @@ fn motion_with_additional_creases_is_exact_across_its_range() {
         }
         // From the flat sheet (T = -1, exact for any rulings) to the end of the range.
         assert!(
-            folds[0] == -1.0 && (folds[4] - hi).abs() < 1e-12,
+            folds[0] == -1.0 && (folds[4] - printed_end(hi)).abs() < 1e-12,
             "{folds:?}"
         );
         // The middle of three frames around T = 0 is the design itself.
@@ -1649,6 +1688,40 @@ fn bad_additional_creases_get_clear_errors() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("inside the sheet"), "{err}");
+}
+
+/// A folder of the original's files is read whatever the case of their names (they come
+/// from Windows, where `p.txt` and `P.txt` are one file): the same design as with the
+/// names as the samples spell them.
+#[test]
+fn an_original_folder_is_read_whatever_the_case_of_its_file_names() {
+    // fig10d's bspline.txt, as the original's samples give it.
+    let bspline = "1 1// lcrcnt rcrcnt\n1 -1 0 // c0/CP rl org_c0_idx\n68.235258 200.000000\n72.797919 181.046499\n77.710633 138.565608\n59.553091 91.717353\n22.724742 86.290662\n-5.691032 93.744955\n1 1 1 // c0/CP rl org_c0_idx\n122.153337 -10.645766\n134.534020 10.472560\n152.259426 57.069233\n155.409092 131.062085\n140.904226 178.225447\n129.738726 200.000000\n";
+    let (exact, upper) = (tmp("orig-case-exact"), tmp("orig-case-upper"));
+    for d in [&exact, &upper] {
+        let _ = std::fs::remove_dir_all(d);
+        std::fs::create_dir_all(d).unwrap();
+    }
+    std::fs::write(exact.join("P.txt"), FIG10D_P).unwrap();
+    std::fs::write(exact.join("bspline.txt"), bspline).unwrap();
+    std::fs::write(upper.join("p.TXT"), FIG10D_P).unwrap();
+    std::fs::write(upper.join("BSPLINE.TXT"), bspline).unwrap();
+    let import = |dir: &std::path::Path, name: &str| {
+        let out = tmp(name);
+        let o = bin()
+            .args(["import", dir.to_str().unwrap(), "-o", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let (a, b) = (
+        import(&exact, "case-exact.json"),
+        import(&upper, "case-upper.json"),
+    );
+    assert_eq!(a, b);
+    let v: Value = serde_json::from_str(&a).unwrap();
+    assert_eq!(v["creases"].as_array().map(|c| c.len()), Some(2), "{v}");
 }
 
 /// An additional crease of the original system's bspline.txt that does not build is named

@@ -430,6 +430,19 @@ pub fn restrict_move_with(
     to: [f64; 2],
     kind: CostKind,
 ) -> Result<(Design, bool, f64), BuildError> {
+    restrict_move_keeping(rebuilder, design, before, (k, cp, to), kind, None)
+}
+
+/// [`restrict_move_with`] that also refuses a move where the moved design does not keep
+/// the foldable range `keep` holds (a drag's start's: see [`RangeKeeper`]).
+pub fn restrict_move_keeping(
+    rebuilder: &mut Rebuilder,
+    design: &Design,
+    before: f64,
+    (k, cp, to): (usize, usize, [f64; 2]),
+    kind: CostKind,
+    keep: Option<&RangeKeeper>,
+) -> Result<(Design, bool, f64), BuildError> {
     if k >= design.creases.len() || cp >= crate::bspline::CONTROL_POINTS {
         return Err(BuildError::Geometry(format!(
             "no control point {cp} on crease {k}"
@@ -447,7 +460,8 @@ pub fn restrict_move_with(
         };
     let taken = after.is_finite()
         && after <= before
-        && model.is_some_and(|m| keeps_guard(rebuilder, design, &m, k, kind));
+        && model.is_some_and(|m| keeps_guard(rebuilder, design, &m, k, kind))
+        && keep.is_none_or(|r| r.keep.keeps(&moved));
     if taken {
         Ok((moved, true, after))
     } else {
@@ -463,10 +477,18 @@ pub enum Method {
     /// directions at the current step, the best move kept, the step halved when none
     /// improves, down to 0.01 mm.
     Search,
-    /// Pattern search (Hooke–Jeeves) on all 12 coordinates at once: exploratory moves per
-    /// coordinate, then a pattern step along the accumulated improvement; step halving;
-    /// where it stalls above zero, the compass moves of [`Method::Search`] from there, and
-    /// if that stalls too, the compass search from the start; the better result is kept.
+    /// Two searches from the start, the better result kept: [`Method::Search`], and a
+    /// pattern search (Hooke–Jeeves) on all 12 coordinates at once (exploratory moves per
+    /// coordinate, then a pattern step along the accumulated improvement; step halving)
+    /// followed, where it stalls above zero, by compass moves of whole control points that
+    /// repeat a move, twice as long each time, while it pays off. The costs have many local
+    /// minima where the guard or the foldable range stops a search, and each search ends in
+    /// its own: on fig10d (range kept) L1's torsion cost ends at 0.003387 1/mm by the
+    /// paper's search and 0.003361 by the pattern search, R1's angle cost at 0.93° and 1.4°.
+    /// For the torsion and angle costs the paper's search runs first, so that the result is
+    /// never worse than its, whatever the budget; for the crossed area the pattern search
+    /// runs first (fig10d-perturbed's crossings go in 93 evaluations against 289) and the
+    /// paper's search only where it does not reach zero.
     Best,
 }
 
@@ -508,9 +530,9 @@ impl Options {
 /// the GUI shows it, a range ending at T = 0.0107 was "kept" ending at 0.0103).
 pub const RANGE_DECIMALS: i32 = 4;
 
-/// The tolerance in T of the foldable ranges [`Options::keep_range`] compares (a tenth of
-/// the last decimal kept).
-const RANGE_TOL: f64 = 1e-5;
+// The tolerance in T of the foldable ranges [`Options::keep_range`] compares: a tenth of
+// the last decimal kept, as everywhere a range is reported.
+use crate::motion::RANGE_TOL;
 
 /// The foldable range OPTIMIZE kept ([`Options::keep_range`]).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -767,6 +789,44 @@ fn range_grid(lo: f64, hi: f64) -> Vec<f64> {
 /// Most positions a [`Keep`] learns (where a move that passed the samples failed).
 const MAX_LEARNED: usize = 16;
 
+/// The foldable range of a design that a sequence of moves keeps (a RESTRICT drag, with
+/// [`restrict_move_keeping`]), as [`Options::keep_range`] keeps it for OPTIMIZE: a move is
+/// taken only where the moved design is valid at 7 positions of the range, then at steps of
+/// 1/32 of T across it. Making one finds the range (~20–40 builds) and checks the start at
+/// those positions; a move that passes the cost costs 7 builds of one side and up to 32
+/// builds more (~2–6 ms on fig10d).
+pub struct RangeKeeper {
+    keep: Keep,
+}
+
+impl RangeKeeper {
+    /// The keeper of `design`'s foldable range (rounded inwards to [`RANGE_DECIMALS`]);
+    /// `None` where the design is not valid at T = 0 (nothing folds yet: nothing to keep).
+    pub fn new(design: &Design) -> Option<Self> {
+        let r = crate::motion::foldable_range(design, RANGE_TOL);
+        if r.design_invalid().is_some() {
+            return None;
+        }
+        let (lo, hi) = r.rounded(RANGE_DECIMALS);
+        Some(Self {
+            keep: Keep::new(design, lo, hi),
+        })
+    }
+
+    /// The range kept, [lo, hi] in T.
+    pub fn range(&self) -> [f64; 2] {
+        [self.keep.lo, self.keep.hi]
+    }
+}
+
+impl std::fmt::Debug for RangeKeeper {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RangeKeeper")
+            .field("range", &self.range())
+            .finish_non_exhaustive()
+    }
+}
+
 /// OPTIMIZE's check of the foldable range it keeps: a move is taken where the moved design
 /// is valid at the samples (each with a rebuilder of its own, which keeps that position's
 /// stage and the unmoved side), then at every position of the scan; a position where the
@@ -902,6 +962,10 @@ fn least_exact_area(
     }
 }
 
+/// The first step of the paper's search ([`Method::Search`]), mm: each control point tried
+/// this far in 8 directions.
+const COMPASS_STEP: f64 = 4.0;
+
 /// A design on OPTIMIZE's way: its cost (in the search's terms) and whether it passes
 /// through itself (`None`: not tested).
 #[derive(Clone)]
@@ -976,6 +1040,7 @@ fn search(
     // The paper's search, iterated: every control point in 8 directions, the best move kept.
     let mut compass = |at: &mut Step,
                        mut step: f64,
+                       accelerate: bool,
                        evals: &mut usize,
                        trail: &mut Vec<Step>,
                        progress: &mut dyn FnMut(usize, f64) -> bool| {
@@ -1028,77 +1093,122 @@ fn search(
                 .collect();
             better.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)));
             let cand = (better.into_iter()).find(|(_, t, _, _)| keeps(t)).map(
-                |(_, design, cost, pierced)| Step {
-                    design,
-                    cost,
-                    pierced,
-                    depth: 0,
+                |(i, design, cost, pierced)| {
+                    let step = Step {
+                        design,
+                        cost,
+                        pierced,
+                        depth: 0,
+                    };
+                    (i, step)
                 },
             );
-            match cand {
-                Some(next) => accept(at, next, trail),
-                None => step *= 0.5,
+            let Some((i, next)) = cand else {
+                step *= 0.5;
+                continue;
+            };
+            accept(at, next, trail);
+            if accelerate {
+                // The same move again, twice as long each time, while it pays off (one
+                // evaluation each, against a round of 48); where it did, the next round
+                // tries twice the step.
+                let (cp, dir) = (i / dirs.len(), dirs[i % dirs.len()]);
+                let (mut len, mut grew) = (2.0 * step, false);
+                while *evals < max_evals {
+                    let mut t = at.design.clone();
+                    let p = t.creases[k].control_points[cp];
+                    t.creases[k].control_points[cp] = [p[0] + len * dir.x, p[1] + len * dir.y];
+                    if !try_move(at, t, evals, trail) {
+                        break;
+                    }
+                    (len, grew) = (2.0 * len, true);
+                }
+                if grew {
+                    step = (2.0 * step).min(COMPASS_STEP);
+                }
             }
         }
     };
     if k < design.creases.len() {
         match method {
-            Method::Search => compass(&mut at, 4.0, evals, trail, progress),
+            Method::Search => compass(&mut at, COMPASS_STEP, false, evals, trail, progress),
             Method::Best => {
                 let get = |d: &Design, i: usize| d.creases[k].control_points[i / 2][i % 2];
                 let set = |d: &mut Design, i: usize, v: f64| {
                     d.creases[k].control_points[i / 2][i % 2] = v
                 };
                 let n = 2 * crate::bspline::CONTROL_POINTS;
-                let mut step = 4.0;
-                while step >= 0.01
-                    && *evals < max_evals
-                    && at.cost > 0.0
-                    && progress(*evals, shown(&at))
-                {
-                    let base = at.design.clone();
-                    let mut improved = false;
-                    for i in 0..n {
-                        for sgn in [1.0, -1.0] {
-                            if *evals >= max_evals {
-                                break;
+                // Pattern search (Hooke–Jeeves): exploratory moves per coordinate, then a
+                // pattern step along the accumulated improvement.
+                let pattern =
+                    |at: &mut Step,
+                     evals: &mut usize,
+                     trail: &mut Vec<Step>,
+                     progress: &mut dyn FnMut(usize, f64) -> bool| {
+                        let mut step = COMPASS_STEP;
+                        while step >= 0.01
+                            && *evals < max_evals
+                            && at.cost > 0.0
+                            && progress(*evals, shown(at))
+                        {
+                            let base = at.design.clone();
+                            let mut improved = false;
+                            for i in 0..n {
+                                for sgn in [1.0, -1.0] {
+                                    if *evals >= max_evals {
+                                        break;
+                                    }
+                                    let mut t = at.design.clone();
+                                    set(&mut t, i, get(&at.design, i) + sgn * step);
+                                    if try_move(at, t, evals, trail) {
+                                        improved = true;
+                                        break;
+                                    }
+                                }
                             }
-                            let mut t = at.design.clone();
-                            set(&mut t, i, get(&at.design, i) + sgn * step);
-                            if try_move(&mut at, t, evals, trail) {
-                                improved = true;
-                                break;
+                            if improved && *evals < max_evals {
+                                // Pattern move: continue in the direction that just paid off.
+                                let mut t = at.design.clone();
+                                for i in 0..n {
+                                    set(&mut t, i, 2.0 * get(&at.design, i) - get(&base, i));
+                                }
+                                try_move(at, t, evals, trail);
+                            } else {
+                                step *= 0.5;
                             }
                         }
+                    };
+                let start = at.clone();
+                // Two searches from the start, the better result kept: the paper's search
+                // and the pattern search followed by compass moves of whole control points
+                // (diagonals included, each move repeated while it pays off), which often
+                // still find a way down where the coordinate moves stall. The costs have
+                // many local minima where the guard or the foldable range stops the
+                // search, and each search ends in its own (fig10d R1's angle cost: 0.93°
+                // by the paper's search, 1.39° by the pattern search; L1's torsion cost the
+                // other way round).
+                let mut other = start.clone();
+                let more = |at: &Step, evals: usize| at.cost > 0.0 && evals < max_evals;
+                if kind == CostKind::Area {
+                    // The crossings: the pattern search first (it removes fig10d-perturbed's
+                    // in 93 evaluations, the paper's search in 289), the paper's search only
+                    // where it does not reach zero.
+                    pattern(&mut at, evals, trail, progress);
+                    compass(&mut at, 0.5 * COMPASS_STEP, true, evals, trail, progress);
+                    if more(&at, *evals) {
+                        compass(&mut other, COMPASS_STEP, false, evals, trail, progress);
                     }
-                    if improved && *evals < max_evals {
-                        // Pattern move: continue in the direction that just paid off.
-                        let mut t = at.design.clone();
-                        for i in 0..n {
-                            set(&mut t, i, 2.0 * get(&at.design, i) - get(&base, i));
-                        }
-                        try_move(&mut at, t, evals, trail);
-                    } else {
-                        step *= 0.5;
+                } else {
+                    // The paper's search first: where it spends the budget, the result is
+                    // the paper's search's.
+                    compass(&mut at, COMPASS_STEP, false, evals, trail, progress);
+                    if more(&at, *evals) {
+                        pattern(&mut other, evals, trail, progress);
+                        compass(&mut other, 0.5 * COMPASS_STEP, true, evals, trail, progress);
                     }
                 }
-                // Where the coordinate moves stall short of the goal, the compass moves of
-                // whole control points (diagonals included) often still find a way down.
-                compass(&mut at, 2.0, evals, trail, progress);
-                // And where both stall in the same valley, the compass search from the start
-                // (a second start, not a second opinion): the better result is kept.
-                if at.cost > 0.0 && *evals < max_evals {
-                    let (cost, pierced) = eval(design, evals, f64::INFINITY);
-                    let mut again = Step {
-                        design: design.clone(),
-                        cost,
-                        pierced,
-                        depth,
-                    };
-                    compass(&mut again, 4.0, evals, trail, progress);
-                    if again.cost < at.cost {
-                        at = again;
-                    }
+                if other.cost < at.cost {
+                    at = other;
                 }
             }
         }

@@ -1946,9 +1946,35 @@ fn build_side_with(
             c.crossing = crossing;
         }
         let Some((k, nc)) = next else { break };
+        // A first crease on its side that meets too few rulings may have been given the
+        // wrong side (a hand-edited design): say so where it lies on the other one.
+        let wrong_side = |e: &str| -> String {
+            let on = (level == 0 && e.starts_with("it meets"))
+                .then(|| {
+                    let c = nc.curve.point(0.5 * (nc.t.0 + nc.t.1));
+                    side_of_polyline(&src.p2, c)
+                })
+                .flatten();
+            match on {
+                Some(s) if s != side => format!(
+                    "; it lies on the primary crease's {} side: is its \"side\" right (\"{}\")?",
+                    side_word(s),
+                    side_name(s)
+                ),
+                // (With sampling.spacing 1e300 mm the primary crease has its two ends only.)
+                _ if level == 0 && e.starts_with("it meets") && src.ids.len() < 4 => format!(
+                    "; the primary crease has {} vertices: is sampling.spacing too coarse?",
+                    src.ids.len()
+                ),
+                _ => String::new(),
+            }
+        };
         let (next_src, data) =
             far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss).map_err(
-                |e| BuildError::Geometry(format!("creases[{k}] ({}): {e}", creases.ids[k])),
+                |e| {
+                    let hint = wrong_side(&e);
+                    BuildError::Geometry(format!("creases[{k}] ({}): {e}{hint}", creases.ids[k]))
+                },
             )?;
         src = next_src;
         let mut data = data;
@@ -2035,6 +2061,41 @@ fn far_side_diagnostic(src: &Source, data: &AdditionalCreaseData) -> Diagnostic 
                 }
             ),
         },
+    }
+}
+
+/// The side of the flat polyline `pts` (the primary crease's vertices, in order) that `p`
+/// lies on, as seen from its nearest vertex (the tangent there from its neighbours): left
+/// towards the tangent's left normal. `None` for fewer than two points.
+fn side_of_polyline(pts: &[DVec2], p: DVec2) -> Option<Side> {
+    if pts.len() < 2 {
+        return None;
+    }
+    let (i, q) = pts
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.distance_squared(p).total_cmp(&b.1.distance_squared(p)))?;
+    let tangent = pts[(i + 1).min(pts.len() - 1)] - pts[i.saturating_sub(1)];
+    Some(if tangent.perp_dot(p - *q) >= 0.0 {
+        Side::Left
+    } else {
+        Side::Right
+    })
+}
+
+/// "left" or "right".
+fn side_word(s: Side) -> &'static str {
+    match s {
+        Side::Left => "left",
+        Side::Right => "right",
+    }
+}
+
+/// The design JSON's spelling of a side.
+fn side_name(s: Side) -> &'static str {
+    match s {
+        Side::Left => "Left",
+        Side::Right => "Right",
     }
 }
 

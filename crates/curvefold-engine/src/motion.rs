@@ -194,6 +194,12 @@ pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
     Ok(())
 }
 
+/// The tolerance in T with which curvefold finds the foldable ranges it reports (the CLI's
+/// `motion --range` and notes, the GUI's range, what OPTIMIZE keeps): a tenth of the last of
+/// the 4 decimals they are printed with. (With 1e-4 in some places and 1e-5 in others, a
+/// range OPTIMIZE kept to T = 0.0107 was printed as ending at 0.0106 by `motion --range`.)
+pub const RANGE_TOL: f64 = 1e-5;
+
 /// Finds the foldable range to within `tol` in T: scans outwards from 0 in steps of 1/128
 /// and bisects the first change from valid to invalid. If the design itself (T = 0) is
 /// invalid the range is empty (`fold_min = fold_max = 0`) and both limits say why.

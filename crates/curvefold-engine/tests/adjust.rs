@@ -364,6 +364,78 @@ fn optimize_keeps_the_foldable_range_unless_told_not_to() {
     );
 }
 
+/// The better optimiser is never worse than the paper's search for the torsion and angle
+/// costs (it runs that search first, then a pattern search from the start, and keeps the
+/// better), whatever the budget, and better where the pattern search ends in a lower
+/// minimum: fig10d's L1 torsion cost, 0.003361 against 0.003387 1/mm (the range kept by
+/// both). It used to run the pattern search first and end R1's angle cost at 28.2° where
+/// the paper's search reached 3.6°.
+#[test]
+fn best_is_never_worse_than_the_papers_search() {
+    let d = fig10d();
+    for (k, kind, budget) in [(0, CostKind::Torsion, 4000), (1, CostKind::Angle, 300)] {
+        let (_, s) = optimize(&d, k, kind, Options::new(Method::Search, budget));
+        let (out, b) = optimize(&d, k, kind, Options::new(Method::Best, budget));
+        let (s, b_after) = (s.after.unwrap().get(kind), b.after.unwrap().get(kind));
+        assert!(
+            b_after <= s,
+            "crease {k} {kind:?}: best {b_after} > search {s}"
+        );
+        if kind == CostKind::Torsion {
+            assert!(b_after < s - 1e-5, "crease {k}: best {b_after}, search {s}");
+        }
+        let kept = b.range.expect("a range kept");
+        assert!(kept.after[0] <= kept.before[0] && kept.after[1] >= kept.before[1]);
+        assert_eq!(build(&out, 0.0).unwrap().crossed_area(), 0.0);
+    }
+}
+
+/// A RESTRICT drag can keep the foldable range of its start: on fig10d, moving R1's last
+/// control point 0.5 mm along +x lowers the torsion cost and crosses nothing at T = 0, but
+/// the design then unfolds only to T = −0.078 (many such moves of 0.5–2 mm of R1's points
+/// do). With a [`RangeKeeper`] the move is refused; a move that keeps the range is taken.
+#[test]
+fn restrict_can_keep_the_foldable_range() {
+    use curvefold_engine::Rebuilder;
+    use curvefold_engine::adjust::{RangeKeeper, cost_with, restrict_move_keeping};
+    use curvefold_engine::motion::foldable_range;
+    let d = fig10d();
+    let k = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let keeper = RangeKeeper::new(&d).expect("fig10d folds");
+    assert_eq!(keeper.range(), [-1.0, 0.0047]);
+    let mut rb = Rebuilder::new();
+    let kind = CostKind::Torsion;
+    let before = cost_with(&mut rb, &d, k, kind, f64::INFINITY);
+    let p = d.creases[k].control_points[5];
+    let to = [p[0] + 0.5, p[1]];
+    let (moved, loose, cost) =
+        restrict_move_keeping(&mut rb, &d, before, (k, 5, to), kind, None).unwrap();
+    assert!(loose && cost <= before, "premise: the move lowers the cost");
+    let lo = foldable_range(&moved, 1e-5).rounded(4).0;
+    assert!(lo > -1.0, "premise: the move costs the unfolding ({lo})");
+    let (same, kept, c) =
+        restrict_move_keeping(&mut rb, &d, before, (k, 5, to), kind, Some(&keeper)).unwrap();
+    assert!(!kept && same == d && c == before);
+    // Small moves that lower the cost and keep the range are taken.
+    let mut taken = 0;
+    for step in [0.05, 0.1, 0.2] {
+        for dx in [-step, step] {
+            for dy in [-step, step] {
+                let to = [p[0] + dx, p[1] + dy];
+                let (m, ok, _) =
+                    restrict_move_keeping(&mut rb, &d, before, (k, 5, to), kind, Some(&keeper))
+                        .unwrap();
+                if ok {
+                    let r = foldable_range(&m, 1e-5).rounded(4);
+                    assert!(r.0 <= -1.0 && r.1 >= 0.0047, "{to:?}: {r:?}");
+                    taken += 1;
+                }
+            }
+        }
+    }
+    assert!(taken > 0, "no small move taken");
+}
+
 /// The guard covers the crease's whole side: on fig12 (L1 and L2 on one side) OPTIMIZE of
 /// L1's torsion used to leave L2 crossing over 1 240 mm², open and torn by 55 mm.
 #[test]

@@ -161,6 +161,44 @@ fn additional_crease_on_the_wrong_side_is_named() {
     assert!(e.contains("R2") && !e.contains('\n'), "{e}");
 }
 
+/// A first crease on a side given the other side (a hand-edited design: fig10d's L1 with
+/// `"side": "Right"`) meets no ruling there; the error says on which side it lies and names
+/// the field, not only "move it across the rulings".
+#[test]
+fn a_crease_given_the_wrong_side_is_told_so() {
+    let mut d = fig10d();
+    d.creases[0].side = Side::Right;
+    let e = build(&d, 0.0).unwrap_err().to_string();
+    assert!(
+        e.contains("creases[0] (L1): it meets 0 ruling(s)")
+            && e.contains(
+                "it lies on the primary crease's left side: is its \"side\" right (\"Left\")?"
+            )
+            && !e.contains('\n'),
+        "{e}"
+    );
+    // On its own side the same crease builds.
+    d.creases[0].side = Side::Left;
+    build(&d, 0.0).unwrap();
+}
+
+/// A sampling spacing as long as the primary crease leaves it its two ends only, and an
+/// additional crease then meets no ruling: the error says why, naming `sampling.spacing`
+/// (with 1e300 mm it only said "move it across the rulings").
+#[test]
+fn a_spacing_longer_than_the_crease_is_named() {
+    for sp in [1e300, 195.0] {
+        let mut d = fig10d();
+        d.sampling.spacing = sp;
+        let e = build(&d, 0.0).unwrap_err().to_string();
+        assert!(
+            e.contains("creases[0] (L1): it meets")
+                && e.contains("the primary crease has 2 vertices: is sampling.spacing too coarse?"),
+            "{sp}: {e}"
+        );
+    }
+}
+
 /// A crease drawn again on top of L1 (the same control points, in either order) is refused
 /// by name; it used to build, with a "strip" between the two folding 9 798 mm² of crossings.
 #[test]

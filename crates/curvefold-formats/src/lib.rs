@@ -299,23 +299,38 @@ pub fn design_file_of_text(text: &str) -> DesignFile {
 }
 
 /// A folder laid out as the original system's samples: its `P.txt`, with the creases of its
-/// `bspline.txt` when there is one.
+/// `bspline.txt` when there is one (names in any case: the original ran on Windows, whose
+/// file names ignore it, so `p.txt` or `BSPLINE.TXT` may arrive).
 fn read_original_folder(path: &Path) -> Result<Design, FormatError> {
-    let p = path.join("P.txt");
-    if !p.is_file() {
+    let Some(p) = file_named(path, "P.txt") else {
         return Err(FormatError::new(
             path.display().to_string(),
             "",
             "a folder must hold the original system's P.txt (and optionally bspline.txt)",
         ));
-    }
+    };
     let design = original::parse_p_txt(&p.display().to_string(), &read_text(&p)?)?;
-    let b = path.join("bspline.txt");
-    if b.is_file() {
-        with_bspline(design, &b)
-    } else {
-        Ok(design)
+    match file_named(path, "bspline.txt") {
+        Some(b) => with_bspline(design, &b),
+        None => Ok(design),
     }
+}
+
+/// The file `name` in folder `dir`: exactly so named, or else the one file whose name
+/// differs from it in case only (`None` where there is none, or several).
+fn file_named(dir: &Path, name: &str) -> Option<std::path::PathBuf> {
+    let exact = dir.join(name);
+    if exact.is_file() {
+        return Some(exact);
+    }
+    let mut found = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().eq_ignore_ascii_case(name))
+        .map(|e| e.path())
+        .filter(|p| p.is_file());
+    let first = found.next()?;
+    found.next().is_none().then_some(first)
 }
 
 /// `design` with its additional creases replaced by those of the original system's

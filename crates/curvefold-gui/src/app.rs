@@ -1406,6 +1406,16 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             }
         });
     st.crease_ui.cost_kind = kind;
+    // Shared by RESTRICT and OPTIMIZE, as the cost is.
+    ui.add_enabled(
+        !running,
+        egui::Checkbox::new(&mut st.crease_ui.keep_range, KEEP_RANGE),
+    )
+    .on_hover_text(
+        "RESTRICT and OPTIMIZE take a move only where the design still folds and unfolds \
+         at least as far as before (to 4 decimals of T; for a drag, as far as at its start). \
+         Off, a lower torsion or angle cost often costs the unfolding to the flat sheet.",
+    );
 
     let k = st.crease_ui.selected;
     if let Some(c) = st.crease_ui.costs_of(k) {
@@ -1496,15 +1506,6 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
         )
         .labelled_by(l.id);
     });
-    ui.add_enabled(
-        !running,
-        egui::Checkbox::new(&mut st.crease_ui.keep_range, KEEP_RANGE),
-    )
-    .on_hover_text(
-        "Take a move only where the design still folds and unfolds at least as far as \
-         before (to 4 decimals of T). Off, a lower torsion or angle cost often costs the \
-         unfolding to the flat sheet.",
-    );
     if let Some(job) = &st.crease_ui.optimize {
         let (evals, best) = job.progress();
         let mut stop = false;

@@ -21,14 +21,13 @@ pub type ControlPolygon = [[f64; 2]; CONTROL_POINTS];
 pub type Originals = BTreeMap<String, ControlPolygon>;
 
 /// Note shown when RESTRICT refuses a move.
-pub const RESTRICT_REFUSED: &str =
-    "RESTRICT: move refused (the cost would rise, or rulings cross or a far side open)";
+pub const RESTRICT_REFUSED: &str = "RESTRICT: move refused (the cost would rise, rulings would cross, a far side would open, or the foldable range would shrink)";
 
 /// Default evaluation budget of OPTIMIZE.
 pub const DEFAULT_MAX_EVALS: usize = 4000;
 
-/// Tolerance in T of the foldable range.
-pub const RANGE_TOL: f64 = 1e-4;
+/// Tolerance in T of the foldable range (the engine's, as the CLI finds it).
+pub use curvefold_engine::motion::RANGE_TOL;
 
 /// Label of a cost in the UI.
 pub fn cost_label(k: CostKind) -> &'static str {
@@ -52,7 +51,7 @@ pub fn cost_ui(k: CostKind, v: f64) -> String {
 pub fn method_label(m: Method) -> &'static str {
     match m {
         Method::Search => "search (paper)",
-        Method::Best => "pattern search",
+        Method::Best => "best (paper + pattern)",
     }
 }
 
@@ -111,7 +110,8 @@ pub struct CreaseTools {
     pub method: Method,
     /// Evaluation budget of OPTIMIZE.
     pub max_evals: usize,
-    /// OPTIMIZE keeps the foldable range ([`adjust::Options::keep_range`]).
+    /// RESTRICT and OPTIMIZE keep the foldable range ([`adjust::Options::keep_range`],
+    /// [`adjust::RangeKeeper`]).
     pub keep_range: bool,
     /// The free-hand stroke being drawn (FOLD or TRIM), mm.
     pub stroke: Vec<[f64; 2]>,
@@ -126,6 +126,10 @@ pub struct CreaseTools {
     /// RESTRICT's cost of the design after its last step (the design, crease, cost kind,
     /// cost), which RESTRICT computed anyway: the next drag step's reference.
     restrict_cost: Option<(Design, usize, CostKind, f64)>,
+    /// The foldable range a RESTRICT drag keeps (its start's; `None` inside where the start
+    /// is not valid at T = 0), and the design after the drag's last step. Dropped when the
+    /// drag ends.
+    pub(crate) range_keeper: Option<(Design, Option<Arc<adjust::RangeKeeper>>)>,
     /// The running OPTIMIZE.
     pub optimize: Option<OptimizeJob>,
     /// The last foldable range computed, and the design it is for.
@@ -147,7 +151,7 @@ impl Default for CreaseTools {
             restrict: false,
             selected: 0,
             cost_kind: CostKind::Torsion,
-            method: Method::Search,
+            method: Method::Best,
             max_evals: DEFAULT_MAX_EVALS,
             keep_range: true,
             stroke: Vec::new(),
@@ -156,6 +160,7 @@ impl Default for CreaseTools {
             costs: Vec::new(),
             costs_for: None,
             restrict_cost: None,
+            range_keeper: None,
             optimize: None,
             range: None,
             range_job: None,
@@ -327,10 +332,21 @@ impl AppState {
         }
         let kind = self.crease_ui.cost_kind;
         let before = self.current_cost(k, kind);
-        match adjust::restrict_move_with(&mut self.rebuilder, &self.design, before, k, cp, to, kind)
-        {
+        let keeper = self.crease_ui.keep_range.then(|| self.range_keeper());
+        let keep = keeper.as_ref().and_then(|k| k.as_deref());
+        match adjust::restrict_move_keeping(
+            &mut self.rebuilder,
+            &self.design,
+            before,
+            (k, cp, to),
+            kind,
+            keep,
+        ) {
             Ok((d, true, cost)) => {
                 self.crease_ui.restrict_cost = Some((d.clone(), k, kind, cost));
+                if let Some(kp) = keeper {
+                    self.crease_ui.range_keeper = Some((d.clone(), kp));
+                }
                 self.design = d;
                 self.crease_ui.note = None;
                 true
@@ -344,6 +360,24 @@ impl AppState {
                 false
             }
         }
+    }
+
+    /// The foldable range the RESTRICT drag under way keeps: its start's, found when its
+    /// first step is tried (the design not as the drag's last step left it: a new drag).
+    fn range_keeper(&mut self) -> Option<Arc<adjust::RangeKeeper>> {
+        if let Some((d, kp)) = &self.crease_ui.range_keeper
+            && *d == self.design
+        {
+            return kp.clone();
+        }
+        let kp = adjust::RangeKeeper::new(&self.design).map(Arc::new);
+        self.crease_ui.range_keeper = Some((self.design.clone(), kp.clone()));
+        kp
+    }
+
+    /// A control-point drag ended: the next drag keeps its own start's foldable range.
+    pub fn end_crease_drag(&mut self) {
+        self.crease_ui.range_keeper = None;
     }
 
     /// REMOVE: deletes the selected crease (one undo step).

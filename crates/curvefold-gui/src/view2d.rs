@@ -597,6 +597,7 @@ fn additional_creases(
         Sense::click_and_drag()
     };
     let mut select = None;
+    let mut drag_ended = false;
     let mut moved = None;
     let selected = st.crease_ui.selected;
     // The selected crease last, so that it is on top.
@@ -648,6 +649,7 @@ fn additional_creases(
             if resp.clicked() || resp.drag_started() {
                 select = Some(k);
             }
+            drag_ended |= resp.drag_stopped();
             if resp.dragged()
                 && let Some(pp) = resp.interact_pointer_pos()
             {
@@ -690,6 +692,9 @@ fn additional_creases(
     }
     if let Some(k) = select {
         st.crease_ui.selected = k;
+    }
+    if drag_ended {
+        st.end_crease_drag();
     }
     if let Some((k, i, to)) = moved
         && st.design.creases[k].control_points[i] != to

@@ -323,6 +323,51 @@ fn restrict_refuses_a_move_that_raises_the_cost() {
     assert!(h.state().state.crease_ui.note.is_none());
 }
 
+/// With "keep foldable range" (on by default) RESTRICT refuses a drag that lowers the cost
+/// but costs the unfolding: fig10d's R1 end point moved 0.5 mm along +x (the design then
+/// unfolds only to T = −0.08). Unticked, the same drag goes through.
+#[test]
+fn restrict_keeps_the_foldable_range_of_the_drag_start() {
+    use curvefold_engine::motion::{RANGE_TOL, foldable_range};
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(RESTRICT).click();
+    h.run();
+    assert!(h.state().state.crease_ui.keep_range, "on by default");
+    let tf = sheet_transform(&h);
+    let c = h.get_by_label(&crease_point_label("R1", 5)).rect().center();
+    let off = egui::vec2(0.5 * tf.scale, 0.0);
+    // Under the click distance: the press is held until it counts as a drag.
+    let slow_drag = |h: &mut Harness<'static, CurvefoldApp>| {
+        h.drag_at(c);
+        h.run_steps(60);
+        h.hover_at(c + off);
+        h.run_steps(1);
+        h.drop_at(c + off);
+        h.run();
+    };
+    slow_drag(&mut h);
+    let st = &h.state().state;
+    // (Where the press lies, a fraction of a µm from the point, it may move.)
+    let p0 = design.creases[1].control_points[5];
+    let p = st.design.creases[1].control_points[5];
+    assert!((p[0] - p0[0]).abs() < 1e-3, "refused: {p:?}");
+    assert_eq!(st.crease_ui.note.as_deref(), Some(RESTRICT_REFUSED));
+    let (lo, hi) = foldable_range(&st.design, RANGE_TOL).rounded(4);
+    assert!(lo <= -1.0 && hi >= 0.0047, "{lo} .. {hi}");
+    h.get_by_label(KEEP_RANGE).click();
+    h.run();
+    assert!(!h.state().state.crease_ui.keep_range);
+    slow_drag(&mut h);
+    let st = &h.state().state;
+    let p = st.design.creases[1].control_points[5];
+    let want = p0[0] + 0.5;
+    assert!((p[0] - want).abs() < 0.01, "{p:?}");
+    assert!(st.crease_ui.note.is_none(), "{:?}", st.crease_ui.note);
+    let (lo, _) = foldable_range(&st.design, RANGE_TOL).rounded(4);
+    assert!(lo > -1.0, "the move costs the unfolding: {lo}");
+}
+
 #[test]
 fn restrict_accepts_a_move_that_lowers_the_cost_as_one_undo_step() {
     let design = state::default_design();
