@@ -579,7 +579,9 @@ pub fn optimize(design: &Design, k: usize, kind: CostKind, options: Options) -> 
     optimize_with(design, k, kind, options, &mut |_, _| true)
 }
 
-/// [`optimize`] with a progress callback, called before every round with (evaluations so
+/// [`optimize`] with a progress callback, called first with (0, ∞) before anything is
+/// evaluated (a stop asked for then is honoured before the foldable range is searched), then
+/// before every round with (evaluations so
 /// far, best cost so far — the chosen cost, without the self-intersection penalty that steers
 /// the search on where its first result passed through itself); returning `false` stops the
 /// search (the best design so far is returned).
@@ -603,8 +605,10 @@ pub fn optimize_with(
         max_evals,
         keep_range,
     } = options;
-    // The range to keep: none where the start is not valid at T = 0 (nothing folds yet).
-    let range = keep_range
+    // The range to keep: none where the start is not valid at T = 0 (nothing folds yet). Its
+    // search takes tens of builds: a stop asked for before it is honoured first.
+    let go_on = progress(0, f64::INFINITY);
+    let range = (keep_range && go_on)
         .then(|| crate::motion::foldable_range(design, RANGE_TOL))
         .filter(|r| r.design_invalid().is_none())
         .map(|r| {

@@ -523,6 +523,29 @@ impl Design {
                     format!("{:?} is used twice", c.id),
                 ));
             }
+            // An id of the form L<n> / R<n> names its side (as the GUI, the CLI and the
+            // original's files give them); one that says the other side is a mistake in a
+            // hand-edited file, and labels the exports wrongly.
+            let named = match c.id.split_at_checked(1) {
+                Some(("L", n)) if !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) => {
+                    Some(crate::crease::Side::Left)
+                }
+                Some(("R", n)) if !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) => {
+                    Some(crate::crease::Side::Right)
+                }
+                _ => None,
+            };
+            if let Some(named) = named
+                && named != c.side
+            {
+                return Err(err(
+                    format!("creases[{i}].side"),
+                    format!(
+                        "is {:?}, but its id {:?} names a crease on the {:?} side (change one of them)",
+                        c.side, c.id, named
+                    ),
+                ));
+            }
             for (k, p) in c.control_points.iter().enumerate() {
                 for (a, v) in p.iter().enumerate() {
                     let f = || format!("creases[{i}].control_points[{k}][{a}]");

@@ -274,10 +274,11 @@ fn optimize_clears_a_sheet_that_passes_through_itself() {
     );
     assert_eq!(report.passes_through, [true, false], "{report:?}");
     // The progress shows the chosen cost (mm² here), never the penalty that steers the
-    // second search.
+    // second search (first (0, ∞): nothing evaluated yet).
     assert!(shown.len() > 2, "{shown:?}");
+    assert_eq!(shown[0], (0, f64::INFINITY));
     assert!(
-        shown
+        shown[1..]
             .iter()
             .all(|&(_, c)| c < 0.1 * adjust::THROUGH_PENALTY),
         "{shown:?}"

@@ -162,18 +162,24 @@ fn additional_crease_on_the_wrong_side_is_named() {
 }
 
 /// A first crease on a side given the other side (a hand-edited design: fig10d's L1 with
-/// `"side": "Right"`) meets no ruling there; the error says on which side it lies and names
-/// the field, not only "move it across the rulings".
+/// `"side": "Right"`) is refused for its id, which names the left side; under an id of its
+/// own it meets no ruling there, and the error says on which side it lies and names the
+/// field, not only "move it across the rulings".
 #[test]
 fn a_crease_given_the_wrong_side_is_told_so() {
     let mut d = fig10d();
     d.creases[0].side = Side::Right;
     let e = build(&d, 0.0).unwrap_err().to_string();
     assert!(
-        e.contains("creases[0] (L1): it meets 0 ruling(s)")
-            && e.contains(
-                "it lies on the primary crease's left side: is its \"side\" right (\"Left\")?"
-            )
+        e.contains("creases[0].side") && e.contains("\"L1\" names a crease on the Left side"),
+        "{e}"
+    );
+    d.creases[0].id = "top".into();
+    let e = build(&d, 0.0).unwrap_err().to_string();
+    let hint = "it lies on the primary crease's left side: is its \"side\" right (\"Left\")?";
+    assert!(
+        e.contains("creases[0] (top): it meets 0 ruling(s)")
+            && e.contains(hint)
             && !e.contains('\n'),
         "{e}"
     );

@@ -74,7 +74,10 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
             ));
         }
     }
-    let design: Design = serde_path_to_error::deserialize(value).map_err(|e| {
+    // From the text, not from `value`: a JSON object that names a field twice is parsed
+    // into a map that keeps the last one, silently; the design's fields refuse it.
+    let mut de = serde_json::Deserializer::from_str(text);
+    let design: Design = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner().to_string();
         // A field missing at the top level has the path ".": name the document instead.
@@ -113,6 +116,20 @@ mod tests {
         let d = Design::default();
         let back = from_str("x.json", &to_string(&d)).unwrap();
         assert_eq!(d, back);
+    }
+
+    /// A field given twice is refused (parsed into a map first, the last one was kept).
+    #[test]
+    fn a_field_given_twice_is_refused() {
+        let text = to_string(&Design::default()).replacen(
+            "\"width\": 200.0,",
+            "\"width\": 200.0, \"width\": 100.0,",
+            1,
+        );
+        assert!(text.contains("\"width\": 100.0"), "premise: {text}");
+        let e = from_str("d.json", &text).unwrap_err();
+        assert_eq!(e.location, "field sheet");
+        assert!(e.to_string().contains("duplicate field `width`"), "{e}");
     }
 
     #[test]

@@ -592,16 +592,25 @@ fn opening_a_design_stops_a_running_optimize() {
         "{:?}",
         st.last_info
     );
-    // The search ends within a few evaluations of being asked (each is well under 1 s).
+    // The search ends within a round of being asked: its count settles (a debug build on a
+    // busy machine may take a second to reach its next check: the foldable range it keeps
+    // is found before the first round) within one round of the paper's search (48 trials)
+    // and the start's evaluation.
     let at_stop = progress.lock().unwrap().0;
-    std::thread::sleep(Duration::from_millis(300));
-    let later = progress.lock().unwrap().0;
-    std::thread::sleep(Duration::from_millis(300));
-    assert_eq!(
-        progress.lock().unwrap().0,
-        later,
-        "still evaluating after {at_stop}"
-    );
+    let t0 = Instant::now();
+    let settled = loop {
+        let a = progress.lock().unwrap().0;
+        std::thread::sleep(Duration::from_millis(300));
+        let b = progress.lock().unwrap().0;
+        if a == b {
+            break b;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(20),
+            "still evaluating: {b}"
+        );
+    };
+    assert!(settled <= at_stop + 49, "{at_stop} → {settled}");
     assert_eq!(h.state().state.design, other, "nothing applied");
     std::fs::remove_file(&path).ok();
     // New does the same, and says so.
