@@ -461,7 +461,7 @@ pub fn restrict_move_keeping(
     let taken = after.is_finite()
         && after <= before
         && model.is_some_and(|m| keeps_guard(rebuilder, design, &m, k, kind))
-        && keep.is_none_or(|r| r.keep.keeps(&moved));
+        && keep.is_none_or(|r| r.keep.keeps(&moved, moved.creases[k].side));
     if taken {
         Ok((moved, true, after))
     } else {
@@ -840,8 +840,10 @@ struct Keep {
     lo: f64,
     hi: f64,
     samples: RefCell<Vec<(f64, Rebuilder)>>,
-    /// The positions of the scan ([`range_grid`]) at which the start is valid.
-    grid: Vec<f64>,
+    /// The positions of the scan ([`range_grid`]) at which the start is valid, each with a
+    /// rebuilder of its own (a move rebuilds one side there, as at the samples: a RESTRICT
+    /// step that kept the range took 16.5 ms with full builds on the scan, ~3 ms with these).
+    grid: RefCell<Vec<(f64, Rebuilder)>>,
     learned: std::cell::Cell<usize>,
     /// Builds made by the checks.
     builds: std::cell::Cell<usize>,
@@ -867,12 +869,13 @@ impl Keep {
             .collect();
         let grid = (range_grid(lo, hi).into_iter())
             .filter(|&t| valid_counted(t))
+            .map(|t| (t, Rebuilder::new()))
             .collect();
         Self {
             lo,
             hi,
             samples: RefCell::new(samples),
-            grid,
+            grid: RefCell::new(grid),
             learned: Default::default(),
             builds,
             whole_checks: Default::default(),
@@ -884,27 +887,31 @@ impl Keep {
     }
 
     /// Whether a move to `design` keeps the range: valid at every sample, then at every
-    /// position of the scan.
-    fn keeps(&self, design: &Design) -> bool {
+    /// position of the scan. `design` differs from the start only in creases on side
+    /// `side` (at every position the start is valid: so only that side's faces are tested
+    /// for passing through the sheet, [`crate::collide::piercing_on_side`]).
+    fn keeps(&self, design: &Design, side: crate::crease::Side) -> bool {
+        let valid_at = |rb: &mut Rebuilder, t: f64| {
+            rb.build(design, t).is_ok_and(|m| {
+                crate::motion::validate_with(&m, t, |m| crate::collide::piercing_on_side(m, side))
+                    .is_ok()
+            })
+        };
         let mut samples = self.samples.borrow_mut();
         for (t, rb) in samples.iter_mut() {
             self.count();
-            let valid = rb
-                .build(design, *t)
-                .is_ok_and(|m| crate::motion::validate(&m, *t).is_ok());
+            let valid = valid_at(rb, *t);
             if !valid {
                 return false;
             }
         }
-        let Ok(prep) = crate::model::Prepared::new(design) else {
-            return false;
-        };
-        for &t in &self.grid {
+        for (t, rb) in self.grid.borrow_mut().iter_mut() {
+            let t = *t;
             if samples.iter().any(|(s, _)| *s == t) {
                 continue;
             }
             self.count();
-            if crate::motion::check_prepared(&prep, t).is_err() {
+            if !valid_at(rb, t) {
                 if self.learned.get() < MAX_LEARNED {
                     self.learned.set(self.learned.get() + 1);
                     // Tried first from now on.
@@ -993,7 +1000,7 @@ fn search(
     (evals, trail): (&mut usize, &mut Vec<Step>),
 ) -> Step {
     // Whether a move to `d` keeps the foldable range (at its samples).
-    let keeps = |d: &Design| range.is_none_or(|r| r.keeps(d));
+    let keeps = |d: &Design| range.is_none_or(|r| r.keeps(d, d.creases[k].side));
     // A trial's cost, exact where it is at most `bound` (the best so far: above it, it is
     // rejected whatever its exact value).
     let eval = |d: &Design, evals: &mut usize, bound: f64| {

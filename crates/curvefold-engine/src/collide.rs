@@ -39,12 +39,28 @@ pub fn piercing_of(m: &Model, crease: u16) -> Option<Piercing> {
 /// it cuts keeps its surface and only grows or shrinks; testing it too would triple the cost
 /// on fig10d, so it is not tested.) `None` for a crease with no faces (one that did not build).
 pub fn piercing_of_move(m: &Model, crease: u16) -> Option<Piercing> {
-    let side_of = |f: &Face| match f.kind {
-        FaceKind::Strip(s, _) | FaceKind::StartCap(s) | FaceKind::EndCap(s) => s,
-    };
-    let side = m.faces.iter().find(|f| f.crease == crease).map(side_of)?;
+    let side = m.faces.iter().find(|f| f.crease == crease).map(face_side)?;
     // The additional creases on a side are built in the design's order, outwards.
-    piercing_among(m, |f| f.crease >= crease && side_of(f) == side)
+    piercing_among(m, |f| f.crease >= crease && face_side(f) == side)
+}
+
+/// A place where a face on side `side` of the primary crease (its strip there, the
+/// additional creases' strips beyond, its caps) passes through another face, or another face
+/// through it, if any: where a design differs from one that does not pass through itself
+/// only on that side (moves of that side's creases), what [`first_piercing`] finds, as the
+/// pairs of two faces of the other side are the unchanged ones (up to the contact
+/// tolerance, relative to the model's size, which the move can change a little). Checking
+/// the foldable range a move keeps asks this at every position: the whole sweep was half
+/// its cost.
+pub fn piercing_on_side(m: &Model, side: crate::crease::Side) -> Option<Piercing> {
+    piercing_among(m, |f| face_side(f) == side)
+}
+
+/// The side of the primary crease a face lies on.
+fn face_side(f: &Face) -> crate::crease::Side {
+    match f.kind {
+        FaceKind::Strip(s, _) | FaceKind::StartCap(s) | FaceKind::EndCap(s) => s,
+    }
 }
 
 /// A place where a face for which `moved` holds passes through another face, or another face

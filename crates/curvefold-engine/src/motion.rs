@@ -141,6 +141,16 @@ pub fn check_prepared(prep: &Prepared, t: f64) -> Result<Model, Limit> {
 /// vertex to within [`crate::region::WELD`]) and the folded sheet does not pass through
 /// itself. The limit, at `t` (the position the model was built at), when not.
 pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
+    validate_with(m, t, crate::collide::first_piercing)
+}
+
+/// [`validate`] with the self-intersection test `pierce` (for a design that differs from a
+/// valid one on one side only: [`crate::collide::piercing_on_side`]).
+pub(crate) fn validate_with(
+    m: &Model,
+    t: f64,
+    pierce: impl FnOnce(&Model) -> Option<crate::collide::Piercing>,
+) -> Result<(), Limit> {
     let at = |p: Option<DVec2>| p.map(|p| [p.x, p.y]);
     if m.closure_miss > 1e-12 {
         return Err(Limit {
@@ -178,7 +188,7 @@ pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
             fold: t,
         });
     }
-    if let Some(p) = crate::collide::first_piercing(m) {
+    if let Some(p) = pierce(m) {
         let crease = m.faces[p.edge_face].crease as usize;
         return Err(Limit {
             crease: m

@@ -4,7 +4,7 @@ use curvefold_engine::adjust::{
     self, CostKind, Method, Options, cost, costs, optimize, optimize_with, restrict_move,
 };
 use curvefold_engine::metrics::evaluate;
-use curvefold_engine::{Design, build};
+use curvefold_engine::{Design, Side, build};
 
 fn fig10d() -> Design {
     let text = include_str!("../../../examples/fig10d.json");
@@ -232,6 +232,39 @@ fn passes_through() -> Design {
         [129.738726, 200.0],
     ];
     d
+}
+
+/// The self-intersection test of one side's faces (what the foldable range's check of a
+/// move runs: the other side is the start's) finds what the whole sweep finds where the
+/// piercing involves that side: between them, the two sides cover every pair of faces.
+#[test]
+fn the_piercing_of_a_side_is_the_sweeps() {
+    use curvefold_engine::collide::{first_piercing, piercing_on_side};
+    let fig11a: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig11a-constant-alpha-zero-torsion.json"
+    ))
+    .unwrap();
+    let r1 = passes_through()
+        .creases
+        .iter()
+        .position(|c| c.id == "R1")
+        .unwrap();
+    for (name, d, t) in [
+        ("fig10d", fig10d(), 0.0),
+        ("R1 through the sheet", passes_through(), 0.0),
+        ("fig11a rolled past its range", fig11a, 0.8),
+    ] {
+        let m = build(&d, t).unwrap();
+        let whole = first_piercing(&m).is_some();
+        let sides = [Side::Left, Side::Right].map(|s| piercing_on_side(&m, s).is_some());
+        assert_eq!(whole, sides[0] || sides[1], "{name}: {whole} vs {sides:?}");
+        if name != "fig10d" {
+            assert!(whole, "premise: {name} passes through itself");
+        }
+    }
+    let m = build(&passes_through(), 0.0).unwrap();
+    let side = passes_through().creases[r1].side;
+    assert!(piercing_on_side(&m, side).is_some(), "R1's side");
 }
 
 #[test]
