@@ -150,6 +150,10 @@ enum Command {
         /// checked at 7 positions per move, and whole at the end).
         #[arg(long)]
         any_range: bool,
+        /// Print the report as JSON (evaluations, time, the costs before and after, the
+        /// foldable range) instead of text.
+        #[arg(long)]
+        json: bool,
         /// Output design.
         #[arg(short, long)]
         output: PathBuf,
@@ -726,6 +730,7 @@ fn run(cli: Cli) -> Result<()> {
             method,
             max_evals,
             any_range,
+            json,
             output,
         } => {
             use curvefold_engine::adjust::{CostKind, Method, Options, optimize};
@@ -763,6 +768,65 @@ fn run(cli: Cli) -> Result<()> {
                 ..Options::new(m, max_evals as usize)
             };
             let (out, report) = optimize(&d, k, kind, options);
+            if json {
+                let costs = |c: &Option<curvefold_engine::adjust::Costs>, i: usize| {
+                    c.as_ref().map(|c| {
+                        serde_json::json!({
+                            "torsion": c.torsion,
+                            "angle_deg": c.angle.to_degrees(),
+                            "area_mm2": c.area,
+                            "far_side_open": report.open[i],
+                            "passes_through": report.passes_through[i],
+                        })
+                    })
+                };
+                // The range as `motion --range --json` gives it (for --any-range: how it
+                // changed), or what was kept.
+                let ranges = match &report.range {
+                    Some(r) => serde_json::json!({
+                        "kept": true,
+                        "before": r.before,
+                        "after": r.after,
+                        "builds_at_other_t": r.builds,
+                        "searched_whole": r.whole_checks,
+                        "moves_taken_back": r.undone,
+                    }),
+                    None => {
+                        let tol = curvefold_engine::motion::RANGE_TOL;
+                        let of = |r: curvefold_engine::motion::FoldRange| {
+                            r.design_invalid().is_none().then(|| {
+                                let (lo, hi) = r.rounded(4);
+                                [lo, hi]
+                            })
+                        };
+                        let after = curvefold_engine::motion::foldable_range(&out, tol);
+                        serde_json::json!({
+                            "kept": false,
+                            "before": of(curvefold_engine::motion::foldable_range(&d, tol)),
+                            "unfolds_to_flat": after.unfolds_to_flat(),
+                            "after": of(after),
+                        })
+                    }
+                };
+                let v = serde_json::json!({
+                    "design": design.display().to_string(),
+                    "crease": crease,
+                    "cost": format!("{kind:?}").to_lowercase(),
+                    "method": format!("{m:?}").to_lowercase(),
+                    "evaluations": report.evaluations,
+                    "max_evals": max_evals,
+                    "stopped_at_max_evals": report.evaluations >= max_evals as usize,
+                    "millis": report.millis,
+                    "moves": report.moves,
+                    "before": costs(&report.before, 0),
+                    "after": costs(&report.after, 1),
+                    "foldable_range": ranges,
+                    "output": output.display().to_string(),
+                });
+                write_design(&output, &out)?;
+                out!("{}", serde_json::to_string_pretty(&v)?);
+                return Ok(());
+            }
             let show = |c: &Option<curvefold_engine::adjust::Costs>| match c {
                 Some(c) => costs_text(c),
                 None => "no model".into(),

@@ -2340,6 +2340,47 @@ fn messages_name_what_is_there() {
     assert!(err.contains("(it has: L1, R1)"), "{err}");
 }
 
+/// `optimize --json` prints its report as one JSON document on stdout (for scripts): the
+/// paper's Fig. 13 case, fig10d with R1 perturbed, cleared by the default method.
+#[test]
+fn optimize_reports_as_json() {
+    let out = tmp("optimized-json.json");
+    let _ = std::fs::remove_file(&out);
+    let o = bin()
+        .args([
+            "optimize",
+            repo()
+                .join("examples/fig10d-perturbed.json")
+                .to_str()
+                .unwrap(),
+            "--crease",
+            "R1",
+            "--cost",
+            "area",
+            "--json",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    assert_eq!(v["method"], "best");
+    assert_eq!(v["cost"], "area");
+    assert!(v["before"]["area_mm2"].as_f64().unwrap() > 6000.0, "{v}");
+    assert_eq!(v["after"]["area_mm2"].as_f64(), Some(0.0), "{v}");
+    let evals = v["evaluations"].as_u64().unwrap();
+    assert!(
+        evals > 1 && evals < 4000 && v["stopped_at_max_evals"] == false,
+        "{v}"
+    );
+    // Not valid at T = 0 before: no range to keep; after, its range is given.
+    assert_eq!(v["foldable_range"]["kept"], false, "{v}");
+    assert!(v["foldable_range"]["before"].is_null(), "{v}");
+    assert!(v["foldable_range"]["after"].is_array(), "{v}");
+    assert!(out.exists());
+}
+
 /// `optimize` keeps the foldable range and says so; `--any-range` lets it shrink and says
 /// how it changed.
 #[test]
