@@ -273,7 +273,8 @@ pub struct Sampling {
     /// rulings (its vertices more than 2 spacings apart), so that it folds as a finer polygon.
     /// Off by default: measured on fig10d it raises the far rulings' departure from eqs
     /// 3.4–3.5 from 1.8° to 4.3° and makes L1 cross (68 mm²), where uniform refinement does
-    /// not; see `model::build`.
+    /// not; see `model::build`. Where the uniform sampling gives a valid folded form and the
+    /// refined one would not, the uniform one is kept (diagnostic `refinement_not_applied`).
     #[serde(default)]
     pub refine: bool,
 }

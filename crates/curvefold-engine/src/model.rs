@@ -500,6 +500,18 @@ impl<'a> Prepared<'a> {
     }
 }
 
+/// The first pass `m` of a refined build, kept because the refined model is not a valid
+/// folded form (`why`), with a diagnostic that says so.
+fn unrefined(mut m: Model, why: &str) -> Model {
+    m.diagnostics.push(Diagnostic {
+        code: "refinement_not_applied",
+        message: format!(
+            "the denser primary sampling (sampling.refine) was not applied: the refined model is not a valid folded form ({why}), the uniform one is"
+        ),
+    });
+    m
+}
+
 /// An additional crease whose vertices (where the incoming rulings meet it) are more than
 /// this many sampling spacings apart is sampled more densely: the primary crease gets extra
 /// vertices between the two whose rulings those were.
@@ -518,15 +530,23 @@ impl Prepared<'_> {
     }
 
     /// [`Prepared::build_refined`] after its first pass `m` (the build without extra
-    /// vertices).
+    /// vertices). Where the first pass is a valid folded form and the refined model is not
+    /// (or does not build), the first pass is kept and says why: refinement never makes a
+    /// design worse (on fig10d it made L1's far rulings cross over 14.6 mm², and a design
+    /// that folds would not have with the option on).
     fn refine_from(&self, fold: f64, m: Model) -> Result<Model, BuildError> {
         let design = self.design;
-        let mut m = m;
         if design.creases.is_empty() || !design.sampling.refine {
             return Ok(m);
         }
         let spacing = design.sampling.spacing;
         let base = m.primary.s.len();
+        if refinement(&m.creases, spacing).is_empty() {
+            return Ok(m);
+        }
+        let first_valid = crate::motion::validate(&m, fold).is_ok();
+        let first = first_valid.then(|| m.clone());
+        let mut m = m;
         let mut extra: Vec<f64> = Vec::new();
         for _ in 0..2 {
             let more = refinement(&m.creases, spacing);
@@ -535,7 +555,14 @@ impl Prepared<'_> {
             }
             extra.extend(more);
             extra.truncate(REFINE_CAP * base);
-            m = self.build_at(fold, &extra)?;
+            m = match (self.build_at(fold, &extra), &first) {
+                (Ok(r), _) => r,
+                (Err(e), Some(f)) => return Ok(unrefined(f.clone(), &e.to_string())),
+                (Err(e), None) => return Err(e),
+            };
+        }
+        if let (Some(f), Err(l)) = (first, crate::motion::validate(&m, fold)) {
+            return Ok(unrefined(f, &l.describe()));
         }
         if !extra.is_empty() {
             m.diagnostics.push(Diagnostic {

@@ -261,6 +261,32 @@ fn refinement_samples_a_crease_in_a_fan_densely() {
     );
 }
 
+/// Refinement never makes a design worse: on fig10d (valid as sampled uniformly) the refined
+/// model's L1 far rulings cross (14.6 mm²), so the uniform model is kept and says why; the
+/// design folds as far as without the option.
+#[test]
+fn refinement_that_would_make_a_valid_design_invalid_is_not_applied() {
+    let mut d = fig10d();
+    d.sampling.refine = true;
+    let m = build(&d, 0.0).unwrap();
+    assert_eq!(m.crossed_area(), 0.0);
+    let note = m
+        .diagnostics
+        .iter()
+        .find(|g| g.code == "refinement_not_applied")
+        .expect("a note");
+    assert!(
+        note.message.contains("rulings of crease L1 cross"),
+        "{}",
+        note.message
+    );
+    assert!(!m.diagnostics.iter().any(|g| g.code == "refined"));
+    let uniform = build(&fig10d(), 0.0).unwrap();
+    assert_eq!(m.vertices_3d, uniform.vertices_3d, "the uniform model");
+    let r = curvefold_engine::motion::foldable_range(&d, 1e-4);
+    assert!(r.unfolds_to_flat() && r.fold_max > 0.004, "{r:?}");
+}
+
 /// A far strip that the closing makes planar only as a mirror image (its two far rulings on
 /// opposite sides of the crease edge in space, where eqs 3.4–3.5 ask for nearly tangent
 /// rulings) has no folded form: the crease is not called closed, the strip is named, the
