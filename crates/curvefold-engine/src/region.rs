@@ -823,8 +823,49 @@ pub fn far_source(
         far_left: geo.iter().map(|g| g.far_left).collect(),
         d0: dir2.clone(),
         rows: rows.unwrap_or((0, 0)),
+        // Chain edge k (1 ≤ k < m) joins the vertices on near rulings hits[k − 1] and
+        // hits[k]: on the near strip between them when they are neighbours. The end edges
+        // run from the first (last) vertex's ruling through the strip beyond it, where the
+        // crease leaves the sheet, or through the cap before the first (after the last)
+        // ruling.
+        edge_maps: {
+            let nr = near.dir2.len();
+            // The near face between ruling r and ruling r + 1 (r = −1: the first cap, r =
+            // nr − 1: the last).
+            let face = |r: isize| -> Option<(DVec3, DVec3)> {
+                let map = match r {
+                    -1 => near.caps[0],
+                    r if r == nr as isize - 1 => near.caps[1],
+                    r => *near.maps.get(usize::try_from(r).ok()?)?,
+                };
+                Some((map.ex, map.ey))
+            };
+            let r = |i: usize| hits[i].1 as isize;
+            // +1 where the hits run along increasing ruling indices (m ≥ 2).
+            let dir = (r(1) - r(0)).signum();
+            (0..=m)
+                .map(|k| match k {
+                    0 if r(1) - r(0) == dir && dir != 0 => face(r(0).min(r(0) - dir)),
+                    k if k == m && r(m - 1) - r(m - 2) == dir && dir != 0 => {
+                        face(r(m - 1).min(r(m - 1) + dir))
+                    }
+                    k if k > 0 && k < m && (r(k) - r(k - 1)).abs() == 1 => face(r(k).min(r(k - 1))),
+                    _ => None,
+                })
+                .collect()
+        },
     };
     let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
+    // A face map is used only where it agrees with the folded points (it does to ~1e-13 mm
+    // on the face holding the edge): a wrong face would turn the edge by a fold angle.
+    let mut problem = problem;
+    let v0: Vec<(DVec2, DVec3)> = (0..m).map(|j| problem.vertex(j, lam0[j])).collect();
+    for k in 0..=m {
+        let ((_, p3), (_, q3)) = (problem.chain_point(&v0, k), problem.chain_point(&v0, k + 1));
+        if (problem.chain_edge(&v0, k).1 - (q3 - p3)).length() > 1e-9 {
+            problem.edge_maps[k] = None;
+        }
+    }
     let (mut stats, open_at) = match rows.map(|_| problem.solve(&lam0, &dir3)) {
         Some(Ok(sol)) => (Some(sol), None),
         Some(Err(at)) => (None, Some(at)),
@@ -1064,6 +1105,11 @@ struct FarProblem {
     /// stays an unknown (the least-norm step leaves those no kept strip needs where they
     /// are), so the part solved has no fixed end inside the crease.
     rows: (usize, usize),
+    /// For each edge k of the crease chain (A, vertex 0, …, vertex m − 1, B; see
+    /// [`FarProblem::chain_point`]) whose two ends lie on one near face, that face's images
+    /// of the sheet's x and y directions ([`Rigid`]'s `ex`, `ey`): the folded edge is then the
+    /// face's image of the flat one ([`FarProblem::chain_edge`]).
+    edge_maps: Vec<Option<(DVec3, DVec3)>>,
 }
 
 /// Unit crease edges at a far-side vertex.
@@ -1182,16 +1228,33 @@ impl FarProblem {
         }
     }
 
+    /// Edge `k` of the crease chain for the crease vertices `v`, flat and folded, mm (from
+    /// point k to point k + 1, [`FarProblem::chain_point`]). Where both ends lie on one near
+    /// face, the folded edge is that face's image of the flat one, not the difference of
+    /// the folded points: those carry the rounding of coordinates of a hundred millimetres
+    /// (~1e-14 mm) where the edge is a millimetre or two long, and a flat and a folded edge
+    /// that disagree by that much (as no isometry would) meet the two-cone solve near the
+    /// flat sheet, conditioned like 1/(κh·θ), and held Gauss–Newton's residual above
+    /// `ACCEPT_RESIDUAL` there: fig10d at 1.25 mm spacing stopped unfolding at T = −0.9981.
+    fn chain_edge(&self, v: &[(DVec2, DVec3)], k: usize) -> (DVec2, DVec3) {
+        let ((p2, p3), (q2, q3)) = (self.chain_point(v, k), self.chain_point(v, k + 1));
+        let d2 = q2 - p2;
+        match self.edge_maps.get(k).copied().flatten() {
+            Some((ex, ey)) => (d2, d2.x * ex + d2.y * ey),
+            None => (d2, q3 - p3),
+        }
+    }
+
     /// The unit crease edges at vertex `j` (to the next and to the previous vertex), flat
     /// and folded.
     fn edges(&self, v: &[(DVec2, DVec3)], j: usize) -> Edges {
-        let ((prev2, prev3), (next2, next3)) = self.neighbours(v, j);
-        let (c2, c3) = v[j];
+        let (a2, a3) = self.chain_edge(v, j + 1);
+        let (b2, b3) = self.chain_edge(v, j);
         Edges {
-            a2: (next2 - c2).normalize(),
-            b2: (prev2 - c2).normalize(),
-            a3: (next3 - c3).normalize(),
-            b3: (prev3 - c3).normalize(),
+            a2: a2.normalize(),
+            b2: -b2.normalize(),
+            a3: a3.normalize(),
+            b3: -b3.normalize(),
         }
     }
 
@@ -1231,8 +1294,8 @@ impl FarProblem {
     }
 
     /// Planarity of far strip j: (f_j × f_{j+1}) · e_j.
-    fn resid(v: &[(DVec2, DVec3)], f: &[DVec3], j: usize) -> f64 {
-        let e = (v[j + 1].1 - v[j].1).normalize();
+    fn resid(&self, v: &[(DVec2, DVec3)], f: &[DVec3], j: usize) -> f64 {
+        let e = self.chain_edge(v, j + 1).1.normalize();
         f[j].cross(f[j + 1]).dot(e)
     }
 
@@ -1246,11 +1309,10 @@ impl FarProblem {
         // (negation is exact, up to the sign of a zero component), each edge normalised once
         // instead of twice, and once more
         // for the residual.
-        let point = |k: usize| self.chain_point(&v, k);
         let unit: Vec<(DVec2, DVec3)> = (0..=m)
             .map(|k| {
-                let ((p2, p3), (q2, q3)) = (point(k), point(k + 1));
-                ((q2 - p2).normalize(), (q3 - p3).normalize())
+                let (d2, d3) = self.chain_edge(&v, k);
+                (d2.normalize(), d3.normalize())
             })
             .collect();
         let dirs: Vec<DVec2> = (0..m).map(|j| self.direction(j, psi[j])).collect();
@@ -1345,11 +1407,9 @@ impl FarProblem {
         // as in [`FarProblem::eval`]; vertex j's edge to the next vertex is edge j + 1, to the
         // previous one −(edge j): each edge's difference and length once (the same numbers
         // as from either end: negation is exact, up to the sign of a zero component).
-        let point = |k: usize| self.chain_point(v, k);
         let raw: Vec<RawEdge> = (0..=m)
             .map(|k| {
-                let ((p2, p3), (q2, q3)) = (point(k), point(k + 1));
-                let (d2, d3) = (q2 - p2, q3 - p3);
+                let (d2, d3) = self.chain_edge(v, k);
                 (d2, d3, d2.length(), d3.length())
             })
             .collect();
@@ -1400,10 +1460,10 @@ impl FarProblem {
             let turned = ch * dirs[j] + sh * dirs[j].perp();
             fl[j] = Self::cone_at(&edges[j], turned, f[j]).0;
             if j > 0 {
-                jac[j - 1][1] = (Self::resid(&v, &fl, j - 1) - g[j - 1]) / h;
+                jac[j - 1][1] = (self.resid(&v, &fl, j - 1) - g[j - 1]) / h;
             }
             if j + 1 < m {
-                jac[j][0] = (Self::resid(&v, &fl, j) - g[j]) / h;
+                jac[j][0] = (self.resid(&v, &fl, j) - g[j]) / h;
             }
             fl[j] = f[j];
         }
@@ -1420,7 +1480,7 @@ impl FarProblem {
                 // Column of λ_j in row r: λ_{r−1} → 2, λ_r → 3, λ_{r+1} → 4, λ_{r+2} → 5.
                 let col = j + 3 - r;
                 if col < 6 {
-                    jac[r][col] = (Self::resid(&v, &fl, r) - g[r]) / h;
+                    jac[r][col] = (self.resid(&v, &fl, r) - g[r]) / h;
                 }
             }
             v[j] = keep;
@@ -1724,6 +1784,7 @@ mod tests {
                 .map(|&j| DVec2::from_angle(FRAC_PI_2 + 0.05 * j))
                 .collect(),
             rows: (0, m - 1),
+            edge_maps: vec![None; m + 1],
         };
         let lam: Vec<f64> = idx.iter().map(|&j| 0.01 * j).collect();
         let psi: Vec<f64> = idx.iter().map(|&j| 0.03 * (j * 1.7).sin()).collect();

@@ -401,13 +401,20 @@ fn optimize_keeps_the_foldable_range_unless_told_not_to() {
 /// The better optimiser is never worse than the paper's search for the torsion and angle
 /// costs (it runs that search first, then a pattern search from the start, and keeps the
 /// better), whatever the budget, and better where the pattern search ends in a lower
-/// minimum: fig10d's L1 torsion cost, 0.003361 against 0.003387 1/mm (the range kept by
-/// both). It used to run the pattern search first and end R1's angle cost at 28.2° where
-/// the paper's search reached 3.6°.
+/// minimum: fig10d's L1 angle cost, 65.53° against 65.81° (the range kept by both). (On
+/// L1's torsion cost it ended at 0.003361 against 0.003387 1/mm until the folded crease
+/// edges were taken from the near faces; both now end at 0.003386: where a search stops
+/// among the many local minima moves with the last digits of the geometry.) It used to run
+/// the pattern search first and end R1's angle cost at 28.2° where the paper's search
+/// reached 3.6°.
 #[test]
 fn best_is_never_worse_than_the_papers_search() {
     let d = fig10d();
-    for (k, kind, budget) in [(0, CostKind::Torsion, 4000), (1, CostKind::Angle, 300)] {
+    for (k, kind, budget) in [
+        (0, CostKind::Torsion, 4000),
+        (0, CostKind::Angle, 4000),
+        (1, CostKind::Angle, 300),
+    ] {
         let (_, s) = optimize(&d, k, kind, Options::new(Method::Search, budget));
         let (out, b) = optimize(&d, k, kind, Options::new(Method::Best, budget));
         let (s, b_after) = (s.after.unwrap().get(kind), b.after.unwrap().get(kind));
@@ -415,8 +422,11 @@ fn best_is_never_worse_than_the_papers_search() {
             b_after <= s,
             "crease {k} {kind:?}: best {b_after} > search {s}"
         );
-        if kind == CostKind::Torsion {
-            assert!(b_after < s - 1e-5, "crease {k}: best {b_after}, search {s}");
+        if (k, kind) == (0, CostKind::Angle) {
+            assert!(
+                b_after < s - 0.1_f64.to_radians(),
+                "crease {k}: best {b_after}, search {s}"
+            );
         }
         let kept = b.range.expect("a range kept");
         assert!(kept.after[0] <= kept.before[0] && kept.after[1] >= kept.before[1]);

@@ -457,14 +457,15 @@ fn duplicated_vertices(m: &curvefold_engine::Model) -> usize {
         .count()
 }
 
-/// At 1 mm sampling the far sides close to round-off (faces disagree by ~2e-9 mm about some
-/// shared vertices): those vertices are shared (welded), not copied, so the crease pattern
-/// has no cut lines inside the sheet. They used to be copies, each seam exported as cut
-/// lines across the sheet.
+/// At 0.5 mm sampling the far sides close to round-off (faces disagree by ~2.6e-9 mm about
+/// some shared vertices; at 1 mm they did too until the folded crease edges were taken from
+/// the near faces, and now agree exactly): those vertices are shared (welded), not copied,
+/// so the crease pattern has no cut lines inside the sheet. They used to be copies, each
+/// seam exported as cut lines across the sheet.
 #[test]
 fn round_off_at_fine_sampling_is_welded_not_cut() {
     let mut d = fig10d();
-    d.sampling.spacing = 1.0;
+    d.sampling.spacing = 0.5;
     let m = build(&d, 0.0).unwrap();
     assert!(
         m.tear_mm > 0.0 && m.tear_mm < 1e-6,
@@ -671,4 +672,36 @@ fn a_finely_sampled_far_side_closes() {
     let mt = evaluate(&d, &m);
     assert!(mt.plane_deviation_max_mm < 1e-6, "{mt:?}");
     assert!(mt.isometry_max_mm < 1e-9, "{mt:?}");
+}
+
+/// Near the flat sheet the far side's two-cone solves are conditioned like 1/(κh·θ) (κh the
+/// crease's turn per edge, θ the fold angle): a folded crease edge that is not the near
+/// face's image of the flat one (the difference of two points of a hundred millimetres)
+/// held Gauss–Newton above its acceptance there, and fig10d sampled at 1.25 mm stopped
+/// unfolding at T = −0.9981. Each crease edge is now its face's image: the design closes
+/// exactly up to T = −0.999, and its range reaches the flat sheet.
+#[test]
+fn a_finely_sampled_design_closes_near_the_flat_sheet() {
+    let mut d = fig10d();
+    d.sampling.spacing = 1.25;
+    for t in [-0.99, -0.999] {
+        let m = curvefold_engine::motion::check(&d, t)
+            .unwrap_or_else(|l| panic!("T = {t}: {}", l.describe()));
+        let mt = evaluate(&d, &m);
+        assert!(
+            mt.plane_deviation_max_mm < 1e-7 && mt.tear_mm < 1e-7,
+            "T = {t}: {mt:?}"
+        );
+        assert!(
+            m.diagnostics
+                .iter()
+                .filter(|g| g.code == "far_side_closed")
+                .count()
+                == 2,
+            "T = {t}: {:?}",
+            m.diagnostics
+        );
+    }
+    let r = curvefold_engine::motion::foldable_range(&d, curvefold_engine::motion::RANGE_TOL);
+    assert!(r.unfolds_to_flat(), "{r:?}");
 }
