@@ -1088,10 +1088,13 @@ fn run(cli: Cli) -> Result<()> {
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
-            let results: Vec<(PathBuf, Result<Vec<String>, String>)> = designs
+            // Per design: why its model is not a valid folded form (if it is not) and its notes,
+            // or why it was not exported.
+            type Exported = (Option<String>, Vec<String>);
+            let results: Vec<(PathBuf, Result<Exported, String>)> = designs
                 .par_iter()
                 .map(|p| {
-                    let r = (|| -> Result<Vec<String>, String> {
+                    let r = (|| -> Result<Exported, String> {
                         let d = read_design(p).map_err(|e| e.to_string())?;
                         let (m, invalid) =
                             curvefold_engine::par::serial(|| build_checked(p, &d, 0.0))
@@ -1124,7 +1127,10 @@ fn run(cli: Cli) -> Result<()> {
                             write_atomic(&target, &bytes)
                                 .map_err(|e| format!("{}: {e}", target.display()))?;
                         }
-                        Ok(notes_of(&d, &m, invalid.as_ref()))
+                        Ok((
+                            invalid.as_ref().map(|l| l.describe()),
+                            notes_of(&d, &m, invalid.as_ref()),
+                        ))
                     })();
                     bar.inc(1);
                     (p.clone(), r)
@@ -1132,10 +1138,22 @@ fn run(cli: Cli) -> Result<()> {
                 .collect();
             bar.finish_and_clear();
             let failed: Vec<_> = results.iter().filter(|r| r.1.is_err()).collect();
+            let not_valid = results
+                .iter()
+                .filter(|r| matches!(r.1, Ok((Some(_), _))))
+                .count();
             for (p, r) in &results {
                 match r {
-                    Ok(notes) => {
-                        out!("ok     {}", p.display());
+                    Ok((invalid, notes)) => {
+                        match invalid {
+                            None => out!("ok     {}", p.display()),
+                            // Exported, as `export` writes it, but the user must not take it
+                            // for a foldable design.
+                            Some(why) => out!(
+                                "INVALID {} (exported; not a valid folded form: {why})",
+                                p.display()
+                            ),
+                        }
                         for n in notes {
                             eprintln!("note: {}: {n}", p.display());
                         }
@@ -1144,10 +1162,11 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
             out!(
-                "{} design(s), {} exported to {}, {} failed",
+                "{} design(s), {} exported to {} ({} of them not valid folded forms), {} failed",
                 results.len(),
                 results.len() - failed.len(),
                 out.display(),
+                not_valid,
                 failed.len()
             );
             if !failed.is_empty() {

@@ -1921,6 +1921,27 @@ fn batch_exports_every_example_in_parallel() {
         text.contains(&format!("{n} design(s), {n} exported")),
         "{text}"
     );
+    // The three examples that cross as drawn are exported but not called "ok".
+    let line = |name: &str| {
+        text.lines()
+            .find(|l| l.contains(&format!("{name}.json")))
+            .unwrap_or_else(|| panic!("{name}: {text}"))
+            .to_string()
+    };
+    for name in ["fig10d", "fig10d-perturbed-optimized", "fig10d-trimmed"] {
+        assert!(line(name).starts_with("ok "), "{text}");
+    }
+    for name in ["fig10e", "fig10d-perturbed", "fig12-two-creases-one-side"] {
+        let l = line(name);
+        assert!(
+            l.starts_with("INVALID ") && l.contains("not a valid folded form"),
+            "{l}"
+        );
+    }
+    assert!(
+        text.contains("(3 of them not valid folded forms)"),
+        "{text}"
+    );
     // A folder with a bad design: the good ones are still exported, the status is 2.
     let bad = tmp("batch-in");
     std::fs::create_dir_all(&bad).unwrap();
