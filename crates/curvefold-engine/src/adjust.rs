@@ -483,8 +483,9 @@ pub enum Method {
     /// followed, where it stalls above zero, by compass moves of whole control points that
     /// repeat a move, twice as long each time, while it pays off. The costs have many local
     /// minima where the guard or the foldable range stops a search, and each search ends in
-    /// its own: on fig10d (range kept) L1's torsion cost ends at 0.003387 1/mm by the
-    /// paper's search and 0.003361 by the pattern search, R1's angle cost at 0.93° and 1.4°.
+    /// its own: on fig10d (range kept) L1's angle cost ends at 65.81° by the paper's search
+    /// and 65.53° by this, fig10e-trimmed's L1 torsion cost at 0.002365 and 0.001865 1/mm
+    /// (30 000 evaluations).
     /// For the torsion and angle costs the paper's search runs first, so that the result is
     /// never worse than its, whatever the budget; for the crossed area the pattern search
     /// runs first (fig10d-perturbed's crossings go in 93 evaluations against 289) and the
