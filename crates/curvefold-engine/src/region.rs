@@ -856,13 +856,13 @@ pub fn far_source(
         },
     };
     let lam0: Vec<f64> = hits.iter().map(|h| ends[h.1].len).collect();
-    // A face map is used only where it agrees with the folded points (it does to ~1e-13 mm
-    // on the face holding the edge): a wrong face would turn the edge by a fold angle.
+    // A face map is used only where it agrees with the folded points (see
+    // `FACE_MAP_AGREEMENT`): a wrong face would turn the edge by a fold angle.
     let mut problem = problem;
     let v0: Vec<(DVec2, DVec3)> = (0..m).map(|j| problem.vertex(j, lam0[j])).collect();
     for k in 0..=m {
         let ((_, p3), (_, q3)) = (problem.chain_point(&v0, k), problem.chain_point(&v0, k + 1));
-        if (problem.chain_edge(&v0, k).1 - (q3 - p3)).length() > 1e-9 {
+        if (problem.chain_edge(&v0, k).1 - (q3 - p3)).length() > FACE_MAP_AGREEMENT {
             problem.edge_maps[k] = None;
         }
     }
@@ -1144,6 +1144,14 @@ struct FarSolution {
     residual: f64,
     iterations: usize,
 }
+
+/// How closely (mm) a near face's image of a flat crease edge must agree with the difference
+/// of the edge's folded end points for the far side's solve to use it
+/// ([`FarProblem::chain_edge`]). On the face that holds the edge they agree to rounding:
+/// ≤ 9.6e-14 mm on every example's level-1 creases, 6.1e-12 mm on fig12's L2 (its near
+/// faces are planar to the first far solve's residual). A wrong face turns the edge by the
+/// fold angle between two faces, which is far more except within ~1e-10/h rad of flat.
+const FACE_MAP_AGREEMENT: f64 = 1e-10;
 
 /// Largest planarity residual |(f_j × f_{j+1}) · e_j| accepted as closed. Gauss–Newton
 /// reaches 1e-13 on the default sampling (5 mm), but its noise floor rises as the crease
