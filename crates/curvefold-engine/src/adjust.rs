@@ -443,6 +443,72 @@ pub fn restrict_move_keeping(
     kind: CostKind,
     keep: Option<&RangeKeeper>,
 ) -> Result<(Design, bool, f64), BuildError> {
+    Ok(
+        match restrict_step(rebuilder, design, before, (k, cp, to), kind, keep)? {
+            Ok((moved, after)) => (moved, true, after),
+            Err(_) => (design.clone(), false, before),
+        },
+    )
+}
+
+/// Why RESTRICT refused a move ([`restrict_step`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Refusal {
+    /// The chosen cost would rise: to this value, or (decided from the moved crease's side
+    /// alone, before the join) to at least it.
+    CostRises(f64),
+    /// The moved design does not build (the build's error).
+    NoModel(String),
+    /// Rulings would cross, the crease's far side (or a strip beyond it) would open or pass
+    /// through the folded sheet (OPTIMIZE's guard: see [`optimize_with`]).
+    Guard,
+    /// The moved design would not fold or unfold as far as the drag's start.
+    Range,
+}
+
+impl Refusal {
+    /// One line for the user.
+    pub fn describe(&self, kind: CostKind) -> String {
+        match self {
+            // (The penalties: see `OPEN_PENALTY`, `THROUGH_PENALTY`.)
+            Refusal::CostRises(c) if *c >= OPEN_PENALTY.min(THROUGH_PENALTY) => {
+                "the crease's far side would open, or it would pass through the folded sheet".into()
+            }
+            Refusal::CostRises(c) => {
+                let v = match kind {
+                    CostKind::Torsion => format!("{c:.4e} 1/mm"),
+                    CostKind::Angle => format!("{:.3}°", c.to_degrees()),
+                    CostKind::Area => format!("{c:.3} mm²"),
+                };
+                let what = match kind {
+                    CostKind::Torsion => "torsion",
+                    CostKind::Angle => "angle",
+                    CostKind::Area => "crossed-area",
+                };
+                format!("the {what} cost would rise (to {v} or more)")
+            }
+            Refusal::NoModel(e) => format!("the moved design does not build ({e})"),
+            Refusal::Guard => {
+                "rulings would cross, or a far side would open or pass through the folded sheet"
+                    .into()
+            }
+            Refusal::Range => {
+                "the design would no longer fold or unfold as far as where the drag started".into()
+            }
+        }
+    }
+}
+
+/// One RESTRICT step: the moved design and its chosen cost, or why the move is refused
+/// (see [`restrict_move_keeping`]). `Err` only for a control point that does not exist.
+pub fn restrict_step(
+    rebuilder: &mut Rebuilder,
+    design: &Design,
+    before: f64,
+    (k, cp, to): (usize, usize, [f64; 2]),
+    kind: CostKind,
+    keep: Option<&RangeKeeper>,
+) -> Result<Result<(Design, f64), Refusal>, BuildError> {
     if k >= design.creases.len() || cp >= crate::bspline::CONTROL_POINTS {
         return Err(BuildError::Geometry(format!(
             "no control point {cp} on crease {k}"
@@ -456,17 +522,18 @@ pub fn restrict_move_keeping(
         match above_or_model(rebuilder, &moved, (k, kind, Terms::default()), before) {
             Ok(Outcome::Early(base)) => (base, None),
             Ok(Outcome::Model(m)) => (model_cost(&m, k, kind, before), Some(m)),
-            Err(_) => (f64::INFINITY, None),
+            Err(e) => return Ok(Err(Refusal::NoModel(e.to_string()))),
         };
-    let taken = after.is_finite()
-        && after <= before
-        && model.is_some_and(|m| keeps_guard(rebuilder, design, &m, k, kind))
-        && keep.is_none_or(|r| r.keep.keeps(&moved, moved.creases[k].side));
-    if taken {
-        Ok((moved, true, after))
-    } else {
-        Ok((design.clone(), false, before))
+    if !(after.is_finite() && after <= before) {
+        return Ok(Err(Refusal::CostRises(after)));
     }
+    if !model.is_some_and(|m| keeps_guard(rebuilder, design, &m, k, kind)) {
+        return Ok(Err(Refusal::Guard));
+    }
+    if !keep.is_none_or(|r| r.keep.keeps(&moved, moved.creases[k].side)) {
+        return Ok(Err(Refusal::Range));
+    }
+    Ok(Ok((moved, after)))
 }
 
 /// The optimiser.

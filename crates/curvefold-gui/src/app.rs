@@ -807,27 +807,30 @@ impl CurvefoldApp {
         self.state.view.fit_pending = true;
     }
 
+    /// The message line under the menu: the last error and the last message, each with its
+    /// Dismiss button, on one row that is there (empty) when there is neither, so that a
+    /// message coming or going never moves the panels under the pointer (a click meant for
+    /// STOP as OPTIMIZE ended used to land on OPTIMIZE).
     fn banners(&mut self, ui: &mut egui::Ui) {
-        if self.state.last_error.is_none() && self.state.last_info.is_none() {
-            return;
-        }
         egui::Panel::top("banner").show(ui, |ui| {
-            if let Some(err) = self.state.last_error.clone() {
-                ui.horizontal(|ui| {
+            ui.horizontal(|ui| {
+                if let Some(err) = self.state.last_error.clone() {
                     ui.colored_label(Color32::from_rgb(255, 110, 110), format!("Error: {err}"));
                     if ui.small_button("Dismiss error").clicked() {
                         self.state.last_error = None;
                     }
-                });
-            }
-            if let Some(info) = self.state.last_info.clone() {
-                ui.horizontal(|ui| {
+                }
+                if let Some(info) = self.state.last_info.clone() {
                     ui.label(info);
                     if ui.small_button("Dismiss").clicked() {
                         self.state.last_info = None;
                     }
-                });
-            }
+                }
+                if self.state.last_error.is_none() && self.state.last_info.is_none() {
+                    // The row's height without a message: a button's, not drawn.
+                    ui.add_visible(false, egui::Button::new("Dismiss").small());
+                }
+            });
         });
     }
 

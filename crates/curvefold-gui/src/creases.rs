@@ -21,7 +21,9 @@ pub type ControlPolygon = [[f64; 2]; CONTROL_POINTS];
 pub type Originals = BTreeMap<String, ControlPolygon>;
 
 /// Note shown when RESTRICT refuses a move.
-pub const RESTRICT_REFUSED: &str = "RESTRICT: move refused (the cost would rise, rulings would cross, a far side would open, or the foldable range would shrink)";
+/// The start of RESTRICT's note where a move is refused (the reason follows): the point
+/// stays where the drag's last allowed step left it.
+pub const RESTRICT_REFUSED: &str = "RESTRICT: the point stops here, the move is refused";
 
 /// Default evaluation budget of OPTIMIZE.
 pub const DEFAULT_MAX_EVALS: usize = 4000;
@@ -334,7 +336,7 @@ impl AppState {
         let before = self.current_cost(k, kind);
         let keeper = self.crease_ui.keep_range.then(|| self.range_keeper());
         let keep = keeper.as_ref().and_then(|k| k.as_deref());
-        match adjust::restrict_move_keeping(
+        match adjust::restrict_step(
             &mut self.rebuilder,
             &self.design,
             before,
@@ -342,7 +344,7 @@ impl AppState {
             kind,
             keep,
         ) {
-            Ok((d, true, cost)) => {
+            Ok(Ok((d, cost))) => {
                 self.crease_ui.restrict_cost = Some((d.clone(), k, kind, cost));
                 if let Some(kp) = keeper {
                     self.crease_ui.range_keeper = Some((d.clone(), kp));
@@ -351,8 +353,8 @@ impl AppState {
                 self.crease_ui.note = None;
                 true
             }
-            Ok((_, false, _)) => {
-                self.crease_ui.note = Some(RESTRICT_REFUSED.into());
+            Ok(Err(why)) => {
+                self.crease_ui.note = Some(format!("{RESTRICT_REFUSED}: {}", why.describe(kind)));
                 false
             }
             Err(e) => {

@@ -291,6 +291,14 @@ impl AppState {
         self.refresh_costs();
     }
 
+    /// The metrics of the model shown, if they are up to date (not while a drag or Play
+    /// defers them: see [`AppState::defer_analysis`]).
+    pub fn current_metrics(&self) -> Option<&Metrics> {
+        (self.metrics_for == self.built_for)
+            .then_some(())
+            .and(self.metrics.as_ref())
+    }
+
     /// Whether the metrics or the crease costs are older than the model (deferred while
     /// the design or T keeps changing).
     pub fn analysis_pending(&self) -> bool {

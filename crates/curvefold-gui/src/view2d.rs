@@ -261,8 +261,11 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     if let Some(err) = &st.build_error {
         bottom_texts.push((format!("Cannot build the model: {err}"), ERROR));
     }
+    // (From the metrics of the model shown only: while a drag or Play defers them, older
+    // figures would describe another T or design — Play used to show T = −1's crossings
+    // over the whole motion. The shaded faces follow the model meanwhile.)
     let mut warnings: Vec<String> = Vec::new();
-    if let Some(m) = &st.metrics
+    if let Some(m) = st.current_metrics()
         && m.crossed_area_mm2 > 1e-3
     {
         warnings.push(format!(
@@ -272,7 +275,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     }
     // A hole (more than fold-check's 0.1 % of the sheet: a trim's cut follows its curve by
     // chords, which leaves a few mm² uncovered).
-    if let Some(m) = &st.metrics
+    if let Some(m) = st.current_metrics()
         && m.gap_area_mm2 > 1e-3 * sheet.width * sheet.height
     {
         warnings.push(format!(
@@ -281,7 +284,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         ));
     }
     // Where the folded sheet passes through itself (paper cannot): ringed on the pattern.
-    if let Some(m) = &st.metrics
+    if let Some(m) = st.current_metrics()
         && let Some([x, y]) = m.self_intersection_at
     {
         let c = tf.to_screen([x, y]);

@@ -236,6 +236,9 @@ fn probe_move(
     let tf = sheet_transform(h);
     let before = adjust::cost(design, 1, kind);
     assert!(before.is_finite());
+    // The GUI keeps the drag start's foldable range by default.
+    let keeper = adjust::RangeKeeper::new(design);
+    let mut rb = curvefold_engine::rebuild::Rebuilder::new();
     let c = tf.to_screen(design.creases[1].control_points[cp]);
     let mut pick = None::<(f64, egui::Vec2, [f64; 2])>;
     for i in 0..dirs {
@@ -246,9 +249,10 @@ fn probe_move(
         moved.creases[1].control_points[cp] = to;
         let after = adjust::cost(&moved, 1, kind);
         // A lowering move RESTRICT takes: one that also keeps the side's guard (no new
-        // crossing, mirrored strip or open far side).
+        // crossing, mirrored strip or open far side) and the foldable range.
         let kept = after >= before
-            || adjust::restrict_move(design, 1, cp, to, kind).is_ok_and(|(_, taken)| taken);
+            || adjust::restrict_step(&mut rb, design, before, (1, cp, to), kind, keeper.as_ref())
+                .is_ok_and(|r| r.is_ok());
         if after.is_finite() && kept && ok(before, after) && pick.is_none_or(|p| better(after, p.0))
         {
             pick = Some((after, off, to));
@@ -307,9 +311,14 @@ fn restrict_refuses_a_move_that_raises_the_cost() {
     drag_through(&mut h, &[c, c + off]);
     let st = &h.state().state;
     assert_eq!(st.design, design, "the point stays");
-    assert_eq!(st.crease_ui.note.as_deref(), Some(RESTRICT_REFUSED));
+    // The note says why: this move raises the torsion cost.
+    let note = st.crease_ui.note.clone().unwrap_or_default();
+    assert!(
+        note.starts_with(RESTRICT_REFUSED) && note.contains("the torsion cost would rise"),
+        "{note}"
+    );
     assert!(st.undo_stack.is_empty());
-    h.get_by_label(RESTRICT_REFUSED); // shown in the panel
+    h.get_by_label(&note); // shown in the panel
 
     // The same move without RESTRICT goes through.
     h.get_by_label(RESTRICT).click();
@@ -352,7 +361,17 @@ fn restrict_keeps_the_foldable_range_of_the_drag_start() {
     let p0 = design.creases[1].control_points[5];
     let p = st.design.creases[1].control_points[5];
     assert!((p[0] - p0[0]).abs() < 1e-3, "refused: {p:?}");
-    assert_eq!(st.crease_ui.note.as_deref(), Some(RESTRICT_REFUSED));
+    assert_eq!(
+        st.crease_ui.note.as_deref(),
+        Some(
+            format!(
+                "{RESTRICT_REFUSED}: {}",
+                curvefold_engine::adjust::Refusal::Range.describe(CostKind::Torsion)
+            )
+            .as_str()
+        ),
+        "refused for the range"
+    );
     let (lo, hi) = foldable_range(&st.design, RANGE_TOL).rounded(4);
     assert!(lo <= -1.0 && hi >= 0.0047, "{lo} .. {hi}");
     h.get_by_label(KEEP_RANGE).click();

@@ -999,3 +999,45 @@ fn recovered_work_is_on_its_document_again() {
     assert_eq!(curvefold_gui::files::load_design(&doc).unwrap(), edited);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A message coming or going does not move the panels: the message line under the menu is
+/// there, empty, without one (a click meant for STOP as OPTIMIZE ended, when its message
+/// appeared, used to land on OPTIMIZE).
+#[test]
+fn a_message_does_not_move_the_controls() {
+    let mut h = harness();
+    h.run();
+    let at = |h: &Harness<'static, CurvefoldApp>| h.get_by_label("Undo").rect();
+    h.state_mut().state.last_info = None;
+    h.state_mut().state.last_error = None;
+    h.run();
+    let without = at(&h);
+    h.state_mut().state.last_info = Some("Exported somewhere".into());
+    h.run();
+    let with_info = at(&h);
+    h.state_mut().state.last_error = Some("something failed".into());
+    h.run();
+    let with_both = at(&h);
+    assert_eq!(without, with_info);
+    assert_eq!(without, with_both);
+    h.get_by_label("Exported somewhere");
+}
+
+/// While Play (or a drag) defers the metrics, the crease pattern's warnings, which come from
+/// them, are left out rather than shown for another T: Play used to show the crossings of
+/// T = −1 over the whole motion.
+#[test]
+fn deferred_metrics_are_not_shown_as_current() {
+    let mut h = harness_with(state::default_design());
+    h.run();
+    let st = &mut h.state_mut().state;
+    assert!(st.current_metrics().is_some());
+    st.defer_analysis = true;
+    st.fold_t = -0.5;
+    st.refresh();
+    assert!(st.metrics.is_some(), "the older metrics are kept");
+    assert!(st.current_metrics().is_none(), "but not as the model's");
+    st.defer_analysis = false;
+    st.refresh();
+    assert!(st.current_metrics().is_some());
+}
