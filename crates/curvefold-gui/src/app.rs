@@ -1516,6 +1516,10 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             // STOP first: it stays where it is while the text beside it changes width.
             stop = ui.button(STOP).clicked();
             ui.spinner();
+            // (A cost with OPTIMIZE's penalty: the search has not yet found a design whose
+            // far side closes and whose folded sheet does not pass through itself.)
+            use curvefold_engine::adjust::{OPEN_PENALTY, THROUGH_PENALTY};
+            let penalised = best >= OPEN_PENALTY.min(THROUGH_PENALTY);
             let best = if best.is_finite() {
                 cost_ui(job.kind, best)
             } else {
@@ -1530,7 +1534,16 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
                          (one whose far side closes and whose folded sheet does not pass through itself preferred).",
                     );
             } else {
-                ui.label(format!("{evals} evaluations, best {best}"));
+                let text = if penalised {
+                    format!("{evals} evaluations, no design yet whose far side closes and that does not pass through itself")
+                } else {
+                    format!("{evals} evaluations, search at {best}")
+                };
+                ui.label(text).on_hover_text(
+                    "Where the search under way stands (\"best\": the paper's search, then the pattern search, each from the start). \
+                     The design returned is chosen at the end: the better of the searches, keeping the foldable range where that is \
+                     asked, one whose folded sheet does not pass through itself preferred; so it can differ from this.",
+                );
             }
         });
         if stop {
