@@ -1430,7 +1430,7 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
                     let name = match ck {
                         CostKind::Torsion => "torsion cost (3.13)",
                         CostKind::Angle => "angle cost (3.14)",
-                        CostKind::Area => "crossed area (strip)",
+                        CostKind::Area => "crossed area (strip, T = 0)",
                     };
                     let text = RichText::new(cost_ui(ck, c.get(ck))).monospace();
                     if ck == kind {

@@ -596,8 +596,9 @@ impl AppState {
         let kept = match &report.range {
             None => String::new(),
             Some(r) if r.undone > 0 => format!(
-                "; foldable range kept ({} moves of the search taken back for it)",
-                r.undone
+                "; foldable range kept ({} move{} of the search taken back for it)",
+                r.undone,
+                if r.undone == 1 { "" } else { "s" }
             ),
             Some(_) => "; foldable range kept".into(),
         };
@@ -623,12 +624,13 @@ impl AppState {
             )
         } else {
             format!(
-                "OPTIMIZE ({}){ended}: {} to {} in {} evaluations, {} moves{kept}{open}{through}",
+                "OPTIMIZE ({}){ended}: {} to {} in {} evaluations, {} move{}{kept}{open}{through}",
                 cost_label(kind),
                 fmt(before),
                 fmt(after),
                 report.evaluations,
-                report.moves
+                report.moves,
+                if report.moves == 1 { "" } else { "s" }
             )
         };
         if report.moves > 0 {
