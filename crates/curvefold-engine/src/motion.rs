@@ -154,7 +154,7 @@ pub(crate) fn validate_with(
     let at = |p: Option<DVec2>| p.map(|p| [p.x, p.y]);
     if m.closure_miss > 1e-12 {
         return Err(Limit {
-            crease: "P".into(),
+            crease: miss_crease(m),
             reason: "no_folded_form".into(),
             at: at(m.closure_miss_at),
             fold: t,
@@ -202,6 +202,29 @@ pub(crate) fn validate_with(
         });
     }
     Ok(())
+}
+
+/// The crease whose two-cone solve missed most ([`Model::closure_miss_at`]): the primary
+/// where that is one of its vertices (a strip or a cap), else the additional crease with the
+/// vertex nearest to it (a far side's vertex, recorded before the far side's closing slid it
+/// by up to a few tenths of a millimetre). The build records the place only: the primary
+/// used to be named for every miss, also one on R1's far side.
+fn miss_crease(m: &Model) -> String {
+    let Some(p) = m.closure_miss_at else {
+        return "P".into();
+    };
+    let near = |pts: &[DVec2]| {
+        pts.iter()
+            .map(|q| (*q - p).length())
+            .fold(f64::INFINITY, f64::min)
+    };
+    if near(&m.primary.points_2d) < 1e-9 {
+        return "P".into();
+    }
+    (m.creases.iter())
+        .map(|c| (near(&c.points_2d), &c.id))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map_or_else(|| "P".into(), |(_, id)| id.clone())
 }
 
 /// The tolerance in T with which curvefold finds the foldable ranges it reports (the CLI's

@@ -705,3 +705,23 @@ fn a_finely_sampled_design_closes_near_the_flat_sheet() {
     let r = curvefold_engine::motion::foldable_range(&d, curvefold_engine::motion::RANGE_TOL);
     assert!(r.unfolds_to_flat(), "{r:?}");
 }
+
+/// A two-cone miss on an additional crease's far side is named by that crease: fig10d with
+/// R1's point 3 dragged to x = 80 mm misses at R1's vertex near (114.6, 150.2) mm (the
+/// primary crease runs at x ≈ 98 there), and used to be reported as the primary's.
+#[test]
+fn a_far_side_miss_names_its_crease() {
+    let mut d = fig10d();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    d.creases[r1].control_points[3][0] = 80.0;
+    let limit = curvefold_engine::motion::check(&d, 0.0).expect_err("premise: not valid");
+    assert_eq!(limit.reason, "no_folded_form", "{limit:?}");
+    assert_eq!(limit.crease, "R1", "{limit:?}");
+    // (The place the build recorded is none of the primary crease's vertices.)
+    let m = build(&d, 0.0).unwrap();
+    let p = m.closure_miss_at.unwrap();
+    assert!(
+        m.primary.points_2d.iter().all(|q| (*q - p).length() > 1.0),
+        "premise: the miss is not at a primary vertex"
+    );
+}
