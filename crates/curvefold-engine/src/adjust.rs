@@ -451,7 +451,9 @@ pub fn restrict_move_keeping(
     )
 }
 
-/// Why RESTRICT refused a move ([`restrict_step`]).
+/// Why RESTRICT refused a move ([`restrict_step`]). A cost at or above [`OPEN_PENALTY`] /
+/// [`THROUGH_PENALTY`] carries the penalty of an open far side or a folded sheet passing
+/// through itself.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Refusal {
     /// The chosen cost would rise: to this value, or (decided from the moved crease's side
@@ -464,39 +466,6 @@ pub enum Refusal {
     Guard,
     /// The moved design would not fold or unfold as far as the drag's start.
     Range,
-}
-
-impl Refusal {
-    /// One line for the user.
-    pub fn describe(&self, kind: CostKind) -> String {
-        match self {
-            // (The penalties: see `OPEN_PENALTY`, `THROUGH_PENALTY`.)
-            Refusal::CostRises(c) if *c >= OPEN_PENALTY.min(THROUGH_PENALTY) => {
-                "the crease's far side would open, or it would pass through the folded sheet".into()
-            }
-            Refusal::CostRises(c) => {
-                let v = match kind {
-                    CostKind::Torsion => format!("{c:.4e} 1/mm"),
-                    CostKind::Angle => format!("{:.3}°", c.to_degrees()),
-                    CostKind::Area => format!("{c:.3} mm²"),
-                };
-                let what = match kind {
-                    CostKind::Torsion => "torsion",
-                    CostKind::Angle => "angle",
-                    CostKind::Area => "crossed-area",
-                };
-                format!("the {what} cost would rise (to {v} or more)")
-            }
-            Refusal::NoModel(e) => format!("the moved design does not build ({e})"),
-            Refusal::Guard => {
-                "rulings would cross, or a far side would open or pass through the folded sheet"
-                    .into()
-            }
-            Refusal::Range => {
-                "the design would no longer fold or unfold as far as where the drag started".into()
-            }
-        }
-    }
 }
 
 /// One RESTRICT step: the moved design and its chosen cost, or why the move is refused

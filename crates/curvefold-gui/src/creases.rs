@@ -49,6 +49,28 @@ pub fn cost_ui(k: CostKind, v: f64) -> String {
     }
 }
 
+/// Why RESTRICT refused a step of crease cost `kind`, in one line.
+pub fn refusal_text(why: &adjust::Refusal, kind: CostKind) -> String {
+    use adjust::{OPEN_PENALTY, Refusal, THROUGH_PENALTY};
+    match why {
+        Refusal::CostRises(c) if *c >= OPEN_PENALTY.min(THROUGH_PENALTY) => {
+            "the crease's far side would open, or it would pass through the folded sheet".into()
+        }
+        Refusal::CostRises(c) => format!(
+            "the {} cost would rise (to {} or more)",
+            cost_label(kind),
+            cost_ui(kind, *c)
+        ),
+        Refusal::NoModel(e) => format!("the moved design does not build ({e})"),
+        Refusal::Guard => {
+            "rulings would cross, or a far side would open or pass through the folded sheet".into()
+        }
+        Refusal::Range => {
+            "the design would no longer fold or unfold as far as where the drag started".into()
+        }
+    }
+}
+
 /// Label of an optimiser in the UI.
 pub fn method_label(m: Method) -> &'static str {
     match m {
@@ -354,7 +376,8 @@ impl AppState {
                 true
             }
             Ok(Err(why)) => {
-                self.crease_ui.note = Some(format!("{RESTRICT_REFUSED}: {}", why.describe(kind)));
+                self.crease_ui.note =
+                    Some(format!("{RESTRICT_REFUSED}: {}", refusal_text(&why, kind)));
                 false
             }
             Err(e) => {

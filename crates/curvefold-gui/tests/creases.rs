@@ -366,7 +366,10 @@ fn restrict_keeps_the_foldable_range_of_the_drag_start() {
         Some(
             format!(
                 "{RESTRICT_REFUSED}: {}",
-                curvefold_engine::adjust::Refusal::Range.describe(CostKind::Torsion)
+                curvefold_gui::creases::refusal_text(
+                    &curvefold_engine::adjust::Refusal::Range,
+                    CostKind::Torsion
+                )
             )
             .as_str()
         ),
