@@ -426,9 +426,14 @@ impl AppState {
             return;
         };
         if let Some(orig) = self.crease_ui.originals.get(&c.id).copied() {
+            let id = c.id.clone();
             self.commit();
             self.design.creases[k].control_points = orig;
             self.commit();
+            // The message of the OPTIMIZE (or anything else) before it no longer describes
+            // the design shown.
+            self.crease_ui.range_note = None;
+            self.last_info = Some(format!("RESET: crease {id} is as drawn or loaded again"));
         }
     }
 

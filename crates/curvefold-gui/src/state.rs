@@ -40,6 +40,12 @@ pub struct ViewSettings {
     /// Size of the 3D canvas the zoom and pan were last set for, points: when the canvas
     /// is resized, both are scaled with it, so the model keeps its place in the view.
     pub canvas_size: Option<[f32; 2]>,
+    /// Zoom of the crease-pattern view relative to the sheet fitted to it (1: the whole
+    /// sheet fits, the default; see [`crate::view2d::SheetTransform::view`]).
+    pub pattern_zoom: f64,
+    /// The sheet point at the crease-pattern view's centre, relative to the sheet's centre
+    /// (mm, y down): the view's pan.
+    pub pattern_pan: [f64; 2],
 }
 
 impl Default for ViewSettings {
@@ -54,6 +60,8 @@ impl Default for ViewSettings {
             fit_pending: true,
             show_rulings: true,
             canvas_size: None,
+            pattern_zoom: 1.0,
+            pattern_pan: [0.0; 2],
         }
     }
 }
@@ -219,6 +227,7 @@ impl AppState {
         self.source = path.clone();
         self.path = path;
         self.view.fit_pending = true;
+        (self.view.pattern_zoom, self.view.pattern_pan) = (1.0, [0.0; 2]);
         self.crease_ui.originals.clear();
         self.crease_ui.remember(&self.design);
         self.committed_originals = self.crease_ui.originals.clone();

@@ -109,6 +109,21 @@ impl SheetTransform {
         }
     }
 
+    /// The sheet fitted as by [`SheetTransform::fit`], then zoomed by `zoom` (1: as fitted)
+    /// about the fitted sheet's centre and panned so that the sheet point `pan` mm from the
+    /// sheet's centre lies there: the crease-pattern view as the user navigated it
+    /// ([`crate::state::ViewSettings::pattern_zoom`], `pattern_pan`).
+    pub fn view(rect: Rect, w: f64, h: f64, zoom: f64, pan: [f64; 2]) -> Self {
+        let fit = Self::fit(rect, w, h);
+        let scale = fit.scale * zoom as f32;
+        let centre = fit.to_screen([0.5 * w, 0.5 * h]);
+        let at = Vec2::new((0.5 * w + pan[0]) as f32, (0.5 * h + pan[1]) as f32);
+        Self {
+            origin: centre - at * scale,
+            scale,
+        }
+    }
+
     /// Sheet point (mm) to screen.
     pub fn to_screen(&self, p: [f64; 2]) -> Pos2 {
         self.origin + Vec2::new(p[0] as f32, p[1] as f32) * self.scale
@@ -144,17 +159,13 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     let trim_mode = st.crease_ui.trim_mode;
     // FOLD or TRIM: a drag on the canvas draws a stroke.
     let drawing = fold_mode || trim_mode;
-    let canvas_sense = if drawing {
-        Sense::click_and_drag()
-    } else {
-        Sense::click()
-    };
-    let (rect, canvas) = ui.allocate_exact_size(ui.available_size(), canvas_sense);
+    // Drags on the canvas draw (FOLD, TRIM) or pan the view.
+    let (rect, canvas) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
     canvas.widget_info(|| WidgetInfo::labeled(Role::Canvas, true, CANVAS_2D));
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 0.0, Color32::from_gray(40));
     let sheet = st.design.sheet;
-    let tf = SheetTransform::fit(rect, sheet.width, sheet.height);
+    let tf = navigate(ui, st, &canvas, rect, drawing);
     let sheet_rect = Rect::from_two_pos(
         tf.to_screen([0.0, 0.0]),
         tf.to_screen([sheet.width, sheet.height]),
@@ -315,7 +326,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     }
     bottom_texts.extend(warnings.into_iter().map(|w| (w, WARNING)));
     let top_texts: Vec<(String, Color32)> = [
-        fold_mode.then_some("FOLD: drag on the sheet to draw a crease"),
+        fold_mode.then_some("FOLD: drag on the sheet to draw a crease (right-drag pans)"),
         trim_mode.then_some(TRIM_NOTE),
         st.crease_ui.note.as_deref(),
     ]
@@ -428,13 +439,38 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
 
     // The texts, over everything, each on a dark band: notes from the top left, the error
     // and warnings up from the bottom left, wrapped to the canvas.
+    // A text under the pointer fades, so that the handles it covers can be seen and taken
+    // (the texts are painted, not widgets: they never take the pointer).
     let wrap = (rect.width() - 12.0).max(40.0);
+    let pointer = ui.input(|i| i.pointer.hover_pos());
     let band = |at: Pos2, galley: &std::sync::Arc<egui::Galley>, color: Color32| {
         let r = Rect::from_min_size(at, galley.size()).expand(2.0);
-        painter.rect_filled(r, 3.0, Color32::from_black_alpha(170));
-        painter.galley(at, galley.clone(), color);
+        let faded = pointer.is_some_and(|p| r.expand(HANDLE_REACH).contains(p));
+        let (back, text) = if faded {
+            (
+                Color32::from_black_alpha(40),
+                color.gamma_multiply(TEXT_FADED),
+            )
+        } else {
+            (Color32::from_black_alpha(170), color)
+        };
+        painter.rect_filled(r, 3.0, back);
+        painter.galley_with_override_text_color(at, galley.clone(), text);
     };
     let mut y = rect.top() + 5.0;
+    if top_texts.is_empty() {
+        // The navigation hint where no note is (in FOLD and TRIM a drag draws, and the
+        // note says so).
+        let color = Color32::from_gray(150);
+        let galley = painter.layout(
+            NAVIGATION_HINT.into(),
+            egui::FontId::proportional(12.0),
+            color,
+            wrap,
+        );
+        let at = Pos2::new(rect.right() - 6.0 - galley.size().x, y);
+        band(at, &galley, color);
+    }
     for (t, color) in top_texts {
         let galley = painter.layout(t, egui::FontId::proportional(TEXT_SIZE), color, wrap);
         band(Pos2::new(rect.left() + 6.0, y), &galley, color);
@@ -446,6 +482,106 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         bottom -= galley.size().y;
         band(Pos2::new(rect.left() + 6.0, bottom), &galley, color);
         bottom -= 4.0;
+    }
+}
+
+/// How far (points) around a text on the crease-pattern view the pointer fades it: a
+/// handle's half width, so that one partly under the text is seen before it is reached.
+const HANDLE_REACH: f32 = 9.0;
+/// Opacity of a faded text.
+const TEXT_FADED: f32 = 0.25;
+
+/// How the crease-pattern view is navigated (shown over it).
+pub const NAVIGATION_HINT: &str = "scroll: zoom · drag, right-drag: pan · double-click: fit all";
+
+/// Zoom limits of the crease-pattern view, relative to the fitted sheet.
+const PATTERN_ZOOM: std::ops::RangeInclusive<f64> = 0.02..=500.0;
+
+/// The crease-pattern view's navigation: the scroll wheel (or a pinch, or ctrl+scroll)
+/// zooms about the pointer; a right, middle or shift drag pans, and so does a plain drag
+/// outside FOLD and TRIM (where a drag draws); a double-click fits the sheet together with
+/// every handle — a control point dragged off the sheet, or off the view, is reached again
+/// so. Returns the view's mapping after this frame's input.
+fn navigate(
+    ui: &egui::Ui,
+    st: &mut AppState,
+    canvas: &egui::Response,
+    rect: Rect,
+    drawing: bool,
+) -> SheetTransform {
+    let (w, h) = (st.design.sheet.width, st.design.sheet.height);
+    if canvas.double_clicked() {
+        let (zoom, pan) = fit_all(st, rect);
+        (st.view.pattern_zoom, st.view.pattern_pan) = (zoom, pan);
+    }
+    let view = &mut st.view;
+    let tf = SheetTransform::view(rect, w, h, view.pattern_zoom, view.pattern_pan);
+    let shift = ui.input(|i| i.modifiers.shift);
+    if canvas.dragged_by(egui::PointerButton::Secondary)
+        || canvas.dragged_by(egui::PointerButton::Middle)
+        || (canvas.dragged_by(egui::PointerButton::Primary) && (shift || !drawing))
+    {
+        let d = canvas.drag_delta();
+        let s = f64::from(tf.scale);
+        view.pattern_pan[0] -= f64::from(d.x) / s;
+        view.pattern_pan[1] -= f64::from(d.y) / s;
+    }
+    // (Over the handles too, which lie on the canvas.)
+    if canvas.contains_pointer()
+        && let Some(p) = ui.input(|i| i.pointer.hover_pos())
+    {
+        let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        let factor = (f64::from(scroll) * 0.002).exp() * f64::from(pinch);
+        let zoom = (view.pattern_zoom * factor).clamp(*PATTERN_ZOOM.start(), *PATTERN_ZOOM.end());
+        if zoom != view.pattern_zoom && zoom.is_finite() {
+            // Keep the sheet point under the pointer where it is.
+            let s = f64::from(tf.scale);
+            let q = [
+                (f64::from(p.x) - f64::from(tf.origin.x)) / s,
+                (f64::from(p.y) - f64::from(tf.origin.y)) / s,
+            ];
+            let fit = SheetTransform::fit(rect, w, h);
+            let centre = fit.to_screen([0.5 * w, 0.5 * h]);
+            let s_new = f64::from(fit.scale) * zoom;
+            view.pattern_zoom = zoom;
+            view.pattern_pan = [
+                q[0] - 0.5 * w - (f64::from(p.x) - f64::from(centre.x)) / s_new,
+                q[1] - 0.5 * h - (f64::from(p.y) - f64::from(centre.y)) / s_new,
+            ];
+        }
+    }
+    SheetTransform::view(rect, w, h, view.pattern_zoom, view.pattern_pan)
+}
+
+/// The zoom and pan (see [`SheetTransform::view`]) that fit the sheet and every handle of
+/// the design (the additional creases' control points, the primary crease's start) into the
+/// crease-pattern view `rect`: the fitted sheet (1, no pan) where they all lie on it.
+fn fit_all(st: &AppState, rect: Rect) -> (f64, [f64; 2]) {
+    let (w, h) = (st.design.sheet.width, st.design.sheet.height);
+    let (mut lo, mut hi) = ([0.0_f64, 0.0], [w, h]);
+    let handles = st
+        .design
+        .creases
+        .iter()
+        .flat_map(|c| c.control_points)
+        .chain([st.design.primary.start]);
+    for p in handles.filter(|p| p[0].is_finite() && p[1].is_finite()) {
+        for a in 0..2 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    let (bw, bh) = (hi[0] - lo[0], hi[1] - lo[1]);
+    let zoom = f64::from(SheetTransform::fit(rect, bw, bh).scale)
+        / f64::from(SheetTransform::fit(rect, w, h).scale);
+    let pan = [
+        0.5 * (lo[0] + hi[0]) - 0.5 * w,
+        0.5 * (lo[1] + hi[1]) - 0.5 * h,
+    ];
+    if zoom.is_finite() && zoom > 0.0 {
+        (zoom.clamp(*PATTERN_ZOOM.start(), 1.0), pan)
+    } else {
+        (1.0, [0.0; 2])
     }
 }
 
@@ -496,8 +632,7 @@ pub const STROKE_COLOR: Color32 = Color32::from_rgb(230, 0, 160);
 /// Colour of the TRIM stroke being drawn and of the trim curves.
 pub const TRIM_COLOR: Color32 = Color32::from_rgb(140, 60, 220);
 /// Hint shown in TRIM mode.
-pub const TRIM_NOTE: &str =
-    "TRIM: drag across the sheet, from beyond one edge to beyond another, to cut it";
+pub const TRIM_NOTE: &str = "TRIM: drag across the sheet, from beyond one edge to beyond another, to cut it (right-drag pans)";
 
 /// Draws the design's trim curves, dashed (the cut itself is the model's boundary).
 /// Fill of a far strip that has no folded form.
@@ -709,6 +844,16 @@ fn additional_creases(
 /// FOLD / TRIM mode: records the stroke while the canvas is dragged, shows it, and adds
 /// the crease (FOLD) or the trim (TRIM) on release.
 fn fold_stroke(ui: &egui::Ui, st: &mut AppState, canvas: &egui::Response, tf: &SheetTransform) {
+    // Other drags pan the view (see `navigate`).
+    let shift = ui.input(|i| i.modifiers.shift);
+    let primary = canvas.dragged_by(egui::PointerButton::Primary)
+        || canvas.drag_stopped_by(egui::PointerButton::Primary);
+    if shift {
+        st.crease_ui.stroke.clear();
+    }
+    if !primary || shift {
+        return;
+    }
     if canvas.drag_started() {
         st.crease_ui.stroke.clear();
         if let Some(p) = ui.ctx().input(|i| i.pointer.press_origin()) {

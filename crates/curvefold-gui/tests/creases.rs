@@ -537,6 +537,18 @@ fn optimize_runs_in_the_background_lowers_the_cost_and_is_one_undo_step() {
             .as_deref()
             .is_some_and(|i| i.starts_with("OPTIMIZE"))
     );
+    let optimized = st.design.clone();
+    // RESET puts L1 back as loaded, and its message replaces OPTIMIZE's, which no longer
+    // describes the design shown (it used to stay).
+    h.get_by_label(curvefold_gui::app::RESET).click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design, design);
+    let info = st.last_info.clone().unwrap_or_default();
+    assert!(info.starts_with("RESET: crease L1"), "{info}");
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().state.design, optimized);
     h.get_by_label("Undo").click();
     h.run();
     assert_eq!(h.state().state.design, design);
@@ -885,4 +897,126 @@ fn a_fold_stroke_that_does_not_run_edge_to_edge_is_not_added() {
         "{e}"
     );
     assert!(st.model.is_some(), "the model stays");
+}
+
+/// Turns the mouse wheel by `dy` points over `at`.
+fn scroll_at(h: &mut Harness<'static, CurvefoldApp>, at: egui::Pos2, dy: f32) {
+    h.hover_at(at);
+    h.run_steps(1);
+    h.event(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, dy),
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Unknown,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.run();
+}
+
+/// Two clicks at `at`, one frame each: a double-click (in a harness of 1/60 s frames;
+/// after half a second without one, so that it is not taken for more clicks of the last).
+fn double_click_at(h: &mut Harness<'static, CurvefoldApp>, at: egui::Pos2) {
+    h.hover_at(at);
+    h.run_steps(30);
+    for _ in 0..2 {
+        for pressed in [true, false] {
+            h.event(egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            });
+        }
+        h.step();
+    }
+    h.run();
+}
+
+fn point_on_screen(h: &Harness<'static, CurvefoldApp>, id: &str, i: usize) -> egui::Pos2 {
+    h.get_by_label(&crease_point_label(id, i)).rect().center()
+}
+
+/// The crease-pattern view zooms about the pointer with the wheel and pans with a drag on
+/// the empty canvas; neither edits the design.
+#[test]
+fn the_crease_pattern_zooms_about_the_pointer_and_pans() {
+    let mut h = harness_with(state::default_design(), false);
+    let design = h.state().state.design.clone();
+    let (p2, p4) = (point_on_screen(&h, "R1", 2), point_on_screen(&h, "R1", 4));
+    scroll_at(&mut h, p2, 200.0);
+    let zoom = h.state().state.view.pattern_zoom;
+    assert!(zoom > 1.2, "zoom {zoom}");
+    let q2 = point_on_screen(&h, "R1", 2);
+    assert!(
+        (q2 - p2).length() < 0.5,
+        "{q2:?} left the pointer at {p2:?}"
+    );
+    let ratio = (point_on_screen(&h, "R1", 4) - q2).length() / (p4 - p2).length();
+    assert!(
+        (f64::from(ratio) - zoom).abs() < 1e-3 * zoom,
+        "{ratio} against {zoom}"
+    );
+    // The drawn transform is the tests' too (`sheet_transform`).
+    let tf = sheet_transform(&h);
+    let cp = design.creases[1].control_points[2];
+    assert!((tf.to_screen(cp) - q2).length() < 0.5);
+
+    let canvas = h.get_by_label(curvefold_gui::view2d::CANVAS_2D).rect();
+    let empty = canvas.left_center() + egui::vec2(8.0, 0.0);
+    drag_through(
+        &mut h,
+        &[
+            empty,
+            empty + egui::vec2(20.0, 10.0),
+            empty + egui::vec2(40.0, 20.0),
+        ],
+    );
+    let moved = point_on_screen(&h, "R1", 2) - q2;
+    assert!(
+        (moved - egui::vec2(40.0, 20.0)).length() < 0.5,
+        "panned by {moved:?}"
+    );
+    assert_eq!(h.state().state.view.pattern_zoom, zoom);
+    let st = &h.state().state;
+    assert_eq!(st.design, design, "navigating does not edit");
+    assert!(!st.dirty && !st.can_undo());
+}
+
+/// A control point off the sheet, beyond the view, is reached again by a double-click,
+/// which fits the sheet and every handle; with all of them on the sheet it fits the sheet.
+#[test]
+fn a_double_click_brings_every_handle_into_the_crease_pattern_view() {
+    let mut design = state::default_design();
+    let r1 = design.creases.iter().position(|c| c.id == "R1").unwrap();
+    design.creases[r1].control_points[5][1] = 420.0;
+    let mut h = common::harness_stepping(design, false, 1.0 / 60.0);
+    let canvas = h.get_by_label(curvefold_gui::view2d::CANVAS_2D).rect();
+    assert!(
+        !canvas.contains(point_on_screen(&h, "R1", 5)),
+        "the point starts off the view"
+    );
+    let empty = canvas.left_center() + egui::vec2(8.0, 0.0);
+    double_click_at(&mut h, empty);
+    let view = h.state().state.view.clone();
+    assert!(view.pattern_zoom < 0.6, "zoomed out: {}", view.pattern_zoom);
+    let tf = sheet_transform(&h);
+    for p in [[0.0, 0.0], [200.0, 200.0], [0.0, 420.0]] {
+        assert!(canvas.contains(tf.to_screen(p)), "{p:?} in view");
+    }
+    assert!(canvas.contains(point_on_screen(&h, "R1", 5)));
+    // Idempotent; and once the point is back, the fit is about the sheet's again (fig10d's
+    // handles lie within 6 mm of it).
+    double_click_at(&mut h, empty);
+    assert_eq!(h.state().state.view, view);
+    h.state_mut().state.design.creases[r1].control_points[5][1] = 200.0;
+    h.run();
+    double_click_at(&mut h, empty);
+    let zoom = h.state().state.view.pattern_zoom;
+    assert!((0.9..=1.0).contains(&zoom), "zoom {zoom}");
+    let tf = sheet_transform(&h);
+    let st = &h.state().state;
+    let handles = st.design.creases.iter().flat_map(|c| c.control_points);
+    for p in handles.chain([[0.0, 0.0], [200.0, 200.0], st.design.primary.start]) {
+        assert!(canvas.contains(tf.to_screen(p)), "{p:?} in view");
+    }
 }

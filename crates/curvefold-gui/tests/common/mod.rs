@@ -11,10 +11,21 @@ use egui_kittest::kittest::Queryable;
 
 /// The app on `design` in a 1280 × 800 harness, the foldable-range job on or off.
 pub fn harness_with(design: Design, range: bool) -> Harness<'static, CurvefoldApp> {
+    harness_stepping(design, range, 0.25)
+}
+
+/// [`harness_with`], each frame `step_dt` seconds after the last (kittest's default is
+/// 0.25 s, more than egui's 0.3 s double-click takes over two frames).
+pub fn harness_stepping(
+    design: Design,
+    range: bool,
+    step_dt: f32,
+) -> Harness<'static, CurvefoldApp> {
     let mut app = CurvefoldApp::new(design);
     app.state.crease_ui.range_enabled = range;
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
+        .with_step_dt(step_dt)
         .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
     h.run();
     h
@@ -39,8 +50,15 @@ pub fn export_via_menu(
 /// The sheet ↔ screen mapping of the crease-pattern view, as the view computes it.
 pub fn sheet_transform(h: &Harness<'static, CurvefoldApp>) -> SheetTransform {
     let rect = h.get_by_label(CANVAS_2D).rect();
-    let sheet = h.state().state.design.sheet;
-    SheetTransform::fit(rect, sheet.width, sheet.height)
+    let st = &h.state().state;
+    let sheet = st.design.sheet;
+    SheetTransform::view(
+        rect,
+        sheet.width,
+        sheet.height,
+        st.view.pattern_zoom,
+        st.view.pattern_pan,
+    )
 }
 
 /// Drags the pointer through `pts` (screen).
