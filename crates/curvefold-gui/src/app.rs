@@ -1340,19 +1340,25 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
     } else {
         text
     };
-    let rich = RichText::new(text).small();
-    let label = ui.label(if not_flat {
-        rich.color(Color32::from_rgb(255, 170, 60))
-    } else {
-        rich
-    });
-    if let Some(r) = current {
-        label.on_hover_text(format!(
-            "unfolding ends at {}\nfolding ends at {}",
+    // One line whatever it says (a long reason wrapped to more, and the controls below
+    // moved as the range came and went); in full on hover.
+    let rich = RichText::new(text.clone()).small();
+    let label = ui.add(
+        egui::Label::new(if not_flat {
+            rich.color(Color32::from_rgb(255, 170, 60))
+        } else {
+            rich
+        })
+        .truncate(),
+    );
+    match current {
+        Some(r) => label.on_hover_text(format!(
+            "{text}\nunfolding ends at {}\nfolding ends at {}",
             r.limited_min.describe(),
             r.limited_max.describe()
-        ));
-    }
+        )),
+        None => label.on_hover_text(text),
+    };
 }
 
 /// The "Additional creases" section of the control panel.
@@ -1550,8 +1556,17 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             st.stop_optimize();
         }
     }
-    if let Some(note) = &st.crease_ui.note {
-        ui.colored_label(Color32::from_rgb(255, 170, 60), note);
+    // The note of a FOLD, TRIM or RESTRICT drag (shown over the crease pattern too, where
+    // the drag is): always one line, empty without a note, in full on hover. Shown as it
+    // came, it came and went with a drag's steps, wrapped to two or three lines, and moved
+    // every control below it.
+    let note = st.crease_ui.note.clone().unwrap_or_default();
+    let label = ui.add(
+        egui::Label::new(RichText::new(note.clone()).color(Color32::from_rgb(255, 170, 60)))
+            .truncate(),
+    );
+    if !note.is_empty() {
+        label.on_hover_text(note);
     }
     ui.horizontal(|ui| {
         let n = st.design.trims.len();

@@ -468,8 +468,16 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             color,
             wrap,
         );
+        // Without a band: the handles at the sheet's top edge show through.
         let at = Pos2::new(rect.right() - 6.0 - galley.size().x, y);
-        band(at, &galley, color);
+        let r = Rect::from_min_size(at, galley.size()).expand(HANDLE_REACH);
+        let faded = pointer.is_some_and(|p| r.contains(p));
+        let color = if faded {
+            color.gamma_multiply(TEXT_FADED)
+        } else {
+            color
+        };
+        painter.galley_with_override_text_color(at, galley, color);
     }
     for (t, color) in top_texts {
         let galley = painter.layout(t, egui::FontId::proportional(TEXT_SIZE), color, wrap);

@@ -308,9 +308,15 @@ fn restrict_refuses_a_move_that_raises_the_cost() {
     assert_eq!(h.state().state.crease_ui.cost_kind, CostKind::Torsion);
     let (off, to) = rising_move(&h, &design, CostKind::Torsion);
     let c = h.get_by_label(&crease_point_label("R1", 2)).rect().center();
+    let below = h.get_by_label(curvefold_gui::app::REMOVE_TRIM).rect();
     drag_through(&mut h, &[c, c + off]);
     let st = &h.state().state;
     assert_eq!(st.design, design, "the point stays");
+    // The note's line is there with or without a note: the controls below stay put.
+    assert_eq!(
+        h.get_by_label(curvefold_gui::app::REMOVE_TRIM).rect(),
+        below
+    );
     // The note says why: this move raises the torsion cost.
     let note = st.crease_ui.note.clone().unwrap_or_default();
     assert!(
