@@ -149,6 +149,10 @@ pub struct AdditionalCreaseData {
     pub points_2d: Vec<DVec2>,
     /// The same, folded, mm.
     pub points_3d: Vec<DVec3>,
+    /// Its B-spline's control points, mm, and the parameter interval of its part on the
+    /// sheet (both ends on the sheet's edge): the drawn crease, also where no ruling meets
+    /// it (where it crosses the crease before it, say).
+    pub curve: ([DVec2; crate::bspline::CONTROL_POINTS], (f64, f64)),
     /// Vertex ids.
     pub vertex_ids: Vec<VertexId>,
     /// Torsion of the folded crease, 1/mm: τ = τ_g + α′ from the near surface's Darboux

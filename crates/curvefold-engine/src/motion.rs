@@ -18,8 +18,10 @@ pub struct Limit {
     /// vertices cannot close in space), `open_far_side` (an additional crease's far side
     /// cannot be closed exactly), `self_intersection` (the folded sheet passes through
     /// itself, [`crate::collide`]), `tear` (the mesh tears: faces disagree about a shared
-    /// vertex by more than [`crate::region::WELD`]), `no_geometry` (the model cannot be built) or `end` (the
-    /// motion's end, T = ±1, is reached and valid).
+    /// vertex by more than [`crate::region::WELD`]), `no_geometry` (the model cannot be built),
+    /// `crease_crossing: ID` (the crease crosses crease ID on the sheet, which is why the
+    /// model is invalid, whatever else fails with it) or `end` (the motion's end, T = ±1,
+    /// is reached and valid).
     pub reason: String,
     /// Where on the sheet (mm), when known.
     pub at: Option<[f64; 2]>,
@@ -35,6 +37,21 @@ impl Limit {
         let what = match self.reason.split_once(": ") {
             _ if self.reason == "end" => return "the end of the motion".to_string(),
             Some(("no_geometry", why)) => format!("the model cannot be built ({why})"),
+            Some(("crease_crossing", other)) => {
+                let (what, advice) = (
+                    format!("crease {c} crosses crease {other}"),
+                    format!(
+                        ": draw it on one side of {other} (past the crossing it has no strip of rulings to fold in)"
+                    ),
+                );
+                return match self.at {
+                    Some([x, y]) => format!(
+                        "{what} near ({x:.1}, {y:.1}) mm at T = {:.4}{advice}",
+                        self.fold
+                    ),
+                    None => format!("{what} at T = {:.4}{advice}", self.fold),
+                };
+            }
             _ => match &self.reason[..] {
                 "crossing" => format!("rulings of crease {c} cross"),
                 "no_folded_form" => format!("crease {c} has no folded form"),
@@ -147,6 +164,44 @@ pub fn validate(m: &Model, t: f64) -> Result<(), Limit> {
 /// [`validate`] with the self-intersection test `pierce` (for a design that differs from a
 /// valid one on one side only: [`crate::collide::piercing_on_side`]).
 pub(crate) fn validate_with(
+    m: &Model,
+    t: f64,
+    pierce: impl FnOnce(&Model) -> Option<crate::collide::Piercing>,
+) -> Result<(), Limit> {
+    // Where creases cross, that is the cause of whatever else fails (an additional crease
+    // is folded from the strip of rulings beyond the crease before it, and has none past
+    // where it crosses that crease): say so. Looked for only once the model is invalid.
+    find_limit(m, t, pierce).map_err(|limit| match crossing_creases(m) {
+        Some((id, other, p)) => Limit {
+            crease: id,
+            reason: format!("crease_crossing: {other}"),
+            at: Some([p.x, p.y]),
+            fold: t,
+        },
+        None => limit,
+    })
+}
+
+/// Where an additional crease of `m` meets the primary or an additional crease before it
+/// on the sheet: its id, the other's and the point. The additional crease is its drawn
+/// B-spline ([`crate::model::AdditionalCreaseData::curve`]: it has no vertices where no
+/// ruling meets it, which is where it has crossed the crease before it), the other its
+/// flat polyline.
+fn crossing_creases(m: &Model) -> Option<(String, String, DVec2)> {
+    let lines: Vec<(&str, &[DVec2])> = std::iter::once(("P", &m.primary.points_2d[..]))
+        .chain(m.creases.iter().map(|c| (c.id.as_str(), &c.points_2d[..])))
+        .collect();
+    m.creases.iter().enumerate().find_map(|(k, c)| {
+        let curve = crate::bspline::BSpline::new(c.curve.0);
+        lines[..=k].iter().find_map(|(other, line)| {
+            crate::region::curve_meets_polyline(&curve, c.curve.1, line)
+                .map(|p| (c.id.clone(), other.to_string(), p))
+        })
+    })
+}
+
+/// [`validate_with`] before it looks for crossing creases.
+fn find_limit(
     m: &Model,
     t: f64,
     pierce: impl FnOnce(&Model) -> Option<crate::collide::Piercing>,

@@ -936,6 +936,7 @@ pub fn far_source(
         index: crease,
         points_2d: p2.clone(),
         points_3d: p3.clone(),
+        curve: (nc.curve.points, nc.t),
         vertex_ids: ids.clone(),
         tau: taus.clone(),
         tau_primary: tau_primary.clone(),
@@ -1049,25 +1050,37 @@ fn kept_rows(
 /// crease is folded from the rulings of the strip beyond the crease before it. `None` when
 /// it does not cross. (Only asked on an error path: it solves a cubic per polyline edge.)
 fn crossing_of(nc: &NextCrease, near: &Source) -> Option<String> {
-    let (curve, (t0, t1)) = (nc.curve, nc.t);
     let id = &near.id;
     // The crease with its ends on the sheet's edge (the primary's straight continuations).
     let mut crease = vec![near.ends[0].1];
     crease.extend(&near.p2);
     crease.push(near.ends[1].1);
-    crease.windows(2).find_map(|w| {
+    curve_meets_polyline(nc.curve, nc.t, &crease).map(|p| {
+        format!(
+            "it crosses crease {id} near ({:.1}, {:.1}) mm, which leaves it no strip of rulings to fold in there: draw it on one side of {id}",
+            p.x, p.y
+        )
+    })
+}
+
+/// The first point where the part `t` (parameter interval) of `curve` meets the polyline
+/// `line` (flat, mm), exactly (a cubic per polyline edge, [`BSpline::line_hits`]).
+pub(crate) fn curve_meets_polyline(
+    curve: &BSpline,
+    (t0, t1): (f64, f64),
+    line: &[DVec2],
+) -> Option<DVec2> {
+    line.windows(2).find_map(|w| {
         let d = w[1] - w[0];
         let len2 = d.length_squared();
-        let mut on_sheet = curve.line_hits(w[0], d).into_iter().filter(|t| (t0..=t1).contains(t));
+        let mut on_sheet = curve
+            .line_hits(w[0], d)
+            .into_iter()
+            .filter(|t| (t0..=t1).contains(t));
         on_sheet.find_map(|t| {
             let p = curve.point(t);
             let u = (p - w[0]).dot(d) / len2;
-            (len2 > 0.0 && (0.0..=1.0).contains(&u)).then(|| {
-                format!(
-                    "it crosses crease {id} near ({:.1}, {:.1}) mm, which leaves it no strip of rulings to fold in there: draw it on one side of {id}",
-                    p.x, p.y
-                )
-            })
+            (len2 > 0.0 && (0.0..=1.0).contains(&u)).then_some(p)
         })
     })
 }

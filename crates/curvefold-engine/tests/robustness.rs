@@ -713,7 +713,7 @@ fn a_finely_sampled_design_closes_near_the_flat_sheet() {
 fn a_far_side_miss_names_its_crease() {
     let mut d = fig10d();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
-    d.creases[r1].control_points[3][0] = 80.0;
+    d.creases[r1].control_points[4][0] = 105.0;
     let limit = curvefold_engine::motion::check(&d, 0.0).expect_err("premise: not valid");
     assert_eq!(limit.reason, "no_folded_form", "{limit:?}");
     assert_eq!(limit.crease, "R1", "{limit:?}");
@@ -724,4 +724,53 @@ fn a_far_side_miss_names_its_crease() {
         m.primary.points_2d.iter().all(|q| (*q - p).length() > 1.0),
         "premise: the miss is not at a primary vertex"
     );
+}
+
+/// An additional crease drawn across the primary says so, whatever else fails with it:
+/// fig10d with R1's point 3 at x = 80 mm crosses P, and the two-cone miss that follows was
+/// reported as "crease R1 has no folded form near (114.6, 150.2) mm".
+#[test]
+fn a_crease_across_the_primary_is_named_as_crossing_it() {
+    let mut d = fig10d();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    d.creases[r1].control_points[3][0] = 80.0;
+    let limit = curvefold_engine::motion::check(&d, 0.0).expect_err("premise: not valid");
+    assert_eq!(
+        (limit.crease.as_str(), limit.reason.as_str()),
+        ("R1", "crease_crossing: P"),
+        "{limit:?}"
+    );
+    let text = limit.describe();
+    assert!(
+        text.starts_with("crease R1 crosses crease P near (") && text.contains("one side of P"),
+        "{text}"
+    );
+    // The place is on both: on P's polyline and on R1's curve.
+    let m = build(&d, 0.0).unwrap();
+    let [x, y] = limit.at.unwrap();
+    let at = curvefold_engine::DVec2::new(x, y);
+    let to_segment = |a: curvefold_engine::DVec2, b: curvefold_engine::DVec2| {
+        let u = ((at - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+        (a + u * (b - a) - at).length()
+    };
+    let off_p = m
+        .primary
+        .points_2d
+        .windows(2)
+        .map(|w| to_segment(w[0], w[1]));
+    assert!(off_p.fold(f64::INFINITY, f64::min) < 1e-9);
+    let curve = curvefold_engine::bspline::BSpline::new(
+        d.creases[r1]
+            .control_points
+            .map(|p| curvefold_engine::DVec2::new(p[0], p[1])),
+    );
+    let off_r1 = (0..=30_000)
+        .map(|i| (curve.point(i as f64 * 1e-4) - at).length())
+        .fold(f64::INFINITY, f64::min);
+    assert!(off_r1 < 0.01, "{off_r1}");
+    // Designs whose creases do not cross keep their own reasons.
+    let fig10e: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10e.json")).unwrap();
+    let fig10e = curvefold_engine::motion::check(&fig10e, 0.0).unwrap_err();
+    assert_eq!(fig10e.reason, "open_far_side", "{fig10e:?}");
 }
