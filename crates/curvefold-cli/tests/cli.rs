@@ -426,6 +426,8 @@ fn svg_chains_hold_the_fold_edges_per_layer() {
                     let id = fold["curvefold:edges_crease"][i].as_str().unwrap_or("");
                     let layer = match fold["edges_assignment"][i].as_str().unwrap() {
                         "B" => "cut",
+                        // A line inside a face (where a trim's cut follows its curve).
+                        _ if id.ends_with(":F") => "none",
                         _ if id.contains(':') => "rulings",
                         "V" => "valley",
                         _ => "mountain",

@@ -58,6 +58,10 @@ pub enum EdgeKind {
     Crease,
     /// A ruling on the given side of the primary crease.
     Ruling(Side),
+    /// A line inside one planar face, neither folded nor a ruling: where a trim's cut
+    /// follows its curve, the face it cuts is split into pieces along lines from one of its
+    /// corners (module [`crate::trim`]). Not drawn or cut; `F` in FOLD.
+    Flat,
 }
 
 /// How an edge is folded, as seen from the front of the sheet: its −z side, the side the
@@ -85,7 +89,7 @@ impl Assignment {
     pub fn of(kind: EdgeKind, fold_angle: f64) -> Self {
         match kind {
             EdgeKind::Boundary => Self::Boundary,
-            EdgeKind::Ruling(_) => Self::Flat,
+            EdgeKind::Ruling(_) | EdgeKind::Flat => Self::Flat,
             EdgeKind::Crease if fold_angle < -FLAT_FOLD_ANGLE => Self::Valley,
             EdgeKind::Crease if fold_angle > FLAT_FOLD_ANGLE => Self::Mountain,
             EdgeKind::Crease => Self::Flat,
@@ -1858,7 +1862,7 @@ fn finish_edge(mesh: &Mesh, slot: &EdgeSlot) -> Edge {
         }
     } else {
         let kind = match info.map(|i| i.0) {
-            Some(EdgeKind::Crease) | None => EdgeKind::Boundary,
+            Some(EdgeKind::Crease | EdgeKind::Flat) | None => EdgeKind::Boundary,
             Some(k) => k,
         };
         let kind = if mesh.sheet.on_boundary(mesh.v2[a as usize])

@@ -1,11 +1,13 @@
 //! Trimming (paper §3.2.3, Fig. 8): cutting the sheet by a drawn curve. The part of the sheet
 //! on the far side of the curve from the primary crease is removed; faces that the curve
-//! crosses are cut along it (each piece keeps its face's rigid placement, so the model stays
-//! exact), and the cut becomes sheet boundary.
+//! crosses are cut along it, following its polyline to within [`CURVE_TOL`] (each piece
+//! keeps its face's rigid placement, so the model stays exact; a face cut along a curve is
+//! split into a convex piece and triangles along flat lines, [`EdgeKind::Flat`]), and the
+//! cut becomes sheet boundary.
 
 use crate::bspline::BSpline;
 use crate::fasthash::FastMap;
-use crate::model::{VertexId, signed_area};
+use crate::model::{EdgeKind, VertexId, signed_area};
 use crate::region::{Mesh, clip_to_sheet};
 use crate::sheet::Rect;
 use glam::DVec2;
@@ -164,10 +166,11 @@ pub fn touches(a: &[DVec2], b: &[DVec2]) -> bool {
         })
 }
 
-/// Where segment a–b first crosses the polyline.
-fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<DVec2> {
+/// Where segment a–b first crosses the polyline, and where that is along the polyline
+/// (segment k at fraction u: k + u).
+fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<(DVec2, f64)> {
     let r = b - a;
-    let mut best: Option<(f64, DVec2)> = None;
+    let mut best: Option<(f64, DVec2, f64)> = None;
     for k in 0..line.len() - 1 {
         let (c, d) = (line[k], line[k + 1]);
         let s = d - c;
@@ -181,10 +184,94 @@ fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<DVec2> {
             && (-1e-12..=1.0 + 1e-12).contains(&u)
             && best.is_none_or(|x| t < x.0)
         {
-            best = Some((t, a + t * r));
+            best = Some((t, a + t * r, k as f64 + u.clamp(0.0, 1.0)));
         }
     }
-    best.map(|(_, x)| x)
+    best.map(|(_, x, along)| (x, along))
+}
+
+/// A corner of a cut face: one of the mesh's vertices, or a vertex of the trim polyline
+/// inside the face (not in the mesh yet).
+#[derive(Clone, Copy)]
+enum Corner {
+    Vertex(VertexId),
+    Curve(DVec2),
+}
+
+/// The vertices of the trim polyline `line` strictly between the positions `from` and `to`
+/// along it (see [`crossing`]), in that order, leaving out those within [`SNAP`] of the
+/// cut's ends `ends`; `None` when one lies outside `face` (the polyline leaves the face in
+/// between: the cut then runs straight).
+fn curve_between(
+    line: &[DVec2],
+    (from, to): (f64, f64),
+    ends: [DVec2; 2],
+    face: &[DVec2],
+) -> Option<Vec<DVec2>> {
+    let (lo, hi) = (from.min(to), from.max(to));
+    let mut ks: Vec<usize> = (lo.floor() as usize + 1..line.len())
+        .take_while(|&k| (k as f64) < hi)
+        .collect();
+    if from > to {
+        ks.reverse();
+    }
+    let mut run = vec![ends[0]];
+    run.extend(
+        ks.into_iter()
+            .map(|k| line[k])
+            .filter(|p| ends.iter().all(|e| (*p - *e).length() >= SNAP)),
+    );
+    run.push(ends[1]);
+    if !run
+        .iter()
+        .all(|&p| point_in(p, face) || on_polygon(p, face))
+    {
+        return None;
+    }
+    // Only the vertices the cut needs to follow the polyline to within CURVE_TOL.
+    let mut keep = vec![false; run.len()];
+    simplify(&run, 0, run.len() - 1, &mut keep);
+    Some(
+        (1..run.len() - 1)
+            .filter(|&i| keep[i])
+            .map(|i| run[i])
+            .collect(),
+    )
+}
+
+/// How closely (mm) a cut follows the trim polyline (1 µm, the resolution the GUI records
+/// a stroke at): its vertices closer than this to the chord between the ones kept are left
+/// out (Douglas–Peucker). A straight trim adds none. On fig10d-trimmed the faces then
+/// leave 7.6e-5 mm² of the kept sheet uncovered (2.8 mm² when cuts ran straight across
+/// each face) with 47 more faces (182); at 0.01 mm, 0.053 mm² with 11 more.
+pub const CURVE_TOL: f64 = 1e-3;
+
+/// Douglas–Peucker: marks in `keep` the points of `run[a..=b]` (ends excluded) that stay.
+fn simplify(run: &[DVec2], a: usize, b: usize, keep: &mut [bool]) {
+    if b <= a + 1 {
+        return;
+    }
+    let (far, d) = (a + 1..b)
+        .map(|i| (i, segment_distance(run[i], run[a], run[b])))
+        .fold((a, 0.0), |x, y| if y.1 > x.1 { y } else { x });
+    if d > CURVE_TOL {
+        keep[far] = true;
+        simplify(run, a, far, keep);
+        simplify(run, far, b, keep);
+    }
+}
+
+/// The rotation of the corners at `at` (flat) whose fan from the first corner has every
+/// triangle the right way round (counter-clockwise, by more than 1e-9 mm²), the first
+/// corner one of those `hub` allows: the first corner itself where it serves.
+fn fan_start(at: &[DVec2], hub: &[bool]) -> Option<usize> {
+    let n = at.len();
+    (0..n).filter(|&r| hub[r]).find(|&r| {
+        (1..n - 1).all(|i| {
+            let (a, b, c) = (at[r], at[(r + i) % n], at[(r + i + 1) % n]);
+            0.5 * (b - a).perp_dot(c - a) > 1e-9
+        })
+    })
 }
 
 /// Cuts the mesh's faces to `region` (see [`kept_region`]); `line` is the trim polyline.
@@ -208,17 +295,21 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
         let Some(start) = inside.iter().position(|&x| x) else {
             continue; // wholly cut off
         };
-        let mut out: Vec<VertexId> = Vec::with_capacity(n + 4);
+        let poly: Vec<DVec2> = v.iter().map(|&i| mesh.v2[i as usize]).collect();
+        let mut out: Vec<Corner> = Vec::with_capacity(n + 8);
+        // Where the boundary last left the kept region: the cut's start, and its position
+        // along the trim polyline.
+        let mut left: Option<(DVec2, f64)> = None;
         for s in 0..n {
             let i = (start + s) % n;
             let j = (i + 1) % n;
             let (a, b) = (v[i], v[j]);
             if inside[i] {
-                out.push(a);
+                out.push(Corner::Vertex(a));
             }
             if inside[i] != inside[j] {
                 let (pa, pb) = (mesh.v2[a as usize], mesh.v2[b as usize]);
-                let Some(x) = crossing(pa, pb, line) else {
+                let Some((x, along)) = crossing(pa, pb, line) else {
                     continue;
                 };
                 let key = (a.min(b), a.max(b));
@@ -246,18 +337,106 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                     }
                 }
                 if inside[i] {
-                    out.push(xid);
+                    out.push(Corner::Vertex(xid));
+                    left = Some((mesh.v2[xid as usize], along));
                 } else {
-                    // Entering again. The cut runs straight between the face's two crossing
-                    // points: the trim curve is followed at the mesh's own resolution, and no
-                    // runs of nearly collinear points make faces ill-conditioned.
-                    out.push(xid);
+                    // Entering again: the cut follows the trim polyline from where the
+                    // boundary left (its vertices inside the face become the face's, placed
+                    // by the face's rigid map: on its plane, exactly isometric), as the
+                    // outline the cutter cuts does ([`outline`]). It used to run straight
+                    // between the two crossings: fig10d-trimmed left 2.8 mm² uncovered.
+                    let here = mesh.v2[xid as usize];
+                    if let Some((from, at)) = left.take()
+                        && let Some(pts) = curve_between(line, (at, along), [from, here], &poly)
+                    {
+                        out.extend(pts.into_iter().map(Corner::Curve));
+                    }
+                    out.push(Corner::Vertex(xid));
                 }
             }
         }
+        let at: Vec<DVec2> = out
+            .iter()
+            .map(|c| match *c {
+                Corner::Vertex(id) => mesh.v2[id as usize],
+                Corner::Curve(p) => p,
+            })
+            .collect();
+        // Split into pieces by the fan from a corner not on the curve (see `pieces`). A face
+        // whose piece is fan-shaped from none (a curve bulging deep into it) keeps its
+        // straight cuts, a convex piece.
+        let hub: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Vertex(_))).collect();
+        let out: Vec<Corner> = match fan_start(&at, &hub) {
+            Some(r) => {
+                let mut out = out;
+                out.rotate_left(r);
+                out
+            }
+            None => out
+                .into_iter()
+                .filter(|c| matches!(c, Corner::Vertex(_)))
+                .collect(),
+        };
+        let on_curve: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Curve(_))).collect();
+        let at: Vec<DVec2> = out
+            .iter()
+            .map(|c| match *c {
+                Corner::Vertex(id) => mesh.v2[id as usize],
+                Corner::Curve(p) => p,
+            })
+            .collect();
+        let ids: Vec<VertexId> = out
+            .into_iter()
+            .map(|c| match c {
+                Corner::Vertex(id) => id,
+                Corner::Curve(p) => mesh.inner(p, face.placement.apply(p)),
+            })
+            .collect();
         // Edges along the cut have no kind, so they become sheet boundary (one face each).
-        mesh.face_with_crease(out, face.kind, face.placement, face.crease);
+        for piece in pieces(&at, &on_curve) {
+            let (first, last) = (piece[1], piece[piece.len() - 1]);
+            for k in [first, last] {
+                // The lines the face is split along (the ends of the fan, n − 1 and 1,
+                // are the face's own edges).
+                if k != 1 && k != at.len() - 1 {
+                    let key = (ids[0].min(ids[k]), ids[0].max(ids[k]));
+                    mesh.edge_info.insert(key, (EdgeKind::Flat, face.crease));
+                }
+            }
+            let vs: Vec<VertexId> = piece.iter().map(|&k| ids[k]).collect();
+            mesh.face_with_crease(vs, face.kind, face.placement, face.crease);
+        }
     }
+}
+
+/// The cut face with corners `at` (its fan from corner 0 the right way round, see
+/// [`fan_start`]; `on_curve`: the corners on the trim's curve) as pieces to mesh, corner
+/// indices, counter-clockwise: the fan's triangles, merged across each corner that is not
+/// on the curve while the piece stays convex. A corner on the curve is so never between two
+/// others of a piece, where the paper's flatness measure (a vertex against the plane
+/// through the next three) would take a plane through nearly collinear points: every
+/// piece with more than three corners is a convex polygon of the face's own corners and its
+/// cuts' ends. Without corners on the curve, the face whole.
+fn pieces(at: &[DVec2], on_curve: &[bool]) -> Vec<Vec<usize>> {
+    let n = at.len();
+    if !on_curve.contains(&true) {
+        return vec![(0..n).collect()];
+    }
+    let turn = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - b);
+    let mut out = Vec::new();
+    let mut cur = vec![0, 1, 2];
+    for i in 2..n - 1 {
+        // Triangle (0, i, i + 1): merged into `cur` (which ends at i) across corner i?
+        let convex =
+            turn(at[i - 1], at[i], at[i + 1]) > 0.0 && turn(at[i + 1], at[0], at[cur[1]]) > 0.0;
+        if !on_curve[i] && convex {
+            cur.push(i + 1);
+        } else {
+            out.push(std::mem::replace(&mut cur, vec![0, i, i + 1]));
+        }
+    }
+    out.push(cur);
+    out
 }
 
 fn on_polygon(p: DVec2, poly: &[DVec2]) -> bool {

@@ -315,3 +315,65 @@ fn a_trimmed_design_unfolds_to_the_flat_sheet() {
     assert_eq!(r.fold_min, -1.0, "{r:?}");
     assert!(r.fold_max > 0.18, "{r:?}");
 }
+
+/// The cut follows the trim curve, not the chords between where it crosses the faces'
+/// edges: fig10d-trimmed's faces cover its kept sheet to 1e-3 mm² (they left 2.8 mm²
+/// uncovered), every cut vertex lies on the curve, and the faces the cut splits stay
+/// exact, with the paper's flatness measure as without the split. The lines they are split
+/// along are neither folds nor rulings: flat edges inside one face's plane.
+#[test]
+fn a_curved_cut_follows_its_curve() {
+    let d = example("fig10d-trimmed");
+    let m = build(&d, 0.0).unwrap();
+    let mt = evaluate(&d, &m);
+    assert!(mt.gap_area_mm2 < 1e-3, "uncovered {} mm²", mt.gap_area_mm2);
+    assert!(
+        mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9 && mt.tear_mm == 0.0,
+        "{mt:?}"
+    );
+    assert_eq!(mt.crossed_area_mm2, 0.0);
+    // The cut's vertices, off the sheet's edge, on the trim curve (to 1e-3 mm: the cut
+    // follows the curve's polyline within CURVE_TOL).
+    let curve = curvefold_engine::bspline::BSpline::new(
+        d.trims[0]
+            .control_points
+            .map(|p| curvefold_engine::DVec2::new(p[0], p[1])),
+    );
+    let dense: Vec<curvefold_engine::DVec2> =
+        (0..=60_000).map(|i| curve.point(i as f64 * 5e-5)).collect();
+    let off_sheet_edge =
+        |p: curvefold_engine::DVec2| p.x.min(p.y).min(200.0 - p.x).min(200.0 - p.y) > 1e-9;
+    let mut on_cut = 0;
+    for e in m.edges.iter().filter(|e| e.kind == EdgeKind::Boundary) {
+        for &v in &e.v {
+            let p = m.vertices_2d[v as usize];
+            if off_sheet_edge(p) {
+                let d = dense
+                    .iter()
+                    .map(|q| (*q - p).length())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(d < 2e-3, "cut vertex {p} is {d} mm off the curve");
+                on_cut += 1;
+            }
+        }
+    }
+    assert!(on_cut > 60, "{on_cut} cut vertices");
+    // The split lines: inside the sheet, between two faces of one plane.
+    let flat: Vec<_> = m
+        .edges
+        .iter()
+        .filter(|e| e.kind == EdgeKind::Flat)
+        .collect();
+    assert!(!flat.is_empty());
+    for e in flat {
+        assert!(e.fold_angle.abs() < 1e-12, "{e:?}");
+        let faces = m
+            .faces
+            .iter()
+            .filter(|f| e.v.iter().all(|v| f.vertices.contains(v)));
+        assert_eq!(faces.count(), 2, "{e:?}");
+    }
+    // A straight cut adds no vertex: fig10d-bottom-cut's faces are the chord-cut ones.
+    let straight = build(&example("fig10d-bottom-cut"), 0.0).unwrap();
+    assert!(straight.edges.iter().all(|e| e.kind != EdgeKind::Flat));
+}

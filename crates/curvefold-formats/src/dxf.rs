@@ -54,13 +54,15 @@ pub const LAYERS: [(&str, u8); 4] = [("CUT", 7), ("MOUNTAIN", 1), ("VALLEY", 5),
 /// The DXF version written (`$ACADVER`): R12.
 pub const VERSION: &str = "AC1009";
 
-/// The layer of an edge.
-pub fn layer(e: &Edge) -> &'static str {
+/// The layer of an edge: none for a line inside a face ([`EdgeKind::Flat`]), which is
+/// neither cut nor folded.
+pub fn layer(e: &Edge) -> Option<&'static str> {
     match (e.kind, assignment(e)) {
-        (EdgeKind::Boundary, _) => "CUT",
-        (EdgeKind::Ruling(_), _) => "RULINGS",
-        (EdgeKind::Crease, "V") => "VALLEY",
-        (EdgeKind::Crease, _) => "MOUNTAIN",
+        (EdgeKind::Boundary, _) => Some("CUT"),
+        (EdgeKind::Ruling(_), _) => Some("RULINGS"),
+        (EdgeKind::Crease, "V") => Some("VALLEY"),
+        (EdgeKind::Crease, _) => Some("MOUNTAIN"),
+        (EdgeKind::Flat, _) => None,
     }
 }
 
@@ -162,7 +164,7 @@ pub fn to_string_with_rulings(
             continue;
         }
         let edges: Vec<usize> = (0..model.edges.len())
-            .filter(|&i| layer(&model.edges[i]) == name)
+            .filter(|&i| layer(&model.edges[i]) == Some(name))
             .filter(|&i| {
                 let v = model.edges[i].v;
                 v.iter().all(|&v| (v as usize) < model.vertices_2d.len())

@@ -108,6 +108,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
             EdgeKind::Crease => json!(crease),
             EdgeKind::Ruling(Side::Left) => json!(format!("{crease}:L")),
             EdgeKind::Ruling(Side::Right) => json!(format!("{crease}:R")),
+            EdgeKind::Flat => json!(format!("{crease}:F")),
         });
     }
     // Counter-clockwise as seen from the front (the model's −z side, which the crease

@@ -36,6 +36,8 @@ fn edge_style(e: &Edge) -> ([u8; 4], f32) {
         (EdgeKind::Crease, _) => ([220, 40, 40, 255], 2.2),
         (EdgeKind::Ruling(curvefold_engine::Side::Left), _) => ([60, 150, 80, 150], 0.7),
         (EdgeKind::Ruling(_), _) => ([220, 140, 40, 150], 0.7),
+        // (Not drawn: see `edges_in_drawing_order`.)
+        (EdgeKind::Flat, _) => ([0, 0, 0, 0], 0.0),
     }
 }
 
@@ -46,7 +48,10 @@ fn edge_colour(e: &Edge) -> (Paint<'static>, f32) {
 
 /// The model's edges, rulings first, creases and boundary after them (drawn on top).
 fn edges_in_drawing_order(model: &Model) -> Vec<&curvefold_engine::model::Edge> {
-    let mut edges: Vec<_> = model.edges.iter().collect();
+    // Lines inside a face (where a trim's cut follows its curve) are no lines of the pattern.
+    let mut edges: Vec<_> = (model.edges.iter())
+        .filter(|e| e.kind != EdgeKind::Flat)
+        .collect();
     edges.sort_by_key(|e| !matches!(e.kind, EdgeKind::Ruling(_)));
     edges
 }

@@ -85,6 +85,7 @@ fn chain_key(e: &Edge) -> (u8, u16) {
         EdgeKind::Crease => (1, e.crease),
         EdgeKind::Ruling(Side::Left) => (2, e.crease),
         EdgeKind::Ruling(Side::Right) => (3, e.crease),
+        EdgeKind::Flat => (4, e.crease),
     }
 }
 

@@ -348,7 +348,9 @@ fn dxf_reads_back_with_dxf() {
             want(&|k, a| k == EdgeKind::Crease && a.to_degrees() < -1e-9),
             "{name}"
         );
-        assert_eq!(count.values().sum::<usize>(), m.edges.len(), "{name}");
+        // Every edge but the lines inside faces (where a trim's cut follows its curve).
+        let drawn = m.edges.iter().filter(|e| e.kind != EdgeKind::Flat).count();
+        assert_eq!(count.values().sum::<usize>(), drawn, "{name}");
         assert_eq!(
             d.header.default_drawing_units,
             ::dxf::enums::Units::Millimeters
@@ -603,7 +605,8 @@ fn dxf_is_a_complete_r12_file() {
                 other => panic!("{name}: entity {other}"),
             }
         }
-        assert_eq!(edges, m.edges.len(), "{name}");
+        let drawn = m.edges.iter().filter(|e| e.kind != EdgeKind::Flat).count();
+        assert_eq!(edges, drawn, "{name}");
         // (On a valid, untrimmed model; a torn one's boundary runs in pieces, which the
         // CLI and the GUI replace by the sheet's outline, `cut_outline`.)
         let whole = ["fig10d-primary.json T=0", "fig10d.json T=0"];
@@ -678,13 +681,14 @@ fn svg_layers(svg: &str) -> Vec<(String, Vec<SvgChain>)> {
 }
 
 /// The SVG layer of an edge (as `svg` decides it: valley as seen on the page, a crease
-/// that is not a valley on `mountain`).
+/// that is not a valley on `mountain`; a line inside a face on none).
 fn svg_layer(e: &curvefold_engine::model::Edge) -> &'static str {
     match e.kind {
         EdgeKind::Boundary => "cut",
         EdgeKind::Ruling(_) => "rulings",
         EdgeKind::Crease if curvefold_formats::fold::assignment(e) == "V" => "valley",
         EdgeKind::Crease => "mountain",
+        EdgeKind::Flat => "none",
     }
 }
 

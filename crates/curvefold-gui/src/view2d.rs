@@ -238,6 +238,8 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                         (Stroke::new(2.0, c), 1)
                     }
                     EdgeKind::Boundary => (Stroke::new(1.5, Color32::BLACK), 2),
+                    // A line inside a face (where a trim's cut follows its curve): no line.
+                    EdgeKind::Flat => continue,
                 };
                 if this_pass != pass || (pass == 0 && !st.view.show_rulings) {
                     continue;
@@ -284,8 +286,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             m.crossed_area_mm2
         ));
     }
-    // A hole (more than fold-check's 0.1 % of the sheet: a trim's cut follows its curve by
-    // chords, which leaves a few mm² uncovered).
+    // A hole (more than fold-check's 0.1 % of the sheet).
     if let Some(m) = st.current_metrics()
         && m.gap_area_mm2 > 1e-3 * sheet.width * sheet.height
     {

@@ -195,6 +195,8 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                 2.2,
             ),
             EdgeKind::Boundary => (Color32::from_gray(20), 1.2),
+            // A line inside a face (where a trim's cut follows its curve): no line.
+            EdgeKind::Flat => continue,
         };
         let (a, b) = (cam[e.v[0] as usize], cam[e.v[1] as usize]);
         // A small bias towards the viewer so an edge draws over the faces it borders.
