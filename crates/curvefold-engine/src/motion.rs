@@ -19,9 +19,9 @@ pub struct Limit {
     /// cannot be closed exactly), `self_intersection` (the folded sheet passes through
     /// itself, [`crate::collide`]), `tear` (the mesh tears: faces disagree about a shared
     /// vertex by more than [`crate::region::WELD`]), `no_geometry` (the model cannot be built),
-    /// `crease_crossing: ID` (the crease crosses crease ID on the sheet, which is why the
-    /// model is invalid, whatever else fails with it) or `end` (the motion's end, T = ±1,
-    /// is reached and valid).
+    /// `crease_crossing: ID` (the crease crosses crease ID on the paper: named instead of
+    /// the `no_folded_form`, `open_far_side`, `crossing` or `tear` that follows from it) or
+    /// `end` (the motion's end, T = ±1, is reached and valid).
     pub reason: String,
     /// Where on the sheet (mm), when known.
     pub at: Option<[f64; 2]>,
@@ -172,29 +172,59 @@ pub(crate) fn validate_with(
     // is folded from the strip of rulings beyond the crease before it, and has none past
     // where it crosses that crease): say so. Looked for only once the model is invalid.
     find_limit(m, t, pierce).map_err(|limit| match crossing_creases(m) {
-        Some((id, other, p)) => Limit {
+        Some((id, other, p)) if CROSSING_CAUSES.contains(&limit.reason.as_str()) => Limit {
             crease: id,
             reason: format!("crease_crossing: {other}"),
             at: Some([p.x, p.y]),
             fold: t,
         },
-        None => limit,
+        _ => limit,
     })
 }
+
+/// The failures that creases crossing each other cause (a far side with no strip of
+/// rulings to fold in past the crossing): where one of these ends a motion and creases
+/// cross, the crossing is named instead. (A piercing is the folded sheet's, whatever the
+/// pattern.)
+const CROSSING_CAUSES: [&str; 4] = ["no_folded_form", "open_far_side", "crossing", "tear"];
 
 /// Where an additional crease of `m` meets the primary or an additional crease before it
 /// on the sheet: its id, the other's and the point. The additional crease is its drawn
 /// B-spline ([`crate::model::AdditionalCreaseData::curve`]: it has no vertices where no
 /// ruling meets it, which is where it has crossed the crease before it), the other its
 /// flat polyline.
+///
+/// Only crossings on the paper the model keeps count (a trim may cut one away), and none
+/// on the sheet's edge (where creases may end together).
 fn crossing_creases(m: &Model) -> Option<(String, String, DVec2)> {
-    let lines: Vec<(&str, &[DVec2])> = std::iter::once(("P", &m.primary.points_2d[..]))
+    // The primary with its straight continuations to the sheet's edge.
+    let mut primary = vec![m.primary.ends_2d[0]];
+    primary.extend(&m.primary.points_2d);
+    primary.push(m.primary.ends_2d[1]);
+    let lines: Vec<(&str, &[DVec2])> = std::iter::once(("P", &primary[..]))
         .chain(m.creases.iter().map(|c| (c.id.as_str(), &c.points_2d[..])))
         .collect();
+    let (lo, hi) = (DVec2::ZERO, DVec2::new(m.sheet.w, m.sheet.h));
+    let on_paper = |p: DVec2| {
+        let inside = p.cmpgt(lo + 1e-6).all() && p.cmplt(hi - 1e-6).all();
+        inside && (0..m.faces.len()).any(|i| crate::trim::point_in(p, &m.face_polygon(i)))
+    };
     m.creases.iter().enumerate().find_map(|(k, c)| {
         let curve = crate::bspline::BSpline::new(c.curve.0);
+        // The curve lies in its control points' hull: only the segments that reach its box.
+        let (clo, chi) = (c.curve.0.iter()).fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |b, p| {
+            (b.0.min(*p), b.1.max(*p))
+        });
         lines[..=k].iter().find_map(|(other, line)| {
-            crate::region::curve_meets_polyline(&curve, c.curve.1, line)
+            line.windows(2)
+                .filter(|w| {
+                    let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
+                    a.cmple(chi).all() && b.cmpge(clo).all()
+                })
+                .find_map(|w| {
+                    crate::region::curve_meets_polyline(&curve, c.curve.1, w)
+                        .filter(|&p| on_paper(p))
+                })
                 .map(|p| (c.id.clone(), other.to_string(), p))
         })
     })

@@ -190,11 +190,12 @@ fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<(DVec2, f64)> {
     best.map(|(_, x, along)| (x, along))
 }
 
-/// A corner of a cut face: one of the mesh's vertices, or a vertex of the trim polyline
-/// inside the face (not in the mesh yet).
-#[derive(Clone, Copy)]
+/// A corner of a cut face: one of the face's own vertices, a point where the cut crosses
+/// its boundary, or a vertex of the trim polyline inside the face (not in the mesh yet).
+#[derive(Clone, Copy, PartialEq)]
 enum Corner {
     Vertex(VertexId),
+    Cut(VertexId),
     Curve(DVec2),
 }
 
@@ -337,7 +338,7 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                     }
                 }
                 if inside[i] {
-                    out.push(Corner::Vertex(xid));
+                    out.push(Corner::Cut(xid));
                     left = Some((mesh.v2[xid as usize], along));
                 } else {
                     // Entering again: the cut follows the trim polyline from where the
@@ -351,19 +352,32 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                     {
                         out.extend(pts.into_iter().map(Corner::Curve));
                     }
-                    out.push(Corner::Vertex(xid));
+                    out.push(Corner::Cut(xid));
                 }
             }
         }
-        let at: Vec<DVec2> = out
-            .iter()
-            .map(|c| match *c {
-                Corner::Vertex(id) => mesh.v2[id as usize],
-                Corner::Curve(p) => p,
-            })
-            .collect();
-        // Split into pieces by the fan from a corner not on the curve (see `pieces`). A face
-        // whose piece is fan-shaped from none (a curve bulging deep into it) keeps its
+        // A crossing snapped onto the vertex next to it (within SNAP) is that vertex.
+        let id_of = |c: &Corner| match *c {
+            Corner::Vertex(id) | Corner::Cut(id) => Some(id),
+            Corner::Curve(_) => None,
+        };
+        out.dedup_by(|b, a| id_of(a).is_some() && id_of(a) == id_of(b));
+        while out.len() > 1
+            && id_of(&out[0]).is_some()
+            && id_of(&out[0]) == id_of(&out[out.len() - 1])
+        {
+            out.pop();
+        }
+        if out.len() < 3 {
+            continue;
+        }
+        let point = |c: &Corner| match *c {
+            Corner::Vertex(id) | Corner::Cut(id) => mesh.v2[id as usize],
+            Corner::Curve(p) => p,
+        };
+        let at: Vec<DVec2> = out.iter().map(point).collect();
+        // Split into pieces by the fan from one of the face's own corners (see `pieces`). A
+        // face whose piece is fan-shaped from none (a curve bulging deep into it) keeps its
         // straight cuts, a convex piece.
         let hub: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Vertex(_))).collect();
         let out: Vec<Corner> = match fan_start(&at, &hub) {
@@ -374,24 +388,21 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
             }
             None => out
                 .into_iter()
-                .filter(|c| matches!(c, Corner::Vertex(_)))
+                .filter(|c| !matches!(c, Corner::Curve(_)))
                 .collect(),
         };
         let on_curve: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Curve(_))).collect();
-        let at: Vec<DVec2> = out
-            .iter()
-            .map(|c| match *c {
-                Corner::Vertex(id) => mesh.v2[id as usize],
-                Corner::Curve(p) => p,
-            })
-            .collect();
+        let at: Vec<DVec2> = out.iter().map(point).collect();
         let ids: Vec<VertexId> = out
             .into_iter()
             .map(|c| match c {
-                Corner::Vertex(id) => id,
+                Corner::Vertex(id) | Corner::Cut(id) => id,
                 Corner::Curve(p) => mesh.inner(p, face.placement.apply(p)),
             })
             .collect();
+        if ids.len() < 3 {
+            continue;
+        }
         // Edges along the cut have no kind, so they become sheet boundary (one face each).
         for piece in pieces(&at, &on_curve) {
             let (first, last) = (piece[1], piece[piece.len() - 1]);
@@ -409,14 +420,15 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
     }
 }
 
-/// The cut face with corners `at` (its fan from corner 0 the right way round, see
-/// [`fan_start`]; `on_curve`: the corners on the trim's curve) as pieces to mesh, corner
-/// indices, counter-clockwise: the fan's triangles, merged across each corner that is not
-/// on the curve while the piece stays convex. A corner on the curve is so never between two
-/// others of a piece, where the paper's flatness measure (a vertex against the plane
-/// through the next three) would take a plane through nearly collinear points: every
-/// piece with more than three corners is a convex polygon of the face's own corners and its
-/// cuts' ends. Without corners on the curve, the face whole.
+/// The cut face with corners `at` (its fan from corner 0, one of the face's own vertices,
+/// the right way round, see [`fan_start`]; `on_curve`: the trim polyline's vertices inside
+/// the face) as pieces to mesh, corner indices, counter-clockwise: the fan's triangles,
+/// merged across each corner that is not on the curve while the piece stays convex. A
+/// piece so holds curve points only at its ends, next to the hub, and never three
+/// consecutive points of the cut, whose plane (the paper's flatness measure takes a vertex
+/// against the plane through the next three) is barely defined: convex pieces of the
+/// face's own corners and its cuts' ends (and a curve point next to the hub), and
+/// triangles. Without corners on the curve, the face whole.
 fn pieces(at: &[DVec2], on_curve: &[bool]) -> Vec<Vec<usize>> {
     let n = at.len();
     if !on_curve.contains(&true) {
