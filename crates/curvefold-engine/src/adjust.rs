@@ -265,7 +265,25 @@ fn above_or_model(
     (k, kind, terms): (usize, CostKind, Terms),
     bound: f64,
 ) -> Result<Outcome<f64>, BuildError> {
-    rebuilder.build_unless(design, 0.0, k, |view| {
+    rebuilder.build_unless(design, 0.0, k, None, |view| {
+        let base = side_cost(view, kind, terms);
+        (base > bound).then_some(base)
+    })
+}
+
+/// [`above_or_model`] for a RESTRICT step, which only needs to know whether the cost is
+/// above `bound`: with the torsion cost, the crease's side stops as soon as its torsion
+/// (which the far side does not change) puts the cost above it, before the far side is
+/// solved, and the answer is the torsion cost alone (the penalties would only add to it).
+/// A refused step of a torsion drag on fig10d's R1 so skips about half its work.
+fn above_or_model_for_step(
+    rebuilder: &mut Rebuilder,
+    design: &Design,
+    (k, kind, terms): (usize, CostKind, Terms),
+    bound: f64,
+) -> Result<Outcome<f64>, BuildError> {
+    let stop = (kind == CostKind::Torsion).then_some(bound);
+    rebuilder.build_unless(design, 0.0, k, stop, |view| {
         let base = side_cost(view, kind, terms);
         (base > bound).then_some(base)
     })
@@ -488,7 +506,7 @@ pub fn restrict_step(
     // The moved design's cost, and its model where the cost is not decided before the join
     // (the guard's figures are taken from it: no second build of the moved design).
     let (after, model) =
-        match above_or_model(rebuilder, &moved, (k, kind, Terms::default()), before) {
+        match above_or_model_for_step(rebuilder, &moved, (k, kind, Terms::default()), before) {
             Ok(Outcome::Early(base)) => (base, None),
             Ok(Outcome::Model(m)) => (model_cost(&m, k, kind, before), Some(m)),
             Err(e) => return Ok(Err(Refusal::NoModel(e.to_string()))),
@@ -1281,7 +1299,7 @@ mod tests {
         kind: CostKind,
         terms: Terms,
     ) -> Option<f64> {
-        match rb.build_unless(d, 0.0, k, |v| Some(side_cost(v, kind, terms))) {
+        match rb.build_unless(d, 0.0, k, None, |v| Some(side_cost(v, kind, terms))) {
             Ok(Outcome::Early(c)) => Some(c),
             _ => None,
         }

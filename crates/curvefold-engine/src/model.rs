@@ -803,10 +803,15 @@ impl Prepared<'_> {
     /// where the primary needs no extra vertices (a refined build's sides are those of its
     /// last pass); otherwise `early` is not asked. Where it declines, the sides it was shown
     /// are joined into the model.
-    pub(crate) fn build_unless<R>(
+    ///
+    /// With `stop_above`, the crease's side stops as soon as the crease's torsion cost
+    /// (eq. 3.13, [`crate::region::torsion_cost`]) is known to be above it, before its far
+    /// side is solved: the early answer is then that cost, and `early` is not asked.
+    pub(crate) fn build_unless<R: From<f64>>(
         &self,
         fold: f64,
         k: usize,
+        stop_above: Option<f64>,
         early: impl FnOnce(&CreaseView<'_>) -> Option<R>,
     ) -> Result<Outcome<R>, BuildError> {
         check_fold(fold)?;
@@ -817,7 +822,11 @@ impl Prepared<'_> {
         if !design.trims.is_empty() || k >= design.creases.len() || fold < -1.0 + FLAT_PROBE {
             return self.build(fold).map(|m| Outcome::Model(Box::new(m)));
         }
-        let (stage, left, right) = self.sides_cached(cache, fold, &[])?;
+        let stop = stop_above.map(|bound| (k, bound));
+        let (stage, left, right) = match self.sides_cached(cache, fold, &[], stop)? {
+            Ok(parts) => parts,
+            Err(cost) => return Ok(Outcome::Early(R::from(cost))),
+        };
         // The first pass of [`Prepared::build_refined`]: where it asks for extra vertices, the
         // model is that of a later pass.
         let both = left.crease_data.iter().chain(&right.crease_data);
@@ -861,33 +870,49 @@ impl Prepared<'_> {
             let right_mesh = mesh.clone();
             let creases = Arc::clone(&self.creases);
             let (left, right) = crate::par::join(
-                || build_side(&self.creases, Side::Left, mesh, left_src, miss, with_edges),
+                || {
+                    whole(build_side(
+                        &self.creases,
+                        Side::Left,
+                        mesh,
+                        left_src,
+                        miss,
+                        with_edges,
+                        None,
+                    ))
+                },
                 move || {
-                    build_side(
+                    whole(build_side(
                         &creases,
                         Side::Right,
                         right_mesh,
                         right_src,
                         miss,
                         with_edges,
-                    )
+                        None,
+                    ))
                 },
             );
             return self.finish(rest, left?, &right?);
         };
-        let (stage, left, right) = self.sides_cached(cache, fold, extra)?;
+        let (stage, left, right) = whole(self.sides_cached(cache, fold, extra, None))?;
         self.finish(stage.rest.clone(), left.joinable(&right), &right)
     }
 
     /// With a cache (module docs of [`Rebuilder`]): the stage and the two sides of the
     /// build at `fold` with the primary's extra vertices `extra`, as the last builds made
     /// them where their inputs are the same.
+    ///
+    /// With `stop` (crease index k, bound), a side stops where crease k's torsion cost is
+    /// above the bound ([`crate::region::NextCrease::stop_above`]): `Ok(Err(cost))`, and
+    /// that side is not kept.
     fn sides_cached(
         &self,
         cache: &Mutex<StageCache>,
         fold: f64,
         extra: &[f64],
-    ) -> Result<StageAndSides, BuildError> {
+        stop: Option<(usize, f64)>,
+    ) -> Result<Result<StageAndSides, f64>, BuildError> {
         let with_edges = self.design.trims.is_empty();
         let key = StageKey {
             fold: fold.to_bits(),
@@ -913,12 +938,13 @@ impl Prepared<'_> {
         let make = move |creases: &CreaseSet, st: &Stage, side: Side| {
             let si = side_index(side);
             let (mesh, src) = (st.mesh.clone(), st.sources[si].clone());
-            build_side(creases, side, mesh, src, st.miss, with_edges).map(Arc::new)
+            build_side(creases, side, mesh, src, st.miss, with_edges, stop).map(|r| r.map(Arc::new))
         };
+        let built = |s: Arc<SideOutput>| Ok(Ok(s));
         let (left, right) = match (hit_l, hit_r) {
-            (Some(l), Some(r)) => (Ok(l), Ok(r)),
-            (Some(l), None) => (Ok(l), make(&self.creases, &stage, Side::Right)),
-            (None, Some(r)) => (make(&self.creases, &stage, Side::Left), Ok(r)),
+            (Some(l), Some(r)) => (built(l), built(r)),
+            (Some(l), None) => (built(l), make(&self.creases, &stage, Side::Right)),
+            (None, Some(r)) => (make(&self.creases, &stage, Side::Left), built(r)),
             (None, None) => {
                 let (st, creases) = (Arc::clone(&stage), Arc::clone(&self.creases));
                 crate::par::join(
@@ -927,13 +953,27 @@ impl Prepared<'_> {
                 )
             }
         };
-        let (left, right) = (left?, right?);
         let [kl, kr] = keys;
+        let (left, right) = match (left?, right?) {
+            (Ok(l), Ok(r)) => (l, r),
+            // (A side that stopped is not kept; the other is.)
+            (Err(cost), other) | (other, Err(cost)) => {
+                if let (Ok(s), Ok(mut c)) = (other, cache.lock()) {
+                    let key = if stop.is_some_and(|(k, _)| self.creases.sides[k] == Side::Left) {
+                        kr
+                    } else {
+                        kl
+                    };
+                    c.put_side(&stage, key, s);
+                }
+                return Ok(Err(cost));
+            }
+        };
         if let Ok(mut c) = cache.lock() {
             c.put_side(&stage, kl, Arc::clone(&left));
             c.put_side(&stage, kr, Arc::clone(&right));
         }
-        Ok((stage, left, right))
+        Ok(Ok((stage, left, right)))
     }
 
     /// A build's first, serial part: the primary crease on the sheet, its rulings, folded
@@ -1892,6 +1932,10 @@ fn finish_edge(mesh: &Mesh, slot: &EdgeSlot) -> Edge {
 /// its own far faces reach into the kept part): if a far side does not close that way, the
 /// side is built again with every far side closed whole, as without trims, and that one is
 /// taken if all its far sides close.
+///
+/// With `stop` (crease index k, bound): `Ok(Err(cost))` where crease k's torsion cost is
+/// above the bound, found before its far side is solved
+/// ([`crate::region::NextCrease::stop_above`]).
 fn build_side(
     creases: &CreaseSet,
     side: Side,
@@ -1899,30 +1943,39 @@ fn build_side(
     primary: Source,
     miss: (f64, Option<DVec2>),
     with_edges: bool,
-) -> Result<SideOutput, BuildError> {
+    stop: Option<(usize, f64)>,
+) -> Result<Result<SideOutput, f64>, BuildError> {
     if creases.kept.is_empty() {
-        return build_side_with(creases, side, mesh, primary, miss, with_edges, &[]);
+        return build_side_with(creases, side, mesh, primary, miss, with_edges, (&[], stop));
     }
-    let trimmed = build_side_with(
+    let trimmed = match build_side_with(
         creases,
         side,
         mesh.clone(),
         primary.clone(),
         miss,
         with_edges,
-        &creases.kept,
-    )?;
+        (&creases.kept, stop),
+    )? {
+        Ok(s) => s,
+        Err(cost) => return Ok(Err(cost)),
+    };
     if trimmed.crease_data.iter().all(|c| c.closed) {
-        return Ok(trimmed);
+        return Ok(Ok(trimmed));
     }
-    match build_side_with(creases, side, mesh, primary, miss, with_edges, &[]) {
-        Ok(whole) if whole.crease_data.iter().all(|c| c.closed) => Ok(whole),
-        _ => Ok(trimmed),
+    match build_side_with(creases, side, mesh, primary, miss, with_edges, (&[], stop)) {
+        Ok(Ok(whole)) if whole.crease_data.iter().all(|c| c.closed) => Ok(Ok(whole)),
+        _ => Ok(Ok(trimmed)),
     }
 }
 
+/// A side built without a stop ([`build_side`]), which has no cost to stop at.
+fn whole<T>(side: Result<Result<T, f64>, BuildError>) -> Result<T, BuildError> {
+    side?.map_err(|_| BuildError::Geometry("a side stopped without a bound".into()))
+}
+
 /// [`build_side`] with far sides closed only where their faces reach into the regions
-/// `kept` (none: closed whole).
+/// `kept` (none: closed whole), stopping as [`build_side`] does with `stop`.
 fn build_side_with(
     creases: &CreaseSet,
     side: Side,
@@ -1930,8 +1983,8 @@ fn build_side_with(
     primary: Source,
     miss: (f64, Option<DVec2>),
     with_edges: bool,
-    kept: &[Vec<DVec2>],
-) -> Result<SideOutput, BuildError> {
+    (kept, stop): (&[Vec<DVec2>], Option<(usize, f64)>),
+) -> Result<Result<SideOutput, f64>, BuildError> {
     let base = mesh.v2.len();
     let mut miss = miss;
     let mut diagnostics = Vec::new();
@@ -1967,6 +2020,7 @@ fn build_side_with(
                         t,
                         smoothing: creases.smoothing,
                         kept,
+                        stop_above: stop.filter(|s| s.0 == k).map(|s| s.1),
                     },
                 ))
             }
@@ -2004,13 +2058,15 @@ fn build_side_with(
                 _ => String::new(),
             }
         };
-        let (next_src, data) =
-            far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss).map_err(
-                |e| {
-                    let hint = wrong_side(&e);
-                    BuildError::Geometry(format!("creases[{k}] ({}): {e}{hint}", creases.ids[k]))
-                },
-            )?;
+        let far = far_source(&mut mesh, &src, &ends, &nc, (k + 1) as u16, side, &mut miss)
+            .map_err(|e| {
+                let hint = wrong_side(&e);
+                BuildError::Geometry(format!("creases[{k}] ({}): {e}{hint}", creases.ids[k]))
+            })?;
+        let (next_src, data) = match far {
+            crate::region::FarOutcome::Built(built) => *built,
+            crate::region::FarOutcome::Above(cost) => return Ok(Err(cost)),
+        };
         src = next_src;
         let mut data = data;
         if let Some(st) = &src.far {
@@ -2034,7 +2090,7 @@ fn build_side_with(
             })
             .collect()
     });
-    Ok(SideOutput {
+    Ok(Ok(SideOutput {
         mesh,
         crease_data,
         diagnostics,
@@ -2042,7 +2098,7 @@ fn build_side_with(
         crossing: crossing_out,
         miss,
         edges,
-    })
+    }))
 }
 
 /// How the far side of the additional crease `src` came out.

@@ -72,14 +72,16 @@ impl Rebuilder {
     }
 
     /// [`Rebuilder::build`], unless `early` answers first (see [`Prepared::build_unless`]).
-    pub(crate) fn build_unless<R>(
+    pub(crate) fn build_unless<R: From<f64>>(
         &mut self,
         design: &Design,
         fold: f64,
         k: usize,
+        stop_above: Option<f64>,
         early: impl FnOnce(&CreaseView<'_>) -> Option<R>,
     ) -> Result<Outcome<R>, BuildError> {
-        self.prepared(design, fold)?.build_unless(fold, k, early)
+        self.prepared(design, fold)?
+            .build_unless(fold, k, stop_above, early)
     }
 
     /// `design` (checked, with the fold position `fold`) prepared with the kept primary

@@ -99,6 +99,10 @@ pub struct NextCrease<'a> {
     /// is closed only where its far faces reach into them, as what is cut away has no
     /// folded form to keep.
     pub kept: &'a [Vec<DVec2>],
+    /// Stop before the far side is solved where the crease's torsion cost (eq. 3.13,
+    /// [`torsion_cost`]) is above this bound: [`FarOutcome::Above`]. (RESTRICT refuses such
+    /// a move whatever its far side: the penalties only add to the cost.)
+    pub stop_above: Option<f64>,
 }
 
 /// Kind and crease index of crease and ruling edges, by unordered vertex pair.
@@ -648,7 +652,7 @@ pub fn far_source(
     crease: u16,
     side: crate::crease::Side,
     miss: &mut (f64, Option<DVec2>),
-) -> Result<(Source, crate::model::AdditionalCreaseData), String> {
+) -> Result<FarOutcome, String> {
     use crate::rigid::meet_cones;
     let mut hits: Vec<(f64, usize)> = ends
         .iter()
@@ -739,6 +743,13 @@ pub fn far_source(
     // 3.4–3.5 without differentiating the folded polyline.
     let geo = crate::darboux::crease_points(near, &hits, nc.curve, &p2, nc.smoothing);
     let taus: Vec<f64> = geo.iter().map(|g| g.tau).collect();
+    let tau_primary: Vec<f64> = hits.iter().map(|h| near.tau_primary[h.1]).collect();
+    if let Some(bound) = nc.stop_above {
+        let cost = torsion_cost(&tau_primary, &taus);
+        if cost > bound {
+            return Ok(FarOutcome::Above(cost));
+        }
+    }
     let alpha: Vec<f64> = geo.iter().map(|g| g.alpha).collect();
     let mut dir2: Vec<DVec2> = Vec::with_capacity(m);
     let mut dir3: Vec<DVec3> = Vec::with_capacity(m);
@@ -930,7 +941,6 @@ pub fn far_source(
     }
     // Along the ruling chains: where each starts on the primary crease, and its torsion there.
     let origin_s: Vec<f64> = hits.iter().map(|h| near.origin_s[h.1]).collect();
-    let tau_primary: Vec<f64> = hits.iter().map(|h| near.tau_primary[h.1]).collect();
     let data = crate::model::AdditionalCreaseData {
         id: nc.id.to_string(),
         index: crease,
@@ -982,7 +992,27 @@ pub fn far_source(
             iterations: s.iterations,
         }),
     };
-    Ok((source, data))
+    Ok(FarOutcome::Built(Box::new((source, data))))
+}
+
+/// What [`far_source`] ends with.
+pub enum FarOutcome {
+    /// The far side's source and the crease's data.
+    Built(Box<(Source, crate::model::AdditionalCreaseData)>),
+    /// The crease's torsion cost, above [`NextCrease::stop_above`]: nothing more was made.
+    Above(f64),
+}
+
+/// The torsion cost of an additional crease (eq. 3.13): the mean over its vertices of
+/// |τ_primary − τ| (1/mm), τ_primary the primary's torsion where each vertex's ruling chain
+/// starts ([`crate::model::AdditionalCreaseData::tau_primary`]), τ the crease's own.
+pub fn torsion_cost(tau_primary: &[f64], tau: &[f64]) -> f64 {
+    let sum: f64 = tau_primary
+        .iter()
+        .zip(tau)
+        .map(|(p, t)| (p - t).abs())
+        .sum();
+    sum / tau.len().max(1) as f64
 }
 
 /// Crease vertex `p2[j]` (flat, mm), or, when the trims' kept regions `kept` do not hold

@@ -612,3 +612,70 @@ fn restrict_refuses_a_torsion_move_that_makes_the_rulings_cross() {
         valid && cost(&small, k, CostKind::Torsion) <= cost(&d, k, CostKind::Torsion)
     );
 }
+
+/// A RESTRICT step on the torsion cost decides from the moved crease's torsion before its
+/// far side is solved where that already puts the cost above the bound: the same decisions
+/// as the whole cost (`cost`) takes, and a refusal's figure is the moved crease's torsion
+/// cost in its model, to the bit.
+#[test]
+fn restrict_on_torsion_decides_as_the_whole_cost_does() {
+    let d = fig10d();
+    let mut rb = curvefold_engine::Rebuilder::new();
+    // (The stage and both sides of the design kept, as in a drag.)
+    rb.build(&d, 0.0).unwrap();
+    let (mut refused_early, mut taken) = (0, 0);
+    for (k, cp) in [(0usize, 2usize), (1, 2), (1, 4)] {
+        let before = cost(&d, k, CostKind::Torsion);
+        for (dx, dy) in [
+            (0.5, 0.0),
+            (-0.5, 0.0),
+            (0.0, 0.7),
+            (3.0, -2.0),
+            (-4.0, 1.0),
+        ] {
+            let p = d.creases[k].control_points[cp];
+            let to = [p[0] + dx, p[1] + dy];
+            let computed = rb.counts().sides[0];
+            let step =
+                adjust::restrict_step(&mut rb, &d, before, (k, cp, to), CostKind::Torsion, None)
+                    .unwrap();
+            let mut moved = d.clone();
+            moved.creases[k].control_points[cp] = to;
+            let whole = cost(&moved, k, CostKind::Torsion);
+            match step {
+                Ok((_, after)) => {
+                    assert_eq!(after, whole, "{k} {cp} {dx} {dy}");
+                    assert!(after <= before);
+                    taken += 1;
+                }
+                Err(adjust::Refusal::CostRises(after)) => {
+                    assert!(whole > before, "{k} {cp} {dx} {dy}: {whole} ≤ {before}");
+                    // Decided early (the torsion already above): the torsion cost of the
+                    // moved crease in its model; else the whole cost, its penalties with it.
+                    let m = build(&moved, 0.0).unwrap();
+                    let c = m
+                        .creases
+                        .iter()
+                        .find(|c| c.index as usize == k + 1)
+                        .unwrap();
+                    let torsion = curvefold_engine::region::torsion_cost(&c.tau_primary, &c.tau);
+                    if torsion > before {
+                        assert_eq!(after, torsion, "{k} {cp} {dx} {dy}");
+                        // Its side stopped before its far side: not made whole, not kept.
+                        assert_eq!(rb.counts().sides[0], computed, "{k} {cp} {dx} {dy}");
+                        refused_early += 1;
+                    } else {
+                        assert_eq!(after, whole, "{k} {cp} {dx} {dy}");
+                    }
+                }
+                // (A move that lowers the cost but crosses rulings, say.)
+                Err(adjust::Refusal::Guard) => assert!(whole <= before, "{k} {cp} {dx} {dy}"),
+                Err(other) => panic!("{k} {cp} {dx} {dy}: {other:?}"),
+            }
+        }
+    }
+    assert!(
+        refused_early > 3 && taken > 0,
+        "{refused_early} refused, {taken} taken"
+    );
+}
