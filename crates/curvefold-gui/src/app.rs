@@ -1384,8 +1384,14 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
         {
             st.set_trim_mode(trim);
         }
-        ui.checkbox(&mut st.crease_ui.restrict, RESTRICT)
-            .on_hover_text("Refuse control-point moves that raise the selected cost");
+        if ui
+            .checkbox(&mut st.crease_ui.restrict, RESTRICT)
+            .on_hover_text("Refuse control-point moves that raise the selected cost")
+            .changed()
+        {
+            // A refusal's note is about the drag it refused, under RESTRICT.
+            st.crease_ui.note = None;
+        }
     });
     let n = st.design.creases.len();
     let sel = st.crease_ui.selected;

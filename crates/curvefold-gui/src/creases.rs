@@ -329,6 +329,14 @@ impl AppState {
         self.commit();
         self.crease_ui.selected = self.design.creases.len() - 1;
         self.crease_ui.note = None;
+        // An earlier stroke's failure is no longer the news.
+        if self
+            .last_error
+            .as_deref()
+            .is_some_and(|e| e.starts_with("FOLD:"))
+        {
+            self.last_error = None;
+        }
         self.refresh();
         if let Some(e) = &self.build_error {
             self.last_error = Some(format!("The new crease {id} does not build: {e}"));

@@ -530,7 +530,13 @@ fn navigate(
         || canvas.dragged_by(egui::PointerButton::Middle)
         || (canvas.dragged_by(egui::PointerButton::Primary) && (shift || !drawing))
     {
-        let d = canvas.drag_delta();
+        // From where the button went down on the drag's first frame (egui starts a drag
+        // only past a few points: the view then lagged the pointer by them).
+        let from_press = canvas.drag_started().then(|| {
+            let press = ui.input(|i| i.pointer.press_origin());
+            press.zip(canvas.interact_pointer_pos()).map(|(a, b)| b - a)
+        });
+        let d = from_press.flatten().unwrap_or_else(|| canvas.drag_delta());
         let s = f64::from(tf.scale);
         view.pattern_pan[0] -= f64::from(d.x) / s;
         view.pattern_pan[1] -= f64::from(d.y) / s;

@@ -326,9 +326,10 @@ fn restrict_refuses_a_move_that_raises_the_cost() {
     assert!(st.undo_stack.is_empty());
     h.get_by_label(&note); // shown in the panel
 
-    // The same move without RESTRICT goes through.
+    // The same move without RESTRICT goes through; unticking it takes the note away.
     h.get_by_label(RESTRICT).click();
     h.run();
+    assert_eq!(h.state().state.crease_ui.note, None);
     drag_through(&mut h, &[c, c + off]);
     let p = h.state().state.design.creases[1].control_points[2];
     assert!(
@@ -903,6 +904,12 @@ fn a_fold_stroke_that_does_not_run_edge_to_edge_is_not_added() {
         "{e}"
     );
     assert!(st.model.is_some(), "the model stays");
+    // A stroke that is added takes the failed one's error away.
+    draw(&mut h, &[[190.0, -2.0], [191.0, 100.0], [190.0, 202.0]]);
+    let st = &h.state().state;
+    assert_eq!(st.design.creases.len(), design.creases.len() + 1, "added");
+    let e = st.last_error.clone().unwrap_or_default();
+    assert!(!e.starts_with("FOLD:"), "{e}");
 }
 
 /// Turns the mouse wheel by `dy` points over `at`.
@@ -983,6 +990,19 @@ fn the_crease_pattern_zooms_about_the_pointer_and_pans() {
         "panned by {moved:?}"
     );
     assert_eq!(h.state().state.view.pattern_zoom, zoom);
+    // A drag in small steps, as a mouse makes it, pans by all of them (egui starts the
+    // drag only past its threshold: the first steps were lost).
+    let q = point_on_screen(&h, "R1", 2);
+    let corner = canvas.right_bottom() - egui::vec2(40.0, 8.0);
+    let steps: Vec<egui::Pos2> = (0..=12)
+        .map(|i| corner + egui::vec2(2.0 * i as f32, 0.0))
+        .collect();
+    drag_through(&mut h, &steps);
+    let moved = point_on_screen(&h, "R1", 2) - q;
+    assert!(
+        (moved - egui::vec2(24.0, 0.0)).length() < 0.5,
+        "panned by {moved:?}"
+    );
     let st = &h.state().state;
     assert_eq!(st.design, design, "navigating does not edit");
     assert!(!st.dirty && !st.can_undo());
