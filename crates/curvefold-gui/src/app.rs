@@ -1215,7 +1215,16 @@ impl CurvefoldApp {
             return;
         }
         let now = ctx.input(|i| i.time);
-        if !self.state.dirty || self.autosaved.as_ref() == Some(&self.state.design) {
+        if !self.state.dirty {
+            // Back to what is saved (an undo, RESET) after an autosave: the autosave is no
+            // work to recover after a crash any more (it was offered, of a design the same
+            // as its file).
+            if self.autosaved.take().is_some() {
+                self.on_clean_exit();
+            }
+            return;
+        }
+        if self.autosaved.as_ref() == Some(&self.state.design) {
             return;
         }
         let due = self

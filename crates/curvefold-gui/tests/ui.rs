@@ -1041,3 +1041,29 @@ fn deferred_metrics_are_not_shown_as_current() {
     st.refresh();
     assert!(st.current_metrics().is_some());
 }
+
+/// An edit that is autosaved and then undone back to the design as opened leaves nothing to
+/// recover after a crash: the next start offered the autosave, the same design as its file.
+#[test]
+fn undoing_back_to_the_opened_design_leaves_nothing_to_recover() {
+    let dir = std::env::temp_dir().join(format!("cf-undo-clean-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut design = state::default_design();
+    design.creases.clear();
+    let app = CurvefoldApp::new(design).with_autosave(dir.clone());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+    h.run();
+    let autosave = curvefold_gui::files::Autosave::new(dir.clone());
+    assert!(autosave.recoverable().is_none(), "nothing at the start");
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.02);
+    h.run();
+    assert!(h.state().state.dirty);
+    assert!(autosave.recoverable().is_some(), "the edit is autosaved");
+    h.get_by_label("Undo").click();
+    h.run();
+    assert!(!h.state().state.dirty);
+    assert!(autosave.recoverable().is_none(), "nothing left to recover");
+    let _ = std::fs::remove_dir_all(&dir);
+}
