@@ -271,11 +271,12 @@ fn above_or_model(
     })
 }
 
-/// [`above_or_model`] for a RESTRICT step, which only needs to know whether the cost is
-/// above `bound`: with the torsion cost, the crease's side stops as soon as its torsion
-/// (which the far side does not change) puts the cost above it, before the far side is
-/// solved, and the answer is the torsion cost alone (the penalties would only add to it).
-/// A refused step of a torsion drag on fig10d's R1 so skips about half its work.
+/// [`above_or_model`] for a RESTRICT step or an OPTIMIZE trial, which only need to know
+/// whether the cost is above `bound` (both reject such a move whatever its exact cost):
+/// with the torsion cost, the crease's side stops as soon as its torsion (which the far
+/// side does not change) puts the cost above it, before the far side is solved, and the
+/// answer is the torsion cost alone (the penalties would only add to it). A refused step
+/// of a torsion drag on fig10d's R1 so skips about half its work.
 fn above_or_model_for_step(
     rebuilder: &mut Rebuilder,
     design: &Design,
@@ -386,7 +387,8 @@ fn trial_cost(
     bound: f64,
     through: bool,
 ) -> (f64, Option<bool>) {
-    let built = above_or_model(&mut rebuilder.borrow_mut(), design, goal, bound);
+    // (Every trial is rejected above its bound whatever its exact cost, as a RESTRICT step.)
+    let built = above_or_model_for_step(&mut rebuilder.borrow_mut(), design, goal, bound);
     match built {
         // Above the bound: not tested for self-intersection, as in [`assess`].
         Ok(Outcome::Early(base)) => (base, None),
