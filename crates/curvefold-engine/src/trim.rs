@@ -2,7 +2,7 @@
 //! on the far side of the curve from the primary crease is removed; faces that the curve
 //! crosses are cut along it, following its polyline to within [`CURVE_TOL`] (each piece
 //! keeps its face's rigid placement, so the model stays exact; a face cut along a curve is
-//! split into a convex piece and triangles along flat lines, [`EdgeKind::Flat`]), and the
+//! split along flat lines, [`EdgeKind::Flat`], into convex pieces and triangles), and the
 //! cut becomes sheet boundary.
 
 use crate::bspline::BSpline;
