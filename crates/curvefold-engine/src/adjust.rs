@@ -258,17 +258,15 @@ fn side_cost(view: &CreaseView<'_>, kind: CostKind, terms: Terms) -> f64 {
 
 /// The cost of crease `k` of `design` at T = 0 where its side of the build alone shows it
 /// above `bound` ([`Rebuilder::build_unless`]: not with trims, nor where the primary crease
-/// needs extra vertices), else the model to assess.
+/// needs extra vertices), else the model to assess. That early cost is the whole cost, as
+/// the joined model has it.
 fn above_or_model(
     rebuilder: &mut Rebuilder,
     design: &Design,
-    (k, kind, terms): (usize, CostKind, Terms),
+    goal: (usize, CostKind, Terms),
     bound: f64,
 ) -> Result<Outcome<f64>, BuildError> {
-    rebuilder.build_unless(design, 0.0, k, None, |view| {
-        let base = side_cost(view, kind, terms);
-        (base > bound).then_some(base)
-    })
+    above_or_model_with(rebuilder, design, goal, bound, None)
 }
 
 /// [`above_or_model`] for a RESTRICT step or an OPTIMIZE trial, which only need to know
@@ -280,11 +278,23 @@ fn above_or_model(
 fn above_or_model_for_step(
     rebuilder: &mut Rebuilder,
     design: &Design,
-    (k, kind, terms): (usize, CostKind, Terms),
+    goal: (usize, CostKind, Terms),
     bound: f64,
 ) -> Result<Outcome<f64>, BuildError> {
-    let stop = (kind == CostKind::Torsion).then_some(bound);
-    rebuilder.build_unless(design, 0.0, k, stop, |view| {
+    let stop = (goal.1 == CostKind::Torsion).then_some(bound);
+    above_or_model_with(rebuilder, design, goal, bound, stop)
+}
+
+/// [`above_or_model`], the crease's side stopping where its torsion cost is above
+/// `stop_above` ([`Rebuilder::build_unless`]).
+fn above_or_model_with(
+    rebuilder: &mut Rebuilder,
+    design: &Design,
+    (k, kind, terms): (usize, CostKind, Terms),
+    bound: f64,
+    stop_above: Option<f64>,
+) -> Result<Outcome<f64>, BuildError> {
+    rebuilder.build_unless(design, 0.0, k, stop_above, |view| {
         let base = side_cost(view, kind, terms);
         (base > bound).then_some(base)
     })

@@ -168,17 +168,22 @@ pub(crate) fn validate_with(
     t: f64,
     pierce: impl FnOnce(&Model) -> Option<crate::collide::Piercing>,
 ) -> Result<(), Limit> {
-    // Where creases cross, that is the cause of whatever else fails (an additional crease
+    // Where creases cross, that causes the failures of CROSSING_CAUSES (an additional crease
     // is folded from the strip of rulings beyond the crease before it, and has none past
-    // where it crosses that crease): say so. Looked for only once the model is invalid.
-    find_limit(m, t, pierce).map_err(|limit| match crossing_creases(m) {
-        Some((id, other, p)) if CROSSING_CAUSES.contains(&limit.reason.as_str()) => Limit {
-            crease: id,
-            reason: format!("crease_crossing: {other}"),
-            at: Some([p.x, p.y]),
-            fold: t,
-        },
-        _ => limit,
+    // where it crosses that crease): say so. Looked for only once the model fails so.
+    find_limit(m, t, pierce).map_err(|limit| {
+        let crossing = (CROSSING_CAUSES.contains(&limit.reason.as_str()))
+            .then(|| crossing_creases(m))
+            .flatten();
+        match crossing {
+            Some((id, other, p)) => Limit {
+                crease: id,
+                reason: format!("crease_crossing: {other}"),
+                at: Some([p.x, p.y]),
+                fold: t,
+            },
+            None => limit,
+        }
     })
 }
 

@@ -706,14 +706,20 @@ fn a_finely_sampled_design_closes_near_the_flat_sheet() {
     assert!(r.unfolds_to_flat(), "{r:?}");
 }
 
-/// A two-cone miss on an additional crease's far side is named by that crease: fig10d with
-/// R1's point 3 dragged to x = 80 mm misses at R1's vertex near (114.6, 150.2) mm (the
-/// primary crease runs at x ≈ 98 there), and used to be reported as the primary's.
-#[test]
-fn a_far_side_miss_names_its_crease() {
+/// fig10d with R1's control point `cp` moved to x = `x` mm.
+fn fig10d_with_r1_point_at(cp: usize, x: f64) -> Design {
     let mut d = fig10d();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
-    d.creases[r1].control_points[4][0] = 105.0;
+    d.creases[r1].control_points[cp][0] = x;
+    d
+}
+
+/// A two-cone miss on an additional crease's far side is named by that crease: fig10d with
+/// R1's point 4 dragged to x = 105 mm misses at R1's vertex near (122.3, 165.8) mm, without
+/// R1 crossing the primary; such misses used to be reported as the primary's.
+#[test]
+fn a_far_side_miss_names_its_crease() {
+    let d = fig10d_with_r1_point_at(4, 105.0);
     let limit = curvefold_engine::motion::check(&d, 0.0).expect_err("premise: not valid");
     assert_eq!(limit.reason, "no_folded_form", "{limit:?}");
     assert_eq!(limit.crease, "R1", "{limit:?}");
@@ -726,14 +732,13 @@ fn a_far_side_miss_names_its_crease() {
     );
 }
 
-/// An additional crease drawn across the primary says so, whatever else fails with it:
-/// fig10d with R1's point 3 at x = 80 mm crosses P, and the two-cone miss that follows was
+/// An additional crease drawn across the primary says so in place of the failure that
+/// follows: fig10d with R1's point 3 at x = 80 mm crosses P, and the two-cone miss was
 /// reported as "crease R1 has no folded form near (114.6, 150.2) mm".
 #[test]
 fn a_crease_across_the_primary_is_named_as_crossing_it() {
-    let mut d = fig10d();
+    let d = fig10d_with_r1_point_at(3, 80.0);
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
-    d.creases[r1].control_points[3][0] = 80.0;
     let limit = curvefold_engine::motion::check(&d, 0.0).expect_err("premise: not valid");
     assert_eq!(
         (limit.crease.as_str(), limit.reason.as_str()),
