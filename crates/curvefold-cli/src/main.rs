@@ -656,7 +656,7 @@ fn run(cli: Cli) -> Result<()> {
                 };
                 out!("{}", serde_json::to_string_pretty(&v)?);
             } else {
-                print_metrics(&m);
+                print_metrics(&m, d.trims.len());
                 match &validity {
                     Ok(()) => out!("valid folded form at T = {t}"),
                     Err(l) => out!("not a valid folded form: {}", l.describe()),
@@ -945,7 +945,7 @@ fn run(cli: Cli) -> Result<()> {
             output,
         } => {
             let (mut d, curve, model) = curve_edit("crease", &design, &curve, &output)?;
-            let side = model.side_of(curve.point(1.5)).ok_or_else(|| {
+            let side = model.side_of_curve(&curve).ok_or_else(|| {
                 BadInput(format!(
                     "{}: the primary crease has no vertices",
                     design.display()
@@ -1724,7 +1724,8 @@ fn recompute(d: &Design) -> Option<f64> {
     build(d, 0.0).ok().map(|m| m.crossed_area())
 }
 
-fn print_metrics(m: &Metrics) {
+/// The metrics' lines of `curvefold metrics`; `trims`: how many the design has.
+fn print_metrics(m: &Metrics, trims: usize) {
     out!(
         "vertices {}, edges {}, faces {}",
         m.vertices,
@@ -1751,6 +1752,9 @@ fn print_metrics(m: &Metrics) {
     );
     if m.gap_measured {
         out!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
+        if trims == 1 {
+            out!("faces beyond the trim's cut: {:.3e} mm²", m.beyond_cut_mm2);
+        }
     } else {
         out!("uncovered area: not measured (rulings cross nearly everywhere)");
     }

@@ -2203,6 +2203,21 @@ fn crease_and_trim_commands_edit_a_design_headless() {
         (Some(-1.0), Some(93.0))
     );
 
+    // A stroke drawn far past the sheet's edge (as GUI strokes are) takes its side from its
+    // part on the sheet: the same as the shorter one along the same path. The middle of the
+    // fitted curve lies off the sheet, right of where the primary crease would go on.
+    for (k, stroke) in ["-5,150 105,205", "-5,150 305,305"].into_iter().enumerate() {
+        let out = tmp(&format!("long-stroke-{k}.json"));
+        let o = edit("crease", &primary, "--through", stroke, &out);
+        assert!(
+            o.status.success(),
+            "{stroke}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let d: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(d["creases"][0]["id"], "L1", "{stroke}");
+    }
+
     // The same points written "(x, y)", or read from a file one per line, make the same crease.
     let written = [
         trace.to_string(),

@@ -45,6 +45,12 @@ pub struct Metrics {
     /// Whether `gap_area_mm2` was measured: not where rulings cross nearly everywhere
     /// ([`uncovered_area`]), whose exact union took seconds.
     pub gap_measured: bool,
+    /// Area of the faces beyond the sheet's outline after its trims, mm²: what they cover
+    /// past the cut (their area less the kept region's, where nothing overlaps); 0 without
+    /// trims or with several (their kept area is the faces' own, see [`Model::kept_area`]),
+    /// and where [`Metrics::gap_measured`] is false. A face the cut crosses must end on the
+    /// cut: one cut along a chord instead reads as area here.
+    pub beyond_cut_mm2: f64,
     /// Largest distance between the folded primary crease and the Frenet–Serret
     /// integration of its k and τ (eq. 3.2), mm.
     pub crease_deviation_mm: f64,
@@ -92,7 +98,7 @@ pub fn uncovered_area(model: &Model) -> Option<f64> {
             signed_area(&poly)
         })
         .sum();
-    Some(uncovered(model, face_area, model.crossed_area()))
+    Some(coverage(model, face_area, model.crossed_area()).0)
 }
 
 /// Whether rulings cross nearly everywhere: more turned-over fan triangles than the crossed
@@ -105,8 +111,9 @@ fn too_crossed(model: &Model) -> bool {
     flipped > 2 * crate::overlap::MAX_EXACT_TRIANGLES
 }
 
-/// [`uncovered_area`] given the faces' summed signed area and the crossed area.
-fn uncovered(model: &Model, face_area: f64, crossed: f64) -> f64 {
+/// [`uncovered_area`] and [`Metrics::beyond_cut_mm2`] given the faces' summed signed area
+/// and the crossed area.
+fn coverage(model: &Model, face_area: f64, crossed: f64) -> (f64, f64) {
     // Without crossings the faces' areas add up to what they cover; with them, the area
     // the faces cover is their exact union (each face as the polygon it is). What is missing
     // is a hole; it used to be reported as 0 wherever rulings crossed.
@@ -123,7 +130,10 @@ fn uncovered(model: &Model, face_area: f64, crossed: f64) -> f64 {
     } else {
         face_area
     };
-    (sheet_area - covered).max(0.0)
+    (
+        (sheet_area - covered).max(0.0),
+        (covered - sheet_area).max(0.0),
+    )
 }
 
 /// Measures `model`, built from `design`.
@@ -188,7 +198,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
     let gap = if too_crossed(model) {
         None
     } else {
-        Some(uncovered(model, face_area, crossed))
+        Some(coverage(model, face_area, crossed))
     };
 
     // Reference: the Frenet–Serret crease from the same start frame (the build starts its
@@ -229,8 +239,9 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         plane_deviation_max_mm: plane_dev,
         isometry_max_mm: iso,
         crossed_area_mm2: crossed,
-        gap_area_mm2: gap.unwrap_or(0.0),
+        gap_area_mm2: gap.map_or(0.0, |g| g.0),
         gap_measured: gap.is_some(),
+        beyond_cut_mm2: gap.map_or(0.0, |g| g.1),
         crease_deviation_mm: crease_dev,
         ruling_deviation_deg: ruling_dev,
         closure_miss_rad: model.closure_miss,

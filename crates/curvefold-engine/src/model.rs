@@ -2213,6 +2213,16 @@ impl Model {
         })
     }
 
+    /// The side of the primary crease that a crease along `curve` lies on: [`Model::side_of`]
+    /// the middle (in its parameter) of its part on the sheet, or of the whole curve where it
+    /// does not cross the sheet. The middle of the whole curve would not do: a stroke drawn
+    /// far past the sheet's edge has it off the sheet, beyond the primary crease's end.
+    pub fn side_of_curve(&self, curve: &BSpline) -> Option<Side> {
+        let mid = crate::region::clip_to_sheet(curve, &self.sheet)
+            .map_or(1.5, |(t0, t1)| 0.5 * (t0 + t1));
+        self.side_of(curve.point(mid))
+    }
+
     /// The flat polygon of face `i`.
     pub fn face_polygon(&self, i: usize) -> Vec<DVec2> {
         self.faces[i]

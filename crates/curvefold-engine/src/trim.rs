@@ -7,7 +7,7 @@
 
 use crate::bspline::BSpline;
 use crate::fasthash::FastMap;
-use crate::model::{EdgeKind, VertexId, signed_area};
+use crate::model::{EdgeKind, Face, VertexId, signed_area};
 use crate::region::{Mesh, clip_to_sheet};
 use crate::sheet::Rect;
 use glam::DVec2;
@@ -166,11 +166,12 @@ pub fn touches(a: &[DVec2], b: &[DVec2]) -> bool {
         })
 }
 
-/// Where segment a–b first crosses the polyline, and where that is along the polyline
-/// (segment k at fraction u: k + u).
-fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<(DVec2, f64)> {
+/// Where segment a–b crosses the polyline, in order from a: each point, where that is
+/// along the polyline (segment k at fraction u: k + u) and k. A crossing at a vertex of the
+/// polyline, which both of its segments there report, is given once.
+fn crossings(a: DVec2, b: DVec2, line: &[DVec2]) -> Vec<(DVec2, f64, usize)> {
     let r = b - a;
-    let mut best: Option<(f64, DVec2, f64)> = None;
+    let mut out: Vec<(f64, DVec2, f64, usize)> = Vec::new();
     for k in 0..line.len() - 1 {
         let (c, d) = (line[k], line[k + 1]);
         let s = d - c;
@@ -180,14 +181,24 @@ fn crossing(a: DVec2, b: DVec2, line: &[DVec2]) -> Option<(DVec2, f64)> {
         }
         let t = (c - a).perp_dot(s) / den;
         let u = (c - a).perp_dot(r) / den;
-        if (-1e-12..=1.0 + 1e-12).contains(&t)
-            && (-1e-12..=1.0 + 1e-12).contains(&u)
-            && best.is_none_or(|x| t < x.0)
-        {
-            best = Some((t, a + t * r, k as f64 + u.clamp(0.0, 1.0)));
+        if (-1e-12..=1.0 + 1e-12).contains(&t) && (-1e-12..=1.0 + 1e-12).contains(&u) {
+            out.push((t, a + t * r, k as f64 + u.clamp(0.0, 1.0), k));
         }
     }
-    best.map(|(_, x, along)| (x, along))
+    out.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let len = r.length();
+    // The same point from two segments: keep the first segment's, as the face on the
+    // edge's other side (which sees the crossings in the other order) does.
+    out.dedup_by(|y, x| {
+        let same = (y.0 - x.0).abs() * len < 1e-9;
+        if same && y.3 < x.3 {
+            *x = *y;
+        }
+        same
+    });
+    out.into_iter()
+        .map(|(_, x, along, k)| (x, along, k))
+        .collect()
 }
 
 /// A corner of a cut face: one of the face's own vertices, a point where the cut crosses
@@ -275,149 +286,367 @@ fn fan_start(at: &[DVec2], hub: &[bool]) -> Option<usize> {
     })
 }
 
+/// A node of a cut face's boundary: one of its own vertices or a point where the trim
+/// polyline crosses one of its edges, in order around the face, with where the polyline
+/// passes it (`along`, see [`crossings`]; a vertex only where the polyline passes through it).
+#[derive(Clone, Copy)]
+struct Node {
+    id: VertexId,
+    at: DVec2,
+    along: Option<f64>,
+    vertex: bool,
+}
+
 /// Cuts the mesh's faces to `region` (see [`kept_region`]); `line` is the trim polyline.
+///
+/// A face the polyline crosses (each of its edges may be crossed any number of times) is
+/// cut as Weiler and Atherton clip: its boundary is split at every crossing, each part kept
+/// or not by whether its middle is in `region`, and the kept parts are joined by the pieces
+/// of the polyline inside the face between the crossings they end at. A face so gives one
+/// polygon per part of it that is kept (a curve that weaves through it cuts it into
+/// several); each is split into convex pieces and triangles ([`pieces`],
+/// [`ear_triangles`]).
 pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
     let faces = std::mem::take(&mut mesh.faces);
-    let mut cross_ids: FastMap<(VertexId, VertexId), VertexId> = FastMap::default();
+    // Crossing points by face edge and polyline segment: the two faces of an edge share them.
+    let mut cross_ids: FastMap<(VertexId, VertexId, usize), VertexId> = FastMap::default();
+    let kept = |p: DVec2| point_in(p, region) || on_polygon(p, region);
     for face in faces {
         let v = &face.vertices;
         let n = v.len();
-        let inside: Vec<bool> = v
-            .iter()
-            .map(|&i| {
-                let p = mesh.v2[i as usize];
-                point_in(p, region) || on_polygon(p, region)
-            })
+        let poly: Vec<DVec2> = v.iter().map(|&i| mesh.v2[i as usize]).collect();
+        // 1. The boundary's nodes.
+        let mut nodes: Vec<Node> = Vec::with_capacity(n + 8);
+        // Where the polyline passes through a vertex (a crossing snapped onto it).
+        let mut through: Vec<Option<f64>> = vec![None; n];
+        let mut edge_nodes: Vec<Vec<Node>> = Vec::with_capacity(n);
+        for i in 0..n {
+            let j = (i + 1) % n;
+            let (a, b) = (v[i], v[j]);
+            let (pa, pb) = (poly[i], poly[j]);
+            let mut on_edge = Vec::new();
+            for (x, along, seg) in crossings(pa, pb, line) {
+                // A cut within a micrometre of a vertex goes through the vertex: no sliver.
+                if (x - pa).length() < SNAP {
+                    through[i] = Some(along);
+                } else if (x - pb).length() < SNAP {
+                    through[j] = Some(along);
+                } else {
+                    let key = (a.min(b), a.max(b), seg);
+                    let id = *cross_ids.entry(key).or_insert_with(|| {
+                        // On the edge's own segment in space, so that both faces that share
+                        // the edge agree on it exactly.
+                        let (qa, qb) = (mesh.v3[a as usize], mesh.v3[b as usize]);
+                        let t = ((x - pa).length() / (pb - pa).length()).clamp(0.0, 1.0);
+                        let x3 = if qa.is_finite() && qb.is_finite() {
+                            qa + t * (qb - qa)
+                        } else {
+                            face.placement.apply(x)
+                        };
+                        mesh.inner(x, x3)
+                    });
+                    let at = mesh.v2[id as usize];
+                    if on_edge.last().is_none_or(|l: &Node| l.id != id) {
+                        on_edge.push(Node {
+                            id,
+                            at,
+                            along: Some(along),
+                            vertex: false,
+                        });
+                    }
+                }
+            }
+            edge_nodes.push(on_edge);
+        }
+        for i in 0..n {
+            nodes.push(Node {
+                id: v[i],
+                at: poly[i],
+                along: through[i],
+                vertex: true,
+            });
+            nodes.extend(edge_nodes[i].iter().copied());
+        }
+        // The pieces of a cut crease or ruling keep its kind.
+        for i in 0..n {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            if edge_nodes[i].is_empty() {
+                continue;
+            }
+            if let Some(&info) = mesh.edge_info.get(&(a.min(b), a.max(b))) {
+                let chain: Vec<VertexId> = std::iter::once(a)
+                    .chain(edge_nodes[i].iter().map(|x| x.id))
+                    .chain(std::iter::once(b))
+                    .collect();
+                for w in chain.windows(2) {
+                    mesh.edge_info
+                        .insert((w[0].min(w[1]), w[0].max(w[1])), info);
+                }
+            }
+        }
+        // 2. Which parts of the boundary are kept: part k runs from node k to node k + 1.
+        let m = nodes.len();
+        let part_kept: Vec<bool> = (0..m)
+            .map(|k| kept(0.5 * (nodes[k].at + nodes[(k + 1) % m].at)))
             .collect();
-        if inside.iter().all(|&x| x) {
+        if part_kept.iter().all(|&x| x) {
             mesh.faces.push(face);
             continue;
         }
-        let Some(start) = inside.iter().position(|&x| x) else {
+        if !part_kept.contains(&true) {
             continue; // wholly cut off
-        };
-        let poly: Vec<DVec2> = v.iter().map(|&i| mesh.v2[i as usize]).collect();
-        let mut out: Vec<Corner> = Vec::with_capacity(n + 8);
-        // Where the boundary last left the kept region: the cut's start, and its position
-        // along the trim polyline.
-        let mut left: Option<(DVec2, f64)> = None;
-        for s in 0..n {
-            let i = (start + s) % n;
-            let j = (i + 1) % n;
-            let (a, b) = (v[i], v[j]);
-            if inside[i] {
-                out.push(Corner::Vertex(a));
-            }
-            if inside[i] != inside[j] {
-                let (pa, pb) = (mesh.v2[a as usize], mesh.v2[b as usize]);
-                let Some((x, along)) = crossing(pa, pb, line) else {
-                    continue;
-                };
-                let key = (a.min(b), a.max(b));
-                // A cut within a micrometre of a vertex goes through the vertex: no sliver.
-                let xid = if (x - pa).length() < SNAP {
-                    a
-                } else if (x - pb).length() < SNAP {
-                    b
-                } else {
-                    // On the edge's own segment in space, so that both faces that share the
-                    // edge agree on it exactly.
-                    let (qa, qb) = (mesh.v3[a as usize], mesh.v3[b as usize]);
-                    let t = ((x - pa).length() / (pb - pa).length()).clamp(0.0, 1.0);
-                    let x3 = if qa.is_finite() && qb.is_finite() {
-                        qa + t * (qb - qa)
-                    } else {
-                        face.placement.apply(x)
-                    };
-                    *cross_ids.entry(key).or_insert_with(|| mesh.inner(x, x3))
-                };
-                // The two pieces of a cut crease or ruling keep its kind.
-                if let (Some(&info), true) = (mesh.edge_info.get(&key), xid != a && xid != b) {
-                    for piece in [(a.min(xid), a.max(xid)), (b.min(xid), b.max(xid))] {
-                        mesh.edge_info.insert(piece, info);
-                    }
-                }
-                if inside[i] {
-                    out.push(Corner::Cut(xid));
-                    left = Some((mesh.v2[xid as usize], along));
-                } else {
-                    // Entering again: the cut follows the trim polyline from where the
-                    // boundary left (its vertices inside the face become the face's, placed
-                    // by the face's rigid map: on its plane, exactly isometric), as the
-                    // outline the cutter cuts does ([`outline`]). It used to run straight
-                    // between the two crossings: fig10d-trimmed left 2.8 mm² uncovered.
-                    let here = mesh.v2[xid as usize];
-                    if let Some((from, at)) = left.take()
-                        && let Some(pts) = curve_between(line, (at, along), [from, here], &poly)
-                    {
-                        out.extend(pts.into_iter().map(Corner::Curve));
-                    }
-                    out.push(Corner::Cut(xid));
-                }
-            }
         }
-        // A crossing snapped onto the vertex next to it (within SNAP) is that vertex.
-        let id_of = |c: &Corner| match *c {
-            Corner::Vertex(id) | Corner::Cut(id) => Some(id),
-            Corner::Curve(_) => None,
+        let polygons = match clip_walk(&nodes, &part_kept, line, &poly) {
+            Some(p) => p,
+            // A boundary whose crossings do not pair up (a degenerate touch): its kept
+            // nodes, joined straight.
+            None => vec![
+                (0..m)
+                    .filter(|&k| part_kept[k] || part_kept[(k + m - 1) % m])
+                    .map(|k| Corner::Cut(nodes[k].id))
+                    .collect(),
+            ],
         };
-        out.dedup_by(|b, a| id_of(a).is_some() && id_of(a) == id_of(b));
-        while out.len() > 1
-            && id_of(&out[0]).is_some()
-            && id_of(&out[0]) == id_of(&out[out.len() - 1])
-        {
-            out.pop();
-        }
-        if out.len() < 3 {
-            continue;
-        }
-        let point = |c: &Corner| match *c {
-            Corner::Vertex(id) | Corner::Cut(id) => mesh.v2[id as usize],
-            Corner::Curve(p) => p,
-        };
-        let at: Vec<DVec2> = out.iter().map(point).collect();
-        // Split into pieces by the fan from one of the face's own corners (see `pieces`). A
-        // face whose piece is fan-shaped from none (a curve bulging deep into it) keeps its
-        // straight cuts, a convex piece.
-        let hub: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Vertex(_))).collect();
-        let out: Vec<Corner> = match fan_start(&at, &hub) {
-            Some(r) => {
-                let mut out = out;
-                out.rotate_left(r);
-                out
-            }
-            None => out
-                .into_iter()
-                .filter(|c| !matches!(c, Corner::Curve(_)))
-                .collect(),
-        };
-        let on_curve: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Curve(_))).collect();
-        let at: Vec<DVec2> = out.iter().map(point).collect();
-        let ids: Vec<VertexId> = out
-            .into_iter()
-            .map(|c| match c {
-                Corner::Vertex(id) | Corner::Cut(id) => id,
-                Corner::Curve(p) => mesh.inner(p, face.placement.apply(p)),
-            })
-            .collect();
-        if ids.len() < 3 {
-            continue;
-        }
-        // Edges along the cut have no kind, so they become sheet boundary (one face each).
-        for piece in pieces(&at, &on_curve) {
-            let (first, last) = (piece[1], piece[piece.len() - 1]);
-            for k in [first, last] {
-                // The lines the face is split along (the ends of the fan, n − 1 and 1,
-                // are the face's own edges).
-                if k != 1 && k != at.len() - 1 {
-                    let key = (ids[0].min(ids[k]), ids[0].max(ids[k]));
-                    mesh.edge_info.insert(key, (EdgeKind::Flat, face.crease));
-                }
-            }
-            let vs: Vec<VertexId> = piece.iter().map(|&k| ids[k]).collect();
-            mesh.face_with_crease(vs, face.kind, face.placement, face.crease);
+        for out in polygons {
+            mesh_cut_polygon(mesh, &face, out);
         }
     }
+}
+
+/// The polygons of a cut face (see [`apply`]): from each node where the boundary leaves
+/// the kept region, along the polyline inside the face to the node where it comes back,
+/// along the kept boundary to the next leaving node, and so on round. `None` when a
+/// leaving node has no partner (the crossings do not pair up).
+fn clip_walk(
+    nodes: &[Node],
+    part_kept: &[bool],
+    line: &[DVec2],
+    face: &[DVec2],
+) -> Option<Vec<Vec<Corner>>> {
+    let m = nodes.len();
+    let leaves = |k: usize| part_kept[(k + m - 1) % m] && !part_kept[k];
+    let enters = |k: usize| !part_kept[(k + m - 1) % m] && part_kept[k];
+    // Where the polyline passes each turning node: given, or its nearest point.
+    let along: Vec<f64> = (0..m)
+        .map(|k| {
+            nodes[k]
+                .along
+                .unwrap_or_else(|| nearest_along(line, nodes[k].at))
+        })
+        .collect();
+    let mut turning: Vec<usize> = (0..m).filter(|&k| leaves(k) || enters(k)).collect();
+    turning.sort_by(|&a, &b| along[a].total_cmp(&along[b]));
+    let centre = face.iter().copied().sum::<DVec2>() / face.len() as f64;
+    let in_face =
+        |p: DVec2| point_in(p, face) || on_polygon(p, face) || (p - centre).length() < 1e-12;
+    // The entering node the polyline reaches from leaving node k inside the face.
+    let partner = |k: usize| -> Option<usize> {
+        let q = turning.iter().position(|&x| x == k)?;
+        let mut cands = Vec::new();
+        if q > 0 {
+            cands.push(turning[q - 1]);
+        }
+        if q + 1 < turning.len() {
+            cands.push(turning[q + 1]);
+        }
+        cands.into_iter().filter(|&e| enters(e)).find(|&e| {
+            let mid = point_along(line, 0.5 * (along[k] + along[e]));
+            in_face(mid)
+        })
+    };
+    let mut used = vec![false; m];
+    let mut out = Vec::new();
+    for start in (0..m).filter(|&k| leaves(k)) {
+        if used[start] {
+            continue;
+        }
+        let mut poly: Vec<Corner> = Vec::new();
+        let mut k = start;
+        let mut guard = 0;
+        loop {
+            guard += 1;
+            if guard > m + 1 {
+                return None;
+            }
+            used[k] = true;
+            poly.push(Corner::Cut(nodes[k].id));
+            let e = partner(k)?;
+            if let Some(pts) =
+                curve_between(line, (along[k], along[e]), [nodes[k].at, nodes[e].at], face)
+            {
+                poly.extend(pts.into_iter().map(Corner::Curve));
+            }
+            // Along the kept boundary from e to the next leaving node.
+            let mut j = e;
+            loop {
+                poly.push(if nodes[j].vertex && j != e {
+                    Corner::Vertex(nodes[j].id)
+                } else {
+                    Corner::Cut(nodes[j].id)
+                });
+                j = (j + 1) % m;
+                if leaves(j) {
+                    break;
+                }
+                if j == e {
+                    return None;
+                }
+            }
+            if j == start {
+                break;
+            }
+            if used[j] {
+                return None;
+            }
+            k = j;
+        }
+        out.push(poly);
+    }
+    Some(out)
+}
+
+/// The position along `line` (segment k at fraction u: k + u) of its point nearest `p`.
+fn nearest_along(line: &[DVec2], p: DVec2) -> f64 {
+    let mut best = (f64::INFINITY, 0.0);
+    for k in 0..line.len() - 1 {
+        let (a, b) = (line[k], line[k + 1]);
+        let ab = b - a;
+        let u = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+        let d = (a + u * ab - p).length();
+        if d < best.0 {
+            best = (d, k as f64 + u);
+        }
+    }
+    best.1
+}
+
+/// The point of `line` at position `along` (segment k at fraction u: k + u).
+fn point_along(line: &[DVec2], along: f64) -> DVec2 {
+    let k = (along.floor().max(0.0) as usize).min(line.len() - 2);
+    let u = along - k as f64;
+    line[k] + u * (line[k + 1] - line[k])
+}
+
+/// Meshes one polygon of a cut face (corners counter-clockwise; see [`apply`]): split into
+/// pieces along flat lines, each placed by the face's rigid map.
+fn mesh_cut_polygon(mesh: &mut Mesh, face: &Face, mut out: Vec<Corner>) {
+    // A crossing snapped onto the vertex next to it (within SNAP) is that vertex.
+    let id_of = |c: &Corner| match *c {
+        Corner::Vertex(id) | Corner::Cut(id) => Some(id),
+        Corner::Curve(_) => None,
+    };
+    out.dedup_by(|b, a| id_of(a).is_some() && id_of(a) == id_of(b));
+    while out.len() > 1 && id_of(&out[0]).is_some() && id_of(&out[0]) == id_of(&out[out.len() - 1])
+    {
+        out.pop();
+    }
+    if out.len() < 3 {
+        return;
+    }
+    let point = |c: &Corner| match *c {
+        Corner::Vertex(id) | Corner::Cut(id) => mesh.v2[id as usize],
+        Corner::Curve(p) => p,
+    };
+    let at: Vec<DVec2> = out.iter().map(point).collect();
+    // Split into pieces by the fan from one of the face's own corners (see `pieces`). A
+    // face whose piece is fan-shaped from none (a curve bulging deep into it) is cut into
+    // triangles by ear clipping instead ([`ear_triangles`]); only where that finds no
+    // ear (a degenerate outline) does it keep its straight cuts, a convex piece.
+    let hub: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Vertex(_))).collect();
+    let (out, ears): (Vec<Corner>, Option<Vec<Vec<usize>>>) = match fan_start(&at, &hub) {
+        Some(r) => {
+            let mut out = out;
+            out.rotate_left(r);
+            (out, None)
+        }
+        None => match ear_triangles(&at) {
+            Some(t) => (out, Some(t.into_iter().map(Vec::from).collect())),
+            None => (
+                out.into_iter()
+                    .filter(|c| !matches!(c, Corner::Curve(_)))
+                    .collect(),
+                None,
+            ),
+        },
+    };
+    let on_curve: Vec<bool> = out.iter().map(|c| matches!(c, Corner::Curve(_))).collect();
+    let at: Vec<DVec2> = out.iter().map(point).collect();
+    let ids: Vec<VertexId> = out
+        .into_iter()
+        .map(|c| match c {
+            Corner::Vertex(id) | Corner::Cut(id) => id,
+            Corner::Curve(p) => mesh.inner(p, face.placement.apply(p)),
+        })
+        .collect();
+    if ids.len() < 3 {
+        return;
+    }
+    let n = ids.len();
+    // Edges along the cut have no kind, so they become sheet boundary (one face each).
+    for piece in ears.unwrap_or_else(|| pieces(&at, &on_curve)) {
+        // The lines the face is split along: a piece's sides that are none of the
+        // face's own (corners not next to each other around it).
+        for (k, &a) in piece.iter().enumerate() {
+            let b = piece[(k + 1) % piece.len()];
+            if (a + 1) % n != b && (b + 1) % n != a {
+                let key = (ids[a].min(ids[b]), ids[a].max(ids[b]));
+                mesh.edge_info.insert(key, (EdgeKind::Flat, face.crease));
+            }
+        }
+        let vs: Vec<VertexId> = piece.iter().map(|&k| ids[k]).collect();
+        mesh.face_with_crease(vs, face.kind, face.placement, face.crease);
+    }
+}
+
+/// Triangles (corner indices, counter-clockwise) of the simple counter-clockwise polygon
+/// `at`, by ear clipping: at each step the ear (a convex corner whose triangle holds no
+/// other corner) of the largest area over squared longest side, so that no sliver is
+/// made where a better-shaped ear exists. `None` when at some step there is no ear (a
+/// degenerate polygon).
+fn ear_triangles(at: &[DVec2]) -> Option<Vec<[usize; 3]>> {
+    let mut idx: Vec<usize> = (0..at.len()).collect();
+    let mut out = Vec::with_capacity(at.len().saturating_sub(2));
+    while idx.len() > 3 {
+        let n = idx.len();
+        let mut best: Option<(f64, usize)> = None;
+        for k in 0..n {
+            let (ia, ib, ic) = (idx[(k + n - 1) % n], idx[k], idx[(k + 1) % n]);
+            let (a, b, c) = (at[ia], at[ib], at[ic]);
+            let area2 = (b - a).perp_dot(c - a);
+            if area2 <= 0.0 {
+                continue;
+            }
+            let blocked = idx
+                .iter()
+                .filter(|&&i| i != ia && i != ib && i != ic)
+                .any(|&i| in_triangle(at[i], a, b, c));
+            if blocked {
+                continue;
+            }
+            let longest = (b - a)
+                .length_squared()
+                .max((c - b).length_squared())
+                .max((a - c).length_squared());
+            let quality = area2 / longest;
+            if best.is_none_or(|x| quality > x.0) {
+                best = Some((quality, k));
+            }
+        }
+        let (_, k) = best?;
+        out.push([idx[(k + n - 1) % n], idx[k], idx[(k + 1) % n]]);
+        idx.remove(k);
+    }
+    if idx.len() == 3 {
+        out.push([idx[0], idx[1], idx[2]]);
+    }
+    Some(out)
+}
+
+/// Whether `p` lies in the counter-clockwise triangle `a`, `b`, `c` or on its sides.
+fn in_triangle(p: DVec2, a: DVec2, b: DVec2, c: DVec2) -> bool {
+    (b - a).perp_dot(p - a) >= 0.0
+        && (c - b).perp_dot(p - b) >= 0.0
+        && (a - c).perp_dot(p - c) >= 0.0
 }
 
 /// The cut face with corners `at` (its fan from corner 0, one of the face's own vertices,

@@ -328,6 +328,11 @@ fn a_curved_cut_follows_its_curve() {
     let mt = evaluate(&d, &m);
     assert!(mt.gap_area_mm2 < 1e-3, "uncovered {} mm²", mt.gap_area_mm2);
     assert!(
+        mt.beyond_cut_mm2 < 1e-3,
+        "beyond the cut {} mm²",
+        mt.beyond_cut_mm2
+    );
+    assert!(
         mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9 && mt.tear_mm == 0.0,
         "{mt:?}"
     );
@@ -376,4 +381,53 @@ fn a_curved_cut_follows_its_curve() {
     // A straight cut adds no vertex: fig10d-bottom-cut's faces are the chord-cut ones.
     let straight = build(&example("fig10d-bottom-cut"), 0.0).unwrap();
     assert!(straight.edges.iter().all(|e| e.kind != EdgeKind::Flat));
+}
+
+/// A curve through a face from which no corner sees all of the cut (here the wide fan of
+/// rulings between the primary crease's end and R1 on fig10d, which the curve bulges deep
+/// into) is cut along the curve by ear clipping, not along the chord between its two
+/// crossings: the faces then cover the kept region (the cutter's outline) and nothing past
+/// it. Along the chord they covered 84 mm² beyond the cut, and the mesh exports held a
+/// point of the sheet the cutter removes.
+#[test]
+fn a_curve_bulging_deep_into_a_face_cuts_it_along_the_curve() {
+    let mut d = example("fig10d");
+    d.trims = vec![Trim {
+        control_points: [
+            [81.0, -11.0],
+            [82.002_731, 22.136_697],
+            [116.737_401, 53.495_855],
+            [142.161_382, 59.327_852],
+            [177.828_766, 62.388_785],
+            [209.0, 59.0],
+        ],
+    }];
+    let m = build(&d, 0.0).unwrap();
+    let mt = evaluate(&d, &m);
+    assert!(mt.gap_measured);
+    // The cut follows the curve's polyline to within 1 µm (CURVE_TOL): about 150 mm of cut.
+    assert!(mt.beyond_cut_mm2 < 0.03, "{mt:?}");
+    assert!(mt.gap_area_mm2 < 0.03, "{mt:?}");
+    let kept = m.kept_area;
+    let faces: f64 = (0..m.faces.len())
+        .map(|i| curvefold_engine::model::signed_area(&m.face_polygon(i)))
+        .sum();
+    assert!(
+        (faces - kept).abs() < 0.03,
+        "faces {faces} mm², kept {kept} mm²"
+    );
+    assert!(
+        mt.flatness_max_mm < 1e-9 && mt.isometry_max_mm < 1e-9 && mt.tear_mm == 0.0,
+        "{mt:?}"
+    );
+    // The split lines are flat edges between two faces; no face is turned over.
+    for e in m.edges.iter().filter(|e| e.kind == EdgeKind::Flat) {
+        let n = (m.faces.iter())
+            .filter(|f| e.v.iter().all(|v| f.vertices.contains(v)))
+            .count();
+        assert_eq!(n, 2, "{e:?}");
+    }
+    for i in 0..m.faces.len() {
+        assert!(curvefold_engine::model::signed_area(&m.face_polygon(i)) > 0.0);
+    }
 }

@@ -313,7 +313,7 @@ impl AppState {
             self.last_error = Some(format!("FOLD: the stroke was not added: {e}"));
             return None;
         }
-        let side = model.side_of(curve.point(1.5))?;
+        let side = model.side_of_curve(&curve)?;
         let originals = &self.crease_ui.originals;
         let id = self
             .design
