@@ -86,6 +86,66 @@ proptest! {
     }
 }
 
+/// A trim of fig10d from a point beyond one edge of the sheet to a point beyond another,
+/// through four points scattered up to ±40 mm about the chord between them: wiggly curves
+/// that cross faces several times, bulge into wide ones and pass near their corners.
+fn trimmed_fig10d() -> impl Strategy<Value = Design> {
+    let beyond = (0usize..4, 10.0..190.0f64).prop_map(|(edge, t)| match edge {
+        0 => [t, -8.0],
+        1 => [208.0, t],
+        2 => [t, 208.0],
+        _ => [-8.0, t],
+    });
+    (
+        beyond.clone(),
+        beyond,
+        prop::array::uniform8(-40.0..40.0f64),
+    )
+        .prop_filter("ends far enough apart", |(a, b, _)| {
+            (a[0] - b[0]).abs() + (a[1] - b[1]).abs() >= 80.0
+        })
+        .prop_map(|(a, b, w)| {
+            let mut d: Design =
+                serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
+            let mut cps = [a; 6];
+            for (i, cp) in cps.iter_mut().enumerate().take(5).skip(1) {
+                let s = i as f64 / 5.0;
+                *cp = [
+                    a[0] + (b[0] - a[0]) * s + w[2 * i - 2],
+                    a[1] + (b[1] - a[1]) * s + w[2 * i - 1],
+                ];
+            }
+            cps[5] = b;
+            d.trims = vec![curvefold_engine::design::Trim {
+                control_points: cps,
+            }];
+            d
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// The faces of a trimmed sheet cover its kept region, the cutter's outline, and nothing
+    /// past it, to the 1 µm the cut follows the curve's polyline by (over a cut up to a few
+    /// hundred mm long); the model stays isometric and has no face turned over.
+    #[test]
+    fn random_trims_cut_the_faces_along_the_curve(d in trimmed_fig10d()) {
+        if let Ok(m) = build(&d, 0.0) {
+            let mt = evaluate(&d, &m);
+            prop_assert!(mt.gap_measured, "{mt:?}");
+            prop_assert!(mt.beyond_cut_mm2 < 0.1, "{mt:?}");
+            prop_assert!(mt.gap_area_mm2 < 0.1, "{mt:?}");
+            prop_assert!(isometric(&mt), "{mt:?}");
+            prop_assert!(mt.plane_deviation_max_mm < 1e-9, "{mt:?}");
+            for i in 0..m.faces.len() {
+                let a = curvefold_engine::model::signed_area(&m.face_polygon(i));
+                prop_assert!(a > 0.0, "face {i} has area {a}");
+            }
+        }
+    }
+}
+
 /// Isometric to 1e-9 mm, or to [`WELD`] where faces placed a shared vertex differently (a
 /// tear: gaps up to WELD are welded, larger ones torn apart).
 fn isometric(mt: &curvefold_engine::metrics::Metrics) -> bool {
