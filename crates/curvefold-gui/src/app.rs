@@ -184,6 +184,18 @@ pub struct CurvefoldApp {
     dialog_drawn: bool,
     /// The (design, T) at the start of the last frame.
     last_input: Option<(Design, f64)>,
+    /// The design and the messages at the end of the last frame ([`CurvefoldApp::ui`]
+    /// clears the messages a new edit makes stale).
+    messages_seen: Option<MessagesSeen>,
+}
+
+/// What [`CurvefoldApp::clear_stale_messages`] compares with.
+struct MessagesSeen {
+    design: Design,
+    /// Whether the design changed in that frame (an edit under way).
+    changed: bool,
+    info: Option<String>,
+    error: Option<String>,
 }
 
 impl CurvefoldApp {
@@ -207,6 +219,7 @@ impl CurvefoldApp {
             file_dialog: None,
             dialog_drawn: false,
             last_input: None,
+            messages_seen: None,
         }
     }
 
@@ -320,10 +333,41 @@ impl CurvefoldApp {
             // Another frame evaluates them if the edit has paused by then.
             ctx.request_repaint();
         }
+        self.clear_stale_messages();
         self.update_title(&ctx);
         self.autosave_tick(&ctx);
         self.png_tick(&ctx);
         self.screenshot_tick(&ctx);
+    }
+
+    /// A message or an error shown before an edit began (OPTIMIZE's result, a stroke that
+    /// was not added, …) is about the design before it: the first frame that changes the
+    /// design clears them, unless they were set in that frame (by the action that made the
+    /// change, as an OPTIMIZE applying its result or a file opened). They used to stay up
+    /// through any number of later edits.
+    fn clear_stale_messages(&mut self) {
+        let st = &mut self.state;
+        let changed = self
+            .messages_seen
+            .as_ref()
+            .is_some_and(|seen| seen.design != st.design);
+        if let Some(seen) = &self.messages_seen
+            && changed
+            && !seen.changed
+        {
+            if st.last_info == seen.info {
+                st.last_info = None;
+            }
+            if st.last_error == seen.error {
+                st.last_error = None;
+            }
+        }
+        self.messages_seen = Some(MessagesSeen {
+            design: st.design.clone(),
+            changed,
+            info: st.last_info.clone(),
+            error: st.last_error.clone(),
+        });
     }
 
     /// The file name shown in the title and menu bar.
@@ -814,17 +858,46 @@ impl CurvefoldApp {
     fn banners(&mut self, ui: &mut egui::Ui) {
         egui::Panel::top("banner").show(ui, |ui| {
             ui.horizontal(|ui| {
-                if let Some(err) = self.state.last_error.clone() {
-                    ui.colored_label(Color32::from_rgb(255, 110, 110), format!("Error: {err}"));
+                let err = self.state.last_error.clone();
+                let info = self.state.last_info.clone();
+                // Each message gets its share of the row and is cut to it (in full on
+                // hover), its Dismiss button first: a long message used to run off the
+                // window and take its button with it.
+                let row = ui.available_width();
+                let share = if err.is_some() && info.is_some() {
+                    0.5
+                } else {
+                    1.0
+                };
+                let message = |ui: &mut egui::Ui, text: RichText, full: &str, end: f32| {
+                    let w = (ui.available_width() - (1.0 - end) * row).max(40.0);
+                    ui.allocate_ui_with_layout(
+                        egui::vec2(w, ui.spacing().interact_size.y),
+                        egui::Layout::left_to_right(egui::Align::Center),
+                        |ui| {
+                            ui.set_max_width(w);
+                            ui.add(egui::Label::new(text).truncate())
+                                .on_hover_text(full.to_string());
+                        },
+                    );
+                };
+                if let Some(err) = err {
                     if ui.small_button("Dismiss error").clicked() {
                         self.state.last_error = None;
                     }
+                    let text = format!("Error: {err}");
+                    message(
+                        ui,
+                        RichText::new(text.clone()).color(Color32::from_rgb(255, 110, 110)),
+                        &text,
+                        share,
+                    );
                 }
-                if let Some(info) = self.state.last_info.clone() {
-                    ui.label(info);
+                if let Some(info) = info {
                     if ui.small_button("Dismiss").clicked() {
                         self.state.last_info = None;
                     }
+                    message(ui, RichText::new(info.clone()), &info, 1.0);
                 }
                 if self.state.last_error.is_none() && self.state.last_info.is_none() {
                     // The row's height without a message: a button's, not drawn.
@@ -1442,7 +1515,10 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
     );
 
     let k = st.crease_ui.selected;
-    if let Some(c) = st.crease_ui.costs_of(k) {
+    let costs = st.crease_ui.costs_of(k);
+    // The three rows stay while the model does not build ("—"): collapsed to one line, they
+    // moved ADD, OPTIMIZE and everything below them by ~56 points under the pointer.
+    if n > 0 {
         egui::Grid::new("crease_costs")
             .num_columns(2)
             .striped(true)
@@ -1453,19 +1529,25 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
                         CostKind::Angle => "angle cost (3.14)",
                         CostKind::Area => "crossed area (strip, T = 0)",
                     };
-                    let text = RichText::new(cost_ui(ck, c.get(ck))).monospace();
-                    if ck == kind {
+                    let text = RichText::new(
+                        costs
+                            .as_ref()
+                            .map_or("—".into(), |c| cost_ui(ck, c.get(ck))),
+                    )
+                    .monospace();
+                    let value = if ck == kind {
                         ui.label(RichText::new(name).strong());
-                        ui.label(text.strong());
+                        ui.label(text.strong())
                     } else {
                         ui.label(name);
-                        ui.label(text);
+                        ui.label(text)
+                    };
+                    if costs.is_none() {
+                        value.on_hover_text("not available: the model does not build");
                     }
                     ui.end_row();
                 }
             });
-    } else if n > 0 {
-        ui.label(RichText::new("costs: not available (the model does not build)").small());
     } else {
         ui.label(RichText::new("No additional crease: ADD, then draw one.").small());
     }
@@ -1546,9 +1628,16 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             } else {
                 "—".into()
             };
+            let evaluations = if evals == 1 {
+                "1 evaluation".to_string()
+            } else {
+                format!("{evals} evaluations")
+            };
+            // One line, truncated to the panel (in full on hover): a longer label widened
+            // the resizable panel to ~590 points, and it stayed so after the search.
             if job.kind == CostKind::Area {
                 // The search steers by an upper bound of the crossed area (engine `adjust`).
-                ui.label(format!("{evals} evaluations, search measure {best}"))
+                ui.add(egui::Label::new(format!("{evaluations}, search measure {best}")).truncate())
                     .on_hover_text(
                         "The area measure the search steers by: an upper bound of the crossed area, zero where it is. \
                          The design returned is the one on the search's way with the least exact crossed area \
@@ -1556,11 +1645,11 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
                     );
             } else {
                 let text = if penalised {
-                    format!("{evals} evaluations, no design yet whose far side closes and that does not pass through itself")
+                    format!("{evaluations}, no design yet whose far side closes and that does not pass through itself")
                 } else {
-                    format!("{evals} evaluations, search at {best}")
+                    format!("{evaluations}, search at {best}")
                 };
-                ui.label(text).on_hover_text(
+                ui.add(egui::Label::new(text.clone()).truncate()).on_hover_text(format!("{text}. ") + 
                     "Where the search under way stands (\"best\": the paper's search, then the pattern search, each from the start). \
                      The design returned is chosen at the end: the better of the searches, keeping the foldable range where that is \
                      asked, one whose folded sheet does not pass through itself preferred; so it can differ from this.",

@@ -333,7 +333,7 @@ impl AppState {
 
     /// Whether there is an edit to undo.
     pub fn can_undo(&self) -> bool {
-        !self.undo_stack.is_empty() || self.design != self.committed
+        !self.undo_stack.is_empty() || self.design != self.committed || self.crease_ui.optimizing()
     }
 
     /// Whether there is an undone edit to redo.
@@ -341,8 +341,17 @@ impl AppState {
         !self.redo_stack.is_empty()
     }
 
-    /// Restores the design before the last edit.
+    /// Restores the design before the last edit; while OPTIMIZE runs, takes back the search
+    /// instead (its result is not applied yet: the design is the one it started from). It
+    /// used to undo the edit before the search too, silently.
     pub fn undo(&mut self) {
+        if self.design == self.committed && self.cancel_optimize() {
+            self.last_info = Some(
+                "OPTIMIZE cancelled by Undo: the design is as it was when the search started"
+                    .into(),
+            );
+            return;
+        }
         self.commit();
         if let Some(prev) = self.undo_stack.pop() {
             let cur = self.restore(prev);

@@ -691,6 +691,71 @@ fn an_edit_stops_a_running_optimize_and_is_kept() {
     );
 }
 
+/// Ctrl+Z while OPTIMIZE runs takes back the search, not the edit before it (it used to
+/// undo that too, with no message); the edit stays undoable after.
+#[test]
+fn undo_while_optimize_runs_cancels_the_search_only() {
+    let mut h = harness_with(state::default_design(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    h.state_mut().state.test_edit();
+    h.state_mut().state.commit();
+    let edited = h.state().state.design.clone();
+    let steps = h.state().state.undo_stack.len();
+    let (stop, _) = start_optimize(&mut h);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    let st = &h.state().state;
+    assert!(stop.load(Ordering::Relaxed), "asked to stop");
+    assert!(!st.crease_ui.optimizing());
+    assert_eq!(st.design, edited, "the edit before the search stays");
+    assert_eq!(st.undo_stack.len(), steps);
+    assert!(
+        (st.last_info.as_deref()).is_some_and(|i| i.starts_with("OPTIMIZE cancelled by Undo")),
+        "{:?}",
+        st.last_info
+    );
+    // A second Ctrl+Z undoes the edit.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    assert_ne!(h.state().state.design, edited);
+}
+
+/// OPTIMIZE's progress line is cut to the panel: its longest text ("no design yet whose far
+/// side closes …") widened the resizable panel to ~590 points, which squeezed the views and
+/// stayed after the search.
+#[test]
+fn optimize_progress_does_not_widen_the_panel() {
+    let mut h = harness_with(state::default_design(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    h.run();
+    let canvas = h.get_by_label(curvefold_gui::view2d::CANVAS_2D).rect();
+    let (stop, progress) = start_optimize(&mut h);
+    *progress.lock().unwrap() = (1, 2.0 * adjust::OPEN_PENALTY.max(adjust::THROUGH_PENALTY));
+    for _ in 0..4 {
+        h.step();
+    }
+    let during = h.get_by_label(curvefold_gui::view2d::CANVAS_2D).rect();
+    stop.store(true, Ordering::Relaxed);
+    // (It moved by ~290 points; a fraction of a point is the STOP button's width.)
+    assert!(
+        (canvas.left() - during.left()).abs() < 2.0,
+        "the crease-pattern view moved: {canvas:?} → {during:?}"
+    );
+}
+
+/// The three cost rows stay (with "—") while the model does not build, so that ADD,
+/// OPTIMIZE and what is below them do not move under the pointer.
+#[test]
+fn the_cost_rows_stay_when_the_model_does_not_build() {
+    let mut h = harness_with(state::default_design(), false);
+    h.run();
+    let before = h.get_by_label(OPTIMIZE).rect();
+    h.state_mut().state.design.primary.start = [500.0, 500.0];
+    h.run();
+    assert!(h.state().state.model.is_none(), "the model still builds");
+    assert_eq!(h.get_by_label(OPTIMIZE).rect(), before);
+}
+
 #[test]
 fn the_frame_that_takes_a_finished_range_asks_for_one_more_to_show_it() {
     // The panels are drawn before the jobs are polled: the frame that takes the result still

@@ -1067,3 +1067,55 @@ fn undoing_back_to_the_opened_design_leaves_nothing_to_recover() {
     assert!(autosave.recoverable().is_none(), "nothing left to recover");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A message from before an edit (here OPTIMIZE's kind: an edit's result) goes when the next
+/// edit begins; one set by the edit's own frame stays; an error too.
+#[test]
+fn a_message_goes_when_the_next_edit_begins() {
+    let mut h = harness_with(state::default_design());
+    h.run();
+    h.state_mut().state.last_info = Some("OPTIMIZE R1: torsion 0.0199 to 0.0074".into());
+    h.state_mut().state.last_error = Some("FOLD: the stroke was not added: …".into());
+    h.step();
+    h.step();
+    assert!(h.state().state.last_info.is_some() && h.state().state.last_error.is_some());
+    // An edit, and its own message in the same frame.
+    h.state_mut().state.test_edit();
+    h.state_mut().state.last_info = Some("the edit's own".into());
+    h.step();
+    let st = &h.state().state;
+    assert_eq!(st.last_info.as_deref(), Some("the edit's own"));
+    assert_eq!(st.last_error, None);
+    // Frames without an edit keep it; the next edit clears it.
+    h.step();
+    h.step();
+    assert_eq!(h.state().state.last_info.as_deref(), Some("the edit's own"));
+    h.state_mut().state.design.primary.control_points[1].tau = 0.0025;
+    h.step();
+    assert_eq!(h.state().state.last_info, None);
+}
+
+/// A message longer than the window is cut to it, its Dismiss button first and on the
+/// window (a long one used to run off the edge, its button with it); two messages share
+/// the row.
+#[test]
+fn a_long_message_keeps_its_dismiss_button_on_the_window() {
+    let mut h = harness_with(state::default_design());
+    let long = format!(
+        "CONTROL MODE derive α: {}",
+        "α changed by up to 0.10° and dα/ds with it; ".repeat(12)
+    );
+    h.state_mut().state.last_info = Some(long.clone());
+    h.state_mut().state.last_error =
+        Some(format!("FOLD: {}", "the stroke was not added; ".repeat(12)));
+    h.run();
+    let width = h.ctx.content_rect().width();
+    for label in ["Dismiss", "Dismiss error"] {
+        let r = h.get_by_label(label).rect();
+        assert!(r.right() <= width, "{label} at {r:?}, window {width}");
+    }
+    h.get_by_label("Dismiss").click();
+    h.run();
+    assert_eq!(h.state().state.last_info, None);
+    assert!(h.state().state.last_error.is_some());
+}
