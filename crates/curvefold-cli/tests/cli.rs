@@ -890,16 +890,28 @@ fn oversized_input_is_refused_with_a_limit_message() {
         &["metrics".as_ref(), big.as_os_str()],
         &["huge.json", "limit"],
     );
-    // An absurd sampling: 1 µm between crease vertices on a 195 mm crease.
+    // An absurd sampling: the finest spacing allowed on a 2.5 m crease, more vertices than the
+    // limit; and a spacing below the finest.
     let s = tmp("absurd.json");
     std::fs::write(
         &s,
-        "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": 200, \"height\": 200}, \"sampling\": {\"spacing\": 0.02}, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 1000, \"control_mode\": \"derive_k2d\", \"control_points\": [{\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}, {\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}]}}",
+        "{\"format\": \"curvefold-design\", \"version\": 1, \"sheet\": {\"width\": 200, \"height\": 200}, \"sampling\": {\"spacing\": 0.1}, \"primary\": {\"start\": [0, 0], \"direction\": 0, \"length\": 2500, \"control_mode\": \"derive_k2d\", \"control_points\": [{\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}, {\"k\": 0.01, \"k2d\": 0.0079, \"tau\": 0, \"alpha\": 0.7}]}}",
     )
     .unwrap();
     one_line(
         &["metrics".as_ref(), s.as_os_str()],
         &["absurd.json", "sampling.spacing", "limit"],
+    );
+    let fine = tmp("too-fine.json");
+    let mut d: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("examples/fig10d.json")).unwrap(),
+    )
+    .unwrap();
+    d["sampling"]["spacing"] = 0.02.into();
+    std::fs::write(&fine, d.to_string()).unwrap();
+    one_line(
+        &["metrics".as_ref(), fine.as_os_str()],
+        &["too-fine.json", "sampling.spacing", "at least 0.1 mm"],
     );
 }
 

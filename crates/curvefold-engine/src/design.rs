@@ -20,8 +20,12 @@ pub mod limits {
     pub const MAX_CONTROL_POINTS: usize = 1000;
     /// Most crease vertices the sampling may produce.
     pub const MAX_CREASE_VERTICES: usize = 20_000;
-    /// Finest sampling spacing, mm.
-    pub const MIN_SPACING_MM: f64 = 0.01;
+    /// Finest sampling spacing, mm: a tenth of a millimetre, about the paper's thickness.
+    /// Finer, fig10d's far sides no longer close (from 0.04 mm) and a build with its
+    /// measures took 52 s at 0.02 mm and 297 s at 0.01 mm (the exact union of crossed
+    /// faces, the fold-angle smoothing's window of 2000 points), which froze the GUI;
+    /// at 0.1 mm it takes under 2 s.
+    pub const MIN_SPACING_MM: f64 = 0.1;
     /// Widest smoothing window for α′ of additional creases, mm.
     pub const MAX_SMOOTHING_MM: f64 = 1000.0;
     /// Largest sheet side, mm (100 m).

@@ -36,7 +36,7 @@ fn a_crease_shorter_than_the_boundary_tolerance_is_an_error_not_nan() {
             control_points: vec![cp(-1000.0, -1000.0), cp(-0.05, -0.02)],
         },
         sampling: Sampling {
-            spacing: 0.01,
+            spacing: 0.1,
             ..Sampling::default()
         },
         ..Design::default()
