@@ -1638,7 +1638,16 @@ fn motion_frames(
             None => {
                 // Rounded inwards, as `motion --range` prints it.
                 let (lo, hi) = r.rounded(4);
-                format!("past the foldable range T = {lo:.4} .. {hi:.4}")
+                let inside = side.iter().any(|(k, _)| (lo..=hi).contains(&ts[*k]));
+                if inside {
+                    // The range search checks positions 1/128 apart (and bisects and probes
+                    // near its ends): a short invalid stretch between them is not seen.
+                    format!(
+                        "inside the foldable range T = {lo:.4} .. {hi:.4} (between the positions its search checks)"
+                    )
+                } else {
+                    format!("past the foldable range T = {lo:.4} .. {hi:.4}")
+                }
             }
         };
         eprintln!(

@@ -920,9 +920,10 @@ struct Keep {
 
 impl Keep {
     /// The check of the range [`lo`, `hi`] of `start`: only at positions where the start
-    /// itself is valid (its range, found by the range search's scan and bisections, can hold
-    /// a position where it is not: fig11b is invalid at T = −0.075, by 5e-6 mm² of crossed
-    /// rulings, inside its range T = −0.0755 .. 0.6677, and every move failed there).
+    /// itself is valid (its range, found by the range search's scan, bisections and probes,
+    /// can still hold a position where it is not between the scan's steps: fig11b, invalid
+    /// at T = −0.075 by 5e-6 mm² of crossed rulings, was inside its range −0.0755 .. 0.6677
+    /// before the probes, and every move failed there).
     fn new(start: &Design, lo: f64, hi: f64) -> Self {
         let prep = crate::model::Prepared::new(start).ok();
         let builds = std::cell::Cell::new(0);

@@ -323,8 +323,13 @@ fn miss_crease(m: &Model) -> String {
 /// range OPTIMIZE kept to T = 0.0107 was printed as ending at 0.0106 by `motion --range`.)
 pub const RANGE_TOL: f64 = 1e-5;
 
-/// Finds the foldable range to within `tol` in T: scans outwards from 0 in steps of 1/128
-/// and bisects the first change from valid to invalid. If the design itself (T = 0) is
+/// Positions probed between the last valid step of the range search's scan and the end its
+/// bisection found (see [`foldable_range`]).
+const VERIFY_POINTS: usize = 16;
+
+/// Finds the foldable range to within `tol` in T: scans outwards from 0 in steps of 1/128,
+/// bisects the first change from valid to invalid, and probes the last step up to the end
+/// found ([`VERIFY_POINTS`] positions; an invalid one ends a new bisection). If the design itself (T = 0) is
 /// invalid the range is empty (`fold_min = fold_max = 0`) and both limits say why.
 pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
     let prep = match Prepared::new(design) {
@@ -360,18 +365,33 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
         for t in ts {
             let t = dir * t;
             if let Err(mut bad_limit) = check(t) {
-                let (mut lo, mut hi) = (good, t);
-                while (hi - lo).abs() > tol {
-                    let mid = 0.5 * (lo + hi);
-                    match check(mid) {
-                        Ok(_) => lo = mid,
-                        Err(l) => {
-                            hi = mid;
-                            bad_limit = l;
+                let mut bad = t;
+                loop {
+                    let (mut lo, mut hi) = (good, bad);
+                    while (hi - lo).abs() > tol {
+                        let mid = 0.5 * (lo + hi);
+                        match check(mid) {
+                            Ok(_) => lo = mid,
+                            Err(l) => {
+                                hi = mid;
+                                bad_limit = l;
+                            }
                         }
                     }
+                    // The bisection finds a change from valid to invalid, not the first one:
+                    // validity can flicker just before the end (fig11b was valid at
+                    // T = −0.0755 and invalid at −0.0750, by 5e-6 mm² of crossed rulings,
+                    // inside its range then). The stretch from the last valid step to the
+                    // end found is probed at VERIFY_POINTS positions; an invalid one becomes
+                    // the invalid end of a new bisection.
+                    let probe = (1..=VERIFY_POINTS)
+                        .map(|k| good + (lo - good) * k as f64 / (VERIFY_POINTS + 1) as f64)
+                        .find_map(|p| check(p).err().map(|l| (p, l)));
+                    match probe {
+                        Some((p, l)) => (bad, bad_limit) = (p, l),
+                        None => return (lo, bad_limit),
+                    }
                 }
-                return (lo, bad_limit);
             }
             good = t;
         }
@@ -479,6 +499,28 @@ mod tests {
             serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
         range_is_tight(&fig10d());
         range_is_tight(&with_creases);
+    }
+
+    /// The range is valid up to its ends, also where validity flickers just before them:
+    /// fig11b was found valid at T = −0.0755 with −0.0750 … −0.0746 invalid (rulings of P
+    /// crossing by 5e-6 mm²), and fig10d-trimmed at 0.0020 with 0.0017 … 0.0018 invalid (R1's
+    /// far side open). Each range's last scan step (1/128) is checked at 64 positions.
+    #[test]
+    fn the_range_is_valid_through_its_last_step() {
+        for name in ["fig11b-torsion-varying-alpha", "fig10d-trimmed"] {
+            let path = format!("{}/../../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+            let d: Design = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+            let r = foldable_range(&d, RANGE_TOL);
+            for (end, dir) in [(r.fold_min, -1.0), (r.fold_max, 1.0)] {
+                if end.abs() == 1.0 {
+                    continue;
+                }
+                for k in 0..=64 {
+                    let t = end - dir * (k as f64 / 64.0) / 128.0;
+                    assert!(check(&d, t).is_ok(), "{name}: invalid at T = {t} in {r:?}");
+                }
+            }
+        }
     }
 
     fn range_is_tight(d: &Design) {
