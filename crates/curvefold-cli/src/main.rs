@@ -78,8 +78,8 @@ enum Command {
         #[arg(long, value_parser = parse_dash)]
         dash: Option<(f64, f64)>,
         /// glTF: paper thickness in mm (0: one double-sided surface; more: the two sides of
-        /// the paper this far apart).
-        #[arg(long, default_value_t = 0.0, value_parser = parse_thickness)]
+        /// the paper this far apart; at most 100 mm).
+        #[arg(long, default_value_t = 0.0, value_parser = parse_thickness, allow_hyphen_values = true)]
         thickness: f64,
     },
     /// Print developability and validity measures of the model.
@@ -116,7 +116,7 @@ enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// glTF: paper thickness in mm (as for `export`).
-        #[arg(long, default_value_t = 0.0, value_parser = parse_thickness)]
+        #[arg(long, default_value_t = 0.0, value_parser = parse_thickness, allow_hyphen_values = true)]
         thickness: f64,
         /// With -o DIR: remove the frame_NNN.fold files of an earlier, longer run that this
         /// run does not overwrite. Without it such a folder is refused (a viewer would play
@@ -259,6 +259,9 @@ fn parse_dash(s: &str) -> Result<(f64, f64), String> {
     Ok((a, b))
 }
 
+/// Thickest paper `--thickness` takes, mm.
+const MAX_THICKNESS_MM: f64 = 100.0;
+
 fn parse_thickness(s: &str) -> Result<f64, String> {
     let t: f64 = s
         .trim()
@@ -266,6 +269,12 @@ fn parse_thickness(s: &str) -> Result<f64, String> {
         .map_err(|_| format!("{s:?} is not a number of mm"))?;
     if !(t >= 0.0 && t.is_finite()) {
         return Err("the thickness must be 0 or more mm".into());
+    }
+    // Sheet material, not a block: 1e9 mm wrote glTF coordinates of ±490 km.
+    if t > MAX_THICKNESS_MM {
+        return Err(format!(
+            "the thickness must be at most {MAX_THICKNESS_MM} mm"
+        ));
     }
     Ok(t)
 }

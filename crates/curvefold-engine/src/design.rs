@@ -32,6 +32,9 @@ pub mod limits {
     pub const MAX_SHEET_MM: f64 = 100_000.0;
     /// Largest |curvature| or |torsion|, 1/mm (a radius of 1 µm).
     pub const MAX_CURVATURE: f64 = 1000.0;
+    /// Largest |start direction|, radians (beyond, an angle has lost its precision: 1e308
+    /// rad is no direction at all).
+    pub const MAX_DIRECTION_RAD: f64 = 1e6;
     /// Longest primary crease, mm (its flat curve is integrated in steps of at most 2.5 mm:
     /// 10⁵ steps). A fuzzed 4.9 km crease took 0.5 s to integrate.
     pub const MAX_CREASE_LENGTH_MM: f64 = 250_000.0;
@@ -357,7 +360,7 @@ impl Default for Design {
 /// not be (an error line stays one short line).
 fn short(v: f64) -> String {
     let plain = format!("{v}");
-    if plain.len() > 12 {
+    if plain.len() > 12 || !v.is_finite() {
         format!("{v:.3e}")
     } else {
         plain
@@ -408,11 +411,24 @@ impl Design {
                 "primary.start",
                 format!(
                     "({}, {}) is outside the {} × {} mm sheet",
-                    p.start[0], p.start[1], s.width, s.height
+                    short(p.start[0]),
+                    short(p.start[1]),
+                    s.width,
+                    s.height
                 ),
             ));
         }
         finite("primary.direction", p.direction)?;
+        if p.direction.abs() > limits::MAX_DIRECTION_RAD {
+            return Err(err(
+                "primary.direction",
+                format!(
+                    "{} rad is beyond ±{} rad: give the angle modulo 2π",
+                    short(p.direction),
+                    limits::MAX_DIRECTION_RAD
+                ),
+            ));
+        }
         finite("primary.length", p.length)?;
         let diag = (s.width * s.width + s.height * s.height).sqrt();
         let longest = (10.0 * diag).min(limits::MAX_CREASE_LENGTH_MM);
@@ -454,13 +470,18 @@ impl Design {
                 };
                 if v.abs() > bound {
                     let why = if param == Param::Alpha {
+                        let deg = v.to_degrees();
+                        let deg = if deg.is_finite() {
+                            format!(" ({}°)", short(deg))
+                        } else {
+                            String::new()
+                        };
                         format!(
-                            "|{}| rad ({:.1}°) exceeds 90°: the fold angle is at most π/2 (folded flat)",
-                            short(v),
-                            v.to_degrees()
+                            "{} rad{deg} is beyond ±90°: the fold angle is at most π/2 (folded flat)",
+                            short(v)
                         )
                     } else {
-                        format!("|{}| exceeds the limit {bound} 1/mm", short(v))
+                        format!("{} is beyond ±{bound} 1/mm (the limit)", short(v))
                     };
                     return Err(err(field(), why));
                 }

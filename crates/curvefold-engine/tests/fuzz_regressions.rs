@@ -79,7 +79,7 @@ fn an_extreme_fold_is_an_error_not_nan() {
         let mut d: Design = serde_json::from_str(text).unwrap();
         let e = build(&d, 0.0).unwrap_err().to_string();
         assert!(
-            e.contains("exceeds 90°") && !e.contains('\n'),
+            e.contains("beyond ±90°") && !e.contains('\n'),
             "{name}: {e}"
         );
         for cp in &mut d.primary.control_points {

@@ -23,9 +23,21 @@ use curvefold_engine::design::{Design, FORMAT_NAME, FORMAT_VERSION};
 /// Parses and validates a design. `file` names the source in errors.
 pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        // The field being read where the text stops being JSON (a NaN, a number out of
+        // range), as the design's own reading sees it: the line alone named no field.
+        let field = serde_path_to_error::deserialize::<_, Design>(
+            &mut serde_json::Deserializer::from_str(text),
+        )
+        .err()
+        .map(|pe| pe.path().to_string())
+        .filter(|p| p != ".");
+        let at = format!("line {} column {}", e.line(), e.column());
         FormatError::new(
             file,
-            format!("line {} column {}", e.line(), e.column()),
+            match field {
+                Some(f) => format!("{at} (field {f})"),
+                None => at,
+            },
             crate::json_reason(&e),
         )
     })?;
@@ -79,7 +91,12 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
     let mut de = serde_json::Deserializer::from_str(text);
     let design: Design = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
-        let inner = e.into_inner().to_string();
+        let mut inner = e.into_inner().to_string();
+        // serde_json's words for an array longer than its fixed size (a point of three
+        // numbers, a crease of seven control points).
+        if let Some(rest) = inner.strip_prefix("trailing characters") {
+            inner = format!("has more elements than it takes{rest}");
+        }
         // A field missing at the top level has the path ".": name the document instead.
         let at = if path == "." {
             "the design".to_string()
@@ -130,6 +147,30 @@ mod tests {
         let e = from_str("d.json", &text).unwrap_err();
         assert_eq!(e.location, "field sheet");
         assert!(e.to_string().contains("duplicate field `width`"), "{e}");
+    }
+
+    /// A value JSON cannot hold (NaN, 1e999) and an array longer than its fixed size name
+    /// the field as well as the line.
+    #[test]
+    fn syntax_errors_and_long_arrays_name_the_field() {
+        let text = to_string(&Design::default());
+        let nan = text.replacen("\"alpha\": 0.5", "\"alpha\": NaN", 1);
+        assert_ne!(nan, text, "premise");
+        let e = from_str("d.json", &nan).unwrap_err();
+        assert!(e.location.starts_with("line "), "{e}");
+        assert!(
+            e.location
+                .contains("(field primary.control_points[0].alpha)"),
+            "{e}"
+        );
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["primary"]["start"] = serde_json::json!([0.0, 0.0, 0.0]);
+        let e = from_str("d.json", &v.to_string()).unwrap_err();
+        assert_eq!(e.location, "field primary.start");
+        assert!(
+            e.to_string().contains("has more elements than it takes"),
+            "{e}"
+        );
     }
 
     #[test]
