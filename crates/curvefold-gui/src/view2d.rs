@@ -154,6 +154,16 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         ] {
             ui.label(egui::RichText::new(name).color(c).strong());
         }
+        // How to navigate, in the legend's row (wrapped under it where narrow): painted over
+        // the canvas it covered the handles at the sheet's top edge.
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(NAVIGATION_HINT)
+                    .small()
+                    .color(Color32::from_gray(150)),
+            )
+            .extend(),
+        );
     });
     let fold_mode = st.crease_ui.fold_mode;
     let trim_mode = st.crease_ui.trim_mode;
@@ -459,27 +469,6 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         painter.galley_with_override_text_color(at, galley.clone(), text);
     };
     let mut y = rect.top() + 5.0;
-    if top_texts.is_empty() {
-        // The navigation hint where no note is (in FOLD and TRIM a drag draws, and the
-        // note says so).
-        let color = Color32::from_gray(150);
-        let galley = painter.layout(
-            NAVIGATION_HINT.into(),
-            egui::FontId::proportional(12.0),
-            color,
-            wrap,
-        );
-        // Without a band: the handles at the sheet's top edge show through.
-        let at = Pos2::new(rect.right() - 6.0 - galley.size().x, y);
-        let r = Rect::from_min_size(at, galley.size()).expand(HANDLE_REACH);
-        let faded = pointer.is_some_and(|p| r.contains(p));
-        let color = if faded {
-            color.gamma_multiply(TEXT_FADED)
-        } else {
-            color
-        };
-        painter.galley_with_override_text_color(at, galley, color);
-    }
     for (t, color) in top_texts {
         let galley = painter.layout(t, egui::FontId::proportional(TEXT_SIZE), color, wrap);
         band(Pos2::new(rect.left() + 6.0, y), &galley, color);
