@@ -1770,8 +1770,12 @@ fn print_metrics(m: &Metrics, trims: usize) {
     );
     if m.gap_measured {
         out!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
-        if trims == 1 {
-            out!("faces beyond the trim's cut: {:.3e} mm²", m.beyond_cut_mm2);
+        match m.beyond_cut_mm2 {
+            Some(a) => out!("faces beyond the trim's cut: {a:.3e} mm²"),
+            None if trims > 1 => out!(
+                "faces beyond the trims' cuts: not measured with {trims} trims (their kept region is not computed)"
+            ),
+            None => {}
         }
     } else {
         out!("uncovered area: not measured (rulings cross nearly everywhere)");

@@ -45,12 +45,13 @@ pub struct Metrics {
     /// Whether `gap_area_mm2` was measured: not where rulings cross nearly everywhere
     /// ([`uncovered_area`]), whose exact union took seconds.
     pub gap_measured: bool,
-    /// Area of the faces beyond the sheet's outline after its trims, mm²: what they cover
-    /// past the cut (their area less the kept region's, where nothing overlaps); 0 without
-    /// trims or with several (their kept area is the faces' own, see [`Model::kept_area`]),
-    /// and where [`Metrics::gap_measured`] is false. A face the cut crosses must end on the
-    /// cut: one cut along a chord instead reads as area here.
-    pub beyond_cut_mm2: f64,
+    /// Area of the faces beyond the sheet's outline after its trim, mm²: what they cover
+    /// past the cut (their area less the kept region's, where nothing overlaps). `None`
+    /// (JSON null) where it is not measured: without a trim, with several (their kept area
+    /// is the faces' own, see [`Model::kept_area`]), and where [`Metrics::gap_measured`] is
+    /// false. A face the cut crosses must end on the cut: one cut along a chord instead
+    /// reads as area here.
+    pub beyond_cut_mm2: Option<f64>,
     /// Largest distance between the folded primary crease and the Frenet–Serret
     /// integration of its k and τ (eq. 3.2), mm.
     pub crease_deviation_mm: f64,
@@ -241,7 +242,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         crossed_area_mm2: crossed,
         gap_area_mm2: gap.map_or(0.0, |g| g.0),
         gap_measured: gap.is_some(),
-        beyond_cut_mm2: gap.map_or(0.0, |g| g.1),
+        beyond_cut_mm2: gap.filter(|_| design.trims.len() == 1).map(|g| g.1),
         crease_deviation_mm: crease_dev,
         ruling_deviation_deg: ruling_dev,
         closure_miss_rad: model.closure_miss,

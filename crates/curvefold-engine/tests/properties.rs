@@ -134,7 +134,7 @@ proptest! {
         if let Ok(m) = build(&d, 0.0) {
             let mt = evaluate(&d, &m);
             prop_assert!(mt.gap_measured, "{mt:?}");
-            prop_assert!(mt.beyond_cut_mm2 < 0.1, "{mt:?}");
+            prop_assert!(mt.beyond_cut_mm2.is_some_and(|a| a < 0.1), "{mt:?}");
             prop_assert!(mt.gap_area_mm2 < 0.1, "{mt:?}");
             prop_assert!(isometric(&mt), "{mt:?}");
             prop_assert!(mt.plane_deviation_max_mm < 1e-9, "{mt:?}");

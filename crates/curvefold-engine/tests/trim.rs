@@ -257,8 +257,15 @@ fn two_trims_keep_the_area_their_faces_cover() {
             [180.0, 205.0],
         ],
     });
-    let two = build(&d, 0.0).unwrap().kept_area;
+    let m = build(&d, 0.0).unwrap();
+    let two = m.kept_area;
     assert!((two - 180.0 * 150.0).abs() < 0.5, "{two}");
+    // The faces past the cuts are not measured with two trims (not a 0 that was not
+    // computed); with one they are.
+    assert_eq!(evaluate(&d, &m).beyond_cut_mm2, None);
+    d.trims.pop();
+    let m = build(&d, 0.0).unwrap();
+    assert!(evaluate(&d, &m).beyond_cut_mm2.is_some_and(|a| a < 1e-6));
 }
 
 /// fig10d with a third crease L2 drawn in L1's far fan (a GUI stroke), exact as drawn.
@@ -328,8 +335,8 @@ fn a_curved_cut_follows_its_curve() {
     let mt = evaluate(&d, &m);
     assert!(mt.gap_area_mm2 < 1e-3, "uncovered {} mm²", mt.gap_area_mm2);
     assert!(
-        mt.beyond_cut_mm2 < 1e-3,
-        "beyond the cut {} mm²",
+        mt.beyond_cut_mm2.is_some_and(|a| a < 1e-3),
+        "beyond the cut {:?} mm²",
         mt.beyond_cut_mm2
     );
     assert!(
@@ -406,7 +413,7 @@ fn a_curve_bulging_deep_into_a_face_cuts_it_along_the_curve() {
     let mt = evaluate(&d, &m);
     assert!(mt.gap_measured);
     // The cut follows the curve's polyline to within 1 µm (CURVE_TOL): about 150 mm of cut.
-    assert!(mt.beyond_cut_mm2 < 0.03, "{mt:?}");
+    assert!(mt.beyond_cut_mm2.is_some_and(|a| a < 0.03), "{mt:?}");
     assert!(mt.gap_area_mm2 < 0.03, "{mt:?}");
     let kept = m.kept_area;
     let faces: f64 = (0..m.faces.len())

@@ -869,15 +869,15 @@ impl CurvefoldApp {
                 } else {
                     1.0
                 };
-                let message = |ui: &mut egui::Ui, text: RichText, full: &str, end: f32| {
+                let message = |ui: &mut egui::Ui, text: RichText, end: f32| {
                     let w = (ui.available_width() - (1.0 - end) * row).max(40.0);
                     ui.allocate_ui_with_layout(
                         egui::vec2(w, ui.spacing().interact_size.y),
                         egui::Layout::left_to_right(egui::Align::Center),
                         |ui| {
                             ui.set_max_width(w);
-                            ui.add(egui::Label::new(text).truncate())
-                                .on_hover_text(full.to_string());
+                            // A truncated label shows its full text on hover itself.
+                            ui.add(egui::Label::new(text).truncate());
                         },
                     );
                 };
@@ -888,8 +888,7 @@ impl CurvefoldApp {
                     let text = format!("Error: {err}");
                     message(
                         ui,
-                        RichText::new(text.clone()).color(Color32::from_rgb(255, 110, 110)),
-                        &text,
+                        RichText::new(text).color(Color32::from_rgb(255, 110, 110)),
                         share,
                     );
                 }
@@ -897,7 +896,7 @@ impl CurvefoldApp {
                     if ui.small_button("Dismiss").clicked() {
                         self.state.last_info = None;
                     }
-                    message(ui, RichText::new(info.clone()), &info, 1.0);
+                    message(ui, RichText::new(info), 1.0);
                 }
                 if self.state.last_error.is_none() && self.state.last_info.is_none() {
                     // The row's height without a message: a button's, not drawn.
@@ -1628,11 +1627,7 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             } else {
                 "—".into()
             };
-            let evaluations = if evals == 1 {
-                "1 evaluation".to_string()
-            } else {
-                format!("{evals} evaluations")
-            };
+            let evaluations = crate::creases::evaluations(evals);
             // One line, truncated to the panel (in full on hover): a longer label widened
             // the resizable panel to ~590 points, and it stayed so after the search.
             if job.kind == CostKind::Area {
@@ -1649,7 +1644,7 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
                 } else {
                     format!("{evaluations}, search at {best}")
                 };
-                ui.add(egui::Label::new(text.clone()).truncate()).on_hover_text(format!("{text}. ") + 
+                ui.add(egui::Label::new(text.clone()).truncate().show_tooltip_when_elided(false)).on_hover_text(format!("{text}. ") + 
                     "Where the search under way stands (\"best\": the paper's search, then the pattern search, each from the start). \
                      The design returned is chosen at the end: the better of the searches, keeping the foldable range where that is \
                      asked, one whose folded sheet does not pass through itself preferred; so it can differ from this.",
@@ -1720,6 +1715,9 @@ fn drag_row(
     range: std::ops::RangeInclusive<f64>,
 ) {
     let l = ui.label(label);
+    // An edit beyond the range is clamped to it (0.01 mm typed as the spacing becomes
+    // 0.1 mm): the range is said on hover.
+    let said = format!("{} to {}{suffix}", range.start(), range.end());
     ui.add(
         egui::DragValue::new(v)
             .speed(speed)
@@ -1731,7 +1729,8 @@ fn drag_row(
             .update_while_editing(false)
             .suffix(suffix),
     )
-    .labelled_by(l.id);
+    .labelled_by(l.id)
+    .on_hover_text(said);
     ui.end_row();
 }
 

@@ -49,11 +49,21 @@ pub fn cost_ui(k: CostKind, v: f64) -> String {
     }
 }
 
-/// Why RESTRICT refused a step of crease cost `kind`, in one line.
-pub fn refusal_text(why: &adjust::Refusal, kind: CostKind) -> String {
+/// Why RESTRICT refused a step of crease cost `kind` from a design whose cost (with
+/// OPTIMIZE's penalties) is `before`, in one line.
+pub fn refusal_text(why: &adjust::Refusal, kind: CostKind, before: f64) -> String {
     use adjust::{OPEN_PENALTY, Refusal, THROUGH_PENALTY};
+    let penalty = OPEN_PENALTY.min(THROUGH_PENALTY);
     match why {
-        Refusal::CostRises(c) if *c >= OPEN_PENALTY.min(THROUGH_PENALTY) => {
+        // Open or through the sheet before as after (fig10e as drawn): only the cost rose.
+        Refusal::CostRises(c) if *c >= penalty && before >= penalty && *c - before < penalty => {
+            format!(
+                "the {} cost would rise by {} (the crease's far side stays open or through the folded sheet, as it is now)",
+                cost_label(kind),
+                cost_ui(kind, *c - before)
+            )
+        }
+        Refusal::CostRises(c) if *c >= penalty => {
             "the crease's far side would open, or it would pass through the folded sheet".into()
         }
         Refusal::CostRises(c) => format!(
@@ -384,8 +394,10 @@ impl AppState {
                 true
             }
             Ok(Err(why)) => {
-                self.crease_ui.note =
-                    Some(format!("{RESTRICT_REFUSED}: {}", refusal_text(&why, kind)));
+                self.crease_ui.note = Some(format!(
+                    "{RESTRICT_REFUSED}: {}",
+                    refusal_text(&why, kind, before)
+                ));
                 false
             }
             Err(e) => {
@@ -653,18 +665,18 @@ impl AppState {
                 ""
             };
             format!(
-                "OPTIMIZE ({}){ended}: no move lowered {}{with} in {} evaluations; the design is unchanged{kept}{open}{through}",
+                "OPTIMIZE ({}){ended}: no move lowered {}{with} in {}; the design is unchanged{kept}{open}{through}",
                 cost_label(kind),
                 fmt(before),
-                report.evaluations,
+                evaluations(report.evaluations),
             )
         } else {
             format!(
-                "OPTIMIZE ({}){ended}: {} to {} in {} evaluations, {} move{}{kept}{open}{through}",
+                "OPTIMIZE ({}){ended}: {} to {} in {}, {} move{}{kept}{open}{through}",
                 cost_label(kind),
                 fmt(before),
                 fmt(after),
-                report.evaluations,
+                evaluations(report.evaluations),
                 report.moves,
                 if report.moves == 1 { "" } else { "s" }
             )
@@ -695,5 +707,14 @@ impl AppState {
         self.poll_jobs(true);
         self.crease_ui.range_enabled = range;
         true
+    }
+}
+
+/// "1 evaluation", "n evaluations".
+pub fn evaluations(n: usize) -> String {
+    if n == 1 {
+        "1 evaluation".into()
+    } else {
+        format!("{n} evaluations")
     }
 }

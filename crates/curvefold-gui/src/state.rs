@@ -228,6 +228,10 @@ impl AppState {
         self.path = path;
         self.view.fit_pending = true;
         (self.view.pattern_zoom, self.view.pattern_pan) = (1.0, [0.0; 2]);
+        // A design opens as designed (T = 0): the last document's position in its folding
+        // motion carried over, with warnings about it for a design that folds differently.
+        self.fold_t = 0.0;
+        self.playing = false;
         self.crease_ui.originals.clear();
         self.crease_ui.remember(&self.design);
         self.committed_originals = self.crease_ui.originals.clone();

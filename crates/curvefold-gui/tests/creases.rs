@@ -375,7 +375,8 @@ fn restrict_keeps_the_foldable_range_of_the_drag_start() {
                 "{RESTRICT_REFUSED}: {}",
                 curvefold_gui::creases::refusal_text(
                     &curvefold_engine::adjust::Refusal::Range,
-                    CostKind::Torsion
+                    CostKind::Torsion,
+                    0.0
                 )
             )
             .as_str()
@@ -1110,4 +1111,61 @@ fn a_double_click_brings_every_handle_into_the_crease_pattern_view() {
     for p in handles.chain([[0.0, 0.0], [200.0, 200.0], st.design.primary.start]) {
         assert!(canvas.contains(tf.to_screen(p)), "{p:?} in view");
     }
+}
+
+/// A RESTRICT step refused on a crease whose far side is open already (fig10e as drawn:
+/// every cost there carries OPTIMIZE's penalty) says the cost would rise, and by how much;
+/// it said the far side would open, which it was, on every refused step.
+#[test]
+fn a_refusal_on_an_open_crease_says_the_cost_rose() {
+    use curvefold_engine::adjust::{OPEN_PENALTY, Refusal};
+    use curvefold_gui::creases::refusal_text;
+    let open = |c: f64| OPEN_PENALTY + c;
+    let t = refusal_text(
+        &Refusal::CostRises(open(0.0045)),
+        CostKind::Torsion,
+        open(0.0044),
+    );
+    assert!(
+        t.starts_with("the torsion cost would rise by 1.000e-4 1/mm"),
+        "{t}"
+    );
+    // From a closed crease, a step that opens it.
+    let t = refusal_text(&Refusal::CostRises(open(0.0045)), CostKind::Torsion, 0.0044);
+    assert!(t.contains("far side would open"), "{t}");
+    // The engine takes some steps on fig10e and refuses others (cost rises, penalised).
+    let d = curvefold_formats::design_json::read(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/fig10e.json"
+    )))
+    .unwrap();
+    let m = curvefold_engine::build(&d, 0.0).unwrap();
+    let before = adjust::model_cost(&m, 1, CostKind::Torsion, f64::INFINITY);
+    assert!(before >= OPEN_PENALTY, "premise: R1 is open ({before})");
+    let mut rb = curvefold_engine::rebuild::Rebuilder::new();
+    let (mut taken, mut rose) = (0, 0);
+    for cp in 0..6 {
+        for (dx, dy) in [(0.5, 0.0), (-0.5, 0.0), (0.0, 0.5), (0.0, -0.5)] {
+            let p = d.creases[1].control_points[cp];
+            match adjust::restrict_step(
+                &mut rb,
+                &d,
+                before,
+                (1, cp, [p[0] + dx, p[1] + dy]),
+                CostKind::Torsion,
+                None,
+            )
+            .unwrap()
+            {
+                Ok(_) => taken += 1,
+                Err(why @ Refusal::CostRises(_)) => {
+                    rose += 1;
+                    let t = refusal_text(&why, CostKind::Torsion, before);
+                    assert!(t.starts_with("the torsion cost would rise by"), "{t}");
+                }
+                Err(_) => {}
+            }
+        }
+    }
+    assert!(taken > 0 && rose > 0, "taken {taken}, rose {rose}");
 }

@@ -1119,3 +1119,25 @@ fn a_long_message_keeps_its_dismiss_button_on_the_window() {
     assert_eq!(h.state().state.last_info, None);
     assert!(h.state().state.last_error.is_some());
 }
+
+/// A design opens as designed (T = 0, not playing): the last document's position in its
+/// folding motion carried over, with warnings about that position for the new design.
+#[test]
+fn a_design_opens_at_t_zero() {
+    let mut h = harness_with(state::default_design());
+    h.state_mut().state.fold_t = -0.6;
+    h.state_mut().state.playing = true;
+    h.run_steps(2);
+    let path = std::env::temp_dir().join(format!("cf-open-t0-{}.json", std::process::id()));
+    curvefold_formats::write_atomic(
+        &path,
+        curvefold_formats::design_json::to_string(&state::default_design()).as_bytes(),
+    )
+    .unwrap();
+    h.state_mut().open_path(path.clone());
+    h.run_steps(2);
+    let st = &h.state().state;
+    assert_eq!(st.fold_t, 0.0);
+    assert!(!st.playing);
+    std::fs::remove_file(&path).ok();
+}
