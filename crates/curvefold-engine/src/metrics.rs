@@ -50,7 +50,8 @@ pub struct Metrics {
     /// (JSON null) where it is not measured: without a trim, with several (their kept area
     /// is the faces' own, see [`Model::kept_area`]), and where [`Metrics::gap_measured`] is
     /// false. A face the cut crosses must end on the cut: one cut along a chord instead
-    /// reads as area here.
+    /// reads as area here. A net figure, as [`Metrics::gap_area_mm2`] is: a hole elsewhere
+    /// of the same area cancels it.
     pub beyond_cut_mm2: Option<f64>,
     /// Largest distance between the folded primary crease and the Frenet–Serret
     /// integration of its k and τ (eq. 3.2), mm.

@@ -384,6 +384,9 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
                     // inside its range then). The stretch from the last valid step to the
                     // end found is probed at VERIFY_POINTS positions; an invalid one becomes
                     // the invalid end of a new bisection.
+                    if (lo - good).abs() <= tol {
+                        return (lo, bad_limit);
+                    }
                     let probe = (1..=VERIFY_POINTS)
                         .map(|k| good + (lo - good) * k as f64 / (VERIFY_POINTS + 1) as f64)
                         .find_map(|p| check(p).err().map(|l| (p, l)));

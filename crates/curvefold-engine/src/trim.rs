@@ -389,8 +389,22 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
         let part_kept: Vec<bool> = (0..m)
             .map(|k| kept(0.5 * (nodes[k].at + nodes[(k + 1) % m].at)))
             .collect();
+        let corner = |k: usize| {
+            if nodes[k].vertex {
+                Corner::Vertex(nodes[k].id)
+            } else {
+                Corner::Cut(nodes[k].id)
+            }
+        };
         if part_kept.iter().all(|&x| x) {
-            mesh.faces.push(face);
+            if m == n {
+                mesh.faces.push(face);
+            } else {
+                // The polyline touches the face's boundary without cutting it: the face
+                // whole, with the touch points its neighbours have on the shared edges (no
+                // T-junction).
+                mesh_cut_polygon(mesh, &face, (0..m).map(corner).collect());
+            }
             continue;
         }
         if !part_kept.contains(&true) {
@@ -398,14 +412,36 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
         }
         let polygons = match clip_walk(&nodes, &part_kept, line, &poly) {
             Some(p) => p,
-            // A boundary whose crossings do not pair up (a degenerate touch): its kept
-            // nodes, joined straight.
-            None => vec![
-                (0..m)
-                    .filter(|&k| part_kept[k] || part_kept[(k + m - 1) % m])
-                    .map(|k| Corner::Cut(nodes[k].id))
-                    .collect(),
-            ],
+            // A boundary whose crossings do not pair up (a degenerate touch): each run of
+            // kept parts closed straight, a polygon of its own (one polygon of them all
+            // would run across what is cut away between them).
+            None => {
+                let start = (0..m)
+                    .find(|&k| part_kept[k] && !part_kept[(k + m - 1) % m])
+                    .unwrap_or(0);
+                let mut runs: Vec<Vec<Corner>> = Vec::new();
+                let mut run: Vec<Corner> = Vec::new();
+                for s in 0..m {
+                    let k = (start + s) % m;
+                    if part_kept[k] {
+                        if run.is_empty() {
+                            run.push(Corner::Cut(nodes[k].id));
+                        }
+                        let next = (k + 1) % m;
+                        run.push(if part_kept[next] {
+                            corner(next)
+                        } else {
+                            Corner::Cut(nodes[next].id)
+                        });
+                    } else if !run.is_empty() {
+                        runs.push(std::mem::take(&mut run));
+                    }
+                }
+                if !run.is_empty() {
+                    runs.push(run);
+                }
+                runs
+            }
         };
         for out in polygons {
             mesh_cut_polygon(mesh, &face, out);
@@ -474,7 +510,14 @@ fn clip_walk(
             if let Some(pts) =
                 curve_between(line, (along[k], along[e]), [nodes[k].at, nodes[e].at], face)
             {
-                poly.extend(pts.into_iter().map(Corner::Curve));
+                // A polyline vertex on a node of the boundary (where the polyline touches
+                // it) is that node: a second vertex at its place would pinch the polygon.
+                poly.extend(pts.into_iter().map(|p| {
+                    match nodes.iter().find(|x| (x.at - p).length() < SNAP) {
+                        Some(x) => Corner::Cut(x.id),
+                        None => Corner::Curve(p),
+                    }
+                }));
             }
             // Along the kept boundary from e to the next leaving node.
             let mut j = e;

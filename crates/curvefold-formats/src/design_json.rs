@@ -29,6 +29,9 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
             &mut serde_json::Deserializer::from_str(text),
         )
         .err()
+        // Only where that reading stops at the same place (an unknown field before it
+        // would stop it there, and be named instead).
+        .filter(|pe| pe.inner().line() == e.line() && pe.inner().column() == e.column())
         .map(|pe| pe.path().to_string())
         .filter(|p| p != ".");
         let at = format!("line {} column {}", e.line(), e.column());

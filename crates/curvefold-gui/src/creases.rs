@@ -58,7 +58,7 @@ pub fn refusal_text(why: &adjust::Refusal, kind: CostKind, before: f64) -> Strin
         // Open or through the sheet before as after (fig10e as drawn): only the cost rose.
         Refusal::CostRises(c) if *c >= penalty && before >= penalty && *c - before < penalty => {
             format!(
-                "the {} cost would rise by {} (the crease's far side stays open or through the folded sheet, as it is now)",
+                "the {} cost would rise by {} or more (the crease's far side stays open or through the folded sheet, as it is now)",
                 cost_label(kind),
                 cost_ui(kind, *c - before)
             )

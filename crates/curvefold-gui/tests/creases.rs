@@ -1127,7 +1127,7 @@ fn a_refusal_on_an_open_crease_says_the_cost_rose() {
         open(0.0044),
     );
     assert!(
-        t.starts_with("the torsion cost would rise by 1.000e-4 1/mm"),
+        t.starts_with("the torsion cost would rise by 1.000e-4 1/mm or more"),
         "{t}"
     );
     // From a closed crease, a step that opens it.
