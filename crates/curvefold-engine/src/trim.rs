@@ -169,10 +169,11 @@ pub fn touches(a: &[DVec2], b: &[DVec2]) -> bool {
 /// Where segment a–b crosses the polyline, in order from a: each point, where that is
 /// along the polyline (segment k at fraction u: k + u) and k. A crossing at a vertex of the
 /// polyline, which both of its segments there report, is given once.
-fn crossings(a: DVec2, b: DVec2, line: &[DVec2]) -> Vec<(DVec2, f64, usize)> {
+/// Only the segments `segs` of the polyline are tried (those near the face, see [`apply`]).
+fn crossings(a: DVec2, b: DVec2, line: &[DVec2], segs: &[usize]) -> Vec<(DVec2, f64, usize)> {
     let r = b - a;
     let mut out: Vec<(f64, DVec2, f64, usize)> = Vec::new();
-    for k in 0..line.len() - 1 {
+    for &k in segs {
         let (c, d) = (line[k], line[k + 1]);
         let s = d - c;
         let den = r.perp_dot(s);
@@ -315,6 +316,27 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
         let v = &face.vertices;
         let n = v.len();
         let poly: Vec<DVec2> = v.iter().map(|&i| mesh.v2[i as usize]).collect();
+        // The polyline's segments whose boxes meet the face's (with SNAP to spare): where
+        // there is none, the face lies wholly on one side of the cut, as its centre does.
+        // (Trying every segment on every edge doubled the build of fig10d-trimmed.)
+        let (lo, hi) = poly.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let (lo, hi) = (lo - DVec2::splat(SNAP), hi + DVec2::splat(SNAP));
+        let segs: Vec<usize> = (0..line.len() - 1)
+            .filter(|&k| {
+                let (c, d) = (line[k], line[k + 1]);
+                c.min(d).cmple(hi).all() && c.max(d).cmpge(lo).all()
+            })
+            .collect();
+        if segs.is_empty() {
+            let centre = poly.iter().copied().sum::<DVec2>() / n as f64;
+            if kept(centre) {
+                mesh.faces.push(face);
+            }
+            continue;
+        }
         // 1. The boundary's nodes.
         let mut nodes: Vec<Node> = Vec::with_capacity(n + 8);
         // Where the polyline passes through a vertex (a crossing snapped onto it).
@@ -325,7 +347,7 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
             let (a, b) = (v[i], v[j]);
             let (pa, pb) = (poly[i], poly[j]);
             let mut on_edge = Vec::new();
-            for (x, along, seg) in crossings(pa, pb, line) {
+            for (x, along, seg) in crossings(pa, pb, line, &segs) {
                 // A cut within a micrometre of a vertex goes through the vertex: no sliver.
                 if (x - pa).length() < SNAP {
                     through[i] = Some(along);
