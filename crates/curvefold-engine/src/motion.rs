@@ -217,15 +217,10 @@ fn crossing_creases(m: &Model) -> Option<(String, String, DVec2)> {
     m.creases.iter().enumerate().find_map(|(k, c)| {
         let curve = crate::bspline::BSpline::new(c.curve.0);
         // The curve lies in its control points' hull: only the segments that reach its box.
-        let (clo, chi) = (c.curve.0.iter()).fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |b, p| {
-            (b.0.min(*p), b.1.max(*p))
-        });
+        let hull = crate::trim::bounds(c.curve.0);
         lines[..=k].iter().find_map(|(other, line)| {
             line.windows(2)
-                .filter(|w| {
-                    let (a, b) = (w[0].min(w[1]), w[0].max(w[1]));
-                    a.cmple(chi).all() && b.cmpge(clo).all()
-                })
+                .filter(|w| crate::trim::segment_meets_box(w[0], w[1], hull))
                 .find_map(|w| {
                     crate::region::curve_meets_polyline(&curve, c.curve.1, w)
                         .filter(|&p| on_paper(p))

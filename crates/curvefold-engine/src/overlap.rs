@@ -300,10 +300,7 @@ pub fn turned_over_area<'a>(faces: impl IntoIterator<Item = &'a [DVec2]>) -> f64
 /// summed area, at most their bounding box's.
 fn bound_of(flipped: &[Tri]) -> f64 {
     let sum: f64 = flipped.iter().map(|t| t.signed_area().abs()).sum();
-    let (lo, hi) = flipped.iter().flat_map(|t| t.0).fold(
-        (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(p), hi.max(p)),
-    );
+    let (lo, hi) = crate::trim::bounds(flipped.iter().flat_map(|t| t.0));
     let bbox = (hi - lo).x * (hi - lo).y;
     sum.min(bbox)
 }

@@ -116,11 +116,7 @@ pub fn point_in(p: DVec2, poly: &[DVec2]) -> bool {
 /// it does: a sweep along its longer axis, testing the segments whose extents overlap.
 fn self_crossing(line: &[DVec2]) -> Option<DVec2> {
     let n = line.len().saturating_sub(1);
-    let (lo, hi) = line
-        .iter()
-        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(*p), hi.max(*p))
-        });
+    let (lo, hi) = bounds(line.iter().copied());
     let along_x = hi.x - lo.x >= hi.y - lo.y;
     let key = |p: DVec2| if along_x { p.x } else { p.y };
     let mut segs: Vec<(f64, f64, usize)> = (0..n)
@@ -212,7 +208,7 @@ enum Corner {
 }
 
 /// The vertices of the trim polyline `line` strictly between the positions `from` and `to`
-/// along it (see [`crossing`]), in that order, leaving out those within [`SNAP`] of the
+/// along it (see [`crossings`]), in that order, leaving out those within [`SNAP`] of the
 /// cut's ends `ends`; `None` when one lies outside `face` (the polyline leaves the face in
 /// between: the cut then runs straight).
 fn curve_between(
@@ -319,16 +315,10 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
         // The polyline's segments whose boxes meet the face's (with SNAP to spare): where
         // there is none, the face lies wholly on one side of the cut, as its centre does.
         // (Trying every segment on every edge doubled the build of fig10d-trimmed.)
-        let (lo, hi) = poly.iter().fold(
-            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
-            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-        );
-        let (lo, hi) = (lo - DVec2::splat(SNAP), hi + DVec2::splat(SNAP));
+        let (lo, hi) = bounds(poly.iter().copied());
+        let near = (lo - DVec2::splat(SNAP), hi + DVec2::splat(SNAP));
         let segs: Vec<usize> = (0..line.len() - 1)
-            .filter(|&k| {
-                let (c, d) = (line[k], line[k + 1]);
-                c.min(d).cmple(hi).all() && c.max(d).cmpge(lo).all()
-            })
+            .filter(|&k| segment_meets_box(line[k], line[k + 1], near))
             .collect();
         if segs.is_empty() {
             let centre = poly.iter().copied().sum::<DVec2>() / n as f64;
@@ -378,6 +368,19 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                     }
                 }
             }
+            // The pieces of a cut crease or ruling keep its kind.
+            if !on_edge.is_empty()
+                && let Some(&info) = mesh.edge_info.get(&(a.min(b), a.max(b)))
+            {
+                let chain: Vec<VertexId> = std::iter::once(a)
+                    .chain(on_edge.iter().map(|x| x.id))
+                    .chain(std::iter::once(b))
+                    .collect();
+                for w in chain.windows(2) {
+                    mesh.edge_info
+                        .insert((w[0].min(w[1]), w[0].max(w[1])), info);
+                }
+            }
             edge_nodes.push(on_edge);
         }
         for i in 0..n {
@@ -388,23 +391,6 @@ pub fn apply(mesh: &mut Mesh, region: &[DVec2], line: &[DVec2]) {
                 vertex: true,
             });
             nodes.extend(edge_nodes[i].iter().copied());
-        }
-        // The pieces of a cut crease or ruling keep its kind.
-        for i in 0..n {
-            let (a, b) = (v[i], v[(i + 1) % n]);
-            if edge_nodes[i].is_empty() {
-                continue;
-            }
-            if let Some(&info) = mesh.edge_info.get(&(a.min(b), a.max(b))) {
-                let chain: Vec<VertexId> = std::iter::once(a)
-                    .chain(edge_nodes[i].iter().map(|x| x.id))
-                    .chain(std::iter::once(b))
-                    .collect();
-                for w in chain.windows(2) {
-                    mesh.edge_info
-                        .insert((w[0].min(w[1]), w[0].max(w[1])), info);
-                }
-            }
         }
         // 2. Which parts of the boundary are kept: part k runs from node k to node k + 1.
         let m = nodes.len();
@@ -484,19 +470,18 @@ fn clip_walk(
     let m = nodes.len();
     let leaves = |k: usize| part_kept[(k + m - 1) % m] && !part_kept[k];
     let enters = |k: usize| !part_kept[(k + m - 1) % m] && part_kept[k];
-    // Where the polyline passes each turning node: given, or its nearest point.
+    let mut turning: Vec<usize> = (0..m).filter(|&k| leaves(k) || enters(k)).collect();
+    // Where the polyline passes each turning node (the only ones asked): given, or its
+    // nearest point.
     let along: Vec<f64> = (0..m)
-        .map(|k| {
-            nodes[k]
-                .along
-                .unwrap_or_else(|| nearest_along(line, nodes[k].at))
+        .map(|k| match nodes[k].along {
+            Some(a) => a,
+            None if leaves(k) || enters(k) => nearest_along(line, nodes[k].at),
+            None => f64::NAN,
         })
         .collect();
-    let mut turning: Vec<usize> = (0..m).filter(|&k| leaves(k) || enters(k)).collect();
     turning.sort_by(|&a, &b| along[a].total_cmp(&along[b]));
-    let centre = face.iter().copied().sum::<DVec2>() / face.len() as f64;
-    let in_face =
-        |p: DVec2| point_in(p, face) || on_polygon(p, face) || (p - centre).length() < 1e-12;
+    let in_face = |p: DVec2| point_in(p, face) || on_polygon(p, face);
     // The entering node the polyline reaches from leaving node k inside the face.
     let partner = |k: usize| -> Option<usize> {
         let q = turning.iter().position(|&x| x == k)?;
@@ -574,10 +559,7 @@ fn clip_walk(
 fn nearest_along(line: &[DVec2], p: DVec2) -> f64 {
     let mut best = (f64::INFINITY, 0.0);
     for k in 0..line.len() - 1 {
-        let (a, b) = (line[k], line[k + 1]);
-        let ab = b - a;
-        let u = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-        let d = (a + u * ab - p).length();
+        let (u, d) = segment_nearest(p, line[k], line[k + 1]);
         if d < best.0 {
             best = (d, k as f64 + u);
         }
@@ -752,7 +734,26 @@ fn on_polygon(p: DVec2, poly: &[DVec2]) -> bool {
 
 /// Distance (mm) from `p` to the segment `a`–`b`.
 pub fn segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    segment_nearest(p, a, b).1
+}
+
+/// The point of segment `a`–`b` nearest `p`: its fraction t along the segment (0 at `a`)
+/// and its distance from `p`, mm.
+fn segment_nearest(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
     let ab = b - a;
     let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
-    (a + t * ab - p).length()
+    (t, (a + t * ab - p).length())
+}
+
+/// The box of `pts` (its lower and upper corner; +∞ and −∞ for no point), mm.
+pub(crate) fn bounds(pts: impl IntoIterator<Item = DVec2>) -> (DVec2, DVec2) {
+    pts.into_iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        })
+}
+
+/// Whether the box of segment `a`–`b` meets the box `(lo, hi)` (see [`bounds`]).
+pub(crate) fn segment_meets_box(a: DVec2, b: DVec2, (lo, hi): (DVec2, DVec2)) -> bool {
+    a.min(b).cmple(hi).all() && a.max(b).cmpge(lo).all()
 }
