@@ -19,12 +19,35 @@ use std::time::Instant;
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+/// Whether the command writes its file to standard output (`-o -`): its report then goes
+/// to standard error, so that what is piped on is the file alone.
+static DATA_ON_STDOUT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// `println!` that never panics: a closed stdout (`curvefold … | head`) is not an error.
+/// With `-o -` it prints to standard error ([`DATA_ON_STDOUT`]).
 macro_rules! out {
     ($($t:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($t)*);
+        if DATA_ON_STDOUT.load(std::sync::atomic::Ordering::Relaxed) {
+            let _ = writeln!(std::io::stderr(), $($t)*);
+        } else {
+            let _ = writeln!(std::io::stdout(), $($t)*);
+        }
     }};
+}
+
+/// `-` as an output path: standard output.
+fn is_stdout(path: &Path) -> bool {
+    path == Path::new("-")
+}
+
+/// How a written file is named in messages.
+fn shown(path: &Path) -> std::borrow::Cow<'_, str> {
+    if is_stdout(path) {
+        "standard output".into()
+    } else {
+        path.to_string_lossy()
+    }
 }
 
 #[derive(Parser)]
@@ -63,9 +86,14 @@ enum Command {
     Export {
         /// Design file (.json, a .fold written by curvefold, the original system's P.txt, or a folder with its P.txt and bspline.txt).
         design: PathBuf,
-        /// Output file: .fold, .svg, .dxf, .obj, .stl, .gltf or .png.
+        /// Output file: .fold, .svg, .dxf, .obj, .stl, .gltf or .png; `-` writes to standard
+        /// output (with --format).
         #[arg(short, long)]
         output: PathBuf,
+        /// The output's format, where its name does not say it (`-o -`); it overrides the
+        /// extension.
+        #[arg(long, value_enum)]
+        format: Option<FormatArg>,
         /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat. A T with no
         /// valid folded form (past the foldable range) is written too, with a note saying why.
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -220,6 +248,32 @@ enum Command {
     },
 }
 
+/// `export --format`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum FormatArg {
+    Fold,
+    Svg,
+    Dxf,
+    Obj,
+    Stl,
+    Gltf,
+    Png,
+}
+
+impl FormatArg {
+    fn extension(self) -> &'static str {
+        match self {
+            FormatArg::Fold => "fold",
+            FormatArg::Svg => "svg",
+            FormatArg::Dxf => "dxf",
+            FormatArg::Obj => "obj",
+            FormatArg::Stl => "stl",
+            FormatArg::Gltf => "gltf",
+            FormatArg::Png => "png",
+        }
+    }
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum ViewArg {
     #[value(name = "3d")]
@@ -329,7 +383,7 @@ fn design_output(command: &str, output: &Path) -> Result<(), BadInput> {
 /// Writes `design` as the design JSON `output` and says so.
 fn write_design(output: &Path, design: &Design) -> Result<()> {
     write(output, design_json::to_string(design).as_bytes())?;
-    eprintln!("wrote {}", output.display());
+    eprintln!("wrote {}", shown(output));
     Ok(())
 }
 
@@ -506,11 +560,41 @@ fn build_frames(
         .collect())
 }
 
+/// Writes `bytes` to the file `path` (atomically: a reader sees the old file or the new one
+/// whole), or to standard output for `-`.
 fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    if is_stdout(path) {
+        use std::io::Write as _;
+        let mut stdout = std::io::stdout().lock();
+        return match stdout.write_all(bytes).and_then(|()| stdout.flush()) {
+            // A reader that stopped early (`| head`) is not an error.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+            r => r.context("standard output: cannot write"),
+        };
+    }
     write_atomic(path, bytes).with_context(|| format!("{}: cannot write", path.display()))
 }
 
+impl Command {
+    /// The file the command writes, where it writes one.
+    fn output(&self) -> Option<&Path> {
+        match self {
+            Command::Import { output, .. }
+            | Command::Export { output, .. }
+            | Command::Optimize { output, .. }
+            | Command::Crease { output, .. }
+            | Command::Trim { output, .. }
+            | Command::Render { output, .. } => Some(output),
+            Command::Motion { output, .. } => output.as_deref(),
+            _ => None,
+        }
+    }
+}
+
 fn run(cli: Cli) -> Result<()> {
+    if cli.command.output().is_some_and(is_stdout) {
+        DATA_ON_STDOUT.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
     match cli.command {
         Command::Import {
             input,
@@ -530,6 +614,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Export {
             design,
             output,
+            format,
             fold: t,
             no_rulings,
             dash,
@@ -542,12 +627,21 @@ fn run(cli: Cli) -> Result<()> {
                 ))
                 .into());
             }
+            if is_stdout(&output) && format.is_none() {
+                return Err(BadInput(
+                    "-o -: writing to standard output needs --format (fold, svg, dxf, obj, stl, gltf or png)".into(),
+                )
+                .into());
+            }
             let d = read_design(&design)?;
             let (model, invalid) = build_checked(&design, &d, t)?;
-            let ext = output
-                .extension()
-                .map(|e| e.to_string_lossy().to_ascii_lowercase())
-                .unwrap_or_default();
+            let ext = match format {
+                Some(f) => f.extension().to_string(),
+                None => output
+                    .extension()
+                    .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                    .unwrap_or_default(),
+            };
             let bytes = match ext.as_str() {
                 "fold" => fold::to_string(&d, &model).into_bytes(),
                 "svg" => svg::to_string(
@@ -604,7 +698,7 @@ fn run(cli: Cli) -> Result<()> {
             for note in notes_of(&d, &model, invalid.as_ref()) {
                 eprintln!("note: {note}");
             }
-            eprintln!("wrote {}", output.display());
+            eprintln!("wrote {}", shown(&output));
         }
         Command::Metrics {
             design,
@@ -1026,9 +1120,10 @@ fn run(cli: Cli) -> Result<()> {
             width,
         } => {
             use curvefold_formats::render::{MAX_WIDTH, MIN_WIDTH};
-            if !output
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+            if !is_stdout(&output)
+                && !output
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("png"))
             {
                 return Err(BadInput(format!(
                     "{}: render writes PNG images only: name the output .png",
@@ -1055,7 +1150,7 @@ fn run(cli: Cli) -> Result<()> {
             for note in notes_of(&d, &model, invalid.as_ref()) {
                 eprintln!("note: {note}");
             }
-            eprintln!("wrote {}", output.display());
+            eprintln!("wrote {}", shown(&output));
         }
         Command::Batch {
             dir,
@@ -1465,6 +1560,12 @@ fn motion_frames(
         if !(-1.0..=1.0).contains(&t) {
             return Err(BadInput(format!("{name} {t} is outside [-1, 1]")).into());
         }
+    }
+    if is_stdout(&out) {
+        return Err(BadInput(
+            "-o -: motion writes a folder of FOLD frames, a .fold animation or a .gltf animation; to write one frame to standard output use `curvefold export --fold T --format fold -o -`".into(),
+        )
+        .into());
     }
     let ext = out
         .extension()

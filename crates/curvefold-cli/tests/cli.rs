@@ -2667,3 +2667,42 @@ fn a_design_is_read_from_standard_input_as_dash() {
     assert_eq!(v["crossed_area_mm2"], 0.0);
     assert_eq!(v["faces"], 137);
 }
+
+/// `-o -` writes the file to standard output, byte for byte what a named file gets, and the
+/// report to standard error; no file named `-` appears, and where the format cannot follow
+/// from the name the command says what it needs.
+#[test]
+fn dash_output_writes_the_file_to_standard_output() {
+    let design = repo().join("examples/fig10d.json");
+    let dir = tmp("dash-out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| {
+        bin()
+            .current_dir(&dir)
+            .arg(args[0])
+            .arg(&design)
+            .args(&args[1..])
+            .output()
+            .unwrap()
+    };
+    // An export: the same bytes as the named file.
+    let named = export(&design, "dash-named.stl", &[]);
+    let o = run(&["export", "-o", "-", "--format", "stl"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(o.stdout, std::fs::read(&named).unwrap());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("wrote standard output"));
+    // A design: the JSON alone on stdout (the optimiser's report on stderr).
+    let o = run(&["optimize", "--crease", "R1", "--cost", "torsion", "-o", "-"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("stdout is the design JSON");
+    assert_eq!(v["format"], "curvefold-design");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("evaluations"));
+    // No format to go by, and motion's folders: clear refusals.
+    let o = run(&["export", "-o", "-"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("needs --format"));
+    let o = run(&["motion", "--frames", "3", "-o", "-"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    assert!(!dir.join("-").exists(), "a file named '-' was written");
+}
