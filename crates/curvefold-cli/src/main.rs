@@ -95,9 +95,12 @@ enum Command {
         #[arg(long, value_enum)]
         format: Option<FormatArg>,
         /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat. A T with no
-        /// valid folded form (past the foldable range) is written too, with a note saying why.
-        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-        fold: f64,
+        /// valid folded form (past the foldable range) is written too, with a note saying why;
+        /// one where no model can be made at all (T = 1 on most designs, where faces would
+        /// have to reach beyond the sheet) is refused, with why. Default: 0, or the T a FOLD
+        /// file given as the design was exported at.
+        #[arg(long, allow_hyphen_values = true)]
+        fold: Option<f64>,
         /// SVG, DXF: leave out the rulings (the cutter gets only the outline and the creases).
         #[arg(long)]
         no_rulings: bool,
@@ -114,9 +117,10 @@ enum Command {
     Metrics {
         /// Design file.
         design: PathBuf,
-        /// Folding-motion position T in [-1, 1].
-        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-        fold: f64,
+        /// Folding-motion position T in [-1, 1]. Default: 0, or the T a FOLD file given as the
+        /// design was exported at.
+        #[arg(long, allow_hyphen_values = true)]
+        fold: Option<f64>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -216,9 +220,10 @@ enum Command {
         /// What to show.
         #[arg(long, value_enum, default_value = "both")]
         view: ViewArg,
-        /// Folding-motion position T in [-1, 1].
-        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-        fold: f64,
+        /// Folding-motion position T in [-1, 1]. Default: 0, or the T a FOLD file given as the
+        /// design was exported at.
+        #[arg(long, allow_hyphen_values = true)]
+        fold: Option<f64>,
         /// Image width, pixels, 64 to 8192 (the height is half of it for "both", three
         /// quarters for the others).
         #[arg(long, default_value_t = 1600)]
@@ -352,11 +357,33 @@ impl From<FormatError> for BadInput {
 }
 
 fn read_design(path: &Path) -> Result<Design, BadInput> {
+    read_design_at(path, Some(0.0)).map(|(d, _)| d)
+}
+
+/// The design at `path` and the folding position to build it at: `fold` where given, else
+/// the T a FOLD export was written at (said in a note where it is not 0), else 0.
+fn read_design_at(path: &Path, fold: Option<f64>) -> Result<(Design, f64), BadInput> {
     // `-`: standard input (read by its content, like any file without a known extension).
-    if path == Path::new("-") {
-        return Ok(curvefold_formats::read_design(Path::new("/dev/stdin"))?);
-    }
-    Ok(curvefold_formats::read_design(path)?)
+    let read = if path == Path::new("-") {
+        Path::new("/dev/stdin")
+    } else {
+        path
+    };
+    let (design, written_at) = curvefold_formats::read_design_and_fold(read)?;
+    let t = match (fold, written_at) {
+        (Some(t), _) => t,
+        (None, Some(t)) => {
+            if t != 0.0 {
+                eprintln!(
+                    "note: T = {t}, the folding position {} was exported at (--fold to choose another)",
+                    path.display()
+                );
+            }
+            t
+        }
+        (None, None) => 0.0,
+    };
+    Ok((design, t))
 }
 
 /// Refuses an export's extension for the design JSON that `command` writes to `output`: a
@@ -633,7 +660,7 @@ fn run(cli: Cli) -> Result<()> {
                 )
                 .into());
             }
-            let d = read_design(&design)?;
+            let (d, t) = read_design_at(&design, t)?;
             let (model, invalid) = build_checked(&design, &d, t)?;
             let ext = match format {
                 Some(f) => f.extension().to_string(),
@@ -705,7 +732,7 @@ fn run(cli: Cli) -> Result<()> {
             fold: t,
             json,
         } => {
-            let d = read_design(&design)?;
+            let (d, t) = read_design_at(&design, t)?;
             let model = build_model(&design, &d, t)?;
             let m = evaluate(&d, &model);
             let validity = curvefold_engine::motion::validate(&model, t);
@@ -1137,7 +1164,7 @@ fn run(cli: Cli) -> Result<()> {
                 ))
                 .into());
             }
-            let d = read_design(&design)?;
+            let (d, t) = read_design_at(&design, t)?;
             let (model, invalid) = build_checked(&design, &d, t)?;
             let v = match view {
                 ViewArg::Folded => curvefold_formats::render::View::Folded,

@@ -2706,3 +2706,57 @@ fn dash_output_writes_the_file_to_standard_output() {
     assert!(o.stdout.is_empty());
     assert!(!dir.join("-").exists(), "a file named '-' was written");
 }
+
+/// A FOLD exported part-way through the motion is read back at the T it was written at:
+/// re-exporting it gives the model it holds (it gave T = 0's, silently), with a note;
+/// `--fold` still chooses; a `curvefold:fold` out of range is refused by name.
+#[test]
+fn a_fold_export_is_read_at_the_folding_position_it_was_written_at() {
+    let design = repo().join("examples/fig10d.json");
+    let at = export(&design, "at-t.fold", &["--fold", "-0.25"]);
+    let direct = export(&design, "at-t-direct.obj", &["--fold", "-0.25"]);
+    let o = bin()
+        .arg("export")
+        .arg(&at)
+        .arg("-o")
+        .arg(tmp("at-t-again.obj"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("T = -0.25, the folding position"), "{err}");
+    assert_eq!(
+        std::fs::read(tmp("at-t-again.obj")).unwrap(),
+        std::fs::read(&direct).unwrap()
+    );
+    let json_of = |d: &Path, args: &[&str]| -> Value {
+        let o = bin()
+            .arg("metrics")
+            .arg(d)
+            .args(args)
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let (read_at, chosen) = (json_of(&at, &[]), json_of(&at, &["--fold", "0"]));
+    let angle = |v: &Value| v["creases"][0]["cost_angle_deg"].as_f64().unwrap();
+    let at_t0 = json_of(&design, &[]);
+    assert_eq!(angle(&chosen), angle(&at_t0));
+    assert!(
+        (angle(&read_at) - angle(&at_t0)).abs() > 1.0,
+        "T = -0.25 is not T = 0"
+    );
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&at).unwrap()).unwrap();
+    v["curvefold:fold"] = 7.into();
+    let bad = tmp("at-t-bad.fold");
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let o = bin().arg("metrics").arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("field curvefold:fold: 7 is not a folding position"),
+        "{err}"
+    );
+}

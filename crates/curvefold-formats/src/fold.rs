@@ -203,6 +203,16 @@ pub fn to_string(design: &Design, model: &Model) -> String {
 
 /// Reads the editable design back from a FOLD file that curvefold wrote.
 pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
+    design_and_fold_from_str(file, text).map(|(d, _)| d)
+}
+
+/// Reads the editable design back from a FOLD file that curvefold wrote, with the folding
+/// position T its model was written at (`curvefold:fold`, in [−1, 1]; `None` where the file
+/// does not say).
+pub fn design_and_fold_from_str(
+    file: &str,
+    text: &str,
+) -> Result<(Design, Option<f64>), FormatError> {
     let v: Value = serde_json::from_str(text).map_err(|e| {
         FormatError::new(
             file,
@@ -218,14 +228,28 @@ pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
         )
     })?;
     // The design's fields are named as paths in this file: under `curvefold:design`.
-    crate::design_json::from_str(file, &d.to_string()).map_err(|mut e| {
+    let design = crate::design_json::from_str(file, &d.to_string()).map_err(|mut e| {
         e.location = match e.location.strip_prefix("field ") {
             Some(field) => format!("field curvefold:design.{field}"),
             None if e.location.is_empty() => "field curvefold:design".into(),
             None => e.location,
         };
         e
-    })
+    })?;
+    let fold = match v.get("curvefold:fold") {
+        None | Some(Value::Null) => None,
+        Some(t) => match t.as_f64() {
+            Some(t) if (-1.0..=1.0).contains(&t) => Some(t),
+            _ => {
+                return Err(FormatError::new(
+                    file,
+                    "field curvefold:fold",
+                    format!("{t} is not a folding position in [-1, 1]"),
+                ));
+            }
+        },
+    };
+    Ok((design, fold))
 }
 
 /// A FOLD animation (`file_classes: ["animation"]`) of the models at successive folding

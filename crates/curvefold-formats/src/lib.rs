@@ -219,9 +219,16 @@ pub fn model_notes(design: &Design, model: &Model) -> Vec<String> {
 /// [`with_bspline`] adds its `bspline.txt`); a file with any other extension, or none, by
 /// its content ([`design_file_of_text`]). The file is read once (it may be a pipe).
 pub fn read_design(path: &Path) -> Result<Design, FormatError> {
+    read_design_and_fold(path).map(|(d, _)| d)
+}
+
+/// [`read_design`], with the folding position T in [−1, 1] the file's model was written at
+/// where it says (a FOLD export's `curvefold:fold`; `None` for a design JSON and the original
+/// system's files, which hold a design only).
+pub fn read_design_and_fold(path: &Path) -> Result<(Design, Option<f64>), FormatError> {
     let name = path.display().to_string();
     match design_file(path) {
-        Some(DesignFile::Folder) => read_original_folder(path),
+        Some(DesignFile::Folder) => read_original_folder(path).map(|d| (d, None)),
         Some(kind) => read_design_text(kind, &name, &read_text(path)?),
         None => {
             let text = read_text(path)?;
@@ -230,10 +237,15 @@ pub fn read_design(path: &Path) -> Result<Design, FormatError> {
     }
 }
 
-/// A design from the text of a file of kind `kind` (not a folder) named `name`.
-fn read_design_text(kind: DesignFile, name: &str, text: &str) -> Result<Design, FormatError> {
-    match kind {
-        DesignFile::Fold => fold::design_from_str(name, text),
+/// A design from the text of a file of kind `kind` (not a folder) named `name`, with the
+/// folding position it was written at where it says ([`read_design_and_fold`]).
+fn read_design_text(
+    kind: DesignFile,
+    name: &str,
+    text: &str,
+) -> Result<(Design, Option<f64>), FormatError> {
+    let design = match kind {
+        DesignFile::Fold => return fold::design_and_fold_from_str(name, text),
         DesignFile::PTxt => original::parse_p_txt(name, text).map_err(|e| {
             if original::parse_bspline_txt(name, text).is_ok() {
                 FormatError::new(
@@ -246,7 +258,8 @@ fn read_design_text(kind: DesignFile, name: &str, text: &str) -> Result<Design, 
             }
         }),
         DesignFile::Json | DesignFile::Folder => design_json::from_str(name, text),
-    }
+    };
+    design.map(|d| (d, None))
 }
 
 /// What [`read_design`] reads a path as.

@@ -456,8 +456,8 @@ impl CurvefoldApp {
     /// errors in the banner. Save writes back only to a design JSON: a design read from a
     /// FOLD or P.txt file is saved with Save As.
     pub fn open_path(&mut self, path: PathBuf) {
-        match files::load_design(&path) {
-            Ok(d) => self.opened(d, path, None),
+        match files::load_design_with(&path, None) {
+            Ok((d, fold)) => self.opened(d, fold, path, None),
             Err(e) => self.state.last_error = Some(format!("{e:#}")),
         }
     }
@@ -467,7 +467,7 @@ impl CurvefoldApp {
     /// opened if either file is bad.
     pub fn open_with_creases(&mut self, path: PathBuf, creases: PathBuf) {
         match files::load_design_with(&path, Some(&creases)) {
-            Ok(d) => self.opened(d, path, Some(&creases)),
+            Ok((d, fold)) => self.opened(d, fold, path, Some(&creases)),
             Err(e) => self.state.last_error = Some(format!("{e:#}")),
         }
     }
@@ -477,14 +477,25 @@ impl CurvefoldApp {
     ///
     /// With `creases` the document is no longer that file's design: it gets no file, and
     /// when the file was a design JSON it starts as unsaved work (so quitting asks first).
-    pub fn opened(&mut self, d: Design, path: PathBuf, creases: Option<&Path>) {
+    ///
+    /// A FOLD export opens at the folding position T `fold` it was written at, so that it
+    /// shows what the file holds; anything else at T = 0.
+    pub fn opened(&mut self, d: Design, fold: Option<f64>, path: PathBuf, creases: Option<&Path>) {
         let json = files::saves_back(&path);
         let own = (json && creases.is_none()).then(|| path.clone());
-        let info = match creases {
+        let mut info = match creases {
             Some(b) => format!("Opened {} with {}", path.display(), b.display()),
             None => format!("Opened {}", path.display()),
         };
+        let fold = fold.filter(|&t| t != 0.0);
+        if let Some(t) = fold {
+            info += &format!(" at T = {t:.4}, where it was exported");
+        }
         self.state.load(d, own, info);
+        if let Some(t) = fold {
+            self.state.fold_t = t;
+            self.state.refresh();
+        }
         self.state.source = Some(path.clone());
         if json && creases.is_some() {
             self.state.mark_unsaved();

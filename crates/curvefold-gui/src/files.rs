@@ -13,12 +13,14 @@ pub fn load_design(path: &Path) -> Result<Design> {
 }
 
 /// [`load_design`] with the additional creases replaced by those of the original system's
-/// `bspline.txt` at `creases`, when given (as `curvefold import P.txt bspline.txt`).
-pub fn load_design_with(path: &Path, creases: Option<&Path>) -> Result<Design> {
-    let d = load_design(path)?;
+/// `bspline.txt` at `creases`, when given (as `curvefold import P.txt bspline.txt`), and
+/// the folding position T a FOLD export was written at, where the file says
+/// (`curvefold_formats::read_design_and_fold`).
+pub fn load_design_with(path: &Path, creases: Option<&Path>) -> Result<(Design, Option<f64>)> {
+    let (d, fold) = curvefold_formats::read_design_and_fold(path)?;
     Ok(match creases {
-        Some(b) => curvefold_formats::with_bspline(d, b)?,
-        None => d,
+        Some(b) => (curvefold_formats::with_bspline(d, b)?, fold),
+        None => (d, fold),
     })
 }
 

@@ -104,7 +104,7 @@ fn main() -> Result<()> {
     app.dialogs = FileDialogs::from_env();
     if let Some(p) = &args.design {
         match files::load_design_with(p, args.creases.as_deref()) {
-            Ok(d) => app.opened(d, p.clone(), args.creases.as_deref()),
+            Ok((d, fold)) => app.opened(d, fold, p.clone(), args.creases.as_deref()),
             Err(e) if args.screenshot.is_some() => return Err(e),
             Err(e) => app.state.last_error = Some(format!("{e:#}")),
         }

@@ -666,6 +666,33 @@ fn a_fold_export_reopens_as_its_design_and_save_does_not_write_over_it() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A FOLD exported part-way through the folding motion opens at that T, showing the
+/// model the file holds, and says so; the slider then goes on from there.
+#[test]
+fn a_fold_export_opens_at_the_folding_position_it_was_written_at() {
+    let dir = scratch("fold-at");
+    let design = state::default_design();
+    let model = curvefold_engine::build(&design, -0.25).expect("fig10d builds at T = -0.25");
+    let fold = dir.join("d.fold");
+    std::fs::write(&fold, curvefold_formats::fold::to_string(&design, &model)).expect("write");
+    let mut h = harness();
+    h.state_mut().state.fold_t = 0.5;
+    h.state_mut().open_path(fold);
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(st.fold_t, -0.25);
+    let shown = st.model.as_ref().expect("model");
+    assert_eq!(shown.fold, -0.25);
+    assert_eq!(
+        shown.vertices_3d, model.vertices_3d,
+        "the model the file holds"
+    );
+    let info = st.last_info.as_deref().unwrap_or("");
+    assert!(info.contains("T = -0.2500"), "{info}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn dropping_the_originals_p_txt_and_bspline_txt_opens_fig10d_with_its_creases() {
     let dir = scratch("drop");
