@@ -362,12 +362,19 @@ impl CurvefoldApp {
                 st.last_error = None;
             }
         }
-        self.messages_seen = Some(MessagesSeen {
-            design: st.design.clone(),
-            changed,
-            info: st.last_info.clone(),
-            error: st.last_error.clone(),
-        });
+        let (info, error) = (st.last_info.clone(), st.last_error.clone());
+        match &mut self.messages_seen {
+            // The design is the one seen already: no copy of it each frame.
+            Some(seen) if !changed => (seen.changed, seen.info, seen.error) = (false, info, error),
+            slot => {
+                *slot = Some(MessagesSeen {
+                    design: st.design.clone(),
+                    changed,
+                    info,
+                    error,
+                })
+            }
+        }
     }
 
     /// The file name shown in the title and menu bar.
