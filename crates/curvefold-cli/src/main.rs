@@ -112,6 +112,11 @@ enum Command {
         /// the paper this far apart; at most 100 mm).
         #[arg(long, default_value_t = 0.0, value_parser = parse_thickness, allow_hyphen_values = true)]
         thickness: f64,
+        /// Write nothing, and exit with status 2, where the position is not a valid folded
+        /// form (rulings cross, the mesh tears, the sheet passes through itself, …): for
+        /// scripts that send the file on to a cutter or a printer.
+        #[arg(long)]
+        require_valid: bool,
     },
     /// Print developability and validity measures of the model.
     Metrics {
@@ -646,6 +651,7 @@ fn run(cli: Cli) -> Result<()> {
             no_rulings,
             dash,
             thickness,
+            require_valid,
         } => {
             if output.is_dir() {
                 return Err(BadInput(format!(
@@ -662,6 +668,14 @@ fn run(cli: Cli) -> Result<()> {
             }
             let (d, t) = read_design_at(&design, t)?;
             let (model, invalid) = build_checked(&design, &d, t)?;
+            if let (true, Some(limit)) = (require_valid, &invalid) {
+                return Err(BadInput(format!(
+                    "{}: not written (--require-valid), not a valid folded form: {}",
+                    shown(&output),
+                    limit.describe()
+                ))
+                .into());
+            }
             let ext = match format {
                 Some(f) => f.extension().to_string(),
                 None => output

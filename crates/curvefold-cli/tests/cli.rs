@@ -2760,3 +2760,32 @@ fn a_fold_export_is_read_at_the_folding_position_it_was_written_at() {
         "{err}"
     );
 }
+
+/// `export --require-valid` writes a valid position as without it, and refuses one that is
+/// not (exit 2, the reason named, nothing written: an existing file stays as it was).
+#[test]
+fn require_valid_refuses_to_write_an_invalid_folded_form() {
+    let design = repo().join("examples/fig10d.json");
+    let plain = export(&design, "rv-plain.svg", &[]);
+    let checked = export(&design, "rv-checked.svg", &["--require-valid"]);
+    assert_eq!(
+        std::fs::read(&plain).unwrap(),
+        std::fs::read(&checked).unwrap()
+    );
+    let out = tmp("rv-kept.svg");
+    std::fs::write(&out, "before").unwrap();
+    let o = bin()
+        .arg("export")
+        .arg(&design)
+        .args(["--fold", "0.5", "--require-valid", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("not written (--require-valid)") && err.contains("L1"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "before");
+}
