@@ -1089,18 +1089,22 @@ fn run(cli: Cli) -> Result<()> {
             output,
         } => {
             let (mut d, curve, model) = curve_edit("crease", &design, &curve, &output)?;
-            let side = model.side_of_curve(&curve).ok_or_else(|| {
+            // Its side, and its place among that side's creases (from the primary outwards).
+            let (side, at) = model.place_crease(&d, &curve).map_err(|e| {
                 BadInput(format!(
-                    "{}: the primary crease has no vertices",
+                    "{}: the new crease is not added: {e}",
                     design.display()
                 ))
             })?;
             let id = d.fresh_crease_id(side, |_| false);
-            d.creases.push(AdditionalCrease {
-                id: id.clone(),
-                side,
-                control_points: curve.points.map(|p| [p.x, p.y]),
-            });
+            d.creases.insert(
+                at,
+                AdditionalCrease {
+                    id: id.clone(),
+                    side,
+                    control_points: curve.points.map(|p| [p.x, p.y]),
+                },
+            );
             let side_name = if side == Side::Left { "left" } else { "right" };
             let m = build(&d, 0.0).map_err(|e| {
                 BadInput(format!(
@@ -1108,7 +1112,7 @@ fn run(cli: Cli) -> Result<()> {
                     design.display()
                 ))
             })?;
-            let costs = curvefold_engine::adjust::costs(&m, d.creases.len() - 1);
+            let costs = curvefold_engine::adjust::costs(&m, at);
             write_design(&output, &d)?;
             out!(
                 "added crease {id} on the {side_name} side: {}",

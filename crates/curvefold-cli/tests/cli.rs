@@ -2789,3 +2789,39 @@ fn require_valid_refuses_to_write_an_invalid_folded_form() {
     );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "before");
 }
+
+/// `crease --through` puts a crease drawn between the primary crease and L1 before L1 (it
+/// failed to build after it), and refuses one across the primary crease or across L1,
+/// naming it, without writing anything.
+#[test]
+fn a_new_crease_goes_where_it_lies_among_its_sides_creases() {
+    let design = repo().join("examples/fig10d.json");
+    let out = tmp("between.json");
+    let run = |through: &str, out: &Path| {
+        bin()
+            .arg("crease")
+            .arg(&design)
+            .args(["--through", through, "-o"])
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let o = run("0,75 40,80 70,95 88,120 92,160 90,200", &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let ids: Vec<&str> = (v["creases"].as_array().unwrap().iter())
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["L2", "L1", "R1"]);
+    for (through, names) in [
+        ("-5,150 100,150 205,150", "it crosses the primary crease"),
+        ("0,80 40,120 80,180 60,200", "it crosses crease L1"),
+    ] {
+        let refused = tmp("refused.json");
+        let o = run(through, &refused);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(names), "{err}");
+        assert!(!refused.exists());
+    }
+}

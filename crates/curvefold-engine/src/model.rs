@@ -2223,6 +2223,85 @@ impl Model {
         self.side_of(curve.point(mid))
     }
 
+    /// Where a new additional crease along `curve` goes in `design` (the design this model
+    /// was built from): its side of the primary crease and its place in `design.creases`,
+    /// before the first crease of that side that it lies between the primary crease and
+    /// (creases are built from the primary outwards in that order, so a crease drawn
+    /// between the primary and L1 goes before L1, not after it: at the end of the list it
+    /// met none of the rulings it crosses, L1's far ones being beyond it); at the end where
+    /// there is none. `Err` says why it cannot be added: it does not run from the sheet's
+    /// edge to its edge, or it crosses the primary crease or another crease (which leaves
+    /// it no strip of rulings to fold in).
+    pub fn place_crease(&self, design: &Design, curve: &BSpline) -> Result<(Side, usize), String> {
+        let t = clip_to_sheet(curve, &self.sheet)?;
+        // Where `curve` crosses the polyline `line` inside the sheet: two creases that meet
+        // on its edge (a stroke from the primary crease's start at a corner) do not cross.
+        const EDGE_TOUCH_MM: f64 = 0.5;
+        let crosses = |line: &[DVec2]| {
+            line.windows(2).find_map(|w| {
+                let (d, len2) = (w[1] - w[0], (w[1] - w[0]).length_squared());
+                (curve.line_hits(w[0], d).into_iter())
+                    .filter(|u| (t.0..=t.1).contains(u))
+                    .map(|u| curve.point(u))
+                    .find(|&p| {
+                        let along = (p - w[0]).dot(d) / len2;
+                        len2 > 0.0
+                            && (0.0..=1.0).contains(&along)
+                            && self.sheet.inset(p) > EDGE_TOUCH_MM
+                    })
+            })
+        };
+        let mut primary = vec![self.primary.ends_2d[0]];
+        primary.extend(&self.primary.points_2d);
+        primary.push(self.primary.ends_2d[1]);
+        if let Some(p) = crosses(&primary) {
+            return Err(format!(
+                "it crosses the primary crease near ({:.1}, {:.1}) mm: an additional crease lies on one side of it",
+                p.x, p.y
+            ));
+        }
+        let mid = curve.point(0.5 * (t.0 + t.1));
+        let side = self
+            .side_of(mid)
+            .ok_or_else(|| "the primary crease has no vertices".to_string())?;
+        // The primary crease's vertex nearest the new crease's middle: the two are on the
+        // same side of a crease C (which runs from edge to edge of the convex sheet) iff the
+        // segment between them crosses C an even number of times.
+        let anchor = (self.primary.points_2d.iter())
+            .min_by(|a, b| a.distance_squared(mid).total_cmp(&b.distance_squared(mid)))
+            .copied()
+            .unwrap_or(mid);
+        let mut at = design.creases.len();
+        for (k, c) in design.creases.iter().enumerate() {
+            let other = BSpline::new(c.control_points.map(DVec2::from));
+            let Ok((u0, u1)) = clip_to_sheet(&other, &self.sheet) else {
+                continue;
+            };
+            const SEGMENTS: usize = 256;
+            let line: Vec<DVec2> = (0..=SEGMENTS)
+                .map(|i| other.point(u0 + (u1 - u0) * i as f64 / SEGMENTS as f64))
+                .collect();
+            if let Some(p) = crosses(&line) {
+                return Err(format!(
+                    "it crosses crease {} near ({:.1}, {:.1}) mm: creases may not cross",
+                    c.id, p.x, p.y
+                ));
+            }
+            let crossings = line
+                .windows(2)
+                // (Half-open along C: a crossing at a vertex of C counts once.)
+                .filter(|w| {
+                    crate::overlap::segment_params((mid, anchor), (w[0], w[1]))
+                        .is_some_and(|(a, b)| (0.0..=1.0).contains(&a) && (0.0..1.0).contains(&b))
+                })
+                .count();
+            if c.side == side && at == design.creases.len() && crossings % 2 == 0 {
+                at = k;
+            }
+        }
+        Ok((side, at))
+    }
+
     /// The flat polygon of face `i`.
     pub fn face_polygon(&self, i: usize) -> Vec<DVec2> {
         self.faces[i]

@@ -316,28 +316,33 @@ impl AppState {
                 Some("FOLD: the primary crease must build before a crease can be added".into());
             return None;
         };
-        // A crease runs from the sheet's edge to its edge: a stroke that does not is not
-        // added (it would leave the design without a model until undone).
-        let sheet = curvefold_engine::sheet::Rect::of(&self.design.sheet);
-        if let Err(e) = curvefold_engine::region::clip_to_sheet(&curve, &sheet) {
-            self.last_error = Some(format!("FOLD: the stroke was not added: {e}"));
-            return None;
-        }
-        let side = model.side_of_curve(&curve)?;
+        // A crease runs from the sheet's edge to its edge on one side of the primary crease,
+        // crossing no other: a stroke that does not is not added (it would leave the design
+        // without a model until undone). It goes among its side's creases where it lies.
+        let (side, at) = match model.place_crease(&self.design, &curve) {
+            Ok(place) => place,
+            Err(e) => {
+                self.last_error = Some(format!("FOLD: the stroke was not added: {e}"));
+                return None;
+            }
+        };
         let originals = &self.crease_ui.originals;
         let id = self
             .design
             .fresh_crease_id(side, |id| originals.contains_key(id));
         let control_points = curve.points.map(|p| [p.x, p.y]);
         self.commit();
-        self.design.creases.push(AdditionalCrease {
-            id: id.clone(),
-            side,
-            control_points,
-        });
+        self.design.creases.insert(
+            at,
+            AdditionalCrease {
+                id: id.clone(),
+                side,
+                control_points,
+            },
+        );
         self.crease_ui.originals.insert(id.clone(), control_points);
         self.commit();
-        self.crease_ui.selected = self.design.creases.len() - 1;
+        self.crease_ui.selected = at;
         self.crease_ui.note = None;
         // An earlier stroke's failure is no longer the news.
         if self

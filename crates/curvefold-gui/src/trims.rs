@@ -10,8 +10,13 @@ use curvefold_engine::{DVec2, Model};
 /// Note shown when a TRIM stroke is too short to fit.
 pub const TRIM_TOO_SHORT: &str = "TRIM: stroke too short to fit a trim curve";
 
-/// Prefix of the banner shown when a new trim does not build.
+/// Prefix of the banner shown when a new trim does not build (added to a design that does
+/// not build either: nothing tells whether the trim is at fault).
 pub const TRIM_FAILED: &str = "The new trim does not build";
+
+/// Prefix of the banner shown when a stroke is not added as a trim: the design builds
+/// without it and not with it.
+pub const TRIM_NOT_ADDED: &str = "TRIM: the stroke was not added";
 
 /// Label of the button that removes trim `i` (shown 1-based, as in the trim list).
 pub fn remove_trim_label(i: usize) -> String {
@@ -84,19 +89,30 @@ impl AppState {
     }
 
     /// Finishes a TRIM stroke (mm): fits a B-spline and appends it to the design's trims
-    /// (one undo step). If the model then does not build (the curve must cross the sheet
-    /// from edge to edge), the engine's error is shown in the banner; undo removes the
-    /// trim. Returns whether a trim was added.
+    /// (one undo step). A stroke with which the design no longer builds (the curve must
+    /// cross the sheet from edge to edge) is not added, and the engine's error is shown in
+    /// the banner, as for a FOLD stroke (it used to be added, leaving the design without a
+    /// model until undone); on a design that does not build anyway it is added, with the
+    /// error. Returns whether a trim was added.
     pub fn finish_trim(&mut self, stroke: &[[f64; 2]]) -> bool {
         let pts: Vec<DVec2> = stroke.iter().map(|&p| DVec2::from(p)).collect();
         let Some(curve) = BSpline::fit(&pts) else {
             self.crease_ui.note = Some(TRIM_TOO_SHORT.into());
             return false;
         };
-        self.commit();
-        self.design.trims.push(Trim {
+        let trim = Trim {
             control_points: curve.points.map(|p| [p.x, p.y]),
-        });
+        };
+        if self.model.is_some() {
+            let mut with = self.design.clone();
+            with.trims.push(trim.clone());
+            if let Err(e) = self.rebuilder.build(&with, self.fold_t) {
+                self.last_error = Some(format!("{TRIM_NOT_ADDED}: {e}"));
+                return false;
+            }
+        }
+        self.commit();
+        self.design.trims.push(trim);
         self.commit();
         self.crease_ui.note = None;
         self.refresh();

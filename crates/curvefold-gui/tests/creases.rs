@@ -86,6 +86,70 @@ fn a_stroke_on_the_other_side_is_a_right_crease() {
     assert_eq!(st.design.creases[1].side, Side::Right);
 }
 
+/// A stroke between the primary crease and L1 goes before L1 (creases are built from the
+/// primary outwards in the design's order: at the end it met none of the rulings it
+/// crosses and did not build); one across the primary crease, or across another crease,
+/// is not added, and the banner says what it crosses.
+#[test]
+fn a_stroke_goes_among_its_sides_creases_where_it_lies_and_one_across_a_crease_is_refused() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(FOLD).click();
+    h.run();
+    let between = [
+        [0.0, 75.0],
+        [40.0, 80.0],
+        [70.0, 95.0],
+        [88.0, 120.0],
+        [92.0, 160.0],
+        [90.0, 200.0],
+    ];
+    let stroke: Vec<[f64; 2]> = (0..=40)
+        .map(|i| {
+            let u = i as f64 / 40.0 * 5.0;
+            let (k, f) = ((u as usize).min(4), u - (u as usize).min(4) as f64);
+            let (a, b) = (between[k], between[k + 1]);
+            [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f]
+        })
+        .collect();
+    draw(&mut h, &stroke);
+    let st = &h.state().state;
+    let ids: Vec<&str> = st.design.creases.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, ["L2", "L1", "R1"], "the new crease goes before L1");
+    assert_eq!(st.crease_ui.selected, 0);
+    let m = st
+        .model
+        .as_ref()
+        .expect("it builds (its rulings may cross)");
+    assert!(
+        m.creases
+            .iter()
+            .any(|c| c.id == "L2" && c.points_2d.len() >= 2)
+    );
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(h.state().state.design, design);
+    // Across the sheet, through L1, the primary crease and R1.
+    draw(&mut h, &[[-5.0, 150.0], [100.0, 150.0], [205.0, 150.0]]);
+    let st = &h.state().state;
+    assert_eq!(st.design, design, "not added");
+    assert!(st.model.is_some());
+    let banner = st.last_error.clone().unwrap_or_default();
+    assert!(
+        banner.starts_with("FOLD: the stroke was not added: it crosses"),
+        "{banner}"
+    );
+    // Across L1 only.
+    draw(
+        &mut h,
+        &[[0.0, 80.0], [40.0, 120.0], [80.0, 180.0], [60.0, 200.0]],
+    );
+    let st = &h.state().state;
+    assert_eq!(st.design, design, "not added");
+    let banner = st.last_error.clone().unwrap_or_default();
+    assert!(banner.contains("it crosses crease L1"), "{banner}");
+}
+
 #[test]
 fn a_fold_stroke_from_the_start_handle_does_not_move_the_start() {
     let mut design = state::default_design();

@@ -4,7 +4,7 @@
 
 use curvefold_engine::Design;
 use curvefold_gui::app::{FOLD, REMOVE_TRIM, TRIM};
-use curvefold_gui::trims::{TRIM_FAILED, faces_area, remove_trim_label};
+use curvefold_gui::trims::{TRIM_FAILED, TRIM_NOT_ADDED, faces_area, remove_trim_label};
 use curvefold_gui::{CurvefoldApp, state};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -115,7 +115,7 @@ fn a_stroke_across_a_corner_cuts_it_off_and_remove_trim_and_undo_restore_it() {
 }
 
 #[test]
-fn a_stroke_that_does_not_reach_the_edge_shows_the_engines_error_and_undo_removes_it() {
+fn a_stroke_that_does_not_reach_the_edge_is_not_added_and_says_why() {
     let design = primary_only();
     let mut h = harness_with(design.clone(), false);
     h.get_by_label(TRIM).click();
@@ -123,22 +123,33 @@ fn a_stroke_that_does_not_reach_the_edge_shows_the_engines_error_and_undo_remove
     // Inside the sheet only: the curve does not cross the sheet from edge to edge.
     draw(&mut h, &line([20.0, 150.0], [60.0, 180.0], 20));
     let st = &h.state().state;
-    assert_eq!(st.design.trims.len(), 1, "the trim is kept, with an error");
-    let err = st.build_error.clone().expect("the engine refuses it");
-    assert!(err.contains("trims[0]"), "{err}");
+    assert_eq!(st.design, design, "the trim is not added");
+    assert!(
+        st.model.is_some() && st.build_error.is_none(),
+        "the model stays"
+    );
     let banner = st.last_error.clone().expect("banner");
     assert!(
-        banner.starts_with(TRIM_FAILED) && banner.contains(&err),
+        banner.starts_with(TRIM_NOT_ADDED) && banner.contains("trims[0]"),
         "{banner}"
     );
     h.get_by_label(&format!("Error: {banner}"));
-    h.get_by_label("Undo").click();
+    // Nothing to undo.
+    assert!(!h.state().state.can_undo());
+    // On a design that does not build anyway the stroke is added, with the error.
+    // (fig10d with control point 3's k doubled: L1 then crosses P.)
+    let mut broken = curvefold_gui::state::default_design();
+    broken.primary.control_points[3].k = 0.02;
+    broken.primary.normalize();
+    let mut h = harness_with(broken.clone(), false);
+    assert!(h.state().state.model.is_none());
+    h.get_by_label(TRIM).click();
     h.run();
+    draw(&mut h, &line([20.0, 150.0], [60.0, 180.0], 20));
     let st = &h.state().state;
-    assert_eq!(st.design, design);
-    assert!(st.model.is_some() && st.build_error.is_none());
-    // The banner went with the trim (it stayed up after the undo).
-    assert!(st.last_error.is_none(), "{:?}", st.last_error);
+    assert_eq!(st.design.trims.len(), 1);
+    let banner = st.last_error.clone().expect("banner");
+    assert!(banner.starts_with(TRIM_FAILED), "{banner}");
 }
 
 #[test]
