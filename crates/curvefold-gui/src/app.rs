@@ -5,7 +5,8 @@ use crate::filedialog::{self, FileDialog, Outcome};
 use crate::files::{self, Autosave, ExportKind};
 use crate::portal;
 use crate::state::{
-    AppState, PendingAction, ViewPreset, mode_label, param_label, param_range, param_unit,
+    AppState, PendingAction, ViewPreset, mode_label, param_label, param_limit, param_range,
+    param_unit,
 };
 use curvefold_engine::design::limits;
 use curvefold_engine::{ControlMode, Design, Param};
@@ -403,9 +404,16 @@ impl CurvefoldApp {
         let undo = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
         let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
         let open = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
-        if ctx.egui_wants_keyboard_input() || self.file_dialog.is_some() {
+        let quit = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
+        if ctx.egui_wants_keyboard_input()
+            || self.file_dialog.is_some()
+            || self.state.pending.is_some()
+            || self.recover.is_some()
+        {
             // A text field has the keyboard: its own Ctrl+Z etc. win. The built-in file
-            // dialog is modal: no other file action until it is closed.
+            // dialog and the prompts (unsaved changes, recovery) are modal: no edit and no
+            // other file action until they are answered (Ctrl+Z undid the design behind
+            // "Unsaved changes", and Ctrl+O there turned New into Open).
             return;
         }
         if ctx.input_mut(|i| i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y)) {
@@ -419,11 +427,15 @@ impl CurvefoldApp {
         if ctx.input_mut(|i| i.consume_shortcut(&open)) {
             self.request(PendingAction::Open);
         }
+        if ctx.input_mut(|i| i.consume_shortcut(&quit)) {
+            // As File → Quit: the window's close, which asks first where it must.
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
     }
 
     fn close_request(&mut self, ctx: &egui::Context) {
         if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close {
-            if self.state.dirty && self.screenshot.is_none() {
+            if self.asks_before(&PendingAction::Quit) && self.screenshot.is_none() {
                 ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
                 self.state.pending = Some(PendingAction::Quit);
             } else {
@@ -432,9 +444,16 @@ impl CurvefoldApp {
         }
     }
 
-    /// Asks before discarding unsaved changes, then does `action`.
+    /// Whether `action` must ask first: it would discard unsaved changes, or quit while
+    /// OPTIMIZE runs (its result would be lost; New and Open stop it and say so).
+    fn asks_before(&self, action: &PendingAction) -> bool {
+        self.state.dirty || (*action == PendingAction::Quit && self.state.crease_ui.optimizing())
+    }
+
+    /// Asks before discarding unsaved changes (or a running OPTIMIZE's result, when
+    /// quitting), then does `action`.
     pub fn request(&mut self, action: PendingAction) {
-        if self.state.dirty {
+        if self.asks_before(&action) {
             self.state.pending = Some(action);
         } else {
             self.perform(action);
@@ -816,7 +835,10 @@ impl CurvefoldApp {
                     );
                 });
                 ui.separator();
-                if ui.button("Quit").clicked() {
+                if ui
+                    .add(egui::Button::new("Quit").shortcut_text("Ctrl+Q"))
+                    .clicked()
+                {
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
             });
@@ -981,7 +1003,11 @@ impl CurvefoldApp {
 
         let n = st.design.primary.control_points.len();
         let mut idx = st.selected_cp;
-        ui.add(egui::Slider::new(&mut idx, 0..=n.saturating_sub(1)).text(CONTROL_POINT_INDEX));
+        ui.add(
+            egui::Slider::new(&mut idx, 0..=n.saturating_sub(1))
+                .text(CONTROL_POINT_INDEX)
+                .custom_parser(finite_number),
+        );
         st.selected_cp = idx.min(n.saturating_sub(1));
 
         let p = st.selected_param;
@@ -996,6 +1022,7 @@ impl CurvefoldApp {
             egui::Slider::new(&mut v, param_range(p))
                 .text(PARAMETER_VALUE)
                 .clamping(egui::SliderClamping::Never)
+                .custom_parser(finite_number)
                 .fixed_decimals(decimals)
                 // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
                 // built k = 0 on the way, and undo stepped through "0", "0.0", …).
@@ -1006,6 +1033,11 @@ impl CurvefoldApp {
             ui.add(
                 egui::DragValue::new(&mut v)
                     .speed(speed)
+                    // The design's limits (|k|, |k2D|, |τ| ≤ 1000 1/mm, |α| ≤ 90°): a typed
+                    // 1e9 set k to it, and the model failed on it.
+                    .range(param_limit(p))
+                    .clamp_existing_to_range(false)
+                    .custom_parser(finite_number)
                     .max_decimals(6)
                     .update_while_editing(false)
                     .suffix(format!(" {}", param_unit(p))),
@@ -1041,7 +1073,11 @@ impl CurvefoldApp {
                 st.playing = false;
             }
         });
-        ui.add(egui::Slider::new(&mut st.fold_t, -1.0..=1.0).text(FOLDING_MOTION));
+        ui.add(
+            egui::Slider::new(&mut st.fold_t, -1.0..=1.0)
+                .text(FOLDING_MOTION)
+                .custom_parser(finite_number),
+        );
         foldable_range_bar(ui, st);
 
         ui.separator();
@@ -1264,14 +1300,23 @@ impl CurvefoldApp {
             return;
         };
         let mut choice = None;
+        let (dirty, optimizing) = (self.state.dirty, self.state.crease_ui.optimizing());
         let modal = egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
-            ui.heading("Unsaved changes");
-            ui.label("The design has changes that are not saved.");
+            if dirty {
+                ui.heading("Unsaved changes");
+                ui.label("The design has changes that are not saved.");
+            } else {
+                ui.heading("OPTIMIZE is running");
+            }
+            if optimizing && action == PendingAction::Quit {
+                ui.label("Quitting stops OPTIMIZE: its result is lost.");
+            }
             ui.horizontal(|ui| {
-                if ui.button("Save").clicked() {
+                if dirty && ui.button("Save").clicked() {
                     choice = Some(0);
                 }
-                if ui.button("Discard changes").clicked() {
+                let go = if dirty { "Discard changes" } else { "Quit" };
+                if ui.button(go).clicked() {
                     choice = Some(1);
                 }
                 if ui.button("Cancel").clicked() {
@@ -1625,7 +1670,9 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
         let l = ui.label("max evaluations");
         ui.add_enabled(
             !running,
-            egui::DragValue::new(&mut st.crease_ui.max_evals).range(1..=100_000),
+            egui::DragValue::new(&mut st.crease_ui.max_evals)
+                .range(1..=100_000)
+                .custom_parser(finite_number),
         )
         .labelled_by(l.id);
     });
@@ -1724,6 +1771,17 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
     }
 }
 
+/// A typed number, as egui reads it (spaces ignored, "−" for "-"), if it is finite: "nan"
+/// and "inf" are no edit (a bounded field clamped NaN to its maximum: T became 1, the
+/// spacing 50 mm).
+pub fn finite_number(text: &str) -> Option<f64> {
+    let text: String = (text.chars())
+        .filter(|c| !c.is_whitespace())
+        .map(|c| if c == '−' { '-' } else { c })
+        .collect();
+    text.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
 fn drag_row(
     ui: &mut egui::Ui,
     label: &str,
@@ -1743,6 +1801,7 @@ fn drag_row(
             // A value outside the range comes from a file: shown as it is (clamping it here
             // would change the design just by showing it); only edits are clamped.
             .clamp_existing_to_range(false)
+            .custom_parser(finite_number)
             .max_decimals(4)
             .update_while_editing(false)
             .suffix(suffix),

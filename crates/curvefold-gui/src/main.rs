@@ -129,6 +129,8 @@ fn main() -> Result<()> {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title("curvefold")
+            // The window's class (X11 WM_CLASS, Wayland app id): it was empty.
+            .with_app_id("curvefold")
             .with_inner_size([1280.0, 800.0])
             .with_min_inner_size([800.0, 500.0]),
         ..Default::default()

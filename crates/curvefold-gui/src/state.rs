@@ -557,6 +557,16 @@ pub fn param_unit(p: Param) -> &'static str {
     if p == Param::Alpha { "°" } else { "1/mm" }
 }
 
+/// The values a parameter may take in the UI's units (the design's limits: |k|, |k2D|,
+/// |τ| ≤ 1000 1/mm, |α| ≤ 90°); [`param_range`] is the slider's usual span within them.
+pub fn param_limit(p: Param) -> std::ops::RangeInclusive<f64> {
+    let c = curvefold_engine::design::limits::MAX_CURVATURE;
+    match p {
+        Param::Alpha => -90.0..=90.0,
+        _ => -c..=c,
+    }
+}
+
 /// Slider range of a parameter in UI units.
 pub fn param_range(p: Param) -> std::ops::RangeInclusive<f64> {
     match p {

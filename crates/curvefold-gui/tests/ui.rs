@@ -239,6 +239,34 @@ fn start_point_is_clamped_to_the_sheet() {
     assert_eq!(h.state().state.design.primary.start, [0.0, 0.0]);
 }
 
+/// The "Unsaved changes" prompt is modal for the keyboard too: Ctrl+Z does not undo the
+/// design behind it, and Ctrl+O does not turn the New it asks about into an Open.
+#[test]
+fn shortcuts_wait_while_the_unsaved_changes_prompt_is_up() {
+    let mut h = harness();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.03);
+    h.run();
+    let edited = h.state().state.design.clone();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("New").click();
+    h.run();
+    assert_eq!(
+        h.state().state.pending,
+        Some(curvefold_gui::state::PendingAction::New)
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::O);
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design, edited, "Ctrl+Z behind the prompt undid the edit");
+    assert_eq!(st.pending, Some(curvefold_gui::state::PendingAction::New));
+    h.get_by_label("Discard changes").click();
+    h.run();
+    assert_eq!(h.state().state.design, curvefold_engine::Design::default());
+}
+
 #[test]
 fn unsaved_changes_prompt_before_new() {
     let mut h = harness();
@@ -469,6 +497,34 @@ fn quitting_with_unsaved_changes_asks_first() {
     )));
 }
 
+/// Quitting a saved design while OPTIMIZE runs asks first (its result would be lost: the
+/// window closed at once); Quit then closes it.
+#[test]
+fn quitting_while_optimize_runs_asks_first() {
+    let mut h = common::harness_with(state::default_design(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    h.get_by_label(curvefold_gui::app::OPTIMIZE).click();
+    h.step();
+    h.step();
+    assert!(h.state().state.crease_ui.optimizing());
+    assert!(!h.state().state.dirty);
+    close_window(&mut h);
+    h.step();
+    assert_eq!(
+        h.state().state.pending,
+        Some(curvefold_gui::state::PendingAction::Quit)
+    );
+    assert!(sent(&h, |c| matches!(
+        c,
+        egui::ViewportCommand::CancelClose
+    )));
+    h.step();
+    h.get_by_label("Quitting stops OPTIMIZE: its result is lost.");
+    h.get_by_label("Quit").click();
+    h.step();
+    assert!(sent(&h, |c| matches!(c, egui::ViewportCommand::Close)));
+}
+
 #[test]
 fn quitting_a_saved_design_does_not_ask() {
     let mut h = harness();
@@ -507,6 +563,44 @@ fn typing_a_value_is_one_undo_step() {
     assert_eq!(st.undo_stack.len(), 1, "one step for the whole typed value");
     h.state_mut().state.undo();
     assert_eq!(h.state().state.design, original);
+}
+
+/// Types `text` into the spin button `label` and presses Enter.
+fn type_into(h: &mut Harness<'static, CurvefoldApp>, label: &str, text: &str) {
+    h.get_by_role_and_label(Role::SpinButton, label).click();
+    h.run();
+    h.get_by_role_and_label(Role::SpinButton, label).focus();
+    h.run();
+    for _ in 0..12 {
+        h.key_press(egui::Key::Backspace);
+        h.key_press(egui::Key::Delete);
+    }
+    h.run();
+    for ch in text.chars() {
+        h.get_by_role_and_label(Role::SpinButton, label)
+            .type_text(&ch.to_string());
+        h.run();
+    }
+    h.key_press(egui::Key::Enter);
+    h.run();
+}
+
+/// A typed parameter is held to the design's limits (1e9 set k to it, and the model
+/// failed on it), and "nan" or "inf" is no edit (a bounded field took NaN as its maximum).
+#[test]
+fn typed_values_keep_to_the_limits_and_nan_is_no_edit() {
+    let mut h = harness();
+    type_into(&mut h, "k =", "1e9");
+    let k = h.state().state.design.primary.control_points[0].k;
+    assert_eq!(k, curvefold_engine::design::limits::MAX_CURVATURE);
+    h.state_mut().state.undo();
+    h.run();
+    let before = h.state().state.design.clone();
+    for field in ["k =", "start x"] {
+        type_into(&mut h, field, "nan");
+        type_into(&mut h, field, "inf");
+    }
+    assert_eq!(h.state().state.design, before);
 }
 
 #[test]
