@@ -2290,12 +2290,17 @@ fn crease_and_trim_commands_edit_a_design_headless() {
 
     // Bad curves: one line naming what is wrong, nothing written.
     let cases: [(&str, &str, &str, &str); 8] = [
-        ("crease", "--through", "190,10 195,12", "does not build"),
+        (
+            "crease",
+            "--through",
+            "190,10 195,12",
+            "is not added: it starts inside the sheet",
+        ),
         (
             "crease",
             "--through",
             "100,-5 100,205",
-            "it crosses crease P near",
+            "is not added: it crosses the primary crease near",
         ),
         ("crease", "--through", "1,2 x", "\"x\" is not a point"),
         ("crease", "--control-points", "1,2 3,4", "exactly 6"),

@@ -166,6 +166,12 @@ pub struct CurvefoldApp {
     last_autosave: Option<f64>,
     autosaved: Option<Design>,
     recover: Option<PathBuf>,
+    /// Autosaves of other windows that did not close cleanly ([`Autosave::orphans`]),
+    /// offered once this window's own is answered.
+    orphans: Vec<Autosave>,
+    /// Opens a new window recovering autosave slot k (`curvefold-gui --recover-slot k`;
+    /// tests replace it).
+    pub spawn_recovery: fn(usize) -> std::io::Result<()>,
     screenshot: Option<ScreenshotJob>,
     png_export: PngResult,
     png_pending: Option<PathBuf>,
@@ -209,6 +215,8 @@ impl CurvefoldApp {
             last_autosave: None,
             autosaved: None,
             recover: None,
+            orphans: Vec::new(),
+            spawn_recovery: spawn_recovery_window,
             screenshot: None,
             png_export: Arc::new(Mutex::new(None)),
             png_pending: None,
@@ -226,10 +234,25 @@ impl CurvefoldApp {
 
     /// Enables autosave into `dir`; if an autosave newer than the last clean exit is there,
     /// the app offers to recover it.
-    pub fn with_autosave(mut self, dir: PathBuf) -> Self {
+    pub fn with_autosave(self, dir: PathBuf) -> Self {
+        self.with_autosave_slot(dir, None)
+    }
+
+    /// [`CurvefoldApp::with_autosave`] in slot `slot` where it is free (a window opened to
+    /// recover that slot's work), else in the first free one. Other windows' work left by
+    /// a crash is offered too ([`Autosave::orphans`]): each opens in a window of its own.
+    pub fn with_autosave_slot(mut self, dir: PathBuf, slot: Option<usize>) -> Self {
         // A slot of its own while it runs ([`Autosave::claim`]).
-        let (a, lock) = Autosave::claim(dir);
+        let (a, lock) = match slot {
+            Some(k) => Autosave::claim_slot(dir, k),
+            None => Autosave::claim(dir),
+        };
         self.recover = a.recoverable();
+        self.orphans = if slot.is_some() {
+            Vec::new()
+        } else {
+            a.orphans()
+        };
         self.autosave = Some(a);
         self.autosave_lock = lock;
         self
@@ -409,6 +432,7 @@ impl CurvefoldApp {
             || self.file_dialog.is_some()
             || self.state.pending.is_some()
             || self.recover.is_some()
+            || !self.orphans.is_empty()
         {
             // A text field has the keyboard: its own Ctrl+Z etc. win. The built-in file
             // dialog and the prompts (unsaved changes, recovery) are modal: no edit and no
@@ -1278,6 +1302,10 @@ impl CurvefoldApp {
             }
         }
 
+        if self.recover.is_none() && !self.orphans.is_empty() {
+            self.orphans_prompt(ctx);
+        }
+
         // The built-in file dialog under the unsaved-changes prompt when both are open (the
         // window's close asked for while the dialog was open); one opened by the prompt's
         // Save is drawn at once.
@@ -1290,6 +1318,65 @@ impl CurvefoldApp {
         if self.quit_ctx_pending {
             self.quit_ctx_pending = false;
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    /// The offer of other windows' autosaves left by a crash ([`Autosave::orphans`]): each
+    /// opens in a new window (which recovers it as its own), or they are discarded, or
+    /// left for the next start.
+    fn orphans_prompt(&mut self, ctx: &egui::Context) {
+        let mut choice = None;
+        let n = self.orphans.len();
+        egui::Modal::new(egui::Id::unique("orphans")).show(ctx, |ui| {
+            ui.heading(ORPHANS_HEADING);
+            ui.label(if n == 1 {
+                "Another window did not close cleanly; its autosave holds work not saved:"
+                    .to_string()
+            } else {
+                format!(
+                    "{n} other windows did not close cleanly; their autosaves hold work not saved:"
+                )
+            });
+            for a in &self.orphans {
+                ui.label(match a.document() {
+                    Some(doc) => format!("• unsaved work on {}", doc.display()),
+                    None => format!("• untitled work ({})", a.file().display()),
+                });
+            }
+            ui.horizontal(|ui| {
+                if ui.button(ORPHANS_OPEN).clicked() {
+                    choice = Some(0);
+                }
+                if ui.button(ORPHANS_DISCARD).clicked() {
+                    choice = Some(1);
+                }
+                if ui.button("Later").clicked() {
+                    choice = Some(2);
+                }
+            });
+        });
+        let Some(choice) = choice else {
+            return;
+        };
+        let orphans = std::mem::take(&mut self.orphans);
+        match choice {
+            0 => {
+                let failed: Vec<String> = (orphans.iter())
+                    .filter_map(|a| (self.spawn_recovery)(a.slot).err().map(|e| e.to_string()))
+                    .collect();
+                if let Some(e) = failed.first() {
+                    self.state.last_error = Some(format!("cannot open a window to recover: {e}"));
+                }
+            }
+            1 => {
+                for a in &orphans {
+                    if let Err(e) = a.mark_clean_exit() {
+                        self.state.last_error = Some(format!("{e:#}"));
+                    }
+                }
+            }
+            // Offered again at the next start.
+            _ => {}
         }
     }
 
@@ -1769,6 +1856,22 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
     if let Some(i) = remove {
         st.remove_trim(i);
     }
+}
+
+/// Heading of the offer of other windows' autosaves ([`Autosave::orphans`]).
+pub const ORPHANS_HEADING: &str = "Recover the work of other windows?";
+/// Its button that opens each in a new window.
+pub const ORPHANS_OPEN: &str = "Open each in a new window";
+/// Its button that discards them.
+pub const ORPHANS_DISCARD: &str = "Discard their autosaves";
+
+/// Starts `curvefold-gui --recover-slot slot`: a new window that recovers that autosave.
+fn spawn_recovery_window(slot: usize) -> std::io::Result<()> {
+    std::process::Command::new(std::env::current_exe()?)
+        .arg("--recover-slot")
+        .arg(slot.to_string())
+        .spawn()
+        .map(drop)
 }
 
 /// A typed number, as egui reads it (spaces ignored, "−" for "-"), if it is finite: "nan"

@@ -267,21 +267,54 @@ impl Autosave {
     pub fn claim(dir: PathBuf) -> (Self, Option<std::fs::File>) {
         if std::fs::create_dir_all(&dir).is_ok() {
             for slot in 0..SLOTS {
-                let path = dir.join(format!("slot-{slot}.lock"));
-                let Ok(f) = std::fs::OpenOptions::new()
-                    .create(true)
-                    .truncate(false)
-                    .write(true)
-                    .open(&path)
-                else {
-                    break;
-                };
-                if f.try_lock().is_ok() {
-                    return (Self { dir, slot }, Some(f));
+                match Self::lock(&dir, slot) {
+                    Ok(Some(f)) => return (Self { dir, slot }, Some(f)),
+                    Ok(None) => {}
+                    Err(_) => break,
                 }
             }
         }
         (Self::new(dir), None)
+    }
+
+    /// Slot `slot` of `dir` and its lock, if no running app holds it (a window started to
+    /// recover that slot's work: [`Autosave::orphans`]); else [`Autosave::claim`]'s slot.
+    pub fn claim_slot(dir: PathBuf, slot: usize) -> (Self, Option<std::fs::File>) {
+        if slot < SLOTS
+            && std::fs::create_dir_all(&dir).is_ok()
+            && let Ok(Some(f)) = Self::lock(&dir, slot)
+        {
+            return (Self { dir, slot }, Some(f));
+        }
+        Self::claim(dir)
+    }
+
+    /// The lock of slot `slot` of `dir` if no running app holds it (`Ok(None)` if one does).
+    fn lock(dir: &Path, slot: usize) -> std::io::Result<Option<std::fs::File>> {
+        let f = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(dir.join(format!("slot-{slot}.lock")))?;
+        Ok(f.try_lock().is_ok().then_some(f))
+    }
+
+    /// The other slots of this directory whose app is not running (no lock held) and whose
+    /// autosave is newer than their last clean exit: work of other windows that did not
+    /// close cleanly (after a crash with two windows open, restarting one offered only its
+    /// own slot's work, and the other's waited unseen until a second window was started).
+    pub fn orphans(&self) -> Vec<Autosave> {
+        (0..SLOTS)
+            .filter(|&slot| slot != self.slot)
+            .map(|slot| Autosave {
+                dir: self.dir.clone(),
+                slot,
+            })
+            .filter(|a| {
+                // A slot without an autosave gets no lock file made for it.
+                a.recoverable().is_some() && matches!(Self::lock(&a.dir, a.slot), Ok(Some(_)))
+            })
+            .collect()
     }
 
     fn name(&self, stem: &str, ext: &str) -> PathBuf {

@@ -30,6 +30,8 @@ struct Args {
     screenshot: Option<PathBuf>,
     view: Option<ViewPreset>,
     test_edit: bool,
+    /// Hidden: the autosave slot to recover (a window opened for another's work).
+    recover_slot: Option<usize>,
 }
 
 const USAGE: &str = "usage: curvefold-gui [DESIGN.json | DESIGN.fold | P.txt [bspline.txt]] [--fold T] [--view top|front|iso] [--screenshot PATH.png]";
@@ -72,6 +74,15 @@ fn parse_args() -> Result<Args> {
             }
             // Hidden, for tests (see the module docs).
             Some("--test-edit") => args.test_edit = true,
+            // Hidden: opened by a window offering another window's autosave.
+            Some("--recover-slot") => {
+                let v = it.next().context("--recover-slot needs a slot number")?;
+                args.recover_slot = Some(
+                    v.to_string_lossy()
+                        .parse()
+                        .with_context(|| format!("--recover-slot {v:?} is not a number"))?,
+                );
+            }
             Some("--screenshot") => {
                 let v = it.next().context("--screenshot needs a PNG path")?;
                 args.screenshot = Some(PathBuf::from(v));
@@ -122,7 +133,7 @@ fn main() -> Result<()> {
     app = match args.screenshot {
         Some(p) => app.with_screenshot(p),
         None => match files::state_dir() {
-            Some(dir) => app.with_autosave(dir),
+            Some(dir) => app.with_autosave_slot(dir, args.recover_slot),
             None => app,
         },
     };

@@ -452,6 +452,74 @@ fn autosave_is_written_and_offered_for_recovery() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The slots `spawn_recovery` was asked to open (one test uses it).
+static SPAWNED: std::sync::Mutex<Vec<usize>> = std::sync::Mutex::new(Vec::new());
+
+/// After a crash with two windows open, the window started next offers the other window's
+/// autosave too (it was offered only once a second window was started): opened in a new
+/// window (`--recover-slot`, which recovers it as its own), discarded, or left for later.
+#[test]
+fn other_windows_autosaves_are_offered_after_a_crash() {
+    use curvefold_gui::app::{ORPHANS_DISCARD, ORPHANS_HEADING, ORPHANS_OPEN};
+    use curvefold_gui::files::Autosave;
+    let dir = std::env::temp_dir().join(format!("cf-gui-orphans-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    // Window B's work in slot 1, never closed cleanly (its lock went with its process).
+    let mut edited = state::default_design();
+    edited.primary.control_points[0].tau = 0.0042;
+    let b = Autosave {
+        dir: dir.clone(),
+        slot: 1,
+    };
+    b.write(
+        &edited,
+        Some(std::path::Path::new("/somewhere/fig10e.json")),
+    )
+    .expect("write");
+    let start = |slot: Option<usize>| {
+        let mut app =
+            CurvefoldApp::new(state::default_design()).with_autosave_slot(dir.clone(), slot);
+        app.spawn_recovery = |k| {
+            SPAWNED.lock().unwrap().push(k);
+            Ok(())
+        };
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+        h.run();
+        h
+    };
+    // Later: nothing happens, and it is offered again at the next start.
+    let mut h = start(None);
+    h.get_by_label(ORPHANS_HEADING);
+    h.get_by_label("• unsaved work on /somewhere/fig10e.json");
+    h.get_by_label("Later").click();
+    h.run();
+    assert!(h.query_by_label(ORPHANS_HEADING).is_none());
+    drop(h);
+    // Open: a window for slot 1.
+    let mut h = start(None);
+    h.get_by_label(ORPHANS_OPEN).click();
+    h.run();
+    assert_eq!(*SPAWNED.lock().unwrap(), [1]);
+    drop(h);
+    // That window claims slot 1 and offers its autosave as its own.
+    let mut h = start(Some(1));
+    assert!(h.query_by_label(ORPHANS_HEADING).is_none());
+    h.get_by_label("Recover").click();
+    h.run();
+    assert_eq!(h.state().state.design, edited);
+    drop(h);
+    // Discard: slot 1's autosave is no work to recover any more.
+    let mut h = start(None);
+    h.get_by_label(ORPHANS_DISCARD).click();
+    h.run();
+    assert!(b.recoverable().is_none());
+    drop(h);
+    assert!(start(None).query_by_label(ORPHANS_HEADING).is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn close_window(h: &mut Harness<'static, CurvefoldApp>) {
     h.input_mut()
         .viewports
