@@ -845,8 +845,20 @@ impl CurvefoldApp {
                     self.ask_file(FilePurpose::ImportCreases);
                 }
                 ui.menu_button("Export", |ui| {
+                    // Nothing to export without a model (but the window's PNG): the
+                    // items say so instead of an error after the file dialog.
+                    let built = self.state.model.is_some();
                     for kind in ExportKind::ALL {
-                        if ui.button(kind.label()).clicked() {
+                        if ui
+                            .add_enabled(
+                                built || kind == ExportKind::Png,
+                                egui::Button::new(kind.label()),
+                            )
+                            .on_disabled_hover_text(
+                                "No model to export: the design does not build (see the error)",
+                            )
+                            .clicked()
+                        {
                             self.export(kind);
                         }
                     }

@@ -100,7 +100,7 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
         for (id, title, series) in graphs {
             ui.vertical(|ui| {
                 ui.set_width(width);
-                ui.horizontal_wrapped(|ui| {
+                let header = ui.horizontal_wrapped(|ui| {
                     ui.label(egui::RichText::new(title).small().strong());
                     for ser in &series {
                         ui.label(
@@ -126,7 +126,10 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                     .include_y(if y1.is_finite() { y1 } else { 0.0 })
                     .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
                     .y_axis_formatter(y_label)
-                    .height((height - 20.0).max(40.0))
+                    // What the title leaves: at a small window it wraps to two or three
+                    // lines, and a plot of the height less one line pushed its first
+                    // lines out of the panel ("k k2D" with no "curvature").
+                    .height(plot_height(height, header.response.rect.height()))
                     .width(width)
                     .link_axis(group, [true, false])
                     .x_axis_label("s (mm)")
@@ -191,12 +194,18 @@ pub const DTAU_COLOR: Color32 = Color32::from_rgb(200, 120, 230);
 /// Colour of |Δβ| in the crease-cost graph.
 pub const DBETA_COLOR: Color32 = Color32::from_rgb(240, 160, 40);
 
+/// A plot's height under a title `title` points high, in a column `height` points high:
+/// the same as under one line of title (a row of 20 points), less where the title wraps.
+fn plot_height(height: f32, title: f32) -> f32 {
+    (height - 20.0_f32.max(title)).max(40.0)
+}
+
 /// The cost along the selected additional crease (paper Fig. 7): |Δτ| (×1000, in 1/mm, so
 /// that it shares the axis with the angle) and |Δβ| (degrees) against its arc length.
 fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
     let k = st.crease_ui.selected;
     let id = st.design.creases.get(k).map(|c| c.id.as_str());
-    ui.horizontal_wrapped(|ui| {
+    let header = ui.horizontal_wrapped(|ui| {
         let title = match id {
             Some(id) => format!("cost along {id}:"),
             None => "cost along a crease:".to_string(),
@@ -219,7 +228,7 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
     Plot::new("plot_crease_cost")
         .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
         .y_axis_formatter(y_label)
-        .height((height - 20.0).max(40.0))
+        .height(plot_height(height, header.response.rect.height()))
         .width(width)
         .x_axis_label("s along the crease (mm)")
         .show(ui, |pui| {

@@ -305,12 +305,18 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             m.gap_area_mm2
         ));
     }
+    // The rings the warnings point at (centre, radius, stroke): painted again over the
+    // texts, which would otherwise hide one near the sheet's bottom edge.
+    let mut rings: Vec<(Pos2, f32, Stroke)> = Vec::new();
     // Where the folded sheet passes through itself (paper cannot): ringed on the pattern.
     if let Some(m) = st.current_metrics()
         && let Some([x, y]) = m.self_intersection_at
     {
-        let c = tf.to_screen([x, y]);
-        painter.circle_stroke(c, 11.0, Stroke::new(2.0, Color32::from_rgb(255, 120, 60)));
+        rings.push((
+            tf.to_screen([x, y]),
+            11.0,
+            Stroke::new(2.0, Color32::from_rgb(255, 120, 60)),
+        ));
         warnings.push(format!(
             "The folded sheet passes through itself at ({x:.1}, {y:.1}) mm (ringed)"
         ));
@@ -324,16 +330,19 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
                 for &j in &c.far_mirrored {
                     if let (Some(a), Some(b)) = (c.points_2d.get(j), c.points_2d.get(j + 1)) {
                         let mid = 0.5 * (*a + *b);
-                        painter.circle_stroke(
+                        rings.push((
                             tf.to_screen([mid.x, mid.y]),
                             9.0,
                             Stroke::new(2.0, Color32::from_rgb(220, 40, 40)),
-                        );
+                        ));
                     }
                 }
             }
             warnings.push(format!("{n} far strip(s) with no folded form (red rings)"));
         }
+    }
+    for &(c, r, stroke) in &rings {
+        painter.circle_stroke(c, r, stroke);
     }
     bottom_texts.extend(warnings.into_iter().map(|w| (w, WARNING)));
     let top_texts: Vec<(String, Color32)> = [
@@ -480,6 +489,9 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         bottom -= galley.size().y;
         band(Pos2::new(rect.left() + 6.0, bottom), &galley, color);
         bottom -= 4.0;
+    }
+    for (c, r, stroke) in rings {
+        painter.circle_stroke(c, r, stroke);
     }
 }
 

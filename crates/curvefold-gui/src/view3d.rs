@@ -145,8 +145,10 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     } else if let Some([w, h]) = view.canvas_size
         && (w - rect.width()).abs() + (h - rect.height()).abs() > 0.5
     {
-        // A resized canvas (window, panels): zoom and pan scale with its smaller side.
-        let k = (rect.width() / w.max(1.0)).min(rect.height() / h.max(1.0));
+        // A resized canvas (window, panels): zoom and pan scale with its smaller side (the
+        // ratio of the smaller sides, so that a resize and its reverse cancel: the smaller
+        // of the two sides' ratios left the model tiny after shrinking and enlarging).
+        let k = rect.width().min(rect.height()) / w.min(h).max(1.0);
         view.zoom = (view.zoom * k).clamp(1e-3, 1e3);
         view.pan = [view.pan[0] * k, view.pan[1] * k];
     }

@@ -9,7 +9,7 @@ use curvefold_gui::view2d::START_HANDLE;
 use curvefold_gui::{CurvefoldApp, state};
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 
 /// The app on the paper's primary crease alone (fig10d without its additional creases), so
 /// that large parameter edits keep a buildable model.
@@ -1071,6 +1071,41 @@ fn broken_design() -> curvefold_engine::Design {
     cp.k = 0.02;
     d.primary.normalize();
     d
+}
+
+/// Shrinking the window and enlarging it again gives the 3D view its zoom back (it scaled
+/// by the smaller of the two sides' ratios each time, and the model stayed tiny).
+#[test]
+fn the_3d_view_keeps_its_zoom_through_a_resize_and_back() {
+    let mut h = harness_with(state::default_design());
+    h.run();
+    let zoom = h.state().state.view.zoom;
+    for size in [egui::vec2(800.0, 500.0), egui::vec2(1280.0, 800.0)] {
+        h.set_size(size);
+        h.run();
+    }
+    let back = h.state().state.view.zoom;
+    assert!((back / zoom - 1.0).abs() < 1e-3, "zoom {zoom} → {back}");
+}
+
+/// Without a model the exports that need one are disabled in the menu (they led through
+/// the file dialog to "There is no model to export"); the window's PNG stays.
+#[test]
+fn exports_are_disabled_without_a_model() {
+    for (design, built) in [(broken_design(), false), (state::default_design(), true)] {
+        let mut h = harness_with(design);
+        h.run();
+        assert_eq!(h.state().state.model.is_some(), built);
+        h.get_by_label("File").click();
+        h.run();
+        h.get_by_label("Export").click();
+        h.run();
+        for kind in ExportKind::ALL {
+            let disabled = h.get_by_label(kind.label()).accesskit_node().is_disabled();
+            let want = !built && kind != ExportKind::Png;
+            assert_eq!(disabled, want, "{} with a model: {built}", kind.label());
+        }
+    }
 }
 
 /// Where the model cannot be built, the primary crease is still drawn from the design, and
