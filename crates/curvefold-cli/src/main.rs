@@ -108,8 +108,9 @@ enum Command {
         /// dash-dot (a dot of DASH/5), as origami diagrams draw them.
         #[arg(long, value_parser = parse_dash)]
         dash: Option<(f64, f64)>,
-        /// glTF: paper thickness in mm (0: one double-sided surface; more: the two sides of
-        /// the paper this far apart; at most 100 mm).
+        /// Paper thickness in mm, at most 100. glTF: 0 writes one double-sided surface, more
+        /// the two sides of the paper this far apart. STL, OBJ: more than 0 writes a closed
+        /// solid this thick (for 3D printing), its two sides joined along the sheet's edge.
         #[arg(long, default_value_t = 0.0, value_parser = parse_thickness, allow_hyphen_values = true)]
         thickness: f64,
         /// Write nothing, and exit with status 2, where the position is not a valid folded
@@ -695,6 +696,20 @@ fn run(cli: Cli) -> Result<()> {
                     },
                 )
                 .into_bytes(),
+                "obj" | "stl" if thickness > 0.0 => {
+                    let solid = mesh::solid(&model, thickness);
+                    if solid.open_edges > 0 {
+                        eprintln!(
+                            "note: the solid is not closed: {} edge(s) open, where the model's faces do not meet edge to edge (it tears)",
+                            solid.open_edges
+                        );
+                    }
+                    if ext == "obj" {
+                        solid.obj(&model).into_bytes()
+                    } else {
+                        solid.stl()
+                    }
+                }
                 "obj" => mesh::obj(&model).into_bytes(),
                 "stl" => mesh::stl(&model),
                 "png" => curvefold_formats::render::png(
@@ -733,8 +748,10 @@ fn run(cli: Cli) -> Result<()> {
             if no_rulings && ext != "svg" && ext != "dxf" {
                 eprintln!("note: --no-rulings applies to .svg and .dxf only; not used for .{ext}");
             }
-            if thickness > 0.0 && ext != "gltf" {
-                eprintln!("note: --thickness applies to .gltf only; not used for .{ext}");
+            if thickness > 0.0 && !["gltf", "stl", "obj"].contains(&ext.as_str()) {
+                eprintln!(
+                    "note: --thickness applies to .gltf, .stl and .obj only; not used for .{ext}"
+                );
             }
             for note in notes_of(&d, &model, invalid.as_ref()) {
                 eprintln!("note: {note}");

@@ -2596,7 +2596,10 @@ fn options_of_other_formats_are_noted() {
     assert!(o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("--dash applies to .svg only"), "{err}");
-    assert!(err.contains("--thickness applies to .gltf only"), "{err}");
+    assert!(
+        err.contains("--thickness applies to .gltf, .stl and .obj only"),
+        "{err}"
+    );
     assert!(out.exists());
     let svg = tmp("plain.svg");
     let o = bin()
@@ -2829,4 +2832,33 @@ fn a_new_crease_goes_where_it_lies_among_its_sides_creases() {
         assert!(err.contains(names), "{err}");
         assert!(!refused.exists());
     }
+}
+
+/// `export --thickness` to STL writes the closed solid: both sides of every triangle of
+/// the sheet plus the walls along its edge, and no note that the option was not used.
+#[test]
+fn a_thick_stl_is_the_closed_solid() {
+    let design = repo().join("examples/fig10d.json");
+    let sheet = std::fs::read(export(&design, "sheet.stl", &[])).unwrap();
+    let out = tmp("solid.stl");
+    let o = bin()
+        .arg("export")
+        .arg(&design)
+        .args(["--thickness", "0.3", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("--thickness applies"), "{err}");
+    let count = |b: &[u8]| u32::from_le_bytes(b[80..84].try_into().unwrap()) as usize;
+    let solid = std::fs::read(&out).unwrap();
+    // Walls: two triangles per boundary edge, at least the sheet's four sides.
+    assert!(
+        count(&solid) >= 2 * count(&sheet) + 8,
+        "{} vs {}",
+        count(&solid),
+        count(&sheet)
+    );
+    assert_eq!(solid.len(), 84 + 50 * count(&solid));
 }

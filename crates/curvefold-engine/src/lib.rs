@@ -31,7 +31,7 @@ pub mod trim;
 
 pub use crease::Side;
 pub use design::{ControlMode, ControlPoint, Design, DesignError, Param, PrimaryCrease, Sheet};
-pub use glam::{DVec2, DVec3};
+pub use glam::{DMat3, DVec2, DVec3};
 pub use metrics::Metrics;
 pub use model::{BuildError, Model, Prepared, build};
 pub use rebuild::Rebuilder;

@@ -1,5 +1,6 @@
 //! Folded-mesh exports: Wavefront OBJ (with UVs = crease-pattern coordinates divided by
-//! the sheet size, so a texture of the sheet maps without distortion) and binary STL.
+//! the sheet size, so a texture of the sheet maps without distortion) and binary STL, of
+//! the sheet as a surface or, given a thickness, as a closed solid ([`solid`]).
 
 use curvefold_engine::model::Model;
 use std::fmt::Write;
@@ -75,4 +76,192 @@ pub fn stl(model: &Model) -> Vec<u8> {
         out.extend_from_slice(&[0, 0]);
     }
     out
+}
+
+/// The folded sheet as a closed solid `thickness` mm thick, for 3D printing and CAD: its
+/// back (the sheet's +z side) and its front (−z), each moved half the thickness from the
+/// folded surface, joined by walls along the sheet's boundary (its edges and the trims'
+/// cuts).
+///
+/// Vertex `v` of the model gives two vertices, `v` on the back and `n + v` on the front
+/// (`n` the model's vertex count), moved by ±thickness/2 along its mitre direction `m`:
+/// the least-squares solution of `nᵢ · m = 1` over the distinct normals `nᵢ` of the faces
+/// around it (so each face's offset surface stays parallel to the face, half the
+/// thickness from it, wherever the faces at a vertex allow: two faces always, three or
+/// more when their planes meet in a point), its length at most [`MITRE_LIMIT`]. Where a
+/// crease folds sharply the mitre is long and a thick sheet's two sides may pass through
+/// each other: the limit keeps them near.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solid {
+    /// Vertices, mm: the back's, then the front's.
+    pub positions: Vec<curvefold_engine::DVec3>,
+    /// Triangles, outward by the right-hand rule.
+    pub triangles: Vec<[u32; 3]>,
+    /// Directed edges of `triangles` without their reverse (0 for a closed solid): where
+    /// the model's faces do not meet edge to edge (a torn, invalid model).
+    pub open_edges: usize,
+}
+
+/// Longest mitre of [`solid`], in half-thicknesses: that of a crease whose faces' normals
+/// are 165.6° apart (1 / cos(82.8°) = 8). At 4 (151°) the sharp folds of R1 near fig10d's
+/// top edge were clamped, and fig10d-trimmed's solid held 3.8 % less than its area times
+/// its thickness; at 8, 0.83 % (faces meeting four at a vertex, whose offset planes meet
+/// in no point, take the least-squares compromise).
+pub const MITRE_LIMIT: f64 = 8.0;
+
+/// The closed solid of `model`, `thickness` mm thick (> 0): [`Solid`].
+pub fn solid(model: &Model, thickness: f64) -> Solid {
+    use curvefold_engine::{DMat3, DVec3};
+    let n = model.vertices_3d.len();
+    let half = 0.5 * thickness;
+    // The distinct unit normals of the faces around each vertex.
+    let mut normals: Vec<Vec<DVec3>> = vec![Vec::new(); n];
+    for f in &model.faces {
+        let nf = f.placement.normal().normalize_or_zero();
+        for &v in &f.vertices {
+            if let Some(list) = normals.get_mut(v as usize)
+                && !list.iter().any(|m| (*m - nf).length() < 1e-9)
+            {
+                list.push(nf);
+            }
+        }
+    }
+    let mitre = |list: &[DVec3]| -> DVec3 {
+        if list.is_empty() {
+            return DVec3::ZERO;
+        }
+        // (Σ nᵢnᵢᵀ + εI) m = Σ nᵢ: the least-norm solution where the planes are parallel
+        // (ε = 1e-4 shortens a mitre by at most 5e-5 of itself; 1e-9 left the 3 × 3
+        // inverse to rounding where the normals are one or nearly parallel).
+        let mut a = DMat3::from_diagonal(DVec3::splat(1e-4));
+        let mut b = DVec3::ZERO;
+        for &m in list {
+            a += DMat3::from_cols(m * m.x, m * m.y, m * m.z);
+            b += m;
+        }
+        let inv = a.inverse();
+        let mut m = inv * b;
+        // Iterative refinement: the damping's bias falls by ε/(λ + ε) a step along each
+        // eigenvector of Σ nᵢnᵢᵀ (eigenvalue λ), to rounding along those of the planes
+        // that meet (a face alone: m = n), while the near-parallel ones stay damped.
+        for _ in 0..3 {
+            let r: DVec3 = list.iter().map(|&nv| nv * (1.0 - nv.dot(m))).sum();
+            m += inv * r;
+        }
+        let len = m.length();
+        if !len.is_finite() || len == 0.0 {
+            list[0]
+        } else if len > MITRE_LIMIT {
+            m * (MITRE_LIMIT / len)
+        } else {
+            m
+        }
+    };
+    let offsets: Vec<DVec3> = normals.iter().map(|l| mitre(l) * half).collect();
+    let mut positions: Vec<DVec3> = (model.vertices_3d.iter().zip(&offsets))
+        .map(|(p, o)| *p + *o)
+        .collect();
+    positions.extend(model.vertices_3d.iter().zip(&offsets).map(|(p, o)| *p - *o));
+    let nn = n as u32;
+    let mut triangles = Vec::new();
+    let mut directed: std::collections::HashSet<(u32, u32)> = std::collections::HashSet::new();
+    for f in &model.faces {
+        let v = &f.vertices;
+        for i in 1..v.len().saturating_sub(1) {
+            // Counter-clockwise on the flat sheet: the back's outward normal is the face's.
+            triangles.push([v[0], v[i], v[i + 1]]);
+            triangles.push([nn + v[0], nn + v[i + 1], nn + v[i]]);
+        }
+        for (i, &a) in v.iter().enumerate() {
+            directed.insert((a, v[(i + 1) % v.len()]));
+        }
+    }
+    // A wall along each boundary edge a → b (the face on its left): back b → a, front
+    // a → b, each the reverse of the side's own edge.
+    let mut boundary: Vec<(u32, u32)> = directed
+        .iter()
+        .copied()
+        .filter(|&(a, b)| !directed.contains(&(b, a)))
+        .collect();
+    boundary.sort_unstable();
+    for (a, b) in boundary {
+        triangles.push([b, a, nn + a]);
+        triangles.push([b, nn + a, nn + b]);
+    }
+    // Closed where every directed edge of the triangles has its reverse.
+    let mut count: std::collections::HashMap<(u32, u32), i32> = std::collections::HashMap::new();
+    for t in &triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *count.entry((a, b)).or_default() += 1;
+        }
+    }
+    let open_edges = count
+        .iter()
+        .filter(|&(&(a, b), &c)| c != 1 || count.get(&(b, a)) != Some(&1))
+        .count();
+    Solid {
+        positions,
+        triangles,
+        open_edges,
+    }
+}
+
+impl Solid {
+    /// Volume enclosed, mm³ (divergence theorem; exact for a closed solid).
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.positions[i as usize]);
+                a.dot(b.cross(c)) / 6.0
+            })
+            .sum()
+    }
+
+    /// Binary STL of the solid (normals from the triangles' winding).
+    pub fn stl(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(84 + 50 * self.triangles.len());
+        let mut header = [0u8; 80];
+        let title = b"curvefold folded form, solid (mm)";
+        header[..title.len()].copy_from_slice(title);
+        out.extend_from_slice(&header);
+        out.extend_from_slice(&(self.triangles.len() as u32).to_le_bytes());
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            let nrm = (b - a).cross(c - a).normalize_or_zero();
+            for p in [nrm, a, b, c] {
+                for x in [p.x, p.y, p.z] {
+                    out.extend_from_slice(&(x as f32).to_le_bytes());
+                }
+            }
+            out.extend_from_slice(&[0, 0]);
+        }
+        out
+    }
+
+    /// OBJ text of the solid (units and axes as [`obj`]'s): UVs are the sheet coordinates
+    /// of the vertex each side's vertex comes from (`model`'s).
+    pub fn obj(&self, model: &Model) -> String {
+        let mut s = String::from(
+            "# curvefold folded form, solid\n# units: mm; Z up (the flat sheet lies in the XY plane)\n",
+        );
+        for p in &self.positions {
+            let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+        }
+        for _side in 0..2 {
+            for p in &model.vertices_2d {
+                let _ = writeln!(
+                    s,
+                    "vt {} {}",
+                    p.x / model.sheet.w,
+                    1.0 - p.y / model.sheet.h
+                );
+            }
+        }
+        for t in &self.triangles {
+            let _ = writeln!(s, "f {0}/{0} {1}/{1} {2}/{2}", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+        s
+    }
 }

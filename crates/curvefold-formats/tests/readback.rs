@@ -779,3 +779,53 @@ fn svg_writes_each_crease_as_one_polyline() {
     let boundary = m.edges.iter().filter(|e| e.kind == EdgeKind::Boundary);
     assert_eq!(cut[0].points.len(), boundary.count());
 }
+
+/// The sheet's area (mm²): its faces' flat areas.
+fn sheet_area(m: &Model) -> f64 {
+    (0..m.faces.len())
+        .map(|i| {
+            let p = m.face_polygon(i);
+            0.5 * (0..p.len())
+                .map(|k| p[k].perp_dot(p[(k + 1) % p.len()]))
+                .sum::<f64>()
+                .abs()
+        })
+        .sum()
+}
+
+/// The thick solid of every valid example is closed (every edge of its triangles met once
+/// each way, read back by stl_io) and holds the sheet's area times its thickness: to
+/// rounding on the flat sheet, within 1 % folded (fig10d-trimmed, 0.83 % short, has the
+/// sharpest folds: R1's faces 153° apart near the top edge).
+#[test]
+fn the_thick_solid_is_closed_and_holds_area_times_thickness() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().and_then(|e| e.to_str()) != Some("json") {
+            continue;
+        }
+        let d = design_json::read(&p).unwrap();
+        for (t, tol) in [(-1.0, 1e-9), (0.0, 0.01)] {
+            let Ok(m) = curvefold_engine::motion::check(&d, t) else {
+                continue;
+            };
+            let name = format!("{} T={t}", p.display());
+            let thickness = 0.3;
+            let s = mesh::solid(&m, thickness);
+            assert_eq!(s.open_edges, 0, "{name}");
+            let want = sheet_area(&m) * thickness;
+            let v = s.volume();
+            assert!(
+                (v / want - 1.0).abs() < tol,
+                "{name}: volume {v} for {want}"
+            );
+            let mut c = std::io::Cursor::new(s.stl());
+            let mesh = stl_io::read_stl(&mut c).unwrap();
+            assert_eq!(mesh.faces.len(), s.triangles.len(), "{name}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 12, "{checked} models checked");
+}
