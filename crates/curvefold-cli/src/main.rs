@@ -382,7 +382,11 @@ fn read_design_at(path: &Path, fold: Option<f64>) -> Result<(Design, f64), BadIn
             if t != 0.0 {
                 eprintln!(
                     "note: T = {t}, the folding position {} was exported at (--fold to choose another)",
-                    path.display()
+                    if path == Path::new("-") {
+                        "the standard input".into()
+                    } else {
+                        path.display().to_string()
+                    }
                 );
             }
             t
@@ -654,7 +658,7 @@ fn run(cli: Cli) -> Result<()> {
             thickness,
             require_valid,
         } => {
-            if output.is_dir() {
+            if !is_stdout(&output) && output.is_dir() {
                 return Err(BadInput(format!(
                     "{}: is a directory (export writes one file: name it .fold, .svg, .dxf, .obj, .stl, .gltf or .png)",
                     output.display()

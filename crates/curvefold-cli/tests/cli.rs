@@ -2824,6 +2824,12 @@ fn a_new_crease_goes_where_it_lies_among_its_sides_creases() {
     for (through, names) in [
         ("-5,150 100,150 205,150", "it crosses the primary crease"),
         ("0,80 40,120 80,180 60,200", "it crosses crease L1"),
+        // Beside L1, not between it and the primary: after L1, and the error is its own
+        // (placed before L1 it built, and L1 was blamed).
+        (
+            "0,0 20,40 0,80",
+            "the new crease L2 (left side) does not build: creases[2] (L2)",
+        ),
     ] {
         let refused = tmp("refused.json");
         let o = run(through, &refused);

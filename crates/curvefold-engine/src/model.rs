@@ -2264,38 +2264,52 @@ impl Model {
         let side = self
             .side_of(mid)
             .ok_or_else(|| "the primary crease has no vertices".to_string())?;
-        // The primary crease's vertex nearest the new crease's middle: the two are on the
-        // same side of a crease C (which runs from edge to edge of the convex sheet) iff the
-        // segment between them crosses C an even number of times.
-        let anchor = (self.primary.points_2d.iter())
-            .min_by(|a, b| a.distance_squared(mid).total_cmp(&b.distance_squared(mid)))
-            .copied()
-            .unwrap_or(mid);
+        // Whether `p` and the primary crease's vertex nearest it lie on opposite sides of the
+        // polyline `line` (a crease from edge to edge of the convex sheet): the segment
+        // between them crosses it an odd number of times.
+        let beyond = |p: DVec2, line: &[DVec2]| {
+            let anchor = (self.primary.points_2d.iter())
+                .min_by(|a, b| a.distance_squared(p).total_cmp(&b.distance_squared(p)))
+                .copied()
+                .unwrap_or(p);
+            let crossings = line
+                .windows(2)
+                // (Half-open along the line: a crossing at one of its vertices counts once.)
+                .filter(|w| {
+                    crate::overlap::segment_params((p, anchor), (w[0], w[1]))
+                        .is_some_and(|(a, b)| (0.0..=1.0).contains(&a) && (0.0..1.0).contains(&b))
+                })
+                .count();
+            crossings % 2 == 1
+        };
+        const SEGMENTS: usize = 256;
+        let polyline = |c: &BSpline, (u0, u1): (f64, f64)| -> Vec<DVec2> {
+            (0..=SEGMENTS)
+                .map(|i| c.point(u0 + (u1 - u0) * i as f64 / SEGMENTS as f64))
+                .collect()
+        };
+        let own = polyline(curve, t);
         let mut at = design.creases.len();
         for (k, c) in design.creases.iter().enumerate() {
             let other = BSpline::new(c.control_points.map(DVec2::from));
-            let Ok((u0, u1)) = clip_to_sheet(&other, &self.sheet) else {
+            let Ok(u) = clip_to_sheet(&other, &self.sheet) else {
                 continue;
             };
-            const SEGMENTS: usize = 256;
-            let line: Vec<DVec2> = (0..=SEGMENTS)
-                .map(|i| other.point(u0 + (u1 - u0) * i as f64 / SEGMENTS as f64))
-                .collect();
+            let line = polyline(&other, u);
             if let Some(p) = crosses(&line) {
                 return Err(format!(
                     "it crosses crease {} near ({:.1}, {:.1}) mm: creases may not cross",
                     c.id, p.x, p.y
                 ));
             }
-            let crossings = line
-                .windows(2)
-                // (Half-open along C: a crossing at a vertex of C counts once.)
-                .filter(|w| {
-                    crate::overlap::segment_params((mid, anchor), (w[0], w[1]))
-                        .is_some_and(|(a, b)| (0.0..=1.0).contains(&a) && (0.0..1.0).contains(&b))
-                })
-                .count();
-            if c.side == side && at == design.creases.len() && crossings % 2 == 0 {
+            // Between the primary and C: on the primary's side of C, and C beyond it (a
+            // crease beside C, not nested inside it, is on the primary's side of C too,
+            // but C is not beyond it: it goes after C).
+            if c.side == side
+                && at == design.creases.len()
+                && !beyond(mid, &line)
+                && beyond(line[SEGMENTS / 2], &own)
+            {
                 at = k;
             }
         }

@@ -236,7 +236,11 @@ pub fn design_and_fold_from_str(
         };
         e
     })?;
+    // An animation's top level is its first frame: no one position of the file.
+    let animation = (v.get("file_classes").and_then(Value::as_array))
+        .is_some_and(|c| c.iter().any(|k| k == "animation"));
     let fold = match v.get("curvefold:fold") {
+        _ if animation => None,
         None | Some(Value::Null) => None,
         Some(t) => match t.as_f64() {
             Some(t) if (-1.0..=1.0).contains(&t) => Some(t),

@@ -166,9 +166,9 @@ pub struct CurvefoldApp {
     last_autosave: Option<f64>,
     autosaved: Option<Design>,
     recover: Option<PathBuf>,
-    /// Autosaves of other windows that did not close cleanly ([`Autosave::orphans`]),
-    /// offered once this window's own is answered.
-    orphans: Vec<Autosave>,
+    /// Autosaves of other windows that did not close cleanly, with their slots' locks
+    /// ([`Autosave::orphans`]), offered once this window's own is answered.
+    orphans: Vec<(Autosave, std::fs::File)>,
     /// Opens a new window recovering autosave slot k (`curvefold-gui --recover-slot k`;
     /// tests replace it).
     pub spawn_recovery: fn(usize) -> std::io::Result<()>,
@@ -1081,7 +1081,10 @@ impl CurvefoldApp {
             .labelled_by(l.id);
         });
         if v != before && v.is_finite() {
-            st.set_param_ui_value(v);
+            // Within the design's limits, from the slider's own number field too (it takes
+            // any value: the slider does not clamp, so that a file's value shows as it is).
+            let (lo, hi) = param_limit(p).into_inner();
+            st.set_param_ui_value(v.clamp(lo, hi));
         }
         if let Some(cp) = st.design.primary.control_points.get(st.selected_cp) {
             ui.label(
@@ -1349,7 +1352,7 @@ impl CurvefoldApp {
                     "{n} other windows did not close cleanly; their autosaves hold work not saved:"
                 )
             });
-            for a in &self.orphans {
+            for (a, _) in &self.orphans {
                 ui.label(match a.document() {
                     Some(doc) => format!("• unsaved work on {}", doc.display()),
                     None => format!("• untitled work ({})", a.file().display()),
@@ -1373,15 +1376,19 @@ impl CurvefoldApp {
         let orphans = std::mem::take(&mut self.orphans);
         match choice {
             0 => {
-                let failed: Vec<String> = (orphans.iter())
-                    .filter_map(|a| (self.spawn_recovery)(a.slot).err().map(|e| e.to_string()))
+                // Each slot's lock let go just before the window that takes it starts.
+                let failed: Vec<String> = (orphans.into_iter())
+                    .filter_map(|(a, lock)| {
+                        drop(lock);
+                        (self.spawn_recovery)(a.slot).err().map(|e| e.to_string())
+                    })
                     .collect();
                 if let Some(e) = failed.first() {
                     self.state.last_error = Some(format!("cannot open a window to recover: {e}"));
                 }
             }
             1 => {
-                for a in &orphans {
+                for (a, _lock) in &orphans {
                     if let Err(e) = a.mark_clean_exit() {
                         self.state.last_error = Some(format!("{e:#}"));
                     }
@@ -1398,6 +1405,13 @@ impl CurvefoldApp {
         let Some(action) = self.state.pending.clone() else {
             return;
         };
+        // Nothing to ask about any more (OPTIMIZE ended while the prompt was up, its
+        // result the design as it was): done.
+        if !self.asks_before(&action) {
+            self.state.pending = None;
+            self.perform(action);
+            return;
+        }
         let mut choice = None;
         let (dirty, optimizing) = (self.state.dirty, self.state.crease_ui.optimizing());
         let modal = egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
@@ -1879,11 +1893,13 @@ pub const ORPHANS_DISCARD: &str = "Discard their autosaves";
 
 /// Starts `curvefold-gui --recover-slot slot`: a new window that recovers that autosave.
 fn spawn_recovery_window(slot: usize) -> std::io::Result<()> {
-    std::process::Command::new(std::env::current_exe()?)
+    let mut child = std::process::Command::new(std::env::current_exe()?)
         .arg("--recover-slot")
         .arg(slot.to_string())
-        .spawn()
-        .map(drop)
+        .spawn()?;
+    // Reaped when it ends (no zombie while this window runs).
+    std::thread::spawn(move || child.wait());
+    Ok(())
 }
 
 /// A typed number, as egui reads it (spaces ignored, "−" for "-"), if it is finite: "nan"

@@ -303,16 +303,20 @@ impl Autosave {
     /// autosave is newer than their last clean exit: work of other windows that did not
     /// close cleanly (after a crash with two windows open, restarting one offered only its
     /// own slot's work, and the other's waited unseen until a second window was started).
-    pub fn orphans(&self) -> Vec<Autosave> {
+    /// Each with its lock, held until it is dealt with: a window started meanwhile takes
+    /// another slot, and does not offer the same work as its own.
+    pub fn orphans(&self) -> Vec<(Autosave, std::fs::File)> {
         (0..SLOTS)
             .filter(|&slot| slot != self.slot)
             .map(|slot| Autosave {
                 dir: self.dir.clone(),
                 slot,
             })
-            .filter(|a| {
-                // A slot without an autosave gets no lock file made for it.
-                a.recoverable().is_some() && matches!(Self::lock(&a.dir, a.slot), Ok(Some(_)))
+            // A slot without an autosave gets no lock file made for it.
+            .filter(|a| a.recoverable().is_some())
+            .filter_map(|a| match Self::lock(&a.dir, a.slot) {
+                Ok(Some(lock)) => Some((a, lock)),
+                _ => None,
             })
             .collect()
     }

@@ -107,7 +107,13 @@ impl AppState {
             let mut with = self.design.clone();
             with.trims.push(trim.clone());
             if let Err(e) = self.rebuilder.build(&with, self.fold_t) {
-                self.last_error = Some(format!("{TRIM_NOT_ADDED}: {e}"));
+                // (The engine names it trims[N], a trim that was not added.)
+                let e = e.to_string();
+                let why = match e.split_once("]: ") {
+                    Some((head, rest)) if head.starts_with("trims[") => rest,
+                    _ => e.as_str(),
+                };
+                self.last_error = Some(format!("{TRIM_NOT_ADDED}: {why}"));
                 return false;
             }
         }

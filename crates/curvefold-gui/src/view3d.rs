@@ -144,6 +144,9 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         view.fit_pending = false;
     } else if let Some([w, h]) = view.canvas_size
         && (w - rect.width()).abs() + (h - rect.height()).abs() > 0.5
+        // (A canvas squeezed to nothing keeps the zoom, and its size is not kept: the
+        // next real size scales from the last real one.)
+        && rect.width().min(rect.height()) >= 1.0
     {
         // A resized canvas (window, panels): zoom and pan scale with its smaller side (the
         // ratio of the smaller sides, so that a resize and its reverse cancel: the smaller
@@ -152,7 +155,9 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         view.zoom = (view.zoom * k).clamp(1e-3, 1e3);
         view.pan = [view.pan[0] * k, view.pan[1] * k];
     }
-    view.canvas_size = Some([rect.width(), rect.height()]);
+    if rect.width().min(rect.height()) >= 1.0 {
+        view.canvas_size = Some([rect.width(), rect.height()]);
+    }
 
     let rot = rotation(view);
     let target = DVec3::from(view.target);

@@ -130,7 +130,9 @@ fn a_stroke_that_does_not_reach_the_edge_is_not_added_and_says_why() {
     );
     let banner = st.last_error.clone().expect("banner");
     assert!(
-        banner.starts_with(TRIM_NOT_ADDED) && banner.contains("trims[0]"),
+        banner.starts_with(TRIM_NOT_ADDED)
+            && banner.contains("edge to edge")
+            && !banner.contains("trims["),
         "{banner}"
     );
     h.get_by_label(&format!("Error: {banner}"));

@@ -492,6 +492,10 @@ fn other_windows_autosaves_are_offered_after_a_crash() {
     // Later: nothing happens, and it is offered again at the next start.
     let mut h = start(None);
     h.get_by_label(ORPHANS_HEADING);
+    // While it is offered, its slot is held: a window starting now takes another one.
+    let (other, _lock) = Autosave::claim(dir.clone());
+    assert_eq!(other.slot, 2);
+    drop(_lock);
     h.get_by_label("• unsaved work on /somewhere/fig10e.json");
     h.get_by_label("Later").click();
     h.run();
@@ -659,6 +663,13 @@ fn type_into(h: &mut Harness<'static, CurvefoldApp>, label: &str, text: &str) {
 fn typed_values_keep_to_the_limits_and_nan_is_no_edit() {
     let mut h = harness();
     type_into(&mut h, "k =", "1e9");
+    let k = h.state().state.design.primary.control_points[0].k;
+    assert_eq!(k, curvefold_engine::design::limits::MAX_CURVATURE);
+    h.state_mut().state.undo();
+    h.run();
+    // The slider's own number field (the slider does not clamp) too.
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(1e9);
+    h.run();
     let k = h.state().state.design.primary.control_points[0].k;
     assert_eq!(k, curvefold_engine::design::limits::MAX_CURVATURE);
     h.state_mut().state.undo();
