@@ -41,6 +41,8 @@ pub const OPTIMIZE: &str = "OPTIMIZE";
 pub const EXPORT_RULINGS: &str = "rulings in SVG / DXF";
 /// Label of the Export menu's toggle of dashed creases in SVG.
 pub const EXPORT_DASHED: &str = "dashed creases in SVG";
+/// Label of the Export menu's paper thickness (OBJ and STL solids, glTF).
+pub const EXPORT_THICKNESS: &str = "paper thickness (OBJ, STL, glTF)";
 /// What the foldable range's text adds where the design does not unfold to the flat sheet.
 pub const NOT_FROM_FLAT: &str = "does not unfold to the flat sheet";
 /// Label of OPTIMIZE's toggle that keeps the foldable range.
@@ -844,32 +846,54 @@ impl CurvefoldApp {
                 {
                     self.ask_file(FilePurpose::ImportCreases);
                 }
-                ui.menu_button("Export", |ui| {
-                    // Nothing to export without a model (but the window's PNG): the
-                    // items say so instead of an error after the file dialog.
-                    let built = self.state.model.is_some();
-                    for kind in ExportKind::ALL {
-                        if ui
-                            .add_enabled(
-                                built || kind == ExportKind::Png,
-                                egui::Button::new(kind.label()),
-                            )
-                            .on_disabled_hover_text(
-                                "No model to export: the design does not build (see the error)",
-                            )
-                            .clicked()
-                        {
-                            self.export(kind);
+                // The options stay open while they are set (the thickness field closed
+                // the menu when clicked to type in); an export closes it.
+                let options_stay = egui::containers::menu::MenuConfig::new()
+                    .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+                egui::containers::menu::SubMenuButton::new("Export")
+                    .config(options_stay)
+                    .ui(ui, |ui| {
+                        // Nothing to export without a model (but the window's PNG): the
+                        // items say so instead of an error after the file dialog.
+                        let built = self.state.model.is_some();
+                        for kind in ExportKind::ALL {
+                            if ui
+                                .add_enabled(
+                                    built || kind == ExportKind::Png,
+                                    egui::Button::new(kind.label()),
+                                )
+                                .on_disabled_hover_text(
+                                    "No model to export: the design does not build (see the error)",
+                                )
+                                .clicked()
+                            {
+                                ui.close();
+                                self.export(kind);
+                            }
                         }
-                    }
-                    ui.separator();
-                    let o = &mut self.state.export;
-                    ui.checkbox(&mut o.rulings, EXPORT_RULINGS)
-                        .on_hover_text("Off: the cutter gets only the outline and the creases");
-                    ui.checkbox(&mut o.dashed, EXPORT_DASHED).on_hover_text(
-                        "Valleys dashed, mountains dash-dot (3 mm dashes, 2 mm gaps), as origami diagrams draw them",
-                    );
-                });
+                        ui.separator();
+                        let o = &mut self.state.export;
+                        ui.checkbox(&mut o.rulings, EXPORT_RULINGS)
+                            .on_hover_text("Off: the cutter gets only the outline and the creases");
+                        ui.checkbox(&mut o.dashed, EXPORT_DASHED).on_hover_text(
+                            "Valleys dashed, mountains dash-dot (3 mm dashes, 2 mm gaps), as origami diagrams draw them",
+                        );
+                        ui.horizontal(|ui| {
+                            let l = ui.label(EXPORT_THICKNESS);
+                            ui.add(
+                                egui::DragValue::new(&mut o.thickness_mm)
+                                    .range(0.0..=100.0)
+                                    .speed(0.01)
+                                    .max_decimals(3)
+                                    .custom_parser(finite_number)
+                                    .suffix(" mm"),
+                            )
+                            .labelled_by(l.id)
+                            .on_hover_text(
+                                "0: the sheet as a surface. More: OBJ and STL a closed solid this thick (for 3D printing), glTF the paper's two sides this far apart",
+                            );
+                        });
+                    });
                 ui.separator();
                 if ui
                     .add(egui::Button::new("Quit").shortcut_text("Ctrl+Q"))

@@ -161,6 +161,10 @@ pub struct ExportOptions {
     /// SVG: dashed creases ([`DASH`]): valleys dashed, mountains dash-dot, told apart in
     /// black and white.
     pub dashed: bool,
+    /// Paper thickness, mm (as the CLI's `--thickness`): 0 writes the sheet as a surface;
+    /// more writes OBJ and STL as a closed solid this thick
+    /// (`curvefold_formats::mesh::solid`) and glTF as the paper's two sides this far apart.
+    pub thickness_mm: f64,
 }
 
 impl Default for ExportOptions {
@@ -168,6 +172,7 @@ impl Default for ExportOptions {
         Self {
             rulings: true,
             dashed: false,
+            thickness_mm: 0.0,
         }
     }
 }
@@ -204,11 +209,21 @@ pub fn export(
                 options.rulings,
             )?
         }
+        ExportKind::Obj | ExportKind::Stl if options.thickness_mm > 0.0 => {
+            let solid = curvefold_formats::mesh::solid(model, options.thickness_mm);
+            if kind == ExportKind::Obj {
+                solid.obj(model).into_bytes()
+            } else {
+                solid.stl()
+            }
+        }
         ExportKind::Obj => curvefold_formats::mesh::obj(model).into_bytes(),
         ExportKind::Stl => curvefold_formats::mesh::stl(model),
         ExportKind::Gltf => curvefold_formats::gltf::to_string(
             model,
-            &curvefold_formats::gltf::GltfOptions::default(),
+            &curvefold_formats::gltf::GltfOptions {
+                thickness_mm: options.thickness_mm,
+            },
         )?
         .into_bytes(),
         ExportKind::Png => anyhow::bail!("PNG export goes through a window screenshot"),

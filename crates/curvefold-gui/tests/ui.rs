@@ -1099,6 +1099,31 @@ fn the_3d_view_keeps_its_zoom_through_a_resize_and_back() {
     assert!((back / zoom - 1.0).abs() < 1e-3, "zoom {zoom} → {back}");
 }
 
+/// The Export menu's paper thickness makes OBJ and STL the closed solid (as the CLI's
+/// `--thickness`) and glTF the paper's two sides.
+#[test]
+fn the_export_menus_thickness_writes_the_solid() {
+    use curvefold_gui::app::EXPORT_THICKNESS;
+    let mut h = harness_with(state::default_design());
+    h.run();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Export").click();
+    h.run();
+    type_into(&mut h, EXPORT_THICKNESS, "0.3");
+    let st = &h.state().state;
+    assert_eq!(st.export.thickness_mm, 0.3);
+    let model = st.model.as_ref().expect("model");
+    let dir = scratch("thick");
+    let path = dir.join("solid.stl");
+    curvefold_gui::files::export(ExportKind::Stl, &path, &st.design, model, &st.export)
+        .expect("export");
+    let want = curvefold_formats::mesh::solid(model, 0.3);
+    assert_eq!(want.open_edges, 0);
+    assert_eq!(std::fs::read(&path).unwrap(), want.stl());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Without a model the exports that need one are disabled in the menu (they led through
 /// the file dialog to "There is no model to export"); the window's PNG stays.
 #[test]
