@@ -292,8 +292,8 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         && m.crossed_area_mm2 > 1e-3
     {
         warnings.push(format!(
-            "Rulings cross: {:.1} mm² covered twice (shaded; their vertices dotted)",
-            m.crossed_area_mm2
+            "Rulings cross: {} mm² covered twice (shaded; their vertices dotted)",
+            three_digits(m.crossed_area_mm2)
         ));
     }
     // A hole (more than fold-check's 0.1 % of the sheet).
@@ -493,6 +493,13 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     for (c, r, stroke) in rings {
         painter.circle_stroke(c, r, stroke);
     }
+}
+
+/// `a` (> 0) with three significant digits, at most four decimals: a crossing of 0.04 mm²
+/// read "0.0 mm²", in red.
+pub fn three_digits(a: f64) -> String {
+    let digits = (2 - a.log10().floor() as i32).clamp(0, 4) as usize;
+    format!("{a:.digits$}")
 }
 
 /// How far (points) around a text on the crease-pattern view the pointer fades it: a
@@ -956,5 +963,22 @@ mod tests {
             serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
         let m = curvefold_engine::build(&d, 0.0).unwrap();
         assert!(!m.faces.iter().any(|f| mirrored_strip(&m, f)));
+    }
+}
+
+#[cfg(test)]
+mod digit_tests {
+    #[test]
+    fn small_areas_keep_their_digits() {
+        let cases = [
+            (0.04, "0.0400"),
+            (0.5, "0.500"),
+            (5.0, "5.00"),
+            (2468.5, "2468"),
+            (0.00012, "0.0001"),
+        ];
+        for (a, want) in cases {
+            assert_eq!(super::three_digits(a), want);
+        }
     }
 }
