@@ -11,26 +11,39 @@ use std::fmt::Write;
 /// an importer that assumes metres and Y up, as Blender's does, needs scale 0.001 and
 /// Z up; the glTF export is in metres, Y up).
 pub fn obj(model: &Model) -> String {
-    let mut s = String::from(
-        "# curvefold folded form\n# units: mm; Z up (the flat sheet lies in the XY plane)\n",
-    );
-    for p in &model.vertices_3d {
-        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
-    }
-    for p in &model.vertices_2d {
-        let _ = writeln!(
-            s,
-            "vt {} {}",
-            p.x / model.sheet.w,
-            1.0 - p.y / model.sheet.h
-        );
-    }
+    let mut s = obj_vertices("curvefold folded form", &model.vertices_3d, model, 1);
     for f in &model.faces {
         s.push('f');
         for &v in &f.vertices {
             let _ = write!(s, " {0}/{0}", v + 1);
         }
         s.push('\n');
+    }
+    s
+}
+
+/// An OBJ's header (`title`, units and axes), a `v` per position and a `vt` per position:
+/// `model`'s UVs (u = x / width, v = 1 − y / height), `copies` times over (once per side of
+/// a solid).
+fn obj_vertices(
+    title: &str,
+    positions: &[curvefold_engine::DVec3],
+    model: &Model,
+    copies: usize,
+) -> String {
+    let mut s = format!("# {title}\n# units: mm; Z up (the flat sheet lies in the XY plane)\n");
+    for p in positions {
+        let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for _ in 0..copies {
+        for p in &model.vertices_2d {
+            let _ = writeln!(
+                s,
+                "vt {} {}",
+                p.x / model.sheet.w,
+                1.0 - p.y / model.sheet.h
+            );
+        }
     }
     s
 }
@@ -243,22 +256,7 @@ impl Solid {
     /// OBJ text of the solid (units and axes as [`obj`]'s): UVs are the sheet coordinates
     /// of the vertex each side's vertex comes from (`model`'s).
     pub fn obj(&self, model: &Model) -> String {
-        let mut s = String::from(
-            "# curvefold folded form, solid\n# units: mm; Z up (the flat sheet lies in the XY plane)\n",
-        );
-        for p in &self.positions {
-            let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
-        }
-        for _side in 0..2 {
-            for p in &model.vertices_2d {
-                let _ = writeln!(
-                    s,
-                    "vt {} {}",
-                    p.x / model.sheet.w,
-                    1.0 - p.y / model.sheet.h
-                );
-            }
-        }
+        let mut s = obj_vertices("curvefold folded form, solid", &self.positions, model, 2);
         for t in &self.triangles {
             let _ = writeln!(s, "f {0}/{0} {1}/{1} {2}/{2}", t[0] + 1, t[1] + 1, t[2] + 1);
         }

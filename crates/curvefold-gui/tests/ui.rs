@@ -613,22 +613,7 @@ fn quitting_a_saved_design_does_not_ask() {
 fn typing_a_value_is_one_undo_step() {
     let mut h = harness();
     let original = h.state().state.design.clone();
-    h.get_by_role_and_label(Role::SpinButton, "k =").click();
-    h.run();
-    h.get_by_role_and_label(Role::SpinButton, "k =").focus();
-    h.run();
-    for _ in 0..8 {
-        h.key_press(egui::Key::Backspace);
-        h.key_press(egui::Key::Delete);
-    }
-    h.run();
-    for ch in "0.0234".chars() {
-        h.get_by_role_and_label(Role::SpinButton, "k =")
-            .type_text(&ch.to_string());
-        h.run();
-    }
-    h.key_press(egui::Key::Enter);
-    h.run();
+    type_into(&mut h, "k =", "0.0234");
     let st = &h.state().state;
     let k = st.design.primary.control_points[0].k;
     assert!((k - 0.0234).abs() < 1e-12, "k = {k}");
