@@ -324,9 +324,6 @@ fn parse_dash(s: &str) -> Result<(f64, f64), String> {
     Ok((a, b))
 }
 
-/// Thickest paper `--thickness` takes, mm.
-const MAX_THICKNESS_MM: f64 = 100.0;
-
 fn parse_thickness(s: &str) -> Result<f64, String> {
     let t: f64 = s
         .trim()
@@ -336,9 +333,10 @@ fn parse_thickness(s: &str) -> Result<f64, String> {
         return Err("the thickness must be 0 or more mm".into());
     }
     // Sheet material, not a block: 1e9 mm wrote glTF coordinates of ±490 km.
-    if t > MAX_THICKNESS_MM {
+    if t > mesh::MAX_THICKNESS_MM {
         return Err(format!(
-            "the thickness must be at most {MAX_THICKNESS_MM} mm"
+            "the thickness must be at most {} mm",
+            mesh::MAX_THICKNESS_MM
         ));
     }
     Ok(t)

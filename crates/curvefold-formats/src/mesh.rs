@@ -115,6 +115,10 @@ pub struct Solid {
     pub open_edges: usize,
 }
 
+/// Thickest paper the exports take (the CLI's `--thickness`, the GUI's Export menu), mm:
+/// sheet material, not a block (1e9 mm wrote glTF coordinates of ±490 km).
+pub const MAX_THICKNESS_MM: f64 = 100.0;
+
 /// Longest mitre of [`solid`], in half-thicknesses: that of a crease whose faces' normals
 /// are 165.6° apart (1 / cos(82.8°) = 8). At 4 (151°) the sharp folds of R1 near fig10d's
 /// top edge were clamped, and fig10d-trimmed's solid held 3.8 % less than its area times

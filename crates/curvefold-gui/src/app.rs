@@ -882,7 +882,7 @@ impl CurvefoldApp {
                             let l = ui.label(EXPORT_THICKNESS);
                             ui.add(
                                 egui::DragValue::new(&mut o.thickness_mm)
-                                    .range(0.0..=100.0)
+                                    .range(0.0..=curvefold_formats::mesh::MAX_THICKNESS_MM)
                                     .speed(0.01)
                                     .max_decimals(3)
                                     .custom_parser(finite_number)

@@ -540,21 +540,23 @@ fn sent(h: &Harness<'static, CurvefoldApp>, f: impl Fn(&egui::ViewportCommand) -
         .is_some_and(|v| v.commands.iter().any(f))
 }
 
-#[test]
-fn quitting_with_unsaved_changes_asks_first() {
-    let mut h = harness();
-    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.03);
-    h.run();
-    close_window(&mut h);
+/// Asks the window to close and checks that it stays open for the quit prompt.
+fn close_and_expect_the_quit_prompt(h: &mut Harness<'static, CurvefoldApp>) {
+    close_window(h);
     h.step();
     assert_eq!(
         h.state().state.pending,
         Some(curvefold_gui::state::PendingAction::Quit)
     );
-    assert!(sent(&h, |c| matches!(
-        c,
-        egui::ViewportCommand::CancelClose
-    )));
+    assert!(sent(h, |c| matches!(c, egui::ViewportCommand::CancelClose)));
+}
+
+#[test]
+fn quitting_with_unsaved_changes_asks_first() {
+    let mut h = harness();
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.03);
+    h.run();
+    close_and_expect_the_quit_prompt(&mut h);
     h.run();
     h.get_by_label("Discard changes").click();
     h.step();
@@ -580,16 +582,7 @@ fn quitting_while_optimize_runs_asks_first() {
     h.step();
     assert!(h.state().state.crease_ui.optimizing());
     assert!(!h.state().state.dirty);
-    close_window(&mut h);
-    h.step();
-    assert_eq!(
-        h.state().state.pending,
-        Some(curvefold_gui::state::PendingAction::Quit)
-    );
-    assert!(sent(&h, |c| matches!(
-        c,
-        egui::ViewportCommand::CancelClose
-    )));
+    close_and_expect_the_quit_prompt(&mut h);
     h.step();
     h.get_by_label("Quitting stops OPTIMIZE: its result is lost.");
     h.get_by_label("Quit").click();
