@@ -10,7 +10,8 @@ use curvefold_engine::design::{AdditionalCrease, Design, Trim};
 use curvefold_engine::metrics::{Metrics, evaluate};
 use curvefold_engine::{DVec2, Side};
 use curvefold_engine::{Model, build};
-use curvefold_formats::{FormatError, design_json, dxf, fold, gltf, mesh, svg, write_atomic};
+use curvefold_formats::export::{ExportOptions, Format};
+use curvefold_formats::{FormatError, design_json, fold, gltf, mesh, write_atomic};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -92,8 +93,9 @@ enum Command {
         output: PathBuf,
         /// The output's format, where its name does not say it (`-o -`); it overrides the
         /// extension.
-        #[arg(long, value_enum)]
-        format: Option<FormatArg>,
+        /// One of fold, svg, dxf, obj, stl, gltf, png.
+        #[arg(long, value_parser = parse_format, value_name = "FORMAT")]
+        format: Option<Format>,
         /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat. A T with no
         /// valid folded form (past the foldable range) is written too, with a note saying why;
         /// one where no model can be made at all (T = 1 on most designs, where faces would
@@ -108,9 +110,9 @@ enum Command {
         /// dash-dot (a dot of DASH/5), as origami diagrams draw them.
         #[arg(long, value_parser = parse_dash)]
         dash: Option<(f64, f64)>,
-        /// Paper thickness in mm, at most 100. glTF: 0 writes one double-sided surface, more
-        /// the two sides of the paper this far apart. STL, OBJ: more than 0 writes a closed
-        /// solid this thick (for 3D printing), its two sides joined along the sheet's edge.
+        /// Paper thickness in mm, at most 100. 0 writes the sheet as a surface (glTF: one
+        /// double-sided surface); more writes STL, OBJ and glTF as a closed solid this thick
+        /// (for 3D printing), its two sides joined along the sheet's edge.
         #[arg(long, default_value_t = 0.0, value_parser = parse_thickness, allow_hyphen_values = true)]
         thickness: f64,
         /// Write nothing, and exit with status 2, where the position is not a valid folded
@@ -259,30 +261,12 @@ enum Command {
     },
 }
 
-/// `export --format`.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum FormatArg {
-    Fold,
-    Svg,
-    Dxf,
-    Obj,
-    Stl,
-    Gltf,
-    Png,
-}
-
-impl FormatArg {
-    fn extension(self) -> &'static str {
-        match self {
-            FormatArg::Fold => "fold",
-            FormatArg::Svg => "svg",
-            FormatArg::Dxf => "dxf",
-            FormatArg::Obj => "obj",
-            FormatArg::Stl => "stl",
-            FormatArg::Gltf => "gltf",
-            FormatArg::Png => "png",
-        }
-    }
+/// `export --format`: a format by its extension.
+fn parse_format(s: &str) -> Result<Format, String> {
+    Format::from_extension(s.trim().trim_start_matches('.')).ok_or_else(|| {
+        let names: Vec<&str> = Format::ALL.iter().map(|f| f.extension()).collect();
+        format!("{s:?} is not one of {}", names.join(", "))
+    })
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -679,78 +663,45 @@ fn run(cli: Cli) -> Result<()> {
                 ))
                 .into());
             }
-            let ext = match format {
-                Some(f) => f.extension().to_string(),
-                None => output
-                    .extension()
-                    .map(|e| e.to_string_lossy().to_ascii_lowercase())
-                    .unwrap_or_default(),
-            };
-            let bytes = match ext.as_str() {
-                "fold" => fold::to_string(&d, &model).into_bytes(),
-                "svg" => svg::to_string(
-                    &model,
-                    &svg::SvgOptions {
-                        rulings: !no_rulings,
-                        dash,
-                        outline: curvefold_formats::cut_outline(&d, &model),
-                        ..Default::default()
-                    },
-                )
-                .into_bytes(),
-                "obj" | "stl" if thickness > 0.0 => {
-                    let solid = mesh::solid(&model, thickness);
-                    if solid.open_edges > 0 {
-                        eprintln!(
-                            "note: the solid is not closed: {} edge(s) open, where the model's faces do not meet edge to edge (it tears)",
-                            solid.open_edges
-                        );
-                    }
-                    if ext == "obj" {
-                        solid.obj(&model).into_bytes()
-                    } else {
-                        solid.stl()
-                    }
-                }
-                "obj" => mesh::obj(&model).into_bytes(),
-                "stl" => mesh::stl(&model),
-                "png" => curvefold_formats::render::png(
-                    &model,
-                    curvefold_formats::render::View::Both,
-                    1600,
-                )
-                .map_err(|e| BadInput(format!("{}: cannot render: {e}", output.display())))?,
-                "dxf" => dxf::to_bytes_with_rulings(
-                    &model,
-                    curvefold_formats::cut_outline(&d, &model).as_deref(),
-                    !no_rulings,
-                )
-                .map_err(BadInput::from)?,
-                "gltf" => gltf::to_string(
-                    &model,
-                    &gltf::GltfOptions {
-                        thickness_mm: thickness,
-                    },
-                )
-                .map_err(BadInput::from)?
-                .into_bytes(),
-                other => {
+            let format = match format.or_else(|| Format::of_path(&output)) {
+                Some(f) => f,
+                None => {
+                    let ext = (output.extension())
+                        .map(|e| e.to_string_lossy().into_owned())
+                        .unwrap_or_default();
                     return Err(BadInput(format!(
-                        "{}: unknown output format {other:?} (use .fold, .svg, .dxf, .obj, .stl, .gltf or .png)",
-                        output.display()
+                        "{}: unknown output format {ext:?} (use {})",
+                        output.display(),
+                        Format::extensions_listed()
                     ))
                     .into());
                 }
             };
+            let options = ExportOptions {
+                rulings: !no_rulings,
+                dash,
+                thickness_mm: thickness,
+            };
+            let bytes = curvefold_formats::export::to_bytes(format, &d, &model, &options)
+                .map_err(|e| BadInput(format!("{}: {e}", shown(&output))))?;
+            if thickness > 0.0 && format.takes_thickness() {
+                let open = mesh::solid(&model, thickness).open_edges;
+                if open > 0 {
+                    eprintln!(
+                        "note: the solid is not closed: {open} edge(s) open, where the model's faces do not meet edge to edge (it tears)"
+                    );
+                }
+            }
             write(&output, &bytes)?;
             // Options of other formats are not silently dropped.
-            if dash.is_some() && ext != "svg" {
+            let ext = format.extension();
+            if dash.is_some() && !format.takes_dash() {
                 eprintln!("note: --dash applies to .svg only; not used for .{ext}");
             }
-            if no_rulings && ext != "svg" && ext != "dxf" {
+            if no_rulings && !format.takes_rulings_option() {
                 eprintln!("note: --no-rulings applies to .svg and .dxf only; not used for .{ext}");
             }
-            if thickness > 0.0 && !["gltf", "stl", "obj"].contains(&ext.as_str()) {
+            if thickness > 0.0 && !format.takes_thickness() {
                 eprintln!(
                     "note: --thickness applies to .gltf, .stl and .obj only; not used for .{ext}"
                 );
@@ -1223,15 +1174,13 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             use rayon::prelude::*;
             let out = output.unwrap_or_else(|| dir.join("export"));
-            let formats: Vec<String> = formats
+            let formats: Vec<Format> = formats
                 .split(',')
-                .map(|f| f.trim().to_ascii_lowercase())
-                .collect();
-            for f in &formats {
-                if !["fold", "svg", "dxf", "obj", "stl", "gltf", "png"].contains(&f.as_str()) {
-                    return Err(BadInput(format!("--formats: unknown format {f:?}")).into());
-                }
-            }
+                .map(|f| {
+                    Format::from_extension(f.trim())
+                        .ok_or_else(|| BadInput(format!("--formats: unknown format {f:?}")))
+                })
+                .collect::<Result<_, _>>()?;
             let mut designs: Vec<PathBuf> = std::fs::read_dir(&dir)
                 .map_err(|e| BadInput(format!("{}: {e}", dir.display())))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
@@ -1271,27 +1220,11 @@ fn run(cli: Cli) -> Result<()> {
                             .file_stem()
                             .map(|s| s.to_string_lossy().into_owned())
                             .unwrap_or_default();
-                        for f in &formats {
-                            let bytes = match f.as_str() {
-                                "fold" => fold::to_string(&d, &m).into_bytes(),
-                                "svg" => svg::to_string(
-                                    &m,
-                                    &svg::SvgOptions {
-                                        outline: curvefold_formats::cut_outline(&d, &m),
-                                        ..Default::default()
-                                    },
-                                )
-                                .into_bytes(),
-                                "obj" => mesh::obj(&m).into_bytes(),
-                                "stl" => mesh::stl(&m),
-                                "png" => curvefold_formats::render::png(
-                                    &m,
-                                    curvefold_formats::render::View::Both,
-                                    1600,
-                                )?,
-                                other => batch_other(other, &d, &m)?,
-                            };
-                            let target = out.join(format!("{stem}.{f}"));
+                        for &f in &formats {
+                            let options = ExportOptions::default();
+                            let bytes = curvefold_formats::export::to_bytes(f, &d, &m, &options)
+                                .map_err(|e| e.to_string())?;
+                            let target = out.join(format!("{stem}.{}", f.extension()));
                             write_atomic(&target, &bytes)
                                 .map_err(|e| format!("{}: {e}", target.display()))?;
                         }
@@ -1864,18 +1797,6 @@ struct RestrictBench {
     median_us: f64,
     taken_median_us: Option<f64>,
     refused_median_us: Option<f64>,
-}
-
-/// The batch export of the formats that need more than the model (glTF, DXF).
-fn batch_other(format: &str, d: &Design, m: &Model) -> Result<Vec<u8>, String> {
-    match format {
-        "dxf" => dxf::to_bytes_with(m, curvefold_formats::cut_outline(d, m).as_deref())
-            .map_err(|e| e.to_string()),
-        "gltf" => gltf::to_string(m, &gltf::GltfOptions { thickness_mm: 0.0 })
-            .map(String::into_bytes)
-            .map_err(|e| e.to_string()),
-        other => Err(format!("unknown format {other}")),
-    }
 }
 
 /// What `export`, `render` and `batch` note about a model: the engine's diagnostics, why

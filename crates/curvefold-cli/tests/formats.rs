@@ -34,7 +34,7 @@ fn json(p: &Path) -> Value {
 }
 
 #[test]
-fn export_gltf_one_or_two_sides() {
+fn export_gltf_a_surface_or_a_solid() {
     let d = example("fig10d.json");
     let d = d.to_str().unwrap();
     let one = tmp("d.gltf");
@@ -56,8 +56,10 @@ fn export_gltf_one_or_two_sides() {
         &two,
     ));
     let g = json(&two);
-    assert_eq!(g["materials"].as_array().unwrap().len(), 2);
-    assert_eq!(g["meshes"][0]["primitives"].as_array().unwrap().len(), 2);
+    // The solid: its front, its back and the walls along the sheet's edge.
+    assert_eq!(g["materials"].as_array().unwrap().len(), 3);
+    assert_eq!(g["materials"][2]["name"], "paper edge");
+    assert_eq!(g["meshes"][0]["primitives"].as_array().unwrap().len(), 3);
     assert_eq!(g["asset"]["extras"]["thickness_mm"], 0.3);
     // A bad thickness is bad input, and the old file stays.
     let before = std::fs::read(&two).unwrap();

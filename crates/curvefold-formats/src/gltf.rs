@@ -11,10 +11,11 @@
 //!   (glTF's UV origin is the top-left corner, as is the sheet's), so a texture of the sheet
 //!   maps without distortion.
 //! - Paper: with `thickness_mm = 0` one surface with a double-sided material; with a
-//!   thickness, two single-sided surfaces (materials `paper front` on the sheet's −z side,
-//!   the side its crease pattern shows, and `paper back` on +z), each moved by half the
-//!   thickness along its face normal. The sheet's cut
-//!   edges are left open.
+//!   thickness, the closed solid of [`crate::mesh::solid`] (as the thick STL and OBJ): two
+//!   single-sided surfaces (materials `paper front` on the sheet's −z side, the side its
+//!   crease pattern shows, and `paper back` on +z), each vertex moved by half the thickness
+//!   along its mitre so that the faces of a side meet at the creases and rulings, and the
+//!   walls along the sheet's edge and cuts (`paper edge`) that join them.
 //!
 //! The motion ([`motion`]) is an animation at 24 frames per second: when every model has the
 //! same faces (the usual case: the rulings slide but the mesh keeps its topology) one mesh
@@ -22,6 +23,8 @@
 //! frame whose scale is switched between 0 and 1 (STEP).
 
 use crate::FormatError;
+use crate::mesh::Solid;
+use curvefold_engine::DVec3;
 use curvefold_engine::design::Design;
 use curvefold_engine::model::Model;
 use serde_json::{Value, json};
@@ -51,14 +54,19 @@ struct Surface {
     indices: Vec<u32>,
 }
 
-/// The surfaces a model makes: the offset sign of each along the face normal (−1 the front,
-/// the sheet's −z side, which its crease pattern shows; +1 the back; 0 the one
-/// double-sided surface).
-fn sides(opt: &GltfOptions) -> Vec<f64> {
+/// The surfaces of `model`, one per material of [`materials`]: the one double-sided
+/// surface, or with a thickness the front (the sheet's −z side, which its crease pattern
+/// shows), the back and the walls of the closed solid.
+fn surfaces(model: &Model, opt: &GltfOptions) -> Result<Vec<Surface>, FormatError> {
     if opt.thickness_mm > 0.0 {
-        vec![-1.0, 1.0]
+        let solid = crate::mesh::solid(model, opt.thickness_mm);
+        Ok(vec![
+            surface(model, -1.0, Some(&solid))?,
+            surface(model, 1.0, Some(&solid))?,
+            walls(model, &solid)?,
+        ])
     } else {
-        vec![0.0]
+        Ok(vec![surface(model, 0.0, None)?])
     }
 }
 
@@ -66,14 +74,21 @@ fn err(reason: impl Into<String>) -> FormatError {
     FormatError::new("glTF export", "", reason)
 }
 
-/// The surface of `model` on `side` (−1 front, +1 back, 0 the one double-sided surface).
-fn surface(model: &Model, side: f64, opt: &GltfOptions) -> Result<Surface, FormatError> {
-    let mut s = Surface::default();
+/// The sheet's size, mm (the UVs' scale).
+fn sheet_size(model: &Model) -> Result<(f64, f64), FormatError> {
     let (w, h) = (model.sheet.w, model.sheet.h);
     if !(w > 0.0 && h > 0.0 && w.is_finite() && h.is_finite()) {
         return Err(err(format!("sheet size {w} × {h} mm is not positive")));
     }
-    let half = 0.5 * opt.thickness_mm;
+    Ok((w, h))
+}
+
+/// The surface of `model` on `side` (−1 front, +1 back, 0 the one double-sided surface),
+/// the two sides' vertices those of `solid`.
+fn surface(model: &Model, side: f64, solid: Option<&Solid>) -> Result<Surface, FormatError> {
+    let mut s = Surface::default();
+    let (w, h) = sheet_size(model)?;
+    let n_model = model.vertices_3d.len();
     for (fi, f) in model.faces.iter().enumerate() {
         if f.vertices.len() < 3 {
             continue;
@@ -94,7 +109,13 @@ fn surface(model: &Model, side: f64, opt: &GltfOptions) -> Result<Surface, Forma
                     "face {fi} names vertex {v}, which does not exist"
                 )));
             };
-            let p = (*p3 + n * (side * half)) * M_PER_MM;
+            // The solid's back (its first vertices) or front.
+            let at = match solid {
+                Some(solid) if side < 0.0 => solid.positions.get(n_model + v as usize),
+                Some(solid) => solid.positions.get(v as usize),
+                None => Some(p3),
+            };
+            let p = at.copied().unwrap_or(DVec3::NAN) * M_PER_MM;
             let nn = if side < 0.0 { -n } else { n };
             if !(p.is_finite() && p2.is_finite()) {
                 return Err(err(format!("vertex {v} is not finite")));
@@ -111,6 +132,42 @@ fn surface(model: &Model, side: f64, opt: &GltfOptions) -> Result<Surface, Forma
                 s.indices.extend([base, base + i, base + i + 1]);
             }
         }
+    }
+    Ok(s)
+}
+
+/// The walls of `solid` along the sheet's boundary edges, a quad (two triangles, flat
+/// shaded) per edge, outward; UVs those of the edge's ends.
+fn walls(model: &Model, solid: &Solid) -> Result<Surface, FormatError> {
+    let mut s = Surface::default();
+    let (w, h) = sheet_size(model)?;
+    let n = model.vertices_3d.len() as u32;
+    for &(a, b) in &solid.boundary {
+        // Back a, back b, front b, front a (as the solid's wall triangles b a a' and b a' b').
+        let ids = [a, b, n + b, n + a];
+        let p = ids.map(|i| {
+            solid
+                .positions
+                .get(i as usize)
+                .copied()
+                .unwrap_or(DVec3::NAN)
+        });
+        let normal = ((p[0] - p[1]).cross(p[3] - p[1]) + (p[3] - p[1]).cross(p[2] - p[1]))
+            .normalize_or_zero();
+        let base = s.positions.len() as u32;
+        for (k, q) in p.iter().enumerate() {
+            let uv = model.vertices_2d.get(ids[k].rem_euclid(n) as usize);
+            let (Some(uv), true) = (uv, q.is_finite()) else {
+                return Err(err(format!("boundary edge {a}–{b} is not finite")));
+            };
+            let q = *q * M_PER_MM;
+            s.positions.push([q.x as f32, q.y as f32, q.z as f32]);
+            s.normals
+                .push([normal.x as f32, normal.y as f32, normal.z as f32]);
+            s.uvs.push([(uv.x / w) as f32, (uv.y / h) as f32]);
+        }
+        s.indices
+            .extend([base + 1, base, base + 3, base + 1, base + 3, base + 2]);
     }
     Ok(s)
 }
@@ -230,6 +287,7 @@ fn materials(opt: &GltfOptions) -> Value {
             mat("paper front", [0.95, 0.94, 0.90], false),
             // The GUI's and render's back colour.
             mat("paper back", [0.59, 0.75, 0.90], false),
+            mat("paper edge", [0.85, 0.84, 0.80], false),
         ])
     } else {
         json!([mat("paper", [0.95, 0.94, 0.90], true)])
@@ -320,11 +378,9 @@ fn document(
 pub fn to_string(model: &Model, opt: &GltfOptions) -> Result<String, FormatError> {
     check_options(opt)?;
     let mut buf = Buffer::default();
-    let mut prims = Vec::new();
-    for (k, side) in sides(opt).into_iter().enumerate() {
-        let s = surface(model, side, opt)?;
-        prims.push(primitive(&mut buf, &s, k));
-    }
+    let prims: Vec<Value> = (surfaces(model, opt)?.iter().enumerate())
+        .map(|(k, s)| primitive(&mut buf, s, k))
+        .collect();
     let meshes = vec![json!({"name": "folded form", "primitives": prims})];
     let nodes = vec![json!({"name": "folded form", "mesh": 0})];
     Ok(document(
@@ -357,9 +413,9 @@ pub fn same_topology(models: &[Model]) -> bool {
 /// `asset.extras.curvefold_design`.
 pub fn motion(design: &Design, models: &[Model], opt: &GltfOptions) -> Result<String, FormatError> {
     check_options(opt)?;
-    let Some(first) = models.first() else {
+    if models.is_empty() {
         return Err(err("a motion needs at least one frame"));
-    };
+    }
     let n = models.len();
     let times: Vec<f32> = (0..n).map(|k| (k as f64 / FPS) as f32).collect();
     let folds: Vec<f64> = models.iter().map(|m| m.fold).collect();
@@ -373,12 +429,16 @@ pub fn motion(design: &Design, models: &[Model], opt: &GltfOptions) -> Result<St
     if same_topology(models) && n <= MAX_MORPH_FRAMES {
         // One mesh; frame 0 is the base, target k moves it to frame k.
         let mut prims = Vec::new();
-        for (side_k, side) in sides(opt).into_iter().enumerate() {
-            let base = surface(first, side, opt)?;
-            let mut prim = primitive(&mut buf, &base, side_k);
+        let frames: Vec<Vec<Surface>> =
+            (models.iter().map(|m| surfaces(m, opt))).collect::<Result<_, _>>()?;
+        for (side_k, base) in frames[0].iter().enumerate() {
+            let mut prim = primitive(&mut buf, base, side_k);
             let mut targets = Vec::with_capacity(n);
-            for m in models {
-                let s = surface(m, side, opt)?;
+            for frame in &frames {
+                let s = &frame[side_k];
+                if s.positions.len() != base.positions.len() {
+                    return Err(err("the frames' solids have different walls"));
+                }
                 let dp: Vec<f32> = s
                     .positions
                     .iter()
@@ -427,11 +487,9 @@ pub fn motion(design: &Design, models: &[Model], opt: &GltfOptions) -> Result<St
     let mut samplers = Vec::with_capacity(n);
     let mut channels = Vec::with_capacity(n);
     for (k, m) in models.iter().enumerate() {
-        let mut prims = Vec::new();
-        for (side_k, side) in sides(opt).into_iter().enumerate() {
-            let s = surface(m, side, opt)?;
-            prims.push(primitive(&mut buf, &s, side_k));
-        }
+        let prims: Vec<Value> = (surfaces(m, opt)?.iter().enumerate())
+            .map(|(k, s)| primitive(&mut buf, s, k))
+            .collect();
         meshes.push(json!({"name": format!("T = {:.4}", m.fold), "primitives": prims}));
         let shown = if k == 0 { 1.0 } else { 0.0 };
         nodes.push(json!({

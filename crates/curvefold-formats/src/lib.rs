@@ -9,6 +9,7 @@
 
 pub mod design_json;
 pub mod dxf;
+pub mod export;
 pub mod fold;
 pub mod gltf;
 pub mod mesh;

@@ -108,8 +108,13 @@ pub fn stl(model: &Model) -> Vec<u8> {
 pub struct Solid {
     /// Vertices, mm: the back's, then the front's.
     pub positions: Vec<curvefold_engine::DVec3>,
-    /// Triangles, outward by the right-hand rule.
+    /// Triangles, outward by the right-hand rule: the back's and the front's of each face,
+    /// then two per wall.
     pub triangles: Vec<[u32; 3]>,
+    /// The sheet's boundary edges (its outline, cuts and holes) as vertex pairs a → b of the
+    /// model with their face on the left, sorted: each is the wall of back a, back b,
+    /// front b, front a.
+    pub boundary: Vec<(u32, u32)>,
     /// Directed edges of `triangles` without their reverse (0 for a closed solid): where
     /// the model's faces do not meet edge to edge (a torn, invalid model).
     pub open_edges: usize,
@@ -201,7 +206,7 @@ pub fn solid(model: &Model, thickness: f64) -> Solid {
         .filter(|&(a, b)| !directed.contains(&(b, a)))
         .collect();
     boundary.sort_unstable();
-    for (a, b) in boundary {
+    for &(a, b) in &boundary {
         triangles.push([b, a, nn + a]);
         triangles.push([b, nn + a, nn + b]);
     }
@@ -220,6 +225,7 @@ pub fn solid(model: &Model, thickness: f64) -> Solid {
     Solid {
         positions,
         triangles,
+        boundary,
         open_edges,
     }
 }

@@ -172,11 +172,11 @@ fn gltf_reads_back_with_gltf() {
                 assert!(mats.iter().any(|m| m.double_sided()), "{name}");
                 assert_eq!(prims.len(), 1);
             } else {
-                assert_eq!(mats.len(), 2);
-                assert_eq!(prims.len(), 2);
+                assert_eq!(mats.len(), 3);
+                assert_eq!(prims.len(), 3);
             }
             let mut sides = Vec::new();
-            for prim in &prims {
+            for prim in &prims[..prims.len().min(2)] {
                 let r = prim.reader(|_| Some(&bin[..]));
                 let pos: Vec<[f32; 3]> = r.read_positions().unwrap().collect();
                 let nor: Vec<[f32; 3]> = r.read_normals().unwrap().collect();
@@ -208,17 +208,43 @@ fn gltf_reads_back_with_gltf() {
                     + (f64::from(pos[0][1]) - q.y).powi(2)
                     + (f64::from(pos[0][2]) - q.z).powi(2))
                 .sqrt();
-                assert!(d <= 0.5 * thickness * 0.001 + 1e-6, "{name}: {d} m off");
+                let limit = mesh::MITRE_LIMIT * 0.5 * thickness * 0.001;
+                assert!(d <= limit + 1e-6, "{name}: {d} m off");
                 sides.push((pos, nor));
             }
             if thickness > 0.0 {
-                // The two sides are the thickness apart, with opposite normals.
+                // The two sides have opposite normals, and with the walls they are the
+                // solid's triangles (closed: `the_thick_solid_is_closed…`), in metres.
                 let (a, b) = (&sides[0], &sides[1]);
                 for k in 0..a.0.len() {
-                    let gap: f32 = (0..3).map(|c| (a.0[k][c] - b.0[k][c]).powi(2)).sum();
-                    assert!((gap.sqrt() - 0.2e-3).abs() < 1e-6);
                     assert!((0..3).all(|c| (a.1[k][c] + b.1[k][c]).abs() < 1e-6));
                 }
+                let solid = mesh::solid(&m, thickness);
+                let key = |p: [f32; 3]| p.map(f32::to_bits);
+                let mut got = Vec::new();
+                for prim in &prims {
+                    let r = prim.reader(|_| Some(&bin[..]));
+                    let pos: Vec<[f32; 3]> = r.read_positions().unwrap().collect();
+                    let idx: Vec<u32> = r.read_indices().unwrap().into_u32().collect();
+                    got.extend(
+                        idx.chunks_exact(3)
+                            .map(|t| [0, 1, 2].map(|k| key(pos[t[k] as usize]))),
+                    );
+                }
+                let mut want: Vec<_> = (solid.triangles.iter())
+                    .map(|t| {
+                        t.map(|i| {
+                            let p = solid.positions[i as usize] * 0.001;
+                            key([p.x as f32, p.y as f32, p.z as f32])
+                        })
+                    })
+                    .collect();
+                got.sort_unstable();
+                want.sort_unstable();
+                assert!(got == want, "{name}: not the solid's triangles");
+                let walls = prims[2].reader(|_| Some(&bin[..]));
+                let wall_corners = walls.read_positions().unwrap().count();
+                assert_eq!(wall_corners, 4 * solid.boundary.len(), "{name}");
             }
         }
     }
@@ -251,6 +277,12 @@ fn gltf_motion_has_one_morph_target_per_frame() {
         panic!("not weights");
     };
     assert_eq!(w.into_f32().count(), 7 * 7);
+    // Thick: the front, the back and the walls, each with a target per frame.
+    let thick = gltf::motion(&d, &ms, &GltfOptions { thickness_mm: 0.2 }).unwrap();
+    let (gt, _) = load_gltf(&thick);
+    let prims: Vec<_> = gt.meshes().next().unwrap().primitives().collect();
+    assert_eq!(prims.len(), 3);
+    assert!(prims.iter().all(|p| p.morph_targets().count() == 7));
     // Frame k's positions = base + target k = the model at T_k (in metres).
     let pr = prim.reader(|_| Some(&bin[..]));
     let base: Vec<[f32; 3]> = pr.read_positions().unwrap().collect();

@@ -2,7 +2,7 @@
 //! [`AppState`].
 
 use crate::filedialog::{self, FileDialog, Outcome};
-use crate::files::{self, Autosave, ExportKind};
+use crate::files::{self, Autosave, ExportItem, ExportKind};
 use crate::portal;
 use crate::state::{
     AppState, PendingAction, ViewPreset, mode_label, param_label, param_limit, param_range,
@@ -41,7 +41,7 @@ pub const OPTIMIZE: &str = "OPTIMIZE";
 pub const EXPORT_RULINGS: &str = "rulings in SVG / DXF";
 /// Label of the Export menu's toggle of dashed creases in SVG.
 pub const EXPORT_DASHED: &str = "dashed creases in SVG";
-/// Label of the Export menu's paper thickness (OBJ and STL solids, glTF).
+/// Label of the Export menu's paper thickness (OBJ, STL and glTF solids).
 pub const EXPORT_THICKNESS: &str = "paper thickness (OBJ, STL, glTF)";
 /// What the foldable range's text adds where the design does not unfold to the flat sheet.
 pub const NOT_FROM_FLAT: &str = "does not unfold to the flat sheet";
@@ -890,7 +890,7 @@ impl CurvefoldApp {
                             )
                             .labelled_by(l.id)
                             .on_hover_text(
-                                "0: the sheet as a surface. More: OBJ and STL a closed solid this thick (for 3D printing), glTF the paper's two sides this far apart",
+                                "0: the sheet as a surface. More: OBJ, STL and glTF a closed solid this thick (for 3D printing)",
                             );
                         });
                     });

@@ -80,65 +80,18 @@ pub fn save_design(path: &Path, design: &Design) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// The export formats.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ExportKind {
-    /// FOLD 1.2 (crease pattern + folded form).
-    Fold,
-    /// SVG crease pattern at true size.
-    Svg,
-    /// DXF crease pattern (mm) with CUT / MOUNTAIN / VALLEY / RULINGS layers.
-    Dxf,
-    /// Wavefront OBJ of the folded form.
-    Obj,
-    /// Binary STL of the folded form.
-    Stl,
-    /// glTF 2.0 (one self-contained `.gltf`) of the folded form.
-    Gltf,
-    /// PNG screenshot of the window.
-    Png,
+/// The export formats: [`curvefold_formats::export::Format`], shared with the CLI's
+/// `export` (extensions, names, what each writes).
+pub use curvefold_formats::export::Format as ExportKind;
+
+/// The Export menu's items.
+pub trait ExportItem {
+    /// Menu label ("SVG crease pattern…"); the GUI's PNG is a screenshot of its window.
+    fn label(self) -> &'static str;
 }
 
-impl ExportKind {
-    /// Every format, in menu order.
-    pub const ALL: [ExportKind; 7] = [
-        ExportKind::Fold,
-        ExportKind::Svg,
-        ExportKind::Dxf,
-        ExportKind::Obj,
-        ExportKind::Stl,
-        ExportKind::Gltf,
-        ExportKind::Png,
-    ];
-
-    /// File-name extension.
-    pub fn extension(self) -> &'static str {
-        match self {
-            ExportKind::Fold => "fold",
-            ExportKind::Svg => "svg",
-            ExportKind::Dxf => "dxf",
-            ExportKind::Obj => "obj",
-            ExportKind::Stl => "stl",
-            ExportKind::Gltf => "gltf",
-            ExportKind::Png => "png",
-        }
-    }
-
-    /// Short name of the format ("SVG", "glTF" …), as in "Export SVG".
-    pub fn name(self) -> &'static str {
-        match self {
-            ExportKind::Fold => "FOLD",
-            ExportKind::Svg => "SVG",
-            ExportKind::Dxf => "DXF",
-            ExportKind::Obj => "OBJ",
-            ExportKind::Stl => "STL",
-            ExportKind::Gltf => "glTF",
-            ExportKind::Png => "PNG",
-        }
-    }
-
-    /// Menu label.
-    pub fn label(self) -> &'static str {
+impl ExportItem for ExportKind {
+    fn label(self) -> &'static str {
         match self {
             ExportKind::Fold => "FOLD…",
             ExportKind::Svg => "SVG crease pattern…",
@@ -162,8 +115,8 @@ pub struct ExportOptions {
     /// black and white.
     pub dashed: bool,
     /// Paper thickness, mm (as the CLI's `--thickness`): 0 writes the sheet as a surface;
-    /// more writes OBJ and STL as a closed solid this thick
-    /// (`curvefold_formats::mesh::solid`) and glTF as the paper's two sides this far apart.
+    /// more writes OBJ, STL and glTF as a closed solid this thick
+    /// (`curvefold_formats::mesh::solid`).
     pub thickness_mm: f64,
 }
 
@@ -180,6 +133,17 @@ impl Default for ExportOptions {
 /// Dash and gap of [`ExportOptions::dashed`], mm (as the CLI's `--dash 3,2`).
 pub const DASH: (f64, f64) = (3.0, 2.0);
 
+impl ExportOptions {
+    /// The options as the exports take them.
+    pub fn formats(&self) -> curvefold_formats::export::ExportOptions {
+        curvefold_formats::export::ExportOptions {
+            rulings: self.rulings,
+            dash: self.dashed.then_some(DASH),
+            thickness_mm: self.thickness_mm,
+        }
+    }
+}
+
 /// Writes a model export (not PNG, which needs the window).
 pub fn export(
     kind: ExportKind,
@@ -188,46 +152,10 @@ pub fn export(
     model: &Model,
     options: &ExportOptions,
 ) -> Result<()> {
-    let bytes: Vec<u8> = match kind {
-        ExportKind::Fold => curvefold_formats::fold::to_string(design, model).into_bytes(),
-        // The cut layer is the design's outline (the sheet minus its trim), whatever the
-        // model's faces cover.
-        ExportKind::Svg => {
-            let svg = curvefold_formats::svg::SvgOptions {
-                outline: curvefold_formats::cut_outline(design, model),
-                rulings: options.rulings,
-                dash: options.dashed.then_some(DASH),
-                ..Default::default()
-            };
-            curvefold_formats::svg::to_string(model, &svg).into_bytes()
-        }
-        ExportKind::Dxf => {
-            let outline = curvefold_formats::cut_outline(design, model);
-            curvefold_formats::dxf::to_bytes_with_rulings(
-                model,
-                outline.as_deref(),
-                options.rulings,
-            )?
-        }
-        ExportKind::Obj | ExportKind::Stl if options.thickness_mm > 0.0 => {
-            let solid = curvefold_formats::mesh::solid(model, options.thickness_mm);
-            if kind == ExportKind::Obj {
-                solid.obj(model).into_bytes()
-            } else {
-                solid.stl()
-            }
-        }
-        ExportKind::Obj => curvefold_formats::mesh::obj(model).into_bytes(),
-        ExportKind::Stl => curvefold_formats::mesh::stl(model),
-        ExportKind::Gltf => curvefold_formats::gltf::to_string(
-            model,
-            &curvefold_formats::gltf::GltfOptions {
-                thickness_mm: options.thickness_mm,
-            },
-        )?
-        .into_bytes(),
-        ExportKind::Png => anyhow::bail!("PNG export goes through a window screenshot"),
-    };
+    if kind == ExportKind::Png {
+        anyhow::bail!("PNG export goes through a window screenshot");
+    }
+    let bytes = curvefold_formats::export::to_bytes(kind, design, model, &options.formats())?;
     curvefold_formats::write_atomic(path, &bytes)
         .with_context(|| format!("cannot write {}", path.display()))
 }

@@ -10,7 +10,7 @@ use curvefold_gui::app::{FileDialogs, FilePurpose};
 use curvefold_gui::filedialog::{
     CANCEL, DONT_REPLACE, FILE_NAME, FOLDER, NOT_AVAILABLE, OK, REPLACE, UP,
 };
-use curvefold_gui::files::ExportKind;
+use curvefold_gui::files::{ExportItem, ExportKind};
 use curvefold_gui::portal::Probe;
 use curvefold_gui::state::{self, PendingAction};
 use egui_kittest::Harness;

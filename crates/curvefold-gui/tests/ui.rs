@@ -4,7 +4,7 @@ mod common;
 
 use curvefold_engine::{ControlMode, Param};
 use curvefold_gui::app::{CONTROL_MODE, CONTROL_POINT_INDEX, FOLDING_MOTION, PARAMETER_VALUE};
-use curvefold_gui::files::ExportKind;
+use curvefold_gui::files::{ExportItem, ExportKind};
 use curvefold_gui::view2d::START_HANDLE;
 use curvefold_gui::{CurvefoldApp, state};
 use egui::accesskit::Role;
@@ -1077,8 +1077,8 @@ fn the_3d_view_keeps_its_zoom_through_a_resize_and_back() {
     assert!((back / zoom - 1.0).abs() < 1e-3, "zoom {zoom} → {back}");
 }
 
-/// The Export menu's paper thickness makes OBJ and STL the closed solid (as the CLI's
-/// `--thickness`) and glTF the paper's two sides.
+/// The Export menu's paper thickness makes OBJ, STL and glTF the closed solid (as the CLI's
+/// `--thickness`).
 #[test]
 fn the_export_menus_thickness_writes_the_solid() {
     use curvefold_gui::app::EXPORT_THICKNESS;
@@ -1099,6 +1099,13 @@ fn the_export_menus_thickness_writes_the_solid() {
     let want = curvefold_formats::mesh::solid(model, 0.3);
     assert_eq!(want.open_edges, 0);
     assert_eq!(std::fs::read(&path).unwrap(), want.stl());
+    let path = dir.join("solid.gltf");
+    curvefold_gui::files::export(ExportKind::Gltf, &path, &st.design, model, &st.export)
+        .expect("export");
+    let opt = curvefold_formats::gltf::GltfOptions { thickness_mm: 0.3 };
+    let gltf = curvefold_formats::gltf::to_string(model, &opt).unwrap();
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), gltf);
+    assert!(gltf.contains("\"paper edge\""));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -4,7 +4,7 @@
 
 use curvefold_engine::Design;
 use curvefold_gui::CurvefoldApp;
-use curvefold_gui::files::ExportKind;
+use curvefold_gui::files::{ExportItem, ExportKind};
 use curvefold_gui::view2d::{CANVAS_2D, SheetTransform};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;

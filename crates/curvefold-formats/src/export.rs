@@ -1,0 +1,242 @@
+//! One entry point for every export of a model, shared by the CLI's `export` and the GUI's
+//! Export menu: the formats ([`Format`]), their options ([`ExportOptions`], the CLI's
+//! `--no-rulings`, `--dash` and `--thickness`) and the file's bytes ([`to_bytes`]).
+
+use crate::{FormatError, cut_outline, dxf, fold, gltf, mesh, render, svg};
+use curvefold_engine::design::Design;
+use curvefold_engine::model::Model;
+
+/// The export formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// FOLD 1.2: the crease pattern and the folded form ([`fold`]).
+    Fold,
+    /// SVG crease pattern at true size ([`svg`]).
+    Svg,
+    /// DXF (R12) crease pattern in mm with CUT / MOUNTAIN / VALLEY / RULINGS layers
+    /// ([`dxf`]).
+    Dxf,
+    /// Wavefront OBJ of the folded form ([`mesh::obj`]).
+    Obj,
+    /// Binary STL of the folded form ([`mesh::stl`]).
+    Stl,
+    /// glTF 2.0 of the folded form, one self-contained `.gltf` ([`gltf`]).
+    Gltf,
+    /// PNG picture: [`render`]'s (the GUI writes its window's instead).
+    Png,
+}
+
+impl Format {
+    /// Every format, in the GUI's menu order.
+    pub const ALL: [Format; 7] = [
+        Format::Fold,
+        Format::Svg,
+        Format::Dxf,
+        Format::Obj,
+        Format::Stl,
+        Format::Gltf,
+        Format::Png,
+    ];
+
+    /// File-name extension (lower case, without the dot).
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Fold => "fold",
+            Format::Svg => "svg",
+            Format::Dxf => "dxf",
+            Format::Obj => "obj",
+            Format::Stl => "stl",
+            Format::Gltf => "gltf",
+            Format::Png => "png",
+        }
+    }
+
+    /// Short name ("SVG", "glTF" …), as in "Export SVG".
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Fold => "FOLD",
+            Format::Svg => "SVG",
+            Format::Dxf => "DXF",
+            Format::Obj => "OBJ",
+            Format::Stl => "STL",
+            Format::Gltf => "glTF",
+            Format::Png => "PNG",
+        }
+    }
+
+    /// What the file holds ("SVG crease pattern", "STL mesh" …).
+    pub fn description(self) -> &'static str {
+        match self {
+            Format::Fold => "FOLD",
+            Format::Svg => "SVG crease pattern",
+            Format::Dxf => "DXF crease pattern",
+            Format::Obj => "OBJ mesh",
+            Format::Stl => "STL mesh",
+            Format::Gltf => "glTF mesh",
+            Format::Png => "PNG picture",
+        }
+    }
+
+    /// The format of extension `ext` (any case, without the dot).
+    pub fn from_extension(ext: &str) -> Option<Format> {
+        Format::ALL
+            .into_iter()
+            .find(|f| f.extension().eq_ignore_ascii_case(ext))
+    }
+
+    /// The format a file name's extension says.
+    pub fn of_path(path: &std::path::Path) -> Option<Format> {
+        Format::from_extension(path.extension()?.to_str()?)
+    }
+
+    /// The extensions as a list for messages: ".fold, .svg, …, .gltf or .png".
+    pub fn extensions_listed() -> String {
+        let all: Vec<String> = Format::ALL
+            .iter()
+            .map(|f| format!(".{}", f.extension()))
+            .collect();
+        format!(
+            "{} or {}",
+            all[..all.len() - 1].join(", "),
+            all[all.len() - 1]
+        )
+    }
+
+    /// Whether [`ExportOptions::rulings`] applies (the crease patterns).
+    pub fn takes_rulings_option(self) -> bool {
+        matches!(self, Format::Svg | Format::Dxf)
+    }
+
+    /// Whether [`ExportOptions::dash`] applies.
+    pub fn takes_dash(self) -> bool {
+        self == Format::Svg
+    }
+
+    /// Whether [`ExportOptions::thickness_mm`] applies (the folded meshes).
+    pub fn takes_thickness(self) -> bool {
+        matches!(self, Format::Obj | Format::Stl | Format::Gltf)
+    }
+}
+
+/// Options of the exports; each format uses those that apply to it
+/// ([`Format::takes_rulings_option`], [`Format::takes_dash`], [`Format::takes_thickness`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExportOptions {
+    /// SVG and DXF: write the rulings; off, a laser cutter gets only what it cuts and
+    /// scores.
+    pub rulings: bool,
+    /// SVG: dash and gap of dashed creases, mm (valleys dashed, mountains dash-dot); `None`
+    /// draws them solid.
+    pub dash: Option<(f64, f64)>,
+    /// OBJ, STL and glTF: paper thickness, mm: 0 writes the sheet as a surface, more the
+    /// closed solid of [`mesh::solid`] (at most [`mesh::MAX_THICKNESS_MM`]).
+    pub thickness_mm: f64,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        Self {
+            rulings: true,
+            dash: None,
+            thickness_mm: 0.0,
+        }
+    }
+}
+
+/// The bytes of `model`'s export in `format` (`design` is the document it was built from:
+/// FOLD keeps it, SVG and DXF cut along its outline, the sheet minus its trims, whatever
+/// the model's faces cover).
+pub fn to_bytes(
+    format: Format,
+    design: &Design,
+    model: &Model,
+    opt: &ExportOptions,
+) -> Result<Vec<u8>, FormatError> {
+    let thick = opt.thickness_mm > 0.0;
+    if !(opt.thickness_mm >= 0.0 && opt.thickness_mm <= mesh::MAX_THICKNESS_MM) {
+        return Err(FormatError::new(
+            format!("{} export", format.name()),
+            "thickness",
+            format!(
+                "{} mm is not from 0 to {} mm",
+                opt.thickness_mm,
+                mesh::MAX_THICKNESS_MM
+            ),
+        ));
+    }
+    Ok(match format {
+        Format::Fold => fold::to_string(design, model).into_bytes(),
+        Format::Svg => svg::to_string(
+            model,
+            &svg::SvgOptions {
+                rulings: opt.rulings,
+                dash: opt.dash,
+                outline: cut_outline(design, model),
+                ..Default::default()
+            },
+        )
+        .into_bytes(),
+        Format::Dxf => {
+            dxf::to_bytes_with_rulings(model, cut_outline(design, model).as_deref(), opt.rulings)?
+        }
+        Format::Obj if thick => mesh::solid(model, opt.thickness_mm).obj(model).into_bytes(),
+        Format::Stl if thick => mesh::solid(model, opt.thickness_mm).stl(),
+        Format::Obj => mesh::obj(model).into_bytes(),
+        Format::Stl => mesh::stl(model),
+        Format::Gltf => gltf::to_string(
+            model,
+            &gltf::GltfOptions {
+                thickness_mm: opt.thickness_mm,
+            },
+        )?
+        .into_bytes(),
+        Format::Png => render::png(model, render::View::Both, 1600)
+            .map_err(|e| FormatError::new("PNG export", "", format!("cannot render: {e}")))?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extensions_name_their_format_in_any_case() {
+        for f in Format::ALL {
+            assert_eq!(Format::from_extension(f.extension()), Some(f));
+            let upper = f.extension().to_ascii_uppercase();
+            assert_eq!(Format::from_extension(&upper), Some(f));
+            let p = std::path::PathBuf::from(format!("a/b.{upper}"));
+            assert_eq!(Format::of_path(&p), Some(f));
+        }
+        assert_eq!(Format::from_extension("json"), None);
+        assert_eq!(Format::of_path(std::path::Path::new("noext")), None);
+        assert_eq!(
+            Format::extensions_listed(),
+            ".fold, .svg, .dxf, .obj, .stl, .gltf or .png"
+        );
+    }
+
+    #[test]
+    fn a_thickness_out_of_range_is_refused_by_name() {
+        let d = Design::default();
+        let m = curvefold_engine::build(&d, 0.0).unwrap();
+        for t in [-1.0, f64::NAN, 1e9] {
+            let opt = ExportOptions {
+                thickness_mm: t,
+                ..Default::default()
+            };
+            let e = to_bytes(Format::Stl, &d, &m, &opt).unwrap_err();
+            assert_eq!(e.location, "thickness", "{e}");
+        }
+        let opt = ExportOptions {
+            thickness_mm: 0.3,
+            ..Default::default()
+        };
+        let stl = to_bytes(Format::Stl, &d, &m, &opt).unwrap();
+        assert_eq!(stl, mesh::solid(&m, 0.3).stl());
+        assert_eq!(
+            to_bytes(Format::Stl, &d, &m, &ExportOptions::default()).unwrap(),
+            mesh::stl(&m)
+        );
+    }
+}
