@@ -42,8 +42,9 @@ pub struct Metrics {
     /// Sheet area not covered by any face, mm² (sheet area − face area when nothing
     /// overlaps); 0 where it is not measured ([`Metrics::gap_measured`]).
     pub gap_area_mm2: f64,
-    /// Whether `gap_area_mm2` was measured: not where rulings cross nearly everywhere
-    /// ([`uncovered_area`]), whose exact union took seconds.
+    /// Whether `gap_area_mm2` was measured: not where rulings cross nearly everywhere or
+    /// all along a finely sampled crease ([`uncovered_area`], [`MAX_COVERAGE_WORK`]),
+    /// whose exact union took seconds.
     pub gap_measured: bool,
     /// Area of the faces beyond the sheet's outline after its trim, mm²: what they cover
     /// past the cut (their area less the kept region's, where nothing overlaps). `None`
@@ -88,7 +89,8 @@ fn plane_distance(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
 /// [`evaluate`] reports as `gap_area_mm2`, without the rest of its work (the exports' notes
 /// need only this); `None` where rulings cross nearly everywhere (more turned-over fan
 /// triangles than the crossed area measures exactly, [`crate::overlap::MAX_EXACT_TRIANGLES`]
-/// twice over): the exact union then costs seconds (4 s on a fuzzed 1 mm coil).
+/// twice over), or all along a finely sampled crease ([`MAX_COVERAGE_WORK`]): the exact
+/// union then costs seconds (4 s on a fuzzed 1 mm coil).
 pub fn uncovered_area(model: &Model) -> Option<f64> {
     let v2 = &model.vertices_2d;
     if too_crossed(model) {
@@ -100,8 +102,14 @@ pub fn uncovered_area(model: &Model) -> Option<f64> {
             signed_area(&poly)
         })
         .sum();
-    Some(coverage(model, face_area, model.crossed_area()).0)
+    coverage(model, face_area, model.crossed_area()).map(|c| c.0)
 }
+
+/// Most triangle sections the union of [`uncovered_area`] sweeps (summed over its slabs)
+/// before it gives up: ~0.1–0.2 s. The examples need at most 31 799 (fig10d-perturbed),
+/// fig10d sampled at 0.1 mm 128 265; fuzzed designs whose rulings cross all along a
+/// finely sampled crease took 1–2 s per measure (9.5e6–4.1e7), and `export` measures twice.
+pub const MAX_COVERAGE_WORK: usize = 4_000_000;
 
 /// Whether rulings cross nearly everywhere: more turned-over fan triangles than the crossed
 /// area measures exactly, twice over (see [`uncovered_area`]).
@@ -114,28 +122,49 @@ fn too_crossed(model: &Model) -> bool {
 }
 
 /// [`uncovered_area`] and [`Metrics::beyond_cut_mm2`] given the faces' summed signed area
-/// and the crossed area.
-fn coverage(model: &Model, face_area: f64, crossed: f64) -> (f64, f64) {
+/// and the crossed area; `None` where the union would cost more than
+/// [`MAX_COVERAGE_WORK`].
+fn coverage(model: &Model, face_area: f64, crossed: f64) -> Option<(f64, f64)> {
     // Without crossings the faces' areas add up to what they cover; with them, the area
     // the faces cover is their exact union (each face as the polygon it is). What is missing
     // is a hole; it used to be reported as 0 wherever rulings crossed.
+    //
+    // Faces overlap only where rulings cross, over turned-over fan triangles (the premise of
+    // the case without crossings): a face whose bounding box meets none of theirs covers its
+    // own area, once, and only the faces around the crossings go into the union. Every face
+    // of the union swept made `export` of a 0.5 mm-spaced fig10d take seconds.
     let covered = if crossed == 0.0 {
         face_area
     } else {
-        let faces: Vec<Vec<crate::overlap::Tri>> = (0..model.faces.len())
+        use crate::overlap::Tri;
+        let fans: Vec<Vec<Tri>> = (0..model.faces.len())
             .map(|i| crate::overlap::fan(&model.face_polygon(i)).collect())
             .collect();
-        crate::overlap::winding_area(&faces, |w| w != 0)
+        type Bounds = (DVec2, DVec2);
+        let bounds = |t: &[Tri]| -> Bounds { crate::trim::bounds(t.iter().flat_map(|t| t.0)) };
+        let flipped: Vec<Bounds> = (fans.iter().flatten())
+            .filter(|t| t.is_flipped())
+            .map(|t| bounds(std::slice::from_ref(t)))
+            .collect();
+        // Bounding boxes that touch count as meeting (faces share edges and vertices).
+        let meets = |(lo, hi): Bounds, (a, b): Bounds| {
+            lo.x <= b.x && a.x <= hi.x && lo.y <= b.y && a.y <= hi.y
+        };
+        let (near, away): (Vec<Vec<Tri>>, Vec<Vec<Tri>>) = fans
+            .into_iter()
+            .partition(|f| !f.is_empty() && flipped.iter().any(|&b| meets(bounds(f), b)));
+        let away_area: f64 = (away.iter().flatten()).map(Tri::signed_area).sum();
+        away_area + crate::overlap::winding_area(&near, |w| w != 0, MAX_COVERAGE_WORK)?
     };
     let sheet_area = if model.kept_area.is_finite() {
         model.kept_area
     } else {
         face_area
     };
-    (
+    Some((
         (sheet_area - covered).max(0.0),
         (covered - sheet_area).max(0.0),
-    )
+    ))
 }
 
 /// Measures `model`, built from `design`.
@@ -200,7 +229,7 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
     let gap = if too_crossed(model) {
         None
     } else {
-        Some(coverage(model, face_area, crossed))
+        coverage(model, face_area, crossed)
     };
 
     // Reference: the Frenet–Serret crease from the same start frame (the build starts its

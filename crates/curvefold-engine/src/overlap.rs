@@ -308,41 +308,89 @@ fn bound_of(flipped: &[Tri]) -> f64 {
 /// Area (mm²) of the union over the faces `faces` (each as its fan triangles, of either
 /// orientation) of the region where the face's winding number is negative.
 pub fn negative_winding_area(faces: &[Vec<Tri>]) -> f64 {
-    winding_area(faces, |w| w < 0)
+    winding_area(faces, |w| w < 0, usize::MAX).unwrap_or(f64::NAN)
 }
 
 /// Area (mm²) of the union over the faces `faces` (each as its fan triangles) of the region
 /// where the face's winding number `w` has `keep(w)`: with `w != 0`, the area the faces
-/// cover (each as the polygon it is, bow ties included).
-pub fn winding_area(faces: &[Vec<Tri>], keep: impl Fn(i32) -> bool) -> f64 {
-    let faces: Vec<Vec<Tri>> = (faces.iter())
-        .map(|f| {
+/// cover (each as the polygon it is, bow ties included). `None` once the sweep has visited
+/// more than `max_work` triangle sections (the sum over its slabs of the triangles over
+/// each): it grows as slabs × triangles, and slabs as the rulings' crossings.
+pub fn winding_area(
+    faces: &[Vec<Tri>],
+    keep: impl Fn(i32) -> bool,
+    max_work: usize,
+) -> Option<f64> {
+    // Each triangle with its face and its x-range, by the range's start: a slab sweeps only
+    // the triangles over it (the active ones), not every face.
+    let mut tris: Vec<(usize, Tri, f64, f64)> = (faces.iter().enumerate())
+        .flat_map(|(i, f)| {
             (f.iter().copied())
                 .filter(|t| t.signed_area().abs() > 1e-12)
-                .collect()
+                .map(move |t| {
+                    let xs = t.0.map(|p| p.x);
+                    (
+                        i,
+                        t,
+                        xs[0].min(xs[1]).min(xs[2]),
+                        xs[0].max(xs[1]).max(xs[2]),
+                    )
+                })
         })
         .collect();
-    let tris: Vec<(usize, Tri)> = (faces.iter().enumerate())
-        .flat_map(|(i, f)| f.iter().map(move |t| (i, *t)))
-        .collect();
     if tris.is_empty() {
-        return 0.0;
+        return Some(0.0);
     }
+    tris.sort_by(|a, b| a.2.total_cmp(&b.2));
+    // Faces whose triangles all turn counter-clockwise have winding 1 wherever they are and
+    // 0 elsewhere: their sections go straight into the union (or not at all); only the
+    // others (bow ties, turned-over faces) need their own winding swept.
+    let mut mixed = vec![false; faces.len()];
+    for &(i, t, _, _) in &tris {
+        mixed[i] |= t.signed_area() < 0.0;
+    }
+    let simple = keep(1) && !keep(0);
     let mut xs = slab_edges(&tris.iter().map(|t| t.1).collect::<Vec<_>>());
     xs.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
     let mut area = 0.0;
     let mut events: Vec<(f64, i32)> = Vec::new();
     let mut negative: Vec<(f64, f64)> = Vec::new();
+    // Indices into `tris` of the triangles whose x-range may hold the slab's middle.
+    let mut active: Vec<usize> = Vec::new();
+    let mut work = 0;
+    let mut mixed_active: Vec<usize> = Vec::new();
+    let mut next = 0;
     for w in xs.windows(2) {
         let (x0, x1) = (w[0], w[1]);
         if x1 <= x0 {
             continue;
         }
         let xm = 0.5 * (x0 + x1);
+        while next < tris.len() && tris[next].2 <= xm {
+            active.push(next);
+            next += 1;
+        }
+        active.retain(|&k| tris[k].3 >= xm);
+        work += active.len();
+        if work > max_work {
+            return None;
+        }
         negative.clear();
-        for f in &faces {
+        mixed_active.clear();
+        for &k in &active {
+            let (face, t, _, _) = &tris[k];
+            if mixed[*face] {
+                mixed_active.push(k);
+            } else if simple && let Some(section) = vertical_section(t, xm) {
+                negative.push(section);
+            }
+        }
+        // Grouped by face (the winding number is each face's own).
+        mixed_active.sort_unstable_by_key(|&k| (tris[k].0, k));
+        for group in mixed_active.chunk_by(|&a, &b| tris[a].0 == tris[b].0) {
             events.clear();
-            for t in f {
+            for &k in group {
+                let t = &tris[k].1;
                 if let Some((lo, hi)) = vertical_section(t, xm) {
                     let s = if t.signed_area() > 0.0 { 1 } else { -1 };
                     events.push((lo, s));
@@ -352,7 +400,7 @@ pub fn winding_area(faces: &[Vec<Tri>], keep: impl Fn(i32) -> bool) -> f64 {
             if events.is_empty() {
                 continue;
             }
-            events.sort_by(|a, b| a.0.total_cmp(&b.0));
+            events.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
             let mut wind = 0;
             let mut from = 0.0;
             for &(y, d) in &events {
@@ -368,7 +416,7 @@ pub fn winding_area(faces: &[Vec<Tri>], keep: impl Fn(i32) -> bool) -> f64 {
         if negative.is_empty() {
             continue;
         }
-        negative.sort_by(|a, b| a.0.total_cmp(&b.0));
+        negative.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let mut len = 0.0;
         let (mut lo, mut hi) = negative[0];
         for &(a, b) in &negative[1..] {
@@ -382,7 +430,7 @@ pub fn winding_area(faces: &[Vec<Tri>], keep: impl Fn(i32) -> bool) -> f64 {
         len += hi - lo;
         area += len * (x1 - x0);
     }
-    area
+    Some(area)
 }
 
 /// Above this many flipped triangles the crossed area is an upper bound, not exact. The

@@ -149,3 +149,47 @@ fn a_sheet_crossed_everywhere_has_its_uncovered_area_unmeasured() {
     let mt = curvefold_engine::metrics::evaluate(&f12, &m);
     assert!(mt.gap_measured && mt.gap_area_mm2 > 1000.0, "{mt:?}");
 }
+
+/// fig10d-perturbed-optimized with its creases moved, sampled at 0.5 mm: L1's far rulings
+/// cross all along it, and the exact union for the uncovered area took 0.5 s per measure
+/// (7 s for one `export` to FOLD, which measures it twice). It is left unmeasured, as where
+/// rulings cross nearly everywhere.
+#[test]
+fn a_crease_crossed_all_along_at_fine_sampling_has_its_uncovered_area_unmeasured() {
+    let d: Design = serde_json::from_str(include_str!(
+        "../../../fuzz/corpus/design_json/crossing-along-a-finely-sampled-crease.json"
+    ))
+    .unwrap();
+    let m = build(&d, 0.0).unwrap();
+    assert!(m.crossed_area() > 100.0);
+    assert_eq!(curvefold_engine::metrics::uncovered_area(&m), None);
+    let mt = curvefold_engine::metrics::evaluate(&d, &m);
+    assert!(!mt.gap_measured, "{mt:?}");
+}
+
+/// The uncovered area sweeps only the faces around the crossings (the others cover their
+/// own area): it agrees with the union of every face, swept whole.
+#[test]
+fn the_uncovered_area_agrees_with_the_union_of_every_face() {
+    use curvefold_engine::overlap::{fan, winding_area};
+    let mut crossed = 0;
+    for name in [
+        "fig10d-perturbed.json",
+        "fig10e.json",
+        "fig12-two-creases-one-side.json",
+    ] {
+        let path = format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR"));
+        let d: Design = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let m = build(&d, 0.0).unwrap();
+        assert!(m.crossed_area() > 0.0, "{name}");
+        crossed += 1;
+        let faces: Vec<Vec<_>> = (0..m.faces.len())
+            .map(|i| fan(&m.face_polygon(i)).collect())
+            .collect();
+        let union = winding_area(&faces, |w| w != 0, usize::MAX).unwrap();
+        let want = (d.sheet.width * d.sheet.height - union).max(0.0);
+        let got = curvefold_engine::metrics::uncovered_area(&m).unwrap();
+        assert!((got - want).abs() < 1e-6, "{name}: {got} mm² for {want}");
+    }
+    assert_eq!(crossed, 3);
+}
