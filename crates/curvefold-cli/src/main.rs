@@ -160,7 +160,8 @@ enum Command {
         thickness: f64,
         /// With -o DIR: remove the frame_NNN.fold files of an earlier, longer run that this
         /// run does not overwrite. Without it such a folder is refused (a viewer would play
-        /// the two runs mixed); no other file is ever touched.
+        /// the two runs mixed); no other file is ever touched (a frame_NNN.fold that
+        /// curvefold did not write is refused even with --clean).
         #[arg(long)]
         clean: bool,
         /// Print JSON: the foldable range, and with --frames what was written (each frame's
@@ -1512,7 +1513,28 @@ fn older_frames(dir: &Path, n: usize) -> Result<Vec<PathBuf>, BadInput> {
         .map(|e| e.path())
         .collect();
     older.sort();
+    // `--clean` removes only frames curvefold wrote: another program's file of that name
+    // is refused, with or without it (a viewer would play it after the new frames).
+    if let Some(foreign) = older.iter().find(|p| !written_by_curvefold(p)) {
+        return Err(BadInput(format!(
+            "{}: holds {}, a frame file that curvefold did not write (no \"file_creator\": \"curvefold …\"): a viewer would play it after the new frames, and --clean removes only curvefold's; move it, or write to another folder",
+            dir.display(),
+            foreign.file_name().unwrap_or_default().to_string_lossy()
+        )));
+    }
     Ok(older)
+}
+
+/// Whether `path` is a FOLD file that curvefold wrote (its `file_creator`).
+fn written_by_curvefold(path: &Path) -> bool {
+    let Ok(text) = curvefold_formats::read_text(path) else {
+        return false;
+    };
+    serde_json::from_str::<serde_json::Value>(&text).is_ok_and(|v| {
+        v.get("file_creator")
+            .and_then(|c| c.as_str())
+            .is_some_and(|c| c.starts_with("curvefold "))
+    })
 }
 
 /// "frame_003.fold .. frame_009.fold" (or the one name) of sorted `files`.
@@ -1857,9 +1879,10 @@ fn print_metrics(m: &Metrics, trims: usize) {
     if m.gap_measured {
         out!("uncovered area: {:.3e} mm²", m.gap_area_mm2);
         match m.beyond_cut_mm2 {
+            Some(a) if trims > 1 => out!("faces beyond the trims' cuts: {a:.3e} mm²"),
             Some(a) => out!("faces beyond the trim's cut: {a:.3e} mm²"),
             None if trims > 1 => out!(
-                "faces beyond the trims' cuts: not measured with {trims} trims (their kept region is not computed)"
+                "faces beyond the trims' cuts: not measured with {trims} trims (a trim cuts the part the others keep into several pieces)"
             ),
             None => {}
         }

@@ -1458,6 +1458,25 @@ fn motion_into_a_folder_of_older_frames_is_refused_unless_clean() {
     );
     // The same number of frames again overwrites them: no refusal.
     motion_output(&d, &["--frames", "2"], &dir);
+    // A frame file another program wrote is never removed: refused, --clean or not.
+    std::fs::write(dir.join("frame_007.fold"), "{\"file_spec\": 1.1}").unwrap();
+    for extra in [&[][..], &["--clean"][..]] {
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "motion".as_ref(),
+            d.as_os_str(),
+            "--frames".as_ref(),
+            "2".as_ref(),
+            "-o".as_ref(),
+            dir.as_os_str(),
+        ];
+        args.extend(extra.iter().map(|a| std::ffi::OsStr::new(*a)));
+        let err = bad_input(&args);
+        assert!(
+            err.contains("frame_007.fold, a frame file that curvefold did not write"),
+            "{err}"
+        );
+        assert!(dir.join("frame_007.fold").exists());
+    }
     let o = bin().args(["motion", "--help"]).output().unwrap();
     assert!(String::from_utf8_lossy(&o.stdout).contains("--clean"));
 }
@@ -2614,9 +2633,10 @@ fn options_of_other_formats_are_noted() {
     assert!(o.status.success() && !err.contains("applies to"), "{err}");
 }
 
-/// With two trims the cut layer follows the faces and the uncovered area is not measured:
-/// a hole in the faces (fig12's, beyond L2) is still noted, from the boundary edges inside
-/// the sheet; a valid design with two trims gets no such note.
+/// With two trims the kept region is their intersection, as with one trim: a hole in the
+/// faces (fig12's, beyond L2) is measured and noted, the SVG's cut layer is that region
+/// (one closed outline, not the faces' boundary edges); a valid design with two trims
+/// gets no such note.
 #[test]
 fn a_hole_is_noted_with_two_trims() {
     let two_trims = |example: &str, name: &str| {
@@ -2648,10 +2668,15 @@ fn a_hole_is_noted_with_two_trims() {
             .output()
             .unwrap();
         assert!(o.status.success());
+        let svg = std::fs::read_to_string(&out).unwrap();
+        let cut = &svg[svg.find("id=\"cut\"").unwrap()..];
+        let cut = &cut[..cut.find("</g>").unwrap()];
+        assert_eq!(cut.matches("<polygon").count(), 1, "{cut}");
+        assert_eq!(cut.matches("<polyline").count(), 0, "{cut}");
         String::from_utf8_lossy(&o.stderr).to_string()
     };
     let err = two_trims("fig12-two-creases-one-side.json", "fig12-two-trims");
-    assert!(err.contains("leave a hole in the sheet"), "{err}");
+    assert!(err.contains("mm² of the sheet uncovered"), "{err}");
     let err = two_trims("fig10d.json", "fig10d-two-trims");
     assert!(!err.contains("hole"), "{err}");
 }
@@ -2867,4 +2892,111 @@ fn a_thick_stl_is_the_closed_solid() {
         count(&sheet)
     );
     assert_eq!(solid.len(), 84 + 50 * count(&solid));
+}
+
+/// Inputs a black-box review found read wrongly or reported badly: each is read or refused
+/// in one line that names the line or field and the reason.
+#[test]
+fn inputs_found_by_review_are_read_or_refused_by_line_and_field() {
+    let metrics = |p: &Path| -> (bool, String) {
+        let o = bin().arg("metrics").arg(p).output().unwrap();
+        (
+            o.status.success(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let refused = |name: &str, text: &str, want: &[&str]| {
+        let p = tmp(name);
+        std::fs::write(&p, text).unwrap();
+        let err = bad_input(&["metrics".as_ref(), p.as_os_str()]);
+        for w in want {
+            assert!(err.contains(w), "{name}: {err:?} lacks {w:?}");
+        }
+        assert!(!err.chars().any(|c| c.is_control() && c != '\n'), "{err:?}");
+    };
+    // A design JSON and a (one-line) FOLD export saved as .txt are read by their content.
+    let fig10d = std::fs::read_to_string(repo().join("examples/fig10d.json")).unwrap();
+    let p = tmp("design-named.txt");
+    std::fs::write(&p, &fig10d).unwrap();
+    assert!(metrics(&p).0, "{}", metrics(&p).1);
+    let fold = tmp("fold-named.fold");
+    let o = bin()
+        .arg("export")
+        .arg(repo().join("examples/fig10d.json"))
+        .arg("-o")
+        .arg(&fold)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let p = tmp("fold-named.txt");
+    std::fs::copy(&fold, &p).unwrap();
+    assert!(metrics(&p).0, "{}", metrics(&p).1);
+    // P.txt: the row's line, a fifth column.
+    let p_txt = |row3: &str| {
+        format!("10 0 # file type, mode\n2 # plot count\n{row3}\n0.01\t0.002\t0.6\t0.008\n")
+    };
+    refused(
+        "alpha.txt",
+        &p_txt("0.01\t0.001\t1.6\t0.0079"),
+        &["line 3 (alpha)", "beyond ±90°"],
+    );
+    refused(
+        "five.txt",
+        &p_txt("0.01\t0.001\t0.7\t0.0079\t5.0"),
+        &["line 3", "a row has four numbers"],
+    );
+    // A crease id with a newline and an escape sequence: refused, escaped.
+    let mut d: Value = serde_json::from_str(&fig10d).unwrap();
+    d["creases"][0]["id"] = Value::from("L1\nok: fine\n\u{1b}[2J");
+    refused(
+        "id.json",
+        &d.to_string(),
+        &["field creases[0].id", "not a valid crease id"],
+    );
+    // A control point as an array (serde read it by position).
+    let mut d: Value = serde_json::from_str(&fig10d).unwrap();
+    d["primary"]["control_points"][1] = serde_json::json!([0.01, 0.008, 0.001, 0.6]);
+    refused(
+        "cp.json",
+        &d.to_string(),
+        &["field primary.control_points[1]", "is an array"],
+    );
+    // FOLD files: the design not an object; another program's FOLD named .json.
+    refused(
+        "design-string.fold",
+        r#"{"file_spec": 1.2, "curvefold:design": "oops"}"#,
+        &["field curvefold:design", "is not a JSON object"],
+    );
+    refused(
+        "other.json",
+        r#"{"file_spec": 1.1, "vertices_coords": [[0, 0]]}"#,
+        &["FOLD file of another program"],
+    );
+    // bspline.txt: a side that contradicts the block's place; a huge number kept short.
+    let seed = repo().join("../shared/seed-data/fig10d/P.txt");
+    if seed.exists() {
+        let import = |name: &str, text: &str| {
+            let b = tmp(name);
+            std::fs::write(&b, text).unwrap();
+            let out = tmp("imported-review.json");
+            bad_input(&[
+                "import".as_ref(),
+                seed.as_os_str(),
+                b.as_os_str(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ])
+        };
+        let block = "68.2 200\n72.8 181.0\n77.7 138.6\n59.6 91.7\n22.7 86.3\n-5.7 93.7\n";
+        let err = import("side.txt", &format!("1 0\n1 1 0\n{block}"));
+        assert!(
+            err.contains("line 2") && err.contains("header says side 1"),
+            "{err}"
+        );
+        let err = import(
+            "huge.txt",
+            &format!("1 0\n1 -1 0\n1e300 200\n{}", &block[9..]),
+        );
+        assert!(err.contains("1.000e300") && err.len() < 200, "{err}");
+    }
 }

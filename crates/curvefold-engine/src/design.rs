@@ -534,11 +534,15 @@ impl Design {
         }
         let reach = 10.0 * s.width.max(s.height);
         for (i, c) in self.creases.iter().enumerate() {
-            if c.id.is_empty() || c.id.len() > 32 || c.id == "P" {
+            // Ids are echoed in messages, file names and exports: letters, digits, `-`, `_`
+            // and `.` only (a newline or an escape sequence in one broke the one-line
+            // errors and wrote control characters to the terminal).
+            let plain = (c.id.chars()).all(|ch| ch.is_alphanumeric() || "-_.".contains(ch));
+            if c.id.is_empty() || c.id.chars().count() > 32 || c.id == "P" || !plain {
                 return Err(err(
                     format!("creases[{i}].id"),
                     format!(
-                        "{:?} is not a valid crease id (1 to 32 characters, not \"P\")",
+                        "{:?} is not a valid crease id (1 to 32 letters, digits, '-', '_' or '.', not \"P\")",
                         c.id
                     ),
                 ));

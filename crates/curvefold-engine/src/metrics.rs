@@ -48,9 +48,9 @@ pub struct Metrics {
     pub gap_measured: bool,
     /// Area of the faces beyond the sheet's outline after its trim, mm²: what they cover
     /// past the cut (their area less the kept region's, where nothing overlaps). `None`
-    /// (JSON null) where it is not measured: without a trim, with several (their kept area
-    /// is the faces' own, see [`Model::kept_area`]), and where [`Metrics::gap_measured`] is
-    /// false. A face the cut crosses must end on the cut: one cut along a chord instead
+    /// (JSON null) where it is not measured: without a trim, with several that cannot be
+    /// intersected (their kept area is then the faces' own, see [`Model::kept_area`]), and
+    /// where [`Metrics::gap_measured`] is false. A face the cut crosses must end on the cut: one cut along a chord instead
     /// reads as area here. A net figure, as [`Metrics::gap_area_mm2`] is: a hole elsewhere
     /// of the same area cancels it.
     pub beyond_cut_mm2: Option<f64>,
@@ -272,7 +272,9 @@ pub fn evaluate(design: &Design, model: &Model) -> Metrics {
         crossed_area_mm2: crossed,
         gap_area_mm2: gap.map_or(0.0, |g| g.0),
         gap_measured: gap.is_some(),
-        beyond_cut_mm2: gap.filter(|_| design.trims.len() == 1).map(|g| g.1),
+        beyond_cut_mm2: gap
+            .filter(|_| !design.trims.is_empty() && model.kept_area_of_outline)
+            .map(|g| g.1),
         crease_deviation_mm: crease_dev,
         ruling_deviation_deg: ruling_dev,
         closure_miss_rad: model.closure_miss,

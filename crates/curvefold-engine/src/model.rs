@@ -282,10 +282,15 @@ pub struct Model {
     /// The additional creases, as built, in design order.
     pub creases: Vec<AdditionalCreaseData>,
     /// Area of the sheet left after trimming, mm²: the sheet's without trims, the kept
-    /// region's with one; with several (their regions are not intersected) the faces'
+    /// region's with one, with several the first's kept region cut by the others
+    /// ([`crate::trim::cut_polygon`]); where they cannot be cut so (a trim that cuts the
+    /// region into three or more pieces; [`Model::kept_area_of_outline`] false) the faces'
     /// signed area, |Σ signed areas|, which is the kept part where the faces cover it
     /// (crossed rulings do not count twice: the faces wind once around every point of it).
     pub kept_area: f64,
+    /// Whether [`Model::kept_area`] is the kept region's area (made from the design), not
+    /// the faces'.
+    pub kept_area_of_outline: bool,
 }
 
 /// Why a model could not be built.
@@ -426,6 +431,10 @@ struct CreaseSet {
     /// The kept regions of the trims that have one: a far side is closed only where its
     /// faces reach into all of them ([`crate::region::far_source`]).
     kept: Vec<Vec<DVec2>>,
+    /// With two or more trims, the area of the sheet they leave, mm²: the first's kept
+    /// region cut by the others ([`crate::trim::cut_polygon`]); `None` where a trim has no
+    /// kept region or cuts the region into more than two pieces.
+    kept_outline_area: Option<f64>,
 }
 
 impl<'a> Prepared<'a> {
@@ -465,6 +474,16 @@ impl<'a> Prepared<'a> {
             })
             .collect();
         let kept = (trims.iter().flatten()).map(|(r, _)| r.clone()).collect();
+        let kept_outline_area = match trims.as_slice() {
+            [Ok((first, _)), rest @ ..] if !rest.is_empty() => {
+                (rest.iter()).try_fold(first.clone(), |region, t| {
+                    let (_, line) = t.as_ref().ok()?;
+                    crate::trim::cut_polygon(&region, line, keep)
+                })
+            }
+            _ => None,
+        }
+        .map(|r| signed_area(&r).abs());
         let creases = Arc::new(CreaseSet {
             ids: design.creases.iter().map(|c| c.id.clone()).collect(),
             sides: design.creases.iter().map(|c| c.side).collect(),
@@ -473,6 +492,7 @@ impl<'a> Prepared<'a> {
             smoothing: design.sampling.smoothing,
             trims,
             kept,
+            kept_outline_area,
         });
         Self {
             design,
@@ -1375,6 +1395,7 @@ impl Prepared<'_> {
         }
         // Trims: cut the faces to the part of the sheet that holds the primary crease's middle.
         let mut kept_area = sheet.w * sheet.h;
+        let mut kept_area_of_outline = true;
         for (i, t) in self.creases.trims.iter().enumerate() {
             let (region, line) =
                 (t.as_ref()).map_err(|e| BuildError::Geometry(format!("trims[{i}]: {e}")))?;
@@ -1480,7 +1501,18 @@ impl Prepared<'_> {
         let mut vertices_3d = mesh.v3;
         let mut faces = mesh.faces;
         let mut crease_ids = crease_ids;
-        if !design.trims.is_empty() {
+        // So does a sheet corner that no face reaches (a hole where a far ruling runs back
+        // across its crease, as fig12's L2 leaves): it was written to FOLD and OBJ at a
+        // made-up folded position.
+        let mut used = vec![false; vertices_2d.len()];
+        for f in &faces {
+            for &v in &f.vertices {
+                if let Some(u) = used.get_mut(v as usize) {
+                    *u = true;
+                }
+            }
+        }
+        if !design.trims.is_empty() || used.contains(&false) {
             let mut chains: Vec<&mut Vec<VertexId>> = std::iter::once(&mut crease_ids)
                 .chain(crease_data.iter_mut().map(|c| &mut c.vertex_ids))
                 .collect();
@@ -1516,8 +1548,11 @@ impl Prepared<'_> {
                 }
             }
             if design.trims.len() > 1 {
-                let signed: f64 = faces.iter().map(|f| signed_area(&polygon(f))).sum();
-                kept_area = signed.abs();
+                kept_area_of_outline = self.creases.kept_outline_area.is_some();
+                kept_area = self.creases.kept_outline_area.unwrap_or_else(|| {
+                    let signed: f64 = faces.iter().map(|f| signed_area(&polygon(f))).sum();
+                    signed.abs()
+                });
             }
             if primary_crossing.iter().flatten().any(|&x| x) && !strip_crosses(0) {
                 for side in &mut primary_crossing {
@@ -1570,6 +1605,7 @@ impl Prepared<'_> {
             tear_mm: mesh.tear,
             tear_at: mesh.tear_at,
             kept_area,
+            kept_area_of_outline,
             creases: {
                 let mut c = crease_data;
                 c.sort_by_key(|c| c.index);
@@ -2075,6 +2111,7 @@ fn build_side_with(
             data.far_mirrored = st.mirrored.clone();
         }
         diagnostics.push(far_side_diagnostic(&src, &data));
+        diagnostics.extend(chord_diagnostic(&data));
         crease_data.push(data);
         level += 1;
     }
@@ -2099,6 +2136,55 @@ fn build_side_with(
         miss,
         edges,
     }))
+}
+
+/// Chords of an additional crease longer than this (mm) are compared with its drawn curve
+/// ([`chord_diagnostic`]); at the default 5 mm spacing a crease's chords are shorter unless
+/// it lies in a fan of rulings.
+const CHORD_CHECK_MM: f64 = 8.0;
+
+/// An additional crease whose folded polygon departs from its drawn curve by more than this
+/// (mm) is reported ([`chord_diagnostic`]): what a cutter or a scoring tool would notice.
+const CHORD_WARN_MM: f64 = 0.5;
+
+/// The diagnostic `crease_chords` where the additional crease `data` folds as chords far
+/// from its drawn B-spline: its vertices are only where incoming rulings meet it, so a
+/// crease that lies in a fan of rulings (few of them reach it) is folded, and exported, as
+/// a coarse polygon (the paper's Fig. 12 difficulty). The distance is the largest from 400
+/// points of the curve to the polygon (its ends on the sheet's edge, its vertices).
+fn chord_diagnostic(data: &AdditionalCreaseData) -> Option<Diagnostic> {
+    let curve = BSpline::new(data.curve.0);
+    let (t0, t1) = data.curve.1;
+    let mut chain = vec![curve.point(t0)];
+    chain.extend(&data.points_2d);
+    chain.push(curve.point(t1));
+    let longest = (chain.windows(2))
+        .map(|w| (w[1] - w[0]).length())
+        .fold(0.0, f64::max);
+    if longest <= CHORD_CHECK_MM || longest.is_nan() {
+        return None;
+    }
+    const SAMPLES: usize = 400;
+    let (mut worst, mut at) = (0.0_f64, chain[0]);
+    for i in 0..=SAMPLES {
+        let p = curve.point(t0 + (t1 - t0) * i as f64 / SAMPLES as f64);
+        let d = (chain.windows(2))
+            .map(|w| crate::trim::segment_distance(p, w[0], w[1]))
+            .fold(f64::INFINITY, f64::min);
+        if d > worst {
+            (worst, at) = (d, p);
+        }
+    }
+    (worst > CHORD_WARN_MM).then(|| Diagnostic {
+        code: "crease_chords",
+        message: format!(
+            "crease {}: folds as straight chords between the {} ruling(s) that reach it, up to {worst:.1} mm from its drawn curve near ({:.1}, {:.1}) mm: move it across more rulings, or sample finer (sampling.spacing, sampling.refine)",
+            data.id,
+            data.points_2d.len(),
+            at.x,
+            at.y
+        ),
+    })
 }
 
 /// How the far side of the additional crease `src` came out.

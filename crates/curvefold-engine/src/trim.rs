@@ -83,17 +83,140 @@ pub fn kept_region(
 /// from the design alone, whatever the model's faces cover.
 ///
 /// No trim: the sheet's four corners. One trim: [`kept_region`]'s polygon. Two or more:
-/// `Ok(None)`. They are not cut successively here: each trim's kept region shares stretches
-/// of the sheet's edge with the others' (collinear, overlapping boundaries, the degenerate
-/// case of polygon intersection), and a later trim may cut an earlier one's region into
-/// several pieces; the caller falls back to the model's boundary edges. `Err` as
-/// [`kept_region`] when a trim does not cross the sheet from edge to edge.
+/// the first's kept region cut by each of the others in turn ([`cut_polygon`], each trim's
+/// polyline as [`kept_region`] makes it); `Ok(None)` where a later trim cuts the region
+/// into more than two pieces (its polyline crosses the region's outline more than twice):
+/// the caller falls back to the model's boundary edges. `Err` as [`kept_region`] when a
+/// trim does not cross the sheet from edge to edge.
 pub fn outline(sheet: &Rect, trims: &[BSpline], keep: DVec2) -> Result<Option<Vec<DVec2>>, String> {
     match trims {
         [] => Ok(Some(sheet.corners().iter().map(|c| c.1).collect())),
         [one] => kept_region(one, sheet, keep).map(|(region, _)| Some(region)),
-        _ => Ok(None),
+        [first, rest @ ..] => {
+            let mut region = kept_region(first, sheet, keep)?.0;
+            for t in rest {
+                let line = kept_region(t, sheet, keep)?.1;
+                match cut_polygon(&region, &line, keep) {
+                    Some(r) => region = r,
+                    None => return Ok(None),
+                }
+            }
+            Ok(Some(region))
+        }
     }
+}
+
+/// The part of the polygon `poly` (counter-clockwise) that holds `keep` once the polyline
+/// `line` cuts it, counter-clockwise: `poly` itself where `line` does not cross it (it runs
+/// outside, or only touches), `None` where it crosses its outline more than twice (the
+/// polygon falls into three or more pieces) or `keep` lies on neither side. The points
+/// where `line` meets the outline (within 1e-9 mm, its ends included) are those of the
+/// pieces: a trim's end on the sheet's edge where that edge is still the outline, or its
+/// crossing of an earlier trim's cut.
+pub fn cut_polygon(poly: &[DVec2], line: &[DVec2], keep: DVec2) -> Option<Vec<DVec2>> {
+    const ON: f64 = 1e-9;
+    let n = poly.len();
+    if n < 3 || line.len() < 2 {
+        return None;
+    }
+    // (position along `line`, position along the outline, point).
+    let mut hits: Vec<(f64, f64, DVec2)> = Vec::new();
+    for i in 0..line.len() - 1 {
+        let (a, b) = (line[i], line[i + 1]);
+        for j in 0..n {
+            let (c, d) = (poly[j], poly[(j + 1) % n]);
+            let on_cd = |p: DVec2| -> Option<f64> {
+                let e = d - c;
+                let len2 = e.length_squared();
+                let w = if len2 > 0.0 {
+                    (p - c).dot(e) / len2
+                } else {
+                    0.0
+                };
+                ((-1e-12..=1.0 + 1e-12).contains(&w)
+                    && (c + w.clamp(0.0, 1.0) * e - p).length() < ON)
+                    .then_some(w.clamp(0.0, 1.0))
+            };
+            if let Some((t, w)) = crate::overlap::segment_params((a, b), (c, d))
+                .filter(|&(t, w)| (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&w))
+            {
+                hits.push((i as f64 + t, j as f64 + w, a + t * (b - a)));
+            }
+            // The line's ends on the outline (a parallel edge finds no crossing).
+            if i == 0
+                && let Some(w) = on_cd(a)
+            {
+                hits.push((0.0, j as f64 + w, a));
+            }
+            if i + 2 == line.len()
+                && let Some(w) = on_cd(b)
+            {
+                hits.push(((line.len() - 1) as f64, j as f64 + w, b));
+            }
+        }
+    }
+    hits.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // A crossing at a vertex of either is found on both of its segments: once.
+    hits.dedup_by(|x, y| (x.2 - y.2).length() < ON);
+    match hits.len() {
+        0 | 1 => return Some(poly.to_vec()),
+        2 => {}
+        _ => return None,
+    }
+    let (ha, hb) = (hits[0], hits[1]);
+    // The cut: the line from its first meeting with the outline to its second.
+    let mut cut = vec![ha.2];
+    let first = ha.0.floor() as usize + 1;
+    let last = hb.0.ceil() as usize;
+    let end = last.min(line.len());
+    let inner = first.min(end)..end;
+    cut.extend(
+        (line[inner.clone()].iter().zip(inner))
+            .filter(|&(_, k)| (k as f64) > ha.0 && (k as f64) < hb.0)
+            .map(|(p, _)| *p),
+    );
+    cut.push(hb.2);
+    // It must run inside: a line that meets the outline twice from outside does not cut.
+    let mid = if cut.len() > 2 {
+        cut[cut.len() / 2]
+    } else {
+        0.5 * (cut[0] + cut[1])
+    };
+    if !point_in(mid, poly) {
+        return Some(poly.to_vec());
+    }
+    // The outline's vertices strictly after outline position `from`, up to `to` (going
+    // forwards, wrapping).
+    let walk = |from: f64, to: f64| -> Vec<DVec2> {
+        let span = (to - from).rem_euclid(n as f64);
+        (1..=n)
+            .map(|k| (from.floor() as usize + k) % n)
+            .take_while(|&j| {
+                let at = (j as f64 - from).rem_euclid(n as f64);
+                at > 0.0 && at < span
+            })
+            .map(|j| poly[j])
+            .collect()
+    };
+    // The cut a → b closed by the outline from b forwards to a, or from b backwards to a.
+    let mut one = cut.clone();
+    one.extend(walk(hb.1, ha.1));
+    let mut other = cut;
+    let mut back = walk(ha.1, hb.1);
+    back.reverse();
+    other.extend(back);
+    let region = if point_in(keep, &one) {
+        one
+    } else if point_in(keep, &other) {
+        other
+    } else {
+        return None;
+    };
+    Some(if signed_area(&region) < 0.0 {
+        region.into_iter().rev().collect()
+    } else {
+        region
+    })
 }
 
 /// Even-odd point-in-polygon test.

@@ -779,3 +779,37 @@ fn a_crease_across_the_primary_is_named_as_crossing_it() {
     let fig10e = curvefold_engine::motion::check(&fig10e, 0.0).unwrap_err();
     assert_eq!(fig10e.reason, "open_far_side", "{fig10e:?}");
 }
+
+/// Every vertex of a model is a face's: a sheet corner no face reaches (fig12's hole beyond
+/// L2) used to stay in the model, and in FOLD and OBJ, at a made-up folded position.
+#[test]
+fn every_vertex_belongs_to_a_face() {
+    let dir = format!("{}/../../examples", env!("CARGO_MANIFEST_DIR"));
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let d: Design = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        for t in [0.0, -0.5] {
+            let Ok(m) = build(&d, t) else { continue };
+            let mut used = vec![false; m.vertices_2d.len()];
+            for f in &m.faces {
+                for &v in &f.vertices {
+                    used[v as usize] = true;
+                }
+            }
+            let unused: Vec<usize> = (0..used.len()).filter(|&v| !used[v]).collect();
+            assert!(
+                unused.is_empty(),
+                "{} at T = {t}: {unused:?}",
+                path.display()
+            );
+            assert!(
+                m.edges
+                    .iter()
+                    .all(|e| e.v.iter().all(|&v| (v as usize) < used.len()))
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked}");
+}

@@ -259,13 +259,92 @@ fn two_trims_keep_the_area_their_faces_cover() {
     });
     let m = build(&d, 0.0).unwrap();
     let two = m.kept_area;
-    assert!((two - 180.0 * 150.0).abs() < 0.5, "{two}");
-    // The faces past the cuts are not measured with two trims (not a 0 that was not
-    // computed); with one they are.
-    assert_eq!(evaluate(&d, &m).beyond_cut_mm2, None);
+    // The kept region is the two cuts' intersection, made from the design.
+    assert!(m.kept_area_of_outline);
+    assert!((two - 180.0 * 150.0).abs() < 1e-6, "{two}");
+    // The faces past the cuts are measured with two trims as with one.
+    assert!(evaluate(&d, &m).beyond_cut_mm2.is_some_and(|a| a < 1e-6));
     d.trims.pop();
     let m = build(&d, 0.0).unwrap();
     assert!(evaluate(&d, &m).beyond_cut_mm2.is_some_and(|a| a < 1e-6));
+}
+
+/// Two trims' outline is the sheet less what either cuts away, also where the cuts cross
+/// each other and where the model tears (its boundary edges, which the cut layer used to
+/// follow with two trims, then run through the sheet): against the kept area sampled on a
+/// 0.25 mm grid, a point kept where both single trims keep it.
+#[test]
+fn two_trims_outline_is_the_intersection_of_what_each_keeps() {
+    use curvefold_engine::bspline::BSpline;
+    use curvefold_engine::trim::{kept_region, outline, point_in};
+    let corner = |a: [f64; 2], b: [f64; 2]| Trim {
+        control_points: std::array::from_fn(|i| {
+            let t = i as f64 / 5.0;
+            [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+        }),
+    };
+    for (name, trims) in [
+        // Two corners apart, on the valid fig10d.
+        (
+            "fig10d",
+            vec![
+                corner([150.0, -5.0], [205.0, 50.0]),
+                corner([-5.0, 160.0], [40.0, 205.0]),
+            ],
+        ),
+        // Cuts that cross each other near one corner.
+        (
+            "fig10d",
+            vec![
+                corner([120.0, -5.0], [205.0, 60.0]),
+                corner([170.0, -5.0], [205.0, 110.0]),
+            ],
+        ),
+        // The perturbed design, whose mesh tears.
+        (
+            "fig10d-perturbed",
+            vec![
+                corner([150.0, -5.0], [205.0, 50.0]),
+                corner([-5.0, 160.0], [40.0, 205.0]),
+            ],
+        ),
+    ] {
+        let mut d = example(name);
+        d.trims = trims;
+        let m = build(&d, 0.0).unwrap();
+        let sheet = m.sheet;
+        let p = &m.primary.points_2d;
+        let keep = p[p.len() / 2];
+        let curves: Vec<BSpline> = (d.trims.iter())
+            .map(|t| BSpline::new(t.control_points.map(Into::into)))
+            .collect();
+        let region = outline(&sheet, &curves, keep).unwrap().expect("an outline");
+        let singles: Vec<Vec<_>> = (curves.iter())
+            .map(|c| kept_region(c, &sheet, keep).unwrap().0)
+            .collect();
+        let h = 0.25;
+        let mut sampled = 0.0;
+        for i in 0..(200.0 / h) as usize {
+            for j in 0..(200.0 / h) as usize {
+                let q = glam::DVec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+                if singles.iter().all(|r| point_in(q, r)) {
+                    sampled += h * h;
+                }
+            }
+        }
+        let area = curvefold_engine::model::signed_area(&region);
+        assert!(area > 0.0, "{name}: counter-clockwise");
+        assert!(
+            (area - sampled).abs() < 60.0,
+            "{name}: {area} mm² for {sampled}"
+        );
+        assert!(m.kept_area_of_outline, "{name}");
+        assert!(
+            (m.kept_area - area).abs() < 1e-6 * area,
+            "{name}: {}",
+            m.kept_area
+        );
+    }
 }
 
 /// fig10d with a third crease L2 drawn in L1's far fan (a GUI stroke), exact as drawn.

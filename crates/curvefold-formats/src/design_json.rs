@@ -57,11 +57,18 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
             ));
         }
         // A FOLD file (curvefold's own exports carry the design) named .json.
+        None if obj.contains_key("curvefold:design") => {
+            return Err(FormatError::new(
+                file,
+                "field format",
+                "missing: this is a FOLD file curvefold wrote, not a design JSON; name it .fold to open it as one",
+            ));
+        }
         None if obj.contains_key("file_spec") || obj.contains_key("vertices_coords") => {
             return Err(FormatError::new(
                 file,
                 "field format",
-                "missing: this is a FOLD file, not a design JSON; name it .fold to open it as one",
+                "missing: this is a FOLD file of another program (it has no curvefold:design), not a design JSON; curvefold opens the FOLD files it writes, which keep their design",
             ));
         }
         None => {
@@ -88,6 +95,18 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
                 "missing or not a whole number",
             ));
         }
+    }
+    // A control point is an object of named values: serde would also read an array by
+    // position ([k, k2d, tau, alpha]), an order the file format does not promise.
+    let cps = value
+        .pointer("/primary/control_points")
+        .and_then(|v| v.as_array());
+    if let Some(i) = cps.and_then(|c| c.iter().position(|p| p.is_array())) {
+        return Err(FormatError::new(
+            file,
+            format!("field primary.control_points[{i}]"),
+            "is an array; a control point is an object: {\"k\": …, \"k2d\": …, \"tau\": …, \"alpha\": …}",
+        ));
     }
     // From the text, not from `value`: a JSON object that names a field twice is parsed
     // into a map that keeps the last one, silently; the design's fields refuse it.

@@ -227,6 +227,13 @@ pub fn design_and_fold_from_str(
             "missing: this FOLD file was not written by curvefold, so it holds no editable design",
         )
     })?;
+    if !d.is_object() {
+        return Err(FormatError::new(
+            file,
+            "field curvefold:design",
+            "is not a JSON object (it holds the design, as a design file does)",
+        ));
+    }
     // The design's fields are named as paths in this file: under `curvefold:design`.
     let design = crate::design_json::from_str(file, &d.to_string()).map_err(|mut e| {
         e.location = match e.location.strip_prefix("field ") {

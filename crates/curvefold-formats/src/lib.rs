@@ -118,9 +118,9 @@ pub(crate) fn json_reason(e: &serde_json::Error) -> String {
 /// The sheet's flat outline after its trims (`curvefold_engine::trim::outline`): what a
 /// cutter cuts, made from the design, not from the model's boundary edges (where the model's
 /// faces leave part of the sheet uncovered, as fig12's L2 does, those edges miss a corner;
-/// where the mesh tears they run twice). `None` for a design of two or more trims (not cut
-/// successively, see there): the SVG and DXF cut layers then fall back to the model's
-/// boundary edges.
+/// where the mesh tears they run twice). `None` where a trim cuts the part the others keep
+/// into several pieces (see there): the SVG and DXF cut layers then fall back to the
+/// model's boundary edges.
 pub fn cut_outline(design: &Design, model: &Model) -> Option<Vec<DVec2>> {
     let p = &model.primary.points_2d;
     let keep = *p.get(p.len() / 2)?;
@@ -148,13 +148,14 @@ pub fn gap_note(design: &Design, model: &Model) -> Option<String> {
     })
 }
 
-/// With two or more trims, where the cut layer falls back to the model's boundary edges
+/// With two or more trims that cannot be intersected (a trim cuts the part the others keep
+/// into several pieces), where the cut layer falls back to the model's boundary edges
 /// ([`cut_outline`]) and the uncovered area is not measured (the kept region's area is not
 /// either): the note that the faces leave a hole, from the boundary edges that lie neither
 /// on the sheet's edge nor on a trim curve (within 1e-6 mm), with their length.
 pub fn hole_note(design: &Design, model: &Model) -> Option<String> {
     use curvefold_engine::model::EdgeKind;
-    if design.trims.len() < 2 {
+    if design.trims.len() < 2 || model.kept_area_of_outline {
         return None;
     }
     let p = &model.primary.points_2d;
@@ -217,8 +218,8 @@ pub fn model_notes(design: &Design, model: &Model) -> Vec<String> {
 /// out (its `P.txt`, with the additional creases of its `bspline.txt` when there is one);
 /// by the extension `.json` the design JSON, `.fold` a FOLD file written by curvefold (its
 /// `curvefold:design`), `.txt` the original system's `P.txt` (the primary crease only;
-/// [`with_bspline`] adds its `bspline.txt`); a file with any other extension, or none, by
-/// its content ([`design_file_of_text`]). The file is read once (it may be a pipe).
+/// [`with_bspline`] adds its `bspline.txt`) unless it holds JSON; a file with any other
+/// extension, or none, by its content ([`design_file_of_text`]). The file is read once (it may be a pipe).
 pub fn read_design(path: &Path) -> Result<Design, FormatError> {
     read_design_and_fold(path).map(|(d, _)| d)
 }
@@ -230,11 +231,13 @@ pub fn read_design_and_fold(path: &Path) -> Result<(Design, Option<f64>), Format
     let name = path.display().to_string();
     match design_file(path) {
         Some(DesignFile::Folder) => read_original_folder(path).map(|d| (d, None)),
-        Some(kind) => read_design_text(kind, &name, &read_text(path)?),
-        None => {
+        // A `.txt` is a P.txt unless it holds JSON (a design or FOLD file saved under
+        // another name): no P.txt starts with `{` or `[`.
+        Some(DesignFile::PTxt) | None => {
             let text = read_text(path)?;
             read_design_text(design_file_of_text(&text), &name, &text)
         }
+        Some(kind) => read_design_text(kind, &name, &read_text(path)?),
     }
 }
 

@@ -55,9 +55,16 @@ pub fn original_kind(file: &str, text: &str) -> Result<OriginalFile, FormatError
 fn number(file: &str, line: usize, what: &str, tok: Option<&&str>) -> Result<f64, FormatError> {
     let loc = format!("line {line}");
     let t = tok.ok_or_else(|| FormatError::new(file, &loc, format!("missing {what}")))?;
-    let v: f64 = t
-        .parse()
-        .map_err(|_| FormatError::new(file, &loc, format!("{what} {t:?} is not a number")))?;
+    let v: f64 = t.parse().map_err(|_| {
+        // (A quoted token stays short: a one-line JSON file is one token.)
+        let shown: String = t.chars().take(24).collect();
+        let more = if shown.len() < t.len() { "…" } else { "" };
+        FormatError::new(
+            file,
+            &loc,
+            format!("{what} {shown:?}{more} is not a number"),
+        )
+    })?;
     if !v.is_finite() {
         return Err(FormatError::new(
             file,
@@ -77,7 +84,13 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
         .filter(|(_, l)| !tokens(l).is_empty());
     let (ln, l1) = lines
         .next()
-        .ok_or_else(|| FormatError::new(file, "", "empty file; expected `10 MODE` on line 1"))?;
+        .ok_or_else(|| {
+            FormatError::new(
+                file,
+                "",
+                "empty file; expected `10 MODE` on line 1 of a P.txt (or a design JSON, or a FOLD file curvefold wrote)",
+            )
+        })?;
     let t = tokens(l1);
     let ftype = number(file, ln, "file type", t.first())?;
     if ftype != 10.0 {
@@ -116,6 +129,8 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
     }
     let count = count as usize;
     let mut cps = Vec::with_capacity(count);
+    // The line of each control-point row, for the errors of the design's check.
+    let mut rows = Vec::with_capacity(count);
     for i in 0..count {
         let (ln, l) = lines.next().ok_or_else(|| {
             FormatError::new(
@@ -129,7 +144,16 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
         let tau = number(file, ln, "tau", t.get(1))?;
         let alpha = number(file, ln, "alpha", t.get(2))?;
         let k2d = number(file, ln, "k2D", t.get(3))?;
+        if let Some(extra) = t.get(4) {
+            let shown: String = extra.chars().take(24).collect();
+            return Err(FormatError::new(
+                file,
+                format!("line {ln}"),
+                format!("{shown:?} after k, τ, α and k2D: a row has four numbers"),
+            ));
+        }
         cps.push(ControlPoint { k, k2d, tau, alpha });
+        rows.push(ln);
     }
     if let Some((ln, _)) = lines.next() {
         return Err(FormatError::new(
@@ -150,10 +174,29 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
         primary,
         ..Design::default()
     };
-    design
-        .validate()
-        .map_err(|e| FormatError::new(file, format!("control point ({})", e.field), e.reason))?;
+    design.validate().map_err(|e| {
+        // primary.control_points[i].x is the row on line rows[i].
+        let row = (e.field.strip_prefix("primary.control_points["))
+            .and_then(|r| r.split_once(']'))
+            .and_then(|(i, rest)| Some((rows.get(i.parse::<usize>().ok()?)?, rest)));
+        let at = match row {
+            Some((ln, rest)) => format!("line {ln} ({})", rest.trim_start_matches('.')),
+            None => format!("control point ({})", e.field),
+        };
+        FormatError::new(file, at, e.reason)
+    })?;
     Ok(design)
+}
+
+/// `v` as written, or in scientific notation where that would be long (1e300 printed in
+/// full is 301 digits: an error line stays short).
+fn short(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() > 12 || !v.is_finite() {
+        format!("{v:.3e}")
+    } else {
+        plain
+    }
 }
 
 /// Largest |coordinate| of a B-spline control point the reader accepts, mm (1 km).
@@ -251,6 +294,20 @@ pub fn parse_bspline_txt_lines(
                 format!("crease {id}: expected a header `flag side index`, got {header:?}"),
             ));
         }
+        // The header's side (−1 the original's left, +1 its right) must be the block's place
+        // (the left creases' blocks come first).
+        let said = number(file, hl, "side", h.get(1))?;
+        let want = if side == Side::Left { -1.0 } else { 1.0 };
+        if said != want {
+            return Err(FormatError::new(
+                file,
+                format!("line {hl}"),
+                format!(
+                    "crease {id}: its header says side {said}, but line 1's counts ({left} left, {right} right) put this block on the {} side ({want})",
+                    if side == Side::Left { "left" } else { "right" }
+                ),
+            ));
+        }
         let mut pts = [[0.0; 2]; CONTROL_POINTS];
         let mut at = CreaseLines {
             header: hl,
@@ -283,7 +340,8 @@ pub fn parse_bspline_txt_lines(
                     format!("line {pl}"),
                     format!(
                         "crease {id} control point {i} ({}, {}) is more than {MAX_COORD_MM} mm from the sheet",
-                        p[0], p[1]
+                        short(p[0]),
+                        short(p[1])
                     ),
                 ));
             }

@@ -208,16 +208,47 @@ fn the_cut_layer_of_a_trimmed_design_follows_the_trim() {
     assert_eq!(paths[0].len(), outline.len());
 }
 
+/// Two trims cut the sheet one after the other: one outline, the kept area's; a second
+/// trim that would cut the first's region into more than two pieces falls back to the
+/// model's boundary edges (`None`).
 #[test]
-fn two_trims_fall_back_to_the_boundary_edges() {
+fn two_trims_cut_one_outline_or_fall_back_to_the_boundary_edges() {
     let mut d = example("fig10d-trimmed.json");
+    let one = build(&d, 0.0).unwrap().kept_area;
     let mut second = d.trims[0].clone();
     for p in &mut second.control_points {
         p[0] = 200.0 - p[0];
     }
     d.trims.push(second);
     let m = build(&d, 0.0).unwrap();
+    let outline = cut_outline(&d, &m).expect("one outline");
+    let area = 0.5
+        * (0..outline.len())
+            .map(|k| outline[k].perp_dot(outline[(k + 1) % outline.len()]))
+            .sum::<f64>();
+    // Less than the first trim leaves, at least the sheet less both cuts' caps.
+    let cap = 200.0 * 200.0 - one;
+    assert!(
+        area < one - 1.0 && area >= 200.0 * 200.0 - 2.0 * cap - 1e-6,
+        "{area}"
+    );
+    assert!(
+        (m.kept_area - area).abs() < 1e-6,
+        "{} for {area}",
+        m.kept_area
+    );
+    // A wavy cut across the first one (a straight cut below y = 150) crosses it four times.
+    let mut d = example("fig10d.json");
+    let row = |y: [f64; 6]| curvefold_engine::design::Trim {
+        control_points: std::array::from_fn(|i| [-5.0 + 42.0 * i as f64, y[i]]),
+    };
+    d.trims = vec![
+        row([150.0; 6]),
+        row([140.0, 175.0, 120.0, 175.0, 120.0, 140.0]),
+    ];
+    let m = build(&d, 0.0).unwrap();
     assert_eq!(cut_outline(&d, &m), None);
+    assert!(!m.kept_area_of_outline);
     let d = example("fig10d.json");
     let m = build(&d, 0.0).unwrap();
     let square = [[0.0, 0.0], [200.0, 0.0], [200.0, 200.0], [0.0, 200.0]].map(DVec2::from);

@@ -405,12 +405,17 @@ impl CurvefoldApp {
 
     /// The file name shown in the title and menu bar.
     pub fn document_name(&self) -> String {
-        self.state
-            .path
-            .as_ref()
-            .and_then(|p| p.file_name())
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "untitled".into())
+        let name = |p: &PathBuf| p.file_name().map(|n| n.to_string_lossy().into_owned());
+        match (self.state.path.as_ref(), self.state.source.as_ref()) {
+            (Some(p), _) => name(p).unwrap_or_else(|| "untitled".into()),
+            // Read from a FOLD export or the original's files, which Save does not write
+            // back to: named, and marked so (it read "untitled").
+            (None, Some(s)) => match name(s) {
+                Some(n) => format!("{n} (imported)"),
+                None => "untitled".into(),
+            },
+            (None, None) => "untitled".into(),
+        }
     }
 
     fn update_title(&mut self, ctx: &egui::Context) {
@@ -1327,7 +1332,21 @@ impl CurvefoldApp {
                                 Some(p) => format!("Recovered the autosave of {}", p.display()),
                                 None => "Recovered the autosave".into(),
                             };
-                            self.state.load(d, doc, info);
+                            // On the document as last saved, the recovered work one undoable
+                            // edit on top: Undo goes back to the saved version.
+                            let saved = (doc.as_deref())
+                                .and_then(|p| files::load_design(p).ok())
+                                .filter(|s| *s != d);
+                            match saved {
+                                Some(saved) => {
+                                    self.state.load(saved, doc, info);
+                                    self.state.design = d;
+                                    self.state.crease_ui.remember(&self.state.design);
+                                    self.state.commit();
+                                    self.state.refresh();
+                                }
+                                None => self.state.load(d, doc, info),
+                            }
                             self.state.mark_unsaved();
                         }
                         Err(e) => self.state.last_error = Some(format!("{e:#}")),
@@ -1575,7 +1594,7 @@ impl CurvefoldApp {
 fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
     let w = ui.spacing().slider_width;
     let h = ui.spacing().interact_size.y;
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(w, 8.0), egui::Sense::hover());
+    let (rect, bar) = ui.allocate_exact_size(egui::vec2(w, 8.0), egui::Sense::hover());
     // Same inset as the slider's handle travel.
     let inset = h / 2.5;
     let x = |t: f64| {
@@ -1591,8 +1610,14 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
         } else {
             Color32::from_rgb(90, 120, 95)
         };
-        let band = egui::Rect::from_x_y_ranges(x(r.fold_min)..=x(r.fold_max), rect.y_range());
-        p.rect_filled(band, 2.0, col);
+        // At least 3 px wide: a range of a hundredth of T (fig10d folds to 0.005) was
+        // narrower than a pixel, and the bar looked all red.
+        let (lo, hi) = (x(r.fold_min), x(r.fold_max));
+        let grow = ((3.0 - (hi - lo)) / 2.0).max(0.0);
+        if r.fold_max > r.fold_min {
+            let band = egui::Rect::from_x_y_ranges((lo - grow)..=(hi + grow), rect.y_range());
+            p.rect_filled(band, 1.0, col);
+        }
     }
     p.line_segment(
         [
@@ -1632,14 +1657,17 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
         })
         .truncate(),
     );
-    match current {
-        Some(r) => label.on_hover_text(format!(
+    let hover = match current {
+        Some(r) => format!(
             "{text}\nunfolding ends at {}\nfolding ends at {}",
             r.limited_min.describe(),
             r.limited_max.describe()
-        )),
-        None => label.on_hover_text(text),
+        ),
+        None => text,
     };
+    // The bar and its line say the same on hover.
+    bar.on_hover_text(hover.clone());
+    label.on_hover_text(hover);
 }
 
 /// The "Additional creases" section of the control panel.

@@ -340,6 +340,32 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             }
             warnings.push(format!("{n} far strip(s) with no folded form (red rings)"));
         }
+        // A far side left open tears the mesh; OPTIMIZE or an edit can leave one behind
+        // with nothing else on the pattern to show it.
+        for c in model.creases.iter().filter(|c| !c.closed) {
+            let at = c.far_problem_at.map(|p| [p.x, p.y]);
+            if let Some(p) = at {
+                rings.push((
+                    tf.to_screen(p),
+                    11.0,
+                    Stroke::new(2.0, Color32::from_rgb(220, 40, 40)),
+                ));
+            }
+            warnings.push(format!(
+                "The far side of crease {} cannot be closed{}: the mesh tears there",
+                c.id,
+                if at.is_some() { " (red ring)" } else { "" }
+            ));
+        }
+        // A crease folded as a coarse polygon, far from the curve drawn (few rulings reach
+        // it): what is cut and scored is that polygon.
+        for d in model
+            .diagnostics
+            .iter()
+            .filter(|d| d.code == "crease_chords")
+        {
+            warnings.push(upper_first(&d.message));
+        }
     }
     for &(c, r, stroke) in &rings {
         painter.circle_stroke(c, r, stroke);
@@ -662,6 +688,15 @@ pub const TRIM_NOTE: &str = "TRIM: drag across the sheet, from beyond one edge t
 const MIRRORED: Color32 = Color32::from_rgb(240, 150, 140);
 /// Shade of the sheet where faces are turned over (rulings cross).
 const CROSSED: Color32 = Color32::from_rgba_premultiplied(150, 40, 150, 150);
+/// `text` with its first letter in upper case (an engine message opens a sentence).
+fn upper_first(text: &str) -> String {
+    let mut c = text.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => String::new(),
+    }
+}
+
 /// Colour of the warnings on the canvas.
 const WARNING: Color32 = Color32::from_rgb(255, 120, 60);
 /// Colour of the build error on the canvas.

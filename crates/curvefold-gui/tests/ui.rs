@@ -809,6 +809,8 @@ fn a_fold_export_reopens_as_its_design_and_save_does_not_write_over_it() {
         st.path.is_none(),
         "Save must ask for a design file, not write JSON over the FOLD export"
     );
+    // Named in the title as the file it came from (it read "untitled").
+    assert_eq!(h.state().document_name(), "d.fold (imported)");
     h.state_mut().state.test_edit();
     h.run();
     // With dialogs off, Save without a path and no answer writes nothing.
@@ -1205,7 +1207,7 @@ fn undo_clears_a_restrict_note() {
 }
 
 /// Recovered work goes back on the document it was made on: Save writes to that file (it
-/// used to come back untitled, asking where to save).
+/// used to come back untitled, asking where to save), and Undo reaches the file as saved.
 #[test]
 fn recovered_work_is_on_its_document_again() {
     let dir = std::env::temp_dir().join(format!("cf-gui-recover-doc-{}", std::process::id()));
@@ -1239,6 +1241,12 @@ fn recovered_work_is_on_its_document_again() {
     assert_eq!(st.design, edited);
     assert!(st.dirty, "recovered work is unsaved");
     assert_eq!(st.path.as_deref(), Some(doc.as_path()));
+    // Undo goes back to the document as saved (it was disabled), Redo to the work.
+    assert!(st.can_undo());
+    h.state_mut().state.undo();
+    assert_eq!(h.state().state.design, state::default_design());
+    h.state_mut().state.redo();
+    assert_eq!(h.state().state.design, edited);
     // Save writes it to its document.
     assert!(h.state_mut().save(false));
     assert_eq!(curvefold_gui::files::load_design(&doc).unwrap(), edited);
