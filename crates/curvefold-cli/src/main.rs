@@ -160,8 +160,8 @@ enum Command {
         thickness: f64,
         /// With -o DIR: remove the frame_NNN.fold files of an earlier, longer run that this
         /// run does not overwrite. Without it such a folder is refused (a viewer would play
-        /// the two runs mixed); no other file is ever touched (a frame_NNN.fold that
-        /// curvefold did not write is refused even with --clean).
+        /// the two runs mixed); no other file is ever touched (such a frame_NNN.fold that
+        /// is not a FOLD file curvefold wrote is refused even with --clean).
         #[arg(long)]
         clean: bool,
         /// Print JSON: the foldable range, and with --frames what was written (each frame's
@@ -1112,8 +1112,8 @@ fn run(cli: Cli) -> Result<()> {
                 .is_ok_and(|b| b.vertices_2d == m.vertices_2d && b.faces.len() == m.faces.len());
             write_design(&output, &d)?;
             let sheet = d.sheet.width * d.sheet.height;
-            let of = if d.trims.len() > 1 {
-                " (the faces' area: with several trims, what they cover)"
+            let of = if d.trims.len() > 1 && !m.kept_area_of_outline {
+                " (the faces' area: a trim cuts what the others keep into pieces)"
             } else {
                 ""
             };
@@ -1517,7 +1517,7 @@ fn older_frames(dir: &Path, n: usize) -> Result<Vec<PathBuf>, BadInput> {
     // is refused, with or without it (a viewer would play it after the new frames).
     if let Some(foreign) = older.iter().find(|p| !written_by_curvefold(p)) {
         return Err(BadInput(format!(
-            "{}: holds {}, a frame file that curvefold did not write (no \"file_creator\": \"curvefold …\"): a viewer would play it after the new frames, and --clean removes only curvefold's; move it, or write to another folder",
+            "{}: holds {}, a frame file that cannot be read as a FOLD file curvefold wrote (no \"file_creator\": \"curvefold …\"): a viewer would play it after the new frames, and --clean removes only curvefold's; move it, or write to another folder",
             dir.display(),
             foreign.file_name().unwrap_or_default().to_string_lossy()
         )));
@@ -1887,7 +1887,9 @@ fn print_metrics(m: &Metrics, trims: usize) {
             None => {}
         }
     } else {
-        out!("uncovered area: not measured (rulings cross nearly everywhere)");
+        out!(
+            "uncovered area: not measured (rulings cross nearly everywhere, or too often to measure)"
+        );
     }
     match m.self_intersection_at {
         Some([x, y]) => {

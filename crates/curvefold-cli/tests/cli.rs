@@ -1472,7 +1472,9 @@ fn motion_into_a_folder_of_older_frames_is_refused_unless_clean() {
         args.extend(extra.iter().map(|a| std::ffi::OsStr::new(*a)));
         let err = bad_input(&args);
         assert!(
-            err.contains("frame_007.fold, a frame file that curvefold did not write"),
+            err.contains(
+                "frame_007.fold, a frame file that cannot be read as a FOLD file curvefold wrote"
+            ),
             "{err}"
         );
         assert!(dir.join("frame_007.fold").exists());
@@ -2973,8 +2975,8 @@ fn inputs_found_by_review_are_read_or_refused_by_line_and_field() {
         &["FOLD file of another program"],
     );
     // bspline.txt: a side that contradicts the block's place; a huge number kept short.
-    let seed = repo().join("../shared/seed-data/fig10d/P.txt");
-    if seed.exists() {
+    let seed = repo().join("fuzz/corpus/p_txt/fig10d-P.txt");
+    {
         let import = |name: &str, text: &str| {
             let b = tmp(name);
             std::fs::write(&b, text).unwrap();

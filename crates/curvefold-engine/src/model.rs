@@ -179,6 +179,11 @@ pub struct AdditionalCreaseData {
     pub s: Vec<f64>,
     /// Whether its far side was closed exactly (planar far strips, no tear).
     pub closed: bool,
+    /// The largest distance of its drawn curve from its flat polygon (its ends on the
+    /// sheet's edge, its vertices), mm, and where on the curve: measured along the chords
+    /// longer than 8 mm (`None` where there are none), at 7 points of the curve each, those
+    /// in the part of the sheet the trims keep.
+    pub chord_deviation: Option<(f64, DVec2)>,
     /// The far strips (between the far rulings of vertices j and j + 1) that the closing
     /// made planar but mirrored in space: no folded form there (the rest is exact).
     pub far_mirrored: Vec<usize>,
@@ -475,12 +480,10 @@ impl<'a> Prepared<'a> {
             .collect();
         let kept = (trims.iter().flatten()).map(|(r, _)| r.clone()).collect();
         let kept_outline_area = match trims.as_slice() {
-            [Ok((first, _)), rest @ ..] if !rest.is_empty() => {
-                (rest.iter()).try_fold(first.clone(), |region, t| {
-                    let (_, line) = t.as_ref().ok()?;
-                    crate::trim::cut_polygon(&region, line, keep)
-                })
-            }
+            [Ok((first, _)), rest @ ..] if !rest.is_empty() => (rest.iter())
+                .try_fold(first.clone(), |region, t| {
+                    crate::trim::cut_by_trim(&region, t.as_ref().ok()?, keep)
+                }),
             _ => None,
         }
         .map(|r| signed_area(&r).abs());
@@ -2139,42 +2142,21 @@ fn build_side_with(
 }
 
 /// Chords of an additional crease longer than this (mm) are compared with its drawn curve
-/// ([`chord_diagnostic`]); at the default 5 mm spacing a crease's chords are shorter unless
-/// it lies in a fan of rulings.
-const CHORD_CHECK_MM: f64 = 8.0;
+/// ([`AdditionalCreaseData::chord_deviation`]); at the default 5 mm spacing a crease's
+/// chords are shorter unless it lies in a fan of rulings.
+pub(crate) const CHORD_CHECK_MM: f64 = 8.0;
 
 /// An additional crease whose folded polygon departs from its drawn curve by more than this
 /// (mm) is reported ([`chord_diagnostic`]): what a cutter or a scoring tool would notice.
 const CHORD_WARN_MM: f64 = 0.5;
 
 /// The diagnostic `crease_chords` where the additional crease `data` folds as chords far
-/// from its drawn B-spline: its vertices are only where incoming rulings meet it, so a
-/// crease that lies in a fan of rulings (few of them reach it) is folded, and exported, as
-/// a coarse polygon (the paper's Fig. 12 difficulty). The distance is the largest from 400
-/// points of the curve to the polygon (its ends on the sheet's edge, its vertices).
+/// from its drawn B-spline ([`AdditionalCreaseData::chord_deviation`]): its vertices are
+/// only where incoming rulings meet it, so a crease that lies in a fan of rulings (few of
+/// them reach it) is folded, and exported, as a coarse polygon (the paper's Fig. 12
+/// difficulty).
 fn chord_diagnostic(data: &AdditionalCreaseData) -> Option<Diagnostic> {
-    let curve = BSpline::new(data.curve.0);
-    let (t0, t1) = data.curve.1;
-    let mut chain = vec![curve.point(t0)];
-    chain.extend(&data.points_2d);
-    chain.push(curve.point(t1));
-    let longest = (chain.windows(2))
-        .map(|w| (w[1] - w[0]).length())
-        .fold(0.0, f64::max);
-    if longest <= CHORD_CHECK_MM || longest.is_nan() {
-        return None;
-    }
-    const SAMPLES: usize = 400;
-    let (mut worst, mut at) = (0.0_f64, chain[0]);
-    for i in 0..=SAMPLES {
-        let p = curve.point(t0 + (t1 - t0) * i as f64 / SAMPLES as f64);
-        let d = (chain.windows(2))
-            .map(|w| crate::trim::segment_distance(p, w[0], w[1]))
-            .fold(f64::INFINITY, f64::min);
-        if d > worst {
-            (worst, at) = (d, p);
-        }
-    }
+    let (worst, at) = data.chord_deviation?;
     (worst > CHORD_WARN_MM).then(|| Diagnostic {
         code: "crease_chords",
         message: format!(

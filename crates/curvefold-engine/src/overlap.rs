@@ -59,7 +59,9 @@ pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
     if tris.len() < min as usize || min < 1 {
         return 0.0;
     }
-    let mut xs = slab_edges(&tris);
+    let Some(mut xs) = slab_edges(&tris, usize::MAX) else {
+        return 0.0;
+    };
     xs.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
     let txr: Vec<(f64, f64)> = tris
         .iter()
@@ -130,8 +132,9 @@ pub fn covered_at_least(tris: &[Tri], min: i32) -> f64 {
 }
 
 /// The x-coordinates where a slab sweep over `tris` must cut (sorted): every vertex and
-/// every proper crossing of two edges.
-fn slab_edges(tris: &[Tri]) -> Vec<f64> {
+/// every proper crossing of two edges. `None` once more than `max_pairs` pairs of edges
+/// have been tried (long rulings overlap in x nearly all: O(edges²)).
+fn slab_edges(tris: &[Tri], max_pairs: usize) -> Option<Vec<f64>> {
     let mut xs: Vec<f64> = tris.iter().flat_map(|t| t.0.iter().map(|p| p.x)).collect();
     let edges: Vec<(DVec2, DVec2)> = tris
         .iter()
@@ -143,10 +146,15 @@ fn slab_edges(tris: &[Tri]) -> Vec<f64> {
         .collect();
     let mut order: Vec<usize> = (0..edges.len()).collect();
     order.sort_by(|&a, &b| bbox[a].0.total_cmp(&bbox[b].0));
+    let mut pairs = 0usize;
     for (oi, &i) in order.iter().enumerate() {
         for &j in &order[oi + 1..] {
             if bbox[j].0 > bbox[i].1 {
                 break;
+            }
+            pairs += 1;
+            if pairs > max_pairs {
+                return None;
             }
             if bbox[j].3 < bbox[i].2 || bbox[j].2 > bbox[i].3 {
                 continue;
@@ -157,7 +165,7 @@ fn slab_edges(tris: &[Tri]) -> Vec<f64> {
         }
     }
     xs.sort_by(f64::total_cmp);
-    xs
+    Some(xs)
 }
 
 /// The y-interval of a triangle on the vertical line x = `x`.
@@ -315,7 +323,10 @@ pub fn negative_winding_area(faces: &[Vec<Tri>]) -> f64 {
 /// where the face's winding number `w` has `keep(w)`: with `w != 0`, the area the faces
 /// cover (each as the polygon it is, bow ties included). `None` once the sweep has visited
 /// more than `max_work` triangle sections (the sum over its slabs of the triangles over
-/// each): it grows as slabs × triangles, and slabs as the rulings' crossings.
+/// each; it grows as slabs × triangles, and slabs as the rulings' crossings) or tried more
+/// than `max_work` pairs of edges for the slabs' ends. `keep` must hold for every winding
+/// number ≥ 1 or for none (`w != 0`, `w < 0`): a face without turned-over triangles is
+/// taken as winding 1 wherever it is.
 pub fn winding_area(
     faces: &[Vec<Tri>],
     keep: impl Fn(i32) -> bool,
@@ -350,7 +361,7 @@ pub fn winding_area(
         mixed[i] |= t.signed_area() < 0.0;
     }
     let simple = keep(1) && !keep(0);
-    let mut xs = slab_edges(&tris.iter().map(|t| t.1).collect::<Vec<_>>());
+    let mut xs = slab_edges(&tris.iter().map(|t| t.1).collect::<Vec<_>>(), max_work)?;
     xs.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
     let mut area = 0.0;
     let mut events: Vec<(f64, i32)> = Vec::new();
@@ -567,6 +578,23 @@ mod tests {
         w
     }
 
+    /// The area of [0, size]² where some polygon of `polys` has a winding number `w` with
+    /// `keep(w)`, sampled at the midpoints of a 400 × 400 grid.
+    fn sampled_winding(polys: &[Vec<DVec2>], size: f64, keep: impl Fn(i32) -> bool) -> f64 {
+        let n = 400;
+        let d = size / n as f64;
+        let mut count = 0;
+        for i in 0..n {
+            for j in 0..n {
+                let p = DVec2::new((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
+                if polys.iter().any(|q| keep(winding(q, p))) {
+                    count += 1;
+                }
+            }
+        }
+        count as f64 * d * d
+    }
+
     /// Random self-intersecting pentagons: the exact union of their negative-winding regions
     /// agrees with grid sampling of the winding numbers.
     #[test]
@@ -582,22 +610,46 @@ mod tests {
                 .collect();
             let faces: Vec<Vec<Tri>> = polys.iter().map(|p| fan(p).collect()).collect();
             let exact = negative_winding_area(&faces);
-            let n = 400;
-            let d = 4.0 / n as f64;
-            let mut count = 0;
-            for i in 0..n {
-                for j in 0..n {
-                    let p = DVec2::new((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
-                    if polys.iter().any(|q| winding(q, p) < 0) {
-                        count += 1;
-                    }
-                }
-            }
-            let grid = count as f64 * d * d;
+            let grid = sampled_winding(&polys, 4.0, |w| w < 0);
             assert!(
                 (exact - grid).abs() < 0.05,
                 "case {case}: sweep {exact}, sampled {grid}"
             );
+        }
+    }
+
+    /// The area covered (winding ≠ 0) by random polygons — bow ties, turned over, or not
+    /// (faces without turned-over triangles go straight into the union) — and random
+    /// convex quadrilaterals that overlap, against sampling.
+    #[test]
+    fn covered_area_agrees_with_sampling_on_random_polygons() {
+        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
+        for case in 0..12 {
+            let mut polys: Vec<Vec<DVec2>> = (0..3)
+                .map(|_| {
+                    (0..5)
+                        .map(|_| DVec2::new(4.0 * rnd(), 4.0 * rnd()))
+                        .collect()
+                })
+                .collect();
+            for _ in 0..3 {
+                let (x, y, w) = (3.0 * rnd(), 3.0 * rnd(), 0.3 + rnd());
+                polys.push(vec![
+                    DVec2::new(x, y),
+                    DVec2::new(x + w, y),
+                    DVec2::new(x + w, y + w),
+                    DVec2::new(x, y + w),
+                ]);
+            }
+            let faces: Vec<Vec<Tri>> = polys.iter().map(|p| fan(p).collect()).collect();
+            let exact = winding_area(&faces, |w| w != 0, usize::MAX).unwrap();
+            let grid = sampled_winding(&polys, 4.5, |w| w != 0);
+            assert!(
+                (exact - grid).abs() < 0.06,
+                "case {case}: sweep {exact}, sampled {grid}"
+            );
+            // A budget too small to sweep gives up instead of answering.
+            assert_eq!(winding_area(&faces, |w| w != 0, 3), None);
         }
     }
 }

@@ -941,6 +941,37 @@ pub fn far_source(
     }
     // Along the ruling chains: where each starts on the primary crease, and its torsion there.
     let origin_s: Vec<f64> = hits.iter().map(|h| near.origin_s[h.1]).collect();
+    // How far the folded polygon (A, the vertices, B) leaves the drawn curve, over the
+    // chords long enough to matter ([`crate::model::CHORD_CHECK_MM`]): 7 points of the
+    // curve between each such chord's ends, against that chord; those the trims keep only
+    // (a stretch they cut away is not folded).
+    let mut chord_deviation: Option<(f64, DVec2)> = None;
+    {
+        let ts: Vec<f64> = std::iter::once(nc.t.0)
+            .chain(hits.iter().map(|h| h.0))
+            .chain(std::iter::once(nc.t.1))
+            .collect();
+        let pts: Vec<DVec2> = std::iter::once(a2)
+            .chain(p2.iter().copied())
+            .chain(std::iter::once(b2))
+            .collect();
+        for k in 0..pts.len() - 1 {
+            let (p, q) = (pts[k], pts[k + 1]);
+            if (q - p).length() <= crate::model::CHORD_CHECK_MM {
+                continue;
+            }
+            for i in 1..8 {
+                let c = nc.curve.point(ts[k] + (ts[k + 1] - ts[k]) * i as f64 / 8.0);
+                if !nc.kept.iter().all(|r| crate::trim::point_in(c, r)) {
+                    continue;
+                }
+                let d = crate::trim::segment_distance(c, p, q);
+                if chord_deviation.is_none_or(|(worst, _)| d > worst) {
+                    chord_deviation = Some((d, c));
+                }
+            }
+        }
+    }
     let data = crate::model::AdditionalCreaseData {
         id: nc.id.to_string(),
         index: crease,
@@ -966,6 +997,7 @@ pub fn far_source(
         far_left_open: left_open,
         crossing: Vec::new(),
         origin_s: origin_s.clone(),
+        chord_deviation,
         ..Default::default()
     };
     let source = Source {

@@ -95,8 +95,7 @@ pub fn outline(sheet: &Rect, trims: &[BSpline], keep: DVec2) -> Result<Option<Ve
         [first, rest @ ..] => {
             let mut region = kept_region(first, sheet, keep)?.0;
             for t in rest {
-                let line = kept_region(t, sheet, keep)?.1;
-                match cut_polygon(&region, &line, keep) {
+                match cut_by_trim(&region, &kept_region(t, sheet, keep)?, keep) {
                     Some(r) => region = r,
                     None => return Ok(None),
                 }
@@ -104,6 +103,24 @@ pub fn outline(sheet: &Rect, trims: &[BSpline], keep: DVec2) -> Result<Option<Ve
             Ok(Some(region))
         }
     }
+}
+
+/// [`cut_polygon`] of `region` by a trim (its kept region and polyline, from
+/// [`kept_region`]), checked: every vertex of the result lies in the trim's kept region
+/// (within 1e-6 mm), else `None` (a crossing the cut missed would otherwise leave what the
+/// trim removes in the outline).
+pub fn cut_by_trim(
+    region: &[DVec2],
+    (trim_region, line): &(Vec<DVec2>, Vec<DVec2>),
+    keep: DVec2,
+) -> Option<Vec<DVec2>> {
+    let cut = cut_polygon(region, line, keep)?;
+    let n = trim_region.len();
+    let inside = |p: DVec2| {
+        point_in(p, trim_region)
+            || (0..n).any(|k| segment_distance(p, trim_region[k], trim_region[(k + 1) % n]) < 1e-6)
+    };
+    cut.iter().all(|&p| inside(p)).then_some(cut)
 }
 
 /// The part of the polygon `poly` (counter-clockwise) that holds `keep` once the polyline
@@ -137,9 +154,14 @@ pub fn cut_polygon(poly: &[DVec2], line: &[DVec2], keep: DVec2) -> Option<Vec<DV
                     && (c + w.clamp(0.0, 1.0) * e - p).length() < ON)
                     .then_some(w.clamp(0.0, 1.0))
             };
+            // (A crossing at a vertex of either has parameters 0 or 1, which rounding may
+            // put just outside both segments: a little slack, clamped; the dedup below
+            // merges the double hits.)
+            let within = |x: f64| (-1e-12..=1.0 + 1e-12).contains(&x);
             if let Some((t, w)) = crate::overlap::segment_params((a, b), (c, d))
-                .filter(|&(t, w)| (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&w))
+                .filter(|&(t, w)| within(t) && within(w))
             {
+                let (t, w) = (t.clamp(0.0, 1.0), w.clamp(0.0, 1.0));
                 hits.push((i as f64 + t, j as f64 + w, a + t * (b - a)));
             }
             // The line's ends on the outline (a parallel edge finds no crossing).

@@ -300,6 +300,15 @@ fn two_trims_outline_is_the_intersection_of_what_each_keeps() {
                 corner([170.0, -5.0], [205.0, 110.0]),
             ],
         ),
+        // Straight cuts crossing at a sample of both polylines (a crossing at a vertex
+        // of either, whose parameters rounding may put just outside both segments).
+        (
+            "fig10d",
+            vec![
+                corner([-5.0, 150.0], [205.0, 150.0]),
+                corner([100.0, -5.0], [100.0, 205.0]),
+            ],
+        ),
         // The perturbed design, whose mesh tears.
         (
             "fig10d-perturbed",

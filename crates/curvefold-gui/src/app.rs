@@ -1339,15 +1339,20 @@ impl CurvefoldApp {
                                 .filter(|s| *s != d);
                             match saved {
                                 Some(saved) => {
+                                    // (Dirty against the saved design, clean again when
+                                    // undone to it.)
                                     self.state.load(saved, doc, info);
                                     self.state.design = d;
                                     self.state.crease_ui.remember(&self.state.design);
+                                    self.state.fix_selection();
                                     self.state.commit();
                                     self.state.refresh();
                                 }
-                                None => self.state.load(d, doc, info),
+                                None => {
+                                    self.state.load(d, doc, info);
+                                    self.state.mark_unsaved();
+                                }
                             }
-                            self.state.mark_unsaved();
                         }
                         Err(e) => self.state.last_error = Some(format!("{e:#}")),
                     }

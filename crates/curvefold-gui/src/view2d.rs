@@ -342,7 +342,8 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         }
         // A far side left open tears the mesh; OPTIMIZE or an edit can leave one behind
         // with nothing else on the pattern to show it.
-        for c in model.creases.iter().filter(|c| !c.closed) {
+        // (Mirrored strips, also "not closed", are ringed above.)
+        for c in (model.creases.iter()).filter(|c| !c.closed && c.far_mirrored.is_empty()) {
             let at = c.far_problem_at.map(|p| [p.x, p.y]);
             if let Some(p) = at {
                 rings.push((

@@ -1245,7 +1245,9 @@ fn recovered_work_is_on_its_document_again() {
     assert!(st.can_undo());
     h.state_mut().state.undo();
     assert_eq!(h.state().state.design, state::default_design());
+    assert!(!h.state().state.dirty, "undone to the file as saved");
     h.state_mut().state.redo();
+    assert!(h.state().state.dirty);
     assert_eq!(h.state().state.design, edited);
     // Save writes it to its document.
     assert!(h.state_mut().save(false));
