@@ -1544,10 +1544,22 @@ fn file_span(files: &[PathBuf]) -> String {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default()
     };
+    // "a .. b" only for a run without gaps (frame_003, 004 and 009 read as 003 .. 009).
+    let number = |p: &PathBuf| -> Option<usize> {
+        name(p)
+            .strip_prefix("frame_")?
+            .strip_suffix(".fold")?
+            .parse()
+            .ok()
+    };
+    let numbers: Option<Vec<usize>> = files.iter().map(number).collect();
+    let run = numbers.is_some_and(|n| n.windows(2).all(|w| w[1] == w[0] + 1));
     match files {
         [] => String::new(),
         [one] => name(one),
-        [first, .., last] => format!("{} .. {}", name(first), name(last)),
+        [first, .., last] if run => format!("{} .. {}", name(first), name(last)),
+        few if few.len() <= 5 => few.iter().map(name).collect::<Vec<_>>().join(", "),
+        [first, .., last] => format!("{} .. {}, with gaps", name(first), name(last)),
     }
 }
 
@@ -2008,5 +2020,33 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// "a .. b" names a run of frame files without gaps; others are listed (or said to have
+    /// gaps): frames 003, 004 and 009 read as "003 .. 009".
+    #[test]
+    fn file_spans_say_what_is_there() {
+        let files = |ns: &[usize]| -> Vec<PathBuf> {
+            ns.iter().map(|&k| PathBuf::from(frame_name(k))).collect()
+        };
+        assert_eq!(file_span(&files(&[])), "");
+        assert_eq!(file_span(&files(&[7])), "frame_007.fold");
+        assert_eq!(
+            file_span(&files(&[2, 3, 4])),
+            "frame_002.fold .. frame_004.fold"
+        );
+        assert_eq!(
+            file_span(&files(&[3, 4, 9])),
+            "frame_003.fold, frame_004.fold, frame_009.fold"
+        );
+        assert_eq!(
+            file_span(&files(&[1, 2, 3, 5, 7, 8, 9])),
+            "frame_001.fold .. frame_009.fold, with gaps"
+        );
     }
 }

@@ -471,7 +471,11 @@ impl Design {
                 if v.abs() > bound {
                     let why = if param == Param::Alpha {
                         let deg = v.to_degrees();
-                        let deg = if deg.is_finite() {
+                        // (Degrees to two decimals, as the GUI shows them: 91.67°, not
+                        // 9.167e1°.)
+                        let deg = if deg.abs() < 1e6 {
+                            format!(" ({deg:.2}°)")
+                        } else if deg.is_finite() {
                             format!(" ({}°)", short(deg))
                         } else {
                             String::new()
