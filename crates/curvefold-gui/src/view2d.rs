@@ -154,6 +154,11 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         ] {
             ui.label(egui::RichText::new(name).color(c).strong());
         }
+        // The black lines (a black word would not show on the panel).
+        ui.label(egui::RichText::new("edge: black").color(Color32::from_gray(200)))
+            .on_hover_text(
+                "The sheet's edge, the trims' cuts, and tears: where faces that should meet do not (crossed rulings, a far side left open)",
+            );
         // How to navigate, in the legend's row (wrapped under it where narrow): painted over
         // the canvas it covered the handles at the sheet's top edge.
         ui.add(
