@@ -357,8 +357,8 @@ impl Default for Design {
 }
 
 /// `v` as written, or in scientific notation when that is shorter than 12 characters would
-/// not be (an error line stays one short line).
-fn short(v: f64) -> String {
+/// not be (an error line stays one short line: 1e300 written out is 301 digits).
+pub fn short(v: f64) -> String {
     let plain = format!("{v}");
     if plain.len() > 12 || !v.is_finite() {
         format!("{v:.3e}")

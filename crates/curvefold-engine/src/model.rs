@@ -1507,15 +1507,7 @@ impl Prepared<'_> {
         // So does a sheet corner that no face reaches (a hole where a far ruling runs back
         // across its crease, as fig12's L2 leaves): it was written to FOLD and OBJ at a
         // made-up folded position.
-        let mut used = vec![false; vertices_2d.len()];
-        for f in &faces {
-            for &v in &f.vertices {
-                if let Some(u) = used.get_mut(v as usize) {
-                    *u = true;
-                }
-            }
-        }
-        if !design.trims.is_empty() || used.contains(&false) {
+        let dropped = {
             let mut chains: Vec<&mut Vec<VertexId>> = std::iter::once(&mut crease_ids)
                 .chain(crease_data.iter_mut().map(|c| &mut c.vertex_ids))
                 .collect();
@@ -1525,7 +1517,9 @@ impl Prepared<'_> {
                 &mut faces,
                 &mut edges,
                 &mut chains,
-            );
+            )
+        };
+        if !design.trims.is_empty() || dropped {
             // The rulings' crossings were found before the trims: a vertex they cut away has
             // no rulings left to cross, and where what is left of a strip does not cross, its
             // rulings crossed only in the part cut away.
@@ -1873,19 +1867,25 @@ fn mend_seams(mesh: &Mesh, edges: &mut [Edge]) {
 }
 
 /// Drops the vertices that no face uses and renumbers the rest in `faces`, `edges` and the
-/// crease vertex lists `chains` (where a dropped vertex becomes `VertexId::MAX`).
+/// crease vertex lists `chains` (where a dropped vertex becomes `VertexId::MAX`); whether
+/// it dropped any (where every vertex is used, nothing is touched).
 fn drop_unused(
     v2: &mut Vec<DVec2>,
     v3: &mut Vec<DVec3>,
     faces: &mut [Face],
     edges: &mut [Edge],
     chains: &mut [&mut Vec<VertexId>],
-) {
+) -> bool {
     let mut used = vec![false; v2.len()];
     for f in faces.iter() {
         for &v in &f.vertices {
-            used[v as usize] = true;
+            if let Some(u) = used.get_mut(v as usize) {
+                *u = true;
+            }
         }
+    }
+    if !used.contains(&false) {
+        return false;
     }
     let mut remap = vec![VertexId::MAX; used.len()];
     let mut next = 0;
@@ -1918,6 +1918,7 @@ fn drop_unused(
             *v = map(*v);
         }
     }
+    true
 }
 
 /// The edge of `slot` in `mesh`: with one face, on the sheet's boundary (or a cut); with

@@ -188,17 +188,6 @@ pub fn parse_p_txt(file: &str, text: &str) -> Result<Design, FormatError> {
     Ok(design)
 }
 
-/// `v` as written, or in scientific notation where that would be long (1e300 printed in
-/// full is 301 digits: an error line stays short).
-fn short(v: f64) -> String {
-    let plain = format!("{v}");
-    if plain.len() > 12 || !v.is_finite() {
-        format!("{v:.3e}")
-    } else {
-        plain
-    }
-}
-
 /// Largest |coordinate| of a B-spline control point the reader accepts, mm (1 km).
 pub const MAX_COORD_MM: f64 = 1e6;
 
@@ -340,8 +329,8 @@ pub fn parse_bspline_txt_lines(
                     format!("line {pl}"),
                     format!(
                         "crease {id} control point {i} ({}, {}) is more than {MAX_COORD_MM} mm from the sheet",
-                        short(p[0]),
-                        short(p[1])
+                        curvefold_engine::design::short(p[0]),
+                        curvefold_engine::design::short(p[1])
                     ),
                 ));
             }
