@@ -93,7 +93,7 @@ enum Command {
         output: PathBuf,
         /// The output's format, where its name does not say it (`-o -`); it overrides the
         /// extension.
-        /// One of fold, svg, dxf, obj, stl, gltf, png.
+        /// One of fold, svg, dxf, obj, stl, gltf or png.
         #[arg(long, value_parser = parse_format, value_name = "FORMAT")]
         format: Option<Format>,
         /// Folding-motion position T in [-1, 1]: 0 the design, 1 folded, -1 flat. A T with no
@@ -264,10 +264,8 @@ enum Command {
 
 /// `export --format`: a format by its extension.
 fn parse_format(s: &str) -> Result<Format, String> {
-    Format::from_extension(s.trim().trim_start_matches('.')).ok_or_else(|| {
-        let names: Vec<&str> = Format::ALL.iter().map(|f| f.extension()).collect();
-        format!("{s:?} is not one of {}", names.join(", "))
-    })
+    Format::from_extension(s.trim().trim_start_matches('.'))
+        .ok_or_else(|| format!("{s:?} is not one of {}", Format::names_listed()))
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -643,15 +641,17 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             if !is_stdout(&output) && output.is_dir() {
                 return Err(BadInput(format!(
-                    "{}: is a directory (export writes one file: name it .fold, .svg, .dxf, .obj, .stl, .gltf or .png)",
-                    output.display()
+                    "{}: is a directory (export writes one file: name it {})",
+                    output.display(),
+                    Format::extensions_listed()
                 ))
                 .into());
             }
             if is_stdout(&output) && format.is_none() {
-                return Err(BadInput(
-                    "-o -: writing to standard output needs --format (fold, svg, dxf, obj, stl, gltf or png)".into(),
-                )
+                return Err(BadInput(format!(
+                    "-o -: writing to standard output needs --format ({})",
+                    Format::names_listed()
+                ))
                 .into());
             }
             let (d, t) = read_design_at(&design, t)?;
@@ -683,17 +683,12 @@ fn run(cli: Cli) -> Result<()> {
                 dash,
                 thickness_mm: thickness,
             };
-            let bytes = curvefold_formats::export::to_bytes(format, &d, &model, &options)
+            let exported = curvefold_formats::export::to_bytes(format, &d, &model, &options)
                 .map_err(|e| BadInput(format!("{}: {e}", shown(&output))))?;
-            if thickness > 0.0 && format.takes_thickness() {
-                let open = mesh::solid(&model, thickness).open_edges;
-                if open > 0 {
-                    eprintln!(
-                        "note: the solid is not closed: {open} edge(s) open, where the model's faces do not meet edge to edge (it tears)"
-                    );
-                }
+            for note in &exported.notes {
+                eprintln!("note: {note}");
             }
-            write(&output, &bytes)?;
+            write(&output, &exported.bytes)?;
             // Options of other formats are not silently dropped.
             let ext = format.extension();
             if dash.is_some() && !format.takes_dash() {
@@ -1177,10 +1172,7 @@ fn run(cli: Cli) -> Result<()> {
             let out = output.unwrap_or_else(|| dir.join("export"));
             let formats: Vec<Format> = formats
                 .split(',')
-                .map(|f| {
-                    Format::from_extension(f.trim())
-                        .ok_or_else(|| BadInput(format!("--formats: unknown format {f:?}")))
-                })
+                .map(|f| parse_format(f).map_err(|e| BadInput(format!("--formats: {e}"))))
                 .collect::<Result<_, _>>()?;
             let mut designs: Vec<PathBuf> = std::fs::read_dir(&dir)
                 .map_err(|e| BadInput(format!("{}: {e}", dir.display())))?
@@ -1224,7 +1216,8 @@ fn run(cli: Cli) -> Result<()> {
                         for &f in &formats {
                             let options = ExportOptions::default();
                             let bytes = curvefold_formats::export::to_bytes(f, &d, &m, &options)
-                                .map_err(|e| e.to_string())?;
+                                .map_err(|e| e.to_string())?
+                                .bytes;
                             let target = out.join(format!("{stem}.{}", f.extension()));
                             write_atomic(&target, &bytes)
                                 .map_err(|e| format!("{}: {e}", target.display()))?;

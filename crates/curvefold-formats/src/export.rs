@@ -91,9 +91,17 @@ impl Format {
 
     /// The extensions as a list for messages: ".fold, .svg, …, .gltf or .png".
     pub fn extensions_listed() -> String {
-        let all: Vec<String> = Format::ALL
-            .iter()
-            .map(|f| format!(".{}", f.extension()))
+        Self::listed(".")
+    }
+
+    /// The formats' names as a list for messages: "fold, svg, …, gltf or png".
+    pub fn names_listed() -> String {
+        Self::listed("")
+    }
+
+    fn listed(prefix: &str) -> String {
+        let all: Vec<String> = (Format::ALL.iter())
+            .map(|f| format!("{prefix}{}", f.extension()))
             .collect();
         format!(
             "{} or {}",
@@ -143,15 +151,25 @@ impl Default for ExportOptions {
     }
 }
 
-/// The bytes of `model`'s export in `format` (`design` is the document it was built from:
-/// FOLD keeps it, SVG and DXF cut along its outline, the sheet minus its trims, whatever
-/// the model's faces cover).
+/// An export's file and what to tell its user about it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exported {
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
+    /// Notes, one line each: a thick paper's solid that is not closed, where the model
+    /// tears.
+    pub notes: Vec<String>,
+}
+
+/// The export of `model` in `format` (`design` is the document it was built from: FOLD
+/// keeps it, SVG and DXF cut along its outline, the sheet minus its trims, whatever the
+/// model's faces cover).
 pub fn to_bytes(
     format: Format,
     design: &Design,
     model: &Model,
     opt: &ExportOptions,
-) -> Result<Vec<u8>, FormatError> {
+) -> Result<Exported, FormatError> {
     let thick = opt.thickness_mm > 0.0;
     if !(opt.thickness_mm >= 0.0 && opt.thickness_mm <= mesh::MAX_THICKNESS_MM) {
         return Err(FormatError::new(
@@ -164,9 +182,22 @@ pub fn to_bytes(
             ),
         ));
     }
-    Ok(match format {
-        Format::Fold => fold::to_string(design, model).into_bytes(),
-        Format::Svg => svg::to_string(
+    // The thick paper's solid, made once for the file and its note.
+    let solid = (thick && format.takes_thickness()).then(|| mesh::solid(model, opt.thickness_mm));
+    let notes = (solid.iter())
+        .filter(|s| s.open_edges > 0)
+        .map(|s| {
+            format!(
+                "the solid is not closed: {} edge(s) open, where the model's faces do not meet edge to edge (it tears)",
+                s.open_edges
+            )
+        })
+        .collect();
+    let bytes = match (format, &solid) {
+        (Format::Obj, Some(s)) => s.obj(model).into_bytes(),
+        (Format::Stl, Some(s)) => s.stl(),
+        (Format::Fold, _) => fold::to_string(design, model).into_bytes(),
+        (Format::Svg, _) => svg::to_string(
             model,
             &svg::SvgOptions {
                 rulings: opt.rulings,
@@ -176,23 +207,23 @@ pub fn to_bytes(
             },
         )
         .into_bytes(),
-        Format::Dxf => {
+        (Format::Dxf, _) => {
             dxf::to_bytes_with_rulings(model, cut_outline(design, model).as_deref(), opt.rulings)?
         }
-        Format::Obj if thick => mesh::solid(model, opt.thickness_mm).obj(model).into_bytes(),
-        Format::Stl if thick => mesh::solid(model, opt.thickness_mm).stl(),
-        Format::Obj => mesh::obj(model).into_bytes(),
-        Format::Stl => mesh::stl(model),
-        Format::Gltf => gltf::to_string(
+        (Format::Obj, None) => mesh::obj(model).into_bytes(),
+        (Format::Stl, None) => mesh::stl(model),
+        (Format::Gltf, s) => gltf::to_string_with(
             model,
             &gltf::GltfOptions {
                 thickness_mm: opt.thickness_mm,
             },
+            s.as_ref(),
         )?
         .into_bytes(),
-        Format::Png => render::png(model, render::View::Both, 1600)
+        (Format::Png, _) => render::png(model, render::View::Both, 1600)
             .map_err(|e| FormatError::new("PNG export", "", format!("cannot render: {e}")))?,
-    })
+    };
+    Ok(Exported { bytes, notes })
 }
 
 #[cfg(test)]
@@ -214,6 +245,47 @@ mod tests {
             Format::extensions_listed(),
             ".fold, .svg, .dxf, .obj, .stl, .gltf or .png"
         );
+        assert_eq!(
+            Format::names_listed(),
+            "fold, svg, dxf, obj, stl, gltf or png"
+        );
+    }
+
+    /// A thick export of a torn model says its solid is not closed, with the solid's own
+    /// count (made once, for the file and the note); a closed one and a sheet say nothing.
+    #[test]
+    fn a_torn_model_s_solid_is_noted_open() {
+        let read = |text: &str| crate::design_json::from_str("x.json", text).unwrap();
+        // fig12 folded on to T = 0.3, past its foldable range: its faces part.
+        let torn = read(include_str!(
+            "../../../examples/fig12-two-creases-one-side.json"
+        ));
+        let m = curvefold_engine::build(&torn, 0.3).unwrap();
+        let open = mesh::solid(&m, 0.3).open_edges;
+        assert!(open > 0);
+        let thick = ExportOptions {
+            thickness_mm: 0.3,
+            ..Default::default()
+        };
+        for f in [Format::Stl, Format::Obj, Format::Gltf] {
+            let e = to_bytes(f, &torn, &m, &thick).unwrap();
+            assert_eq!(e.notes.len(), 1, "{f:?}");
+            assert!(
+                e.notes[0].contains(&format!("{open} edge(s) open")),
+                "{:?}",
+                e.notes
+            );
+            let sheet = to_bytes(f, &torn, &m, &ExportOptions::default()).unwrap();
+            assert!(sheet.notes.is_empty());
+        }
+        let closed = read(include_str!("../../../examples/fig10d.json"));
+        let m = curvefold_engine::build(&closed, 0.0).unwrap();
+        assert!(
+            to_bytes(Format::Stl, &closed, &m, &thick)
+                .unwrap()
+                .notes
+                .is_empty()
+        );
     }
 
     #[test]
@@ -232,10 +304,12 @@ mod tests {
             thickness_mm: 0.3,
             ..Default::default()
         };
-        let stl = to_bytes(Format::Stl, &d, &m, &opt).unwrap();
+        let stl = to_bytes(Format::Stl, &d, &m, &opt).unwrap().bytes;
         assert_eq!(stl, mesh::solid(&m, 0.3).stl());
         assert_eq!(
-            to_bytes(Format::Stl, &d, &m, &ExportOptions::default()).unwrap(),
+            to_bytes(Format::Stl, &d, &m, &ExportOptions::default())
+                .unwrap()
+                .bytes,
             mesh::stl(&m)
         );
     }

@@ -56,14 +56,26 @@ struct Surface {
 
 /// The surfaces of `model`, one per material of [`materials`]: the one double-sided
 /// surface, or with a thickness the front (the sheet's −z side, which its crease pattern
-/// shows), the back and the walls of the closed solid.
-fn surfaces(model: &Model, opt: &GltfOptions) -> Result<Vec<Surface>, FormatError> {
+/// shows), the back and the walls of the closed solid (`solid` where the caller has made
+/// it for this thickness).
+fn surfaces(
+    model: &Model,
+    opt: &GltfOptions,
+    solid: Option<&Solid>,
+) -> Result<Vec<Surface>, FormatError> {
     if opt.thickness_mm > 0.0 {
-        let solid = crate::mesh::solid(model, opt.thickness_mm);
+        let own;
+        let solid = match solid {
+            Some(s) => s,
+            None => {
+                own = crate::mesh::solid(model, opt.thickness_mm);
+                &own
+            }
+        };
         Ok(vec![
-            surface(model, -1.0, Some(&solid))?,
-            surface(model, 1.0, Some(&solid))?,
-            walls(model, &solid)?,
+            surface(model, -1.0, Some(solid))?,
+            surface(model, 1.0, Some(solid))?,
+            walls(model, solid)?,
         ])
     } else {
         Ok(vec![surface(model, 0.0, None)?])
@@ -376,9 +388,19 @@ fn document(
 
 /// The glTF file text of the folded form of `model`.
 pub fn to_string(model: &Model, opt: &GltfOptions) -> Result<String, FormatError> {
+    to_string_with(model, opt, None)
+}
+
+/// [`to_string`], with the thick paper's solid where the caller has it
+/// ([`crate::mesh::solid`] of `model` at `opt.thickness_mm`).
+pub(crate) fn to_string_with(
+    model: &Model,
+    opt: &GltfOptions,
+    solid: Option<&Solid>,
+) -> Result<String, FormatError> {
     check_options(opt)?;
     let mut buf = Buffer::default();
-    let prims: Vec<Value> = (surfaces(model, opt)?.iter().enumerate())
+    let prims: Vec<Value> = (surfaces(model, opt, solid)?.iter().enumerate())
         .map(|(k, s)| primitive(&mut buf, s, k))
         .collect();
     let meshes = vec![json!({"name": "folded form", "primitives": prims})];
@@ -430,7 +452,7 @@ pub fn motion(design: &Design, models: &[Model], opt: &GltfOptions) -> Result<St
         // One mesh; frame 0 is the base, target k moves it to frame k.
         let mut prims = Vec::new();
         let frames: Vec<Vec<Surface>> =
-            (models.iter().map(|m| surfaces(m, opt))).collect::<Result<_, _>>()?;
+            (models.iter().map(|m| surfaces(m, opt, None))).collect::<Result<_, _>>()?;
         for (side_k, base) in frames[0].iter().enumerate() {
             let mut prim = primitive(&mut buf, base, side_k);
             let mut targets = Vec::with_capacity(n);
@@ -487,7 +509,7 @@ pub fn motion(design: &Design, models: &[Model], opt: &GltfOptions) -> Result<St
     let mut samplers = Vec::with_capacity(n);
     let mut channels = Vec::with_capacity(n);
     for (k, m) in models.iter().enumerate() {
-        let prims: Vec<Value> = (surfaces(m, opt)?.iter().enumerate())
+        let prims: Vec<Value> = (surfaces(m, opt, None)?.iter().enumerate())
             .map(|(k, s)| primitive(&mut buf, s, k))
             .collect();
         meshes.push(json!({"name": format!("T = {:.4}", m.fold), "primitives": prims}));

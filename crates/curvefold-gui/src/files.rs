@@ -155,7 +155,7 @@ pub fn export(
     if kind == ExportKind::Png {
         anyhow::bail!("PNG export goes through a window screenshot");
     }
-    let bytes = curvefold_formats::export::to_bytes(kind, design, model, &options.formats())?;
+    let bytes = curvefold_formats::export::to_bytes(kind, design, model, &options.formats())?.bytes;
     curvefold_formats::write_atomic(path, &bytes)
         .with_context(|| format!("cannot write {}", path.display()))
 }
