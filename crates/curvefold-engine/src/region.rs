@@ -597,8 +597,14 @@ fn nc_point(next: Option<&NextCrease>, t: f64) -> DVec2 {
     next.map(|nc| nc.curve.point(t)).unwrap_or(DVec2::NAN)
 }
 
+/// How far (mm) a piece of a curve must reach into the sheet, apart from its longest piece,
+/// for [`clip_to_sheet`] to refuse the curve as crossing the sheet more than once.
+pub const SECOND_PIECE_MM: f64 = 1e-6;
+
 /// The parameter interval of `curve` that lies on the sheet, both ends on its edge;
-/// `Err` with the reason otherwise.
+/// `Err` with the reason otherwise — also where the curve leaves the sheet and comes back
+/// (a second piece inside the sheet, reaching more than [`SECOND_PIECE_MM`] into it): only
+/// one piece could be folded or cut, and the others would be dropped without a word.
 pub fn clip_to_sheet(curve: &BSpline, sheet: &Rect) -> Result<(f64, f64), String> {
     let mut ts = vec![0.0, 3.0];
     let edges = [
@@ -623,10 +629,41 @@ pub fn clip_to_sheet(curve: &BSpline, sheet: &Rect) -> Result<(f64, f64), String
             }
         }
     }
+    // A piece that only grazes the sheet (a tangency, a corner) is no second crossing.
+    let reach = |&(a, b): &(f64, f64)| {
+        let (p, q) = (curve.point(a), curve.point(b));
+        let deepest = (1..8)
+            .map(|i| sheet.inset(curve.point(a + (b - a) * i as f64 / 8.0)))
+            .fold(0.0_f64, f64::max);
+        (p - q).length().max(deepest)
+    };
+    runs.retain(|r| reach(r) > SECOND_PIECE_MM);
     let best = runs
-        .into_iter()
+        .iter()
+        .copied()
         .max_by(|x, y| (x.1 - x.0).total_cmp(&(y.1 - y.0)));
     let (a, b) = best.ok_or("it does not cross the sheet")?;
+    if runs.len() > 1 {
+        let pieces: Vec<String> = runs
+            .iter()
+            .map(|&(s, t)| {
+                let (p, q) = (curve.point(s), curve.point(t));
+                // `+ 0.0`: no "-0.0".
+                format!(
+                    "({:.1}, {:.1})–({:.1}, {:.1})",
+                    p.x + 0.0,
+                    p.y + 0.0,
+                    q.x + 0.0,
+                    q.y + 0.0
+                )
+            })
+            .collect();
+        return Err(format!(
+            "it crosses the sheet {} times ({} mm); it must cross it once, from edge to edge (move its control points so that it stays off the sheet outside that crossing)",
+            runs.len(),
+            pieces.join(", ")
+        ));
+    }
     for (t, which) in [(a, "starts"), (b, "ends")] {
         let p = curve.point(t);
         if !sheet.on_boundary(p) {

@@ -813,3 +813,42 @@ fn every_vertex_belongs_to_a_face() {
     }
     assert!(checked >= 20, "{checked}");
 }
+
+/// A crease or a trim whose curve leaves the sheet and comes back (three pieces on the
+/// sheet) is refused, naming the pieces: only the longest piece used to be folded or cut,
+/// and the others were dropped without a word (a trim along the top edge cut only its
+/// middle bump; a crease folded one of its two pieces).
+#[test]
+fn a_curve_that_crosses_the_sheet_more_than_once_is_refused() {
+    let wave = [
+        [-5.0, 185.0],
+        [30.0, 225.0],
+        [70.0, 165.0],
+        [130.0, 225.0],
+        [170.0, 165.0],
+        [205.0, 185.0],
+    ];
+    let mut d = fig10d();
+    d.trims.push(curvefold_engine::design::Trim {
+        control_points: wave,
+    });
+    let e = build(&d, 0.0).unwrap_err().to_string();
+    assert!(
+        e.contains("trims[0]") && e.contains("crosses the sheet 3 times") && !e.contains('\n'),
+        "{e}"
+    );
+    let mut d = fig10d();
+    d.creases[1].control_points = [
+        [150.0, -5.0],
+        [240.0, 40.0],
+        [150.0, 70.0],
+        [150.0, 130.0],
+        [240.0, 160.0],
+        [150.0, 205.0],
+    ];
+    let e = build(&d, 0.0).unwrap_err().to_string();
+    assert!(
+        e.contains("R1") && e.contains("crosses the sheet") && !e.contains('\n'),
+        "{e}"
+    );
+}
