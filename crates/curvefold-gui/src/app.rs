@@ -60,6 +60,15 @@ pub const GRAPHS_HEIGHT: f32 = 240.0;
 /// Seconds between autosaves while the design is dirty.
 pub const AUTOSAVE_INTERVAL: Duration = Duration::from_secs(5);
 
+/// A file shortcut waiting for a number field to apply its typed value
+/// ([`CurvefoldApp`]'s `deferred_shortcut`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum DeferredShortcut {
+    Save,
+    Open,
+    Quit,
+}
+
 /// Screenshot mode: render, save a PNG of the window, close.
 #[derive(Debug)]
 struct ScreenshotJob {
@@ -191,6 +200,10 @@ pub struct CurvefoldApp {
     /// Whether the built-in file dialog was drawn this frame (a PNG export waits for a
     /// frame without it).
     dialog_drawn: bool,
+    /// Save, Open or Quit pressed while a number field had the keyboard, with the frames
+    /// still to wait: the field is let go first, which applies its typed value (egui's
+    /// fields take it when they lose focus), and the action follows once the panel has.
+    deferred_shortcut: Option<(DeferredShortcut, u8)>,
     /// The (design, T) at the start of the last frame.
     last_input: Option<(Design, f64)>,
     /// The design and the messages at the end of the last frame ([`CurvefoldApp::ui`]
@@ -229,6 +242,7 @@ impl CurvefoldApp {
             next_save_path: None,
             file_dialog: None,
             dialog_drawn: false,
+            deferred_shortcut: None,
             last_input: None,
             messages_seen: None,
         }
@@ -435,16 +449,50 @@ impl CurvefoldApp {
         let save = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
         let open = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
         let quit = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
-        if ctx.egui_wants_keyboard_input()
-            || self.file_dialog.is_some()
+        if self.file_dialog.is_some()
             || self.state.pending.is_some()
             || self.recover.is_some()
             || !self.orphans.is_empty()
         {
-            // A text field has the keyboard: its own Ctrl+Z etc. win. The built-in file
-            // dialog and the prompts (unsaved changes, recovery) are modal: no edit and no
-            // other file action until they are answered (Ctrl+Z undid the design behind
-            // "Unsaved changes", and Ctrl+O there turned New into Open).
+            // The built-in file dialog and the prompts (unsaved changes, recovery) are
+            // modal: no edit and no other file action until they are answered (Ctrl+Z undid
+            // the design behind "Unsaved changes", and Ctrl+O there turned New into Open).
+            self.deferred_shortcut = None;
+            return;
+        }
+        match self.deferred_shortcut.take() {
+            Some((action, 0)) => match action {
+                DeferredShortcut::Save => {
+                    self.save(false);
+                }
+                DeferredShortcut::Open => self.request(PendingAction::Open),
+                DeferredShortcut::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+            },
+            Some((action, frames)) => {
+                self.deferred_shortcut = Some((action, frames - 1));
+                ctx.request_repaint();
+            }
+            None => {}
+        }
+        if ctx.egui_wants_keyboard_input() {
+            // A text field has the keyboard: its own Ctrl+Z etc. win. Save, Open and Quit
+            // let it go first, so that they act on the value typed (Ctrl+S did nothing
+            // there, and Ctrl+Q quit without asking, the typed value lost).
+            for (shortcut, action) in [
+                (save, DeferredShortcut::Save),
+                (open, DeferredShortcut::Open),
+                (quit, DeferredShortcut::Quit),
+            ] {
+                if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
+                    if let Some(id) = ctx.memory(|m| m.focused()) {
+                        ctx.memory_mut(|m| m.surrender_focus(id));
+                    }
+                    // This frame lets the field go; the next applies its value; the one
+                    // after acts.
+                    self.deferred_shortcut = Some((action, 1));
+                    ctx.request_repaint();
+                }
+            }
             return;
         }
         if ctx.input_mut(|i| i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y)) {
@@ -761,9 +809,10 @@ impl CurvefoldApp {
         self.ask_file(FilePurpose::Export(kind));
     }
 
-    /// Writes the export `kind` to `path` (a PNG on the next frame without the dialog);
-    /// whether it worked (or was scheduled).
-    fn export_to(&mut self, kind: ExportKind, path: PathBuf) -> bool {
+    /// Writes the export `kind` of the model shown to `path` (a PNG on the next frame
+    /// without the dialog) and says so in the banner, with the export's notes; whether it
+    /// worked (or was scheduled).
+    pub fn export_to(&mut self, kind: ExportKind, path: PathBuf) -> bool {
         if kind == ExportKind::Png {
             self.png_pending = Some(path);
             return true;
@@ -773,7 +822,7 @@ impl CurvefoldApp {
             return false;
         };
         match files::export(kind, &path, &self.state.design, model, &self.state.export) {
-            Ok(()) => {
+            Ok(notes) => {
                 // The model shown is exported: say so when it is not the design's own
                 // position (the rulings of a crease pattern move with T).
                 let at = if model.fold == 0.0 {
@@ -784,7 +833,8 @@ impl CurvefoldApp {
                         model.fold
                     )
                 };
-                self.state.last_info = Some(format!("Exported {}{at}", path.display()));
+                let notes: String = notes.iter().map(|n| format!("; note: {n}")).collect();
+                self.state.last_info = Some(format!("Exported {}{at}{notes}", path.display()));
                 true
             }
             Err(e) => {
@@ -1083,31 +1133,36 @@ impl CurvefoldApp {
         } else {
             (0.0001, 5)
         };
-        ui.add(
-            egui::Slider::new(&mut v, param_range(p))
-                .text(PARAMETER_VALUE)
-                .clamping(egui::SliderClamping::Never)
-                .custom_parser(finite_number)
-                .fixed_decimals(decimals)
-                // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
-                // built k = 0 on the way, and undo stepped through "0", "0.0", …).
-                .update_while_editing(false),
-        );
-        ui.horizontal(|ui| {
-            let l = ui.label(format!("{} =", param_label(p)));
+        // The two number fields of each (control point, parameter) are widgets of their own:
+        // egui keeps a text field's undo history by widget, and Ctrl+Z in the field brought
+        // back the text typed for another control point (Enter then applied it to this one).
+        ui.push_id(("parameter value", st.selected_cp, param_label(p)), |ui| {
             ui.add(
-                egui::DragValue::new(&mut v)
-                    .speed(speed)
-                    // The design's limits (|k|, |k2D|, |τ| ≤ 1000 1/mm, |α| ≤ 90°): a typed
-                    // 1e9 set k to it, and the model failed on it.
-                    .range(param_limit(p))
-                    .clamp_existing_to_range(false)
+                egui::Slider::new(&mut v, param_range(p))
+                    .text(PARAMETER_VALUE)
+                    .clamping(egui::SliderClamping::Never)
                     .custom_parser(finite_number)
-                    .max_decimals(6)
-                    .update_while_editing(false)
-                    .suffix(format!(" {}", param_unit(p))),
-            )
-            .labelled_by(l.id);
+                    .fixed_decimals(decimals)
+                    // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
+                    // built k = 0 on the way, and undo stepped through "0", "0.0", …).
+                    .update_while_editing(false),
+            );
+            ui.horizontal(|ui| {
+                let l = ui.label(format!("{} =", param_label(p)));
+                ui.add(
+                    egui::DragValue::new(&mut v)
+                        .speed(speed)
+                        // The design's limits (|k|, |k2D|, |τ| ≤ 1000 1/mm, |α| ≤ 90°): a typed
+                        // 1e9 set k to it, and the model failed on it.
+                        .range(param_limit(p))
+                        .clamp_existing_to_range(false)
+                        .custom_parser(finite_number)
+                        .max_decimals(6)
+                        .update_while_editing(false)
+                        .suffix(format!(" {}", param_unit(p))),
+                )
+                .labelled_by(l.id);
+            });
         });
         if v != before && v.is_finite() {
             // Within the design's limits, from the slider's own number field too (it takes

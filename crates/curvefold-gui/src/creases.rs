@@ -331,15 +331,22 @@ impl AppState {
             .design
             .fresh_crease_id(side, |id| originals.contains_key(id));
         let control_points = curve.points.map(|p| [p.x, p.y]);
+        let crease = AdditionalCrease {
+            id: id.clone(),
+            side,
+            control_points,
+        };
+        // A crease with which the design no longer builds (one that meets a single ruling,
+        // say) is not added either, as for a TRIM stroke: it used to be added and leave the
+        // design without a folded form until undone.
+        let mut with = self.design.clone();
+        with.creases.insert(at, crease.clone());
+        if let Err(e) = self.rebuilder.build(&with, self.fold_t) {
+            self.last_error = Some(format!("FOLD: the stroke was not added: {e}"));
+            return None;
+        }
         self.commit();
-        self.design.creases.insert(
-            at,
-            AdditionalCrease {
-                id: id.clone(),
-                side,
-                control_points,
-            },
-        );
+        self.design.creases.insert(at, crease);
         self.crease_ui.originals.insert(id.clone(), control_points);
         self.commit();
         self.crease_ui.selected = at;

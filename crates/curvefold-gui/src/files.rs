@@ -144,21 +144,33 @@ impl ExportOptions {
     }
 }
 
-/// Writes a model export (not PNG, which needs the window).
+/// Writes a model export (not PNG, which needs the window); returns what the file's notes
+/// say (a thick solid that is not closed, …) and, as the CLI's `export` does, why the
+/// model's position is not a valid folded form where it is not (the sheet is then written
+/// torn or crossing itself: the GUI said nothing).
 pub fn export(
     kind: ExportKind,
     path: &Path,
     design: &Design,
     model: &Model,
     options: &ExportOptions,
-) -> Result<()> {
+) -> Result<Vec<String>> {
     if kind == ExportKind::Png {
         anyhow::bail!("PNG export goes through a window screenshot");
     }
-    let bytes = curvefold_formats::export::to_bytes(kind, design, model, &options.formats())?.bytes;
-    curvefold_formats::write_atomic(path, &bytes)
-        .with_context(|| format!("cannot write {}", path.display()))
+    let exported = curvefold_formats::export::to_bytes(kind, design, model, &options.formats())?;
+    curvefold_formats::write_atomic(path, &exported.bytes)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    let mut notes = Vec::new();
+    if let Err(limit) = curvefold_engine::motion::validate(model, model.fold) {
+        notes.push(format!("{NOT_VALID_EXPORT}: {}", limit.describe()));
+    }
+    notes.extend(exported.notes);
+    Ok(notes)
 }
+
+/// How an export's message begins its note where the model is not a valid folded form.
+pub const NOT_VALID_EXPORT: &str = "the exported position is not a valid folded form (the sheet is written torn or crossing itself)";
 
 /// Saves an RGBA screenshot as PNG.
 pub fn save_png(path: &Path, image: &egui::ColorImage) -> Result<()> {

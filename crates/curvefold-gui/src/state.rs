@@ -104,6 +104,9 @@ pub enum PendingAction {
     Quit,
 }
 
+/// What the banner says when an edit would leave the design invalid ([`AppState::refresh`]).
+pub const NOT_APPLIED: &str = "Not applied";
+
 /// Everything the app knows, apart from widgets' own state.
 #[derive(Debug)]
 pub struct AppState {
@@ -154,6 +157,11 @@ pub struct AppState {
     /// How many times the model has been rebuilt (for tests and the status line).
     pub rebuild_count: u64,
     built_for: Option<(Design, f64)>,
+    /// The last design that passed [`Design::validate`]: an edit that leaves the design
+    /// invalid (a derived k beyond ±1000 1/mm where α was set to 90°, a derived α where
+    /// k2D > k, …) is taken back to it by [`AppState::refresh`]. Such a design used to be
+    /// kept, saved and autosaved, and neither the GUI nor the CLI could read the file back.
+    last_valid: Design,
     /// Builds the model, RESTRICT's trials and the costs, reusing the parts of earlier
     /// builds that an edit left unchanged (engine module `rebuild`): a drag of an
     /// additional crease rebuilds only its side of the primary crease.
@@ -173,6 +181,7 @@ pub struct AppState {
 impl AppState {
     /// A state editing `design`, considered saved (not dirty).
     pub fn new(design: Design) -> Self {
+        let last_valid = design.clone();
         let mut s = Self {
             committed: design.clone(),
             committed_originals: Originals::new(),
@@ -197,6 +206,7 @@ impl AppState {
             metrics: None,
             rebuild_count: 0,
             built_for: None,
+            last_valid,
             rebuilder: curvefold_engine::Rebuilder::new(),
             metrics_for: None,
             defer_analysis: false,
@@ -265,6 +275,17 @@ impl AppState {
     /// [`AppState::defer_analysis`]) its metrics and the crease costs; updates the dirty
     /// flag. Cheap when nothing changed.
     pub fn refresh(&mut self) {
+        if self.design != self.last_valid {
+            match self.design.validate() {
+                Ok(()) => self.last_valid = self.design.clone(),
+                Err(e) => {
+                    self.last_error = Some(format!(
+                        "{NOT_APPLIED}: {e} (a design files cannot hold; the edit is taken back)"
+                    ));
+                    self.design = self.last_valid.clone();
+                }
+            }
+        }
         self.dirty = self.saved.as_ref() != Some(&self.design);
         let fresh =
             matches!(&self.built_for, Some((d, t)) if *t == self.fold_t && *d == self.design);

@@ -815,7 +815,11 @@ fn the_cost_rows_stay_when_the_model_does_not_build() {
     let mut h = harness_with(state::default_design(), false);
     h.run();
     let before = h.get_by_label(OPTIMIZE).rect();
-    h.state_mut().state.design.primary.start = [500.0, 500.0];
+    // Control point 3's k doubled: L1 then crosses P and the model cannot be built (a
+    // design the files could not hold, such as a start off the sheet, is taken back).
+    let cp = &mut h.state_mut().state.design.primary.control_points[3];
+    cp.k = 0.02;
+    h.state_mut().state.design.primary.normalize();
     h.run();
     assert!(h.state().state.model.is_none(), "the model still builds");
     assert_eq!(h.get_by_label(OPTIMIZE).rect(), before);
@@ -1232,4 +1236,25 @@ fn a_refusal_on_an_open_crease_says_the_cost_rose() {
         }
     }
     assert!(taken > 0 && rose > 0, "taken {taken}, rose {rose}");
+}
+
+/// A stroke whose crease would not build (across the bottom-right corner it meets one of
+/// R1's far rulings only) is not added, as a stroke that does not run edge to edge is not:
+/// it used to be added and leave the design without a folded form until undone.
+#[test]
+fn a_fold_stroke_whose_crease_does_not_build_is_not_added() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.get_by_label(FOLD).click();
+    h.run();
+    draw(&mut h, &[[190.0, -2.0], [196.0, 4.0], [202.0, 10.0]]);
+    let st = &h.state().state;
+    assert_eq!(st.design, design, "nothing added");
+    assert!(st.undo_stack.is_empty());
+    let e = st.last_error.clone().unwrap_or_default();
+    assert!(
+        e.starts_with("FOLD: the stroke was not added") && e.contains("ruling"),
+        "{e}"
+    );
+    assert!(st.model.is_some(), "the model stays");
 }

@@ -700,16 +700,16 @@ fn gltf_export_from_the_menu_writes_a_gltf_2_file() {
     common::export_via_menu(&mut h, ExportKind::Gltf, &path);
     let st = &h.state().state;
     assert_eq!(st.last_error, None);
-    // The model shown is written, at the motion's T, and the message says so.
-    assert_eq!(
-        st.last_info.as_deref(),
-        Some(
-            format!(
-                "Exported {} (the folding motion's position T = 0.500; Reset T exports the design at T = 0)",
-                path.display()
-            )
-            .as_str()
-        )
+    // The model shown is written, at the motion's T, and the message says so (and that
+    // fig10d at T = 0.5 is not a valid folded form).
+    let info = st.last_info.clone().unwrap_or_default();
+    assert!(
+        info.starts_with(&format!(
+            "Exported {} (the folding motion's position T = 0.500; Reset T exports the design at T = 0); note: {}",
+            path.display(),
+            curvefold_gui::files::NOT_VALID_EXPORT
+        )),
+        "{info}"
     );
     let text = std::fs::read_to_string(&path).expect("the glTF file is written");
     let doc: serde_json::Value = serde_json::from_str(&text).expect("JSON");
@@ -1395,4 +1395,109 @@ fn a_design_opens_at_t_zero() {
     assert_eq!(st.fold_t, 0.0);
     assert!(!st.playing);
     std::fs::remove_file(&path).ok();
+}
+
+/// An edit that would leave the design invalid is taken back, with the reason: in "derive
+/// k" mode α = 90° makes k = k2D / cos α far beyond ±1000 1/mm. The editor used to keep
+/// such a design, save it and autosave it, and neither it nor the CLI could read the file
+/// back (nor recover the autosave).
+#[test]
+fn an_edit_that_leaves_the_design_invalid_is_taken_back_and_what_is_saved_reopens() {
+    let dir = scratch("invalid-edit");
+    let path = dir.join("d.json");
+    let mut h = harness();
+    h.state_mut().state.set_control_mode(ControlMode::DeriveK);
+    h.state_mut().state.selected_param = Param::Alpha;
+    h.run();
+    let before = h.state().state.design.clone();
+    type_into(&mut h, "α =", "90");
+    let st = &h.state().state;
+    assert_eq!(st.design, before, "the invalid edit was kept");
+    let e = st.last_error.as_deref().unwrap_or_default();
+    assert!(
+        e.starts_with(state::NOT_APPLIED) && e.contains("primary.control_points[0]"),
+        "{e}"
+    );
+    // A valid edit still applies, and what is saved opens again.
+    type_into(&mut h, "α =", "60");
+    let alpha = h.state().state.design.primary.control_points[0].alpha;
+    assert!((alpha - 60f64.to_radians()).abs() < 1e-12, "α = {alpha}");
+    assert!(h.state_mut().save_to(path.clone()));
+    let mut app = CurvefoldApp::new(curvefold_engine::Design::default());
+    app.open_path(path.clone());
+    assert!(app.state.last_error.is_none(), "{:?}", app.state.last_error);
+    assert_eq!(app.state.design, h.state().state.design);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Ctrl+S while a number field holds a typed value (before Enter) saves that value; Ctrl+Q
+/// there asks about it first. Ctrl+S did nothing, and Ctrl+Q quit at once, the value lost.
+#[test]
+fn save_and_quit_shortcuts_take_the_value_being_typed() {
+    let dir = scratch("typed-save");
+    let path = dir.join("d.json");
+    let mut h = harness();
+    assert!(h.state_mut().save_to(path.clone()));
+    let typing = |h: &mut Harness<'static, CurvefoldApp>, text: &str| {
+        h.get_by_role_and_label(Role::SpinButton, "k =").click();
+        h.run();
+        h.get_by_role_and_label(Role::SpinButton, "k =").focus();
+        h.run();
+        for _ in 0..12 {
+            h.key_press(egui::Key::Backspace);
+            h.key_press(egui::Key::Delete);
+        }
+        h.run();
+        h.get_by_role_and_label(Role::SpinButton, "k =")
+            .type_text(text);
+        h.run();
+    };
+    typing(&mut h, "0.0123");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    for _ in 0..4 {
+        h.run();
+    }
+    let saved = curvefold_formats::design_json::read(&path).expect("saved design");
+    assert_eq!(saved.primary.control_points[0].k, 0.0123);
+    assert!(!h.state().state.dirty);
+    typing(&mut h, "0.0145");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Q);
+    let mut closing = false;
+    for _ in 0..4 {
+        h.step();
+        closing |= sent(&h, |c| matches!(c, egui::ViewportCommand::Close));
+    }
+    assert!(closing, "Ctrl+Q did not close the window");
+    assert_eq!(h.state().state.design.primary.control_points[0].k, 0.0145);
+    assert!(h.state().state.dirty);
+    // The window's close then asks first.
+    close_and_expect_the_quit_prompt(&mut h);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An export of a position that is not a valid folded form says so, as the CLI's `export`
+/// does (fig10d at T = 0.5: L1's far side cannot close, the sheet is written torn); the
+/// GUI's message said only "Exported …". The design's own position has no such note.
+#[test]
+fn exporting_a_position_that_is_not_a_valid_folded_form_says_so() {
+    let dir = scratch("invalid-export");
+    let mut h = harness_with(state::default_design());
+    let path = dir.join("d.fold");
+    assert!(h.state_mut().export_to(ExportKind::Fold, path.clone()));
+    let info = h.state().state.last_info.clone().unwrap_or_default();
+    assert!(
+        !info.contains(curvefold_gui::files::NOT_VALID_EXPORT),
+        "{info}"
+    );
+    h.state_mut().state.fold_t = 0.5;
+    h.run();
+    assert!(h.state_mut().export_to(ExportKind::Fold, path.clone()));
+    let info = h.state().state.last_info.clone().unwrap_or_default();
+    assert!(
+        info.starts_with("Exported")
+            && info.contains(curvefold_gui::files::NOT_VALID_EXPORT)
+            && info.contains("L1"),
+        "{info}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
