@@ -489,7 +489,20 @@ fn curve_arg(args: &CurveArgs) -> Result<BSpline, BadInput> {
         return Ok(BSpline::new(points));
     }
     let p = parse_points("--through", through.unwrap_or_default())?;
-    BSpline::fit(&p).ok_or_else(|| {
+    let fitted = BSpline::fit(&p);
+    if let Some(c) = &fitted
+        && let Some((miss, i)) = fit_miss(c, &p).filter(|m| m.0 > FIT_NOTE_MM)
+    {
+        // The help says "points the curve passes near": say how near, where it is not
+        // (a wave of seven points was fitted 25 mm from three of them, without a word).
+        eprintln!(
+            "note: the fitted curve (a cubic B-spline with {CONTROL_POINTS} control points) passes up to {miss:.1} mm from the points given (point {} at ({:.1}, {:.1}) mm); give fewer points or a smoother line, or the curve itself with --control-points",
+            i + 1,
+            p[i].x,
+            p[i].y
+        );
+    }
+    fitted.ok_or_else(|| {
         let closed = p.len() > 2 && p.first() == p.last();
         BadInput(if closed {
             "--through: its first and last points coincide: a crease or a cut runs from edge to edge, not round a loop".into()
@@ -500,6 +513,32 @@ fn curve_arg(args: &CurveArgs) -> Result<BSpline, BadInput> {
             )
         })
     })
+}
+
+/// How far (mm) a curve fitted to `--through` may pass from one of its points before the
+/// CLI notes it.
+const FIT_NOTE_MM: f64 = 1.0;
+
+/// The largest distance (mm) of the points `p` from the curve `c`, and which point: to the
+/// curve sampled as 3000 chords (within ~0.01 mm of the curve on a sheet of a metre).
+fn fit_miss(c: &BSpline, p: &[DVec2]) -> Option<(f64, usize)> {
+    const N: usize = 3000;
+    let poly: Vec<DVec2> = (0..=N)
+        .map(|i| c.point(3.0 * i as f64 / N as f64))
+        .collect();
+    let distance = |q: DVec2| {
+        poly.windows(2)
+            .map(|w| {
+                let (a, d) = (w[0], w[1] - w[0]);
+                let u =
+                    ((q - a).dot(d) / d.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+                (q - (a + u * d)).length()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    (p.iter().enumerate())
+        .map(|(i, &q)| (distance(q), i))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
 }
 
 /// Largest coordinate `--through` and `--control-points` take, mm (a kilometre: far beyond
@@ -797,6 +836,14 @@ fn run(cli: Cli) -> Result<()> {
             thickness,
             clean,
         } => {
+            // -o without --frames wrote nothing, and said so nowhere.
+            if let (None, Some(o)) = (frames, &output) {
+                return Err(BadInput(format!(
+                    "-o {}: motion writes frames only with --frames N (without it, it prints the foldable range)",
+                    o.display()
+                ))
+                .into());
+            }
             let d = read_design(&design)?;
             build_model(&design, &d, 0.0)?;
             let r =
@@ -1646,6 +1693,20 @@ fn motion_frames(
         ))
         .into());
     }
+    // A file this run would overwrite that curvefold did not write is refused too (it was
+    // replaced without a word, where one it would leave was refused).
+    if kind == "folder"
+        && let Some(foreign) = (0..written)
+            .map(|k| out.join(frame_name(k)))
+            .find(|p| p.exists() && !written_by_curvefold(p))
+    {
+        return Err(BadInput(format!(
+            "{}: holds {}, which curvefold did not write (it cannot be read as a FOLD file with \"file_creator\": \"curvefold …\"): this run would overwrite it; move it, or write to another folder",
+            out.display(),
+            foreign.file_name().unwrap_or_default().to_string_lossy()
+        ))
+        .into());
+    }
     // Frame k's place among the frames written (its file's number), if it was written.
     let file_of = |k: usize| built.iter().position(|&j| j == k);
     match kind {
@@ -1663,8 +1724,21 @@ fn motion_frames(
         _ => {
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create", out.display()))?;
+            // Every frame is written beside its name first and put in its place only once
+            // all are: a write that fails half-way (a full disk) leaves the folder as it
+            // was (the frames written so far are removed), not frames of two runs.
+            let mut staged = Vec::with_capacity(models.len());
             for (k, m) in models.iter().enumerate() {
-                write(&out.join(frame_name(k)), fold::to_string(d, m).as_bytes())?;
+                let p = out.join(frame_name(k));
+                staged.push(
+                    curvefold_formats::stage(&p, fold::to_string(d, m).as_bytes())
+                        .with_context(|| format!("{}: cannot write", p.display()))?,
+                );
+            }
+            for (k, s) in staged.into_iter().enumerate() {
+                s.commit().with_context(|| {
+                    format!("{}: cannot write", out.join(frame_name(k)).display())
+                })?;
             }
             for p in &older {
                 std::fs::remove_file(p)

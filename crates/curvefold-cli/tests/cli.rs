@@ -1483,6 +1483,99 @@ fn motion_into_a_folder_of_older_frames_is_refused_unless_clean() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("--clean"));
 }
 
+/// A run of frames that cannot write one of its files leaves the folder as it was: the
+/// frames before it used to be replaced already (a disk full half-way left frame_000 of
+/// the new run with frame_001 .. of the old one). And a frame file this run would
+/// overwrite that curvefold did not write is refused, as one it would leave is.
+#[test]
+fn motion_frames_that_fail_half_way_leave_the_old_run_and_others_files_are_kept() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let dir = tmp("half-way-frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    motion_output(&d, &["--frames", "4"], &dir);
+    let old: Vec<Vec<u8>> = (0..4)
+        .map(|k| std::fs::read(dir.join(format!("frame_{k:03}.fold"))).unwrap())
+        .collect();
+    // frame_002.fold cannot be written: it links into a "folder" that is a file.
+    let blocker = dir.join("blocker");
+    std::fs::write(&blocker, "not a folder").unwrap();
+    std::fs::remove_file(dir.join("frame_002.fold")).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(blocker.join("x.fold"), dir.join("frame_002.fold")).unwrap();
+    let o = bin()
+        .arg("motion")
+        .arg(&d)
+        .args(["--frames", "4", "--from", "-0.5", "-o"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("frame_002.fold: cannot write"),
+        "{err}"
+    );
+    for k in [0, 1, 3] {
+        assert_eq!(
+            std::fs::read(dir.join(format!("frame_{k:03}.fold"))).unwrap(),
+            old[k],
+            "frame {k} was replaced"
+        );
+    }
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "blocker",
+            "frame_000.fold",
+            "frame_001.fold",
+            "frame_002.fold",
+            "frame_003.fold"
+        ],
+        "temporary files left"
+    );
+    // Another program's frame_001.fold is not overwritten.
+    std::fs::remove_file(dir.join("frame_002.fold")).unwrap();
+    std::fs::write(dir.join("frame_001.fold"), "my notes").unwrap();
+    let err = bad_input(&[
+        "motion".as_ref(),
+        d.as_os_str(),
+        "--frames".as_ref(),
+        "4".as_ref(),
+        "-o".as_ref(),
+        dir.as_os_str(),
+    ]);
+    assert!(
+        err.contains("frame_001.fold, which curvefold did not write"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(dir.join("frame_001.fold")).unwrap(),
+        b"my notes"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `motion -o OUT` without `--frames` is refused: it printed the range and wrote nothing,
+/// without a word about OUT.
+#[test]
+fn motion_output_without_frames_is_refused() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let out = tmp("no-frames.fold");
+    let _ = std::fs::remove_file(&out);
+    let err = bad_input(&[
+        "motion".as_ref(),
+        d.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(err.contains("--frames N"), "{err}");
+    assert!(!out.exists());
+}
+
 /// `motion -o` with a file extension that is not an animation's is refused (it made a
 /// folder of FOLD frames named `x.obj`); a folder named with a dot that exists is taken.
 #[test]
@@ -2270,6 +2363,12 @@ fn crease_and_trim_commands_edit_a_design_headless() {
             "{points}: {}",
             String::from_utf8_lossy(&o.stderr)
         );
+        // A smooth line is fitted within a millimetre: no note.
+        assert!(
+            !String::from_utf8_lossy(&o.stderr).contains("passes up to"),
+            "{points}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         assert_eq!(
             std::fs::read(&out).unwrap(),
             std::fs::read(&fitted).unwrap(),
@@ -2291,6 +2390,23 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     let example = repo().join("examples/fig10d-trimmed.json");
     let want = std::fs::read(export(&example, "fig10d-trimmed.svg", &[])).unwrap();
     assert_eq!(got, want, "the same model as the example");
+
+    // A wave of seven points that six control points cannot follow is fitted 25 mm from
+    // some of them: said, with the point (it was "added trim 1" and nothing else).
+    let wave = tmp("wave.json");
+    let o = edit(
+        "trim",
+        &repo().join("examples/fig10d.json"),
+        "--through",
+        "-5,60 30,20 60,60 90,20 120,60 150,20 205,60",
+        &wave,
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("passes up to 25.2 mm from the points given (point 4 at (90.0, 20.0) mm)"),
+        "{err}"
+    );
 
     // A second trim says what is kept, and when it removes nothing.
     let both = tmp("two-trims.json");

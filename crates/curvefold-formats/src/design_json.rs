@@ -33,7 +33,13 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
         // would stop it there, and be named instead).
         .filter(|pe| pe.inner().line() == e.line() && pe.inner().column() == e.column())
         .map(|pe| pe.path().to_string())
-        .filter(|p| p != ".");
+        // A path ending in a field not yet named (the text ends after "sheet": {…, "?")
+        // names the object it is in; "(field ?)" named nothing.
+        .map(|p| {
+            let p = p.strip_suffix("?").unwrap_or(&p);
+            p.strip_suffix('.').unwrap_or(p).to_string()
+        })
+        .filter(|p| p != "." && !p.is_empty());
         let at = format!("line {} column {}", e.line(), e.column());
         FormatError::new(
             file,
@@ -69,6 +75,13 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
                 file,
                 "field format",
                 "missing: this is a FOLD file of another program (it has no curvefold:design), not a design JSON; curvefold opens the FOLD files it writes, which keep their design",
+            ));
+        }
+        None if obj.get("asset").is_some_and(|a| a.get("version").is_some()) => {
+            return Err(FormatError::new(
+                file,
+                "",
+                crate::not_a_design("a glTF file"),
             ));
         }
         None => {
@@ -149,6 +162,17 @@ pub fn to_string(design: &Design) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A file cut short inside an object names that object, not "(field ?)".
+    #[test]
+    fn a_truncated_file_names_the_object_it_stops_in() {
+        let e = from_str(
+            "d.json",
+            r#"{"format": "curvefold-design", "version": 1, "sheet": {"width": 200"#,
+        )
+        .unwrap_err();
+        assert_eq!(e.location, "line 1 column 67 (field sheet)", "{e}");
+    }
 
     #[test]
     fn round_trips() {

@@ -92,6 +92,15 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
         ));
     }
     let text = String::from_utf8(bytes).map_err(|e| {
+        // A binary STL (an 80-byte header, a triangle count, 50 bytes a triangle): one of
+        // curvefold's exports opened as a design.
+        let b = e.as_bytes();
+        let triangles = b
+            .get(80..84)
+            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as usize);
+        if triangles.is_some_and(|n| b.len() == 84 + 50 * n) {
+            return FormatError::new(&name, "", not_a_design("a binary STL file"));
+        }
         FormatError::new(
             &name,
             "",
@@ -102,6 +111,34 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
         Some(rest) => rest.to_string(),
         None => text,
     })
+}
+
+/// Which of the files curvefold exports (and does not read back as a design) `text` is,
+/// from its first lines: an SVG (or other XML), a DXF, an ASCII STL or an OBJ.
+pub(crate) fn export_kind_of_text(text: &str) -> Option<&'static str> {
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines.next()?;
+    if first.starts_with('<') {
+        return Some("an SVG (XML) file");
+    }
+    if first == "0" && lines.next() == Some("SECTION") {
+        return Some("a DXF file");
+    }
+    if first.starts_with("solid") {
+        return Some("an STL file");
+    }
+    let starts = |p: &str| text.lines().any(|l| l.trim_start().starts_with(p));
+    if starts("v ") && starts("f ") {
+        return Some("an OBJ file");
+    }
+    None
+}
+
+/// The reason given for an export (`kind`: "an SVG file", …) opened as a design.
+pub(crate) fn not_a_design(kind: &str) -> String {
+    format!(
+        "this is {kind}, which curvefold writes as an export and does not read back: open the design (.json), a FOLD file curvefold wrote, or the original system's P.txt / bspline.txt"
+    )
 }
 
 /// serde_json's message for `e` without its " at line L column C" (the caller names the
@@ -251,7 +288,10 @@ fn read_design_text(
     let design = match kind {
         DesignFile::Fold => return fold::design_and_fold_from_str(name, text),
         DesignFile::PTxt => original::parse_p_txt(name, text).map_err(|e| {
-            if original::parse_bspline_txt(name, text).is_ok() {
+            if let Some(kind) = export_kind_of_text(text) {
+                // ("line 1: file type "<svg" is not a number" said nothing of what it is.)
+                FormatError::new(name, "", not_a_design(kind))
+            } else if original::parse_bspline_txt(name, text).is_ok() {
                 FormatError::new(
                     name,
                     "",
@@ -397,6 +437,45 @@ pub fn bspline_error(bspline: &Path, message: &str) -> Option<FormatError> {
 /// file over it would replace the pipe or the device with that file. (A file with other
 /// hard links is replaced like any other: the other links keep the old content.)
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    stage(path, bytes)?.commit()
+}
+
+/// A file written by [`stage`] beside the one it replaces, not yet in its place:
+/// [`Staged::commit`] renames it over that file; dropped uncommitted, it is removed and the
+/// old file stays as it was.
+#[derive(Debug)]
+pub struct Staged {
+    /// The temporary file and the file it replaces; `None` once committed (or where the
+    /// bytes went straight into a pipe or a device).
+    files: Option<(PathBuf, PathBuf)>,
+}
+
+impl Staged {
+    /// Renames the staged file over the one it replaces.
+    pub fn commit(mut self) -> std::io::Result<()> {
+        match self.files.take() {
+            Some((tmp, path)) => std::fs::rename(&tmp, &path).inspect_err(|_| {
+                let _ = std::fs::remove_file(&tmp);
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let Some((tmp, _)) = self.files.take() {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
+/// The first half of [`write_atomic`]: `bytes` written to a temporary file beside `path`
+/// (the file a link at `path` reaches) and flushed to disk, for a caller that writes several
+/// files and replaces them only once all are written (a folder of motion frames, where a
+/// disk that filled up half-way left frames of two runs). A pipe or a device is written
+/// into at once, as by [`write_atomic`].
+pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
     use std::io::Write;
     let path = resolve_links(path)?;
     if let Ok(m) = std::fs::metadata(&path)
@@ -405,7 +484,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     {
         let mut f = std::fs::OpenOptions::new().write(true).open(&path)?;
         f.write_all(bytes)?;
-        return f.flush();
+        f.flush()?;
+        return Ok(Staged { files: None });
     }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -426,13 +506,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
             // Exactly the old mode: the umask may have taken bits off at creation.
             f.set_permissions(p.clone())?;
         }
-        f.sync_all()?;
-        std::fs::rename(&tmp, &path)
+        f.sync_all()
     })();
-    if result.is_err() {
+    if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
+        return Err(e);
     }
-    result
+    Ok(Staged {
+        files: Some((tmp, path)),
+    })
 }
 
 /// The temporary file of [`write_atomic`], new (an old one of a crashed run with the same

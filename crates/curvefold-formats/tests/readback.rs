@@ -861,3 +861,40 @@ fn the_thick_solid_is_closed_and_holds_area_times_thickness() {
     }
     assert!(checked >= 12, "{checked} models checked");
 }
+
+/// Every export but FOLD opened as a design says what it is (under its own name, as a
+/// `.txt` and without an extension: files are read by their content): "line 1: file type
+/// "<svg" is not a number" and the like named nothing. FOLD opens as its design.
+#[test]
+fn an_export_opened_as_a_design_says_what_it_is() {
+    use curvefold_formats::export::{ExportOptions, Format, to_bytes};
+    let d = example("fig10d.json");
+    let m = build(&d, 0.0).unwrap();
+    for format in Format::ALL {
+        if format == Format::Png {
+            continue;
+        }
+        let bytes = to_bytes(format, &d, &m, &ExportOptions::default())
+            .unwrap()
+            .bytes;
+        let ext = format.extension();
+        for name in [
+            format!("x.{ext}"),
+            format!("x_{ext}.txt"),
+            format!("x{ext}"),
+        ] {
+            let path = tmp(&name);
+            std::fs::write(&path, &bytes).unwrap();
+            let r = curvefold_formats::read_design(&path);
+            if format == Format::Fold {
+                assert_eq!(r.expect("FOLD reopens"), d, "{name}");
+            } else {
+                let e = r.expect_err(&name).to_string();
+                assert!(
+                    e.contains("which curvefold writes as an export") && !e.contains('\n'),
+                    "{name}: {e}"
+                );
+            }
+        }
+    }
+}
