@@ -871,6 +871,7 @@ pub fn far_source(
         far_left: geo.iter().map(|g| g.far_left).collect(),
         d0: dir2.clone(),
         rows: rows.unwrap_or((0, 0)),
+        sigma_slide: SIGMA_SLIDE * mesh.sheet.w.max(mesh.sheet.h) / SIGMA_SLIDE_SHEET_MM,
         // Chain edge k (1 ≤ k < m) joins the vertices on near rulings hits[k − 1] and
         // hits[k]: on the near strip between them when they are neighbours. The end edges
         // run from the first (last) vertex's ruling through the strip beyond it, where the
@@ -1222,6 +1223,11 @@ struct FarProblem {
     /// of the sheet's x and y directions ([`Rigid`]'s `ex`, `ey`): the folded edge is then the
     /// face's image of the flat one ([`FarProblem::chain_edge`]).
     edge_maps: Vec<Option<(DVec3, DVec3)>>,
+    /// The slides' standard deviation, mm: [`SIGMA_SLIDE`] per [`SIGMA_SLIDE_SHEET_MM`] of
+    /// the sheet's longer side, so that a design scaled up folds to the same shape scaled
+    /// up (with 0.01 mm on every sheet, fig10d five times larger folded up to 79 mm away
+    /// from fig10d five times larger, and eight times larger tore).
+    sigma_slide: f64,
 }
 
 /// Unit crease edges at a far-side vertex.
@@ -1306,8 +1312,12 @@ type RawEdge = (DVec2, DVec3, f64, f64);
 /// One row of the band Jacobian (see [`FarProblem::jacobian`]).
 type JacobianRow = [f64; 6];
 
-/// Standard deviations of the targets: slides of 0.01 mm weigh as much as turns of 1°.
+/// Standard deviations of the targets: on a sheet of 200 mm, slides of 0.01 mm weigh as much
+/// as turns of 1° ([`FarProblem::sigma_slide`] scales the slide's with the sheet).
 const SIGMA_SLIDE: f64 = 0.01;
+/// The sheet size (its longer side, mm) at which a slide of [`SIGMA_SLIDE`] weighs as much
+/// as a turn of [`SIGMA_TURN`].
+const SIGMA_SLIDE_SHEET_MM: f64 = 200.0;
 const SIGMA_TURN: f64 = 0.017_453_292_519_943_295;
 
 impl FarProblem {
@@ -1612,8 +1622,8 @@ impl FarProblem {
     /// A = J W⁻¹ Jᵀ for the band Jacobian `jac` (consecutive rows), as its upper band
     /// (|i − k| ≤ 3): rows i and k = i + d share ψ_{i+1} (d = 1), ψ_i, ψ_{i+1} (d = 0) and
     /// λ_{i−1+a} = λ_{k−1+(a−d)}.
-    fn normal_band(jac: &[[f64; 6]]) -> Vec<[f64; 4]> {
-        let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
+    fn normal_band(&self, jac: &[[f64; 6]]) -> Vec<[f64; 4]> {
+        let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, self.sigma_slide * self.sigma_slide);
         let nr = jac.len();
         let mut band = vec![[0.0f64; 4]; nr];
         for i in 0..nr {
@@ -1671,7 +1681,7 @@ impl FarProblem {
                 .max_by(|&a, &b| size(g[a]).total_cmp(&size(g[b])))
                 .unwrap_or(r0)
         };
-        let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, SIGMA_SLIDE * SIGMA_SLIDE);
+        let (wp, wl) = (SIGMA_TURN * SIGMA_TURN, self.sigma_slide * self.sigma_slide);
         let mut iterations = 0;
         let mut best = f64::INFINITY;
         // Steps in a row that did not halve the residual.
@@ -1696,7 +1706,7 @@ impl FarProblem {
                 Some(jf) if r < NOISE_REGIME => jf,
                 _ => {
                     let jac = self.jacobian_exact(&lam, &psi, &at);
-                    let band = Self::normal_band(&jac[r0..r1]);
+                    let band = self.normal_band(&jac[r0..r1]);
                     let factor = factor_band(band).ok_or_else(|| worst(&at.g))?;
                     (jac, factor)
                 }
@@ -1905,6 +1915,7 @@ mod tests {
                 .collect(),
             rows: (0, m - 1),
             edge_maps: vec![None; m + 1],
+            sigma_slide: SIGMA_SLIDE,
         };
         let lam: Vec<f64> = idx.iter().map(|&j| 0.01 * j).collect();
         let psi: Vec<f64> = idx.iter().map(|&j| 0.03 * (j * 1.7).sin()).collect();

@@ -852,3 +852,46 @@ fn a_curve_that_crosses_the_sheet_more_than_once_is_refused() {
         "{e}"
     );
 }
+
+/// `d` scaled by `f`: every length times f, every curvature and torsion divided by it.
+fn scaled(d: &Design, f: f64) -> Design {
+    let mut s = d.clone();
+    s.sheet.width *= f;
+    s.sheet.height *= f;
+    s.primary.length *= f;
+    s.primary.start = s.primary.start.map(|x| x * f);
+    for cp in &mut s.primary.control_points {
+        cp.k /= f;
+        cp.k2d /= f;
+        cp.tau /= f;
+    }
+    for c in &mut s.creases {
+        c.control_points = c.control_points.map(|p| p.map(|x| x * f));
+    }
+    for t in &mut s.trims {
+        t.control_points = t.control_points.map(|p| p.map(|x| x * f));
+    }
+    s.sampling.spacing *= f;
+    s.sampling.smoothing *= f;
+    s
+}
+
+/// The same design at another size folds to the same shape at that size (the far sides'
+/// solve weighed slides in absolute millimetres: fig10d five times larger folded up to
+/// 15.9 mm (scaled back) from fig10d, eight times larger tore).
+#[test]
+fn a_design_scaled_up_or_down_folds_to_the_same_shape_scaled() {
+    let d = fig10d();
+    let m = build(&d, 0.0).unwrap();
+    for f in [0.25, 5.0, 8.0] {
+        let s = scaled(&d, f);
+        let ms = build(&s, 0.0).unwrap();
+        assert_eq!(ms.vertices_3d.len(), m.vertices_3d.len(), "×{f}");
+        let worst = (m.vertices_3d.iter().zip(&ms.vertices_3d))
+            .map(|(a, b)| (*a - *b / f).length())
+            .fold(0.0_f64, f64::max);
+        assert!(worst < 1e-6, "×{f}: {worst} mm apart, scaled back");
+        assert_eq!(ms.tear_mm, 0.0, "×{f}");
+        assert!(curvefold_engine::motion::validate(&ms, 0.0).is_ok(), "×{f}");
+    }
+}
