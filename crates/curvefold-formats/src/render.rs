@@ -56,22 +56,6 @@ fn edges_in_drawing_order(model: &Model) -> Vec<&curvefold_engine::model::Edge> 
     edges
 }
 
-/// Fills the closed polygon through `points` (pixels).
-fn fill_polygon(px: &mut Pixmap, points: impl Iterator<Item = (f32, f32)>, fill: &Paint) {
-    let mut pb = PathBuilder::new();
-    for (i, (x, y)) in points.enumerate() {
-        if i == 0 {
-            pb.move_to(x, y)
-        } else {
-            pb.line_to(x, y)
-        }
-    }
-    pb.close();
-    if let Some(path) = pb.finish() {
-        px.fill_path(&path, fill, FillRule::Winding, Transform::identity(), None);
-    }
-}
-
 /// Strokes the segment a–b (pixels) `width` pixels wide.
 fn stroke_line(px: &mut Pixmap, a: (f32, f32), b: (f32, f32), paint: &Paint, width: f32) {
     let mut pb = PathBuilder::new();
@@ -95,14 +79,24 @@ fn pattern(px: &mut Pixmap, model: &Model, x0: f32, width: f32, height: f32) {
     let oy = (height - s * model.sheet.h as f32) / 2.0;
     let to = |p: DVec2| (ox + s * p.x as f32, oy + s * p.y as f32);
     let fill = paint(250, 246, 236, 255);
+    // All faces as one path, filled once: filled one by one, the anti-aliased edges of two
+    // faces that share an edge each covered it partly, and the background showed through
+    // as a hairline along every shared edge (fans of grey lines where a trim splits faces,
+    // which the SVG does not draw).
+    let mut pb = PathBuilder::new();
     for f in &model.faces {
-        fill_polygon(
-            px,
-            f.vertices
-                .iter()
-                .map(|&v| to(model.vertices_2d[v as usize])),
-            &fill,
-        );
+        for (i, &v) in f.vertices.iter().enumerate() {
+            let (x, y) = to(model.vertices_2d[v as usize]);
+            if i == 0 {
+                pb.move_to(x, y)
+            } else {
+                pb.line_to(x, y)
+            }
+        }
+        pb.close();
+    }
+    if let Some(path) = pb.finish() {
+        px.fill_path(&path, &fill, FillRule::Winding, Transform::identity(), None);
     }
     for e in edges_in_drawing_order(model) {
         let (p, w) = edge_colour(e);
