@@ -561,6 +561,16 @@ impl CurvefoldApp {
     /// errors in the banner. Save writes back only to a design JSON: a design read from a
     /// FOLD or P.txt file is saved with Save As.
     pub fn open_path(&mut self, path: PathBuf) {
+        // The original system's P.txt opens with the bspline.txt beside it, as its folder
+        // does (opened alone, its additional creases were left out without a word).
+        let beside = (path
+            .file_name()
+            .is_some_and(|n| n.eq_ignore_ascii_case("P.txt")))
+        .then(|| path.with_file_name("bspline.txt"))
+        .filter(|b| b.is_file());
+        if let Some(b) = beside {
+            return self.open_with_creases(path, b);
+        }
         match files::load_design_with(&path, None) {
             Ok((d, fold)) => self.opened(d, fold, path, None),
             Err(e) => self.state.last_error = Some(format!("{e:#}")),
@@ -1358,6 +1368,10 @@ impl CurvefoldApp {
         if let Some(path) = self.recover.clone() {
             let mut choice = None;
             let document = self.autosave.as_ref().and_then(Autosave::document);
+            // Or the file an imported document was read from.
+            let source = (document.is_none())
+                .then(|| self.autosave.as_ref().and_then(Autosave::source))
+                .flatten();
             egui::Modal::new(egui::Id::unique("recover")).show(ctx, |ui| {
                 ui.heading("Recover unsaved work?");
                 ui.label(format!(
@@ -1366,6 +1380,11 @@ impl CurvefoldApp {
                 ));
                 if let Some(doc) = &document {
                     ui.label(format!("It is unsaved work on {}", doc.display()));
+                } else if let Some(src) = &source {
+                    ui.label(format!(
+                        "It is unsaved work on {} (imported)",
+                        src.display()
+                    ));
                 }
                 ui.horizontal(|ui| {
                     if ui.button("Recover").clicked() {
@@ -1404,7 +1423,13 @@ impl CurvefoldApp {
                                     self.state.refresh();
                                 }
                                 None => {
+                                    let imported = doc.is_none();
                                     self.state.load(d, doc, info);
+                                    if imported {
+                                        // Named as it was ("NAME (imported)"); Save asks
+                                        // for a file, as for the document imported.
+                                        self.state.source = source.clone();
+                                    }
                                     self.state.mark_unsaved();
                                 }
                             }
@@ -1583,7 +1608,8 @@ impl CurvefoldApp {
             .is_none_or(|t| now - t >= AUTOSAVE_INTERVAL.as_secs_f64());
         if due {
             self.last_autosave = Some(now);
-            match a.write(&self.state.design, self.state.path.as_deref()) {
+            let (path, source) = (self.state.path.as_deref(), self.state.source.as_deref());
+            match a.write(&self.state.design, path, source) {
                 Ok(()) => self.autosaved = Some(self.state.design.clone()),
                 Err(e) => self.state.last_error = Some(format!("autosave failed: {e:#}")),
             }

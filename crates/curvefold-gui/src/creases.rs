@@ -42,10 +42,12 @@ pub fn cost_label(k: CostKind) -> &'static str {
 
 /// A cost's value in UI units (angle in degrees) with its unit.
 pub fn cost_ui(k: CostKind, v: f64) -> String {
+    // A value that prints as zero is shown as 0, not "-0.000e0" or "-0.000°".
+    let zero = |x: f64, below: f64| if x.abs() < below { 0.0 } else { x };
     match k {
-        CostKind::Torsion => format!("{v:.3e} 1/mm"),
-        CostKind::Angle => format!("{:.3}°", v.to_degrees()),
-        CostKind::Area => format!("{v:.2} mm²"),
+        CostKind::Torsion => format!("{:.3e} 1/mm", v + 0.0),
+        CostKind::Angle => format!("{:.3}°", zero(v.to_degrees(), 5e-4)),
+        CostKind::Area => format!("{:.2} mm²", zero(v, 5e-3)),
     }
 }
 

@@ -329,6 +329,15 @@ impl FileDialog {
     /// name field is entered; a problem is in [`FileDialog::error`]; an existing file to
     /// save over waits in [`FileDialog::replace`] for [`FileDialog::confirm_replace`]).
     pub fn accept(&mut self) -> Option<PathBuf> {
+        // OK with no name in a folder of the original system's files opens the folder
+        // (its P.txt with its bspline.txt), as the command line does: the folder could only
+        // be entered, and its P.txt opened alone.
+        if self.mode == Mode::Open
+            && self.name.trim().is_empty()
+            && self.dir.join("P.txt").is_file()
+        {
+            return Some(self.dir.clone());
+        }
         let Some(p) = self.target() else {
             self.error = Some(match self.mode {
                 Mode::Open => "Choose a file, or type its name".into(),
@@ -532,6 +541,23 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).expect("dir");
         dir
+    }
+
+    /// OK with no name in a folder holding the original system's P.txt chooses the folder
+    /// (opened as P.txt with its bspline.txt); elsewhere it asks for a file, and a name
+    /// typed there is chosen as before.
+    #[test]
+    fn ok_in_a_folder_of_the_originals_files_chooses_the_folder() {
+        let dir = scratch("original");
+        let mut d = FileDialog::open("Open design", "designs", &[], dir.clone());
+        assert_eq!(d.accept(), None, "an empty folder: choose a file");
+        std::fs::write(dir.join("P.txt"), "10 0\n2\n0.01 0 0.5 0.0088\n").unwrap();
+        std::fs::write(dir.join("other.json"), "{}").unwrap();
+        d.refresh();
+        assert_eq!(d.accept(), Some(dir.clone()));
+        d.set_name("other.json".into());
+        assert_eq!(d.accept(), Some(dir.join("other.json")));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     fn labels(entries: &[Entry]) -> Vec<String> {

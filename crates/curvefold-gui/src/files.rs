@@ -299,25 +299,50 @@ impl Autosave {
         self.name("autosave", ".document")
     }
 
+    /// The file beside the autosave naming the file an imported document (with no file of
+    /// its own) was read from: a FOLD export or the original system's files.
+    pub fn source_file(&self) -> PathBuf {
+        self.name("autosave", ".source")
+    }
+
     /// Writes the design to the autosave file (atomically), and beside it the path of the
     /// document it is the work of (`document`: the file Save writes to), so that recovered
-    /// work is saved back to its file.
-    pub fn write(&self, design: &Design, document: Option<&Path>) -> Result<()> {
+    /// work is saved back to its file, or else of the file it was imported from (`source`),
+    /// so that it is recovered under that name (it came back "untitled").
+    pub fn write(
+        &self,
+        design: &Design,
+        document: Option<&Path>,
+        source: Option<&Path>,
+    ) -> Result<()> {
         std::fs::create_dir_all(&self.dir)
             .with_context(|| format!("cannot create {}", self.dir.display()))?;
-        let side = self.document_file();
-        match document {
-            // Absolute: the app may be started again from another folder.
-            Some(p) => {
-                let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
-                curvefold_formats::write_atomic(&side, p.as_os_str().as_encoded_bytes())
-                    .with_context(|| format!("cannot write {}", side.display()))?
-            }
-            None => {
-                let _ = std::fs::remove_file(&side);
+        let source = if document.is_some() { None } else { source };
+        for (side, path) in [
+            (self.document_file(), document),
+            (self.source_file(), source),
+        ] {
+            match path {
+                // Absolute: the app may be started again from another folder.
+                Some(p) => {
+                    let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+                    curvefold_formats::write_atomic(&side, p.as_os_str().as_encoded_bytes())
+                        .with_context(|| format!("cannot write {}", side.display()))?
+                }
+                None => {
+                    let _ = std::fs::remove_file(&side);
+                }
             }
         }
         save_design(&self.file(), design)
+    }
+
+    /// The file the autosave's imported document was read from, as [`Autosave::write`]
+    /// recorded it (`None` where it has a document, or none was recorded).
+    pub fn source(&self) -> Option<PathBuf> {
+        let bytes = std::fs::read(self.source_file()).ok()?;
+        let text = String::from_utf8(bytes).ok()?;
+        (!text.is_empty()).then(|| PathBuf::from(text))
     }
 
     /// The document the autosave is the work of, as [`Autosave::write`] recorded it (`None`
@@ -389,7 +414,7 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         let a = Autosave::new(dir.clone());
         assert!(a.recoverable().is_none(), "nothing saved yet");
-        a.write(&Design::default(), None).expect("write");
+        a.write(&Design::default(), None, None).expect("write");
         assert_eq!(a.recoverable(), Some(a.file()));
         a.mark_clean_exit().expect("marker");
         assert!(a.recoverable().is_none());
@@ -436,12 +461,12 @@ mod tests {
         let a = Autosave::new(dir.clone());
         // A document opened by a relative path (the app started in its folder): the record
         // must not depend on the folder the next start is made in.
-        a.write(&Design::default(), Some(Path::new("work.json")))
+        a.write(&Design::default(), Some(Path::new("work.json")), None)
             .expect("write");
         let doc = a.document().expect("recorded");
         assert!(doc.is_absolute(), "{}", doc.display());
         assert_eq!(doc, std::env::current_dir().unwrap().join("work.json"));
-        a.write(&Design::default(), None).expect("write");
+        a.write(&Design::default(), None, None).expect("write");
         assert_eq!(a.document(), None, "untitled work records no document");
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -458,7 +483,7 @@ mod tests {
         assert_eq!((a.slot, b.slot), (0, 1));
         assert_ne!(a.file(), b.file());
         assert_ne!(a.marker(), b.marker());
-        a.write(&Design::default(), None).expect("write");
+        a.write(&Design::default(), None, None).expect("write");
         assert!(b.recoverable().is_none(), "not the other app's work");
         drop(lock_a);
         let (c, _lock_c) = Autosave::claim(dir.clone());

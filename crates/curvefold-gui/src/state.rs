@@ -470,6 +470,29 @@ impl AppState {
             param_label(mode.derived()),
             d_alpha.to_degrees(),
         ));
+        // What that does to the folded form, first where it breaks it (fig10d in "derive α"
+        // crossed over 1553 mm² while the message led with "moved by up to 0.01 mm").
+        let valid = |st: &Self| {
+            (st.model.as_ref()).map(|m| curvefold_engine::motion::validate(m, st.fold_t))
+        };
+        let was_valid = matches!(valid(self), Some(Ok(())));
+        self.refresh();
+        if self.design.primary.control_mode != mode {
+            // Taken back as a design files cannot hold: the banner's error says why.
+            self.last_info = None;
+            return;
+        }
+        let now = match valid(self) {
+            Some(Ok(())) => None,
+            Some(Err(limit)) => Some(limit.describe()),
+            None => self.build_error.clone(),
+        };
+        if let (true, Some(why), Some(info)) = (was_valid, now, self.last_info.as_mut()) {
+            *info = format!(
+                "CONTROL MODE: the design is no longer a valid folded form ({why}); Undo restores it. {}",
+                info.trim_start_matches("CONTROL MODE: ")
+            );
+        }
     }
 
     /// The selected parameter's value at the selected control point, in UI units

@@ -1258,3 +1258,13 @@ fn a_fold_stroke_whose_crease_does_not_build_is_not_added() {
     );
     assert!(st.model.is_some(), "the model stays");
 }
+
+/// A cost that prints as zero reads 0, not "-0.000e0 1/mm" or "-0.000°".
+#[test]
+fn costs_that_print_as_zero_have_no_minus_sign() {
+    use curvefold_gui::creases::cost_ui;
+    assert_eq!(cost_ui(CostKind::Torsion, -0.0), "0.000e0 1/mm");
+    assert_eq!(cost_ui(CostKind::Angle, -1e-9), "0.000°");
+    assert_eq!(cost_ui(CostKind::Area, -1e-6), "0.00 mm²");
+    assert_eq!(cost_ui(CostKind::Angle, -0.5f64.to_radians()), "-0.500°");
+}

@@ -474,6 +474,7 @@ fn other_windows_autosaves_are_offered_after_a_crash() {
     b.write(
         &edited,
         Some(std::path::Path::new("/somewhere/fig10e.json")),
+        None,
     )
     .expect("write");
     let start = |slot: Option<usize>| {
@@ -904,6 +905,20 @@ fn dropping_the_originals_p_txt_and_bspline_txt_opens_fig10d_with_its_creases() 
         "the folder's P.txt and bspline.txt"
     );
     assert!(st2.path.is_none(), "Save must not write into the folder");
+
+    // P.txt opened alone (File ▸ Open, the command line) brings the bspline.txt beside it,
+    // as its folder does: its creases were left out without a word.
+    let mut h4 = harness();
+    h4.state_mut().open_path(p.clone());
+    h4.run();
+    let st4 = &h4.state().state;
+    assert_eq!(st4.last_error, None);
+    assert_eq!(st4.design, h.state().state.design, "P.txt with bspline.txt");
+    assert!(
+        (st4.last_info.as_deref()).is_some_and(|i| i.contains("bspline.txt")),
+        "{:?}",
+        st4.last_info
+    );
 
     // A bspline.txt alone replaces the creases as one undoable edit.
     let mut one = fig10d.clone();
@@ -1500,4 +1515,71 @@ fn exporting_a_position_that_is_not_a_valid_folded_form_says_so() {
         "{info}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Work on an imported document (a FOLD export, which Save does not write back to) is
+/// recovered under its name, "NAME (imported)", with the prompt saying whose work it is: it
+/// came back "untitled", the prompt naming nothing.
+#[test]
+fn recovered_work_on_an_imported_fold_keeps_its_name() {
+    let dir = scratch("recover-imported");
+    let fold = dir.join("t05.fold");
+    let d = state::default_design();
+    let m = curvefold_engine::build(&d, 0.0).unwrap();
+    std::fs::write(&fold, curvefold_formats::fold::to_string(&d, &m)).unwrap();
+    let autosaves = dir.join("autosave");
+    let start = || {
+        let app = CurvefoldApp::new(state::default_design()).with_autosave(autosaves.clone());
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1280.0, 800.0))
+            .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+        h.run();
+        h
+    };
+    let mut h = start();
+    h.state_mut().open_path(fold.clone());
+    h.run();
+    assert_eq!(h.state().document_name(), "t05.fold (imported)");
+    slider(&h, PARAMETER_VALUE).set_value_accesskit(0.012);
+    h.run();
+    let edited = h.state().state.design.clone();
+    // A crash: the next start offers the work, and names the file it was imported from.
+    drop(h);
+    let mut h = start();
+    h.get_by_label(&format!(
+        "It is unsaved work on {} (imported)",
+        std::path::absolute(&fold).unwrap().display()
+    ));
+    h.get_by_label("Recover").click();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.state.design, edited);
+    assert!(app.state.dirty);
+    assert_eq!(app.document_name(), "t05.fold (imported)");
+    assert_eq!(app.state.path, None, "Save does not write over the FOLD");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Switching fig10d to "derive α" changes how α runs between the control points, and with
+/// it the additional creases' folding: the message says first that the design is no longer
+/// a valid folded form (it led with "moved by up to 0.01 mm"); Undo restores it.
+#[test]
+fn a_control_mode_that_breaks_the_folded_form_says_so_first() {
+    let mut h = harness_with(state::default_design());
+    h.state_mut()
+        .state
+        .set_control_mode(ControlMode::DeriveAlpha);
+    h.run();
+    let info = h.state().state.last_info.clone().unwrap_or_default();
+    assert!(
+        info.starts_with("CONTROL MODE: the design is no longer a valid folded form (")
+            && info.contains("Undo restores it"),
+        "{info}"
+    );
+    // A switch that keeps it valid says nothing of the kind.
+    let mut h = harness();
+    h.state_mut().state.set_control_mode(ControlMode::DeriveK);
+    h.run();
+    let info = h.state().state.last_info.clone().unwrap_or_default();
+    assert!(info.starts_with("CONTROL MODE: k is now derived"), "{info}");
 }
