@@ -184,7 +184,7 @@ pub fn to_bytes(
     }
     // The thick paper's solid, made once for the file and its note.
     let solid = (thick && format.takes_thickness()).then(|| mesh::solid(model, opt.thickness_mm));
-    let notes = (solid.iter())
+    let mut notes: Vec<String> = (solid.iter())
         .filter(|s| s.open_edges > 0)
         .map(|s| {
             format!(
@@ -193,6 +193,14 @@ pub fn to_bytes(
             )
         })
         .collect();
+    // (A solid that passes through itself was written without a word: 3D printing and CAD
+    // need it to be told.)
+    if let Some(x) = solid.as_ref().and_then(mesh::Solid::self_piercing) {
+        notes.push(format!(
+            "the {} mm solid passes through itself near ({:.1}, {:.1}, {:.1}) mm (its two sides cross where faces narrower than the thickness meet at a sharp fold, or the folded sheet itself does): use thinner paper, or let the slicer or CAD program repair it",
+            opt.thickness_mm, x.x, x.y, x.z
+        ));
+    }
     let bytes = match (format, &solid) {
         (Format::Obj, Some(s)) => s.obj(model).into_bytes(),
         (Format::Stl, Some(s)) => s.stl(),
@@ -269,7 +277,8 @@ mod tests {
         };
         for f in [Format::Stl, Format::Obj, Format::Gltf] {
             let e = to_bytes(f, &torn, &m, &thick).unwrap();
-            assert_eq!(e.notes.len(), 1, "{f:?}");
+            // (Then the note that the solid passes through itself, where the faces part.)
+            assert!(!e.notes.is_empty(), "{f:?}");
             assert!(
                 e.notes[0].contains(&format!("{open} edge(s) open")),
                 "{:?}",

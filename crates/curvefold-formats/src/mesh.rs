@@ -231,6 +231,79 @@ pub fn solid(model: &Model, thickness: f64) -> Solid {
 }
 
 impl Solid {
+    /// Where the solid passes through itself, if it does: a point (mm) where an edge of one
+    /// of its triangles crosses the inside of another that shares no vertex with it. Its
+    /// two sides pass through each other where faces narrower than the thickness meet at a
+    /// sharp fold (the mitred offsets of a sliver face cross), and where the folded sheet
+    /// itself does. Touching does not count: an edge end within 1e-9 of the solid's size
+    /// of the other triangle's plane, or a crossing within 1e-9 (of the triangle's
+    /// parameters) of its outline. Sweep and prune along x over the triangles' boxes.
+    pub fn self_piercing(&self) -> Option<curvefold_engine::DVec3> {
+        use curvefold_engine::DVec3;
+        let p = &self.positions;
+        let (lo, hi) = p.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &v| (lo.min(v), hi.max(v)),
+        );
+        let eps = 1e-9 * (hi - lo).length().max(1e-9);
+        let corners = |t: &[u32; 3]| t.map(|v| p[v as usize]);
+        let boxes: Vec<(DVec3, DVec3)> = (self.triangles.iter())
+            .map(|t| {
+                let [a, b, c] = corners(t);
+                (a.min(b).min(c) - eps, a.max(b).max(c) + eps)
+            })
+            .collect();
+        // An edge of triangle `s` through the inside of triangle `t`: where.
+        let edge_through = |s: &[u32; 3], t: &[u32; 3]| -> Option<DVec3> {
+            let [a, b, c] = corners(t);
+            let n = (b - a).cross(c - a);
+            let len = n.length();
+            if len.is_nan() || len <= 0.0 {
+                return None;
+            }
+            let n = n / len;
+            let q = corners(s);
+            (0..3).find_map(|k| {
+                let (x, y) = (q[k], q[(k + 1) % 3]);
+                let (dx, dy) = (n.dot(x - a), n.dot(y - a));
+                if dx.abs() <= eps || dy.abs() <= eps || (dx > 0.0) == (dy > 0.0) {
+                    return None;
+                }
+                let hit = x + (y - x) * (dx / (dx - dy));
+                // Barycentric coordinates of the crossing in t.
+                let (e0, e1, h) = (b - a, c - a, hit - a);
+                let (d00, d01, d11) = (e0.dot(e0), e0.dot(e1), e1.dot(e1));
+                let (d20, d21) = (h.dot(e0), h.dot(e1));
+                let det = d00 * d11 - d01 * d01;
+                let v = (d11 * d20 - d01 * d21) / det;
+                let w = (d00 * d21 - d01 * d20) / det;
+                (v > 1e-9 && w > 1e-9 && v + w < 1.0 - 1e-9).then_some(hit)
+            })
+        };
+        let mut order: Vec<usize> = (0..self.triangles.len()).collect();
+        order.sort_by(|&i, &j| boxes[i].0.x.total_cmp(&boxes[j].0.x));
+        let mut active: Vec<usize> = Vec::new();
+        for &i in &order {
+            let (bl, bh) = boxes[i];
+            active.retain(|&j| boxes[j].1.x >= bl.x);
+            for &j in &active {
+                let (cl, ch) = boxes[j];
+                if bh.y < cl.y || ch.y < bl.y || bh.z < cl.z || ch.z < bl.z {
+                    continue;
+                }
+                let (s, t) = (&self.triangles[i], &self.triangles[j]);
+                if s.iter().any(|v| t.contains(v)) {
+                    continue;
+                }
+                if let Some(x) = edge_through(s, t).or_else(|| edge_through(t, s)) {
+                    return Some(x);
+                }
+            }
+            active.push(i);
+        }
+        None
+    }
+
     /// Volume enclosed, mm³ (divergence theorem; exact for a closed solid).
     pub fn volume(&self) -> f64 {
         self.triangles

@@ -862,7 +862,7 @@ fn the_thick_solid_is_closed_and_holds_area_times_thickness() {
     assert!(checked >= 12, "{checked} models checked");
 }
 
-/// Every export but FOLD opened as a design says what it is (under its own name, as a
+/// Every export but FOLD (PNG too) opened as a design says what it is (under its own name, as a
 /// `.txt` and without an extension: files are read by their content): "line 1: file type
 /// "<svg" is not a number" and the like named nothing. FOLD opens as its design.
 #[test]
@@ -870,10 +870,8 @@ fn an_export_opened_as_a_design_says_what_it_is() {
     use curvefold_formats::export::{ExportOptions, Format, to_bytes};
     let d = example("fig10d.json");
     let m = build(&d, 0.0).unwrap();
+    // (PNG too: the render of both views.)
     for format in Format::ALL {
-        if format == Format::Png {
-            continue;
-        }
         let bytes = to_bytes(format, &d, &m, &ExportOptions::default())
             .unwrap()
             .bytes;
@@ -897,4 +895,47 @@ fn an_export_opened_as_a_design_says_what_it_is() {
             }
         }
     }
+}
+
+/// A thick solid that passes through itself is said so in the export's notes (it was
+/// written without a word): fig10d at 1 mm, where its two sides cross near the primary
+/// crease's start; at 0.3 mm it does not, and no note is made.
+#[test]
+fn a_thick_solid_that_passes_through_itself_is_noted() {
+    use curvefold_formats::export::{ExportOptions, Format, to_bytes};
+    let d = example("fig10d.json");
+    let m = build(&d, 0.0).unwrap();
+    let notes = |t: f64| {
+        let opt = ExportOptions {
+            thickness_mm: t,
+            ..Default::default()
+        };
+        to_bytes(Format::Stl, &d, &m, &opt).unwrap().notes
+    };
+    let thick = notes(1.0);
+    assert!(
+        thick
+            .iter()
+            .any(|n| n.contains("the 1 mm solid passes through itself near (10.1, 0.5, 0.6) mm")),
+        "{thick:?}"
+    );
+    assert!(notes(0.3).is_empty(), "{:?}", notes(0.3));
+    // The test itself: two triangles of a solid, one through the other, and apart.
+    let mut s = mesh::solid(&m, 0.3);
+    assert_eq!(s.self_piercing(), None);
+    let base = s.positions.len() as u32;
+    // (Far from the sheet.)
+    let at = |x: f64, y: f64, z: f64| curvefold_engine::DVec3::new(x, y, z) + 1000.0;
+    s.positions.extend([
+        at(0.0, 0.0, -1.0),
+        at(1.0, 0.0, 1.0),
+        at(0.0, 1.0, 1.0),
+        at(-1.0, -1.0, 0.0),
+        at(3.0, -1.0, 0.0),
+        at(-1.0, 3.0, 0.0),
+    ]);
+    s.triangles.push([base + 3, base + 4, base + 5]);
+    assert_eq!(s.self_piercing(), None, "one triangle alone");
+    s.triangles.push([base, base + 1, base + 2]);
+    assert!(s.self_piercing().is_some());
 }
