@@ -22,6 +22,14 @@ use curvefold_engine::design::{Design, FORMAT_NAME, FORMAT_VERSION};
 
 /// Parses and validates a design. `file` names the source in errors.
 pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
+    if text.trim().is_empty() {
+        // ("line 1 column 0: EOF while parsing a value" said it less plainly.)
+        return Err(FormatError::new(
+            file,
+            "",
+            "empty file; a design file is a JSON object starting with \"format\": \"curvefold-design\"",
+        ));
+    }
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
         // The field being read where the text stops being JSON (a NaN, a number out of
         // range), as the design's own reading sees it: the line alone named no field.
@@ -162,6 +170,15 @@ pub fn to_string(design: &Design) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An empty (or blank) file says so.
+    #[test]
+    fn an_empty_file_says_so() {
+        for text in ["", "  \n"] {
+            let e = from_str("d.json", text).unwrap_err();
+            assert!(e.reason.starts_with("empty file"), "{e}");
+        }
+    }
 
     /// A file cut short inside an object names that object, not "(field ?)".
     #[test]

@@ -101,6 +101,9 @@ pub fn read_text(path: &Path) -> Result<String, FormatError> {
         if triangles.is_some_and(|n| b.len() == 84 + 50 * n) {
             return FormatError::new(&name, "", not_a_design("a binary STL file"));
         }
+        if b.starts_with(b"\x89PNG\r\n\x1a\n") {
+            return FormatError::new(&name, "", not_a_design("a PNG image"));
+        }
         FormatError::new(
             &name,
             "",

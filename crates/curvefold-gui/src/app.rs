@@ -1402,9 +1402,14 @@ impl CurvefoldApp {
                         Ok(d) => {
                             // Back on its document (Save writes there), as unsaved work.
                             let doc = document.filter(|p| files::saves_back(p));
-                            let info = match &doc {
-                                Some(p) => format!("Recovered the autosave of {}", p.display()),
-                                None => "Recovered the autosave".into(),
+                            let info = match (&doc, &source) {
+                                (Some(p), _) => {
+                                    format!("Recovered the autosave of {}", p.display())
+                                }
+                                (None, Some(s)) => {
+                                    format!("Recovered the autosave of {} (imported)", s.display())
+                                }
+                                (None, None) => "Recovered the autosave".into(),
                             };
                             // On the document as last saved, the recovered work one undoable
                             // edit on top: Undo goes back to the saved version.

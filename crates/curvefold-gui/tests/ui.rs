@@ -1556,6 +1556,11 @@ fn recovered_work_on_an_imported_fold_keeps_its_name() {
     assert_eq!(app.state.design, edited);
     assert!(app.state.dirty);
     assert_eq!(app.document_name(), "t05.fold (imported)");
+    assert!(
+        (app.state.last_info.as_deref()).is_some_and(|i| i.contains("t05.fold (imported)")),
+        "{:?}",
+        app.state.last_info
+    );
     assert_eq!(app.state.path, None, "Save does not write over the FOLD");
     let _ = std::fs::remove_dir_all(&dir);
 }
