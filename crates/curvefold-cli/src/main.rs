@@ -110,6 +110,10 @@ enum Command {
         /// dash-dot (a dot of DASH/5), as origami diagrams draw them.
         #[arg(long, value_parser = parse_dash)]
         dash: Option<(f64, f64)>,
+        /// SVG: line width in mm (default 0.3; e.g. 0.025, a hairline, for a laser cutter's
+        /// driver that cuts or scores only hairlines), at most 10.
+        #[arg(long, value_parser = parse_stroke)]
+        stroke: Option<f64>,
         /// Paper thickness in mm, at most 100. 0 writes the sheet as a surface (glTF: one
         /// double-sided surface); more writes STL, OBJ and glTF as a closed solid this thick
         /// (for 3D printing), its two sides joined along the sheet's edge.
@@ -305,6 +309,20 @@ fn parse_dash(s: &str) -> Result<(f64, f64), String> {
         return Err("dash and gap must be positive".into());
     }
     Ok((a, b))
+}
+
+fn parse_stroke(s: &str) -> Result<f64, String> {
+    let w: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number (mm)"))?;
+    if !(w > 0.0 && w <= curvefold_formats::export::MAX_STROKE_MM) {
+        return Err(format!(
+            "{s} mm: a line width is more than 0 and at most {} mm",
+            curvefold_formats::export::MAX_STROKE_MM
+        ));
+    }
+    Ok(w)
 }
 
 fn parse_thickness(s: &str) -> Result<f64, String> {
@@ -675,6 +693,7 @@ fn run(cli: Cli) -> Result<()> {
             fold: t,
             no_rulings,
             dash,
+            stroke,
             thickness,
             require_valid,
         } => {
@@ -721,6 +740,7 @@ fn run(cli: Cli) -> Result<()> {
                 rulings: !no_rulings,
                 dash,
                 thickness_mm: thickness,
+                stroke_mm: stroke.unwrap_or(ExportOptions::default().stroke_mm),
             };
             let exported = curvefold_formats::export::to_bytes(format, &d, &model, &options)
                 .map_err(|e| BadInput(format!("{}: {e}", shown(&output))))?;
@@ -732,6 +752,9 @@ fn run(cli: Cli) -> Result<()> {
             let ext = format.extension();
             if dash.is_some() && !format.takes_dash() {
                 eprintln!("note: --dash applies to .svg only; not used for .{ext}");
+            }
+            if stroke.is_some() && !format.takes_dash() {
+                eprintln!("note: --stroke applies to .svg only; not used for .{ext}");
             }
             if no_rulings && !format.takes_rulings_option() {
                 eprintln!("note: --no-rulings applies to .svg and .dxf only; not used for .{ext}");

@@ -954,6 +954,26 @@ fn other_formats_are_written() {
         "{}",
         layer("mountain")
     );
+    // Every layer 0.3 mm wide, or as --stroke says (a laser driver's hairline).
+    let widths = |svg: &str| -> Vec<String> {
+        svg.match_indices("stroke-width=\"")
+            .map(|(i, m)| {
+                let rest = &svg[i + m.len()..];
+                rest[..rest.find('"').unwrap()].to_string()
+            })
+            .collect()
+    };
+    assert!(
+        widths(&svg).iter().all(|w| w == "0.3"),
+        "{:?}",
+        widths(&svg)
+    );
+    let thin = std::fs::read_to_string(export(&d, "thin.svg", &["--stroke", "0.025"])).unwrap();
+    assert!(
+        !widths(&thin).is_empty() && widths(&thin).iter().all(|w| w == "0.025"),
+        "{:?}",
+        widths(&thin)
+    );
     // --no-rulings leaves them out of the DXF too (a laser cutter gets what it cuts).
     let dxf = std::fs::read_to_string(export(&d, "d.dxf", &[])).unwrap();
     let bare = std::fs::read_to_string(export(&d, "bare.dxf", &["--no-rulings"])).unwrap();

@@ -139,7 +139,14 @@ pub struct ExportOptions {
     /// OBJ, STL and glTF: paper thickness, mm: 0 writes the sheet as a surface, more the
     /// closed solid of [`mesh::solid`] (at most [`mesh::MAX_THICKNESS_MM`]).
     pub thickness_mm: f64,
+    /// SVG: line width, mm (more than 0, at most [`MAX_STROKE_MM`]): 0.3 by default; a laser
+    /// cutter's driver may want a hairline (0.025 mm, a thousandth of an inch) to cut or
+    /// score a line, not engrave it.
+    pub stroke_mm: f64,
 }
+
+/// Widest SVG line width the exports take, mm.
+pub const MAX_STROKE_MM: f64 = 10.0;
 
 impl Default for ExportOptions {
     fn default() -> Self {
@@ -147,6 +154,7 @@ impl Default for ExportOptions {
             rulings: true,
             dash: None,
             thickness_mm: 0.0,
+            stroke_mm: svg::SvgOptions::default().stroke,
         }
     }
 }
@@ -182,6 +190,16 @@ pub fn to_bytes(
             ),
         ));
     }
+    if !(opt.stroke_mm > 0.0 && opt.stroke_mm <= MAX_STROKE_MM) {
+        return Err(FormatError::new(
+            format!("{} export", format.name()),
+            "line width",
+            format!(
+                "{} mm is not more than 0 and at most {MAX_STROKE_MM} mm",
+                opt.stroke_mm
+            ),
+        ));
+    }
     // The thick paper's solid, made once for the file and its note.
     let solid = (thick && format.takes_thickness()).then(|| mesh::solid(model, opt.thickness_mm));
     let mut notes: Vec<String> = (solid.iter())
@@ -210,8 +228,8 @@ pub fn to_bytes(
             &svg::SvgOptions {
                 rulings: opt.rulings,
                 dash: opt.dash,
+                stroke: opt.stroke_mm,
                 outline: cut_outline(design, model),
-                ..Default::default()
             },
         )
         .into_bytes(),

@@ -41,6 +41,8 @@ pub const OPTIMIZE: &str = "OPTIMIZE";
 pub const EXPORT_RULINGS: &str = "rulings in SVG / DXF";
 /// Label of the Export menu's toggle of dashed creases in SVG.
 pub const EXPORT_DASHED: &str = "dashed creases in SVG";
+/// Label of the Export menu's SVG line width.
+pub const EXPORT_STROKE: &str = "line width in SVG";
 /// Label of the Export menu's paper thickness (OBJ, STL and glTF solids).
 pub const EXPORT_THICKNESS: &str = "paper thickness (OBJ, STL, glTF)";
 /// What the foldable range's text adds where the design does not unfold to the flat sheet.
@@ -956,6 +958,21 @@ impl CurvefoldApp {
                             .labelled_by(l.id)
                             .on_hover_text(
                                 "0: the sheet as a surface. More: OBJ, STL and glTF a closed solid this thick (for 3D printing)",
+                            );
+                        });
+                        ui.horizontal(|ui| {
+                            let l = ui.label(EXPORT_STROKE);
+                            ui.add(
+                                egui::DragValue::new(&mut o.stroke_mm)
+                                    .range(0.001..=curvefold_formats::export::MAX_STROKE_MM)
+                                    .speed(0.005)
+                                    .max_decimals(3)
+                                    .custom_parser(finite_number)
+                                    .suffix(" mm"),
+                            )
+                            .labelled_by(l.id)
+                            .on_hover_text(
+                                "0.3 mm by default; a laser cutter's driver may cut or score only hairlines (0.025 mm)",
                             );
                         });
                     });

@@ -118,6 +118,8 @@ pub struct ExportOptions {
     /// more writes OBJ, STL and glTF as a closed solid this thick
     /// (`curvefold_formats::mesh::solid`).
     pub thickness_mm: f64,
+    /// SVG: line width, mm (as the CLI's `--stroke`).
+    pub stroke_mm: f64,
 }
 
 impl Default for ExportOptions {
@@ -126,6 +128,7 @@ impl Default for ExportOptions {
             rulings: true,
             dashed: false,
             thickness_mm: 0.0,
+            stroke_mm: curvefold_formats::export::ExportOptions::default().stroke_mm,
         }
     }
 }
@@ -140,6 +143,7 @@ impl ExportOptions {
             rulings: self.rulings,
             dash: self.dashed.then_some(DASH),
             thickness_mm: self.thickness_mm,
+            stroke_mm: self.stroke_mm,
         }
     }
 }

@@ -1098,13 +1098,28 @@ fn the_3d_view_keeps_its_zoom_through_a_resize_and_back() {
 /// `--thickness`).
 #[test]
 fn the_export_menus_thickness_writes_the_solid() {
-    use curvefold_gui::app::EXPORT_THICKNESS;
+    use curvefold_gui::app::{EXPORT_STROKE, EXPORT_THICKNESS};
     let mut h = harness_with(state::default_design());
     h.run();
     h.get_by_label("File").click();
     h.run();
     h.get_by_label("Export").click();
     h.run();
+    // (And the SVG's line width, as the CLI's --stroke.)
+    type_into(&mut h, EXPORT_STROKE, "0.05");
+    assert_eq!(h.state().state.export.stroke_mm, 0.05);
+    {
+        let st = &h.state().state;
+        let path = scratch("stroke").join("thin.svg");
+        let model = st.model.as_ref().expect("model");
+        curvefold_gui::files::export(ExportKind::Svg, &path, &st.design, model, &st.export)
+            .expect("export");
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            svg.contains("stroke-width=\"0.05\"") && !svg.contains("stroke-width=\"0.3\""),
+            "{svg}"
+        );
+    }
     type_into(&mut h, EXPORT_THICKNESS, "0.3");
     let st = &h.state().state;
     assert_eq!(st.export.thickness_mm, 0.3);
