@@ -3,8 +3,9 @@
 //!
 //! - **Units: metres**, as glTF requires: every position is the model's mm × 0.001
 //!   (`asset.extras.unit = "m"`, `asset.extras.mm_per_unit = 1000`). The root node turns the
-//!   model's frame (sheet in x-y, sheet normal +z) into glTF's y-up frame (a −90° turn about
-//!   x), so the sheet's +z side faces up.
+//!   model's frame (sheet in x-y, sheet normal +z) into glTF's y-up frame (a +90° turn about
+//!   x), so the sheet's front (its −z side, which the crease pattern shows) faces up, and
+//!   seen from above it lies as the crease pattern is drawn, as FOLD's folded frame does.
 //! - Flat shading: every face is fanned into triangles over its own copy of its vertices,
 //!   with the face's normal from its rigid placement.
 //! - UVs: crease-pattern coordinates divided by the sheet size, u = x / width, v = y / height
@@ -346,8 +347,10 @@ fn document(
     let children: Vec<usize> = (1..=nodes.len()).collect();
     let mut all_nodes = vec![json!({
         "name": "curvefold",
-        // −90° about x: the model's +z (the sheet's normal) becomes glTF's +y (up).
-        "rotation": [-std::f64::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f64::consts::FRAC_1_SQRT_2],
+        // +90° about x: the model's −z (the sheet's front) becomes glTF's +y (up), and the
+        // sheet's +y glTF's +z, so that seen from above the sheet lies as its crease
+        // pattern is drawn (front up, as FOLD writes it; −90° showed the back, mirrored).
+        "rotation": [std::f64::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f64::consts::FRAC_1_SQRT_2],
         "children": children,
     })];
     all_nodes.extend(nodes);

@@ -939,3 +939,40 @@ fn a_thick_solid_that_passes_through_itself_is_noted() {
     s.triangles.push([base, base + 1, base + 2]);
     assert!(s.self_piercing().is_some());
 }
+
+/// glTF shows the sheet front up (its −z side, which the crease pattern shows), as FOLD
+/// writes its folded frame, and seen from above lies as its crease pattern is drawn: the
+/// root node maps the model's (x, y, z) to (x, −z, y). It showed the back, mirrored.
+#[test]
+fn gltf_shows_the_front_up_as_the_crease_pattern_lies() {
+    use curvefold_engine::DVec3;
+    // The flat sheet (T = −1): the front's normals all point up in the scene.
+    let d = example("fig10d.json");
+    let m = build(&d, -1.0).unwrap();
+    let text = gltf::to_string(&m, &GltfOptions { thickness_mm: 0.2 }).unwrap();
+    let (g, bin) = load_gltf(&text);
+    let root = g.scenes().next().unwrap().nodes().next().unwrap();
+    let [x, y, z, w] = root.transform().decomposed().1;
+    // v' = v + 2w (q × v) + 2 q × (q × v), q the quaternion's vector part.
+    let (q, w) = (DVec3::new(x as f64, y as f64, z as f64), w as f64);
+    let scene = |v: DVec3| v + 2.0 * w * q.cross(v) + 2.0 * q.cross(q.cross(v));
+    let up = scene(DVec3::NEG_Z);
+    assert!((up - DVec3::Y).length() < 1e-6, "the front faces {up}");
+    let p = scene(DVec3::new(10.0, 20.0, 0.0));
+    assert!((p - DVec3::new(10.0, 0.0, 20.0)).length() < 1e-6, "{p}");
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let front_material =
+        (doc["materials"].as_array().unwrap().iter()).position(|m| m["name"] == "paper front");
+    assert!(front_material.is_some());
+    let front = (g.meshes().flat_map(|me| me.primitives()))
+        .find(|p| p.material().index() == front_material)
+        .expect("front");
+    let normals: Vec<[f32; 3]> = (front.reader(|_| Some(&bin[..])).read_normals())
+        .unwrap()
+        .collect();
+    assert!(!normals.is_empty());
+    for n in normals {
+        let s = scene(DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64));
+        assert!(s.y > 0.999, "a front normal points {s}");
+    }
+}
