@@ -216,13 +216,17 @@ pub struct PrimaryCrease {
 }
 
 impl Default for PrimaryCrease {
-    /// The original system's default-like start: a gentle crease from the top-left corner.
+    /// The original system's default-like start: a gentle crease from the top-left corner,
+    /// heading 10° off the top edge. (Heading along the edge, its cone's apex — the centre
+    /// of its circle, where the rulings on its concave side meet — lay exactly on the
+    /// sheet's left edge, at (0, 113.9) mm: valid, but small edits there made the rulings
+    /// cross or the sheet pass through itself.)
     fn default() -> Self {
         let alpha = 0.5_f64;
         let k = 0.01;
         Self {
             start: [0.0, 0.0],
-            direction: 0.0,
+            direction: 10f64.to_radians(),
             length: 195.0,
             control_mode: ControlMode::DeriveK2d,
             control_points: vec![

@@ -895,3 +895,22 @@ fn a_design_scaled_up_or_down_folds_to_the_same_shape_scaled() {
         assert!(curvefold_engine::motion::validate(&ms, 0.0).is_ok(), "×{f}");
     }
 }
+
+/// The default design (File ▸ New) is valid with room to edit: heading along the top edge,
+/// its cone's apex lay on the sheet's left edge, and k = 0.004 at control point 0 made its
+/// rulings cross there (317 mm²).
+#[test]
+fn the_default_design_is_valid_and_survives_a_small_edit() {
+    let d = Design::default();
+    let m = build(&d, 0.0).unwrap();
+    assert!(curvefold_engine::motion::validate(&m, 0.0).is_ok());
+    let mut e = d.clone();
+    e.primary.control_points[0].k = 0.004;
+    e.primary.normalize();
+    let m = build(&e, 0.0).unwrap();
+    assert!(
+        curvefold_engine::motion::validate(&m, 0.0).is_ok(),
+        "{:?}",
+        curvefold_engine::motion::validate(&m, 0.0)
+    );
+}
