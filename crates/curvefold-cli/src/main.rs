@@ -545,13 +545,8 @@ fn fit_miss(c: &BSpline, p: &[DVec2]) -> Option<(f64, usize)> {
         .map(|i| c.point(3.0 * i as f64 / N as f64))
         .collect();
     let distance = |q: DVec2| {
-        poly.windows(2)
-            .map(|w| {
-                let (a, d) = (w[0], w[1] - w[0]);
-                let u =
-                    ((q - a).dot(d) / d.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
-                (q - (a + u * d)).length()
-            })
+        (poly.windows(2))
+            .map(|w| curvefold_engine::trim::segment_distance(q, w[0], w[1]))
             .fold(f64::INFINITY, f64::min)
     };
     (p.iter().enumerate())
@@ -1548,7 +1543,8 @@ fn frame_name(k: usize) -> String {
 
 /// The frame files (`frame_NNN.fold`, any number of digits) in `dir` that a run of `n`
 /// frames does not overwrite: left by an earlier, longer run. None when `dir` does not
-/// exist yet.
+/// exist yet. Refused where a frame file the run would leave, or overwrite, is not one
+/// curvefold wrote.
 fn older_frames(dir: &Path, n: usize) -> Result<Vec<PathBuf>, BadInput> {
     let entries = match std::fs::read_dir(dir) {
         Ok(e) => e,
@@ -1581,6 +1577,17 @@ fn older_frames(dir: &Path, n: usize) -> Result<Vec<PathBuf>, BadInput> {
     if let Some(foreign) = older.iter().find(|p| !written_by_curvefold(p)) {
         return Err(BadInput(format!(
             "{}: holds {}, a frame file that cannot be read as a FOLD file curvefold wrote (no \"file_creator\": \"curvefold …\"): a viewer would play it after the new frames, and --clean removes only curvefold's; move it, or write to another folder",
+            dir.display(),
+            foreign.file_name().unwrap_or_default().to_string_lossy()
+        )));
+    }
+    // Nor is one this run would overwrite (it was replaced without a word).
+    if let Some(foreign) = (0..n)
+        .map(|k| dir.join(frame_name(k)))
+        .find(|p| p.exists() && !written_by_curvefold(p))
+    {
+        return Err(BadInput(format!(
+            "{}: holds {}, which curvefold did not write (it cannot be read as a FOLD file with \"file_creator\": \"curvefold …\"): this run would overwrite it; move it, or write to another folder",
             dir.display(),
             foreign.file_name().unwrap_or_default().to_string_lossy()
         )));
@@ -1713,20 +1720,6 @@ fn motion_frames(
             out.display(),
             older.len(),
             file_span(&older)
-        ))
-        .into());
-    }
-    // A file this run would overwrite that curvefold did not write is refused too (it was
-    // replaced without a word, where one it would leave was refused).
-    if kind == "folder"
-        && let Some(foreign) = (0..written)
-            .map(|k| out.join(frame_name(k)))
-            .find(|p| p.exists() && !written_by_curvefold(p))
-    {
-        return Err(BadInput(format!(
-            "{}: holds {}, which curvefold did not write (it cannot be read as a FOLD file with \"file_creator\": \"curvefold …\"): this run would overwrite it; move it, or write to another folder",
-            out.display(),
-            foreign.file_name().unwrap_or_default().to_string_lossy()
         ))
         .into());
     }

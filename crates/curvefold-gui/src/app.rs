@@ -945,36 +945,22 @@ impl CurvefoldApp {
                         ui.checkbox(&mut o.dashed, EXPORT_DASHED).on_hover_text(
                             "Valleys dashed, mountains dash-dot (3 mm dashes, 2 mm gaps), as origami diagrams draw them",
                         );
-                        ui.horizontal(|ui| {
-                            let l = ui.label(EXPORT_THICKNESS);
-                            ui.add(
-                                egui::DragValue::new(&mut o.thickness_mm)
-                                    .range(0.0..=curvefold_formats::mesh::MAX_THICKNESS_MM)
-                                    .speed(0.01)
-                                    .max_decimals(3)
-                                    .custom_parser(finite_number)
-                                    .suffix(" mm"),
-                            )
-                            .labelled_by(l.id)
-                            .on_hover_text(
-                                "0: the sheet as a surface. More: OBJ, STL and glTF a closed solid this thick (for 3D printing)",
-                            );
-                        });
-                        ui.horizontal(|ui| {
-                            let l = ui.label(EXPORT_STROKE);
-                            ui.add(
-                                egui::DragValue::new(&mut o.stroke_mm)
-                                    .range(0.001..=curvefold_formats::export::MAX_STROKE_MM)
-                                    .speed(0.005)
-                                    .max_decimals(3)
-                                    .custom_parser(finite_number)
-                                    .suffix(" mm"),
-                            )
-                            .labelled_by(l.id)
-                            .on_hover_text(
-                                "0.3 mm by default; a laser cutter's driver may cut or score only hairlines (0.025 mm)",
-                            );
-                        });
+                        export_mm_row(
+                            ui,
+                            EXPORT_THICKNESS,
+                            &mut o.thickness_mm,
+                            0.0..=curvefold_formats::mesh::MAX_THICKNESS_MM,
+                            0.01,
+                            "0: the sheet as a surface. More: OBJ, STL and glTF a closed solid this thick (for 3D printing)",
+                        );
+                        export_mm_row(
+                            ui,
+                            EXPORT_STROKE,
+                            &mut o.stroke_mm,
+                            0.001..=curvefold_formats::export::MAX_STROKE_MM,
+                            0.005,
+                            "0.3 mm by default; a laser cutter's driver may cut or score only hairlines (0.025 mm)",
+                        );
                     });
                 ui.separator();
                 if ui
@@ -2071,6 +2057,30 @@ pub fn finite_number(text: &str) -> Option<f64> {
         .map(|c| if c == '−' { '-' } else { c })
         .collect();
     text.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// A length (mm) of the Export menu: `label`, then its field within `range`, `hover` on it.
+fn export_mm_row(
+    ui: &mut egui::Ui,
+    label: &str,
+    v: &mut f64,
+    range: std::ops::RangeInclusive<f64>,
+    speed: f64,
+    hover: &str,
+) {
+    ui.horizontal(|ui| {
+        let l = ui.label(label);
+        ui.add(
+            egui::DragValue::new(v)
+                .range(range)
+                .speed(speed)
+                .max_decimals(3)
+                .custom_parser(finite_number)
+                .suffix(" mm"),
+        )
+        .labelled_by(l.id)
+        .on_hover_text(hover);
+    });
 }
 
 fn drag_row(

@@ -176,6 +176,13 @@ pub fn export(
 /// How an export's message begins its note where the model is not a valid folded form.
 pub const NOT_VALID_EXPORT: &str = "the exported position is not a valid folded form (the sheet is written torn or crossing itself)";
 
+/// The path recorded in `file` by [`Autosave::write`] (`None` for none, or an unreadable
+/// record).
+fn recorded_path(file: &Path) -> Option<PathBuf> {
+    let text = String::from_utf8(std::fs::read(file).ok()?).ok()?;
+    (!text.is_empty()).then(|| PathBuf::from(text))
+}
+
 /// Saves an RGBA screenshot as PNG.
 pub fn save_png(path: &Path, image: &egui::ColorImage) -> Result<()> {
     let [w, h] = image.size;
@@ -344,17 +351,13 @@ impl Autosave {
     /// The file the autosave's imported document was read from, as [`Autosave::write`]
     /// recorded it (`None` where it has a document, or none was recorded).
     pub fn source(&self) -> Option<PathBuf> {
-        let bytes = std::fs::read(self.source_file()).ok()?;
-        let text = String::from_utf8(bytes).ok()?;
-        (!text.is_empty()).then(|| PathBuf::from(text))
+        recorded_path(&self.source_file())
     }
 
     /// The document the autosave is the work of, as [`Autosave::write`] recorded it (`None`
     /// for untitled work, or an unreadable record).
     pub fn document(&self) -> Option<PathBuf> {
-        let bytes = std::fs::read(self.document_file()).ok()?;
-        let text = String::from_utf8(bytes).ok()?;
-        (!text.is_empty()).then(|| PathBuf::from(text))
+        recorded_path(&self.document_file())
     }
 
     /// Records a clean exit.
