@@ -1090,6 +1090,16 @@ fn motion_range_and_frames() {
 }
 
 /// `motion DESIGN ARGS… -o OUT`, successful: its stdout and stderr.
+/// The names of the files in `dir`, sorted.
+fn file_names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
 fn motion_output(design: &Path, args: &[&str], out: &Path) -> (String, String) {
     let o = bin()
         .arg("motion")
@@ -1457,13 +1467,8 @@ fn motion_into_a_folder_of_older_frames_is_refused_unless_clean() {
         err.contains("removed 3 older frame file(s) (frame_002.fold .. frame_004.fold)"),
         "{err}"
     );
-    let mut left: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    left.sort();
     assert_eq!(
-        left,
+        file_names(&dir),
         [
             "frame_000.fold",
             "frame_001.fold",
@@ -1541,13 +1546,8 @@ fn motion_frames_that_fail_half_way_leave_the_old_run_and_others_files_are_kept(
             "frame {k} was replaced"
         );
     }
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
     assert_eq!(
-        names,
+        file_names(&dir),
         [
             "blocker",
             "frame_000.fold",

@@ -1022,22 +1022,30 @@ fn the_range_text_says_when_the_design_does_not_unfold_to_the_flat_sheet() {
     }
 }
 
-#[test]
-fn a_fold_stroke_that_does_not_run_edge_to_edge_is_not_added() {
+/// fig10d after a FOLD `stroke` that is not added: the design, the history and the model
+/// as they were, the banner saying why (with `why` in it).
+fn stroke_not_added(stroke: &[[f64; 2]], why: &str) -> Harness<'static, CurvefoldApp> {
     let design = state::default_design();
     let mut h = harness_with(design.clone(), false);
     h.get_by_label(FOLD).click();
     h.run();
-    draw(&mut h, &[[150.0, 150.0], [160.0, 140.0], [175.0, 120.0]]);
+    draw(&mut h, stroke);
     let st = &h.state().state;
     assert_eq!(st.design, design, "nothing added");
     assert!(st.undo_stack.is_empty());
     let e = st.last_error.clone().unwrap_or_default();
     assert!(
-        e.starts_with("FOLD: the stroke was not added") && e.contains("edge"),
+        e.starts_with("FOLD: the stroke was not added") && e.contains(why),
         "{e}"
     );
     assert!(st.model.is_some(), "the model stays");
+    h
+}
+
+#[test]
+fn a_fold_stroke_that_does_not_run_edge_to_edge_is_not_added() {
+    let design = state::default_design();
+    let mut h = stroke_not_added(&[[150.0, 150.0], [160.0, 140.0], [175.0, 120.0]], "edge");
     // A stroke that is added takes the failed one's error away.
     draw(&mut h, &[[190.0, -2.0], [191.0, 100.0], [190.0, 202.0]]);
     let st = &h.state().state;
@@ -1243,20 +1251,7 @@ fn a_refusal_on_an_open_crease_says_the_cost_rose() {
 /// it used to be added and leave the design without a folded form until undone.
 #[test]
 fn a_fold_stroke_whose_crease_does_not_build_is_not_added() {
-    let design = state::default_design();
-    let mut h = harness_with(design.clone(), false);
-    h.get_by_label(FOLD).click();
-    h.run();
-    draw(&mut h, &[[190.0, -2.0], [196.0, 4.0], [202.0, 10.0]]);
-    let st = &h.state().state;
-    assert_eq!(st.design, design, "nothing added");
-    assert!(st.undo_stack.is_empty());
-    let e = st.last_error.clone().unwrap_or_default();
-    assert!(
-        e.starts_with("FOLD: the stroke was not added") && e.contains("ruling"),
-        "{e}"
-    );
-    assert!(st.model.is_some(), "the model stays");
+    stroke_not_added(&[[190.0, -2.0], [196.0, 4.0], [202.0, 10.0]], "ruling");
 }
 
 /// A cost that prints as zero reads 0, not "-0.000e0 1/mm" or "-0.000°".

@@ -618,6 +618,14 @@ fn typing_a_value_is_one_undo_step() {
 
 /// Types `text` into the spin button `label` and presses Enter.
 fn type_into(h: &mut Harness<'static, CurvefoldApp>, label: &str, text: &str) {
+    type_without_enter(h, label, text);
+    h.key_press(egui::Key::Enter);
+    h.run();
+}
+
+/// Types `text` into the spin button `label`, its old text cleared, and leaves it there
+/// (no Enter: the field still has the keyboard).
+fn type_without_enter(h: &mut Harness<'static, CurvefoldApp>, label: &str, text: &str) {
     h.get_by_role_and_label(Role::SpinButton, label).click();
     h.run();
     h.get_by_role_and_label(Role::SpinButton, label).focus();
@@ -632,8 +640,6 @@ fn type_into(h: &mut Harness<'static, CurvefoldApp>, label: &str, text: &str) {
             .type_text(&ch.to_string());
         h.run();
     }
-    h.key_press(egui::Key::Enter);
-    h.run();
 }
 
 /// A typed parameter is held to the design's limits (1e9 set k to it, and the model
@@ -1468,21 +1474,7 @@ fn save_and_quit_shortcuts_take_the_value_being_typed() {
     let path = dir.join("d.json");
     let mut h = harness();
     assert!(h.state_mut().save_to(path.clone()));
-    let typing = |h: &mut Harness<'static, CurvefoldApp>, text: &str| {
-        h.get_by_role_and_label(Role::SpinButton, "k =").click();
-        h.run();
-        h.get_by_role_and_label(Role::SpinButton, "k =").focus();
-        h.run();
-        for _ in 0..12 {
-            h.key_press(egui::Key::Backspace);
-            h.key_press(egui::Key::Delete);
-        }
-        h.run();
-        h.get_by_role_and_label(Role::SpinButton, "k =")
-            .type_text(text);
-        h.run();
-    };
-    typing(&mut h, "0.0123");
+    type_without_enter(&mut h, "k =", "0.0123");
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
     for _ in 0..4 {
         h.run();
@@ -1490,7 +1482,7 @@ fn save_and_quit_shortcuts_take_the_value_being_typed() {
     let saved = curvefold_formats::design_json::read(&path).expect("saved design");
     assert_eq!(saved.primary.control_points[0].k, 0.0123);
     assert!(!h.state().state.dirty);
-    typing(&mut h, "0.0145");
+    type_without_enter(&mut h, "k =", "0.0145");
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Q);
     let mut closing = false;
     for _ in 0..4 {
