@@ -30,6 +30,9 @@ pub mod limits {
     pub const MAX_SMOOTHING_MM: f64 = 1000.0;
     /// Largest sheet side, mm (100 m).
     pub const MAX_SHEET_MM: f64 = 100_000.0;
+    /// Smallest sheet side, mm: ten of the finest sampling spacing (a sheet of 1e-6 mm met
+    /// the engine's absolute tolerances, and its messages printed its bounds as 0).
+    pub const MIN_SHEET_MM: f64 = 1.0;
     /// Largest |curvature| or |torsion|, 1/mm (a radius of 1 µm).
     pub const MAX_CURVATURE: f64 = 1000.0;
     /// Largest |start direction|, radians (beyond, an angle has lost its precision: 1e308
@@ -392,11 +395,12 @@ impl Design {
         let s = &self.sheet;
         for (name, v) in [("sheet.width", s.width), ("sheet.height", s.height)] {
             finite(name, v)?;
-            if v <= 0.0 || v > limits::MAX_SHEET_MM {
+            if !(limits::MIN_SHEET_MM..=limits::MAX_SHEET_MM).contains(&v) {
                 return Err(err(
                     name,
                     format!(
-                        "must be in (0, {}] mm, got {}",
+                        "must be in [{}, {}] mm, got {}",
+                        limits::MIN_SHEET_MM,
                         limits::MAX_SHEET_MM,
                         shown(v)
                     ),
@@ -440,7 +444,8 @@ impl Design {
             return Err(err(
                 "primary.length",
                 format!(
-                    "must be in (0, {longest:.0}] mm (10 sheet diagonals, at most {} m), got {}",
+                    "must be in (0, {}] mm (10 sheet diagonals, at most {} m), got {}",
+                    short(longest),
                     limits::MAX_CREASE_LENGTH_MM / 1000.0,
                     shown(p.length)
                 ),

@@ -1497,6 +1497,7 @@ impl Prepared<'_> {
         if mesh.tear > crate::region::WELD {
             mend_seams(&mesh, &mut edges);
         }
+        settle_flat_folds(&mut edges, &mesh.v2, &crease_names, &mut diagnostics);
 
         // A trim leaves vertices that no face uses any more: drop them (crease vertices that
         // were cut off get `VertexId::MAX` in the crease data).
@@ -1789,6 +1790,75 @@ fn twins(v2: &[DVec2]) -> Vec<VertexId> {
 /// points.
 fn grid_key(p: DVec2) -> (i64, i64) {
     ((p.x * 1e9).round() as i64, (p.y * 1e9).round() as i64)
+}
+
+/// How close (radians) to ±π a crease edge's fold angle is folded flat: its two faces'
+/// normals are opposite to rounding, and the sign of the angle between them is rounding too.
+pub const FOLDED_FLAT: f64 = 1e-6;
+
+/// Gives the crease edges folded flat (within [`FOLDED_FLAT`] of ±π) of each crease one
+/// sign, that of most of the crease's other folded edges (else of most of its flat-folded
+/// ones, else +), and says which creases are folded flat. A crease straight on the sheet
+/// across a bent surface can only fold flat (k2D = k cos α = 0 needs α = 90°: its far side
+/// lies on the near side); the atan2 of the two opposite normals then came out +180° or
+/// −180° edge by edge, and such a crease was written valley, mountain, valley along its
+/// length, as if its flap passed through the sheet twice. `names`: the creases' ids by index.
+fn settle_flat_folds(
+    edges: &mut [Edge],
+    v2: &[DVec2],
+    names: &[String],
+    diagnostics: &mut Vec<Diagnostic>,
+) {
+    use std::f64::consts::PI;
+    let flat = |e: &Edge| e.kind == EdgeKind::Crease && PI - e.fold_angle.abs() < FOLDED_FLAT;
+    // Per crease: flat-folded edges, all its folded edges, sign votes of the other folded
+    // edges and of the flat-folded ones, and where the first flat-folded edge is.
+    let mut count = vec![(0usize, 0usize, 0i64, 0i64, DVec2::ZERO); names.len()];
+    for e in edges.iter().filter(|e| e.kind == EdgeKind::Crease) {
+        let Some(c) = count.get_mut(e.crease as usize) else {
+            continue;
+        };
+        let vote = if e.fold_angle > FLAT_FOLD_ANGLE {
+            1
+        } else if e.fold_angle < -FLAT_FOLD_ANGLE {
+            -1
+        } else {
+            0
+        };
+        c.1 += 1;
+        if flat(e) {
+            if c.0 == 0 {
+                c.4 = 0.5 * (v2[e.v[0] as usize] + v2[e.v[1] as usize]);
+            }
+            c.0 += 1;
+            c.3 += vote;
+        } else {
+            c.2 += vote;
+        }
+    }
+    for (i, &(n, total, others, own, at)) in count.iter().enumerate() {
+        if n == 0 {
+            continue;
+        }
+        let sign = match (others.signum(), own.signum()) {
+            (0, 0) => 1.0,
+            (0, s) | (s, _) => s as f64,
+        };
+        for e in edges
+            .iter_mut()
+            .filter(|e| e.crease as usize == i && flat(e))
+        {
+            e.fold_angle = sign * e.fold_angle.abs();
+            e.assignment = Assignment::of(e.kind, e.fold_angle);
+        }
+        diagnostics.push(Diagnostic {
+            code: "folded_flat",
+            message: format!(
+                "crease {} is folded flat (180°) along {n} of its {total} edges, from near ({:.1}, {:.1}) mm: its far side lies on the near side there (a crease straight on the sheet across a bent surface can only fold flat: k2D = k cos α = 0 needs α = 90°)",
+                names[i], at.x, at.y
+            ),
+        });
+    }
 }
 
 /// The edges along a tear. There the faces on the two sides hold different copies of the

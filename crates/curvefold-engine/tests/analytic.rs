@@ -7,7 +7,7 @@ use curvefold_engine::crease::Side;
 use curvefold_engine::design::Design;
 use curvefold_engine::metrics::evaluate;
 use curvefold_engine::{DVec2, DVec3, build};
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 #[test]
 fn circular_crease_at_constant_alpha_is_a_cone_pair() {
@@ -215,4 +215,63 @@ fn flat_end_with_additional_creases_is_the_limit_pattern() {
             a.id
         );
     }
+}
+
+/// A crease straight on the sheet across the primary's bent strip: k2D = 0 = k cos α needs
+/// α = 90°, so it folds flat, its far side lying on the near side. Its edges' fold angles
+/// are ±180° to rounding; they came out valley, mountain, valley along the crease (the
+/// sign of the atan2 of two opposite normals). They now have one sign, and a note says so.
+#[test]
+fn a_straight_crease_across_a_bent_strip_folds_flat_with_one_sign() {
+    use curvefold_engine::design::AdditionalCrease;
+    use curvefold_engine::model::EdgeKind;
+    let mut d: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d-primary.json")).unwrap();
+    let (a, b) = ([-6.0, 94.0], [68.0, 200.0]);
+    let at = |t: f64| [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+    d.creases.push(AdditionalCrease {
+        id: "L1".into(),
+        side: Side::Left,
+        control_points: [0.0, 0.2, 0.4, 0.6, 0.8, 1.0].map(at),
+    });
+    for t in [-0.5, 0.0] {
+        let m = build(&d, t).unwrap();
+        let l1 = m.crease_ids.iter().position(|c| c == "L1").unwrap() as u16;
+        let angles: Vec<f64> = (m.edges.iter())
+            .filter(|e| e.kind == EdgeKind::Crease && e.crease == l1)
+            .map(|e| e.fold_angle)
+            .collect();
+        assert!(angles.len() > 10, "T = {t}: {} edges", angles.len());
+        for &x in &angles {
+            assert!(
+                (x.abs() - PI).abs() < 1e-6,
+                "T = {t}: {x} is not folded flat"
+            );
+        }
+        let first = angles[0].signum();
+        assert!(
+            angles.iter().all(|x| x.signum() == first),
+            "T = {t}: {angles:?}"
+        );
+        let mut assigned: Vec<_> = (m.edges.iter())
+            .filter(|e| e.kind == EdgeKind::Crease && e.crease == l1)
+            .map(|e| e.assignment)
+            .collect();
+        assigned.dedup();
+        assert_eq!(assigned.len(), 1, "T = {t}: {assigned:?}");
+        assert!(
+            m.diagnostics
+                .iter()
+                .any(|g| g.code == "folded_flat" && g.message.contains("crease L1")),
+            "T = {t}: {:?}",
+            m.diagnostics
+        );
+    }
+    // A crease that bends on the sheet is not folded flat.
+    let m = build(
+        &serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap(),
+        0.0,
+    )
+    .unwrap();
+    assert!(!m.diagnostics.iter().any(|g| g.code == "folded_flat"));
 }

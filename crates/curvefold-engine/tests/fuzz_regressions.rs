@@ -20,7 +20,8 @@ fn cp(k: f64, tau: f64) -> ControlPoint {
 }
 
 /// A 1e-9 mm crease on a 1e-6 mm high sheet: both crease vertices snapped to the same
-/// corner, and the zero-length chord between them made the folded form NaN.
+/// corner, and the zero-length chord between them made the folded form NaN. (Such a sheet
+/// is now refused by its field; the same crease on a sheet 1 mm high is too short.)
 #[test]
 fn a_crease_shorter_than_the_boundary_tolerance_is_an_error_not_nan() {
     let d = Design {
@@ -41,6 +42,12 @@ fn a_crease_shorter_than_the_boundary_tolerance_is_an_error_not_nan() {
         },
         ..Design::default()
     };
+    match build(&d, 0.0) {
+        Err(BuildError::Design(e)) => assert_eq!(e.field, "sheet.height", "{e}"),
+        other => panic!("a sheet 1e-6 mm high: {other:?}"),
+    }
+    let mut d = d;
+    d.sheet.height = 1.0;
     for t in [-1.0, 0.0, 0.5] {
         match build(&d, t) {
             Err(BuildError::Geometry(m)) => assert!(m.contains("too short"), "{m}"),
