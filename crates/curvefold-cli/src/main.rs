@@ -58,11 +58,28 @@ struct Cli {
     command: Command,
 }
 
-/// A crease's or a trim's curve on the sheet (`crease`, `trim`): one of `--through` and
-/// `--control-points`.
+/// A crease's or a trim's curve on the sheet (`crease`, `trim`), and how closely a fitted
+/// one must follow its points.
+#[derive(Args)]
+struct CurveArgs {
+    #[command(flatten)]
+    given: CurveGiven,
+    /// With --through: refuse the curve where the fit passes more than this far from one of
+    /// the points, mm (a crease or a cut is one cubic B-spline of six control points, which
+    /// cannot follow every wiggle; a note says how far it passes from 1 mm on).
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 5.0,
+        allow_hyphen_values = true
+    )]
+    max_miss: f64,
+}
+
+/// The curve itself: one of `--through` and `--control-points`.
 #[derive(Args)]
 #[group(id = "curve", required = true, multiple = false)]
-struct CurveArgs {
+struct CurveGiven {
     /// Points the curve passes near, mm, from one end to the other, e.g. "68,200 73,141 53,98 -6,94" (at least two; fewer than 64 are first joined by a smooth curve through them; then a least-squares fit with the ends kept).
     #[arg(long, value_name = "\"X,Y X,Y …\"", allow_hyphen_values = true)]
     through: Option<String>,
@@ -108,11 +125,11 @@ enum Command {
         no_rulings: bool,
         /// SVG: dashed creases, "DASH,GAP" in mm: valley folds dashed, mountain folds
         /// dash-dot (a dot of DASH/5), as origami diagrams draw them.
-        #[arg(long, value_parser = parse_dash)]
+        #[arg(long, value_parser = parse_dash, allow_hyphen_values = true)]
         dash: Option<(f64, f64)>,
         /// SVG: line width in mm (default 0.3; e.g. 0.025, a hairline, for a laser cutter's
         /// driver that cuts or scores only hairlines), at most 10.
-        #[arg(long, value_parser = parse_stroke)]
+        #[arg(long, value_parser = parse_stroke, allow_hyphen_values = true)]
         stroke: Option<f64>,
         /// Paper thickness in mm, at most 100. 0 writes the sheet as a surface (glTF: one
         /// double-sided surface); more writes STL, OBJ and glTF as a closed solid this thick
@@ -147,7 +164,7 @@ enum Command {
         #[arg(long)]
         range: bool,
         /// Number of frames to export.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         frames: Option<usize>,
         /// First frame's T (default -1, the flat sheet).
         #[arg(long, default_value_t = -1.0, allow_hyphen_values = true)]
@@ -188,7 +205,7 @@ enum Command {
         #[arg(long, value_enum, default_value = "best")]
         method: MethodArg,
         /// Most model evaluations (at least 1: the start's).
-        #[arg(long, default_value_t = 4000, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, default_value_t = 4000, value_parser = clap::value_parser!(u64).range(1..), allow_hyphen_values = true)]
         max_evals: u64,
         /// Let the foldable range shrink. By default a move is taken only where the moved
         /// design still folds and unfolds at least as far as the start (to 4 decimals of T;
@@ -239,7 +256,7 @@ enum Command {
         fold: Option<f64>,
         /// Image width, pixels, 64 to 8192 (the height is half of it for "both", three
         /// quarters for the others).
-        #[arg(long, default_value_t = 1600)]
+        #[arg(long, default_value_t = 1600, allow_hyphen_values = true)]
         width: u32,
     },
     /// Export every design (*.json) in a folder, in parallel.
@@ -258,7 +275,7 @@ enum Command {
         /// Design file.
         design: PathBuf,
         /// Number of timed recomputes.
-        #[arg(long, default_value_t = 2000)]
+        #[arg(long, default_value_t = 2000, allow_hyphen_values = true)]
         runs: usize,
         /// Print JSON.
         #[arg(long)]
@@ -361,6 +378,16 @@ impl From<FormatError> for BadInput {
     }
 }
 
+/// `path`, or the standard input for `-` (read by its content, like any file without a
+/// known extension).
+fn stdin_or(path: &Path) -> &Path {
+    if path == Path::new("-") {
+        Path::new("/dev/stdin")
+    } else {
+        path
+    }
+}
+
 fn read_design(path: &Path) -> Result<Design, BadInput> {
     read_design_at(path, Some(0.0)).map(|(d, _)| d)
 }
@@ -368,13 +395,7 @@ fn read_design(path: &Path) -> Result<Design, BadInput> {
 /// The design at `path` and the folding position to build it at: `fold` where given, else
 /// the T a FOLD export was written at (said in a note where it is not 0), else 0.
 fn read_design_at(path: &Path, fold: Option<f64>) -> Result<(Design, f64), BadInput> {
-    // `-`: standard input (read by its content, like any file without a known extension).
-    let read = if path == Path::new("-") {
-        Path::new("/dev/stdin")
-    } else {
-        path
-    };
-    let (design, written_at) = curvefold_formats::read_design_and_fold(read)?;
+    let (design, written_at) = curvefold_formats::read_design_and_fold(stdin_or(path))?;
     let t = match (fold, written_at) {
         (Some(t), _) => t,
         (None, Some(t)) => {
@@ -441,11 +462,21 @@ fn curve_edit(
 /// "torsion … 1/mm, angle …°, area … mm²" for an additional crease's costs.
 fn costs_text(c: &curvefold_engine::adjust::Costs) -> String {
     format!(
-        "torsion {:.6} 1/mm, angle {:.4}°, area {:.4} mm²",
-        c.torsion,
-        c.angle.to_degrees(),
-        c.area
+        "torsion {} 1/mm, angle {}°, area {} mm²",
+        fixed(c.torsion, 6),
+        fixed(c.angle.to_degrees(), 4),
+        fixed(c.area, 4)
     )
+}
+
+/// `x` with `decimals` decimals, without the sign of a value that rounds to zero
+/// ("-0.000000" for a cost of −1e-12).
+fn fixed(x: f64, decimals: usize) -> String {
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
 }
 
 /// Points "X,Y X,Y …" (mm; separated by spaces, semicolons or new lines; spaces beside a
@@ -455,7 +486,7 @@ fn parse_points(flag: &str, text: &str) -> Result<Vec<DVec2>, BadInput> {
     let (flag, text) = match text.strip_prefix('@') {
         Some(file) => {
             let path = Path::new(file);
-            let text = curvefold_formats::read_text(path).map_err(BadInput::from)?;
+            let text = curvefold_formats::read_text(stdin_or(path)).map_err(BadInput::from)?;
             (format!("{flag} {}", path.display()), text)
         }
         None => (flag.to_string(), text.to_string()),
@@ -495,8 +526,14 @@ fn parse_points(flag: &str, text: &str) -> Result<Vec<DVec2>, BadInput> {
 
 /// The curve of `--through` (fitted) or `--control-points` (exactly six).
 fn curve_arg(args: &CurveArgs) -> Result<BSpline, BadInput> {
-    let through = args.through.as_deref();
-    if let Some(text) = args.control_points.as_deref() {
+    if !(args.max_miss > 0.0 && args.max_miss.is_finite()) {
+        return Err(BadInput(format!(
+            "--max-miss: a distance is more than 0 mm, got {}",
+            args.max_miss
+        )));
+    }
+    let through = args.given.through.as_deref();
+    if let Some(text) = args.given.control_points.as_deref() {
         let p = parse_points("--control-points", text)?;
         let n = p.len();
         let points: [DVec2; CONTROL_POINTS] = p.try_into().map_err(|_| {
@@ -508,9 +545,18 @@ fn curve_arg(args: &CurveArgs) -> Result<BSpline, BadInput> {
     }
     let p = parse_points("--through", through.unwrap_or_default())?;
     let fitted = BSpline::fit(&p);
-    if let Some(c) = &fitted
-        && let Some((miss, i)) = fit_miss(c, &p).filter(|m| m.0 > FIT_NOTE_MM)
-    {
+    let missed = fitted.as_ref().and_then(|c| fit_miss(c, &p));
+    if let Some((miss, i)) = missed.filter(|m| m.0 > args.max_miss) {
+        // A cut 38 mm off the line drawn was written with a note.
+        return Err(BadInput(format!(
+            "--through: the fitted curve (a cubic B-spline with {CONTROL_POINTS} control points) passes {miss:.1} mm from point {} at ({:.1}, {:.1}) mm, more than --max-miss {} mm: give fewer points or a smoother line, the curve itself with --control-points, or a larger --max-miss",
+            i + 1,
+            p[i].x,
+            p[i].y,
+            args.max_miss
+        )));
+    }
+    if let Some((miss, i)) = missed.filter(|m| m.0 > FIT_NOTE_MM) {
         // The help says "points the curve passes near": say how near, where it is not
         // (a wave of seven points was fitted 25 mm from three of them, without a word).
         eprintln!(
@@ -659,12 +705,99 @@ impl Command {
             _ => None,
         }
     }
+
+    /// The files the command reads (a folder of the original system's files: its P.txt and
+    /// bspline.txt); standard input (`-`) is none.
+    fn inputs(&self) -> Vec<PathBuf> {
+        let given: Vec<&Path> = match self {
+            Command::Import { input, bspline, .. } => std::iter::once(input.as_path())
+                .chain(bspline.as_deref())
+                .collect(),
+            Command::Export { design, .. }
+            | Command::Metrics { design, .. }
+            | Command::Motion { design, .. }
+            | Command::Optimize { design, .. }
+            | Command::Crease { design, .. }
+            | Command::Trim { design, .. }
+            | Command::Render { design, .. }
+            | Command::Bench { design, .. } => vec![design.as_path()],
+            Command::Batch { .. } => vec![],
+        };
+        given
+            .into_iter()
+            .filter(|p| *p != Path::new("-"))
+            .flat_map(|p| {
+                if p.is_dir() {
+                    vec![p.join("P.txt"), p.join("bspline.txt")]
+                } else {
+                    vec![p.to_path_buf()]
+                }
+            })
+            .collect()
+    }
+
+    /// Whether the command's output is a design JSON (written over its input, a design
+    /// JSON, it is an edit in place).
+    fn writes_design(&self) -> bool {
+        matches!(
+            self,
+            Command::Import { .. }
+                | Command::Optimize { .. }
+                | Command::Crease { .. }
+                | Command::Trim { .. }
+        )
+    }
+}
+
+/// Whether `a` and `b` name one existing file (through links, other names, `./`).
+fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        ma.dev() == mb.dev() && ma.ino() == mb.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (ma, mb);
+        std::fs::canonicalize(a).ok() == std::fs::canonicalize(b).ok()
+    }
+}
+
+/// Refuses an output that is one of the command's inputs, unless the command writes a
+/// design over a design JSON (an edit in place): an export or a render written over the
+/// design, or a design JSON over the original system's P.txt or a FOLD file, would destroy
+/// what it was made from.
+fn output_not_input(command: &Command) -> Result<(), BadInput> {
+    let Some(out) = command.output().filter(|o| !is_stdout(o)) else {
+        return Ok(());
+    };
+    for input in command.inputs() {
+        if !same_file(&input, out) {
+            continue;
+        }
+        let design_json = input
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        if command.writes_design() && design_json {
+            continue;
+        }
+        return Err(BadInput(format!(
+            "{}: is the input file {}; writing it would replace what it is made from: name another output file",
+            out.display(),
+            input.display()
+        )));
+    }
+    Ok(())
 }
 
 fn run(cli: Cli) -> Result<()> {
     if cli.command.output().is_some_and(is_stdout) {
         DATA_ON_STDOUT.store(true, std::sync::atomic::Ordering::Relaxed);
     }
+    output_not_input(&cli.command)?;
     match cli.command {
         Command::Import {
             input,
@@ -676,7 +809,8 @@ fn run(cli: Cli) -> Result<()> {
             // and bspline.txt (`read_design`, as every command reads a design).
             let mut design = read_design(&input)?;
             if let Some(b) = &bspline {
-                design = curvefold_formats::with_bspline(design, b).map_err(BadInput::from)?;
+                design =
+                    curvefold_formats::with_bspline(design, stdin_or(b)).map_err(BadInput::from)?;
             }
             build(&design, 0.0).map_err(|e| build_error(&input, bspline.as_deref(), e))?;
             write_design(&output, &design)?;
@@ -699,6 +833,27 @@ fn run(cli: Cli) -> Result<()> {
                     Format::extensions_listed()
                 ))
                 .into());
+            }
+            // `--format svg -o design.json` wrote an SVG over a design.
+            if let Some(f) = format {
+                let ext = (output.extension()).map(|e| e.to_string_lossy().to_ascii_lowercase());
+                let other = match ext.as_deref() {
+                    Some("json") => Some("a design's"),
+                    Some(e) if Format::from_extension(e).is_some_and(|g| g != f) => {
+                        Some("another format's")
+                    }
+                    _ => None,
+                };
+                if let (Some(what), Some(e)) = (other, &ext) {
+                    return Err(BadInput(format!(
+                        "{}: --format {} writes {}, but .{e} is {what} extension: name it .{}",
+                        output.display(),
+                        f.extension(),
+                        f.name(),
+                        f.extension()
+                    ))
+                    .into());
+                }
             }
             if is_stdout(&output) && format.is_none() {
                 return Err(BadInput(format!(
@@ -830,11 +985,11 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 for c in &per_crease {
                     out!(
-                        "crease {}: cost torsion {:.6} 1/mm, angle {:.4}°, crossed area {:.4} mm², {} vertices with crossing far rulings",
+                        "crease {}: cost torsion {} 1/mm, angle {}°, crossed area {} mm², {} vertices with crossing far rulings",
                         c["id"].as_str().unwrap_or("?"),
-                        c["cost_torsion"].as_f64().unwrap_or(f64::NAN),
-                        c["cost_angle_deg"].as_f64().unwrap_or(f64::NAN),
-                        c["crossed_area_mm2"].as_f64().unwrap_or(f64::NAN),
+                        fixed(c["cost_torsion"].as_f64().unwrap_or(f64::NAN), 6),
+                        fixed(c["cost_angle_deg"].as_f64().unwrap_or(f64::NAN), 4),
+                        fixed(c["crossed_area_mm2"].as_f64().unwrap_or(f64::NAN), 4),
                         c["crossing_vertices"].as_array().map_or(0, Vec::len)
                     );
                 }
@@ -2109,6 +2264,16 @@ fn main() -> ExitCode {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A value that rounds to zero prints without a sign; others keep theirs.
+    #[test]
+    fn fixed_drops_the_sign_of_a_rounded_zero() {
+        assert_eq!(fixed(-1e-12, 6), "0.000000");
+        assert_eq!(fixed(-0.0, 4), "0.0000");
+        assert_eq!(fixed(-0.00051, 3), "-0.001");
+        assert_eq!(fixed(2.5, 1), "2.5");
+        assert_eq!(fixed(f64::NAN, 2), "NaN");
+    }
 
     /// "a .. b" names a run of frame files without gaps; others are listed (or said to have
     /// gaps): frames 003, 004 and 009 read as "003 .. 009".

@@ -2412,15 +2412,31 @@ fn crease_and_trim_commands_edit_a_design_headless() {
     assert_eq!(got, want, "the same model as the example");
 
     // A wave of seven points that six control points cannot follow is fitted 25 mm from
-    // some of them: said, with the point (it was "added trim 1" and nothing else).
+    // some of them: refused beyond --max-miss (5 mm), with the point (it was "added trim 1"
+    // and nothing else); written with a note under a larger one.
     let wave = tmp("wave.json");
+    let points = "-5,60 30,20 60,60 90,20 120,60 150,20 205,60";
     let o = edit(
         "trim",
         &repo().join("examples/fig10d.json"),
         "--through",
-        "-5,60 30,20 60,60 90,20 120,60 150,20 205,60",
+        points,
         &wave,
     );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("passes 25.2 mm from point 4 at (90.0, 20.0) mm, more than --max-miss 5 mm"),
+        "{err}"
+    );
+    assert!(!wave.exists());
+    let o = bin()
+        .arg("trim")
+        .arg(repo().join("examples/fig10d.json"))
+        .args(["--through", points, "--max-miss", "30", "-o"])
+        .arg(&wave)
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(
@@ -3137,4 +3153,180 @@ fn inputs_found_by_review_are_read_or_refused_by_line_and_field() {
         );
         assert!(err.contains("1.000e300") && err.len() < 200, "{err}");
     }
+}
+
+/// An output that would destroy what the command reads, or a file made read-only, is
+/// refused and left as it was: `export --format svg -o design.json` wrote an SVG over the
+/// design (status 0), and a read-only file was replaced by the rename of the atomic write.
+/// A design command may still write its design over its input (an edit in place).
+#[test]
+fn outputs_that_would_destroy_an_input_or_a_read_only_file_are_refused() {
+    let d = tmp("in-place.json");
+    std::fs::copy(repo().join("examples/fig10d.json"), &d).unwrap();
+    let before = std::fs::read(&d).unwrap();
+    let same = d.parent().unwrap().join(".").join("in-place.json");
+    for (args, says) in [
+        (vec!["export", "--format", "svg", "-o"], "is the input file"),
+        (
+            vec!["export", "--format", "fold", "-o"],
+            "is the input file",
+        ),
+        (vec!["render", "-o"], "is the input file"),
+    ] {
+        let mut a: Vec<&std::ffi::OsStr> = vec![args[0].as_ref(), d.as_os_str()];
+        a.extend(args[1..].iter().map(|s| std::ffi::OsStr::new(*s)));
+        a.push(same.as_os_str());
+        let err = bad_input(&a);
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert_eq!(std::fs::read(&d).unwrap(), before, "{args:?}");
+    }
+    // Another design's name for an export.
+    let other = tmp("other-design.json");
+    std::fs::copy(&d, &other).unwrap();
+    let err = bad_input(&[
+        "export".as_ref(),
+        d.as_os_str(),
+        "--format".as_ref(),
+        "svg".as_ref(),
+        "-o".as_ref(),
+        other.as_os_str(),
+    ]);
+    assert!(err.contains("design's extension: name it .svg"), "{err}");
+    assert_eq!(std::fs::read(&other).unwrap(), before);
+    // The original system's P.txt is not replaced by a design JSON.
+    let p = tmp("P-in-place.txt");
+    std::fs::copy(repo().join("fuzz/corpus/p_txt/fig10d-P.txt"), &p).unwrap();
+    let p_before = std::fs::read(&p).unwrap();
+    let err = bad_input(&[
+        "import".as_ref(),
+        p.as_os_str(),
+        "-o".as_ref(),
+        p.as_os_str(),
+    ]);
+    assert!(err.contains("is the input file"), "{err}");
+    assert_eq!(std::fs::read(&p).unwrap(), p_before);
+    // An edit in place: the crease is added to the design itself.
+    let o = bin()
+        .args(["crease".as_ref(), d.as_os_str()])
+        .args(["--through", "190,0 190,200", "-o"])
+        .arg(&d)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let edited: Value = serde_json::from_str(&std::fs::read_to_string(&d).unwrap()).unwrap();
+    assert_eq!(edited["creases"].as_array().unwrap().len(), 3);
+    // A read-only file stays as it was.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let ro = tmp("read-only.svg");
+        std::fs::write(&ro, "mine").unwrap();
+        std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let o = bin()
+            .args([
+                "export".as_ref(),
+                d.as_os_str(),
+                "-o".as_ref(),
+                ro.as_os_str(),
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains("read-only"), "{err}");
+        assert_eq!(std::fs::read_to_string(&ro).unwrap(), "mine");
+    }
+}
+
+/// Negative numbers reach their option's own check (clap took `--stroke -1` for an
+/// unknown flag), `-` reads the standard input wherever a file is read, and a fit that
+/// misses its points by more than `--max-miss` is refused.
+#[test]
+fn option_values_stdin_and_loose_fits() {
+    let d = repo().join("examples/fig10d.json");
+    let out = tmp("neg.svg");
+    for (flag, value, says) in [
+        ("--stroke", "-1", "a line width is more than 0"),
+        ("--dash", "-3,2", "dash and gap must be positive"),
+    ] {
+        let err = bad_input(&[
+            "export".as_ref(),
+            d.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+            flag.as_ref(),
+            value.as_ref(),
+        ]);
+        assert!(err.contains(says), "{flag} {value}: {err}");
+    }
+    // bspline.txt from the standard input.
+    let seed = repo().join("fuzz/corpus/p_txt/fig10d-P.txt");
+    let bspline = repo().join("../shared/seed-data/fig10d/bspline.txt");
+    if bspline.exists() {
+        let out = tmp("stdin-bspline.json");
+        let mut child = bin()
+            .args([
+                "import".as_ref(),
+                seed.as_os_str(),
+                "-".as_ref(),
+                "-o".as_ref(),
+            ])
+            .arg(&out)
+            .stdin(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        use std::io::Write as _;
+        let text = std::fs::read(&bspline).unwrap();
+        child.stdin.take().unwrap().write_all(&text).unwrap();
+        let o = child.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(v["creases"].as_array().unwrap().len(), 2);
+    }
+    // --through @- and --max-miss: three periods of a sine cannot be one B-spline of six
+    // control points.
+    let wave: String = (0..=200)
+        .map(|i| {
+            let x = -1.0 + i as f64 * 1.01;
+            format!(
+                "{x:.2},{:.2} ",
+                100.0 + 30.0 * (x / 200.0 * 6.0 * std::f64::consts::PI).sin()
+            )
+        })
+        .collect();
+    let trim = |extra: &[&str]| {
+        let out = tmp("wave-trim.json");
+        let mut child = bin()
+            .args([
+                "trim".as_ref(),
+                d.as_os_str(),
+                "--through".as_ref(),
+                "@-".as_ref(),
+            ])
+            .args(extra)
+            .arg("-o")
+            .arg(&out)
+            .stdin(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        use std::io::Write as _;
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(wave.as_bytes())
+            .unwrap();
+        let o = child.wait_with_output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (code, err) = trim(&[]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("more than --max-miss 5 mm"), "{err}");
+    let (code, err) = trim(&["--max-miss", "100"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("note: the fitted curve"), "{err}");
 }

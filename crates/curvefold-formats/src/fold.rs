@@ -29,7 +29,11 @@
 //! `frame_attributes` (FOLD's attribute); one that is not a valid folded form (rulings
 //! cross, the mesh tears, a far side is open, no folded form) or whose faces leave part of
 //! the sheet uncovered carries what is wrong, in words, in `curvefold:notes`
-//! ([`crate::model_notes`]); a valid frame has neither.
+//! ([`crate::model_notes`]); a valid frame has neither. The top level's `curvefold:valid`
+//! says the same in one boolean, for a script that checks a file before it goes to a cutter.
+//! (A torn mesh is written as faces that each fold exactly, with the tear as a slit, and an
+//! independent checker of isometry and flatness passes it: only these keys say it is not a
+//! folded form.)
 
 use crate::FormatError;
 use curvefold_engine::crease::Side;
@@ -159,6 +163,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
     if has_form && curvefold_engine::collide::first_piercing(model).is_some() {
         attributes.push("selfIntersecting");
     }
+    let pierced = attributes.len() > 1;
     let mut folded = json!({
         "frame_title": "folded form",
         "frame_classes": ["foldedForm"],
@@ -169,6 +174,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
         "vertices_coords": coords3,
     });
     let notes = crate::model_notes(design, model);
+    let valid = notes.is_empty() && !pierced;
     if !notes.is_empty() {
         folded["curvefold:notes"] = json!(notes);
     }
@@ -188,6 +194,7 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
         "faces_vertices": faces,
         "file_frames": [folded],
         "curvefold:fold": model.fold,
+        "curvefold:valid": valid,
         "curvefold:edges_crease": ids,
         "curvefold:creases": creases,
         "curvefold:design": serde_json::to_value(design).unwrap_or(Value::Null),

@@ -501,6 +501,22 @@ pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
     // The permissions of the file replaced (not of a link: `metadata` follows links, and
     // `path` is resolved anyway).
     let permissions = std::fs::metadata(&path).ok().map(|m| m.permissions());
+    // A file made read-only (no write permission for anyone, or none for this user) is not
+    // replaced, though the folder would let a rename do it. Opening it for writing, without
+    // truncating, changes nothing in it.
+    let denied = |p: &std::fs::Permissions| {
+        p.readonly()
+            || std::fs::OpenOptions::new()
+                .write(true)
+                .open(&path)
+                .is_err_and(|e| e.kind() == std::io::ErrorKind::PermissionDenied)
+    };
+    if permissions.as_ref().is_some_and(denied) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::PermissionDenied,
+            "the file is read-only: it is left as it is",
+        ));
+    }
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
         let mut f = create_temporary(&tmp, permissions.as_ref())?;
