@@ -197,6 +197,9 @@ pub struct CurvefoldApp {
     /// With [`FileDialogs::Scripted`]: the answer of the next save dialog (taken once; for
     /// tests and scripts).
     pub next_save_path: Option<PathBuf>,
+    /// The folder of the last export, where the next export's dialog starts (it started in
+    /// the document's folder every time).
+    pub last_export_dir: Option<PathBuf>,
     /// The built-in file dialog while it is open, and what it is for.
     file_dialog: Option<(FilePurpose, FileDialog)>,
     /// Whether the built-in file dialog was drawn this frame (a PNG export waits for a
@@ -242,6 +245,7 @@ impl CurvefoldApp {
             title: String::new(),
             dialogs: FileDialogs::Scripted,
             next_save_path: None,
+            last_export_dir: None,
             file_dialog: None,
             dialog_drawn: false,
             deferred_shortcut: None,
@@ -703,6 +707,10 @@ impl CurvefoldApp {
         self.settle_dialogs();
         let from = self.state.path.as_ref().or(self.state.source.as_ref());
         let (dir, stem) = files::suggested_name(from.map(PathBuf::as_path));
+        let dir = match (&purpose, &self.last_export_dir) {
+            (FilePurpose::Export(_), Some(last)) if last.is_dir() => Some(last.clone()),
+            _ => dir,
+        };
         let filters = purpose.filters();
         let path = match &self.dialogs {
             FileDialogs::Scripted if purpose.saves() => self.next_save_path.take(),
@@ -727,14 +735,19 @@ impl CurvefoldApp {
             FileDialogs::Builtin => {
                 let start = filedialog::start_dir(dir.as_deref());
                 let (name, ext) = (filters[0].0, &filters[0].1);
-                // The menu's "PNG screenshot…" without its ellipsis.
-                let filter = format!(
-                    "{} ({})",
-                    name.trim_end_matches('…'),
-                    (ext.iter().map(|e| format!(".{e}")))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                );
+                // The menu's "PNG screenshot…" without its ellipsis; the extensions unless
+                // the name says them ("designs (.json, .fold, P.txt) (.json, .fold, .txt)").
+                let name = name.trim_end_matches('…');
+                let filter = if name.contains('(') {
+                    name.to_string()
+                } else {
+                    format!(
+                        "{name} ({})",
+                        (ext.iter().map(|e| format!(".{e}")))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                };
                 let title = purpose.title();
                 let d = if purpose.saves() {
                     let file = format!("{stem}.{}", ext[0]);
@@ -775,7 +788,10 @@ impl CurvefoldApp {
                 }
                 saved
             }
-            FilePurpose::Export(kind) => self.export_to(kind, path),
+            FilePurpose::Export(kind) => {
+                self.last_export_dir = path.parent().map(Path::to_path_buf);
+                self.export_to(kind, path)
+            }
         }
     }
 
@@ -1053,7 +1069,7 @@ impl CurvefoldApp {
                     if ui.small_button("Dismiss error").clicked() {
                         self.state.last_error = None;
                     }
-                    let text = format!("Error: {err}");
+                    let text = format!("Error: {}", crate::state::gui_words(&err));
                     message(
                         ui,
                         RichText::new(text).color(Color32::from_rgb(255, 110, 110)),
@@ -1064,7 +1080,7 @@ impl CurvefoldApp {
                     if ui.small_button("Dismiss").clicked() {
                         self.state.last_info = None;
                     }
-                    message(ui, RichText::new(info), 1.0);
+                    message(ui, RichText::new(crate::state::gui_words(&info)), 1.0);
                 }
                 if self.state.last_error.is_none() && self.state.last_info.is_none() {
                     // The row's height without a message: a button's, not drawn.
@@ -1220,21 +1236,36 @@ impl CurvefoldApp {
         crease_controls(ui, st);
 
         ui.separator();
+        // What an edit clamped to its field's range, said after the panel.
+        let mut notes = Vec::new();
         egui::CollapsingHeader::new("Sheet, start and sampling")
             .default_open(true)
             .show(ui, |ui| {
                 let d = &mut st.design;
+                // Ten sheet diagonals (the design's limit): 1e9 typed was clamped to 250 km
+                // and then refused as longer than that.
+                let longest = (10.0 * d.sheet.width.hypot(d.sheet.height))
+                    .min(limits::MAX_CREASE_LENGTH_MM);
                 egui::Grid::new("geometry").num_columns(2).show(ui, |ui| {
                     drag_row(
                         ui,
+                        &mut notes,
                         "sampling spacing",
                         &mut d.sampling.spacing,
                         0.05,
                         " mm",
                         limits::MIN_SPACING_MM..=50.0,
                     );
+                    ui.label("refine where rulings fan");
+                    ui.checkbox(&mut d.sampling.refine, "").on_hover_text(
+                        "Sample the primary crease more densely where an additional crease lies in a fan of rulings \
+                         (its vertices more than 2 spacings apart), so that it folds as a finer polygon; kept only \
+                         where the refined model is a valid folded form",
+                    );
+                    ui.end_row();
                     drag_row(
                         ui,
+                        &mut notes,
                         "fold-angle smoothing",
                         &mut d.sampling.smoothing,
                         0.1,
@@ -1243,23 +1274,25 @@ impl CurvefoldApp {
                     );
                     drag_row(
                         ui,
+                        &mut notes,
                         "crease length",
                         &mut d.primary.length,
                         0.5,
                         " mm",
-                        1.0..=limits::MAX_CREASE_LENGTH_MM,
+                        1.0..=longest.max(1.0),
                     );
                     let (w, h) = (d.sheet.width, d.sheet.height);
-                    drag_row(ui, "start x", &mut d.primary.start[0], 0.5, " mm", 0.0..=w);
-                    drag_row(ui, "start y", &mut d.primary.start[1], 0.5, " mm", 0.0..=h);
+                    drag_row(ui, &mut notes, "start x", &mut d.primary.start[0], 0.5, " mm", 0.0..=w);
+                    drag_row(ui, &mut notes, "start y", &mut d.primary.start[1], 0.5, " mm", 0.0..=h);
                     let mut deg = d.primary.direction.to_degrees();
                     let before = deg;
-                    drag_row(ui, "start direction", &mut deg, 0.5, "°", -360.0..=360.0);
+                    drag_row(ui, &mut notes, "start direction", &mut deg, 0.5, "°", -360.0..=360.0);
                     if deg != before {
                         d.primary.direction = deg.to_radians();
                     }
                     drag_row(
                         ui,
+                        &mut notes,
                         "sheet width",
                         &mut d.sheet.width,
                         1.0,
@@ -1268,6 +1301,7 @@ impl CurvefoldApp {
                     );
                     drag_row(
                         ui,
+                        &mut notes,
                         "sheet height",
                         &mut d.sheet.height,
                         1.0,
@@ -1283,8 +1317,12 @@ impl CurvefoldApp {
                     }
                 }
             });
+        if !notes.is_empty() {
+            st.last_info = Some(notes.join("; "));
+        }
 
         ui.separator();
+        let metrics_top = ui.cursor().top();
         ui.heading("Metrics");
         if st.analysis_pending() {
             ui.label(RichText::new("metrics and costs: updating when the edit pauses").small());
@@ -1345,7 +1383,7 @@ impl CurvefoldApp {
                 });
         }
         if let Some(e) = &st.build_error {
-            ui.colored_label(Color32::from_rgb(255, 110, 110), e);
+            ui.colored_label(Color32::from_rgb(255, 110, 110), crate::state::gui_words(e));
         }
         if let Some(model) = &st.model {
             if model.diagnostics.is_empty() {
@@ -1359,6 +1397,16 @@ impl CurvefoldApp {
                         }
                     });
             }
+        }
+        // The section is the panel's last: where an edit breaks the model it shrinks to one
+        // line, the scroll area's end moves up, and everything above slid down under the
+        // pointer (the next click at the same place hit another field). It keeps its height
+        // while the model does not build.
+        let height = ui.cursor().top() - metrics_top;
+        if st.model.is_some() {
+            st.metrics_height = height;
+        } else if height < st.metrics_height {
+            ui.add_space(st.metrics_height - height);
         }
         ui.label(
             RichText::new(format!("model rebuilt {} times", st.rebuild_count))
@@ -1463,6 +1511,7 @@ impl CurvefoldApp {
         let drawn = self.file_dialog.is_some();
         self.file_dialog_frame(ctx);
         self.unsaved_prompt(ctx);
+        self.mode_prompt(ctx);
         if !drawn {
             self.file_dialog_frame(ctx);
         }
@@ -1532,6 +1581,44 @@ impl CurvefoldApp {
             }
             // Offered again at the next start.
             _ => {}
+        }
+    }
+
+    /// The question of a CONTROL MODE switch that would leave the design without a valid
+    /// folded form ([`AppState::mode_confirm`]): switch anyway, or keep the mode.
+    fn mode_prompt(&mut self, ctx: &egui::Context) {
+        let Some(c) = self.state.mode_confirm.clone() else {
+            return;
+        };
+        let mut choice = None;
+        let modal = egui::Modal::new(egui::Id::unique("control-mode")).show(ctx, |ui| {
+            ui.set_max_width(480.0);
+            ui.heading(format!(
+                "Switch to \"{}\"?",
+                crate::state::mode_label(c.mode)
+            ));
+            ui.label(format!(
+                "The design would no longer be a valid folded form: {}.",
+                c.why
+            ));
+            ui.label(&c.info);
+            ui.horizontal(|ui| {
+                if ui.button("Switch anyway").clicked() {
+                    choice = Some(true);
+                }
+                let keep = format!("Keep \"{}\"", crate::state::mode_label(c.from));
+                if ui.button(keep).clicked() {
+                    choice = Some(false);
+                }
+            });
+        });
+        if choice.is_none() && modal.should_close() {
+            choice = Some(false);
+        }
+        match choice {
+            Some(true) => self.state.confirm_control_mode(),
+            Some(false) => self.state.mode_confirm = None,
+            None => {}
         }
     }
 
@@ -1906,13 +1993,14 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
             st.reset_selected_crease();
         }
     });
+    if ui
+        .add_enabled(!running && n > 0, egui::Button::new(OPTIMIZE))
+        .clicked()
+    {
+        st.start_optimize();
+    }
+    // The method on its own row: beside OPTIMIZE its label was cut to "metho".
     ui.horizontal(|ui| {
-        if ui
-            .add_enabled(!running && n > 0, egui::Button::new(OPTIMIZE))
-            .clicked()
-        {
-            st.start_optimize();
-        }
         let mut m = st.crease_ui.method;
         ui.add_enabled_ui(!running, |ui| {
             egui::ComboBox::from_label("method")
@@ -2083,8 +2171,13 @@ fn export_mm_row(
     });
 }
 
+/// A number field of the geometry grid: `label`, then its field within `range` (said on
+/// hover). An edit beyond the range is clamped to it (0.01 mm typed as the spacing becomes
+/// 0.1 mm, 1e9 as the crease length ten sheet diagonals): an edit that lands on an end of
+/// the range adds a line saying so to `notes`, for the message bar (a clamp was silent).
 fn drag_row(
     ui: &mut egui::Ui,
+    notes: &mut Vec<String>,
     label: &str,
     v: &mut f64,
     speed: f64,
@@ -2092,24 +2185,39 @@ fn drag_row(
     range: std::ops::RangeInclusive<f64>,
 ) {
     let l = ui.label(label);
-    // An edit beyond the range is clamped to it (0.01 mm typed as the spacing becomes
-    // 0.1 mm): the range is said on hover.
     let said = format!("{} to {}{suffix}", range.start(), range.end());
-    ui.add(
-        egui::DragValue::new(v)
-            .speed(speed)
-            .range(range)
-            // A value outside the range comes from a file: shown as it is (clamping it here
-            // would change the design just by showing it); only edits are clamped.
-            .clamp_existing_to_range(false)
-            .custom_parser(finite_number)
-            .max_decimals(4)
-            .update_while_editing(false)
-            .suffix(suffix),
-    )
-    .labelled_by(l.id)
-    .on_hover_text(said);
+    let (lo, hi) = (*range.start(), *range.end());
+    let before = *v;
+    let r = ui
+        .add(
+            egui::DragValue::new(v)
+                .speed(speed)
+                .range(range)
+                // A value outside the range comes from a file: shown as it is (clamping it here
+                // would change the design just by showing it); only edits are clamped.
+                .clamp_existing_to_range(false)
+                .custom_parser(finite_number)
+                .max_decimals(4)
+                .update_while_editing(false)
+                .suffix(suffix),
+        )
+        .labelled_by(l.id)
+        .on_hover_text(&said);
+    if r.changed() && *v != before && (*v == lo || *v == hi) {
+        let end = if *v == lo { "least" } else { "most" };
+        notes.push(format!(
+            "{label}: {}{suffix}, the {end} it can be ({said})",
+            short_number(*v)
+        ));
+    }
     ui.end_row();
+}
+
+/// `v` as the geometry grid shows it: up to 4 decimals, without trailing zeros.
+fn short_number(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
 }
 
 impl eframe::App for CurvefoldApp {

@@ -126,6 +126,9 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                     .include_y(if y1.is_finite() { y1 } else { 0.0 })
                     .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
                     .y_axis_formatter(y_label)
+                    // s in steps of 1, 2 or 5 × 10ⁿ, as the cost graph's: with steps of 10ⁿ
+                    // a crease of 253 mm (Fig. 11) in a narrow graph had only "0" on its axis.
+                    .x_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
                     // What the title leaves: at a small window it wraps to two or three
                     // lines, and a plot of the height less one line pushed its first
                     // lines out of the panel ("k k2D" with no "curvature").
@@ -228,6 +231,7 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
     Plot::new("plot_crease_cost")
         .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
         .y_axis_formatter(y_label)
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
         .height(plot_height(height, header.response.rect.height()))
         .width(width)
         .x_axis_label("s along the crease (mm)")

@@ -88,6 +88,19 @@ impl ViewPreset {
     }
 }
 
+/// A CONTROL MODE switch waiting for the user's answer ([`AppState::mode_confirm`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModeConfirm {
+    /// The mode asked for.
+    pub mode: ControlMode,
+    /// The mode the design keeps if the user says no.
+    pub from: ControlMode,
+    /// Why the design would not be a valid folded form.
+    pub why: String,
+    /// How the crease would change (as the switch's message says it).
+    pub info: String,
+}
+
 /// What the unsaved-changes prompt is asking about.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PendingAction {
@@ -174,8 +187,14 @@ pub struct AppState {
     pub defer_analysis: bool,
     /// A question waiting for an answer in the unsaved-changes prompt.
     pub pending: Option<PendingAction>,
+    /// A CONTROL MODE switch that would leave a valid design without a valid folded form,
+    /// not applied: the app asks before it applies it ([`AppState::confirm_control_mode`]).
+    pub mode_confirm: Option<ModeConfirm>,
     /// The additional-crease tools (FOLD, RESTRICT, OPTIMIZE …).
     pub crease_ui: CreaseTools,
+    /// The height of the left panel's Metrics section when the model last built, points
+    /// (kept while it does not build, so the panel does not scroll under the pointer).
+    pub metrics_height: f32,
 }
 
 impl AppState {
@@ -211,6 +230,8 @@ impl AppState {
             metrics_for: None,
             defer_analysis: false,
             pending: None,
+            mode_confirm: None,
+            metrics_height: 0.0,
             crease_ui: CreaseTools::default(),
         };
         s.crease_ui.remember(&s.design);
@@ -280,7 +301,7 @@ impl AppState {
                 Ok(()) => self.last_valid = self.design.clone(),
                 Err(e) => {
                     self.last_error = Some(format!(
-                        "{NOT_APPLIED}: {e} (a design files cannot hold; the edit is taken back)"
+                        "{NOT_APPLIED}: {e} (a design cannot hold it; the edit is taken back)"
                     ));
                     self.design = self.last_valid.clone();
                 }
@@ -434,8 +455,24 @@ impl AppState {
     /// The control points keep their values (they satisfy eq. 3.3 in every mode), but
     /// between them the two parameters the mode sets are the ones interpolated, so the
     /// crease between the control points changes a little: how far it moves on the sheet is
-    /// said in [`AppState::last_info`] (undo restores it).
+    /// said in [`AppState::last_info`] (undo restores it). Where that would leave a valid
+    /// design without a valid folded form (fig10d in "derive α": its rulings cross over
+    /// 1553 mm²), the switch is not applied but put in [`AppState::mode_confirm`], for the
+    /// user to confirm ([`AppState::confirm_control_mode`]) or not.
     pub fn set_control_mode(&mut self, mode: ControlMode) {
+        self.switch_control_mode(mode, false);
+    }
+
+    /// Applies the CONTROL MODE switch [`AppState::set_control_mode`] asked about.
+    pub fn confirm_control_mode(&mut self) {
+        if let Some(c) = self.mode_confirm.take() {
+            self.switch_control_mode(c.mode, true);
+        }
+    }
+
+    /// [`AppState::set_control_mode`]; with `force`, also where it breaks the folded form.
+    fn switch_control_mode(&mut self, mode: ControlMode, force: bool) {
+        self.mode_confirm = None;
         let before = crate::view2d::primary_from_design(&self.design);
         let old = self.design.primary.clone();
         self.design.primary.control_mode = mode;
@@ -466,7 +503,7 @@ impl AppState {
         self.last_info = Some(format!(
             "CONTROL MODE: {} is now derived; the control points keep their values, and between them the crease \
              follows the interpolation of the other two: it moved by up to {moved:.2} mm on the sheet, α changed by up to \
-             {:.2}° and dα/ds by up to {rate_pct:.0} % of its largest value (additional creases fold by dα/ds; Undo restores it)",
+             {:.2}° and dα/ds by up to {rate_pct:.0} % of its largest value (additional creases fold by dα/ds). Undo restores it.",
             param_label(mode.derived()),
             d_alpha.to_degrees(),
         ));
@@ -478,7 +515,7 @@ impl AppState {
         let was_valid = matches!(valid(self), Some(Ok(())));
         self.refresh();
         if self.design.primary.control_mode != mode {
-            // Taken back as a design files cannot hold: the banner's error says why.
+            // Taken back as a design cannot hold it: the banner's error says why.
             self.last_info = None;
             return;
         }
@@ -487,11 +524,26 @@ impl AppState {
             Some(Err(limit)) => Some(limit.describe()),
             None => self.build_error.clone(),
         };
-        if let (true, Some(why), Some(info)) = (was_valid, now, self.last_info.as_mut()) {
-            *info = format!(
-                "CONTROL MODE: the design is no longer a valid folded form ({why}); Undo restores it. {}",
-                info.trim_start_matches("CONTROL MODE: ")
-            );
+        if let (true, Some(why)) = (was_valid, now) {
+            let info = self.last_info.take().unwrap_or_default();
+            let info = info.trim_start_matches("CONTROL MODE: ");
+            if !force {
+                // Taken back, to be asked about.
+                let from = old.control_mode;
+                self.design.primary = old;
+                self.fix_selection();
+                self.refresh();
+                self.mode_confirm = Some(ModeConfirm {
+                    mode,
+                    from,
+                    why,
+                    info: info.to_string(),
+                });
+                return;
+            }
+            self.last_info = Some(format!(
+                "CONTROL MODE: the design is no longer a valid folded form ({why}). {info}"
+            ));
         }
     }
 
@@ -789,5 +841,113 @@ mod tests {
         s.design.primary.direction = 0.1;
         s.commit();
         assert!(!s.can_redo());
+    }
+}
+
+/// The design file's field names in an engine or CLI message, said as the GUI's fields
+/// are labelled ("sampling.spacing" → "sampling spacing", "creases[0] (L1)" → "crease L1",
+/// "crease P" → "the primary crease"): the messages are shared with the CLI, whose users
+/// edit the JSON.
+pub fn gui_words(message: &str) -> String {
+    const FIELDS: [(&str, &str); 9] = [
+        ("sampling.spacing", "sampling spacing"),
+        ("sampling.refine", "refine where rulings fan"),
+        ("sampling.smoothing", "fold-angle smoothing"),
+        ("primary.length", "crease length"),
+        ("primary.start", "start"),
+        ("primary.direction", "start direction"),
+        ("sheet.width", "sheet width"),
+        ("sheet.height", "sheet height"),
+        ("field ", ""),
+    ];
+    let mut s = message.to_string();
+    for (json, gui) in FIELDS {
+        s = s.replace(json, gui);
+    }
+    // creases[k] (ID) → crease ID; creases[k].… → crease k + 1's …
+    let mut out = String::with_capacity(s.len());
+    let mut rest = s.as_str();
+    while let Some(at) = rest.find("creases[") {
+        out.push_str(&rest[..at]);
+        let after = &rest[at + "creases[".len()..];
+        let digits = after.chars().take_while(char::is_ascii_digit).count();
+        let tail = &after[digits..];
+        match (after[..digits].parse::<usize>(), tail.strip_prefix("] (")) {
+            (Ok(_), Some(named)) if named.contains(')') => {
+                let end = named.find(')').unwrap_or(0);
+                out.push_str("crease ");
+                out.push_str(&named[..end]);
+                rest = &named[end + 1..];
+            }
+            (Ok(k), None) if tail.starts_with(']') => {
+                out.push_str(&format!("additional crease {}", k + 1));
+                rest = &tail[1..];
+                // .control_points[i][a] → 's control point i + 1 (x or y)
+                if let Some(cp) = rest.strip_prefix(".control_points") {
+                    let index = |t: &str| -> Option<(usize, usize)> {
+                        let t = t.strip_prefix('[')?;
+                        let n = t.chars().take_while(char::is_ascii_digit).count();
+                        let v = t[..n].parse().ok()?;
+                        t[n..].starts_with(']').then_some((v, n + 2))
+                    };
+                    match index(cp) {
+                        Some((i, used)) => {
+                            out.push_str(&format!("'s control point {}", i + 1));
+                            rest = &cp[used..];
+                            if let Some((a, used)) = index(rest) {
+                                out.push_str(if a == 0 { " (x)" } else { " (y)" });
+                                rest = &rest[used..];
+                            }
+                        }
+                        None => {
+                            out.push_str("'s control points");
+                            rest = cp;
+                        }
+                    }
+                } else if let Some(field) = rest.strip_prefix('.') {
+                    out.push_str("'s ");
+                    rest = field;
+                }
+            }
+            _ => {
+                out.push_str("creases[");
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out.replace("crease P ", "the primary crease ")
+        .replace("crease P:", "the primary crease:")
+        .replace("crease P)", "the primary crease)")
+}
+
+#[cfg(test)]
+mod words_tests {
+    use super::gui_words;
+
+    #[test]
+    fn messages_name_the_gui_s_fields() {
+        assert_eq!(
+            gui_words("or sample finer (sampling.spacing, sampling.refine)"),
+            "or sample finer (sampling spacing, refine where rulings fan)"
+        );
+        assert_eq!(
+            gui_words("creases[0] (L1): it crosses crease P near (1.0, 2.0) mm"),
+            "crease L1: it crosses the primary crease near (1.0, 2.0) mm"
+        );
+        assert_eq!(
+            gui_words("field creases[1].control_points[2][0]: not finite"),
+            "additional crease 2's control point 3 (x): not finite"
+        );
+        assert_eq!(
+            gui_words("creases[0].control_points: too few"),
+            "additional crease 1's control points: too few"
+        );
+        assert_eq!(
+            gui_words("creases[3].side: bad"),
+            "additional crease 4's side: bad"
+        );
+        assert_eq!(gui_words("crease PL1 stays"), "crease PL1 stays");
+        assert_eq!(gui_words("creases[x"), "creases[x");
     }
 }

@@ -377,6 +377,9 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         painter.circle_stroke(c, r, stroke);
     }
     bottom_texts.extend(warnings.into_iter().map(|w| (w, WARNING)));
+    for (t, _) in &mut bottom_texts {
+        *t = crate::state::gui_words(t);
+    }
     let top_texts: Vec<(String, Color32)> = [
         fold_mode.then_some("FOLD: drag on the sheet to draw a crease (right-drag pans)"),
         trim_mode.then_some(TRIM_NOTE),
@@ -495,9 +498,9 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     // (the texts are painted, not widgets: they never take the pointer).
     let wrap = (rect.width() - 12.0).max(40.0);
     let pointer = ui.input(|i| i.pointer.hover_pos());
-    let band = |at: Pos2, galley: &std::sync::Arc<egui::Galley>, color: Color32| {
+    let band = |at: Pos2, galley: &std::sync::Arc<egui::Galley>, color: Color32, fade: bool| {
         let r = Rect::from_min_size(at, galley.size()).expand(2.0);
-        let faded = pointer.is_some_and(|p| r.expand(HANDLE_REACH).contains(p));
+        let faded = fade || pointer.is_some_and(|p| r.expand(HANDLE_REACH).contains(p));
         let (back, text) = if faded {
             (
                 Color32::from_black_alpha(40),
@@ -512,14 +515,48 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     let mut y = rect.top() + 5.0;
     for (t, color) in top_texts {
         let galley = painter.layout(t, egui::FontId::proportional(TEXT_SIZE), color, wrap);
-        band(Pos2::new(rect.left() + 6.0, y), &galley, color);
+        band(Pos2::new(rect.left() + 6.0, y), &galley, color, false);
         y += galley.size().y + 4.0;
     }
+    // The error and warnings take at most [`BOTTOM_TEXTS_SHARE`] of the canvas: beyond
+    // that each is one line, cut with "…" (at 800 × 600 fig12's four covered 80 % of the
+    // sheet); the pointer on any of them fades them all, so the sheet under them shows.
+    let layout = |t: &str, color: Color32, one_line: bool| {
+        let mut job = egui::text::LayoutJob::simple(
+            t.to_string(),
+            egui::FontId::proportional(TEXT_SIZE),
+            color,
+            wrap,
+        );
+        if one_line {
+            job.wrap.max_rows = 1;
+            job.wrap.break_anywhere = true;
+            job.wrap.overflow_character = Some('…');
+        }
+        painter.layout_job(job)
+    };
+    let mut galleys: Vec<_> = (bottom_texts.iter())
+        .map(|(t, c)| (layout(t, *c, false), *c))
+        .collect();
+    let height = |g: &[(std::sync::Arc<egui::Galley>, Color32)]| -> f32 {
+        g.iter().map(|(g, _)| g.size().y + 4.0).sum()
+    };
+    if height(&galleys) > BOTTOM_TEXTS_SHARE * rect.height() {
+        galleys = (bottom_texts.iter())
+            .map(|(t, c)| (layout(t, *c, true), *c))
+            .collect();
+    }
+    let total = height(&galleys);
+    let area = Rect::from_min_max(
+        Pos2::new(rect.left(), rect.bottom() - 4.0 - total),
+        rect.right_bottom(),
+    )
+    .expand(HANDLE_REACH);
+    let fade = pointer.is_some_and(|p| area.contains(p));
     let mut bottom = rect.bottom() - 4.0;
-    for (t, color) in bottom_texts.into_iter().rev() {
-        let galley = painter.layout(t, egui::FontId::proportional(TEXT_SIZE), color, wrap);
+    for (galley, color) in galleys.into_iter().rev() {
         bottom -= galley.size().y;
-        band(Pos2::new(rect.left() + 6.0, bottom), &galley, color);
+        band(Pos2::new(rect.left() + 6.0, bottom), &galley, color, fade);
         bottom -= 4.0;
     }
     for (c, r, stroke) in rings {
@@ -539,6 +576,9 @@ pub fn three_digits(a: f64) -> String {
 const HANDLE_REACH: f32 = 9.0;
 /// Opacity of a faded text.
 const TEXT_FADED: f32 = 0.25;
+/// Most of the crease-pattern view's height its error and warnings take, wrapped; beyond
+/// it each is cut to one line.
+const BOTTOM_TEXTS_SHARE: f32 = 0.3;
 
 /// How the crease-pattern view is navigated (shown over it).
 pub const NAVIGATION_HINT: &str = "scroll: zoom · drag, right-drag: pan · double-click: fit all";

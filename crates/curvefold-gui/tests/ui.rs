@@ -144,6 +144,9 @@ fn switching_control_mode_keeps_eq_3_3() {
     h.run();
     h.get_by_label("derive α").click();
     h.run();
+    // fig10d in "derive α" is no valid folded form: asked first.
+    h.get_by_label("Switch anyway").click();
+    h.run();
     let st = &h.state().state;
     assert_eq!(st.design.primary.control_mode, ControlMode::DeriveAlpha);
     assert_ne!(
@@ -665,6 +668,67 @@ fn typed_values_keep_to_the_limits_and_nan_is_no_edit() {
         type_into(&mut h, field, "inf");
     }
     assert_eq!(h.state().state.design, before);
+}
+
+/// A geometry field's edit clamped to its range says so (it was silent), and the crease
+/// length's range is the design's (ten sheet diagonals): 1e9 typed was clamped to 250 km,
+/// then refused, reporting 250000 as what was typed.
+#[test]
+fn a_clamped_geometry_edit_says_so() {
+    let mut h = harness();
+    type_into(&mut h, "crease length", "1e9");
+    let st = &h.state().state;
+    let longest = 10.0 * st.design.sheet.width.hypot(st.design.sheet.height);
+    assert!(
+        (st.design.primary.length - longest).abs() < 1e-9,
+        "{}",
+        st.design.primary.length
+    );
+    assert_eq!(st.last_error, None);
+    let info = st.last_info.clone().unwrap_or_default();
+    assert!(
+        info.starts_with("crease length: 2828.4271 mm, the most it can be (1 to 2828.42712474619"),
+        "{info}"
+    );
+    type_into(&mut h, "sheet width", "-5");
+    let info = h.state().state.last_info.clone().unwrap_or_default();
+    assert!(
+        info.starts_with("sheet width: 1 mm, the least it can be"),
+        "{info}"
+    );
+    // An edit within the range says nothing of the kind.
+    h.state_mut().state.last_info = None;
+    type_into(&mut h, "sheet width", "150");
+    assert_eq!(h.state().state.last_info, None);
+}
+
+/// The Metrics section, the left panel's last, keeps its height while the model does not
+/// build: shrunk to one error line, it moved everything above it under the pointer of a
+/// panel scrolled to its end.
+#[test]
+fn the_metrics_section_keeps_its_height_while_the_model_does_not_build() {
+    let mut h = harness();
+    h.run();
+    let built = h.state().state.metrics_height;
+    assert!(built > 200.0, "{built}");
+    // A crease too short to sample: no model.
+    h.state_mut().state.design.primary.start = [0.0, 0.0];
+    h.state_mut().state.design.primary.direction = std::f64::consts::PI;
+    h.run();
+    h.run();
+    assert!(
+        h.state().state.model.is_none(),
+        "{:?}",
+        h.state().state.build_error
+    );
+    assert_eq!(h.state().state.metrics_height, built);
+    let end = h.get_by_label_contains("model rebuilt").rect().bottom();
+    let heading = h.get_by_label("Metrics").rect().top();
+    assert!(
+        end - heading >= built - 30.0,
+        "{} of {built}",
+        end - heading
+    );
 }
 
 #[test]
@@ -1213,6 +1277,8 @@ fn switching_control_mode_says_how_far_the_crease_moved() {
     h.run();
     h.get_by_label("derive α").click();
     h.run();
+    h.get_by_label("Switch anyway").click();
+    h.run();
     let info = h.state().state.last_info.clone().unwrap_or_default();
     let moved: f64 = info
         .split("moved by up to ")
@@ -1573,19 +1639,46 @@ fn recovered_work_on_an_imported_fold_keeps_its_name() {
 }
 
 /// Switching fig10d to "derive α" changes how α runs between the control points, and with
-/// it the additional creases' folding: the message says first that the design is no longer
-/// a valid folded form (it led with "moved by up to 0.01 mm"); Undo restores it.
+/// it the additional creases' folding: its rulings cross over 1553 mm². The switch is not
+/// applied but asked about ("Switch anyway" / "Keep"); applied, the message says first that
+/// the design is no longer a valid folded form (it led with "moved by up to 0.01 mm"), and
+/// "Undo restores it" once.
 #[test]
-fn a_control_mode_that_breaks_the_folded_form_says_so_first() {
+fn a_control_mode_that_breaks_the_folded_form_asks_first() {
     let mut h = harness_with(state::default_design());
+    let before = h.state().state.design.clone();
     h.state_mut()
         .state
         .set_control_mode(ControlMode::DeriveAlpha);
     h.run();
-    let info = h.state().state.last_info.clone().unwrap_or_default();
+    assert_eq!(
+        h.state().state.design,
+        before,
+        "not applied before the answer"
+    );
+    let asked = h.state().state.mode_confirm.clone().expect("asked");
+    assert_eq!(
+        (asked.mode, asked.from),
+        (ControlMode::DeriveAlpha, ControlMode::DeriveK2d)
+    );
+    h.get_by_label("Switch to \"derive α\"?");
+    h.get_by_label("Keep \"derive k2D\"").click();
+    h.run();
+    assert_eq!(h.state().state.mode_confirm, None);
+    assert_eq!(h.state().state.design, before, "kept");
+    // Asked again and confirmed.
+    h.state_mut()
+        .state
+        .set_control_mode(ControlMode::DeriveAlpha);
+    h.run();
+    h.get_by_label("Switch anyway").click();
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.design.primary.control_mode, ControlMode::DeriveAlpha);
+    let info = st.last_info.clone().unwrap_or_default();
     assert!(
         info.starts_with("CONTROL MODE: the design is no longer a valid folded form (")
-            && info.contains("Undo restores it"),
+            && info.matches("Undo restores it").count() == 1,
         "{info}"
     );
     // A switch that keeps it valid says nothing of the kind.
