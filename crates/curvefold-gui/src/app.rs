@@ -5,8 +5,8 @@ use crate::filedialog::{self, FileDialog, Outcome};
 use crate::files::{self, Autosave, ExportItem, ExportKind};
 use crate::portal;
 use crate::state::{
-    AppState, PendingAction, ViewPreset, mode_label, param_label, param_limit, param_range,
-    param_unit,
+    AppState, NOT_APPLIED, PendingAction, ViewPreset, mode_label, param_label, param_limit,
+    param_range, param_unit,
 };
 use curvefold_engine::design::limits;
 use curvefold_engine::{ControlMode, Design, Param};
@@ -344,6 +344,11 @@ impl CurvefoldApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
+        if let Some(text) = not_a_number() {
+            self.state.last_error = Some(format!(
+                "{NOT_APPLIED}: {text:?} is not a finite number (the field keeps its value)"
+            ));
+        }
         self.state.refresh();
         egui::Panel::bottom("graphs")
             .resizable(false)
@@ -1170,7 +1175,7 @@ impl CurvefoldApp {
                 egui::Slider::new(&mut v, param_range(p))
                     .text(PARAMETER_VALUE)
                     .clamping(egui::SliderClamping::Never)
-                    .custom_parser(finite_number)
+                    .custom_parser(noted_number)
                     .fixed_decimals(decimals)
                     // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
                     // built k = 0 on the way, and undo stepped through "0", "0.0", …).
@@ -1185,7 +1190,7 @@ impl CurvefoldApp {
                         // 1e9 set k to it, and the model failed on it.
                         .range(param_limit(p))
                         .clamp_existing_to_range(false)
-                        .custom_parser(finite_number)
+                        .custom_parser(noted_number)
                         .max_decimals(6)
                         .update_while_editing(false)
                         .suffix(format!(" {}", param_unit(p))),
@@ -2147,6 +2152,28 @@ pub fn finite_number(text: &str) -> Option<f64> {
     text.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
+thread_local! {
+    /// The text a field of [`noted_number`] could not read, until the frame says so.
+    static NOT_A_NUMBER: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// [`finite_number`] for the fields that read their text once, when it is entered
+/// (`update_while_editing(false)`): text that is no finite number is kept for
+/// [`not_a_number`] to report (the field keeps its value; "abc" or "nan" typed was dropped
+/// without a word).
+pub fn noted_number(text: &str) -> Option<f64> {
+    let v = finite_number(text);
+    if v.is_none() && !text.trim().is_empty() {
+        NOT_A_NUMBER.with(|n| *n.borrow_mut() = Some(text.trim().to_string()));
+    }
+    v
+}
+
+/// The text a [`noted_number`] field could not read since the last call, if any.
+pub fn not_a_number() -> Option<String> {
+    NOT_A_NUMBER.with(|n| n.borrow_mut().take())
+}
+
 /// A length (mm) of the Export menu: `label`, then its field within `range`, `hover` on it.
 fn export_mm_row(
     ui: &mut egui::Ui,
@@ -2196,7 +2223,7 @@ fn drag_row(
                 // A value outside the range comes from a file: shown as it is (clamping it here
                 // would change the design just by showing it); only edits are clamped.
                 .clamp_existing_to_range(false)
-                .custom_parser(finite_number)
+                .custom_parser(noted_number)
                 .max_decimals(4)
                 .update_while_editing(false)
                 .suffix(suffix),

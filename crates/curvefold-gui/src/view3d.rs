@@ -106,6 +106,7 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
 
     // Camera input.
     let shift = ui.input(|i| i.modifiers.shift);
+    let selected_s = st.control_s(st.selected_cp);
     let view = &mut st.view;
     if resp.dragged_by(egui::PointerButton::Secondary)
         || resp.dragged_by(egui::PointerButton::Middle)
@@ -257,6 +258,16 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         }
     }
     painter.add(egui::Shape::mesh(mesh));
+    // The selected control point on the folded crease, as on the pattern (the paper's
+    // Fig. 5 marks it in both views).
+    if let Some(p) = point_at_s(&model.primary.s, &model.primary.points_3d, selected_s) {
+        painter.circle(
+            screen(apply(&rot, p - target)),
+            5.5,
+            Color32::from_rgb(255, 210, 0),
+            egui::Stroke::new(1.2, Color32::BLACK),
+        );
+    }
     painter.text(
         rect.left_top() + Vec2::new(6.0, 4.0),
         egui::Align2::LEFT_TOP,
@@ -275,6 +286,26 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     painter.galley(at, hint, Color32::from_gray(150));
 }
 
+/// The point at arc length `s` of the polygon `points` with arc lengths `ss` (increasing),
+/// linearly between its vertices; `None` off its ends (a crease clipped by the sheet).
+fn point_at_s(ss: &[f64], points: &[DVec3], s: f64) -> Option<DVec3> {
+    if ss.len() < 2 || ss.len() != points.len() {
+        return None;
+    }
+    let (first, last) = (ss[0], ss[ss.len() - 1]);
+    if !(first - 1e-9..=last + 1e-9).contains(&s) {
+        return None;
+    }
+    let i = ss.partition_point(|&x| x < s).clamp(1, ss.len() - 1);
+    let (a, b) = (ss[i - 1], ss[i]);
+    let t = if b > a {
+        ((s - a) / (b - a)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    Some(points[i - 1].lerp(points[i], t))
+}
+
 /// Appends a line of `width` points from `a` to `b` as a quad.
 fn add_line(mesh: &mut Mesh, a: Pos2, b: Pos2, width: f32, color: Color32) {
     let d = b - a;
@@ -290,4 +321,23 @@ fn add_line(mesh: &mut Mesh, a: Pos2, b: Pos2, width: f32, color: Color32) {
     mesh.colored_vertex(b + n, color);
     mesh.add_triangle(i0, i0 + 1, i0 + 2);
     mesh.add_triangle(i0, i0 + 2, i0 + 3);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::point_at_s;
+    use curvefold_engine::DVec3;
+
+    #[test]
+    fn a_point_at_an_arc_length_lies_on_the_polygon() {
+        let ss = [0.0, 1.0, 3.0];
+        let pts = [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 2.0, 0.0)];
+        assert_eq!(point_at_s(&ss, &pts, 0.0), Some(DVec3::ZERO));
+        assert_eq!(point_at_s(&ss, &pts, 0.5), Some(DVec3::new(0.5, 0.0, 0.0)));
+        assert_eq!(point_at_s(&ss, &pts, 2.0), Some(DVec3::new(1.0, 1.0, 0.0)));
+        assert_eq!(point_at_s(&ss, &pts, 3.0), Some(DVec3::new(1.0, 2.0, 0.0)));
+        assert_eq!(point_at_s(&ss, &pts, 3.5), None);
+        assert_eq!(point_at_s(&ss[..1], &pts[..1], 0.0), None);
+        assert_eq!(point_at_s(&ss, &pts[..2], 0.0), None);
+    }
 }

@@ -666,8 +666,24 @@ fn typed_values_keep_to_the_limits_and_nan_is_no_edit() {
     for field in ["k =", "start x"] {
         type_into(&mut h, field, "nan");
         type_into(&mut h, field, "inf");
+        // Said (it was dropped without a word), as is text that is no number.
+        let err = h.state().state.last_error.clone().unwrap_or_default();
+        assert!(
+            err.contains("\"inf\" is not a finite number"),
+            "{field}: {err}"
+        );
+        type_into(&mut h, field, "abc");
+        let err = h.state().state.last_error.clone().unwrap_or_default();
+        assert!(
+            err.contains("\"abc\" is not a finite number"),
+            "{field}: {err}"
+        );
     }
     assert_eq!(h.state().state.design, before);
+    // A number typed is no such error.
+    h.state_mut().state.last_error = None;
+    type_into(&mut h, "start x", "10");
+    assert_eq!(h.state().state.last_error, None);
 }
 
 /// A geometry field's edit clamped to its range says so (it was silent), and the crease
