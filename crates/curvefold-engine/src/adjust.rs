@@ -89,12 +89,19 @@ fn mean_of(along: &[[f64; 3]], col: usize) -> f64 {
 /// mirrored strips and far sides left open, as they were at its start. Without it the search
 /// traded a valid design for a lower torsion cost with 11 813 mm² of crossings (fig10d's
 /// L1), and on fig12 L1's torsion for 1 240 mm² of crossings and a 55 mm tear in L2.
+/// The crease's own far strip may not cross more than it did either: on fig12, whose L2
+/// crossed over 32 mm², L1's angle cost was lowered by moving those crossings into L1's
+/// strip (the side's total fell from 31.99 to 31.92 mm²).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Guard {
     /// The creases of the side, as bits of their indices in [`Model::crease_ids`].
     pub creases: u64,
     /// The crossed area of their far strips allowed, mm².
     pub area: f64,
+    /// The crease moved (its index in [`Model::crease_ids`]).
+    pub own: u16,
+    /// The crossed area of its own far strip allowed, mm².
+    pub own_area: f64,
     /// Whether far strips placed as mirror images are allowed.
     pub mirrored: bool,
     /// Whether a far side that is not closed is allowed.
@@ -109,25 +116,40 @@ impl Guard {
 
     /// Whether a side's figures ([`side_figures`]) break the guard: more crossed area, or a
     /// mirrored strip or open far side where none was allowed.
-    fn broken_by(&self, (area, mirrored, open): (f64, bool, bool)) -> bool {
-        area > self.area + 1e-9 || (mirrored && !self.mirrored) || (open && !self.open)
+    fn broken_by(&self, (area, own, mirrored, open): Figures) -> bool {
+        area > self.area + 1e-9
+            || own > self.own_area + 1e-9
+            || (mirrored && !self.mirrored)
+            || (open && !self.open)
     }
 }
 
-/// The guard's figures of a side: the crossed area of the strips of its creases, whether
-/// any has mirrored strips, whether any far side is open.
+/// A side's figures for its [`Guard`] ([`side_figures`]): the crossed area of its creases'
+/// strips, that of the moved crease's own strip (mm²), whether any has mirrored strips,
+/// whether any far side is open.
+type Figures = (f64, f64, bool, bool);
+
+/// The guard's figures of a side whose creases' strips are `polygons`, the moved crease's
+/// own among them `own`.
 fn side_figures<'a>(
     g: &Guard,
     polygons: Vec<Vec<DVec2>>,
+    own: Vec<Vec<DVec2>>,
     creases: impl IntoIterator<Item = &'a AdditionalCreaseData>,
-) -> (f64, bool, bool) {
+) -> Figures {
     let area = crate::overlap::crossed_area(polygons.iter().map(Vec::as_slice));
+    // (No crossing on the side: none on the strip either.)
+    let own = if area > 0.0 {
+        crate::overlap::crossed_area(own.iter().map(Vec::as_slice))
+    } else {
+        0.0
+    };
     let (mut mirrored, mut open) = (false, false);
     for c in creases.into_iter().filter(|c| g.holds(c.index)) {
         mirrored |= !c.far_mirrored.is_empty();
         open |= !c.closed;
     }
-    (area, mirrored, open)
+    (area, own, mirrored, open)
 }
 
 /// The [`Guard`] of crease `k`'s side of `design`, with the figures of its model `start`
@@ -140,22 +162,28 @@ fn side_guard(design: &Design, k: usize, start: Option<&Model>) -> Guard {
     let mut g = Guard {
         creases,
         area: f64::INFINITY,
+        own: (k + 1).min(u16::MAX as usize) as u16,
+        own_area: f64::INFINITY,
         mirrored: true,
         open: true,
     };
     if let Some(m) = start {
-        (g.area, g.mirrored, g.open) = figures_of(&g, m);
+        (g.area, g.own_area, g.mirrored, g.open) = figures_of(&g, m);
     }
     g
 }
 
 /// The guard's figures of `model` ([`side_figures`]).
-fn figures_of(g: &Guard, model: &Model) -> (f64, bool, bool) {
-    let polygons = (0..model.faces.len())
-        .filter(|&i| g.holds(model.faces[i].crease))
-        .map(|i| model.face_polygon(i))
-        .collect();
-    side_figures(g, polygons, &model.creases)
+fn figures_of(g: &Guard, model: &Model) -> Figures {
+    let of = |pick: &dyn Fn(u16) -> bool| -> Vec<Vec<DVec2>> {
+        (0..model.faces.len())
+            .filter(|&i| pick(model.faces[i].crease))
+            .map(|i| model.face_polygon(i))
+            .collect()
+    };
+    let polygons = of(&|c| g.holds(c));
+    let own = of(&|c| c == g.own);
+    side_figures(g, polygons, own, &model.creases)
 }
 
 /// Whether RESTRICT's move of crease `k` from `design` to the model `moved` keeps its side's
@@ -212,7 +240,7 @@ fn area_of(terms: Terms, strip: &[Vec<DVec2>]) -> f64 {
 fn guard_penalty(
     guard: Option<Guard>,
     kind: CostKind,
-    figures: impl FnOnce(&Guard) -> (f64, bool, bool),
+    figures: impl FnOnce(&Guard) -> Figures,
 ) -> f64 {
     let Some(g) = guard.filter(|_| kind != CostKind::Area) else {
         return 0.0;
@@ -251,7 +279,12 @@ fn side_cost(view: &CreaseView<'_>, kind: CostKind, terms: Terms) -> f64 {
         CostKind::Area => area_of(terms, &view.strip_polygons()),
     };
     let guarded = guard_penalty(terms.guard, kind, |g| {
-        side_figures(g, view.side_polygons(|i| g.holds(i)), view.side_creases())
+        side_figures(
+            g,
+            view.side_polygons(|i| g.holds(i)),
+            view.strip_polygons(),
+            view.side_creases(),
+        )
     });
     cost + if c.closed { 0.0 } else { OPEN_PENALTY } + guarded
 }
@@ -697,53 +730,59 @@ pub fn optimize_with(
     let guard = (kind != CostKind::Area).then(|| side_guard(design, k, start.as_ref()));
     let terms = Terms { guard, steer: true };
     let mut evals = 0usize;
-    // First on the costs without the self-intersection test (its penalty walls off paths
-    // that pass through piercing designs on the way to ones that do not); where the faces the
-    // crease's moves place anew and the sheet pass through each other, on from there with it.
     let mut trail = Vec::new();
-    let first = search(
-        &rebuilder,
-        (design, 0),
-        (k, kind, method, terms),
-        (max_evals, progress),
-        (false, range.as_ref()),
-        (&mut evals, &mut trail),
-    );
-    let mut d = first.design.clone();
-    // (`first.pierced` is tested wherever the search ends, the start included.)
-    if first.pierced == Some(true) {
-        // The best design on the way that does not pierce (or the start), against what the
-        // search with the penalty finds on from the end of the way: the lower full cost wins.
-        let fallback = trail
-            .iter()
-            .filter(|s| s.pierced == Some(false))
-            .min_by(|a, b| a.cost.total_cmp(&b.cost))
-            .map(|s| (s.design.clone(), s.cost))
-            .unwrap_or_else(|| {
-                let full = start.as_ref().map_or(f64::INFINITY, |m| {
-                    model_cost_with(m, (k, kind, terms), f64::INFINITY)
-                });
-                (design.clone(), full)
-            });
-        // (With the budget spent, the fallback: the evaluation count stays within it.)
-        d = if evals < max_evals {
-            let onwards = search(
-                &rebuilder,
-                (&first.design, first.depth),
-                (k, kind, method, terms),
-                (max_evals, progress),
-                (true, range.as_ref()),
-                (&mut evals, &mut trail),
-            );
-            if onwards.cost <= fallback.1 {
-                onwards.design
-            } else {
-                fallback.0
-            }
-        } else {
-            fallback.0
-        };
+    // For the torsion and angle costs, Best is the paper's search whole (both its passes
+    // below), then the pattern search whole with what is left of the budget, the better
+    // kept: the result is never worse than the paper's search's, whatever the budget. (With
+    // the pattern search inside the first pass, a start that passes through itself left
+    // the second pass no budget: fig10d-perturbed's R1 ended at 0.000664 1/mm, passing
+    // through itself, against the paper's search's 0.000343 1/mm.)
+    let plans: &[(Method, bool)] = match (method, kind) {
+        (Method::Best, CostKind::Torsion | CostKind::Angle) => {
+            &[(Method::Search, false), (Method::Best, true)]
+        }
+        _ => &[(method, false)],
+    };
+    let mut found: Vec<Design> = Vec::new();
+    for &(plan, pattern_only) in plans {
+        if !found.is_empty() && evals >= max_evals {
+            break;
+        }
+        found.push(two_passes(
+            &rebuilder,
+            design,
+            (k, kind, plan, terms, pattern_only),
+            (max_evals, &mut *progress),
+            (start.as_ref(), range.as_ref()),
+            (&mut evals, &mut trail),
+        ));
     }
+    let mut d = match &found[..] {
+        [one] => one.clone(),
+        [paper, other] => {
+            // The lower cost as reported: the chosen cost, with the penalties of an open far
+            // side and of a sheet that passes through itself anywhere; the paper's of equals.
+            let score = |d: &Design| {
+                let Ok(m) = rebuilder.borrow_mut().build(d, 0.0) else {
+                    return f64::INFINITY;
+                };
+                let through = crate::collide::first_piercing(&m).is_some();
+                costs(&m, k).map_or(f64::INFINITY, |c| c.get(kind))
+                    + if far_side_open(&m, k) {
+                        OPEN_PENALTY
+                    } else {
+                        0.0
+                    }
+                    + if through { THROUGH_PENALTY } else { 0.0 }
+            };
+            if score(other) < score(paper) {
+                other.clone()
+            } else {
+                paper.clone()
+            }
+        }
+        _ => design.clone(),
+    };
     debug_assert!(d == *design || trail.iter().any(|s| s.design == d));
     // The moves reported are those on the way to the design returned (a search that ends
     // back at its start, or at a design on its way, made others too).
@@ -1000,6 +1039,65 @@ impl Keep {
     }
 }
 
+/// OPTIMIZE's two passes with one plan (`method`; with `pattern_only`, Best's pattern search
+/// and compass moves without the paper's search first): a search on the costs without the
+/// self-intersection test (its penalty walls off paths that pass through piercing designs on
+/// the way to ones that do not), then, where the faces the crease's moves place anew and the
+/// sheet pass through each other, on from there with it. Returns the design it ends at;
+/// counts into `evals` and appends every design it moves to onto `trail`.
+fn two_passes(
+    rebuilder: &RefCell<Rebuilder>,
+    design: &Design,
+    (k, kind, method, terms, pattern_only): (usize, CostKind, Method, Terms, bool),
+    (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
+    (start, range): (Option<&Model>, Option<&Keep>),
+    (evals, trail): (&mut usize, &mut Vec<Step>),
+) -> Design {
+    let from = trail.len();
+    let first = search(
+        rebuilder,
+        (design, 0),
+        (k, kind, method, terms, pattern_only),
+        (max_evals, &mut *progress),
+        (false, range),
+        (&mut *evals, &mut *trail),
+    );
+    // (`first.pierced` is tested wherever the search ends, the start included.)
+    if first.pierced != Some(true) {
+        return first.design;
+    }
+    // The best design on this pass's way that does not pierce (or the start), against what
+    // the search with the penalty finds on from the end of the way: the lower full cost wins.
+    let fallback = trail[from..]
+        .iter()
+        .filter(|s| s.pierced == Some(false))
+        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .map(|s| (s.design.clone(), s.cost))
+        .unwrap_or_else(|| {
+            let full = start.map_or(f64::INFINITY, |m| {
+                model_cost_with(m, (k, kind, terms), f64::INFINITY)
+            });
+            (design.clone(), full)
+        });
+    // (With the budget spent, the fallback: the evaluation count stays within it.)
+    if *evals >= max_evals {
+        return fallback.0;
+    }
+    let onwards = search(
+        rebuilder,
+        (&first.design, first.depth),
+        (k, kind, method, terms, pattern_only),
+        (max_evals, progress),
+        (true, range),
+        (evals, trail),
+    );
+    if onwards.cost <= fallback.1 {
+        onwards.design
+    } else {
+        fallback.0
+    }
+}
+
 /// The design OPTIMIZE for the area cost returns, and the number of moves that led to it
 /// ([`Step::depth`]):
 /// of the start and the designs on the search's way (`trail`, in order; where it ended is
@@ -1062,7 +1160,7 @@ struct Step {
 fn search(
     rebuilder: &RefCell<Rebuilder>,
     (design, depth): (&Design, usize),
-    (k, kind, method, terms): (usize, CostKind, Method, Terms),
+    (k, kind, method, terms, pattern_only): (usize, CostKind, Method, Terms, bool),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
     (through, range): (bool, Option<&Keep>),
     (evals, trail): (&mut usize, &mut Vec<Step>),
@@ -1277,6 +1375,10 @@ fn search(
                     if more(&at, *evals) {
                         compass(&mut other, COMPASS_STEP, false, evals, trail, progress);
                     }
+                } else if pattern_only {
+                    // After the paper's search whole (see `optimize_with`).
+                    pattern(&mut at, evals, trail, progress);
+                    compass(&mut at, 0.5 * COMPASS_STEP, true, evals, trail, progress);
                 } else {
                     // The paper's search first: where it spends the budget, the result is
                     // the paper's search's.
@@ -1339,6 +1441,8 @@ mod tests {
                             .filter(|(_, c)| c.side == side)
                             .fold(0, |m, (i, _)| m | 1 << (i + 1)),
                         area: 0.0,
+                        own: (k + 1) as u16,
+                        own_area: 0.0,
                         mirrored: false,
                         open: false,
                     }),

@@ -679,3 +679,67 @@ fn restrict_on_torsion_decides_as_the_whole_cost_does() {
         "{refused_early} refused, {taken} taken"
     );
 }
+
+/// Best is never worse than the paper's search for the torsion and angle costs, whatever
+/// the budget: it runs the paper's search whole first. From the perturbed fig10d, whose
+/// start passes through itself, Best with the pattern search inside the paper's first pass
+/// left the second pass no budget and ended at 0.000664 1/mm passing through itself, where
+/// the paper's search ends at 0.000343 1/mm.
+#[test]
+fn best_is_never_worse_than_the_paper_s_search() {
+    let d = perturbed();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let fig12: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    for (design, k, kind, budget) in [
+        (&d, r1, CostKind::Torsion, 4000),
+        (&d, r1, CostKind::Torsion, 600),
+        (&fig12, 0, CostKind::Torsion, 4000),
+    ] {
+        let run = |method| optimize(design, k, kind, Options::new(method, budget)).1;
+        let (paper, best) = (run(Method::Search), run(Method::Best));
+        let (p, b) = (paper.after.unwrap(), best.after.unwrap());
+        assert!(
+            b.get(kind) <= p.get(kind) + 1e-12 && best.passes_through[1] <= paper.passes_through[1],
+            "k {k} {kind:?} at {budget}: best {} (through {}) against the paper's {} (through {})",
+            b.get(kind),
+            best.passes_through[1],
+            p.get(kind),
+            paper.passes_through[1]
+        );
+        assert!(best.evaluations <= budget);
+    }
+}
+
+/// The torsion and angle costs are lowered without crossings on the crease's own strip,
+/// also where another crease of its side crosses: on fig12 (L2 crossing over 32 mm²) L1's
+/// angle cost was lowered by moving those crossings into L1's strip (31.9 mm², the side's
+/// total a little lower than at the start).
+#[test]
+fn optimize_adds_no_crossing_to_its_own_strip_where_the_side_already_crosses() {
+    let d: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    let l1 = d.creases.iter().position(|c| c.id == "L1").unwrap();
+    let start = build(&d, 0.0).unwrap();
+    assert_eq!(costs(&start, l1).unwrap().area, 0.0);
+    assert!(
+        start
+            .creases
+            .iter()
+            .any(|c| c.id == "L2" && c.crossing.contains(&true))
+    );
+    for kind in [CostKind::Angle, CostKind::Torsion] {
+        let (out, r) = optimize(&d, l1, kind, Options::new(Method::Best, 4000));
+        let after = r.after.unwrap();
+        assert!(
+            after.get(kind) < r.before.unwrap().get(kind),
+            "{kind:?}: lowered"
+        );
+        let m = build(&out, 0.0).unwrap();
+        assert_eq!(costs(&m, l1).unwrap().area, 0.0, "{kind:?}: L1 crosses");
+    }
+}
