@@ -164,7 +164,7 @@ enum Command {
         #[arg(long)]
         range: bool,
         /// Number of frames to export.
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, value_parser = parse_frames)]
         frames: Option<usize>,
         /// First frame's T (default -1, the flat sheet).
         #[arg(long, default_value_t = -1.0, allow_hyphen_values = true)]
@@ -205,7 +205,7 @@ enum Command {
         #[arg(long, value_enum, default_value = "best")]
         method: MethodArg,
         /// Most model evaluations (at least 1: the start's).
-        #[arg(long, default_value_t = 4000, value_parser = clap::value_parser!(u64).range(1..), allow_hyphen_values = true)]
+        #[arg(long, default_value_t = 4000, value_parser = parse_max_evals, allow_hyphen_values = true)]
         max_evals: u64,
         /// Let the foldable range shrink. By default a move is taken only where the moved
         /// design still folds and unfolds at least as far as the start (to 4 decimals of T;
@@ -256,7 +256,7 @@ enum Command {
         fold: Option<f64>,
         /// Image width, pixels, 64 to 8192 (the height is half of it for "both", three
         /// quarters for the others).
-        #[arg(long, default_value_t = 1600, allow_hyphen_values = true)]
+        #[arg(long, default_value_t = 1600, allow_hyphen_values = true, value_parser = parse_width)]
         width: u32,
     },
     /// Export every design (*.json) in a folder, in parallel.
@@ -275,7 +275,7 @@ enum Command {
         /// Design file.
         design: PathBuf,
         /// Number of timed recomputes.
-        #[arg(long, default_value_t = 2000, allow_hyphen_values = true)]
+        #[arg(long, default_value_t = 2000, allow_hyphen_values = true, value_parser = parse_runs)]
         runs: usize,
         /// Print JSON.
         #[arg(long)]
@@ -341,6 +341,40 @@ fn parse_stroke(s: &str) -> Result<f64, String> {
     }
     Ok(w)
 }
+
+/// A whole number from `lo` to `hi` (as much as `u64` holds where `hi` is `None`), said so
+/// where it is not one ("-3", "2.5", "1e3": clap's own messages were "invalid digit found
+/// in string" and "0 is not in 1..18446744073709551615").
+fn whole(s: &str, lo: u64, hi: Option<u64>) -> Result<u64, String> {
+    let range = match hi {
+        Some(hi) => format!("from {lo} to {hi}"),
+        None => format!("from {lo} on"),
+    };
+    match s.trim().parse::<u64>() {
+        Ok(v) if v >= lo && hi.is_none_or(|hi| v <= hi) => Ok(v),
+        _ => Err(format!("{s:?} is not a whole number {range}")),
+    }
+}
+
+fn parse_frames(s: &str) -> Result<usize, String> {
+    whole(s, 1, Some(MAX_FRAMES as u64)).map(|v| v as usize)
+}
+
+fn parse_runs(s: &str) -> Result<usize, String> {
+    whole(s, 1, Some(u32::MAX as u64)).map(|v| v as usize)
+}
+
+fn parse_max_evals(s: &str) -> Result<u64, String> {
+    whole(s, 1, None)
+}
+
+fn parse_width(s: &str) -> Result<u32, String> {
+    use curvefold_formats::render::{MAX_WIDTH, MIN_WIDTH};
+    whole(s, MIN_WIDTH.into(), Some(MAX_WIDTH.into())).map(|v| v as u32)
+}
+
+/// Most frames `motion --frames` writes.
+const MAX_FRAMES: usize = 10_000;
 
 fn parse_thickness(s: &str) -> Result<f64, String> {
     let t: f64 = s
@@ -1411,8 +1445,34 @@ fn run(cli: Cli) -> Result<()> {
                 );
                 return Ok(());
             }
+            if out.exists() && !out.is_dir() {
+                return Err(BadInput(format!(
+                    "{}: is a file; batch writes its exports into a folder (-o DIR)",
+                    out.display()
+                ))
+                .into());
+            }
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create", out.display()))?;
+            // Designs whose exports would have one name (a.json and a.JSON: a.fold twice,
+            // the second silently over the first, both counted as exported): the first in
+            // name order is exported, the others fail, naming it.
+            let stem_of = |p: &Path| {
+                p.file_stem()
+                    .map(|s| s.to_string_lossy().to_lowercase())
+                    .unwrap_or_default()
+            };
+            let mut first_of: std::collections::HashMap<String, PathBuf> = Default::default();
+            let clash: Vec<Option<PathBuf>> = designs
+                .iter()
+                .map(|p| match first_of.get(&stem_of(p)) {
+                    Some(first) => Some(first.clone()),
+                    None => {
+                        first_of.insert(stem_of(p), p.clone());
+                        None
+                    }
+                })
+                .collect();
             let bar = indicatif::ProgressBar::new(designs.len() as u64);
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}")
@@ -1423,8 +1483,16 @@ fn run(cli: Cli) -> Result<()> {
             type Exported = (Option<String>, Vec<String>);
             let results: Vec<(PathBuf, Result<Exported, String>)> = designs
                 .par_iter()
-                .map(|p| {
+                .zip(&clash)
+                .map(|(p, clash)| {
                     let r = (|| -> Result<Exported, String> {
+                        if let Some(first) = clash {
+                            return Err(format!(
+                                "{}: its exports would have the names of {}'s (file names that differ only in case): rename one of them",
+                                p.display(),
+                                first.display()
+                            ));
+                        }
                         let d = read_design(p).map_err(|e| e.to_string())?;
                         let (m, invalid) =
                             curvefold_engine::par::serial(|| build_checked(p, &d, 0.0))
@@ -1433,13 +1501,21 @@ fn run(cli: Cli) -> Result<()> {
                             .file_stem()
                             .map(|s| s.to_string_lossy().into_owned())
                             .unwrap_or_default();
+                        // All of a design's files, or none (a read-only one of them left the
+                        // others written and the design reported FAILED).
+                        let mut staged = Vec::with_capacity(formats.len());
                         for &f in &formats {
                             let options = ExportOptions::default();
                             let bytes = curvefold_formats::export::to_bytes(f, &d, &m, &options)
                                 .map_err(|e| e.to_string())?
                                 .bytes;
                             let target = out.join(format!("{stem}.{}", f.extension()));
-                            write_atomic(&target, &bytes)
+                            let s = curvefold_formats::stage(&target, &bytes)
+                                .map_err(|e| format!("{}: {e}", target.display()))?;
+                            staged.push((target, s));
+                        }
+                        for (target, s) in staged {
+                            s.commit()
                                 .map_err(|e| format!("{}: {e}", target.display()))?;
                         }
                         Ok((
@@ -1806,8 +1882,8 @@ fn motion_frames(
         clean,
         json,
     } = job;
-    if n == 0 || n > 10_000 {
-        return Err(BadInput(format!("--frames {n}: must be 1 to 10000")).into());
+    if n == 0 || n > MAX_FRAMES {
+        return Err(BadInput(format!("--frames {n}: must be 1 to {MAX_FRAMES}")).into());
     }
     // To the range's end as `motion --range` prints it (rounded inwards to 4 decimals: the
     // last frame at 0.004766 was summed up as "T = … .. 0.0048", past the printed 0.0047).
@@ -1838,8 +1914,19 @@ fn motion_frames(
             ))
             .into());
         }
+        // A file where the folder would be ("Not a directory (os error 20)").
+        _ if out.exists() && !out.is_dir() => {
+            return Err(BadInput(format!(
+                "{}: is a file; motion writes a folder of FOLD frames there (or name a .fold or .gltf animation)",
+                out.display()
+            ))
+            .into());
+        }
         _ => "folder",
     };
+    if thickness > 0.0 && kind != "gltf_animation" {
+        eprintln!("note: --thickness applies to a .gltf animation only; not used for FOLD frames");
+    }
     let ts = curvefold_engine::motion::frames(from, t1, n);
     // The frames that build are written (a folder's files numbered in order, with no gap);
     // each one that does not is noted.

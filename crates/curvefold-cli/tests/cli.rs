@@ -2001,10 +2001,18 @@ fn render_refuses_another_format_and_a_width_it_cannot_draw() {
         (
             "render-0.png",
             &["--width", "0"],
-            "--width 0: must be 64 to 8192 pixels",
+            "'--width <WIDTH>': \"0\" is not a whole number from 64 to 8192",
         ),
-        ("render-63.png", &["--width", "63"], "--width 63"),
-        ("render-big.png", &["--width", "100000"], "--width 100000"),
+        (
+            "render-63.png",
+            &["--width", "63"],
+            "\"63\" is not a whole number",
+        ),
+        (
+            "render-big.png",
+            &["--width", "100000"],
+            "\"100000\" is not a whole number",
+        ),
     ];
     for (name, args, want) in cases {
         let out = tmp(name);
@@ -2670,7 +2678,7 @@ fn usage_mistakes_are_one_line() {
                 "-o",
                 "x.json",
             ],
-            "0 is not in 1..",
+            "\"0\" is not a whole number from 1 on",
         ),
         (
             &["trim", d, "-o", "x.json"],
@@ -3329,4 +3337,108 @@ fn option_values_stdin_and_loose_fits() {
     let (code, err) = trim(&["--max-miss", "100"]);
     assert_eq!(code, Some(0), "{err}");
     assert!(err.contains("note: the fitted curve"), "{err}");
+}
+
+/// batch: designs whose exports would share a name (a.json and a.JSON: a.fold twice, the
+/// second silently over the first, both counted as exported) fail but the first; a file
+/// where the output folder should be is said to be one (as for motion); whole-number
+/// options say what they take ("invalid digit found in string" before).
+#[test]
+fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
+    let dir = tmp("clash");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(repo().join("examples/fig10d.json"), dir.join("a.json")).unwrap();
+    std::fs::copy(
+        repo().join("examples/fig10d-primary.json"),
+        dir.join("a.JSON"),
+    )
+    .unwrap();
+    let out = tmp("clash-out");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = bin()
+        .arg("batch")
+        .arg(&dir)
+        .arg("-o")
+        .arg(&out)
+        .args(["--formats", "fold"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("would have the names of") && text.contains("1 failed"),
+        "{text}"
+    );
+    assert_eq!(file_names(&out), vec!["a.fold"]);
+    // The one written is the first in name order's (a.JSON, fig10d-primary: no crease L1).
+    let f: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("a.fold")).unwrap()).unwrap();
+    assert_eq!(
+        f["curvefold:design"]["creases"]
+            .as_array()
+            .map_or(0, Vec::len),
+        0
+    );
+    let file = tmp("not-a-folder");
+    std::fs::write(&file, "x").unwrap();
+    let d = repo().join("examples/fig10d.json");
+    for args in [
+        vec![
+            "batch".as_ref(),
+            dir.as_os_str(),
+            "-o".as_ref(),
+            file.as_os_str(),
+        ],
+        vec![
+            "motion".as_ref(),
+            d.as_os_str(),
+            "--frames".as_ref(),
+            "3".as_ref(),
+            "-o".as_ref(),
+            file.as_os_str(),
+        ],
+    ] {
+        let err = bad_input(&args);
+        assert!(err.contains("is a file;"), "{err}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+    for (args, says) in [
+        (
+            vec!["motion", "D", "--frames", "-3"],
+            "\"-3\" is not a whole number from 1 to 10000",
+        ),
+        (
+            vec!["motion", "D", "--frames", "2.5"],
+            "\"2.5\" is not a whole number from 1 to 10000",
+        ),
+        (
+            vec!["render", "D", "-o", "x.png", "--width", "1e3"],
+            "from 64 to 8192",
+        ),
+        (
+            vec!["bench", "D", "--runs", "-1"],
+            "\"-1\" is not a whole number from 1",
+        ),
+        (
+            vec![
+                "optimize",
+                "D",
+                "--crease",
+                "L1",
+                "-o",
+                "x.json",
+                "--max-evals",
+                "0",
+            ],
+            "\"0\" is not a whole number from 1 on",
+        ),
+    ] {
+        let args: Vec<&std::ffi::OsStr> = args
+            .iter()
+            .map(|a| if *a == "D" { d.as_os_str() } else { a.as_ref() })
+            .collect();
+        let err = bad_input(&args);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
 }
