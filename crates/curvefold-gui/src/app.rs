@@ -1397,8 +1397,13 @@ impl CurvefoldApp {
                 egui::CollapsingHeader::new(format!("Diagnostics ({})", model.diagnostics.len()))
                     .default_open(true)
                     .show(ui, |ui| {
+                        // In the GUI's words, wrapped to the panel; the code (for scripts and
+                        // the CLI's JSON) on hover.
                         for d in &model.diagnostics {
-                            ui.label(RichText::new(format!("{}: {}", d.code, d.message)).small());
+                            let text =
+                                crate::state::gui_words(&crate::view2d::upper_first(&d.message));
+                            ui.add(egui::Label::new(RichText::new(text).small()).wrap())
+                                .on_hover_text(format!("code: {}", d.code));
                         }
                     });
             }
@@ -1407,11 +1412,13 @@ impl CurvefoldApp {
         // line, the scroll area's end moves up, and everything above slid down under the
         // pointer (the next click at the same place hit another field). It keeps its height
         // while the model does not build.
+        // (It never shrinks: an undo that shortened the diagnostics moved the panel by a
+        // line; what is left below the last line is empty panel.)
         let height = ui.cursor().top() - metrics_top;
-        if st.model.is_some() {
-            st.metrics_height = height;
-        } else if height < st.metrics_height {
+        if height < st.metrics_height {
             ui.add_space(st.metrics_height - height);
+        } else {
+            st.metrics_height = height;
         }
         ui.label(
             RichText::new(format!("model rebuilt {} times", st.rebuild_count))
@@ -1622,7 +1629,13 @@ impl CurvefoldApp {
         }
         match choice {
             Some(true) => self.state.confirm_control_mode(),
-            Some(false) => self.state.mode_confirm = None,
+            Some(false) => {
+                self.state.mode_confirm = None;
+                self.state.last_info = Some(format!(
+                    "CONTROL MODE: kept \"{}\"; the design is unchanged",
+                    crate::state::mode_label(c.from)
+                ));
+            }
             None => {}
         }
     }
@@ -2212,7 +2225,11 @@ fn drag_row(
     range: std::ops::RangeInclusive<f64>,
 ) {
     let l = ui.label(label);
-    let said = format!("{} to {}{suffix}", range.start(), range.end());
+    let said = format!(
+        "{} to {}{suffix}",
+        short_number(*range.start()),
+        short_number(*range.end())
+    );
     let (lo, hi) = (*range.start(), *range.end());
     let before = *v;
     let r = ui

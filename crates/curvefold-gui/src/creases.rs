@@ -364,6 +364,14 @@ impl AppState {
         self.refresh();
         if let Some(e) = &self.build_error {
             self.last_error = Some(format!("The new crease {id} does not build: {e}"));
+        } else {
+            let where_ = match side {
+                curvefold_engine::Side::Left => "left",
+                curvefold_engine::Side::Right => "right",
+            };
+            self.last_info = Some(format!(
+                "FOLD: crease {id} added on the {where_} side of the primary crease"
+            ));
         }
         Some(id)
     }
@@ -404,7 +412,18 @@ impl AppState {
                     self.crease_ui.range_keeper = Some((d.clone(), kp));
                 }
                 self.design = d;
-                self.crease_ui.note = None;
+                // A step that takes a penalty off (the far side closes, or the faces the move
+                // places no longer pass through the folded sheet) is taken even where the
+                // cost shown rises with it: said, or RESTRICT seemed to raise its own cost
+                // (fig12's L1: crossed area 0 → 233.5 mm² in one step).
+                let penalty = adjust::OPEN_PENALTY.min(adjust::THROUGH_PENALTY);
+                self.crease_ui.note = (before >= penalty && cost < before - 0.5 * penalty).then(|| {
+                    format!(
+                        "RESTRICT: moved — the crease's far side now closes, or the faces it places no longer pass through the folded sheet (RESTRICT counts either as {} more); the {} cost shown may rise with it",
+                        cost_ui(kind, penalty),
+                        cost_label(kind)
+                    )
+                });
                 true
             }
             Ok(Err(why)) => {

@@ -269,6 +269,10 @@ impl AppState {
         self.crease_ui.selected = 0;
         self.crease_ui.stroke.clear();
         self.crease_ui.note = None;
+        // The new document's first control point (the last one's index 3 carried over).
+        self.selected_cp = 0;
+        // Its own Metrics section's height (see `AppState::metrics_height`).
+        self.metrics_height = 0.0;
         self.fix_selection();
         self.refresh();
     }
@@ -849,7 +853,7 @@ mod tests {
 /// "crease P" → "the primary crease"): the messages are shared with the CLI, whose users
 /// edit the JSON.
 pub fn gui_words(message: &str) -> String {
-    const FIELDS: [(&str, &str); 9] = [
+    const FIELDS: [(&str, &str); 8] = [
         ("sampling.spacing", "sampling spacing"),
         ("sampling.refine", "refine where rulings fan"),
         ("sampling.smoothing", "fold-angle smoothing"),
@@ -858,9 +862,14 @@ pub fn gui_words(message: &str) -> String {
         ("primary.direction", "start direction"),
         ("sheet.width", "sheet width"),
         ("sheet.height", "sheet height"),
-        ("field ", ""),
     ];
-    let mut s = message.to_string();
+    // "field sheet.width: …" → "sheet width: …" (only there: "the field keeps its value"
+    // lost its "field").
+    let mut s = message
+        .strip_prefix("field ")
+        .unwrap_or(message)
+        .to_string();
+    s = s.replace(": field ", ": ");
     for (json, gui) in FIELDS {
         s = s.replace(json, gui);
     }
@@ -949,5 +958,13 @@ mod words_tests {
         );
         assert_eq!(gui_words("crease PL1 stays"), "crease PL1 stays");
         assert_eq!(gui_words("creases[x"), "creases[x");
+        assert_eq!(
+            gui_words("Not applied: \"nan\" is not a number (the field keeps its value)"),
+            "Not applied: \"nan\" is not a number (the field keeps its value)"
+        );
+        assert_eq!(
+            gui_words("Not applied: field sheet.width: must be in [1, 100000] mm"),
+            "Not applied: sheet width: must be in [1, 100000] mm"
+        );
     }
 }

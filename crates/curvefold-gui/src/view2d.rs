@@ -735,7 +735,7 @@ const MIRRORED: Color32 = Color32::from_rgb(240, 150, 140);
 /// Shade of the sheet where faces are turned over (rulings cross).
 const CROSSED: Color32 = Color32::from_rgba_premultiplied(150, 40, 150, 150);
 /// `text` with its first letter in upper case (an engine message opens a sentence).
-fn upper_first(text: &str) -> String {
+pub fn upper_first(text: &str) -> String {
     let mut c = text.chars();
     match c.next() {
         Some(f) => f.to_uppercase().chain(c).collect(),

@@ -1263,3 +1263,57 @@ fn costs_that_print_as_zero_have_no_minus_sign() {
     assert_eq!(cost_ui(CostKind::Area, -1e-6), "0.00 mm²");
     assert_eq!(cost_ui(CostKind::Angle, -0.5f64.to_radians()), "-0.500°");
 }
+
+/// A RESTRICT step that takes a penalty off (here the faces L1's move places no longer
+/// pass through the folded sheet) is taken though the crossed area shown rises with it
+/// (fig12's L1: 0 → 233.5 mm²): the note says why, or RESTRICT seemed to raise its own cost.
+#[test]
+fn a_restrict_step_that_takes_a_penalty_off_says_why_the_cost_shown_rose() {
+    let design: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap();
+    let l1 = design.creases.iter().position(|c| c.id == "L1").unwrap();
+    let mut h = harness_with(design.clone(), false);
+    {
+        let st = &mut h.state_mut().state;
+        st.crease_ui.restrict = true;
+        st.crease_ui.cost_kind = CostKind::Area;
+        st.crease_ui.keep_range = false;
+    }
+    h.run();
+    let p = design.creases[l1].control_points[4];
+    let to = [p[0] - 2.406, p[1] - 2.601];
+    let before = adjust::costs(&curvefold_engine::build(&design, 0.0).unwrap(), l1).unwrap();
+    assert!(h.state_mut().state.move_crease_point(l1, 4, to), "taken");
+    let st = &h.state().state;
+    let after = adjust::costs(&curvefold_engine::build(&st.design, 0.0).unwrap(), l1).unwrap();
+    assert!(
+        after.area > before.area + 1.0,
+        "{} → {}",
+        before.area,
+        after.area
+    );
+    let note = st.crease_ui.note.clone().unwrap_or_default();
+    assert!(
+        note.contains("no longer pass through the folded sheet") && note.contains("may rise"),
+        "{note}"
+    );
+    // An ordinary step that is taken has no such note.
+    let mut h = harness_with(state::default_design(), false);
+    h.state_mut().state.crease_ui.restrict = true;
+    h.state_mut().state.crease_ui.cost_kind = CostKind::Area;
+    h.run();
+    let r1 = state::default_design()
+        .creases
+        .iter()
+        .position(|c| c.id == "R1")
+        .unwrap();
+    let q = state::default_design().creases[r1].control_points[2];
+    if h.state_mut()
+        .state
+        .move_crease_point(r1, 2, [q[0], q[1] + 0.001])
+    {
+        assert_eq!(h.state().state.crease_ui.note, None);
+    }
+}

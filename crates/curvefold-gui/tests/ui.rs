@@ -703,7 +703,7 @@ fn a_clamped_geometry_edit_says_so() {
     assert_eq!(st.last_error, None);
     let info = st.last_info.clone().unwrap_or_default();
     assert!(
-        info.starts_with("crease length: 2828.4271 mm, the most it can be (1 to 2828.42712474619"),
+        info.starts_with("crease length: 2828.4271 mm, the most it can be (1 to 2828.4271 mm)"),
         "{info}"
     );
     type_into(&mut h, "sheet width", "-5");
@@ -1703,4 +1703,27 @@ fn a_control_mode_that_breaks_the_folded_form_asks_first() {
     h.run();
     let info = h.state().state.last_info.clone().unwrap_or_default();
     assert!(info.starts_with("CONTROL MODE: k is now derived"), "{info}");
+}
+
+/// Keeping the control mode says so; a design opened selects its first control point
+/// (index 3 of the last document carried over).
+#[test]
+fn keeping_the_control_mode_and_opening_a_design_are_said_and_reset() {
+    let mut h = harness_with(state::default_design());
+    h.state_mut()
+        .state
+        .set_control_mode(ControlMode::DeriveAlpha);
+    h.run();
+    h.get_by_label("Keep \"derive k2D\"").click();
+    h.run();
+    let info = h.state().state.last_info.clone().unwrap_or_default();
+    assert!(
+        info.starts_with("CONTROL MODE: kept \"derive k2D\""),
+        "{info}"
+    );
+    h.state_mut().state.selected_cp = 3;
+    let d = state::default_design();
+    h.state_mut().state.load(d, None, "opened".into());
+    h.run();
+    assert_eq!(h.state().state.selected_cp, 0);
 }
