@@ -745,7 +745,9 @@ pub fn optimize_with(
     };
     let mut found: Vec<Design> = Vec::new();
     for &(plan, pattern_only) in plans {
-        if !found.is_empty() && evals >= max_evals {
+        // (A stop asked for in the first plan ends the search: `progress` answers it again,
+        // its best cost unchanged by an infinite one.)
+        if !found.is_empty() && (evals >= max_evals || !progress(evals, f64::INFINITY)) {
             break;
         }
         found.push(two_passes(
@@ -757,11 +759,59 @@ pub fn optimize_with(
             (&mut evals, &mut trail),
         ));
     }
-    let mut d = match &found[..] {
-        [one] => one.clone(),
+    // The design a search found, settled: the moves on the way to it, for the area cost
+    // the least exact area on the way, and with the range kept the last design on the way
+    // that keeps it whole (or the start).
+    let settle = |found: Design| -> (Design, usize, Option<RangeKept>) {
+        let mut d = found;
+        debug_assert!(d == *design || trail.iter().any(|s| s.design == d));
+        // The moves reported are those on the way to the design returned (a search that
+        // ends back at its start, or at a design on its way, made others too).
+        let mut moves = (trail.iter().rposition(|s| s.design == d)).map_or(0, |i| trail[i].depth);
+        if kind == CostKind::Area {
+            (d, moves) = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail);
+        }
+        // The range checked whole: where the design found does not keep it, the last design
+        // on the way to it that does (or the start).
+        let kept = range.as_ref().map(|keep| {
+            let mut undone = 0;
+            let mut after = [keep.lo, keep.hi];
+            if d != *design {
+                let mut found = None;
+                for s in way_to(&trail, &d).into_iter().take(MAX_WHOLE_CHECKS) {
+                    if let Some(r) = keep.whole(&s.design) {
+                        found = Some((s.design.clone(), s.depth, r));
+                        break;
+                    }
+                }
+                match found {
+                    Some((ok, depth, r)) => {
+                        undone = moves.saturating_sub(depth);
+                        (d, moves, after) = (ok, depth, r);
+                    }
+                    None => {
+                        undone = moves;
+                        (d, moves) = (design.clone(), 0);
+                    }
+                }
+            }
+            RangeKept {
+                before: [keep.lo, keep.hi],
+                after,
+                builds: keep.builds.get(),
+                whole_checks: keep.whole_checks.get(),
+                undone,
+            }
+        });
+        (d, moves, kept)
+    };
+    let (d, moves, kept) = match &found[..] {
+        [one] => settle(one.clone()),
         [paper, other] => {
-            // The lower cost as reported: the chosen cost, with the penalties of an open far
-            // side and of a sheet that passes through itself anywhere; the paper's of equals.
+            // Each settled (with the range kept, what is left of it once the range is checked
+            // whole), then the lower cost as reported: the chosen cost, with the penalties of
+            // an open far side and of a sheet that passes through itself anywhere; the
+            // paper's of equals.
             let score = |d: &Design| {
                 let Ok(m) = rebuilder.borrow_mut().build(d, 0.0) else {
                     return f64::INFINITY;
@@ -775,53 +825,15 @@ pub fn optimize_with(
                     }
                     + if through { THROUGH_PENALTY } else { 0.0 }
             };
-            if score(other) < score(paper) {
-                other.clone()
+            let (paper, other) = (settle(paper.clone()), settle(other.clone()));
+            if score(&other.0) < score(&paper.0) {
+                other
             } else {
-                paper.clone()
+                paper
             }
         }
-        _ => design.clone(),
+        _ => settle(design.clone()),
     };
-    debug_assert!(d == *design || trail.iter().any(|s| s.design == d));
-    // The moves reported are those on the way to the design returned (a search that ends
-    // back at its start, or at a design on its way, made others too).
-    let mut moves = (trail.iter().rposition(|s| s.design == d)).map_or(0, |i| trail[i].depth);
-    if kind == CostKind::Area {
-        (d, moves) = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail);
-    }
-    // The range checked whole: where the design found does not keep it, the last design on
-    // the way to it that does (or the start).
-    let kept = range.as_ref().map(|keep| {
-        let mut undone = 0;
-        let mut after = [keep.lo, keep.hi];
-        if d != *design {
-            let mut found = None;
-            for s in way_to(&trail, &d).into_iter().take(MAX_WHOLE_CHECKS) {
-                if let Some(r) = keep.whole(&s.design) {
-                    found = Some((s.design.clone(), s.depth, r));
-                    break;
-                }
-            }
-            match found {
-                Some((ok, depth, r)) => {
-                    undone = moves.saturating_sub(depth);
-                    (d, moves, after) = (ok, depth, r);
-                }
-                None => {
-                    undone = moves;
-                    (d, moves) = (design.clone(), 0);
-                }
-            }
-        }
-        RangeKept {
-            before: [keep.lo, keep.hi],
-            after,
-            builds: keep.builds.get(),
-            whole_checks: keep.whole_checks.get(),
-            undone,
-        }
-    });
     let end = rebuilder.borrow_mut().build(&d, 0.0).ok();
     let after = end.as_ref().and_then(|m| costs(m, k));
     (

@@ -763,6 +763,8 @@ fn lay_flat(m: &mut Model) {
                 | "torn"
                 | "welded"
                 | "no_folded_form"
+                // (Folded flat at the probe; every fold angle is 0 here.)
+                | "folded_flat"
         )
     });
     m.diagnostics.push(Diagnostic {
@@ -1797,8 +1799,9 @@ fn grid_key(p: DVec2) -> (i64, i64) {
 pub const FOLDED_FLAT: f64 = 1e-6;
 
 /// Gives the crease edges folded flat (within [`FOLDED_FLAT`] of ±π) of each crease one
-/// sign, that of most of the crease's other folded edges (else of most of its flat-folded
-/// ones, else +), and says which creases are folded flat. A crease straight on the sheet
+/// sign, that of most of the crease's other folded edges (+ where it has none), and says
+/// which creases are folded flat. (One sign per crease: a crease whose flat-folded run lies
+/// in a stretch of the other sign than most of its edges takes theirs.) A crease straight on the sheet
 /// across a bent surface can only fold flat (k2D = k cos α = 0 needs α = 90°: its far side
 /// lies on the near side); the atan2 of the two opposite normals then came out +180° or
 /// −180° edge by edge, and such a crease was written valley, mountain, valley along its
@@ -1812,8 +1815,8 @@ fn settle_flat_folds(
     use std::f64::consts::PI;
     let flat = |e: &Edge| e.kind == EdgeKind::Crease && PI - e.fold_angle.abs() < FOLDED_FLAT;
     // Per crease: flat-folded edges, all its folded edges, sign votes of the other folded
-    // edges and of the flat-folded ones, and where the first flat-folded edge is.
-    let mut count = vec![(0usize, 0usize, 0i64, 0i64, DVec2::ZERO); names.len()];
+    // edges, and where the first flat-folded edge is.
+    let mut count = vec![(0usize, 0usize, 0i64, DVec2::ZERO); names.len()];
     for e in edges.iter().filter(|e| e.kind == EdgeKind::Crease) {
         let Some(c) = count.get_mut(e.crease as usize) else {
             continue;
@@ -1828,21 +1831,22 @@ fn settle_flat_folds(
         c.1 += 1;
         if flat(e) {
             if c.0 == 0 {
-                c.4 = 0.5 * (v2[e.v[0] as usize] + v2[e.v[1] as usize]);
+                c.3 = 0.5 * (v2[e.v[0] as usize] + v2[e.v[1] as usize]);
             }
             c.0 += 1;
-            c.3 += vote;
         } else {
             c.2 += vote;
         }
     }
-    for (i, &(n, total, others, own, at)) in count.iter().enumerate() {
+    for (i, &(n, total, others, at)) in count.iter().enumerate() {
         if n == 0 {
             continue;
         }
-        let sign = match (others.signum(), own.signum()) {
-            (0, 0) => 1.0,
-            (0, s) | (s, _) => s as f64,
+        // A crease folded flat all along has no other edge to follow: +, whatever the
+        // rounding of its own angles (their signs could come out differently at other T).
+        let sign = match others.signum() {
+            0 => 1.0,
+            s => s as f64,
         };
         for e in edges
             .iter_mut()
@@ -1853,10 +1857,17 @@ fn settle_flat_folds(
         }
         diagnostics.push(Diagnostic {
             code: "folded_flat",
-            message: format!(
-                "crease {} is folded flat (180°) along {n} of its {total} edges, from near ({:.1}, {:.1}) mm: its far side lies on the near side there (a crease straight on the sheet across a bent surface can only fold flat: k2D = k cos α = 0 needs α = 90°)",
-                names[i], at.x, at.y
-            ),
+            message: if i == 0 {
+                format!(
+                    "crease {} is folded flat (180°) along {n} of its {total} edges, from near ({:.1}, {:.1}) mm (α = 90°: the sheet folded completely)",
+                    names[i], at.x, at.y
+                )
+            } else {
+                format!(
+                    "crease {} is folded flat (180°) along {n} of its {total} edges, from near ({:.1}, {:.1}) mm: its far side lies on the near side there (a crease straight on the sheet across a bent surface can only fold flat: k2D = k cos α = 0 needs α = 90°)",
+                    names[i], at.x, at.y
+                )
+            },
         });
     }
 }

@@ -267,6 +267,13 @@ fn a_straight_crease_across_a_bent_strip_folds_flat_with_one_sign() {
             m.diagnostics
         );
     }
+    // The flat sheet (T = −1, laid flat from a probe near it) has no crease folded flat.
+    let flat = build(&d, -1.0).unwrap();
+    assert!(
+        !flat.diagnostics.iter().any(|g| g.code == "folded_flat"),
+        "{:?}",
+        flat.diagnostics
+    );
     // A crease that bends on the sheet is not folded flat.
     let m = build(
         &serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap(),
