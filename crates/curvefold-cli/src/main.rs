@@ -757,16 +757,34 @@ impl Command {
             | Command::Bench { design, .. } => vec![design.as_path()],
             Command::Batch { .. } => vec![],
         };
+        // The points files of --through @FILE / --control-points @FILE.
+        let points: Vec<PathBuf> = match self {
+            Command::Crease { curve, .. } | Command::Trim { curve, .. } => {
+                [&curve.given.through, &curve.given.control_points]
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|t| t.strip_prefix('@'))
+                    .filter(|f| *f != "-")
+                    .map(PathBuf::from)
+                    .collect()
+            }
+            _ => vec![],
+        };
         given
             .into_iter()
             .filter(|p| *p != Path::new("-"))
             .flat_map(|p| {
                 if p.is_dir() {
-                    vec![p.join("P.txt"), p.join("bspline.txt")]
+                    // As the reader finds them: in any case of their names.
+                    ["P.txt", "bspline.txt"]
+                        .iter()
+                        .filter_map(|n| curvefold_formats::file_named(p, n))
+                        .collect()
                 } else {
                     vec![p.to_path_buf()]
                 }
             })
+            .chain(points)
             .collect()
     }
 
@@ -808,6 +826,31 @@ fn output_not_input(command: &Command) -> Result<(), BadInput> {
     let Some(out) = command.output().filter(|o| !is_stdout(o)) else {
         return Ok(());
     };
+    // motion -o DIR writes (and with --clean removes) frame_NNN.fold files in DIR: the
+    // design must not be one of them.
+    if let Command::Motion { design, .. } = command
+        && out.is_dir()
+        && design.parent().is_some_and(|p| {
+            same_file(
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                },
+                out,
+            )
+        })
+        && design
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("frame_"))
+    {
+        return Err(BadInput(format!(
+            "{}: is in the folder of frames {} writes or removes: copy it out of {} first",
+            design.display(),
+            "motion",
+            out.display()
+        )));
+    }
     for input in command.inputs() {
         if !same_file(&input, out) {
             continue;
@@ -1428,6 +1471,13 @@ fn run(cli: Cli) -> Result<()> {
                 .split(',')
                 .map(|f| parse_format(f).map_err(|e| BadInput(format!("--formats: {e}"))))
                 .collect::<Result<_, _>>()?;
+            // Each once ("fold,FOLD" wrote the file twice).
+            let formats: Vec<Format> = formats
+                .iter()
+                .enumerate()
+                .filter(|(i, f)| !formats[..*i].contains(f))
+                .map(|(_, f)| *f)
+                .collect();
             let mut designs: Vec<PathBuf> = std::fs::read_dir(&dir)
                 .map_err(|e| BadInput(format!("{}: {e}", dir.display())))?
                 .filter_map(|e| e.ok().map(|e| e.path()))

@@ -3442,3 +3442,84 @@ fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+/// More ways an output could destroy an input (from a code review): a points file of
+/// --through @FILE, a `p.txt` in a folder (the reader takes any case), a frame file in the
+/// folder motion writes; and batch given one format twice writes it once, not FAILED.
+#[test]
+fn points_files_lower_case_p_txt_and_frame_folders_are_inputs_too() {
+    let d = repo().join("examples/fig10d-primary.json");
+    let points = tmp("points-input.txt");
+    std::fs::write(&points, "68,200 73,141 53,98 -6,94").unwrap();
+    let at = format!("@{}", points.display());
+    let err = bad_input(&[
+        "crease".as_ref(),
+        d.as_os_str(),
+        "--through".as_ref(),
+        at.as_ref(),
+        "-o".as_ref(),
+        points.as_os_str(),
+    ]);
+    assert!(err.contains("is the input file"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&points).unwrap(),
+        "68,200 73,141 53,98 -6,94"
+    );
+    let folder = tmp("lower-case-seed");
+    let _ = std::fs::remove_dir_all(&folder);
+    std::fs::create_dir_all(&folder).unwrap();
+    let p = folder.join("p.txt");
+    std::fs::copy(repo().join("fuzz/corpus/p_txt/fig10d-P.txt"), &p).unwrap();
+    let before = std::fs::read(&p).unwrap();
+    let err = bad_input(&[
+        "export".as_ref(),
+        folder.as_os_str(),
+        "--format".as_ref(),
+        "svg".as_ref(),
+        "-o".as_ref(),
+        p.as_os_str(),
+    ]);
+    assert!(err.contains("is the input file"), "{err}");
+    assert_eq!(std::fs::read(&p).unwrap(), before);
+    // A design kept as a frame file in the frames' folder.
+    let frames = tmp("frames-with-input");
+    let _ = std::fs::remove_dir_all(&frames);
+    std::fs::create_dir_all(&frames).unwrap();
+    let inside = frames.join("frame_003.fold");
+    let o = bin()
+        .arg("export")
+        .arg(repo().join("examples/fig10d.json"))
+        .arg("-o")
+        .arg(&inside)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = bad_input(&[
+        "motion".as_ref(),
+        inside.as_os_str(),
+        "--frames".as_ref(),
+        "2".as_ref(),
+        "--clean".as_ref(),
+        "-o".as_ref(),
+        frames.as_os_str(),
+    ]);
+    assert!(err.contains("is in the folder of frames"), "{err}");
+    assert!(inside.exists());
+    // batch --formats fold,FOLD: written once, the design ok.
+    let dir = tmp("twice");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(&d, dir.join("p.json")).unwrap();
+    let out = tmp("twice-out");
+    let o = bin()
+        .arg("batch")
+        .arg(&dir)
+        .arg("-o")
+        .arg(&out)
+        .args(["--formats", "fold,FOLD"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && text.contains("0 failed"), "{text}");
+    assert_eq!(file_names(&out), vec!["p.fold"]);
+}

@@ -378,7 +378,7 @@ fn read_original_folder(path: &Path) -> Result<Design, FormatError> {
 
 /// The file `name` in folder `dir`: exactly so named, or else the one file whose name
 /// differs from it in case only (`None` where there is none, or several).
-fn file_named(dir: &Path, name: &str) -> Option<std::path::PathBuf> {
+pub fn file_named(dir: &Path, name: &str) -> Option<std::path::PathBuf> {
     let exact = dir.join(name);
     if exact.is_file() {
         return Some(exact);
@@ -481,6 +481,12 @@ impl Drop for Staged {
 pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
     use std::io::Write;
     let path = resolve_links(path)?;
+    if std::fs::metadata(&path).is_ok_and(|m| m.is_dir()) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "is a folder: name a file",
+        ));
+    }
     if let Ok(m) = std::fs::metadata(&path)
         && !m.is_file()
         && !m.is_dir()
@@ -514,10 +520,14 @@ pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
     if permissions.as_ref().is_some_and(denied) {
         return Err(std::io::Error::new(
             std::io::ErrorKind::PermissionDenied,
-            "the file is read-only: it is left as it is",
+            "the file is read-only (or not writable by this user): it is left as it is",
         ));
     }
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    // The process's own, and one per file staged (two stages of one file, as a batch
+    // given `fold,fold`, took each other's).
+    static STAGED: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let nth = STAGED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = dir.join(format!(".{name}.tmp-{}-{nth}", std::process::id()));
     let result = (|| {
         let mut f = create_temporary(&tmp, permissions.as_ref())?;
         f.write_all(bytes)?;
