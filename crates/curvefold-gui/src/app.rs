@@ -462,6 +462,7 @@ impl CurvefoldApp {
         let quit = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
         if self.file_dialog.is_some()
             || self.state.pending.is_some()
+            || self.state.mode_confirm.is_some()
             || self.recover.is_some()
             || !self.orphans.is_empty()
         {

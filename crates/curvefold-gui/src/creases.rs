@@ -419,8 +419,8 @@ impl AppState {
                 let penalty = adjust::OPEN_PENALTY.min(adjust::THROUGH_PENALTY);
                 self.crease_ui.note = (before >= penalty && cost < before - 0.5 * penalty).then(|| {
                     format!(
-                        "RESTRICT: moved — the crease's far side now closes, or the faces it places no longer pass through the folded sheet (RESTRICT counts either as {} more); the {} cost shown may rise with it",
-                        cost_ui(kind, penalty),
+                        "RESTRICT: moved — the crease's far side now closes, or the faces it places no longer pass through the folded sheet (RESTRICT counts either as a penalty far above any {} cost); the {} cost shown may rise with it",
+                        cost_label(kind),
                         cost_label(kind)
                     )
                 });

@@ -271,6 +271,7 @@ impl AppState {
         self.crease_ui.note = None;
         // The new document's first control point (the last one's index 3 carried over).
         self.selected_cp = 0;
+        self.mode_confirm = None;
         // Its own Metrics section's height (see `AppState::metrics_height`).
         self.metrics_height = 0.0;
         self.fix_selection();
@@ -395,6 +396,8 @@ impl AppState {
     /// instead (its result is not applied yet: the design is the one it started from). It
     /// used to undo the edit before the search too, silently.
     pub fn undo(&mut self) {
+        // A CONTROL MODE question is about the design as it is: gone with it.
+        self.mode_confirm = None;
         if self.design == self.committed && self.cancel_optimize() {
             self.last_info = Some(
                 "OPTIMIZE cancelled by Undo: the design is as it was when the search started"
@@ -418,6 +421,7 @@ impl AppState {
 
     /// Re-applies the last undone edit.
     pub fn redo(&mut self) {
+        self.mode_confirm = None;
         self.commit();
         if let Some(next) = self.redo_stack.pop() {
             let cur = self.restore(next);
@@ -889,7 +893,7 @@ pub fn gui_words(message: &str) -> String {
                 rest = &named[end + 1..];
             }
             (Ok(k), None) if tail.starts_with(']') => {
-                out.push_str(&format!("additional crease {}", k + 1));
+                out.push_str(&format!("additional crease {}", k.saturating_add(1)));
                 rest = &tail[1..];
                 // .control_points[i][a] → 's control point i + 1 (x or y)
                 if let Some(cp) = rest.strip_prefix(".control_points") {
@@ -901,7 +905,7 @@ pub fn gui_words(message: &str) -> String {
                     };
                     match index(cp) {
                         Some((i, used)) => {
-                            out.push_str(&format!("'s control point {}", i + 1));
+                            out.push_str(&format!("'s control point {}", i.saturating_add(1)));
                             rest = &cp[used..];
                             if let Some((a, used)) = index(rest) {
                                 out.push_str(if a == 0 { " (x)" } else { " (y)" });
@@ -958,6 +962,13 @@ mod words_tests {
         );
         assert_eq!(gui_words("crease PL1 stays"), "crease PL1 stays");
         assert_eq!(gui_words("creases[x"), "creases[x");
+        assert_eq!(gui_words("creases["), "creases[");
+        let huge = format!("creases[{}]", usize::MAX);
+        assert_eq!(
+            gui_words(&huge),
+            format!("additional crease {}", usize::MAX)
+        );
+        assert_eq!(gui_words("crease Ł1 é"), "crease Ł1 é");
         assert_eq!(
             gui_words("Not applied: \"nan\" is not a number (the field keeps its value)"),
             "Not applied: \"nan\" is not a number (the field keeps its value)"

@@ -1721,6 +1721,26 @@ fn keeping_the_control_mode_and_opening_a_design_are_said_and_reset() {
         info.starts_with("CONTROL MODE: kept \"derive k2D\""),
         "{info}"
     );
+    // The question is modal (no shortcut edits the design behind it) and goes with the
+    // design it asks about (an undo or a document opened: "Switch anyway" then applied it
+    // to the other design).
+    h.state_mut().state.set_param_ui_value(0.011);
+    h.run();
+    h.state_mut().state.commit();
+    h.state_mut().state.set_param_ui_value(0.01);
+    h.run();
+    h.state_mut()
+        .state
+        .set_control_mode(ControlMode::DeriveAlpha);
+    h.run();
+    assert!(h.state().state.mode_confirm.is_some(), "asked again");
+    let asked = h.state().state.design.clone();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().state.design, asked, "Ctrl+Z behind the question");
+    h.state_mut().state.undo();
+    h.run();
+    assert_eq!(h.state().state.mode_confirm, None);
     h.state_mut().state.selected_cp = 3;
     let d = state::default_design();
     h.state_mut().state.load(d, None, "opened".into());
