@@ -801,6 +801,28 @@ impl Command {
     }
 }
 
+/// Refuses a command that would read the standard input twice (`crease - --through @-`,
+/// `import - -`): the second read found it empty, with a confusing error.
+fn stdin_once(command: &Command) -> Result<(), BadInput> {
+    let dash = |p: &Path| p == Path::new("-");
+    let at = |t: &Option<String>| t.as_deref() == Some("@-");
+    let twice = match command {
+        Command::Import { input, bspline, .. } => {
+            dash(input) && bspline.as_deref().is_some_and(dash)
+        }
+        Command::Crease { design, curve, .. } | Command::Trim { design, curve, .. } => {
+            dash(design) && (at(&curve.given.through) || at(&curve.given.control_points))
+        }
+        _ => false,
+    };
+    if twice {
+        return Err(BadInput(
+            "-: the standard input can be read once: give one of the two as a file".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// Whether `a` and `b` name one existing file (through links, other names, `./`).
 fn same_file(a: &Path, b: &Path) -> bool {
     let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
@@ -855,9 +877,11 @@ fn output_not_input(command: &Command) -> Result<(), BadInput> {
         if !same_file(&input, out) {
             continue;
         }
+        // A design JSON by its name, and not a FOLD file so named (its content says).
         let design_json = input
             .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+            && !curvefold_formats::read_text(&input).is_ok_and(|t| t.contains("\"file_spec\""));
         if command.writes_design() && design_json {
             continue;
         }
@@ -875,6 +899,7 @@ fn run(cli: Cli) -> Result<()> {
         DATA_ON_STDOUT.store(true, std::sync::atomic::Ordering::Relaxed);
     }
     output_not_input(&cli.command)?;
+    stdin_once(&cli.command)?;
     match cli.command {
         Command::Import {
             input,

@@ -3522,4 +3522,26 @@ fn points_files_lower_case_p_txt_and_frame_folders_are_inputs_too() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && text.contains("0 failed"), "{text}");
     assert_eq!(file_names(&out), vec!["p.fold"]);
+    // A FOLD file named .json is no design JSON to edit in place.
+    let fold_json = tmp("fold-named.json");
+    std::fs::copy(out.join("p.fold"), &fold_json).unwrap();
+    let before = std::fs::read(&fold_json).unwrap();
+    let err = bad_input(&[
+        "import".as_ref(),
+        fold_json.as_os_str(),
+        "-o".as_ref(),
+        fold_json.as_os_str(),
+    ]);
+    assert!(err.contains("is the input file"), "{err}");
+    assert_eq!(std::fs::read(&fold_json).unwrap(), before);
+    // The standard input read twice.
+    let err = bad_input(&[
+        "crease".as_ref(),
+        "-".as_ref(),
+        "--through".as_ref(),
+        "@-".as_ref(),
+        "-o".as_ref(),
+        tmp("twice.json").as_os_str(),
+    ]);
+    assert!(err.contains("the standard input can be read once"), "{err}");
 }
