@@ -170,6 +170,13 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         .map(|&p| apply(&rot, p - target))
         .collect();
     let screen = |c: DVec3| center + Vec2::new(c.x as f32, c.y as f32) * zoom;
+    // While the motion plays, a model that grows out of the view is fitted again (at T =
+    // 0.5 fig10d ran off the view's left edge until Fit was pressed); a still view keeps the
+    // user's framing.
+    if st.playing && !cam.iter().all(|&c| rect.contains(screen(c))) {
+        view.fit_pending = true;
+        ui.ctx().request_repaint();
+    }
 
     // Primitives with their depth (camera z, larger = farther).
     let mut prims: Vec<(f64, Prim)> = Vec::with_capacity(model.faces.len() + model.edges.len());

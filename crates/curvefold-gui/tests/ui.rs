@@ -1747,3 +1747,22 @@ fn keeping_the_control_mode_and_opening_a_design_are_said_and_reset() {
     h.run();
     assert_eq!(h.state().state.selected_cp, 0);
 }
+
+/// While the motion plays, a model that grows out of the 3D view is fitted again (it ran
+/// off the view's edge until Fit was pressed); a still view keeps the user's zoom.
+#[test]
+fn the_3d_view_refits_a_model_that_leaves_it_while_playing() {
+    let mut h = harness_with(state::default_design());
+    h.run();
+    let fitted = h.state().state.view.zoom;
+    h.state_mut().state.view.zoom = fitted * 8.0;
+    h.run();
+    h.run();
+    assert_eq!(h.state().state.view.zoom, fitted * 8.0, "still: kept");
+    h.state_mut().state.playing = true;
+    for _ in 0..3 {
+        h.step();
+    }
+    let zoom = h.state().state.view.zoom;
+    assert!(zoom < fitted * 2.0, "{zoom} against {fitted}");
+}
