@@ -737,14 +737,13 @@ pub fn optimize_with(
     // the pattern search inside the first pass, a start that passes through itself left
     // the second pass no budget: fig10d-perturbed's R1 ended at 0.000664 1/mm, passing
     // through itself, against the paper's search's 0.000343 1/mm.)
-    let plans: &[(Method, bool)] = match (method, kind) {
-        (Method::Best, CostKind::Torsion | CostKind::Angle) => {
-            &[(Method::Search, false), (Method::Best, true)]
-        }
-        _ => &[(method, false)],
+    // (Best's search alone, for these costs, is the pattern search: see [`search`].)
+    let plans: &[Method] = match (method, kind) {
+        (Method::Best, CostKind::Torsion | CostKind::Angle) => &[Method::Search, Method::Best],
+        _ => &[method],
     };
     let mut found: Vec<Design> = Vec::new();
-    for &(plan, pattern_only) in plans {
+    for &plan in plans {
         // (A stop asked for in the first plan ends the search: `progress` answers it again,
         // its best cost unchanged by an infinite one.)
         if !found.is_empty() && (evals >= max_evals || !progress(evals, f64::INFINITY)) {
@@ -753,7 +752,7 @@ pub fn optimize_with(
         found.push(two_passes(
             &rebuilder,
             design,
-            (k, kind, plan, terms, pattern_only),
+            (k, kind, plan, terms),
             (max_evals, &mut *progress),
             (start.as_ref(), range.as_ref()),
             (&mut evals, &mut trail),
@@ -812,19 +811,7 @@ pub fn optimize_with(
             // whole), then the lower cost as reported: the chosen cost, with the penalties of
             // an open far side and of a sheet that passes through itself anywhere; the
             // paper's of equals.
-            let score = |d: &Design| {
-                let Ok(m) = rebuilder.borrow_mut().build(d, 0.0) else {
-                    return f64::INFINITY;
-                };
-                let through = crate::collide::first_piercing(&m).is_some();
-                costs(&m, k).map_or(f64::INFINITY, |c| c.get(kind))
-                    + if far_side_open(&m, k) {
-                        OPEN_PENALTY
-                    } else {
-                        0.0
-                    }
-                    + if through { THROUGH_PENALTY } else { 0.0 }
-            };
+            let score = |d: &Design| reported_cost(&mut rebuilder.borrow_mut(), d, k, kind);
             let (paper, other) = (settle(paper.clone()), settle(other.clone()));
             if score(&other.0) < score(&paper.0) {
                 other
@@ -1051,16 +1038,15 @@ impl Keep {
     }
 }
 
-/// OPTIMIZE's two passes with one plan (`method`; with `pattern_only`, Best's pattern search
-/// and compass moves without the paper's search first): a search on the costs without the
-/// self-intersection test (its penalty walls off paths that pass through piercing designs on
-/// the way to ones that do not), then, where the faces the crease's moves place anew and the
+/// OPTIMIZE's two passes with one plan (`method`; see [`search`]): a search on the costs
+/// without the self-intersection test (its penalty walls off paths that pass through
+/// piercing designs on the way to ones that do not), then, where the faces the crease's moves place anew and the
 /// sheet pass through each other, on from there with it. Returns the design it ends at;
 /// counts into `evals` and appends every design it moves to onto `trail`.
 fn two_passes(
     rebuilder: &RefCell<Rebuilder>,
     design: &Design,
-    (k, kind, method, terms, pattern_only): (usize, CostKind, Method, Terms, bool),
+    (k, kind, method, terms): (usize, CostKind, Method, Terms),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
     (start, range): (Option<&Model>, Option<&Keep>),
     (evals, trail): (&mut usize, &mut Vec<Step>),
@@ -1069,7 +1055,7 @@ fn two_passes(
     let first = search(
         rebuilder,
         (design, 0),
-        (k, kind, method, terms, pattern_only),
+        (k, kind, method, terms),
         (max_evals, &mut *progress),
         (false, range),
         (&mut *evals, &mut *trail),
@@ -1098,7 +1084,7 @@ fn two_passes(
     let onwards = search(
         rebuilder,
         (&first.design, first.depth),
-        (k, kind, method, terms, pattern_only),
+        (k, kind, method, terms),
         (max_evals, progress),
         (true, range),
         (evals, trail),
@@ -1108,6 +1094,20 @@ fn two_passes(
     } else {
         fallback.0
     }
+}
+
+/// The cost of crease `k` of `d` as OPTIMIZE's report has it: the chosen cost ([`costs`]:
+/// exact), with [`OPEN_PENALTY`] where its far side is open and [`THROUGH_PENALTY`] where
+/// the folded sheet passes through itself anywhere; infinite where `d` does not build.
+fn reported_cost(rebuilder: &mut Rebuilder, d: &Design, k: usize, kind: CostKind) -> f64 {
+    let Ok(m) = rebuilder.build(d, 0.0) else {
+        return f64::INFINITY;
+    };
+    let open = far_side_open(&m, k);
+    let through = crate::collide::first_piercing(&m).is_some();
+    costs(&m, k).map_or(f64::INFINITY, |c| c.get(kind))
+        + if open { OPEN_PENALTY } else { 0.0 }
+        + if through { THROUGH_PENALTY } else { 0.0 }
 }
 
 /// The design OPTIMIZE for the area cost returns, and the number of moves that led to it
@@ -1127,16 +1127,7 @@ fn least_exact_area(
     start: &Design,
     trail: &[Step],
 ) -> (Design, usize) {
-    let mut score = |d: &Design| {
-        let Ok(m) = rebuilder.build(d, 0.0) else {
-            return f64::INFINITY;
-        };
-        let open = far_side_open(&m, k);
-        let through = crate::collide::first_piercing(&m).is_some();
-        costs(&m, k).map_or(f64::INFINITY, |c| c.area)
-            + if open { OPEN_PENALTY } else { 0.0 }
-            + if through { THROUGH_PENALTY } else { 0.0 }
-    };
+    let mut score = |d: &Design| reported_cost(rebuilder, d, k, CostKind::Area);
     let ways = std::iter::once(start).chain(trail.iter().map(|s| &s.design));
     let (mut best, mut at) = (f64::INFINITY, 0);
     for (i, d) in ways.enumerate() {
@@ -1172,7 +1163,7 @@ struct Step {
 fn search(
     rebuilder: &RefCell<Rebuilder>,
     (design, depth): (&Design, usize),
-    (k, kind, method, terms, pattern_only): (usize, CostKind, Method, Terms, bool),
+    (k, kind, method, terms): (usize, CostKind, Method, Terms),
     (max_evals, progress): (usize, &mut dyn FnMut(usize, f64) -> bool),
     (through, range): (bool, Option<&Keep>),
     (evals, trail): (&mut usize, &mut Vec<Step>),
@@ -1367,41 +1358,26 @@ fn search(
                             }
                         }
                     };
-                let start = at.clone();
-                // Two searches from the start, the better result kept: the paper's search
-                // and the pattern search followed by compass moves of whole control points
+                // The pattern search followed by compass moves of whole control points
                 // (diagonals included, each move repeated while it pays off), which often
                 // still find a way down where the coordinate moves stall. The costs have
-                // many local minima where the guard or the foldable range stops the
-                // search, and each search ends in its own (fig10d R1's angle cost: 0.93°
-                // by the paper's search, 1.39° by the pattern search; L1's torsion cost the
-                // other way round).
-                let mut other = start.clone();
-                let more = |at: &Step, evals: usize| at.cost > 0.0 && evals < max_evals;
-                if kind == CostKind::Area {
+                // many local minima where the guard or the foldable range stops a search,
+                // and each search ends in its own (fig10d R1's angle cost: 0.93° by the
+                // paper's search, 1.39° by the pattern search; L1's torsion cost the other
+                // way round): for the torsion and angle costs `optimize_with` runs the
+                // paper's search whole first and this after it, the better kept.
+                let start = at.clone();
+                pattern(&mut at, evals, trail, progress);
+                compass(&mut at, 0.5 * COMPASS_STEP, true, evals, trail, progress);
+                if kind == CostKind::Area && at.cost > 0.0 && *evals < max_evals {
                     // The crossings: the pattern search first (it removes fig10d-perturbed's
-                    // in 93 evaluations, the paper's search in 289), the paper's search only
-                    // where it does not reach zero.
-                    pattern(&mut at, evals, trail, progress);
-                    compass(&mut at, 0.5 * COMPASS_STEP, true, evals, trail, progress);
-                    if more(&at, *evals) {
-                        compass(&mut other, COMPASS_STEP, false, evals, trail, progress);
+                    // in 93 evaluations, the paper's search in 289), the paper's search from
+                    // the start only where it does not reach zero.
+                    let mut other = start.clone();
+                    compass(&mut other, COMPASS_STEP, false, evals, trail, progress);
+                    if other.cost < at.cost {
+                        at = other;
                     }
-                } else if pattern_only {
-                    // After the paper's search whole (see `optimize_with`).
-                    pattern(&mut at, evals, trail, progress);
-                    compass(&mut at, 0.5 * COMPASS_STEP, true, evals, trail, progress);
-                } else {
-                    // The paper's search first: where it spends the budget, the result is
-                    // the paper's search's.
-                    compass(&mut at, COMPASS_STEP, false, evals, trail, progress);
-                    if more(&at, *evals) {
-                        pattern(&mut other, evals, trail, progress);
-                        compass(&mut other, 0.5 * COMPASS_STEP, true, evals, trail, progress);
-                    }
-                }
-                if other.cost < at.cost {
-                    at = other;
                 }
             }
         }

@@ -11,6 +11,14 @@ fn fig10d() -> Design {
     serde_json::from_str(text).unwrap()
 }
 
+/// The paper's Fig. 12: two additional creases on the left, L2's rulings crossing.
+fn fig12() -> Design {
+    serde_json::from_str(include_str!(
+        "../../../examples/fig12-two-creases-one-side.json"
+    ))
+    .unwrap()
+}
+
 /// fig10d with R1's control point 3 moved −20 mm in x (the original cycles at crossing
 /// cost 0.154 from here).
 fn perturbed() -> Design {
@@ -96,10 +104,7 @@ fn optimize_removes_the_crossings_of_the_perturbed_design() {
 
 #[test]
 fn two_creases_on_one_side_build_exactly_and_optimise() {
-    let d: Design = serde_json::from_str(include_str!(
-        "../../../examples/fig12-two-creases-one-side.json"
-    ))
-    .unwrap();
+    let d = fig12();
     let l2 = d.creases.iter().position(|c| c.id == "L2").unwrap();
     assert_eq!(
         d.creases
@@ -484,10 +489,7 @@ fn restrict_can_keep_the_foldable_range() {
 /// L1's torsion used to leave L2 crossing over 1 240 mm², open and torn by 55 mm.
 #[test]
 fn optimize_for_torsion_does_not_break_a_later_crease_on_its_side() {
-    let d: Design = serde_json::from_str(include_str!(
-        "../../../examples/fig12-two-creases-one-side.json"
-    ))
-    .unwrap();
+    let d = fig12();
     let start = build(&d, 0.0).unwrap();
     let l1 = d.creases.iter().position(|c| c.id == "L1").unwrap();
     for kind in [CostKind::Torsion, CostKind::Angle] {
@@ -689,10 +691,7 @@ fn restrict_on_torsion_decides_as_the_whole_cost_does() {
 fn best_is_never_worse_than_the_paper_s_search() {
     let d = perturbed();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
-    let fig12: Design = serde_json::from_str(include_str!(
-        "../../../examples/fig12-two-creases-one-side.json"
-    ))
-    .unwrap();
+    let fig12 = fig12();
     for (design, k, kind, budget) in [
         (&d, r1, CostKind::Torsion, 4000),
         (&d, r1, CostKind::Torsion, 600),
@@ -719,10 +718,7 @@ fn best_is_never_worse_than_the_paper_s_search() {
 /// total a little lower than at the start).
 #[test]
 fn optimize_adds_no_crossing_to_its_own_strip_where_the_side_already_crosses() {
-    let d: Design = serde_json::from_str(include_str!(
-        "../../../examples/fig12-two-creases-one-side.json"
-    ))
-    .unwrap();
+    let d = fig12();
     let l1 = d.creases.iter().position(|c| c.id == "L1").unwrap();
     let start = build(&d, 0.0).unwrap();
     assert_eq!(costs(&start, l1).unwrap().area, 0.0);
