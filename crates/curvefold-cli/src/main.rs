@@ -5,10 +5,10 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
+use curvefold_engine::DVec2;
 use curvefold_engine::bspline::{BSpline, CONTROL_POINTS};
 use curvefold_engine::design::{AdditionalCrease, Design, Trim};
 use curvefold_engine::metrics::{Metrics, evaluate};
-use curvefold_engine::{DVec2, Side};
 use curvefold_engine::{Model, build};
 use curvefold_formats::export::{ExportOptions, Format};
 use curvefold_formats::{FormatError, design_json, fold, gltf, mesh, write_atomic};
@@ -1393,7 +1393,7 @@ fn run(cli: Cli) -> Result<()> {
                     control_points: curve.points.map(|p| [p.x, p.y]),
                 },
             );
-            let side_name = if side == Side::Left { "left" } else { "right" };
+            let side_name = side.word();
             let m = build(&d, 0.0).map_err(|e| {
                 BadInput(format!(
                     "{}: the new crease {id} ({side_name} side) does not build: {e}",
@@ -1540,11 +1540,14 @@ fn run(cli: Cli) -> Result<()> {
             let mut first_of: std::collections::HashMap<String, PathBuf> = Default::default();
             let clash: Vec<Option<PathBuf>> = designs
                 .iter()
-                .map(|p| match first_of.get(&stem_of(p)) {
-                    Some(first) => Some(first.clone()),
-                    None => {
-                        first_of.insert(stem_of(p), p.clone());
-                        None
+                .map(|p| {
+                    use std::collections::hash_map::Entry;
+                    match first_of.entry(stem_of(p)) {
+                        Entry::Occupied(first) => Some(first.get().clone()),
+                        Entry::Vacant(slot) => {
+                            slot.insert(p.clone());
+                            None
+                        }
                     }
                 })
                 .collect();

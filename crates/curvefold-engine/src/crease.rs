@@ -48,6 +48,14 @@ impl Side {
     /// Both sides.
     pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
 
+    /// "left" or "right", as messages say it.
+    pub fn word(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+
     /// +1 for Left (+N2d), −1 for Right.
     pub fn sign(self) -> f64 {
         match self {

@@ -1801,8 +1801,8 @@ pub const FOLDED_FLAT: f64 = 1e-6;
 /// Gives the crease edges folded flat (within [`FOLDED_FLAT`] of ±π) of each crease one
 /// sign, that of most of the crease's other folded edges (+ where it has none), and says
 /// which creases are folded flat. (One sign per crease: a crease whose flat-folded run lies
-/// in a stretch of the other sign than most of its edges takes theirs.) A crease straight on the sheet
-/// across a bent surface can only fold flat (k2D = k cos α = 0 needs α = 90°: its far side
+/// in a stretch of the other sign than most of its edges takes theirs.) A crease straight
+/// on the sheet across a bent surface can only fold flat (k2D = k cos α = 0 needs α = 90°: its far side
 /// lies on the near side); the atan2 of the two opposite normals then came out +180° or
 /// −180° edge by edge, and such a crease was written valley, mountain, valley along its
 /// length, as if its flap passed through the sheet twice. `names`: the creases' ids by index.
@@ -1821,21 +1821,16 @@ fn settle_flat_folds(
         let Some(c) = count.get_mut(e.crease as usize) else {
             continue;
         };
-        let vote = if e.fold_angle > FLAT_FOLD_ANGLE {
-            1
-        } else if e.fold_angle < -FLAT_FOLD_ANGLE {
-            -1
-        } else {
-            0
-        };
         c.1 += 1;
         if flat(e) {
             if c.0 == 0 {
                 c.3 = 0.5 * (v2[e.v[0] as usize] + v2[e.v[1] as usize]);
             }
             c.0 += 1;
-        } else {
-            c.2 += vote;
+        } else if e.fold_angle > FLAT_FOLD_ANGLE {
+            c.2 += 1;
+        } else if e.fold_angle < -FLAT_FOLD_ANGLE {
+            c.2 -= 1;
         }
     }
     for (i, &(n, total, others, at)) in count.iter().enumerate() {
@@ -1855,19 +1850,17 @@ fn settle_flat_folds(
             e.fold_angle = sign * e.fold_angle.abs();
             e.assignment = Assignment::of(e.kind, e.fold_angle);
         }
+        let why = if i == 0 {
+            " (α = 90°: the sheet folded completely)"
+        } else {
+            ": its far side lies on the near side there (a crease straight on the sheet across a bent surface can only fold flat: k2D = k cos α = 0 needs α = 90°)"
+        };
         diagnostics.push(Diagnostic {
             code: "folded_flat",
-            message: if i == 0 {
-                format!(
-                    "crease {} is folded flat (180°) along {n} of its {total} edges, from near ({:.1}, {:.1}) mm (α = 90°: the sheet folded completely)",
-                    names[i], at.x, at.y
-                )
-            } else {
-                format!(
-                    "crease {} is folded flat (180°) along {n} of its {total} edges, from near ({:.1}, {:.1}) mm: its far side lies on the near side there (a crease straight on the sheet across a bent surface can only fold flat: k2D = k cos α = 0 needs α = 90°)",
-                    names[i], at.x, at.y
-                )
-            },
+            message: format!(
+                "crease {} is folded flat (180°) along {n} of its {total} edges, from near ({:.1}, {:.1}) mm{why}",
+                names[i], at.x, at.y
+            ),
         });
     }
 }
@@ -2168,7 +2161,7 @@ fn build_side_with(
             match on {
                 Some(s) if s != side => format!(
                     "; it lies on the primary crease's {} side: is its \"side\" right (\"{}\")?",
-                    side_word(s),
+                    s.word(),
                     side_name(s)
                 ),
                 // (With sampling.spacing 1e300 mm the primary crease has its two ends only.)
@@ -2322,14 +2315,6 @@ fn side_of_polyline(pts: &[DVec2], p: DVec2) -> Option<Side> {
     } else {
         Side::Right
     })
-}
-
-/// "left" or "right".
-fn side_word(s: Side) -> &'static str {
-    match s {
-        Side::Left => "left",
-        Side::Right => "right",
-    }
 }
 
 /// The design JSON's spelling of a side.

@@ -481,16 +481,15 @@ impl Drop for Staged {
 pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
     use std::io::Write;
     let path = resolve_links(path)?;
-    if std::fs::metadata(&path).is_ok_and(|m| m.is_dir()) {
+    // What is there now (followed through links, but `path` is resolved anyway).
+    let meta = std::fs::metadata(&path).ok();
+    if meta.as_ref().is_some_and(|m| m.is_dir()) {
         return Err(std::io::Error::new(
             std::io::ErrorKind::IsADirectory,
             "is a folder: name a file",
         ));
     }
-    if let Ok(m) = std::fs::metadata(&path)
-        && !m.is_file()
-        && !m.is_dir()
-    {
+    if meta.as_ref().is_some_and(|m| !m.is_file()) {
         let mut f = std::fs::OpenOptions::new().write(true).open(&path)?;
         f.write_all(bytes)?;
         f.flush()?;
@@ -504,9 +503,8 @@ pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    // The permissions of the file replaced (not of a link: `metadata` follows links, and
-    // `path` is resolved anyway).
-    let permissions = std::fs::metadata(&path).ok().map(|m| m.permissions());
+    // The permissions of the file replaced.
+    let permissions = meta.map(|m| m.permissions());
     // A file made read-only (no write permission for anyone, or none for this user) is not
     // replaced, though the folder would let a rename do it. Opening it for writing, without
     // truncating, changes nothing in it.

@@ -293,7 +293,7 @@ pub fn parse_bspline_txt_lines(
                 format!("line {hl}"),
                 format!(
                     "crease {id}: its header says side {said}, but line 1's counts ({left} left, {right} right) put this block on the {} side ({want})",
-                    if side == Side::Left { "left" } else { "right" }
+                    side.word()
                 ),
             ));
         }

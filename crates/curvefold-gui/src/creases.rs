@@ -365,12 +365,9 @@ impl AppState {
         if let Some(e) = &self.build_error {
             self.last_error = Some(format!("The new crease {id} does not build: {e}"));
         } else {
-            let where_ = match side {
-                curvefold_engine::Side::Left => "left",
-                curvefold_engine::Side::Right => "right",
-            };
             self.last_info = Some(format!(
-                "FOLD: crease {id} added on the {where_} side of the primary crease"
+                "FOLD: crease {id} added on the {} side of the primary crease",
+                side.word()
             ));
         }
         Some(id)

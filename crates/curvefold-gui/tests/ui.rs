@@ -24,6 +24,20 @@ fn harness_with(design: curvefold_engine::Design) -> Harness<'static, CurvefoldA
     common::harness_with(design, true)
 }
 
+/// The app on `design` with its autosave in `dir`, at the default window size, after one
+/// frame.
+fn autosaving(
+    design: curvefold_engine::Design,
+    dir: &std::path::Path,
+) -> Harness<'static, CurvefoldApp> {
+    let app = CurvefoldApp::new(design).with_autosave(dir.to_path_buf());
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
+    h.run();
+    h
+}
+
 fn slider<'a>(h: &'a Harness<'static, CurvefoldApp>, label: &'a str) -> egui_kittest::Node<'a> {
     h.get_by_role_and_label(Role::Slider, label)
 }
@@ -397,11 +411,7 @@ fn orbit_drag_in_the_3d_view_changes_the_camera_not_the_design() {
 fn autosave_is_written_and_offered_for_recovery() {
     let dir = std::env::temp_dir().join(format!("cf-gui-autosave-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let app = CurvefoldApp::new(state::default_design()).with_autosave(dir.clone());
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-    h.run();
+    let mut h = autosaving(state::default_design(), &dir);
     assert!(
         !dir.join("autosave.json").exists(),
         "clean design is not autosaved"
@@ -414,14 +424,7 @@ fn autosave_is_written_and_offered_for_recovery() {
 
     // A crash (no clean exit): the next start offers the autosave.
     drop(h);
-    let start = || {
-        let app = CurvefoldApp::new(state::default_design()).with_autosave(dir.clone());
-        let mut h = Harness::builder()
-            .with_size(egui::vec2(1280.0, 800.0))
-            .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-        h.run();
-        h
-    };
+    let start = || autosaving(state::default_design(), &dir);
     let mut h = start();
     // Closed without an answer: the autosave is kept for the next start (this used to count
     // as a clean exit, and the work was never offered again).
@@ -1334,14 +1337,7 @@ fn recovered_work_is_on_its_document_again() {
     let doc = dir.join("my design.json");
     curvefold_gui::files::save_design(&doc, &state::default_design()).unwrap();
     let state_dir = dir.join("state");
-    let start = || {
-        let app = CurvefoldApp::new(state::default_design()).with_autosave(state_dir.clone());
-        let mut h = Harness::builder()
-            .with_size(egui::vec2(1280.0, 800.0))
-            .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-        h.run();
-        h
-    };
+    let start = || autosaving(state::default_design(), &state_dir);
     let mut h = start();
     h.state_mut().open_path(doc.clone());
     h.run();
@@ -1423,11 +1419,7 @@ fn undoing_back_to_the_opened_design_leaves_nothing_to_recover() {
     let _ = std::fs::remove_dir_all(&dir);
     let mut design = state::default_design();
     design.creases.clear();
-    let app = CurvefoldApp::new(design).with_autosave(dir.clone());
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
-        .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-    h.run();
+    let mut h = autosaving(design, &dir);
     let autosave = curvefold_gui::files::Autosave::new(dir.clone());
     assert!(autosave.recoverable().is_none(), "nothing at the start");
     slider(&h, PARAMETER_VALUE).set_value_accesskit(0.02);
@@ -1617,14 +1609,7 @@ fn recovered_work_on_an_imported_fold_keeps_its_name() {
     let m = curvefold_engine::build(&d, 0.0).unwrap();
     std::fs::write(&fold, curvefold_formats::fold::to_string(&d, &m)).unwrap();
     let autosaves = dir.join("autosave");
-    let start = || {
-        let app = CurvefoldApp::new(state::default_design()).with_autosave(autosaves.clone());
-        let mut h = Harness::builder()
-            .with_size(egui::vec2(1280.0, 800.0))
-            .build_ui_state(|ui, app: &mut CurvefoldApp| app.ui(ui), app);
-        h.run();
-        h
-    };
+    let start = || autosaving(state::default_design(), &autosaves);
     let mut h = start();
     h.state_mut().open_path(fold.clone());
     h.run();
