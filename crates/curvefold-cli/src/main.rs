@@ -1557,24 +1557,28 @@ fn run(cli: Cli) -> Result<()> {
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             // Per design: why its model is not a valid folded form (if it is not) and its notes,
-            // or why it was not exported.
+            // or why it was not exported (and whether that was writing its files, not its
+            // input: exit status 1 as `export`'s, not 2).
             type Exported = (Option<String>, Vec<String>);
-            let results: Vec<(PathBuf, Result<Exported, String>)> = designs
+            type Failure = (String, bool);
+            let results: Vec<(PathBuf, Result<Exported, Failure>)> = designs
                 .par_iter()
                 .zip(&clash)
                 .map(|(p, clash)| {
-                    let r = (|| -> Result<Exported, String> {
+                    let r = (|| -> Result<Exported, Failure> {
+                        let bad = |e: String| (e, false);
+                        let io = |e: String| (e, true);
                         if let Some(first) = clash {
-                            return Err(format!(
+                            return Err(bad(format!(
                                 "{}: its exports would have the names of {}'s (file names that differ only in case): rename one of them",
                                 p.display(),
                                 first.display()
-                            ));
+                            )));
                         }
-                        let d = read_design(p).map_err(|e| e.to_string())?;
+                        let d = read_design(p).map_err(|e| bad(e.to_string()))?;
                         let (m, invalid) =
                             curvefold_engine::par::serial(|| build_checked(p, &d, 0.0))
-                                .map_err(|e| e.to_string())?;
+                                .map_err(|e| bad(e.to_string()))?;
                         let stem = p
                             .file_stem()
                             .map(|s| s.to_string_lossy().into_owned())
@@ -1585,16 +1589,16 @@ fn run(cli: Cli) -> Result<()> {
                         for &f in &formats {
                             let options = ExportOptions::default();
                             let bytes = curvefold_formats::export::to_bytes(f, &d, &m, &options)
-                                .map_err(|e| e.to_string())?
+                                .map_err(|e| bad(e.to_string()))?
                                 .bytes;
                             let target = out.join(format!("{stem}.{}", f.extension()));
                             let s = curvefold_formats::stage(&target, &bytes)
-                                .map_err(|e| format!("{}: {e}", target.display()))?;
+                                .map_err(|e| io(format!("{}: {e}", target.display())))?;
                             staged.push((target, s));
                         }
                         for (target, s) in staged {
                             s.commit()
-                                .map_err(|e| format!("{}: {e}", target.display()))?;
+                                .map_err(|e| io(format!("{}: {e}", target.display())))?;
                         }
                         Ok((
                             invalid.as_ref().map(|l| l.describe()),
@@ -1627,7 +1631,7 @@ fn run(cli: Cli) -> Result<()> {
                             eprintln!("note: {}: {n}", p.display());
                         }
                     }
-                    Err(e) => out!("FAILED {e}"),
+                    Err((e, _)) => out!("FAILED {e}"),
                 }
             }
             out!(
@@ -1639,12 +1643,13 @@ fn run(cli: Cli) -> Result<()> {
                 failed.len()
             );
             if !failed.is_empty() {
-                return Err(BadInput(format!(
-                    "{} of {} designs failed",
-                    failed.len(),
-                    results.len()
-                ))
-                .into());
+                let said = format!("{} of {} designs failed", failed.len(), results.len());
+                // Status 1 where a design's files could not be written (as `export`'s), 2
+                // where only inputs were bad.
+                if failed.iter().any(|r| matches!(r.1, Err((_, true)))) {
+                    bail!("{said}");
+                }
+                return Err(BadInput(said).into());
             }
         }
         Command::Bench { design, runs, json } => {

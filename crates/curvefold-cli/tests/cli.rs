@@ -3240,7 +3240,36 @@ fn outputs_that_would_destroy_an_input_or_a_read_only_file_are_refused() {
             .output()
             .unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success() && err.contains("read-only"), "{err}");
+        // Status 1: not the input's fault.
+        assert!(
+            o.status.code() == Some(1) && err.contains("read-only"),
+            "{err}"
+        );
+        assert_eq!(std::fs::read_to_string(&ro).unwrap(), "mine");
+        // batch says so with the same status (it exited 2, as for a bad design).
+        let dir = tmp("read-only-batch");
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("out")).unwrap();
+        std::fs::copy(&d, dir.join("d.json")).unwrap();
+        let ro = dir.join("out/d.svg");
+        std::fs::write(&ro, "mine").unwrap();
+        std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let o = bin()
+            .args([
+                "batch".as_ref(),
+                dir.as_os_str(),
+                "--formats".as_ref(),
+                "svg".as_ref(),
+            ])
+            .arg("-o")
+            .arg(dir.join("out"))
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.code() == Some(1) && said.contains("read-only"),
+            "{said}"
+        );
         assert_eq!(std::fs::read_to_string(&ro).unwrap(), "mine");
     }
 }

@@ -344,9 +344,9 @@ impl CurvefoldApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
-        if let Some(text) = not_a_number() {
+        if let Some((field, text)) = not_a_number() {
             self.state.last_error = Some(format!(
-                "{NOT_APPLIED}: {text:?} is not a finite number (the field keeps its value)"
+                "{NOT_APPLIED}: {field}: {text:?} is not a finite number (the field keeps its value)"
             ));
         }
         self.state.refresh();
@@ -1176,7 +1176,7 @@ impl CurvefoldApp {
                 egui::Slider::new(&mut v, param_range(p))
                     .text(PARAMETER_VALUE)
                     .clamping(egui::SliderClamping::Never)
-                    .custom_parser(noted_number)
+                    .custom_parser(noted_number(param_label(p)))
                     .fixed_decimals(decimals)
                     // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
                     // built k = 0 on the way, and undo stepped through "0", "0.0", …).
@@ -1191,7 +1191,7 @@ impl CurvefoldApp {
                         // 1e9 set k to it, and the model failed on it.
                         .range(param_limit(p))
                         .clamp_existing_to_range(false)
-                        .custom_parser(noted_number)
+                        .custom_parser(noted_number(param_label(p)))
                         .max_decimals(6)
                         .update_while_editing(false)
                         .suffix(format!(" {}", param_unit(p))),
@@ -2167,24 +2167,30 @@ pub fn finite_number(text: &str) -> Option<f64> {
 }
 
 thread_local! {
-    /// The text a field of [`noted_number`] could not read, until the frame says so.
-    static NOT_A_NUMBER: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+    /// The field (its label) and the text a [`noted_number`] parser could not read, until
+    /// the frame says so.
+    static NOT_A_NUMBER: std::cell::RefCell<Option<(String, String)>> = const { std::cell::RefCell::new(None) };
 }
 
-/// [`finite_number`] for the fields that read their text once, when it is entered
-/// (`update_while_editing(false)`): text that is no finite number is kept for
-/// [`not_a_number`] to report (the field keeps its value; "abc" or "nan" typed was dropped
-/// without a word).
-pub fn noted_number(text: &str) -> Option<f64> {
-    let v = finite_number(text);
-    if v.is_none() && !text.trim().is_empty() {
-        NOT_A_NUMBER.with(|n| *n.borrow_mut() = Some(text.trim().to_string()));
+/// [`finite_number`] for the field labelled `field`, for the fields that read their text
+/// once, when it is entered (`update_while_editing(false)`): text that is no finite number is
+/// kept with the field's label for [`not_a_number`] to report (the field keeps its value;
+/// "abc" or "nan" typed was dropped without a word, and then reported without saying which
+/// field).
+pub fn noted_number(field: &str) -> impl Fn(&str) -> Option<f64> + '_ {
+    move |text: &str| {
+        let v = finite_number(text);
+        if v.is_none() && !text.trim().is_empty() {
+            NOT_A_NUMBER
+                .with(|n| *n.borrow_mut() = Some((field.to_string(), text.trim().to_string())));
+        }
+        v
     }
-    v
 }
 
-/// The text a [`noted_number`] field could not read since the last call, if any.
-pub fn not_a_number() -> Option<String> {
+/// The field and the text a [`noted_number`] parser could not read since the last call,
+/// if any.
+pub fn not_a_number() -> Option<(String, String)> {
     NOT_A_NUMBER.with(|n| n.borrow_mut().take())
 }
 
@@ -2241,7 +2247,7 @@ fn drag_row(
                 // A value outside the range comes from a file: shown as it is (clamping it here
                 // would change the design just by showing it); only edits are clamped.
                 .clamp_existing_to_range(false)
-                .custom_parser(noted_number)
+                .custom_parser(noted_number(label))
                 .max_decimals(4)
                 .update_while_editing(false)
                 .suffix(suffix),

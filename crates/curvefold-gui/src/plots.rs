@@ -228,11 +228,26 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
         );
     });
     let along = st.crease_ui.costs_of(k).map(|c| c.along.as_slice());
+    let plot_h = plot_height(height, header.response.rect.height());
+    // Nothing to plot: say why in the graph's place (an empty plot's default axes, −1..1,
+    // put their tick labels over each other in the corner).
+    if along.is_none_or(|a| a.is_empty()) {
+        let why = match id {
+            None => "No additional crease: draw one on the crease pattern (Creases).",
+            Some(_) => "No cost: this crease is not built (see Diagnostics).",
+        };
+        ui.allocate_ui(egui::vec2(width, plot_h), |ui| {
+            ui.centered_and_justified(|ui| {
+                ui.label(egui::RichText::new(why).small().weak());
+            });
+        });
+        return;
+    }
     Plot::new("plot_crease_cost")
         .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
         .y_axis_formatter(y_label)
         .x_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
-        .height(plot_height(height, header.response.rect.height()))
+        .height(plot_h)
         .width(width)
         .x_axis_label("s along the crease (mm)")
         .show(ui, |pui| {

@@ -666,19 +666,20 @@ fn typed_values_keep_to_the_limits_and_nan_is_no_edit() {
     h.state_mut().state.undo();
     h.run();
     let before = h.state().state.design.clone();
-    for field in ["k =", "start x"] {
+    for (field, named) in [("k =", "k"), ("start x", "start x")] {
         type_into(&mut h, field, "nan");
         type_into(&mut h, field, "inf");
-        // Said (it was dropped without a word), as is text that is no number.
+        // Said (it was dropped without a word), as is text that is no number, with the
+        // field's name.
         let err = h.state().state.last_error.clone().unwrap_or_default();
         assert!(
-            err.contains("\"inf\" is not a finite number"),
+            err.contains(&format!("{named}: \"inf\" is not a finite number")),
             "{field}: {err}"
         );
         type_into(&mut h, field, "abc");
         let err = h.state().state.last_error.clone().unwrap_or_default();
         assert!(
-            err.contains("\"abc\" is not a finite number"),
+            err.contains(&format!("{named}: \"abc\" is not a finite number")),
             "{field}: {err}"
         );
     }
