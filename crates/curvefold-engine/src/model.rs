@@ -1798,10 +1798,13 @@ fn grid_key(p: DVec2) -> (i64, i64) {
 /// normals are opposite to rounding, and the sign of the angle between them is rounding too.
 pub const FOLDED_FLAT: f64 = 1e-6;
 
-/// Gives the crease edges folded flat (within [`FOLDED_FLAT`] of ±π) of each crease one
-/// sign, that of most of the crease's other folded edges (+ where it has none), and says
-/// which creases are folded flat. (One sign per crease: a crease whose flat-folded run lies
-/// in a stretch of the other sign than most of its edges takes theirs.) A crease straight
+/// Gives each run of a crease's edges folded flat (within [`FOLDED_FLAT`] of ±π: edges of
+/// one crease joined end to end) one sign: that of the folded edges of the crease that the
+/// run meets at its ends, where they agree; else that of most of the crease's other folded
+/// edges; + where it has none. Says which creases are folded flat. (A fold angle cannot
+/// jump from +180° to −180° inside a run without the flap passing through the sheet, so a
+/// run continues the stretch it lies in: a crease with mountain and valley stretches gives
+/// each run the sign of its own stretch, not of most of the crease.) A crease straight
 /// on the sheet across a bent surface can only fold flat (k2D = k cos α = 0 needs α = 90°: its far side
 /// lies on the near side); the atan2 of the two opposite normals then came out +180° or
 /// −180° edge by edge, and such a crease was written valley, mountain, valley along its
@@ -1839,16 +1842,56 @@ fn settle_flat_folds(
         }
         // A crease folded flat all along has no other edge to follow: +, whatever the
         // rounding of its own angles (their signs could come out differently at other T).
-        let sign = match others.signum() {
+        let majority = match others.signum() {
             0 => 1.0,
             s => s as f64,
         };
-        for e in edges
-            .iter_mut()
-            .filter(|e| e.crease as usize == i && flat(e))
-        {
-            e.fold_angle = sign * e.fold_angle.abs();
-            e.assignment = Assignment::of(e.kind, e.fold_angle);
+        // The crease's edges at each vertex.
+        let mine: Vec<usize> = (0..edges.len())
+            .filter(|&k| edges[k].kind == EdgeKind::Crease && edges[k].crease as usize == i)
+            .collect();
+        let mut at_vertex: FastMap<VertexId, Vec<usize>> = FastMap::default();
+        for &k in &mine {
+            for v in edges[k].v {
+                at_vertex.entry(v).or_default().push(k);
+            }
+        }
+        // Each run of flat edges, walked over shared vertices; the votes of the folded
+        // edges it meets.
+        let mut seen = vec![false; edges.len()];
+        for &k0 in &mine {
+            if seen[k0] || !flat(&edges[k0]) {
+                continue;
+            }
+            let (mut run, mut stack, mut votes) = (Vec::new(), vec![k0], 0i64);
+            seen[k0] = true;
+            while let Some(k) = stack.pop() {
+                run.push(k);
+                for v in edges[k].v {
+                    for &j in at_vertex.get(&v).into_iter().flatten() {
+                        if seen[j] {
+                            continue;
+                        }
+                        if flat(&edges[j]) {
+                            seen[j] = true;
+                            stack.push(j);
+                        } else if edges[j].fold_angle > FLAT_FOLD_ANGLE {
+                            votes += 1;
+                        } else if edges[j].fold_angle < -FLAT_FOLD_ANGLE {
+                            votes -= 1;
+                        }
+                    }
+                }
+            }
+            let sign = match votes.signum() {
+                0 => majority,
+                s => s as f64,
+            };
+            for k in run {
+                let e = &mut edges[k];
+                e.fold_angle = sign * e.fold_angle.abs();
+                e.assignment = Assignment::of(e.kind, e.fold_angle);
+            }
         }
         let why = if i == 0 {
             " (α = 90°: the sheet folded completely)"
@@ -2643,4 +2686,64 @@ fn in_sheet_interval(
         crossing(pts[jb - 1], s[jb], true)
     };
     Ok((s_a, s_b, None))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// A crease chain 0–1–…–n of edges with the fold angles `angles` (radians).
+    fn chain(angles: &[f64]) -> (Vec<Edge>, Vec<DVec2>) {
+        let edges = (angles.iter().enumerate())
+            .map(|(k, &a)| Edge {
+                v: [k as VertexId, k as VertexId + 1],
+                kind: EdgeKind::Crease,
+                fold_angle: a,
+                assignment: Assignment::of(EdgeKind::Crease, a),
+                crease: 1,
+            })
+            .collect();
+        let v2 = (0..=angles.len())
+            .map(|k| DVec2::new(k as f64, 0.0))
+            .collect();
+        (edges, v2)
+    }
+
+    fn signs(edges: &[Edge]) -> Vec<i8> {
+        edges.iter().map(|e| e.fold_angle.signum() as i8).collect()
+    }
+
+    /// A flat-folded run takes the sign of the stretch it lies in: here a mountain stretch
+    /// of two edges, next to a valley stretch of five (most of the crease), keeps its run
+    /// (whose rounding gave −, +) mountain; the crease's majority used to make it valley.
+    #[test]
+    fn a_flat_folded_run_follows_its_own_stretch() {
+        let flat = PI - 1e-9;
+        let names = ["P".to_string(), "L1".to_string()];
+        let (mut edges, v2) = chain(&[-1.0, -1.2, -1.1, -0.9, -0.8, 1.0, -flat, flat, 1.2]);
+        let mut notes = Vec::new();
+        settle_flat_folds(&mut edges, &v2, &names, &mut notes);
+        assert_eq!(signs(&edges), [-1, -1, -1, -1, -1, 1, 1, 1, 1]);
+        assert!(
+            edges[6..8]
+                .iter()
+                .all(|e| e.assignment == Assignment::Mountain)
+        );
+        assert_eq!(notes.len(), 1, "{notes:?}");
+        assert!(notes[0].message.contains("L1"), "{}", notes[0].message);
+        // Where the run's two ends disagree (the crease turns from valley to mountain inside
+        // the run), the crease's majority decides, as before.
+        let (mut edges, v2) = chain(&[-1.0, -1.2, -1.1, flat, -flat, 1.2]);
+        settle_flat_folds(&mut edges, &v2, &names, &mut Vec::new());
+        assert_eq!(signs(&edges), [-1, -1, -1, -1, -1, 1]);
+        // Folded flat all along: +.
+        let (mut edges, v2) = chain(&[-flat, flat, -flat]);
+        settle_flat_folds(&mut edges, &v2, &names, &mut Vec::new());
+        assert_eq!(signs(&edges), [1, 1, 1]);
+        // Two runs in stretches of opposite signs each follow their own.
+        let (mut edges, v2) = chain(&[-1.0, flat, -1.0, -1.0, 1.0, -flat, 1.0]);
+        settle_flat_folds(&mut edges, &v2, &names, &mut Vec::new());
+        assert_eq!(signs(&edges), [-1, -1, -1, -1, 1, 1, 1]);
+    }
 }
