@@ -823,6 +823,21 @@ fn stdin_once(command: &Command) -> Result<(), BadInput> {
     Ok(())
 }
 
+/// Whether the folder `dir` (which exists) ignores the case of file names (as macOS's and
+/// Windows' usually do): a probe file with a lower-case name is looked up by its upper-case
+/// one, and removed. Where the probe cannot be made, it is taken to ignore case (the check
+/// that needs this then refuses more, never less).
+fn ignores_case(dir: &Path) -> bool {
+    let name = format!(".curvefold-case-probe-{}", std::process::id());
+    let probe = dir.join(&name);
+    if std::fs::File::create_new(&probe).is_err() {
+        return true;
+    }
+    let found = dir.join(name.to_uppercase()).exists();
+    let _ = std::fs::remove_file(&probe);
+    found
+}
+
 /// Whether `a` and `b` name one existing file (through links, other names, `./`).
 fn same_file(a: &Path, b: &Path) -> bool {
     let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
@@ -1530,11 +1545,20 @@ fn run(cli: Cli) -> Result<()> {
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create", out.display()))?;
             // Designs whose exports would have one name (a.json and a.JSON: a.fold twice,
-            // the second silently over the first, both counted as exported): the first in
-            // name order is exported, the others fail, naming it.
+            // the second silently over the first, both counted as exported; A.json and
+            // a.json too where the output folder ignores case): the first in name order is
+            // exported, the others fail, naming it.
+            let fold_case = ignores_case(&out);
             let stem_of = |p: &Path| {
                 p.file_stem()
-                    .map(|s| s.to_string_lossy().to_lowercase())
+                    .map(|s| {
+                        let s = s.to_string_lossy();
+                        if fold_case {
+                            s.to_lowercase()
+                        } else {
+                            s.into_owned()
+                        }
+                    })
                     .unwrap_or_default()
             };
             let mut first_of: std::collections::HashMap<String, PathBuf> = Default::default();

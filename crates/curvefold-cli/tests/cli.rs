@@ -3400,6 +3400,34 @@ fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
         "{text}"
     );
     assert_eq!(file_names(&out), vec!["a.fold"]);
+    // Names that differ in case only are two files on this (case-sensitive) file system:
+    // both are exported (they were refused as a clash on every file system). No probe file
+    // is left behind.
+    let dir2 = tmp("clash-case");
+    let _ = std::fs::remove_dir_all(&dir2);
+    std::fs::create_dir_all(&dir2).unwrap();
+    std::fs::copy(repo().join("examples/fig10d.json"), dir2.join("a.json")).unwrap();
+    std::fs::copy(
+        repo().join("examples/fig10d-primary.json"),
+        dir2.join("A.json"),
+    )
+    .unwrap();
+    let out2 = tmp("clash-case-out");
+    let _ = std::fs::remove_dir_all(&out2);
+    let o = bin()
+        .arg("batch")
+        .arg(&dir2)
+        .arg("-o")
+        .arg(&out2)
+        .args(["--formats", "fold"])
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&o.stdout);
+    // (On a file system that ignores case the copy replaced a.json: one design.)
+    if !dir2.join("A.JSON").exists() {
+        assert!(o.status.success(), "{said}");
+        assert_eq!(file_names(&out2), vec!["A.fold", "a.fold"]);
+    }
     // The one written is the first in name order's (a.JSON, fig10d-primary: no crease L1).
     let f: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("a.fold")).unwrap()).unwrap();
