@@ -828,10 +828,14 @@ fn stdin_once(command: &Command) -> Result<(), BadInput> {
 /// one, and removed. Where the probe cannot be made, it is taken to ignore case (the check
 /// that needs this then refuses more, never less).
 fn ignores_case(dir: &Path) -> bool {
+    // A name no other run uses at the same time (a probe left by a killed run with this
+    // process id answers as well, and is removed).
     let name = format!(".curvefold-case-probe-{}", std::process::id());
     let probe = dir.join(&name);
-    if std::fs::File::create_new(&probe).is_err() {
-        return true;
+    match std::fs::File::create_new(&probe) {
+        Ok(_) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+        Err(_) => return true,
     }
     let found = dir.join(name.to_uppercase()).exists();
     let _ = std::fs::remove_file(&probe);
@@ -1548,7 +1552,17 @@ fn run(cli: Cli) -> Result<()> {
             // the second silently over the first, both counted as exported; A.json and
             // a.json too where the output folder ignores case): the first in name order is
             // exported, the others fail, naming it.
-            let fold_case = ignores_case(&out);
+            // (The folder is probed only where two names differ in case alone.)
+            let case_pair = {
+                let mut lower: Vec<String> = (designs.iter())
+                    .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().to_lowercase()))
+                    .collect();
+                let n = lower.len();
+                lower.sort();
+                lower.dedup();
+                lower.len() < n
+            };
+            let fold_case = case_pair && ignores_case(&out);
             let stem_of = |p: &Path| {
                 p.file_stem()
                     .map(|s| {

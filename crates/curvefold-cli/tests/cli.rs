@@ -3400,6 +3400,15 @@ fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
         "{text}"
     );
     assert_eq!(file_names(&out), vec!["a.fold"]);
+    // The one written is the first in name order's (a.JSON, fig10d-primary: no crease L1).
+    let f: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("a.fold")).unwrap()).unwrap();
+    assert_eq!(
+        f["curvefold:design"]["creases"]
+            .as_array()
+            .map_or(0, Vec::len),
+        0
+    );
     // Names that differ in case only are two files on this (case-sensitive) file system:
     // both are exported (they were refused as a clash on every file system). No probe file
     // is left behind.
@@ -3428,15 +3437,6 @@ fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
         assert!(o.status.success(), "{said}");
         assert_eq!(file_names(&out2), vec!["A.fold", "a.fold"]);
     }
-    // The one written is the first in name order's (a.JSON, fig10d-primary: no crease L1).
-    let f: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("a.fold")).unwrap()).unwrap();
-    assert_eq!(
-        f["curvefold:design"]["creases"]
-            .as_array()
-            .map_or(0, Vec::len),
-        0
-    );
     let file = tmp("not-a-folder");
     std::fs::write(&file, "x").unwrap();
     let d = repo().join("examples/fig10d.json");

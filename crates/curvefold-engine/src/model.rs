@@ -1799,8 +1799,10 @@ fn grid_key(p: DVec2) -> (i64, i64) {
 pub const FOLDED_FLAT: f64 = 1e-6;
 
 /// Gives each run of a crease's edges folded flat (within [`FOLDED_FLAT`] of ±π: edges of
-/// one crease joined end to end) one sign: that of the folded edges of the crease that the
-/// run meets at its ends, where they agree; else that of most of the crease's other folded
+/// one crease joined end to end at shared flat points, so that the two copies of an edge
+/// along a tear are one run) one sign: that of the folded edges of the crease that the run
+/// meets at its ends, where their votes have a sign (each such edge voting once); else
+/// (none at its ends, or ends that disagree) that of most of the crease's other folded
 /// edges; + where it has none. Says which creases are folded flat. (A fold angle cannot
 /// jump from +180° to −180° inside a run without the flap passing through the sheet, so a
 /// run continues the stretch it lies in: a crease with mountain and valley stretches gives
@@ -1818,12 +1820,18 @@ fn settle_flat_folds(
     use std::f64::consts::PI;
     let flat = |e: &Edge| e.kind == EdgeKind::Crease && PI - e.fold_angle.abs() < FOLDED_FLAT;
     // Per crease: flat-folded edges, all its folded edges, sign votes of the other folded
-    // edges, and where the first flat-folded edge is.
+    // edges, and where the first flat-folded edge is; and its edges.
     let mut count = vec![(0usize, 0usize, 0i64, DVec2::ZERO); names.len()];
-    for e in edges.iter().filter(|e| e.kind == EdgeKind::Crease) {
+    let mut by_crease: Vec<Vec<usize>> = vec![Vec::new(); names.len()];
+    for (k, e) in edges
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.kind == EdgeKind::Crease)
+    {
         let Some(c) = count.get_mut(e.crease as usize) else {
             continue;
         };
+        by_crease[e.crease as usize].push(k);
         c.1 += 1;
         if flat(e) {
             if c.0 == 0 {
@@ -1836,6 +1844,12 @@ fn settle_flat_folds(
             c.2 -= 1;
         }
     }
+    if count.iter().all(|c| c.0 == 0) {
+        return;
+    }
+    // Each vertex's first copy at its flat point (along a tear the two sides' faces hold
+    // different copies).
+    let canon = twins(v2);
     for (i, &(n, total, others, at)) in count.iter().enumerate() {
         if n == 0 {
             continue;
@@ -1846,43 +1860,44 @@ fn settle_flat_folds(
             0 => 1.0,
             s => s as f64,
         };
-        // The crease's edges at each vertex.
-        let mine: Vec<usize> = (0..edges.len())
-            .filter(|&k| edges[k].kind == EdgeKind::Crease && edges[k].crease as usize == i)
-            .collect();
-        let mut at_vertex: FastMap<VertexId, Vec<usize>> = FastMap::default();
-        for &k in &mine {
+        let mine = &by_crease[i];
+        // The crease's edges at each flat point (a vertex and its copies along a tear).
+        let mut at_point: FastMap<VertexId, Vec<usize>> = FastMap::default();
+        for &k in mine {
             for v in edges[k].v {
-                at_vertex.entry(v).or_default().push(k);
+                at_point.entry(canon[v as usize]).or_default().push(k);
             }
         }
-        // Each run of flat edges, walked over shared vertices; the votes of the folded
-        // edges it meets.
-        let mut seen = vec![false; edges.len()];
-        for &k0 in &mine {
-            if seen[k0] || !flat(&edges[k0]) {
+        // The flat point pair of an edge: its copies along a tear have the same.
+        let pair = |e: &Edge| crate::region::key(canon[e.v[0] as usize], canon[e.v[1] as usize]);
+        // Each run of flat edges, walked over shared flat points; the votes of the folded
+        // edges it meets, each once.
+        let mut in_run: FastMap<usize, ()> = FastMap::default();
+        for &k0 in mine {
+            if in_run.contains_key(&k0) || !flat(&edges[k0]) {
                 continue;
             }
-            let (mut run, mut stack, mut votes) = (Vec::new(), vec![k0], 0i64);
-            seen[k0] = true;
+            let (mut run, mut stack) = (Vec::new(), vec![k0]);
+            let mut voted: FastMap<(VertexId, VertexId), i64> = FastMap::default();
+            in_run.insert(k0, ());
             while let Some(k) = stack.pop() {
                 run.push(k);
                 for v in edges[k].v {
-                    for &j in at_vertex.get(&v).into_iter().flatten() {
-                        if seen[j] {
+                    for &j in at_point.get(&canon[v as usize]).into_iter().flatten() {
+                        let e = &edges[j];
+                        if in_run.contains_key(&j) {
                             continue;
                         }
-                        if flat(&edges[j]) {
-                            seen[j] = true;
+                        if flat(e) {
+                            in_run.insert(j, ());
                             stack.push(j);
-                        } else if edges[j].fold_angle > FLAT_FOLD_ANGLE {
-                            votes += 1;
-                        } else if edges[j].fold_angle < -FLAT_FOLD_ANGLE {
-                            votes -= 1;
+                        } else if e.fold_angle.abs() > FLAT_FOLD_ANGLE {
+                            voted.insert(pair(e), e.fold_angle.signum() as i64);
                         }
                     }
                 }
             }
+            let votes: i64 = voted.values().sum();
             let sign = match votes.signum() {
                 0 => majority,
                 s => s as f64,
@@ -2745,5 +2760,29 @@ mod tests {
         let (mut edges, v2) = chain(&[-1.0, flat, -1.0, -1.0, 1.0, -flat, 1.0]);
         settle_flat_folds(&mut edges, &v2, &names, &mut Vec::new());
         assert_eq!(signs(&edges), [-1, -1, -1, -1, 1, 1, 1]);
+    }
+
+    /// Along a tear the two sides' faces hold copies of the crease's vertices: a run is
+    /// walked over flat points, not vertex ids (its two halves, on vertex 2 and on its copy
+    /// 9, took opposite signs from their own ends), and the two copies of a folded edge at
+    /// its end vote once (they outweighed the run's other end).
+    #[test]
+    fn a_flat_folded_run_is_one_across_a_tear() {
+        let flat = PI - 1e-9;
+        let names = ["P".to_string(), "L1".to_string()];
+        // 0 —(+)— 1 —(flat)— 2 | 9 —(flat)— 3 —(−)— 4 —(−)— 5 —(−)— 6, with 9 a copy of
+        // 2 and 0 —(+)— 8 a copy of the first edge (8 a copy of 1).
+        let (mut edges, mut v2) = chain(&[1.0, -flat, flat, -1.0, -1.0, -1.0]);
+        v2.extend([v2[1], v2[1], v2[2]]); // 7 (unused), 8 = copy of 1, 9 = copy of 2
+        edges[2].v = [9, 3];
+        edges.push(Edge {
+            v: [0, 8],
+            ..edges[0]
+        });
+        settle_flat_folds(&mut edges, &v2, &names, &mut Vec::new());
+        // The run's ends vote + (once) and −: no sign, so the crease's majority (−3 against
+        // +2) decides, for both halves.
+        assert_eq!(edges[1].fold_angle.signum(), -1.0);
+        assert_eq!(edges[2].fold_angle.signum(), -1.0);
     }
 }

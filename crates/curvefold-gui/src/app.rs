@@ -1171,12 +1171,14 @@ impl CurvefoldApp {
         // The two number fields of each (control point, parameter) are widgets of their own:
         // egui keeps a text field's undo history by widget, and Ctrl+Z in the field brought
         // back the text typed for another control point (Enter then applied it to this one).
+        // The name an unreadable entry is reported under.
+        let field = format!("{} of control point {}", param_label(p), st.selected_cp);
         ui.push_id(("parameter value", st.selected_cp, param_label(p)), |ui| {
             ui.add(
                 egui::Slider::new(&mut v, param_range(p))
                     .text(PARAMETER_VALUE)
                     .clamping(egui::SliderClamping::Never)
-                    .custom_parser(noted_number(param_label(p)))
+                    .custom_parser(noted_number(&field))
                     .fixed_decimals(decimals)
                     // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
                     // built k = 0 on the way, and undo stepped through "0", "0.0", …).
@@ -1191,7 +1193,7 @@ impl CurvefoldApp {
                         // 1e9 set k to it, and the model failed on it.
                         .range(param_limit(p))
                         .clamp_existing_to_range(false)
-                        .custom_parser(noted_number(param_label(p)))
+                        .custom_parser(noted_number(&field))
                         .max_decimals(6)
                         .update_while_editing(false)
                         .suffix(format!(" {}", param_unit(p))),

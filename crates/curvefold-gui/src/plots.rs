@@ -231,10 +231,11 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
     let plot_h = plot_height(height, header.response.rect.height());
     // Nothing to plot: say why in the graph's place (an empty plot's default axes, −1..1,
     // put their tick labels over each other in the corner).
-    if along.is_none_or(|a| a.is_empty()) {
-        let why = match id {
-            None => "No additional crease: draw one on the crease pattern (Creases).",
-            Some(_) => "No cost: this crease is not built (see Diagnostics).",
+    let Some(along) = along.filter(|a| !a.is_empty()) else {
+        let why = match (id, along) {
+            (None, _) => "No additional crease: ADD, then draw one.",
+            (Some(_), Some(_)) => "Nothing of this crease is left after the trims.",
+            (Some(_), None) => "No cost: this crease is not built at T = 0.",
         };
         ui.allocate_ui(egui::vec2(width, plot_h), |ui| {
             ui.centered_and_justified(|ui| {
@@ -242,7 +243,7 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
             });
         });
         return;
-    }
+    };
     Plot::new("plot_crease_cost")
         .y_grid_spacer(egui_plot::uniform_grid_spacer(steps_125))
         .y_axis_formatter(y_label)
@@ -251,9 +252,6 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
         .width(width)
         .x_axis_label("s along the crease (mm)")
         .show(ui, |pui| {
-            let Some(along) = along else {
-                return;
-            };
             let xs: Vec<f64> = along.iter().map(|a| a[0]).collect();
             let max_points = (2.0 * width * pui.ctx().pixels_per_point()).max(16.0) as usize;
             let ys: Vec<f64> = along.iter().map(|a| a[1] * 1e3).collect();

@@ -666,7 +666,7 @@ fn typed_values_keep_to_the_limits_and_nan_is_no_edit() {
     h.state_mut().state.undo();
     h.run();
     let before = h.state().state.design.clone();
-    for (field, named) in [("k =", "k"), ("start x", "start x")] {
+    for (field, named) in [("k =", "k of control point 0"), ("start x", "start x")] {
         type_into(&mut h, field, "nan");
         type_into(&mut h, field, "inf");
         // Said (it was dropped without a word), as is text that is no number, with the
