@@ -3372,18 +3372,19 @@ fn option_values_stdin_and_loose_fits() {
 /// second silently over the first, both counted as exported) fail but the first; a file
 /// where the output folder should be is said to be one (as for motion); whole-number
 /// options say what they take ("invalid digit found in string" before).
-#[test]
-fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
-    let dir = tmp("clash");
+/// `batch --formats fold` of a fresh folder `name` holding fig10d as `a.json` and
+/// fig10d-primary as `second`, into a fresh folder: (the folder, the output, the run).
+fn batch_of_two(name: &str, second: &str) -> (PathBuf, PathBuf, std::process::Output) {
+    let dir = tmp(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::copy(repo().join("examples/fig10d.json"), dir.join("a.json")).unwrap();
     std::fs::copy(
         repo().join("examples/fig10d-primary.json"),
-        dir.join("a.JSON"),
+        dir.join(second),
     )
     .unwrap();
-    let out = tmp("clash-out");
+    let out = tmp(&format!("{name}-out"));
     let _ = std::fs::remove_dir_all(&out);
     let o = bin()
         .arg("batch")
@@ -3393,6 +3394,12 @@ fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
         .args(["--formats", "fold"])
         .output()
         .unwrap();
+    (dir, out, o)
+}
+
+#[test]
+fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
+    let (dir, out, o) = batch_of_two("clash", "a.JSON");
     let text = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(2), "{text}");
     assert!(
@@ -3412,25 +3419,7 @@ fn batch_name_clashes_files_for_folders_and_whole_numbers_are_said() {
     // Names that differ in case only are two files on this (case-sensitive) file system:
     // both are exported (they were refused as a clash on every file system). No probe file
     // is left behind.
-    let dir2 = tmp("clash-case");
-    let _ = std::fs::remove_dir_all(&dir2);
-    std::fs::create_dir_all(&dir2).unwrap();
-    std::fs::copy(repo().join("examples/fig10d.json"), dir2.join("a.json")).unwrap();
-    std::fs::copy(
-        repo().join("examples/fig10d-primary.json"),
-        dir2.join("A.json"),
-    )
-    .unwrap();
-    let out2 = tmp("clash-case-out");
-    let _ = std::fs::remove_dir_all(&out2);
-    let o = bin()
-        .arg("batch")
-        .arg(&dir2)
-        .arg("-o")
-        .arg(&out2)
-        .args(["--formats", "fold"])
-        .output()
-        .unwrap();
+    let (dir2, out2, o) = batch_of_two("clash-case", "A.json");
     let said = String::from_utf8_lossy(&o.stdout);
     // (On a file system that ignores case the copy replaced a.json: one design.)
     if !dir2.join("A.JSON").exists() {
