@@ -896,11 +896,14 @@ fn output_not_input(command: &Command) -> Result<(), BadInput> {
         if !same_file(&input, out) {
             continue;
         }
-        // A design JSON by its name, and not a FOLD file so named (its content says).
+        // A design JSON by its name, and not a FOLD file so named (its content says, as the
+        // reader tells them apart).
         let design_json = input
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-            && !curvefold_formats::read_text(&input).is_ok_and(|t| t.contains("\"file_spec\""));
+            && !curvefold_formats::read_text(&input).is_ok_and(|t| {
+                curvefold_formats::design_file_of_text(&t) == curvefold_formats::DesignFile::Fold
+            });
         if command.writes_design() && design_json {
             continue;
         }
@@ -1554,13 +1557,12 @@ fn run(cli: Cli) -> Result<()> {
             // exported, the others fail, naming it.
             // (The folder is probed only where two names differ in case alone.)
             let case_pair = {
-                let mut lower: Vec<String> = (designs.iter())
-                    .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().to_lowercase()))
+                let exact: std::collections::HashSet<String> = (designs.iter())
+                    .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
                     .collect();
-                let n = lower.len();
-                lower.sort();
-                lower.dedup();
-                lower.len() < n
+                let lower: std::collections::HashSet<String> =
+                    exact.iter().map(|s| s.to_lowercase()).collect();
+                lower.len() < exact.len()
             };
             let fold_case = case_pair && ignores_case(&out);
             let stem_of = |p: &Path| {
