@@ -13,9 +13,12 @@ use std::time::Instant;
 #[serde(rename_all = "snake_case")]
 pub enum CostKind {
     /// eq. 3.13: mean |τ of the primary crease (where the ruling chain to each vertex starts)
-    /// − τ of this crease| (over the vertices a trim leaves, as the other two).
+    /// − τ of this crease| (over the vertices a trim leaves, as the other two), weighted by
+    /// the vertices' shares of the crease ([`crate::region::vertex_weights`]: the paper's
+    /// plain mean where they are evenly spaced).
     Torsion,
-    /// eq. 3.14: mean |β near − β far| (difference of the ruling angles on its two sides).
+    /// eq. 3.14: mean |β near − β far| (difference of the ruling angles on its two sides),
+    /// weighted as the torsion cost.
     Angle,
     /// §3.3 iii: crossed area of this crease's far strip, mm².
     Area,
@@ -49,18 +52,18 @@ impl Costs {
 pub fn costs(model: &Model, k: usize) -> Option<Costs> {
     let c = model.creases.iter().find(|c| c.index as usize == k + 1)?;
     let polys = strip_of(model, k);
-    let along = along(c);
+    let (along, weight) = along(c);
     Some(Costs {
-        torsion: mean_of(&along, 1),
-        angle: mean_of(&along, 2),
+        torsion: mean_of(&along, &weight, 1),
+        angle: mean_of(&along, &weight, 2),
         area: crate::overlap::crossed_area(polys.iter().map(Vec::as_slice)),
         along,
     })
 }
 
 /// Arc length (mm), |Δτ| (1/mm) and |Δβ| (radians) at each vertex of crease `c` that a trim
-/// has not cut away.
-fn along(c: &AdditionalCreaseData) -> Vec<[f64; 3]> {
+/// has not cut away, and those vertices' weights (their shares of the crease, mm).
+fn along(c: &AdditionalCreaseData) -> (Vec<[f64; 3]>, Vec<f64>) {
     let kept = |i: usize| {
         c.vertex_ids
             .get(i)
@@ -69,18 +72,20 @@ fn along(c: &AdditionalCreaseData) -> Vec<[f64; 3]> {
     (0..c.tau.len())
         .filter(|&i| kept(i))
         .map(|i| {
-            [
+            let row = [
                 c.s[i],
                 (c.tau_primary[i] - c.tau[i]).abs(),
                 (c.beta_near[i] - c.beta_far[i]).abs(),
-            ]
+            ];
+            (row, c.weight.get(i).copied().unwrap_or(1.0))
         })
-        .collect()
+        .unzip()
 }
 
-/// The mean of column `col` of [`along`]'s rows (over at least one vertex).
-fn mean_of(along: &[[f64; 3]], col: usize) -> f64 {
-    along.iter().map(|a| a[col]).sum::<f64>() / along.len().max(1) as f64
+/// The mean of column `col` of [`along`]'s rows weighted by `weight` (the vertices' shares
+/// of the crease; [`crate::region::weighted_mean`], as [`crate::region::torsion_cost`]).
+fn mean_of(along: &[[f64; 3]], weight: &[f64], col: usize) -> f64 {
+    crate::region::weighted_mean(along.iter().zip(weight).map(|(a, w)| (a[col], *w)))
 }
 
 /// What OPTIMIZE with the torsion or angle cost must not make worse on the way to a lower
@@ -273,9 +278,10 @@ fn strip_of(model: &Model, k: usize) -> Vec<Vec<DVec2>> {
 /// reject it).
 fn side_cost(view: &CreaseView<'_>, kind: CostKind, terms: Terms) -> f64 {
     let c = view.data;
+    let (rows, weight) = along(c);
     let cost = match kind {
-        CostKind::Torsion => mean_of(&along(c), 1),
-        CostKind::Angle => mean_of(&along(c), 2),
+        CostKind::Torsion => mean_of(&rows, &weight, 1),
+        CostKind::Angle => mean_of(&rows, &weight, 2),
         CostKind::Area => area_of(terms, &view.strip_polygons()),
     };
     let guarded = guard_penalty(terms.guard, kind, |g| {
@@ -582,9 +588,9 @@ pub enum Method {
     /// followed, where it stalls above zero, by compass moves of whole control points that
     /// repeat a move, twice as long each time, while it pays off. The costs have many local
     /// minima where the guard or the foldable range stops a search, and each search ends in
-    /// its own: on fig10d (range kept) L1's angle cost ends at 65.81° by the paper's search
-    /// and 65.53° by this, fig10e-trimmed's L1 torsion cost at 0.002365 and 0.001865 1/mm
-    /// (30 000 evaluations).
+    /// its own: on fig10d (range kept) R1's torsion cost ends at 0.000482 1/mm by the
+    /// paper's search and 0.000379 by this, fig10e-trimmed's L1 torsion cost at 0.002144
+    /// and 0.001905 1/mm (30 000 evaluations).
     /// For the torsion and angle costs the paper's search runs first, so that the result is
     /// never worse than its, whatever the budget; for the crossed area the pattern search
     /// runs first (fig10d-perturbed's crossings go in 93 evaluations against 289) and the
@@ -608,10 +614,11 @@ pub struct Options {
     /// unfolds at least as far as the start (its range searched whole; where the search's
     /// end does not, the last design on its way that does). Without it, lowering the
     /// torsion or angle cost of fig10d's creases left designs that no longer unfold to the
-    /// flat sheet (rulings crossing at T = −0.0001 to −0.38) in 7 runs of 8; with it, all
-    /// 8 keep T = −1 .. 0.0047, 7 of them at costs within 0.00015 1/mm or 2.8° of the loose
-    /// search's (L1's torsion 0.00492 → 0.00339 1/mm, where the loose search ends at
-    /// 0.00340 unfolding only to T = −0.0018), at 2–5 times the time.
+    /// flat sheet (rulings crossing at T = −0.0001 to −0.0081) in 6 runs of 8; with it, all
+    /// 8 keep T = −1 .. 0.0047, at costs within 0.00019 1/mm or 0.32° of the loose
+    /// search's, 4 of them lower (L1's torsion 0.00487 → 0.00348 1/mm by both methods,
+    /// where the loose searches end at 0.00357 and 0.00353 unfolding only to T = −0.0081
+    /// and −0.0001), at 2–7 times the time.
     pub keep_range: bool,
 }
 

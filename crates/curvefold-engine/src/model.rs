@@ -168,6 +168,9 @@ pub struct AdditionalCreaseData {
     /// first additional crease on a side that is the crease its incoming rulings come from;
     /// for a second one (whose rulings come from the first's far side) still the primary's.
     pub tau_primary: Vec<f64>,
+    /// Each vertex's share of the crease's length as drawn, mm, the weights of the costs'
+    /// means (eqs 3.13–3.14; [`crate::region::vertex_weights`]).
+    pub weight: Vec<f64>,
     /// Fold angle α at each vertex, radians.
     pub alpha: Vec<f64>,
     /// Angle between the crease tangent and the incoming ruling, radians (β on the near

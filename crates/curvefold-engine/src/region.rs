@@ -781,8 +781,11 @@ pub fn far_source(
     let geo = crate::darboux::crease_points(near, &hits, nc.curve, &p2, nc.smoothing);
     let taus: Vec<f64> = geo.iter().map(|g| g.tau).collect();
     let tau_primary: Vec<f64> = hits.iter().map(|h| near.tau_primary[h.1]).collect();
+    // The vertices' shares of the crease as drawn (before the far side's closing slides
+    // them by up to a few hundredths of a millimetre), for the costs.
+    let weight = vertex_weights(&p2);
     if let Some(bound) = nc.stop_above {
-        let cost = torsion_cost(&tau_primary, &taus);
+        let cost = torsion_cost(&tau_primary, &taus, &weight);
         if cost > bound {
             return Ok(FarOutcome::Above(cost));
         }
@@ -1019,6 +1022,7 @@ pub fn far_source(
         vertex_ids: ids.clone(),
         tau: taus.clone(),
         tau_primary: tau_primary.clone(),
+        weight,
         alpha: alpha.clone(),
         beta_near: (0..m)
             .map(|j| geo[j].tangent.angle_to(-near.dir2[hits[j].1]).abs())
@@ -1074,15 +1078,44 @@ pub enum FarOutcome {
 }
 
 /// The torsion cost of an additional crease (eq. 3.13): the mean over its vertices of
-/// |τ_primary − τ| (1/mm), τ_primary the primary's torsion where each vertex's ruling chain
+/// |τ_primary − τ| (1/mm), weighted by the vertices' shares of the crease `weight`
+/// ([`vertex_weights`]); τ_primary the primary's torsion where each vertex's ruling chain
 /// starts ([`crate::model::AdditionalCreaseData::tau_primary`]), τ the crease's own.
-pub fn torsion_cost(tau_primary: &[f64], tau: &[f64]) -> f64 {
-    let sum: f64 = tau_primary
-        .iter()
-        .zip(tau)
-        .map(|(p, t)| (p - t).abs())
-        .sum();
-    sum / tau.len().max(1) as f64
+pub fn torsion_cost(tau_primary: &[f64], tau: &[f64], weight: &[f64]) -> f64 {
+    weighted_mean((tau_primary.iter().zip(tau).zip(weight)).map(|((p, t), w)| ((p - t).abs(), *w)))
+}
+
+/// Each vertex's share of its crease's length, mm, for the vertices `p2` (flat, in order
+/// along the crease): half of its two crease edges, a whole edge at the first and the last.
+/// A mean weighted by these (the costs of eqs 3.13–3.14, [`weighted_mean`]) is the paper's
+/// plain mean over the vertices where they are evenly spaced, and otherwise a mean over the
+/// crease's length, each vertex standing for the stretch of crease nearest to it: a
+/// property of the crease, not of where the rulings happen to meet it. With the plain mean,
+/// the primary's denser sampling (`sampling.refine`) put extra vertices where the primary
+/// bends most and moved fig12's R1 angle cost from 44.0° to 56.5°.
+pub fn vertex_weights(p2: &[DVec2]) -> Vec<f64> {
+    let n = p2.len();
+    let edge = |k: usize| (p2[k + 1] - p2[k]).length();
+    (0..n)
+        .map(|i| match (i, n) {
+            (_, 0 | 1) => 1.0,
+            (0, _) => edge(0),
+            (i, n) if i + 1 == n => edge(n - 2),
+            (i, _) => 0.5 * (edge(i - 1) + edge(i)),
+        })
+        .collect()
+}
+
+/// Σ wᵢ vᵢ / Σ wᵢ over the (value, weight) pairs `vw`, in their order; the plain mean where
+/// the weights add up to nothing (all vertices in one point), 0 with no pair.
+pub fn weighted_mean(vw: impl Iterator<Item = (f64, f64)> + Clone) -> f64 {
+    let (sum, total) = (vw.clone()).fold((0.0, 0.0), |(s, t), (v, w)| (s + w * v, t + w));
+    if total > 0.0 {
+        sum / total
+    } else {
+        let (sum, n) = vw.fold((0.0, 0usize), |(s, n), (v, _)| (s + v, n + 1));
+        sum / n.max(1) as f64
+    }
 }
 
 /// Crease vertex `p2[j]` (flat, mm), or, when the trims' kept regions `kept` do not hold

@@ -35,8 +35,24 @@ fn costs_are_reported_along_each_crease() {
     for k in 0..d.creases.len() {
         let c = costs(&m, k).unwrap();
         assert!(c.along.len() > 10);
-        let mean_dtau = c.along.iter().map(|a| a[1]).sum::<f64>() / c.along.len() as f64;
-        assert!((mean_dtau - c.torsion).abs() < 1e-15);
+        // The mean of |Δτ| over the crease's length: each vertex weighted by half its two
+        // crease edges (a whole one at the ends), here from the arc lengths reported.
+        let s: Vec<f64> = c.along.iter().map(|a| a[0]).collect();
+        let n = s.len();
+        let w = |i: usize| match i {
+            0 => s[1] - s[0],
+            i if i + 1 == n => s[n - 1] - s[n - 2],
+            i => 0.5 * (s[i + 1] - s[i - 1]),
+        };
+        let total: f64 = (0..n).map(w).sum();
+        let mean_dtau = (0..n).map(|i| w(i) * c.along[i][1]).sum::<f64>() / total;
+        // (The weights are those of the crease as drawn, before the far side's closing
+        // slides its vertices by ≤ 0.1 mm.)
+        assert!(
+            (mean_dtau - c.torsion).abs() < 1e-3 * c.torsion,
+            "{mean_dtau} {}",
+            c.torsion
+        );
         assert!(c.torsion.is_finite() && c.angle.is_finite() && c.area >= 0.0);
         // Arc length increases along the crease.
         assert!(c.along.windows(2).all(|w| w[1][0] > w[0][0]));
@@ -406,12 +422,12 @@ fn optimize_keeps_the_foldable_range_unless_told_not_to() {
 /// The better optimiser is never worse than the paper's search for the torsion and angle
 /// costs (it runs that search first, then a pattern search from the start, and keeps the
 /// better), whatever the budget, and better where the pattern search ends in a lower
-/// minimum: fig10d's L1 angle cost, 65.53° against 65.81° (the range kept by both). (On
-/// L1's torsion cost it ended at 0.003361 against 0.003387 1/mm until the folded crease
-/// edges were taken from the near faces; both now end at 0.003386: where a search stops
-/// among the many local minima moves with the last digits of the geometry.) It used to run
-/// the pattern search first and end R1's angle cost at 28.2° where the paper's search
-/// reached 3.6°.
+/// minimum: fig10d's R1 torsion cost, 0.000379 against 0.000482 1/mm (the range kept by
+/// both). (Where a search stops among the many local minima moves with the last digits of
+/// the geometry: L1's angle cost was the better one's, 65.53° against 65.81°, until the costs
+/// became means over the crease's length; both now end at 64.59°.) It used to run the
+/// pattern search first and end R1's angle cost at 28.2° where the paper's search reached
+/// 3.6°.
 #[test]
 fn best_is_never_worse_than_the_papers_search() {
     let d = fig10d();
@@ -419,6 +435,7 @@ fn best_is_never_worse_than_the_papers_search() {
         (0, CostKind::Torsion, 4000),
         (0, CostKind::Angle, 4000),
         (1, CostKind::Angle, 300),
+        (1, CostKind::Torsion, 4000),
     ] {
         let (_, s) = optimize(&d, k, kind, Options::new(Method::Search, budget));
         let (out, b) = optimize(&d, k, kind, Options::new(Method::Best, budget));
@@ -427,11 +444,8 @@ fn best_is_never_worse_than_the_papers_search() {
             b_after <= s,
             "crease {k} {kind:?}: best {b_after} > search {s}"
         );
-        if (k, kind) == (0, CostKind::Angle) {
-            assert!(
-                b_after < s - 0.1_f64.to_radians(),
-                "crease {k}: best {b_after}, search {s}"
-            );
+        if (k, kind) == (1, CostKind::Torsion) {
+            assert!(b_after < 0.9 * s, "crease {k}: best {b_after}, search {s}");
         }
         let kept = b.range.expect("a range kept");
         assert!(kept.after[0] <= kept.before[0] && kept.after[1] >= kept.before[1]);
@@ -660,7 +674,8 @@ fn restrict_on_torsion_decides_as_the_whole_cost_does() {
                         .iter()
                         .find(|c| c.index as usize == k + 1)
                         .unwrap();
-                    let torsion = curvefold_engine::region::torsion_cost(&c.tau_primary, &c.tau);
+                    let torsion =
+                        curvefold_engine::region::torsion_cost(&c.tau_primary, &c.tau, &c.weight);
                     if torsion > before {
                         assert_eq!(after, torsion, "{k} {cp} {dx} {dy}");
                         // Its side stopped before its far side: not made whole, not kept.
@@ -686,7 +701,8 @@ fn restrict_on_torsion_decides_as_the_whole_cost_does() {
 /// the budget: it runs the paper's search whole first. From the perturbed fig10d, whose
 /// start passes through itself, Best with the pattern search inside the paper's first pass
 /// left the second pass no budget and ended at 0.000664 1/mm passing through itself, where
-/// the paper's search ends at 0.000343 1/mm.
+/// the paper's search ended at 0.000343 1/mm (both with the costs then plain means over
+/// the vertices).
 #[test]
 fn best_is_never_worse_than_the_paper_s_search() {
     let d = perturbed();
@@ -737,5 +753,31 @@ fn optimize_adds_no_crossing_to_its_own_strip_where_the_side_already_crosses() {
         );
         let m = build(&out, 0.0).unwrap();
         assert_eq!(costs(&m, l1).unwrap().area, 0.0, "{kind:?}: L1 crosses");
+    }
+}
+
+/// The costs are means over the crease's length, not over wherever its vertices happen to
+/// be: the primary's denser sampling (`sampling.refine`) adds vertices to fig12's creases
+/// where the primary bends most (R1: 24 → 39), and with the paper's plain mean over the
+/// vertices R1's angle cost went from 44.0° to 56.5° and L1's from 74.3° to 81.6°.
+#[test]
+fn refined_sampling_leaves_the_costs_nearly_where_they_were() {
+    let d = fig12();
+    let mut refined = d.clone();
+    refined.sampling.refine = true;
+    let (m, mr) = (build(&d, 0.0).unwrap(), build(&refined, 0.0).unwrap());
+    for id in ["L1", "R1"] {
+        let k = d.creases.iter().position(|c| c.id == id).unwrap();
+        let (c, cr) = (costs(&m, k).unwrap(), costs(&mr, k).unwrap());
+        assert!(
+            cr.along.len() > c.along.len() + 5,
+            "test premise: refinement adds vertices to {id}"
+        );
+        for (kind, a, b) in [
+            ("angle", c.angle, cr.angle),
+            ("torsion", c.torsion, cr.torsion),
+        ] {
+            assert!((b - a).abs() < 0.05 * a, "{id} {kind}: {a} → {b}");
+        }
     }
 }

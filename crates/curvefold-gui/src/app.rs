@@ -1964,11 +1964,28 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
                             .map_or("—".into(), |c| cost_ui(ck, c.get(ck))),
                     )
                     .monospace();
+                    let tip = match ck {
+                        CostKind::Torsion => {
+                            "|τ of the primary crease − τ of this crease| (eq. 3.13), its mean \
+                             over the crease's length: each vertex weighs its share of the \
+                             crease (the paper's mean over the vertices where they are evenly \
+                             spaced)"
+                        }
+                        CostKind::Angle => {
+                            "|β near − β far|, the difference of the ruling angles on the \
+                             crease's two sides (eq. 3.14), its mean over the crease's length \
+                             as for the torsion cost"
+                        }
+                        CostKind::Area => {
+                            "the area of this crease's far strip that its rulings cover twice \
+                             (where they cross) on the flat sheet"
+                        }
+                    };
                     let value = if ck == kind {
-                        ui.label(RichText::new(name).strong());
+                        ui.label(RichText::new(name).strong()).on_hover_text(tip);
                         ui.label(text.strong())
                     } else {
-                        ui.label(name);
+                        ui.label(name).on_hover_text(tip);
                         ui.label(text)
                     };
                     if costs.is_none() {
