@@ -143,8 +143,9 @@ fn side_figures<'a>(
     creases: impl IntoIterator<Item = &'a AdditionalCreaseData>,
 ) -> Figures {
     let area = crate::overlap::crossed_area(polygons.iter().map(Vec::as_slice));
-    // (No crossing on the side: none on the strip either.)
-    let own = if area > 0.0 {
+    // (No crossing on the side: none on the strip either. The area cost's guard allows its
+    // own strip anything: it is the cost.)
+    let own = if area > 0.0 && g.own_area.is_finite() {
         crate::overlap::crossed_area(own.iter().map(Vec::as_slice))
     } else {
         0.0
@@ -178,6 +179,33 @@ fn side_guard(design: &Design, k: usize, start: Option<&Model>) -> Guard {
     g
 }
 
+/// The guard of the area cost of crease `k` of `design`, with the figures of its model
+/// `start`: the other creases of its side (those a move of it can change, as their
+/// rulings come through it, and those before it), whose far strips may not cross more
+/// than at the start, nor gain a mirrored strip or an open far side; `None` where the
+/// crease is alone on its side. The crease's own strip is the cost. Without it OPTIMIZE
+/// lowered a first crease's crossed area from 2 006 to 115 mm² by moving the crossings
+/// into the strip beyond it (3 653 → 7 780 mm²).
+fn area_guard(design: &Design, k: usize, start: Option<&Model>) -> Option<Guard> {
+    let mut g = side_guard(design, k, None);
+    g.creases &= !(1u64 << (k + 1).min(63));
+    if g.creases == 0 {
+        return None;
+    }
+    if let Some(m) = start {
+        (g.area, _, g.mirrored, g.open) = figures_of(&g, m);
+    }
+    Some(g)
+}
+
+/// The guard of crease `k`'s `kind` cost ([`side_guard`], [`area_guard`]).
+fn guard_of(design: &Design, k: usize, kind: CostKind, start: Option<&Model>) -> Option<Guard> {
+    match kind {
+        CostKind::Area => area_guard(design, k, start),
+        _ => Some(side_guard(design, k, start)),
+    }
+}
+
 /// The guard's figures of `model` ([`side_figures`]).
 fn figures_of(g: &Guard, model: &Model) -> Figures {
     let of = |pick: &dyn Fn(u16) -> bool| -> Vec<Vec<DVec2>> {
@@ -191,11 +219,12 @@ fn figures_of(g: &Guard, model: &Model) -> Figures {
     side_figures(g, polygons, own, &model.creases)
 }
 
-/// Whether RESTRICT's move of crease `k` from `design` to the model `moved` keeps its side's
-/// [`Guard`]: for the torsion and angle costs (the crossed area is the area cost itself), no
-/// more crossed area on the far strips of its side, no mirrored strip or open far side that
-/// was not there. Without it a drag lowering L1's torsion cost on fig10d-bottom-cut was
-/// taken into 826 mm² of crossings, a 19.5 mm tear and a sheet through itself.
+/// Whether RESTRICT's move of crease `k` from `design` to the model `moved` keeps its
+/// [`Guard`] ([`guard_of`]): for the torsion and angle costs no more crossed area on the far
+/// strips of its side, no mirrored strip or open far side that was not there; for the area
+/// cost the same of the side's other creases. Without it a drag lowering L1's torsion cost
+/// on fig10d-bottom-cut was taken into 826 mm² of crossings, a 19.5 mm tear and a sheet
+/// through itself.
 fn keeps_guard(
     rebuilder: &mut Rebuilder,
     design: &Design,
@@ -203,14 +232,13 @@ fn keeps_guard(
     k: usize,
     kind: CostKind,
 ) -> bool {
-    if kind == CostKind::Area {
+    if kind == CostKind::Area && area_guard(design, k, None).is_none() {
         return true;
     }
     let Ok(now) = rebuilder.build(design, 0.0) else {
         return true;
     };
-    let g = side_guard(design, k, Some(&now));
-    !g.broken_by(figures_of(&g, moved))
+    guard_of(design, k, kind, Some(&now)).is_none_or(|g| !g.broken_by(figures_of(&g, moved)))
 }
 
 /// Added to a cost (with the crossed area) where it breaks its [`Guard`].
@@ -241,20 +269,22 @@ fn area_of(terms: Terms, strip: &[Vec<DVec2>]) -> f64 {
 }
 
 /// The penalty of `guard` for a side with the figures `figures` ([`side_figures`], taken
-/// only with a guard); 0 without a guard, and for the area cost (its own measure).
+/// only with a guard); 0 without a guard. For the area cost a broken guard is infinite: a
+/// penalty of the size of the other costs' can be smaller than the area it would trade
+/// (the steering measure of a crossed strip runs to the sheet's area).
 fn guard_penalty(
     guard: Option<Guard>,
     kind: CostKind,
     figures: impl FnOnce(&Guard) -> Figures,
 ) -> f64 {
-    let Some(g) = guard.filter(|_| kind != CostKind::Area) else {
+    let Some(g) = guard else {
         return 0.0;
     };
     let f = figures(&g);
-    if g.broken_by(f) {
-        GUARD_PENALTY + f.0
-    } else {
-        0.0
+    match (g.broken_by(f), kind) {
+        (false, _) => 0.0,
+        (true, CostKind::Area) => f64::INFINITY,
+        (true, _) => GUARD_PENALTY + f.0,
     }
 }
 
@@ -733,8 +763,9 @@ pub fn optimize_with(
     let through_before = through(&start);
     let open = |m: &Option<Model>| m.as_ref().is_some_and(|m| far_side_open(m, k));
     // The torsion and angle costs are lowered without adding crossings or mirrored strips
-    // to the crease's far side (the area cost lowers the crossings themselves).
-    let guard = (kind != CostKind::Area).then(|| side_guard(design, k, start.as_ref()));
+    // to the crease's side, the area cost (the crease's own crossings) without adding any
+    // to the side's other creases.
+    let guard = guard_of(design, k, kind, start.as_ref());
     let terms = Terms { guard, steer: true };
     let mut evals = 0usize;
     let mut trail = Vec::new();

@@ -781,3 +781,70 @@ fn refined_sampling_leaves_the_costs_nearly_where_they_were() {
         }
     }
 }
+
+/// OPTIMIZE for the crossed area of a crease lowers its own strip's without raising that of
+/// the side's other creases: with a crease drawn on fig10d between the primary and L1 (so
+/// built first, and L1's rulings come through it), both crossed, the search lowered the new
+/// crease's crossed area from 2 006 to 115 mm² by moving the crossings into L1's strip
+/// (3 653 → 7 780 mm²).
+#[test]
+fn optimize_for_area_does_not_move_the_crossings_into_the_next_crease() {
+    let d = fig10d_with_a_crease_before_l1();
+    let (l2, l1) = (0, 1);
+    let start = build(&d, 0.0).unwrap();
+    let (own0, next0) = (
+        costs(&start, l2).unwrap().area,
+        costs(&start, l1).unwrap().area,
+    );
+    assert!(
+        own0 > 1000.0 && next0 > 1000.0,
+        "test premise: both cross ({own0}, {next0} mm²)"
+    );
+    let (out, r) = optimize(&d, l2, CostKind::Area, Options::new(Method::Best, 4000));
+    let m = build(&out, 0.0).unwrap();
+    let (own, next) = (costs(&m, l2).unwrap().area, costs(&m, l1).unwrap().area);
+    assert_eq!(r.after.unwrap().area, own);
+    assert!(own < 0.5 * own0, "L2: {own0} → {own} mm²");
+    assert!(next <= next0 + 1e-9, "L1: {next0} → {next} mm²");
+}
+
+/// RESTRICT on the crossed area refuses a move that lowers the crease's own crossings and
+/// raises those of another crease of its side: on the design above, moving the new
+/// crease's point 3 by 4 mm in −x takes its crossings from 2 006 to 1 373 mm² and L1's from
+/// 3 653 to 11 548 mm².
+#[test]
+fn restrict_on_area_refuses_a_move_that_crosses_the_next_crease_more() {
+    let d = fig10d_with_a_crease_before_l1();
+    let (l2, l1) = (0, 1);
+    let p = d.creases[l2].control_points[3];
+    let to = [p[0] - 4.0, p[1]];
+    let mut moved = d.clone();
+    moved.creases[l2].control_points[3] = to;
+    let (start, m) = (build(&d, 0.0).unwrap(), build(&moved, 0.0).unwrap());
+    assert!(
+        costs(&m, l2).unwrap().area < costs(&start, l2).unwrap().area
+            && costs(&m, l1).unwrap().area > costs(&start, l1).unwrap().area + 1000.0,
+        "test premise: own crossings fall, L1's rise"
+    );
+    let (out, taken) = restrict_move(&d, l2, 3, to, CostKind::Area).unwrap();
+    assert!(!taken);
+    assert_eq!(out, d);
+}
+
+/// fig10d with a crease drawn between the primary and L1, "L2" (a GUI session's), built
+/// before L1 (L1's rulings come through it); both cross.
+fn fig10d_with_a_crease_before_l1() -> Design {
+    let mut d = fig10d();
+    let mut first = d.creases[0].clone();
+    first.id = "L2".into();
+    first.control_points = [
+        [-9.028, 58.333],
+        [29.940295756526602, 56.76882604550674],
+        [60.24085103754832, 83.5677812409302],
+        [74.98923508808792, 116.37857972701394],
+        [87.81965099630085, 172.63774927016323],
+        [88.75, 208.333],
+    ];
+    d.creases.insert(0, first);
+    d
+}

@@ -824,6 +824,8 @@ impl CurvefoldApp {
     pub fn save_to(&mut self, path: PathBuf) -> bool {
         match files::save_design(&path, &self.state.design) {
             Ok(()) => {
+                // (An error of an earlier save or open no longer applies.)
+                self.state.last_error = None;
                 self.state.last_info = Some(format!("Saved {}", path.display()));
                 self.state.mark_saved(path);
                 // The saved file supersedes the autosave: after a crash, the autosave is
@@ -868,6 +870,7 @@ impl CurvefoldApp {
                     )
                 };
                 let notes: String = notes.iter().map(|n| format!("; note: {n}")).collect();
+                self.state.last_error = None;
                 self.state.last_info = Some(format!("Exported {}{at}{notes}", path.display()));
                 true
             }
@@ -1204,8 +1207,17 @@ impl CurvefoldApp {
         if v != before && v.is_finite() {
             // Within the design's limits, from the slider's own number field too (it takes
             // any value: the slider does not clamp, so that a file's value shows as it is).
+            // A value that lands on a limit says so (1e6 typed for k became 1000 silently).
             let (lo, hi) = param_limit(p).into_inner();
-            st.set_param_ui_value(v.clamp(lo, hi));
+            let kept = v.clamp(lo, hi);
+            st.set_param_ui_value(kept);
+            if kept == lo || kept == hi {
+                let suffix = match param_unit(p) {
+                    "°" => "°".to_string(),
+                    u => format!(" {u}"),
+                };
+                st.last_info = Some(limit_note(&field, kept, (lo, hi), &suffix));
+            }
         }
         if let Some(cp) = st.design.primary.control_points.get(st.selected_cp) {
             ui.label(
@@ -1423,8 +1435,10 @@ impl CurvefoldApp {
         } else {
             st.metrics_height = height;
         }
+        // The panel's last line: the program's version (a count of model rebuilds, a
+        // developer's figure, used to be shown here).
         ui.label(
-            RichText::new(format!("model rebuilt {} times", st.rebuild_count))
+            RichText::new(concat!("curvefold ", env!("CARGO_PKG_VERSION")))
                 .small()
                 .weak(),
         );
@@ -2053,13 +2067,20 @@ fn crease_controls(ui: &mut egui::Ui, st: &mut AppState) {
     });
     ui.horizontal(|ui| {
         let l = ui.label("max evaluations");
-        ui.add_enabled(
-            !running,
-            egui::DragValue::new(&mut st.crease_ui.max_evals)
-                .range(1..=100_000)
-                .custom_parser(finite_number),
-        )
-        .labelled_by(l.id);
+        let (before, limits) = (st.crease_ui.max_evals, (1, 100_000));
+        let r = ui
+            .add_enabled(
+                !running,
+                egui::DragValue::new(&mut st.crease_ui.max_evals)
+                    .range(limits.0..=limits.1)
+                    .custom_parser(finite_number),
+            )
+            .labelled_by(l.id);
+        let now = st.crease_ui.max_evals;
+        if r.changed() && now != before && (now == limits.0 || now == limits.1) {
+            let lim = (limits.0 as f64, limits.1 as f64);
+            st.last_info = Some(limit_note("max evaluations", now as f64, lim, ""));
+        }
     });
     if let Some(job) = &st.crease_ui.optimize {
         let (evals, best) = job.progress();
@@ -2251,12 +2272,8 @@ fn drag_row(
     range: std::ops::RangeInclusive<f64>,
 ) {
     let l = ui.label(label);
-    let said = format!(
-        "{} to {}{suffix}",
-        short_number(*range.start()),
-        short_number(*range.end())
-    );
     let (lo, hi) = (*range.start(), *range.end());
+    let said = format!("{} to {}{suffix}", short_number(lo), short_number(hi));
     let before = *v;
     let r = ui
         .add(
@@ -2274,13 +2291,21 @@ fn drag_row(
         .labelled_by(l.id)
         .on_hover_text(&said);
     if r.changed() && *v != before && (*v == lo || *v == hi) {
-        let end = if *v == lo { "least" } else { "most" };
-        notes.push(format!(
-            "{label}: {}{suffix}, the {end} it can be ({said})",
-            short_number(*v)
-        ));
+        notes.push(limit_note(label, *v, (lo, hi), suffix));
     }
     ui.end_row();
+}
+
+/// The message for an edit of the field `field` that landed on an end of its limits
+/// `(lo, hi)`: `v` with the field's `suffix` (its unit, with the space before it).
+fn limit_note(field: &str, v: f64, (lo, hi): (f64, f64), suffix: &str) -> String {
+    let end = if v == lo { "least" } else { "most" };
+    format!(
+        "{field}: {}{suffix}, the {end} it can be ({} to {}{suffix})",
+        short_number(v),
+        short_number(lo),
+        short_number(hi)
+    )
 }
 
 /// `v` as the geometry grid shows it: up to 4 decimals, without trailing zeros.

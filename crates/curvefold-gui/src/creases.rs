@@ -344,7 +344,11 @@ impl AppState {
         let mut with = self.design.clone();
         with.creases.insert(at, crease.clone());
         if let Err(e) = self.rebuilder.build(&with, self.fold_t) {
-            self.last_error = Some(format!("FOLD: the stroke was not added: {e}"));
+            // (The reason can be another crease's, one beyond it whose rulings now come
+            // through it: say that the design is what fails.)
+            self.last_error = Some(format!(
+                "FOLD: the stroke was not added: with it the design has no folded form ({e}); draw it elsewhere"
+            ));
             return None;
         }
         self.commit();
@@ -412,7 +416,8 @@ impl AppState {
                 // A step that takes a penalty off (the far side closes, or the faces the move
                 // places no longer pass through the folded sheet) is taken even where the
                 // cost shown rises with it: said, or RESTRICT seemed to raise its own cost
-                // (fig12's L1: crossed area 0 → 233.5 mm² in one step).
+                // (fig10d-perturbed's R1, whose far side closes: crossed area 6 098 →
+                // 8 720 mm² in one step).
                 let penalty = adjust::OPEN_PENALTY.min(adjust::THROUGH_PENALTY);
                 self.crease_ui.note = (before >= penalty && cost < before - 0.5 * penalty).then(|| {
                     format!(

@@ -117,7 +117,13 @@ fn main() -> Result<()> {
         match files::load_design_with(p, args.creases.as_deref()) {
             Ok((d, fold)) => app.opened(d, fold, p.clone(), args.creases.as_deref()),
             Err(e) if args.screenshot.is_some() => return Err(e),
-            Err(e) => app.state.last_error = Some(format!("{e:#}")),
+            // The window shows a new design (the paper's example, untitled): say so, as
+            // it looks like the file's.
+            Err(e) => {
+                app.state.last_error = Some(format!(
+                    "{e:#}; it was not opened: this is a new design, untitled"
+                ))
+            }
         }
     }
     if let Some(t) = args.fold {

@@ -245,6 +245,9 @@ impl AppState {
     /// with `info`: clears the history and stops a running OPTIMIZE (its result would be for
     /// the old document; the banner then says that too).
     pub fn load(&mut self, design: Design, path: Option<PathBuf>, info: String) {
+        // An error shown was about the last document or a file that did not open (a bad
+        // file opened before a good one stayed beside "Opened …").
+        self.last_error = None;
         self.last_info = Some(if self.cancel_optimize() {
             format!("{info} (OPTIMIZE stopped)")
         } else {

@@ -26,8 +26,11 @@ pub const CANVAS_2D: &str = "Crease pattern view";
 
 /// Margin of the sheet at the sides of the crease-pattern canvas, points.
 pub const MARGIN: f32 = 24.0;
-/// Margin above the sheet (the notes of FOLD, TRIM and RESTRICT), points.
-pub const MARGIN_TOP: f32 = 26.0;
+/// Margin above the sheet (a line of the notes of FOLD, TRIM and RESTRICT, from 5 points
+/// below the canvas's top, and the handles' reach above the sheet's top edge), points. At 26
+/// points the FOLD note covered the handles on the sheet's top edge (the primary's start,
+/// R1's first control point on fig10d).
+pub const MARGIN_TOP: f32 = 36.0;
 /// Margin below the sheet (three lines of warnings, or the build error), points.
 pub const MARGIN_BOTTOM: f32 = 62.0;
 

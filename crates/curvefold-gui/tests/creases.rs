@@ -1264,16 +1264,17 @@ fn costs_that_print_as_zero_have_no_minus_sign() {
     assert_eq!(cost_ui(CostKind::Angle, -0.5f64.to_radians()), "-0.500°");
 }
 
-/// A RESTRICT step that takes a penalty off (here the faces L1's move places no longer
-/// pass through the folded sheet) is taken though the crossed area shown rises with it
-/// (fig12's L1: 0 → 233.5 mm²): the note says why, or RESTRICT seemed to raise its own cost.
+/// A RESTRICT step that takes a penalty off (here R1's far side, open on fig10d-perturbed,
+/// closes) is taken though the crossed area shown rises with it (6 098 → 8 720 mm²): the
+/// note says why, or RESTRICT seemed to raise its own cost. (The step this was first seen
+/// with, fig12's L1 from 0 to 233.5 mm², is now refused: it also took L2 from 32 mm² of
+/// crossings, closed, to 1 070 mm², open, and a crease's crossed area is lowered without
+/// raising the side's other creases'.)
 #[test]
 fn a_restrict_step_that_takes_a_penalty_off_says_why_the_cost_shown_rose() {
-    let design: Design = serde_json::from_str(include_str!(
-        "../../../examples/fig12-two-creases-one-side.json"
-    ))
-    .unwrap();
-    let l1 = design.creases.iter().position(|c| c.id == "L1").unwrap();
+    let design: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d-perturbed.json")).unwrap();
+    let k = design.creases.iter().position(|c| c.id == "R1").unwrap();
     let mut h = harness_with(design.clone(), false);
     {
         let st = &mut h.state_mut().state;
@@ -1282,12 +1283,12 @@ fn a_restrict_step_that_takes_a_penalty_off_says_why_the_cost_shown_rose() {
         st.crease_ui.keep_range = false;
     }
     h.run();
-    let p = design.creases[l1].control_points[4];
-    let to = [p[0] - 2.406, p[1] - 2.601];
-    let before = adjust::costs(&curvefold_engine::build(&design, 0.0).unwrap(), l1).unwrap();
-    assert!(h.state_mut().state.move_crease_point(l1, 4, to), "taken");
+    let p = design.creases[k].control_points[4];
+    let to = [p[0] - 3.0, p[1]];
+    let before = adjust::costs(&curvefold_engine::build(&design, 0.0).unwrap(), k).unwrap();
+    assert!(h.state_mut().state.move_crease_point(k, 4, to), "taken");
     let st = &h.state().state;
-    let after = adjust::costs(&curvefold_engine::build(&st.design, 0.0).unwrap(), l1).unwrap();
+    let after = adjust::costs(&curvefold_engine::build(&st.design, 0.0).unwrap(), k).unwrap();
     assert!(
         after.area > before.area + 1.0,
         "{} → {}",

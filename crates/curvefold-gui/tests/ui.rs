@@ -722,6 +722,34 @@ fn a_clamped_geometry_edit_says_so() {
     assert_eq!(h.state().state.last_info, None);
 }
 
+/// So do a primary control point's parameter and OPTIMIZE's evaluation budget: 1e6 typed for
+/// k became 1000 1/mm, and 0 evaluations 1, without a word.
+#[test]
+fn a_clamped_parameter_or_budget_says_so() {
+    let mut h = harness();
+    type_into(&mut h, "k =", "1e6");
+    let st = &h.state().state;
+    assert_eq!(st.design.primary.control_points[0].k, 1000.0);
+    let info = st.last_info.clone().unwrap_or_default();
+    assert_eq!(
+        info,
+        "k of control point 0: 1000 1/mm, the most it can be (-1000 to 1000 1/mm)"
+    );
+    type_into(&mut h, "max evaluations", "0");
+    let st = &h.state().state;
+    assert_eq!(st.crease_ui.max_evals, 1);
+    let info = st.last_info.clone().unwrap_or_default();
+    assert_eq!(
+        info,
+        "max evaluations: 1, the least it can be (1 to 100000)"
+    );
+    // Within the limits, nothing of the kind.
+    h.state_mut().state.last_info = None;
+    type_into(&mut h, "max evaluations", "500");
+    assert_eq!(h.state().state.crease_ui.max_evals, 500);
+    assert_eq!(h.state().state.last_info, None);
+}
+
 /// The Metrics section, the left panel's last, keeps its height while the model does not
 /// build: shrunk to one error line, it moved everything above it under the pointer of a
 /// panel scrolled to its end.
@@ -742,7 +770,7 @@ fn the_metrics_section_keeps_its_height_while_the_model_does_not_build() {
         h.state().state.build_error
     );
     assert_eq!(h.state().state.metrics_height, built);
-    let end = h.get_by_label_contains("model rebuilt").rect().bottom();
+    let end = h.get_by_label_contains("curvefold 0.").rect().bottom();
     let heading = h.get_by_label("Metrics").rect().top();
     assert!(
         end - heading >= built - 30.0,
@@ -777,6 +805,17 @@ fn importing_a_p_txt_replaces_the_design_without_a_file_path() {
     h.run();
     assert!(h.state().state.last_error.is_some());
     assert_eq!(h.state().state.design.primary.control_points.len(), 5);
+    // A good file opened next clears that error, also when it holds the design shown (the
+    // error stayed beside "Opened …", as nothing in the design changed).
+    h.state_mut().open_path(dir.join("P.txt"));
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert!(
+        st.last_info
+            .as_ref()
+            .is_some_and(|i| i.starts_with("Opened"))
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
