@@ -1503,6 +1503,7 @@ impl Prepared<'_> {
             mend_seams(&mesh, &mut edges);
         }
         settle_flat_folds(&mut edges, &mesh.v2, &crease_names, &mut diagnostics);
+        diagnostics.extend(ruling_fold_diagnostics(&edges, &mesh.v2, &crease_names));
 
         // A trim leaves vertices that no face uses any more: drop them (crease vertices that
         // were cut off get `VertexId::MAX` in the crease data).
@@ -2302,6 +2303,55 @@ fn chord_diagnostic(data: &AdditionalCreaseData) -> Option<Diagnostic> {
             at.x,
             at.y
         ),
+    })
+}
+
+/// A ruling folded by more than this (radians, 45°) is reported ([`ruling_fold_diagnostics`]).
+/// The rulings of a smooth developable surface bend its discrete faces a little (fig10d:
+/// up to 7.6°, fig10d-perturbed-optimized 28°); a crease that few rulings reach can leave a
+/// far ruling nearly along the crease and a sliver face folded like a crease (84° on a
+/// crease drawn across fig10d's top right corner), on a model that is otherwise valid.
+pub const RULING_FOLD_WARN: f64 = std::f64::consts::FRAC_PI_4;
+
+/// For each crease whose rulings (those of its far side; the primary's for `P`) include one
+/// folded by more than [`RULING_FOLD_WARN`], the most folded: where on the sheet and by how
+/// much. The FOLD export writes such a ruling as flat (`F`, with its bend in
+/// `edges_curvefold:bend`), as the crease pattern draws it: a sheet folded from the pattern
+/// would need a crease there.
+fn ruling_fold_diagnostics<'a>(
+    edges: &'a [Edge],
+    v2: &'a [DVec2],
+    names: &'a [String],
+) -> impl Iterator<Item = Diagnostic> + 'a {
+    let mut worst: Vec<Option<(f64, DVec2)>> = vec![None; names.len().max(1)];
+    for e in edges
+        .iter()
+        .filter(|e| matches!(e.kind, EdgeKind::Ruling(_)))
+    {
+        let a = e.fold_angle.abs();
+        let Some(slot) = worst.get_mut(e.crease as usize) else {
+            continue;
+        };
+        if a > RULING_FOLD_WARN && slot.is_none_or(|(w, _)| a > w) {
+            let mid = 0.5 * (v2[e.v[0] as usize] + v2[e.v[1] as usize]);
+            *slot = Some((a, mid));
+        }
+    }
+    worst.into_iter().enumerate().filter_map(move |(k, w)| {
+        let (a, at) = w?;
+        let whose = match names.get(k) {
+            Some(name) if k > 0 => format!("crease {name}: a ruling of its far side"),
+            _ => "the primary crease: a ruling".to_string(),
+        };
+        Some(Diagnostic {
+            code: "ruling_folded",
+            message: format!(
+                "{whose} near ({:.1}, {:.1}) mm is folded by {:.1}°, like a crease, where a ruling only bends a little (the crease pattern draws it as a ruling); it happens where a crease meets few rulings and its far rulings run nearly along it: move the crease across more rulings, or sample finer (sampling.spacing, sampling.refine)",
+                at.x,
+                at.y,
+                a.to_degrees()
+            ),
+        })
     })
 }
 

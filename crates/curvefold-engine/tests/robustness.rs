@@ -914,3 +914,54 @@ fn the_default_design_is_valid_and_survives_a_small_edit() {
         curvefold_engine::motion::validate(&m, 0.0)
     );
 }
+
+/// A crease that few rulings reach, drawn across fig10d's top right corner (a GUI session's
+/// R2): its model is valid, but the far ruling at its first vertex runs nearly along it and
+/// the sliver face beyond folds by 84° at that ruling, which the crease pattern draws as a
+/// ruling (and FOLD as `F`). A note says where; fig10d's own rulings bend by at most 7.6°.
+#[test]
+fn a_ruling_folded_like_a_crease_is_reported() {
+    let mut d = fig10d();
+    assert!(
+        (build(&d, 0.0).unwrap().diagnostics.iter()).all(|x| x.code != "ruling_folded"),
+        "fig10d's rulings only bend"
+    );
+    d.creases.push(AdditionalCrease {
+        id: "R2".into(),
+        side: Side::Right,
+        control_points: [
+            [168.42, -18.0],
+            [172.16, 5.23],
+            [166.62, 28.47],
+            [176.75, 55.56],
+            [199.16, 76.76],
+            [209.31, 88.89],
+        ],
+    });
+    let m = build(&d, 0.0).unwrap();
+    let r2 = m.crease_ids.iter().position(|id| id == "R2").unwrap() as u16;
+    let worst = (m.edges.iter())
+        .filter(|e| matches!(e.kind, curvefold_engine::model::EdgeKind::Ruling(_)))
+        .filter(|e| e.crease == r2)
+        .map(|e| e.fold_angle.abs().to_degrees())
+        .fold(0.0, f64::max);
+    assert!(worst > 45.0, "test premise: a ruling folded by {worst}°");
+    let notes: Vec<_> = (m.diagnostics.iter())
+        .filter(|x| x.code == "ruling_folded")
+        .collect();
+    assert_eq!(notes.len(), 1, "{notes:?}");
+    assert!(
+        notes[0]
+            .message
+            .starts_with("crease R2: a ruling of its far side near (")
+            && notes[0]
+                .message
+                .contains(&format!("is folded by {worst:.1}°")),
+        "{}",
+        notes[0].message
+    );
+    assert!(
+        curvefold_engine::motion::validate(&m, 0.0).is_ok(),
+        "otherwise a valid model"
+    );
+}

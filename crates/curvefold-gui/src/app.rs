@@ -39,6 +39,10 @@ pub const COST_FUNCTION: &str = "COST FUNCTION";
 pub const OPTIMIZE: &str = "OPTIMIZE";
 /// Label of the Export menu's toggle of the rulings in SVG and DXF.
 pub const EXPORT_RULINGS: &str = "rulings in SVG / DXF";
+/// Label of the Export menu's window screenshot item.
+pub const SCREENSHOT_ITEM: &str = "PNG screenshot of the window…";
+/// The screenshot's file type in the file dialog.
+const SCREENSHOT: &str = "PNG screenshot";
 /// Label of the Export menu's toggle of dashed creases in SVG.
 pub const EXPORT_DASHED: &str = "dashed creases in SVG";
 /// Label of the Export menu's SVG line width.
@@ -128,6 +132,8 @@ pub enum FilePurpose {
     },
     /// File > Export.
     Export(ExportKind),
+    /// File > Export > the window's screenshot (PNG).
+    Screenshot,
 }
 
 impl FilePurpose {
@@ -139,6 +145,7 @@ impl FilePurpose {
             FilePurpose::ImportCreases => "Import bspline.txt".into(),
             FilePurpose::SaveDesign { .. } => "Save design as".into(),
             FilePurpose::Export(k) => format!("Export {}", k.name()),
+            FilePurpose::Screenshot => "Save a screenshot of the window".into(),
         }
     }
 
@@ -146,7 +153,7 @@ impl FilePurpose {
     pub fn saves(&self) -> bool {
         matches!(
             self,
-            FilePurpose::SaveDesign { .. } | FilePurpose::Export(_)
+            FilePurpose::SaveDesign { .. } | FilePurpose::Export(_) | FilePurpose::Screenshot
         )
     }
 
@@ -164,6 +171,7 @@ impl FilePurpose {
             FilePurpose::ImportCreases => vec![("original system bspline.txt", vec!["txt"])],
             FilePurpose::SaveDesign { .. } => vec![("curvefold design", vec!["json"])],
             FilePurpose::Export(k) => vec![(k.label(), vec![k.extension()])],
+            FilePurpose::Screenshot => vec![(SCREENSHOT, vec!["png"])],
         }
     }
 }
@@ -714,7 +722,9 @@ impl CurvefoldApp {
         let from = self.state.path.as_ref().or(self.state.source.as_ref());
         let (dir, stem) = files::suggested_name(from.map(PathBuf::as_path));
         let dir = match (&purpose, &self.last_export_dir) {
-            (FilePurpose::Export(_), Some(last)) if last.is_dir() => Some(last.clone()),
+            (FilePurpose::Export(_) | FilePurpose::Screenshot, Some(last)) if last.is_dir() => {
+                Some(last.clone())
+            }
             _ => dir,
         };
         let filters = purpose.filters();
@@ -798,6 +808,12 @@ impl CurvefoldApp {
                 self.last_export_dir = path.parent().map(Path::to_path_buf);
                 self.export_to(kind, path)
             }
+            FilePurpose::Screenshot => {
+                self.last_export_dir = path.parent().map(Path::to_path_buf);
+                // Taken of the next frame, without the built-in file dialog.
+                self.png_pending = Some(path);
+                true
+            }
         }
     }
 
@@ -849,10 +865,6 @@ impl CurvefoldApp {
     /// without the dialog) and says so in the banner, with the export's notes; whether it
     /// worked (or was scheduled).
     pub fn export_to(&mut self, kind: ExportKind, path: PathBuf) -> bool {
-        if kind == ExportKind::Png {
-            self.png_pending = Some(path);
-            return true;
-        }
         let Some(model) = &self.state.model else {
             self.state.last_error = Some("There is no model to export".into());
             return false;
@@ -945,15 +957,12 @@ impl CurvefoldApp {
                 egui::containers::menu::SubMenuButton::new("Export")
                     .config(options_stay)
                     .ui(ui, |ui| {
-                        // Nothing to export without a model (but the window's PNG): the
-                        // items say so instead of an error after the file dialog.
+                        // Nothing to export without a model (but the window's screenshot):
+                        // the items say so instead of an error after the file dialog.
                         let built = self.state.model.is_some();
                         for kind in ExportKind::ALL {
                             if ui
-                                .add_enabled(
-                                    built || kind == ExportKind::Png,
-                                    egui::Button::new(kind.label()),
-                                )
+                                .add_enabled(built, egui::Button::new(kind.label()))
                                 .on_disabled_hover_text(
                                     "No model to export: the design does not build (see the error)",
                                 )
@@ -962,6 +971,14 @@ impl CurvefoldApp {
                                 ui.close();
                                 self.export(kind);
                             }
+                        }
+                        if ui
+                            .button(SCREENSHOT_ITEM)
+                            .on_hover_text("The window as it is, panels and messages included")
+                            .clicked()
+                        {
+                            ui.close();
+                            self.ask_file(FilePurpose::Screenshot);
                         }
                         ui.separator();
                         let o = &mut self.state.export;
@@ -1863,8 +1880,9 @@ fn foldable_range_bar(ui: &mut egui::Ui, st: &AppState) {
         text
     };
     // One line whatever it says (a long reason wrapped to more, and the controls below
-    // moved as the range came and went); in full on hover.
-    let rich = RichText::new(text.clone()).small();
+    // moved as the range came and went); in full on hover. At the body's size: in the small
+    // style (about 7 pixels high) the range the design folds over was hard to read.
+    let rich = RichText::new(text.clone());
     let label = ui.add(
         egui::Label::new(if not_flat {
             rich.color(Color32::from_rgb(255, 170, 60))

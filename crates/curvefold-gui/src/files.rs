@@ -86,7 +86,8 @@ pub use curvefold_formats::export::Format as ExportKind;
 
 /// The Export menu's items.
 pub trait ExportItem {
-    /// Menu label ("SVG crease pattern…"); the GUI's PNG is a screenshot of its window.
+    /// Menu label ("SVG crease pattern…"). The PNG is the render of `curvefold render
+    /// --view both` (the window's screenshot is an item of its own).
     fn label(self) -> &'static str;
 }
 
@@ -99,7 +100,7 @@ impl ExportItem for ExportKind {
             ExportKind::Obj => "OBJ mesh…",
             ExportKind::Stl => "STL mesh…",
             ExportKind::Gltf => "glTF mesh…",
-            ExportKind::Png => "PNG screenshot…",
+            ExportKind::Png => "PNG picture (crease pattern and folded form)…",
         }
     }
 }
@@ -148,7 +149,8 @@ impl ExportOptions {
     }
 }
 
-/// Writes a model export (not PNG, which needs the window); returns what the file's notes
+/// Writes a model export (PNG: the pattern and the folded form side by side, as
+/// `curvefold export` writes it); returns what the file's notes
 /// say (a thick solid that is not closed, …) and, as the CLI's `export` does, why the
 /// model's position is not a valid folded form where it is not (the sheet is then written
 /// torn or crossing itself: the GUI said nothing).
@@ -159,9 +161,6 @@ pub fn export(
     model: &Model,
     options: &ExportOptions,
 ) -> Result<Vec<String>> {
-    if kind == ExportKind::Png {
-        anyhow::bail!("PNG export goes through a window screenshot");
-    }
     let exported = curvefold_formats::export::to_bytes(kind, design, model, &options.formats())?;
     curvefold_formats::write_atomic(path, &exported.bytes)
         .with_context(|| format!("cannot write {}", path.display()))?;
@@ -434,24 +433,16 @@ mod tests {
         std::fs::create_dir_all(&dir).expect("dir");
         let d = crate::state::default_design();
         let m = curvefold_engine::build(&d, 0.3).expect("model");
-        for kind in ExportKind::ALL
-            .into_iter()
-            .filter(|&k| k != ExportKind::Png)
-        {
+        for kind in ExportKind::ALL {
             let p = dir.join(format!("x.{}", kind.extension()));
             export(kind, &p, &d, &m, &ExportOptions::default()).expect("export");
             assert!(std::fs::metadata(&p).expect("file").len() > 100);
         }
-        assert!(
-            export(
-                ExportKind::Png,
-                &dir.join("x.png"),
-                &d,
-                &m,
-                &ExportOptions::default()
-            )
-            .is_err()
-        );
+        // The PNG is a picture of the model, not of the window.
+        let png = std::fs::read(dir.join("x.png")).expect("png");
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        let img = image::load_from_memory(&png).expect("decodes");
+        assert_eq!(img.width(), 1600);
         let img = egui::ColorImage::new([4, 3], vec![egui::Color32::RED; 12]);
         save_png(&dir.join("x.png"), &img).expect("png");
         let back = image::open(dir.join("x.png")).expect("decode").to_rgba8();

@@ -367,11 +367,12 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
             ));
         }
         // A crease folded as a coarse polygon, far from the curve drawn (few rulings reach
-        // it): what is cut and scored is that polygon.
+        // it): what is cut and scored is that polygon. A ruling folded like a crease (where
+        // few rulings reach one), drawn as a ruling.
         for d in model
             .diagnostics
             .iter()
-            .filter(|d| d.code == "crease_chords")
+            .filter(|d| d.code == "crease_chords" || d.code == "ruling_folded")
         {
             warnings.push(upper_first(&d.message));
         }

@@ -819,6 +819,27 @@ fn importing_a_p_txt_replaces_the_design_without_a_file_path() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Export > PNG picture writes the model's render (the crease pattern and the folded form,
+/// as `curvefold render --view both`), not a screenshot of the window (panels, banners and
+/// all, which is an item of its own).
+#[test]
+fn png_export_from_the_menu_writes_a_render_of_the_model() {
+    let dir = std::env::temp_dir().join(format!("cf-gui-png-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("design.png");
+    let mut h = harness_with(state::default_design());
+    h.run();
+    common::export_via_menu(&mut h, ExportKind::Png, &path);
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    let png = std::fs::read(&path).expect("written at once");
+    let model = st.model.as_ref().expect("model");
+    let want = curvefold_formats::render::png(model, curvefold_formats::render::View::Both, 1600)
+        .expect("render");
+    assert_eq!(png, want);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn gltf_export_from_the_menu_writes_a_gltf_2_file() {
     let dir = std::env::temp_dir().join(format!("cf-gui-gltf-{}", std::process::id()));
@@ -1270,8 +1291,8 @@ fn the_export_menus_thickness_writes_the_solid() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Without a model the exports that need one are disabled in the menu (they led through
-/// the file dialog to "There is no model to export"); the window's PNG stays.
+/// Without a model the exports are disabled in the menu (they led through the file dialog
+/// to "There is no model to export"); the window's screenshot stays.
 #[test]
 fn exports_are_disabled_without_a_model() {
     for (design, built) in [(broken_design(), false), (state::default_design(), true)] {
@@ -1284,9 +1305,10 @@ fn exports_are_disabled_without_a_model() {
         h.run();
         for kind in ExportKind::ALL {
             let disabled = h.get_by_label(kind.label()).accesskit_node().is_disabled();
-            let want = !built && kind != ExportKind::Png;
-            assert_eq!(disabled, want, "{} with a model: {built}", kind.label());
+            assert_eq!(disabled, !built, "{} with a model: {built}", kind.label());
         }
+        let shot = h.get_by_label(curvefold_gui::app::SCREENSHOT_ITEM);
+        assert!(!shot.accesskit_node().is_disabled());
     }
 }
 
