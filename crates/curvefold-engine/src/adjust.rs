@@ -48,11 +48,16 @@ impl Costs {
     }
 }
 
-/// The costs of `design.creases[k]` in `model`.
+/// The costs of `design.creases[k]` in `model`; `None` where it is not in the model, or
+/// where the trims cut all its vertices away (it has no torsion or angle to measure: they
+/// read 0, a perfect crease).
 pub fn costs(model: &Model, k: usize) -> Option<Costs> {
     let c = model.creases.iter().find(|c| c.index as usize == k + 1)?;
-    let polys = strip_of(model, k);
     let (along, weight) = along(c);
+    if along.is_empty() {
+        return None;
+    }
+    let polys = strip_of(model, k);
     Some(Costs {
         torsion: mean_of(&along, &weight, 1),
         angle: mean_of(&along, &weight, 2),
@@ -77,7 +82,8 @@ fn along(c: &AdditionalCreaseData) -> (Vec<[f64; 3]>, Vec<f64>) {
                 (c.tau_primary[i] - c.tau[i]).abs(),
                 (c.beta_near[i] - c.beta_far[i]).abs(),
             ];
-            (row, c.weight.get(i).copied().unwrap_or(1.0))
+            // (A vertex without a weight, which a model does not have, does not count.)
+            (row, c.weight.get(i).copied().unwrap_or(0.0))
         })
         .unzip()
 }
@@ -88,10 +94,12 @@ fn mean_of(along: &[[f64; 3]], weight: &[f64], col: usize) -> f64 {
     crate::region::weighted_mean(along.iter().zip(weight).map(|(a, w)| (a[col], *w)))
 }
 
-/// What OPTIMIZE with the torsion or angle cost must not make worse on the way to a lower
-/// cost, on the side of the primary crease its crease lies on (a move of the crease changes
-/// its own far strip and those of the creases beyond it): the strips' crossed area, their
-/// mirrored strips and far sides left open, as they were at its start. Without it the search
+/// What OPTIMIZE and RESTRICT with the torsion or angle cost must not make worse on the way
+/// to a lower cost, on the side of the primary crease its crease lies on (a move of the
+/// crease changes its own far strip and those of the creases beyond it): the strips'
+/// crossed area, their mirrored strips and far sides left open, as they were at its start.
+/// With the area cost, the same of the side's other creases ([`area_guard`]; the crease's
+/// own crossed area is the cost). Without it the search
 /// traded a valid design for a lower torsion cost with 11 813 mm² of crossings (fig10d's
 /// L1), and on fig12 L1's torsion for 1 240 mm² of crossings and a 55 mm tear in L2.
 /// The crease's own far strip may not cross more than it did either: on fig12, whose L2
@@ -188,7 +196,10 @@ fn side_guard(design: &Design, k: usize, start: Option<&Model>) -> Guard {
 /// into the strip beyond it (3 653 → 7 780 mm²).
 fn area_guard(design: &Design, k: usize, start: Option<&Model>) -> Option<Guard> {
     let mut g = side_guard(design, k, None);
-    g.creases &= !(1u64 << (k + 1).min(63));
+    // (The guard holds creases below index 63 only: see `side_guard`.)
+    if k + 1 < 64 {
+        g.creases &= !(1u64 << (k + 1));
+    }
     if g.creases == 0 {
         return None;
     }
@@ -248,7 +259,7 @@ pub const GUARD_PENALTY: f64 = 1e4;
 /// none of it).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Terms {
-    /// The guard of the torsion and angle costs.
+    /// The guard of the cost ([`guard_of`]).
     guard: Option<Guard>,
     /// The area cost measured as the union of the strip's turned-over fan triangles
     /// ([`crate::overlap::turned_over_area`]): an upper bound of the crossed area with the
@@ -309,6 +320,10 @@ fn strip_of(model: &Model, k: usize) -> Vec<Vec<DVec2>> {
 fn side_cost(view: &CreaseView<'_>, kind: CostKind, terms: Terms) -> f64 {
     let c = view.data;
     let (rows, weight) = along(c);
+    // (No vertex left: no cost, as [`assess`] finds in the joined model.)
+    if rows.is_empty() {
+        return f64::INFINITY;
+    }
     let cost = match kind {
         CostKind::Torsion => mean_of(&rows, &weight, 1),
         CostKind::Angle => mean_of(&rows, &weight, 2),
@@ -485,9 +500,9 @@ fn trial_cost(
 }
 
 /// RESTRICT: moves control point `cp` of `design.creases[k]` to `to` (mm) only if the
-/// chosen cost does not rise (no margin: repeated moves cannot drift upwards) and, for the
-/// torsion and angle costs, the move adds no crossing, mirrored strip or open far side on
-/// the crease's side (OPTIMIZE's guard). Returns the
+/// chosen cost does not rise (no margin: repeated moves cannot drift upwards) and the move
+/// adds no crossing, mirrored strip or open far side on the crease's side (for the area
+/// cost, on the side's other creases: OPTIMIZE's guard, [`guard_of`]). Returns the
 /// new design, or the design unchanged and `false`.
 pub fn restrict_move(
     design: &Design,

@@ -1086,13 +1086,16 @@ pub fn torsion_cost(tau_primary: &[f64], tau: &[f64], weight: &[f64]) -> f64 {
 }
 
 /// Each vertex's share of its crease's length, mm, for the vertices `p2` (flat, in order
-/// along the crease): half of its two crease edges, a whole edge at the first and the last.
-/// A mean weighted by these (the costs of eqs 3.13–3.14, [`weighted_mean`]) is the paper's
-/// plain mean over the vertices where they are evenly spaced, and otherwise a mean over the
-/// crease's length, each vertex standing for the stretch of crease nearest to it: a
-/// property of the crease, not of where the rulings happen to meet it. With the plain mean,
-/// the primary's denser sampling (`sampling.refine`) put extra vertices where the primary
-/// bends most and moved fig12's R1 angle cost from 44.0° to 56.5°.
+/// along the crease): half of its two crease edges, and at the first and the last vertex a
+/// whole edge (as if the crease went on beyond them by half an edge, for the stretch from
+/// them to the sheet's edge). A mean weighted by these (the costs of eqs 3.13–3.14,
+/// [`weighted_mean`]) is then exactly the paper's plain mean over the vertices where they
+/// are evenly spaced, and otherwise a mean over the crease's length, each inner vertex
+/// standing for the stretch of crease nearest to it: a property of the crease, not of
+/// where the rulings happen to meet it. (Half an edge at the ends instead, the trapezoid
+/// rule, gives fig10d's L1 angle cost 71.39° instead of 73.09°.) With the plain mean, the
+/// primary's denser sampling (`sampling.refine`) put extra vertices where the primary bends
+/// most and moved fig12's R1 angle cost from 44.0° to 56.5°.
 pub fn vertex_weights(p2: &[DVec2]) -> Vec<f64> {
     let n = p2.len();
     let edge = |k: usize| (p2[k + 1] - p2[k]).length();
@@ -1107,14 +1110,15 @@ pub fn vertex_weights(p2: &[DVec2]) -> Vec<f64> {
 }
 
 /// Σ wᵢ vᵢ / Σ wᵢ over the (value, weight) pairs `vw`, in their order; the plain mean where
-/// the weights add up to nothing (all vertices in one point), 0 with no pair.
+/// the weights add up to nothing (all vertices in one point); NaN with no pair (a crease
+/// the trims cut away whole has no cost, not a cost of 0) or a weight that is not finite.
 pub fn weighted_mean(vw: impl Iterator<Item = (f64, f64)> + Clone) -> f64 {
     let (sum, total) = (vw.clone()).fold((0.0, 0.0), |(s, t), (v, w)| (s + w * v, t + w));
-    if total > 0.0 {
-        sum / total
-    } else {
+    if total == 0.0 {
         let (sum, n) = vw.fold((0.0, 0usize), |(s, n), (v, _)| (s + v, n + 1));
-        sum / n.max(1) as f64
+        sum / n as f64
+    } else {
+        sum / total
     }
 }
 
@@ -1954,6 +1958,32 @@ mod tests {
         let psi: Vec<f64> = idx.iter().map(|&j| 0.03 * (j * 1.7).sin()).collect();
         let hints: Vec<DVec3> = (0..m).map(|_| DVec3::Z).collect();
         (p, lam, psi, hints)
+    }
+
+    /// Evenly spaced vertices weigh alike (the paper's plain mean); bunched ones share their
+    /// stretch of the crease; no vertex has no mean.
+    #[test]
+    fn cost_weights_are_shares_of_the_crease() {
+        let even: Vec<DVec2> = (0..5).map(|i| DVec2::new(2.5 * i as f64, 0.0)).collect();
+        assert!(vertex_weights(&even).iter().all(|&w| w == 2.5));
+        let v = [1.0, 4.0, 2.0, 8.0, 5.0];
+        let plain = v.iter().sum::<f64>() / 5.0;
+        let w = vertex_weights(&even);
+        assert!((weighted_mean(v.iter().copied().zip(w)) - plain).abs() < 1e-15);
+        // Ten vertices over the first 10 mm (value 1), two over the next 90 mm (value 0):
+        // the plain mean is 10/12; over the length, the tenth vertex stands for half of the
+        // 45 mm gap after it too: (9 · 10/9 + (10/9 + 45)/2) / (that + 45 + 45) = 0.2686.
+        let mut bunched: Vec<DVec2> = (0..10)
+            .map(|i| DVec2::new(i as f64 * 10.0 / 9.0, 0.0))
+            .collect();
+        bunched.extend([DVec2::new(55.0, 0.0), DVec2::new(100.0, 0.0)]);
+        let values = (0..12).map(|i| if i < 10 { 1.0 } else { 0.0 });
+        let m = weighted_mean(values.zip(vertex_weights(&bunched)));
+        let h = 10.0 / 9.0;
+        let ones = 9.0 * h + 0.5 * (h + 45.0);
+        assert!((m - ones / (ones + 90.0)).abs() < 1e-12, "{m}");
+        assert!(weighted_mean(std::iter::empty()).is_nan());
+        assert_eq!(weighted_mean([(3.0, 0.0), (5.0, 0.0)].into_iter()), 4.0);
     }
 
     #[test]

@@ -964,4 +964,18 @@ fn a_ruling_folded_like_a_crease_is_reported() {
         curvefold_engine::motion::validate(&m, 0.0).is_ok(),
         "otherwise a valid model"
     );
+    // Not where the folded form is not whole: fig10e's mirrored strip bends a ruling beside
+    // it by 86°, and that is reported as a strip with no folded form.
+    let fig10e: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10e.json")).unwrap();
+    let m = build(&fig10e, 0.0).unwrap();
+    let most = (m.edges.iter())
+        .filter(|e| matches!(e.kind, curvefold_engine::model::EdgeKind::Ruling(_)))
+        .map(|e| e.fold_angle.abs().to_degrees())
+        .fold(0.0, f64::max);
+    assert!(
+        most > 45.0 && m.creases.iter().any(|c| !c.far_mirrored.is_empty()),
+        "test premise"
+    );
+    assert!(m.diagnostics.iter().all(|x| x.code != "ruling_folded"));
 }

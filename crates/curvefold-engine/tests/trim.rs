@@ -526,3 +526,35 @@ fn a_curve_bulging_deep_into_a_face_cuts_it_along_the_curve() {
         assert!(curvefold_engine::model::signed_area(&m.face_polygon(i)) > 0.0);
     }
 }
+
+/// A crease the trims cut away whole has no costs (they read 0: a perfect crease, to the
+/// metrics, the GUI and OPTIMIZE): fig10d cut along x = 80 mm keeps the part with the
+/// primary crease's middle, none of L1's vertices.
+#[test]
+fn a_crease_cut_away_whole_has_no_costs() {
+    let mut d: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
+    d.trims = vec![Trim {
+        control_points: [
+            [80.0, -10.0],
+            [80.0, 14.4],
+            [80.0, 63.3],
+            [80.0, 136.7],
+            [80.0, 185.6],
+            [80.0, 210.0],
+        ],
+    }];
+    let m = build(&d, 0.0).unwrap();
+    let l1 = d.creases.iter().position(|c| c.id == "L1").unwrap();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let data = m.creases.iter().find(|c| c.id == "L1").unwrap();
+    assert!(
+        data.vertex_ids
+            .iter()
+            .all(|&v| v == curvefold_engine::model::VertexId::MAX),
+        "test premise: L1 is cut away"
+    );
+    assert_eq!(curvefold_engine::adjust::costs(&m, l1), None);
+    let kept = curvefold_engine::adjust::costs(&m, r1).expect("R1 is kept");
+    assert!(kept.torsion > 0.0 && kept.angle > 0.0);
+}

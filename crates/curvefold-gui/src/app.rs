@@ -751,10 +751,12 @@ impl CurvefoldApp {
             FileDialogs::Builtin => {
                 let start = filedialog::start_dir(dir.as_deref());
                 let (name, ext) = (filters[0].0, &filters[0].1);
-                // The menu's "PNG screenshot…" without its ellipsis; the extensions unless
-                // the name says them ("designs (.json, .fold, P.txt) (.json, .fold, .txt)").
+                // The menu's "SVG crease pattern…" without its ellipsis; the extensions
+                // unless the name says them ("designs (.json, .fold, P.txt) (.json, .fold,
+                // .txt)"), by a "(." in it (the PNG's "(crease pattern and folded form)"
+                // says none).
                 let name = name.trim_end_matches('…');
-                let filter = if name.contains('(') {
+                let filter = if name.contains("(.") {
                     name.to_string()
                 } else {
                     format!(
@@ -1785,7 +1787,13 @@ impl CurvefoldApp {
         }
         let done = self.png_export.lock().ok().and_then(|mut s| s.take());
         match done {
-            Some(Ok(p)) => self.state.last_info = Some(format!("Exported {}", p.display())),
+            Some(Ok(p)) => {
+                self.state.last_error = None;
+                self.state.last_info = Some(format!(
+                    "Saved a screenshot of the window as {}",
+                    p.display()
+                ));
+            }
             Some(Err(e)) => self.state.last_error = Some(e),
             None => {}
         }

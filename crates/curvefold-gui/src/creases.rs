@@ -74,6 +74,9 @@ pub fn refusal_text(why: &adjust::Refusal, kind: CostKind, before: f64) -> Strin
             cost_ui(kind, *c)
         ),
         Refusal::NoModel(e) => format!("the moved design does not build ({e})"),
+        Refusal::Guard if kind == CostKind::Area => {
+            "another crease on its side would cross more, or its far side would open or lose its folded form".into()
+        }
         Refusal::Guard => {
             "rulings would cross, or a far side would open or pass through the folded sheet".into()
         }

@@ -167,7 +167,7 @@ pub struct AppState {
     pub build_error: Option<String>,
     /// Metrics of `model`.
     pub metrics: Option<Metrics>,
-    /// How many times the model has been rebuilt (for tests and the status line).
+    /// How many times the model has been rebuilt (for tests).
     pub rebuild_count: u64,
     built_for: Option<(Design, f64)>,
     /// The last design that passed [`Design::validate`]: an edit that leaves the design

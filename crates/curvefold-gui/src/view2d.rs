@@ -148,7 +148,7 @@ impl SheetTransform {
 /// Draws the crease-pattern view into the remaining space of `ui` and handles its drags.
 pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     ui.horizontal_wrapped(|ui| {
-        ui.label("Crease pattern:");
+        ui.label("Crease pattern:").on_hover_text(LEGEND_MORE);
         for (name, c) in [
             ("mountain", MOUNTAIN),
             ("valley", VALLEY),
@@ -722,6 +722,14 @@ fn point_at(line: &[(f64, [f64; 2])], s: f64) -> Option<[f64; 2]> {
     }
 }
 
+/// What the crease pattern's legend row does not show, on hover of its title.
+pub const LEGEND_MORE: &str = "Also drawn: circles, the primary crease's control points (the selected one larger, in yellow); \
+the magenta square and arm, its start point and start direction (yellow under the pointer); \
+squares on a dashed polygon, an additional crease's control points (teal; orange for the selected crease, whose curve is also shaded in orange); \
+dashed violet, the trims' cuts; \
+violet shading and dotted vertices, rulings that cross (the sheet covered twice); \
+pink fill and red rings, far strips with no folded form or far sides left open";
+
 /// Colour of an additional crease's control polygon.
 pub const CREASE_CONTROL: Color32 = Color32::from_rgb(0, 170, 170);
 /// Colour of the selected additional crease's control polygon.
@@ -733,7 +741,6 @@ pub const TRIM_COLOR: Color32 = Color32::from_rgb(140, 60, 220);
 /// Hint shown in TRIM mode.
 pub const TRIM_NOTE: &str = "TRIM: drag across the sheet, from beyond one edge to beyond another, to cut it (right-drag pans)";
 
-/// Draws the design's trim curves, dashed (the cut itself is the model's boundary).
 /// Fill of a far strip that has no folded form.
 const MIRRORED: Color32 = Color32::from_rgb(240, 150, 140);
 /// Shade of the sheet where faces are turned over (rulings cross).
@@ -794,6 +801,7 @@ pub fn mirrored_strip(model: &curvefold_engine::Model, f: &curvefold_engine::mod
         .any(|c| c.index == f.crease && c.far_mirrored.contains(&(j as usize)))
 }
 
+/// Draws the design's trim curves, dashed (the cut itself is the model's boundary).
 fn trims(st: &AppState, painter: &egui::Painter, tf: &SheetTransform) {
     for (i, t) in st.design.trims.iter().enumerate() {
         let pts: Vec<Pos2> = crate::trims::trim_polyline(t, 120)
