@@ -1,6 +1,8 @@
 //! End-to-end tests of the `curvefold` binary: the CLI contract, parity with the original
 //! system on its fig10d sample, bad input, and the FOLD and SVG golden files.
 
+mod common;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -14,9 +16,7 @@ fn repo() -> PathBuf {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("curvefold-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
+    common::tmp_in("curvefold-cli", name)
 }
 
 /// Runs the independent checker on `fold` at the engine issue's thresholds (plus `extra`

@@ -4,6 +4,8 @@
 //! cached under target/tmp, so reruns take about a second. Skipped (with a message) only
 //! when `node` or `npm` is missing.
 
+mod common;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -68,9 +70,7 @@ fn fold_js() -> PathBuf {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("curvefold-fold-js-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
+    common::tmp_in("curvefold-fold-js", name)
 }
 
 fn curvefold(args: &[&str], out: &Path) {

@@ -1,6 +1,8 @@
 //! The glTF and DXF outputs of `curvefold export` and `curvefold motion` (their contents are
 //! read back with real readers in curvefold-formats' tests; here: the CLI contract).
 
+mod common;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -16,9 +18,7 @@ fn example(name: &str) -> PathBuf {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("curvefold-cli-formats-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
+    common::tmp_in("curvefold-cli-formats", name)
 }
 
 fn run(args: &[&str], out: &Path) -> Output {

@@ -15,9 +15,16 @@ fn example(name: &str) -> Design {
     design_json::read(&p).unwrap()
 }
 
+/// `name` in this process's own temporary folder, emptied on first use (a folder of an
+/// earlier run whose process had the same id can hold its files).
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("curvefold-readback-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    let d = DIR.get_or_init(|| {
+        let d = std::env::temp_dir().join(format!("curvefold-readback-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    });
+    std::fs::create_dir_all(d).unwrap();
     d.join(name)
 }
 
