@@ -1202,6 +1202,11 @@ impl CurvefoldApp {
                     .clamping(egui::SliderClamping::Never)
                     .custom_parser(noted_number(&field))
                     .fixed_decimals(decimals)
+                    // (α, in degrees to 2 decimals, is never wider than "-90.00".)
+                    .custom_formatter(move |v, _| match p {
+                        Param::Alpha => format!("{v:.decimals$}"),
+                        _ => in_width(v, decimals),
+                    })
                     // A typed value is one edit, applied on Enter (not every keystroke: "0.02"
                     // built k = 0 on the way, and undo stepped through "0", "0.0", …).
                     .update_while_editing(false),
@@ -2320,6 +2325,20 @@ fn drag_row(
         notes.push(limit_note(label, *v, (lo, hi), suffix));
     }
     ui.end_row();
+}
+
+/// `v` with `decimals` decimals below 10 in magnitude, and one fewer for each further digit
+/// before the point and for a minus sign there (at least one): no wider than a value below
+/// 10, so that the control panel keeps its width ("1000.00000" for k = 1000 1/mm widened it
+/// by 24 points for good, and cut its labels at its edge).
+fn in_width(v: f64, decimals: usize) -> String {
+    let digits = if v.abs() >= 10.0 {
+        v.abs().log10().floor() as usize + usize::from(v < 0.0)
+    } else {
+        0
+    };
+    let d = decimals.saturating_sub(digits).max(decimals.min(1));
+    format!("{v:.d$}")
 }
 
 /// The message for an edit of the field `field` that landed on an end of its limits

@@ -722,6 +722,20 @@ fn a_clamped_geometry_edit_says_so() {
     assert_eq!(h.state().state.last_info, None);
 }
 
+/// A long value does not widen the control panel: k = 1000 1/mm shown as "1000.00000" in
+/// the slider's field widened it by 20 points for good, and its labels were cut at its edge.
+#[test]
+fn a_long_parameter_value_does_not_widen_the_panel() {
+    let mut h = harness();
+    h.run();
+    let left = |h: &Harness<'static, CurvefoldApp>| h.get_by_label("View:").rect().left();
+    let before = left(&h);
+    type_into(&mut h, "k =", "-1000");
+    h.run();
+    assert_eq!(h.state().state.design.primary.control_points[0].k, -1000.0);
+    assert!((left(&h) - before).abs() < 0.5, "{before} → {}", left(&h));
+}
+
 /// So do a primary control point's parameter and OPTIMIZE's evaluation budget: 1e6 typed for
 /// k became 1000 1/mm, and 0 evaluations 1, without a word.
 #[test]
