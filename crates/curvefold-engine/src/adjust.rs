@@ -53,10 +53,7 @@ impl Costs {
 /// read 0, a perfect crease).
 pub fn costs(model: &Model, k: usize) -> Option<Costs> {
     let c = model.creases.iter().find(|c| c.index as usize == k + 1)?;
-    let (along, weight) = along(c);
-    if along.is_empty() {
-        return None;
-    }
+    let (along, weight) = along(c)?;
     let polys = strip_of(model, k);
     Some(Costs {
         torsion: mean_of(&along, &weight, 1),
@@ -67,14 +64,15 @@ pub fn costs(model: &Model, k: usize) -> Option<Costs> {
 }
 
 /// Arc length (mm), |Δτ| (1/mm) and |Δβ| (radians) at each vertex of crease `c` that a trim
-/// has not cut away, and those vertices' weights (their shares of the crease, mm).
-fn along(c: &AdditionalCreaseData) -> (Vec<[f64; 3]>, Vec<f64>) {
+/// has not cut away, and those vertices' weights (their shares of the crease, mm); `None`
+/// where the trims cut them all away (no torsion or angle to measure).
+fn along(c: &AdditionalCreaseData) -> Option<(Vec<[f64; 3]>, Vec<f64>)> {
     let kept = |i: usize| {
         c.vertex_ids
             .get(i)
             .is_none_or(|&v| v != crate::model::VertexId::MAX)
     };
-    (0..c.tau.len())
+    let (rows, weight): (Vec<[f64; 3]>, Vec<f64>) = (0..c.tau.len())
         .filter(|&i| kept(i))
         .map(|i| {
             let row = [
@@ -85,7 +83,8 @@ fn along(c: &AdditionalCreaseData) -> (Vec<[f64; 3]>, Vec<f64>) {
             // (A vertex without a weight, which a model does not have, does not count.)
             (row, c.weight.get(i).copied().unwrap_or(0.0))
         })
-        .unzip()
+        .unzip();
+    (!rows.is_empty()).then_some((rows, weight))
 }
 
 /// The mean of column `col` of [`along`]'s rows weighted by `weight` (the vertices' shares
@@ -243,7 +242,8 @@ fn keeps_guard(
     k: usize,
     kind: CostKind,
 ) -> bool {
-    if kind == CostKind::Area && area_guard(design, k, None).is_none() {
+    // (Nothing to guard: no build of the unmoved design.)
+    if guard_of(design, k, kind, None).is_none() {
         return true;
     }
     let Ok(now) = rebuilder.build(design, 0.0) else {
@@ -319,11 +319,10 @@ fn strip_of(model: &Model, k: usize) -> Vec<Vec<DVec2>> {
 /// reject it).
 fn side_cost(view: &CreaseView<'_>, kind: CostKind, terms: Terms) -> f64 {
     let c = view.data;
-    let (rows, weight) = along(c);
     // (No vertex left: no cost, as [`assess`] finds in the joined model.)
-    if rows.is_empty() {
+    let Some((rows, weight)) = along(c) else {
         return f64::INFINITY;
-    }
+    };
     let cost = match kind {
         CostKind::Torsion => mean_of(&rows, &weight, 1),
         CostKind::Angle => mean_of(&rows, &weight, 2),

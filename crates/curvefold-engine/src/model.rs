@@ -1506,16 +1506,18 @@ impl Prepared<'_> {
         // Only where the folded form is whole: a tear or a mirrored strip bends the
         // rulings beside it without limit, and is reported as what it is.
         if mesh.tear <= crate::region::WELD {
-            let whole = |k: usize| {
-                k == 0
-                    || (crease_data.iter())
-                        .any(|c| c.index as usize == k && c.closed && c.far_mirrored.is_empty())
-            };
+            let mut whole = vec![false; crease_names.len()];
+            whole[0] = true;
+            for c in &crease_data {
+                if let Some(w) = whole.get_mut(c.index as usize) {
+                    *w = c.closed && c.far_mirrored.is_empty();
+                }
+            }
             diagnostics.extend(ruling_fold_diagnostics(
                 &edges,
                 &mesh.v2,
                 &crease_names,
-                whole,
+                &whole,
             ));
         }
 
@@ -2329,20 +2331,19 @@ pub const RULING_FOLD_WARN: f64 = std::f64::consts::FRAC_PI_4;
 
 /// For each crease whose rulings (those of its far side; the primary's for `P`) include one
 /// folded by more than [`RULING_FOLD_WARN`], the most folded: where on the sheet and by how
-/// much; of the creases (indices into `names`) that `whole` accepts. The FOLD export writes
+/// much; of the creases (indices into `names`) marked in `whole`. The FOLD export writes
 /// such a ruling as flat (`F`, with its bend in `edges_curvefold:bend`), as the crease
 /// pattern draws it: a sheet folded from the pattern would need a crease there.
 fn ruling_fold_diagnostics<'a>(
     edges: &'a [Edge],
     v2: &'a [DVec2],
     names: &'a [String],
-    whole: impl Fn(usize) -> bool,
+    whole: &[bool],
 ) -> impl Iterator<Item = Diagnostic> + 'a {
     let mut worst: Vec<Option<(f64, DVec2)>> = vec![None; names.len().max(1)];
-    for e in edges
-        .iter()
-        .filter(|e| matches!(e.kind, EdgeKind::Ruling(_)) && whole(e.crease as usize))
-    {
+    for e in edges.iter().filter(|e| {
+        matches!(e.kind, EdgeKind::Ruling(_)) && whole.get(e.crease as usize) == Some(&true)
+    }) {
         let a = e.fold_angle.abs();
         let Some(slot) = worst.get_mut(e.crease as usize) else {
             continue;
