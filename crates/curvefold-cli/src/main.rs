@@ -137,8 +137,9 @@ enum Command {
         #[arg(long, default_value_t = 0.0, value_parser = parse_thickness, allow_hyphen_values = true)]
         thickness: f64,
         /// Write nothing, and exit with status 2, where the position is not a valid folded
-        /// form (rulings cross, the mesh tears, the sheet passes through itself, …): for
-        /// scripts that send the file on to a cutter or a printer.
+        /// form (rulings cross, the mesh tears, the sheet passes through itself, …), or
+        /// where --thickness makes a solid that is turned inside out or passes through
+        /// itself: for scripts that send the file on to a cutter or a printer.
         #[arg(long)]
         require_valid: bool,
     },
@@ -427,25 +428,44 @@ fn read_design(path: &Path) -> Result<Design, BadInput> {
 }
 
 /// The design at `path` and the folding position to build it at: `fold` where given, else
-/// the T a FOLD export was written at (said in a note where it is not 0), else 0.
+/// the T a FOLD export was written at (said in a note where it is not 0), else 0 (said in a
+/// note for a FOLD animation, which holds many positions).
 fn read_design_at(path: &Path, fold: Option<f64>) -> Result<(Design, f64), BadInput> {
+    use curvefold_formats::fold::WrittenAt;
     let (design, written_at) = curvefold_formats::read_design_and_fold(stdin_or(path))?;
+    let name = || {
+        if path == Path::new("-") {
+            "the standard input".into()
+        } else {
+            path.display().to_string()
+        }
+    };
     let t = match (fold, written_at) {
         (Some(t), _) => t,
-        (None, Some(t)) => {
+        (None, WrittenAt::Position(t)) => {
             if t != 0.0 {
                 eprintln!(
                     "note: T = {t}, the folding position {} was exported at (--fold to choose another)",
-                    if path == Path::new("-") {
-                        "the standard input".into()
-                    } else {
-                        path.display().to_string()
-                    }
+                    name()
                 );
             }
             t
         }
-        (None, None) => 0.0,
+        (
+            None,
+            WrittenAt::Motion {
+                frames,
+                first,
+                last,
+            },
+        ) => {
+            eprintln!(
+                "note: {} is a folding motion ({frames} frames, T = {first} .. {last}); its design is read at T = 0 (--fold to choose a position)",
+                name()
+            );
+            0.0
+        }
+        (None, WrittenAt::Nowhere) => 0.0,
     };
     Ok((design, t))
 }
@@ -1018,6 +1038,13 @@ fn run(cli: Cli) -> Result<()> {
             };
             let exported = curvefold_formats::export::to_bytes(format, &d, &model, &options)
                 .map_err(|e| BadInput(format!("{}: {e}", shown(&output))))?;
+            if let (true, Some(why)) = (require_valid, &exported.solid_defect) {
+                return Err(BadInput(format!(
+                    "{}: not written (--require-valid), not a valid solid: {why}",
+                    shown(&output)
+                ))
+                .into());
+            }
             for note in &exported.notes {
                 eprintln!("note: {note}");
             }
@@ -1317,6 +1344,10 @@ fn run(cli: Cli) -> Result<()> {
                 report.moves,
                 report.millis,
                 match (report.moves, report.evaluations >= max_evals as usize) {
+                    // (Nothing a move could lower: "--any-range" would not help.)
+                    (0, _) if report.before.as_ref().is_some_and(|c| c.get(kind) == 0.0) => {
+                        " (the cost is already 0: the design is unchanged)".to_string()
+                    }
                     (0, true) => format!(
                         " (stopped at --max-evals {max_evals} before a move lowered the cost: the design is unchanged)"
                     ),

@@ -1079,6 +1079,20 @@ fn motion_range_and_frames() {
         assert_eq!(f["frame_classes"][0], "foldedForm");
         assert!(f["curvefold:vertices_coords_2d"].is_array());
     }
+    // Given as a design, the animation is read at T = 0 and says so (it holds many
+    // positions; it said nothing).
+    let o = bin().arg("metrics").arg(&anim).output().unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!(
+            "note: {} is a folding motion (4 frames, T = -1 .. {}); its design is read at T = 0",
+            anim.display(),
+            frames[3]["curvefold:fold"]
+        )),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("valid folded form at T = 0"));
     // Every frame file passes the independent checker.
     let dir = motion_frames(&d, &["--frames", "9"], tmp("range-frames"));
     for k in 0..9 {
@@ -2983,6 +2997,31 @@ fn require_valid_refuses_to_write_an_invalid_folded_form() {
         "{err}"
     );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "before");
+    // A valid folded form whose thick solid is not a valid solid: fig10d at 0.3 mm is turned
+    // inside out at the primary crease's start (it was written, exit 0); at 0.1 mm it is
+    // written.
+    let stl = tmp("rv-kept.stl");
+    std::fs::write(&stl, "before").unwrap();
+    let thick = |t: &str| {
+        bin()
+            .arg("export")
+            .arg(&design)
+            .args(["--thickness", t, "--require-valid", "-o"])
+            .arg(&stl)
+            .output()
+            .unwrap()
+    };
+    let o = thick("0.3");
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("not written (--require-valid), not a valid solid: the 0.3 mm solid is turned inside out near (3.4, 0.1, 0.2) mm"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&stl).unwrap(), "before");
+    let o = thick("0.1");
+    assert!(o.status.success(), "{o:?}");
+    assert!(std::fs::read(&stl).unwrap().len() > 84);
 }
 
 /// `crease --through` puts a crease drawn between the primary crease and L1 before L1 (it
@@ -3590,4 +3629,30 @@ fn points_files_lower_case_p_txt_and_frame_folders_are_inputs_too() {
         tmp("twice.json").as_os_str(),
     ]);
     assert!(err.contains("the standard input can be read once"), "{err}");
+}
+
+/// OPTIMIZE of a cost that is already 0 says so, and leaves the design as it is (it said "no
+/// move lowered the cost …; --any-range lets the range shrink", which cannot help).
+#[test]
+fn optimize_of_a_cost_already_zero_says_so() {
+    let design = repo().join("examples/fig10d.json");
+    let out = tmp("already-zero.json");
+    let o = bin()
+        .arg("optimize")
+        .arg(&design)
+        .args(["--crease", "R1", "--cost", "area", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{o:?}");
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("1 evaluations, 0 accepted moves")
+            && text.contains("(the cost is already 0: the design is unchanged)")
+            && !text.contains("--any-range"),
+        "{text}"
+    );
+    let read =
+        |p: &Path| -> Value { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    assert_eq!(read(&out)["creases"], read(&design)["creases"]);
 }

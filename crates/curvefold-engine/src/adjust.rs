@@ -635,10 +635,11 @@ pub enum Method {
     /// its own: on fig10d (range kept) R1's torsion cost ends at 0.000482 1/mm by the
     /// paper's search and 0.000379 by this, fig10e-trimmed's L1 torsion cost at 0.002144
     /// and 0.001905 1/mm (30 000 evaluations).
-    /// For the torsion and angle costs the paper's search runs first, so that the result is
-    /// never worse than its, whatever the budget; for the crossed area the pattern search
-    /// runs first (fig10d-perturbed's crossings go in 93 evaluations against 289) and the
-    /// paper's search only where it does not reach zero.
+    /// The paper's search runs first, so that the result is never worse than its, whatever
+    /// the budget; the pattern search is skipped where the paper's leaves it nothing to
+    /// better (no crossings, and a design that unfolds to the flat sheet). Of two ends
+    /// equally good on the cost, one that unfolds to the flat sheet is kept, else the
+    /// paper's.
     Best,
 }
 
@@ -783,44 +784,65 @@ pub fn optimize_with(
     let terms = Terms { guard, steer: true };
     let mut evals = 0usize;
     let mut trail = Vec::new();
-    // For the torsion and angle costs, Best is the paper's search whole (both its passes
-    // below), then the pattern search whole with what is left of the budget, the better
-    // kept: the result is never worse than the paper's search's, whatever the budget. (With
-    // the pattern search inside the first pass, a start that passes through itself left
-    // the second pass no budget: fig10d-perturbed's R1 ended at 0.000664 1/mm, passing
-    // through itself, against the paper's search's 0.000343 1/mm.)
-    // (Best's search alone, for these costs, is the pattern search: see [`search`].)
-    let plans: &[Method] = match (method, kind) {
-        (Method::Best, CostKind::Torsion | CostKind::Angle) => &[Method::Search, Method::Best],
-        _ => &[method],
+    // Best is the paper's search whole (both its passes below), then the pattern search
+    // whole with what is left of the budget, the better kept: the result is never worse
+    // than the paper's search's, whatever the budget. (With the pattern search inside the
+    // first pass, a start that passes through itself left the second pass no budget:
+    // fig10d-perturbed's R1 ended at 0.000664 1/mm, passing through itself, against the
+    // paper's search's 0.000343 1/mm.) The pattern search is skipped where the paper's
+    // leaves it nothing to better: no crossings, and a design that unfolds to the flat
+    // sheet.
+    // (Best's search alone is the pattern search: see [`search`].)
+    let plans: &[Method] = match method {
+        Method::Best => &[Method::Search, Method::Best],
+        Method::Search => &[Method::Search],
     };
-    let mut found: Vec<Design> = Vec::new();
+    // (Whether a search's end unfolds only decides which of two ends to keep, or whether a
+    // second search may find a better one: a scan in 8 steps, where the range's own takes
+    // 128 (a design that unfolds is checked at 16 positions, 9 of them near the flat end;
+    // 3.6 ms for fig10d-perturbed's R1 optimised, 8.0 ms in 16 steps).
+    let unfolds = |d: &Design| crate::motion::unfolds_to_flat(d, 8);
+    // Each search's design, and its part of the trail.
+    let mut found: Vec<(Design, std::ops::Range<usize>)> = Vec::new();
     for &plan in plans {
         // (A stop asked for in the first plan ends the search: `progress` answers it again,
         // its best cost unchanged by an infinite one.)
         if !found.is_empty() && (evals >= max_evals || !progress(evals, f64::INFINITY)) {
             break;
         }
-        found.push(two_passes(
+        if kind == CostKind::Area
+            && let Some((_, way)) = found.first()
+        {
+            let (d, _) =
+                least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail[way.clone()]);
+            if reported_cost(&mut rebuilder.borrow_mut(), &d, k, kind) == 0.0 && unfolds(&d) {
+                break;
+            }
+        }
+        let from = trail.len();
+        let d = two_passes(
             &rebuilder,
             design,
             (k, kind, plan, terms),
             (max_evals, &mut *progress),
             (start.as_ref(), range.as_ref()),
             (&mut evals, &mut trail),
-        ));
+        );
+        found.push((d, from..trail.len()));
     }
     // The design a search found, settled: the moves on the way to it, for the area cost
-    // the least exact area on the way, and with the range kept the last design on the way
-    // that keeps it whole (or the start).
-    let settle = |found: Design| -> (Design, usize, Option<RangeKept>) {
+    // the least exact area on that search's way, and with the range kept the last design
+    // on the way that keeps it whole (or the start).
+    let settle = |found: Design,
+                  way: std::ops::Range<usize>|
+     -> (Design, usize, Option<RangeKept>) {
         let mut d = found;
         debug_assert!(d == *design || trail.iter().any(|s| s.design == d));
         // The moves reported are those on the way to the design returned (a search that
         // ends back at its start, or at a design on its way, made others too).
         let mut moves = (trail.iter().rposition(|s| s.design == d)).map_or(0, |i| trail[i].depth);
         if kind == CostKind::Area {
-            (d, moves) = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail);
+            (d, moves) = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail[way]);
         }
         // The range checked whole: where the design found does not keep it, the last design
         // on the way to it that does (or the start).
@@ -857,21 +879,26 @@ pub fn optimize_with(
         (d, moves, kept)
     };
     let (d, moves, kept) = match &found[..] {
-        [one] => settle(one.clone()),
-        [paper, other] => {
+        [(one, way)] => settle(one.clone(), way.clone()),
+        [(paper, paper_way), (other, other_way)] => {
             // Each settled (with the range kept, what is left of it once the range is checked
             // whole), then the lower cost as reported: the chosen cost, with the penalties of
-            // an open far side and of a sheet that passes through itself anywhere; the
-            // paper's of equals.
+            // an open far side and of a sheet that passes through itself anywhere; of equals
+            // (two ends without crossings) one that unfolds to the flat sheet, else the
+            // paper's. (From fig10d-perturbed the pattern search removed R1's crossings with
+            // a design that unfolds only to T = -0.5006, the paper's search with one that
+            // unfolds whole.)
             let score = |d: &Design| reported_cost(&mut rebuilder.borrow_mut(), d, k, kind);
-            let (paper, other) = (settle(paper.clone()), settle(other.clone()));
-            if score(&other.0) < score(&paper.0) {
+            let paper = settle(paper.clone(), paper_way.clone());
+            let other = settle(other.clone(), other_way.clone());
+            let (sp, so) = (score(&paper.0), score(&other.0));
+            if so < sp || (so == sp && !unfolds(&paper.0) && unfolds(&other.0)) {
                 other
             } else {
                 paper
             }
         }
-        _ => settle(design.clone()),
+        _ => settle(design.clone(), 0..0),
     };
     let end = rebuilder.borrow_mut().build(&d, 0.0).ok();
     let after = end.as_ref().and_then(|m| costs(m, k));
@@ -1416,21 +1443,10 @@ fn search(
                 // many local minima where the guard or the foldable range stops a search,
                 // and each search ends in its own (fig10d R1's angle cost: 0.93° by the
                 // paper's search, 1.39° by the pattern search; L1's torsion cost the other
-                // way round): for the torsion and angle costs `optimize_with` runs the
+                // way round): `optimize_with` runs the
                 // paper's search whole first and this after it, the better kept.
-                let start = at.clone();
                 pattern(&mut at, evals, trail, progress);
                 compass(&mut at, 0.5 * COMPASS_STEP, true, evals, trail, progress);
-                if kind == CostKind::Area && at.cost > 0.0 && *evals < max_evals {
-                    // The crossings: the pattern search first (it removes fig10d-perturbed's
-                    // in 93 evaluations, the paper's search in 289), the paper's search from
-                    // the start only where it does not reach zero.
-                    let mut other = start.clone();
-                    compass(&mut other, COMPASS_STEP, false, evals, trail, progress);
-                    if other.cost < at.cost {
-                        at = other;
-                    }
-                }
             }
         }
     }

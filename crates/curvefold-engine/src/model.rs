@@ -187,6 +187,11 @@ pub struct AdditionalCreaseData {
     /// longer than 8 mm (`None` where there are none), at 7 points of the curve each, those
     /// in the part of the sheet the trims keep.
     pub chord_deviation: Option<(f64, DVec2)>,
+    /// Whether the chord of [`AdditionalCreaseData::chord_deviation`] runs from an end of
+    /// the crease on the sheet's edge to its first or last vertex: a stretch of the crease
+    /// that no ruling reaches, which a finer sampling of the crease before it does not
+    /// change (it has no ruling there to add).
+    pub chord_at_end: bool,
     /// The far strips (between the far rulings of vertices j and j + 1) that the closing
     /// made planar but mirrored in space: no folded form there (the rest is exact).
     pub far_mirrored: Vec<usize>,
@@ -2313,11 +2318,18 @@ fn chord_diagnostic(data: &AdditionalCreaseData) -> Option<Diagnostic> {
     (worst > CHORD_WARN_MM).then(|| Diagnostic {
         code: "crease_chords",
         message: format!(
-            "crease {}: folds as straight chords between the {} ruling(s) that reach it, up to {worst:.1} mm from its drawn curve near ({:.1}, {:.1}) mm: move it across more rulings, or sample finer (sampling.spacing, sampling.refine)",
+            "crease {}: folds as straight chords between the {} ruling(s) that reach it, up to {worst:.1} mm from its drawn curve near ({:.1}, {:.1}) mm: {}",
             data.id,
             data.points_2d.len(),
             at.x,
-            at.y
+            at.y,
+            // (A finer sampling gave 1 596 rulings and the same 3.7 mm on a crease drawn
+            // past the end of the primary crease's rulings on the left: it adds none there.)
+            if data.chord_at_end {
+                "no ruling reaches it from there to the sheet's edge; move it across more rulings"
+            } else {
+                "move it across more rulings, or sample finer (sampling.spacing, sampling.refine)"
+            }
         ),
     })
 }

@@ -348,8 +348,41 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
             limited_max: l,
         };
     }
-    let search = |dir: f64| -> (f64, Limit) {
-        let steps = 128;
+    let (fold_max, limited_max) = range_end(&check, 1.0, RANGE_STEPS, tol);
+    let (fold_min, limited_min) = range_end(&check, -1.0, RANGE_STEPS, tol);
+    FoldRange {
+        fold_min,
+        fold_max,
+        limited_min,
+        limited_max,
+    }
+}
+
+/// Steps of [`foldable_range`]'s scan from T = 0 to either end.
+const RANGE_STEPS: usize = 128;
+
+/// Whether `design` unfolds to the flat sheet: valid at T = 0 and on the way to T = −1, as
+/// [`foldable_range`] finds it ([`FoldRange::unfolds_to_flat`]) with its scan in `steps`
+/// steps instead of 128 (an invalid stretch shorter than a step may be missed); it does not
+/// search the folding end, and stops at the first invalid position.
+pub fn unfolds_to_flat(design: &Design, steps: usize) -> bool {
+    let Ok(prep) = Prepared::new(design) else {
+        return false;
+    };
+    let check = |t: f64| check_prepared(&prep, t);
+    check(0.0).is_ok() && range_end(&check, -1.0, steps.max(2), RANGE_TOL).0 <= -1.0
+}
+
+/// The end of the foldable range in the direction `dir` (+1: folding, −1: unfolding) of a
+/// design valid at T = 0, to within `tol`, scanned in `steps` (at least 2) steps, and what
+/// limits it ([`foldable_range`]); `check` validates the design at a position.
+fn range_end(
+    check: &dyn Fn(f64) -> Result<Model, Limit>,
+    dir: f64,
+    steps: usize,
+    tol: f64,
+) -> (f64, Limit) {
+    {
         let mut good = 0.0;
         // Evenly, then ever closer to the end: near the flat and the fully folded states the
         // geometry degenerates and a short invalid stretch can sit inside the last step.
@@ -402,14 +435,6 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
                 fold: dir,
             },
         )
-    };
-    let (fold_max, limited_max) = search(1.0);
-    let (fold_min, limited_min) = search(-1.0);
-    FoldRange {
-        fold_min,
-        fold_max,
-        limited_min,
-        limited_max,
     }
 }
 

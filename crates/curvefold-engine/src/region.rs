@@ -987,6 +987,9 @@ pub fn far_source(
     // curve between each such chord's ends, against that chord; those the trims keep only
     // (a stretch they cut away is not folded).
     let mut chord_deviation: Option<(f64, DVec2)> = None;
+    // Whether that chord is one from an end of the crease on the sheet's edge to its first
+    // or last vertex: no ruling reaches the crease there.
+    let mut chord_at_end = false;
     {
         let ts: Vec<f64> = std::iter::once(nc.t.0)
             .chain(hits.iter().map(|h| h.0))
@@ -1009,6 +1012,7 @@ pub fn far_source(
                 let d = crate::trim::segment_distance(c, p, q);
                 if chord_deviation.is_none_or(|(worst, _)| d > worst) {
                     chord_deviation = Some((d, c));
+                    chord_at_end = k == 0 || k + 2 == pts.len();
                 }
             }
         }
@@ -1040,6 +1044,7 @@ pub fn far_source(
         crossing: Vec::new(),
         origin_s: origin_s.clone(),
         chord_deviation,
+        chord_at_end,
         ..Default::default()
     };
     let source = Source {

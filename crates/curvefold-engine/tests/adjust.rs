@@ -555,7 +555,8 @@ fn optimize_keeps_to_its_evaluation_budget() {
 /// (the pattern search cut short at 40 evaluations used to end at 1 843 mm² of the start's
 /// 6 098, with a design of 19 mm² on its way), and never one that is worse than the start on
 /// the figures it reports: the crossed area, a far side left open, a folded sheet that
-/// passes through itself.
+/// passes through itself. Best, which runs the paper's search first, is never worse than it
+/// at the same budget.
 #[test]
 fn optimize_for_area_returns_the_least_crossed_area_on_its_way() {
     let d = perturbed();
@@ -563,8 +564,9 @@ fn optimize_for_area_returns_the_least_crossed_area_on_its_way() {
     let score = |area: f64, open: bool, through: bool| {
         area + if open { 1e4 } else { 0.0 } + if through { 1e4 } else { 0.0 }
     };
+    let mut paper = Vec::new();
     for method in [Method::Search, Method::Best] {
-        for budget in [5, 20, 40, 60] {
+        for (i, budget) in [5, 20, 40, 60, 400].into_iter().enumerate() {
             let (out, r) = optimize(&d, r1, CostKind::Area, Options::new(method, budget));
             let (before, after) = (r.before.unwrap().area, r.after.unwrap().area);
             let (b, a) = (
@@ -585,8 +587,12 @@ fn optimize_for_area_returns_the_least_crossed_area_on_its_way() {
                 "{method:?} {budget}: {} moves",
                 r.moves
             );
-            if method == Method::Best && budget >= 40 {
-                assert!(after < 0.01 * before, "{budget}: {before} → {after}");
+            match method {
+                Method::Search => paper.push(a),
+                Method::Best => assert!(a <= paper[i], "{budget}: {a} against {}", paper[i]),
+            }
+            if budget >= 400 {
+                assert_eq!(after, 0.0, "{method:?} {budget}: {before} → {after}");
             }
         }
     }
@@ -847,4 +853,25 @@ fn fig10d_with_a_crease_before_l1() -> Design {
     ];
     d.creases.insert(0, first);
     d
+}
+
+/// Of two ends without crossings, Best keeps one that unfolds to the flat sheet: from
+/// fig10d-perturbed the pattern search removes R1's crossings with a design that unfolds
+/// only to T = −0.5006, the paper's search with one that unfolds whole (Best kept the
+/// former, which ran first, before).
+#[test]
+fn optimize_best_for_area_keeps_an_end_that_unfolds() {
+    use curvefold_engine::motion::{RANGE_TOL, foldable_range};
+    let d = perturbed();
+    let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
+    let (out, r) = optimize(&d, r1, CostKind::Area, Options::new(Method::Best, 4000));
+    assert_eq!(r.after.unwrap().area, 0.0);
+    let range = foldable_range(&out, RANGE_TOL);
+    assert!(range.unfolds_to_flat(), "{range:?}");
+    // The example made by the pattern search does not.
+    let pattern: Design = serde_json::from_str(include_str!(
+        "../../../examples/fig10d-perturbed-optimized.json"
+    ))
+    .unwrap();
+    assert!(!foldable_range(&pattern, RANGE_TOL).unfolds_to_flat());
 }

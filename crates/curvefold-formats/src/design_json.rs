@@ -55,7 +55,7 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
                 Some(f) => format!("{at} (field {f})"),
                 None => at,
             },
-            crate::json_reason(&e),
+            crate::json_reason(&e, text),
         )
     })?;
     let obj = value
@@ -226,6 +226,21 @@ mod tests {
                 .contains("(field primary.control_points[0].alpha)"),
             "{e}"
         );
+        // And why ("expected value" said nothing of it); Python's json.dump writes these.
+        assert_eq!(
+            e.reason,
+            "NaN is not a number JSON can hold: each number of a design is finite"
+        );
+        for word in ["Infinity", "-Infinity"] {
+            let t = text.replacen("\"length\": 195.0", &format!("\"length\": {word}"), 1);
+            assert_ne!(t, text, "premise");
+            let e = from_str("d.json", &t).unwrap_err();
+            assert!(e.location.contains("(field primary.length)"), "{e}");
+            assert!(
+                e.reason.starts_with(&format!("{word} is not a number")),
+                "{e}"
+            );
+        }
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v["primary"]["start"] = serde_json::json!([0.0, 0.0, 0.0]);
         let e = from_str("d.json", &v.to_string()).unwrap_err();

@@ -165,8 +165,12 @@ pub struct Exported {
     /// The file's bytes.
     pub bytes: Vec<u8>,
     /// Notes, one line each: a thick paper's solid that is not closed, where the model
-    /// tears.
+    /// tears, or that is not a valid solid.
     pub notes: Vec<String>,
+    /// Why a thick paper's solid is not a valid solid, where it is not: it is turned inside
+    /// out somewhere ([`mesh::Solid::inverted`]) or passes through itself (one of
+    /// `notes`; the CLI's `--require-valid` refuses it).
+    pub solid_defect: Option<String>,
 }
 
 /// The export of `model` in `format` (`design` is the document it was built from: FOLD
@@ -211,14 +215,25 @@ pub fn to_bytes(
             )
         })
         .collect();
-    // (A solid that passes through itself was written without a word: 3D printing and CAD
-    // need it to be told.)
-    if let Some(x) = solid.as_ref().and_then(mesh::Solid::self_piercing) {
-        notes.push(format!(
-            "the {} mm solid passes through itself near ({:.1}, {:.1}, {:.1}) mm (its two sides cross where faces narrower than the thickness meet at a sharp fold, or the folded sheet itself does): use thinner paper, or let the slicer or CAD program repair it",
-            opt.thickness_mm, x.x, x.y, x.z
-        ));
-    }
+    // (A solid that passes through itself, or is inside out near a sheet corner of fig10d at
+    // 0.3 mm, was written without a word: 3D printing and CAD need it to be told.)
+    let defects: Vec<String> = solid.iter().flat_map(|s| {
+        let inverted = s.inverted.map(|x| {
+            format!(
+                "the {} mm solid is turned inside out near ({:.1}, {:.1}, {:.1}) mm (a face narrower than the thickness meets a sharp fold, and the offsets of its two sides cross over it): use thinner paper, or let the slicer or CAD program repair it",
+                opt.thickness_mm, x.x, x.y, x.z
+            )
+        });
+        let through = s.self_piercing().map(|x| {
+            format!(
+                "the {} mm solid passes through itself near ({:.1}, {:.1}, {:.1}) mm (its two sides cross where faces narrower than the thickness meet at a sharp fold, or the folded sheet itself does): use thinner paper, or let the slicer or CAD program repair it",
+                opt.thickness_mm, x.x, x.y, x.z
+            )
+        });
+        inverted.into_iter().chain(through)
+    }).collect();
+    let solid_defect = defects.first().cloned();
+    notes.extend(defects);
     let bytes = match (format, &solid) {
         (Format::Obj, Some(s)) => s.obj(model).into_bytes(),
         (Format::Stl, Some(s)) => s.stl(),
@@ -249,7 +264,11 @@ pub fn to_bytes(
         (Format::Png, _) => render::png(model, render::View::Both, 1600)
             .map_err(|e| FormatError::new("PNG export", "", format!("cannot render: {e}")))?,
     };
-    Ok(Exported { bytes, notes })
+    Ok(Exported {
+        bytes,
+        notes,
+        solid_defect,
+    })
 }
 
 #[cfg(test)]
@@ -307,6 +326,12 @@ mod tests {
         }
         let closed = read(include_str!("../../../examples/fig10d.json"));
         let m = curvefold_engine::build(&closed, 0.0).unwrap();
+        // (At 0.3 mm two faces at the crease's start are turned over: see the readback
+        // tests.)
+        let thick = ExportOptions {
+            thickness_mm: 0.1,
+            ..Default::default()
+        };
         assert!(
             to_bytes(Format::Stl, &closed, &m, &thick)
                 .unwrap()

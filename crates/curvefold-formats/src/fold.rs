@@ -214,17 +214,17 @@ pub fn design_from_str(file: &str, text: &str) -> Result<Design, FormatError> {
 }
 
 /// Reads the editable design back from a FOLD file that curvefold wrote, with the folding
-/// position T its model was written at (`curvefold:fold`, in [−1, 1]; `None` where the file
-/// does not say).
+/// position T its model was written at (`curvefold:fold`, in [−1, 1]), or the positions of
+/// an animation's frames.
 pub fn design_and_fold_from_str(
     file: &str,
     text: &str,
-) -> Result<(Design, Option<f64>), FormatError> {
+) -> Result<(Design, WrittenAt), FormatError> {
     let v: Value = serde_json::from_str(text).map_err(|e| {
         FormatError::new(
             file,
             format!("line {} column {}", e.line(), e.column()),
-            crate::json_reason(&e),
+            crate::json_reason(&e, text),
         )
     })?;
     let d = v.get("curvefold:design").ok_or_else(|| {
@@ -253,11 +253,28 @@ pub fn design_and_fold_from_str(
     // An animation's top level is its first frame: no one position of the file.
     let animation = (v.get("file_classes").and_then(Value::as_array))
         .is_some_and(|c| c.iter().any(|k| k == "animation"));
+    if animation {
+        let frames = v.get("file_frames").and_then(Value::as_array);
+        let ts: Vec<f64> = (frames.into_iter().flatten())
+            .filter_map(|f| f.get("curvefold:fold").and_then(Value::as_f64))
+            .filter(|t| (-1.0..=1.0).contains(t))
+            .collect();
+        return Ok((
+            design,
+            match (ts.first(), ts.last()) {
+                (Some(&first), Some(&last)) => WrittenAt::Motion {
+                    frames: ts.len(),
+                    first,
+                    last,
+                },
+                _ => WrittenAt::Nowhere,
+            },
+        ));
+    }
     let fold = match v.get("curvefold:fold") {
-        _ if animation => None,
-        None | Some(Value::Null) => None,
+        None | Some(Value::Null) => WrittenAt::Nowhere,
         Some(t) => match t.as_f64() {
-            Some(t) if (-1.0..=1.0).contains(&t) => Some(t),
+            Some(t) if (-1.0..=1.0).contains(&t) => WrittenAt::Position(t),
             _ => {
                 return Err(FormatError::new(
                     file,
@@ -268,6 +285,36 @@ pub fn design_and_fold_from_str(
         },
     };
     Ok((design, fold))
+}
+
+/// Where a file that holds a design says its model was folded ([`design_and_fold_from_str`],
+/// [`crate::read_design_and_fold`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WrittenAt {
+    /// Nowhere: a design JSON or the original system's files hold a design only (or a FOLD
+    /// file that does not say).
+    Nowhere,
+    /// A FOLD export of one model at the folding position T, in [−1, 1].
+    Position(f64),
+    /// A FOLD animation (`curvefold motion`): `frames` models, from T = `first` to `last`.
+    Motion {
+        /// How many frames say their position.
+        frames: usize,
+        /// The first frame's T.
+        first: f64,
+        /// The last frame's T.
+        last: f64,
+    },
+}
+
+impl WrittenAt {
+    /// The one folding position the file was written at, where there is one.
+    pub fn position(self) -> Option<f64> {
+        match self {
+            WrittenAt::Position(t) => Some(t),
+            _ => None,
+        }
+    }
 }
 
 /// A FOLD animation (`file_classes: ["animation"]`) of the models at successive folding

@@ -146,13 +146,37 @@ pub(crate) fn not_a_design(kind: &str) -> String {
 
 /// serde_json's message for `e` without its " at line L column C" (the caller names the
 /// place in [`FormatError::location`]).
-pub(crate) fn json_reason(e: &serde_json::Error) -> String {
+pub(crate) fn json_reason(e: &serde_json::Error, text: &str) -> String {
+    if let Some(word) = non_finite_at(text, e.line(), e.column()) {
+        // ("expected value" said nothing of why: Python's json.dump writes NaN.)
+        return format!("{word} is not a number JSON can hold: each number of a design is finite");
+    }
     let full = e.to_string();
     let place = format!(" at line {} column {}", e.line(), e.column());
     match full.strip_suffix(&place) {
         Some(reason) => reason.to_string(),
         None => full,
     }
+}
+
+/// The word of `text` at `line` and `column` (1-based, as serde_json counts) where it is one
+/// of the non-finite numbers some writers put in JSON (NaN, Infinity, -Infinity, …).
+fn non_finite_at(text: &str, line: usize, column: usize) -> Option<String> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let chars: Vec<char> = l.chars().collect();
+    let in_word = |c: char| c.is_ascii_alphanumeric() || c == '-' || c == '+' || c == '.';
+    // serde_json's column is at or just after the word's first character.
+    let at = (column.saturating_sub(1)..=column)
+        .find(|&i| chars.get(i.saturating_sub(1)).is_some_and(|&c| in_word(c)))?
+        .saturating_sub(1);
+    let start = (0..=at).rev().take_while(|&i| in_word(chars[i])).last()?;
+    let end = (at..chars.len())
+        .take_while(|&i| in_word(chars[i]))
+        .last()?
+        + 1;
+    let word: String = chars[start..end].iter().collect();
+    let bare = word.trim_start_matches(['-', '+']).to_ascii_lowercase();
+    matches!(bare.as_str(), "nan" | "infinity" | "inf").then_some(word)
 }
 
 /// The sheet's flat outline after its trims (`curvefold_engine::trim::outline`): what a
@@ -264,13 +288,15 @@ pub fn read_design(path: &Path) -> Result<Design, FormatError> {
     read_design_and_fold(path).map(|(d, _)| d)
 }
 
-/// [`read_design`], with the folding position T in [−1, 1] the file's model was written at
-/// where it says (a FOLD export's `curvefold:fold`; `None` for a design JSON and the original
-/// system's files, which hold a design only).
-pub fn read_design_and_fold(path: &Path) -> Result<(Design, Option<f64>), FormatError> {
+/// [`read_design`], with where the file says its model was folded (a FOLD export's
+/// `curvefold:fold`, or an animation's frames' positions; [`fold::WrittenAt::Nowhere`] for
+/// a design JSON and the original system's files, which hold a design only).
+pub fn read_design_and_fold(path: &Path) -> Result<(Design, fold::WrittenAt), FormatError> {
     let name = path.display().to_string();
     match design_file(path) {
-        Some(DesignFile::Folder) => read_original_folder(path).map(|d| (d, None)),
+        Some(DesignFile::Folder) => {
+            read_original_folder(path).map(|d| (d, fold::WrittenAt::Nowhere))
+        }
         // A `.txt` is a P.txt unless it holds JSON (a design or FOLD file saved under
         // another name): no P.txt starts with `{` or `[`.
         Some(DesignFile::PTxt) | None => {
@@ -287,7 +313,7 @@ fn read_design_text(
     kind: DesignFile,
     name: &str,
     text: &str,
-) -> Result<(Design, Option<f64>), FormatError> {
+) -> Result<(Design, fold::WrittenAt), FormatError> {
     let design = match kind {
         DesignFile::Fold => return fold::design_and_fold_from_str(name, text),
         DesignFile::PTxt => original::parse_p_txt(name, text).map_err(|e| {
@@ -300,13 +326,21 @@ fn read_design_text(
                     "",
                     "this is the original system's bspline.txt (additional creases), not a design: it needs its P.txt (`curvefold import P.txt bspline.txt -o design.json`, or give the folder holding both)",
                 )
+            } else if (text.split_whitespace().next()).is_some_and(|w| w.parse::<f64>().is_err()) {
+                // Prose, or any other file that is not a P.txt at all: ("line 1: file type
+                // "hello" is not a number" read as a P.txt that went wrong).
+                FormatError::new(
+                    name,
+                    "",
+                    "not a design: curvefold opens a design JSON (.json), a FOLD file it wrote (.fold), or the original system's P.txt, whose first line starts with its file type (10)",
+                )
             } else {
                 e
             }
         }),
         DesignFile::Json | DesignFile::Folder => design_json::from_str(name, text),
     };
-    design.map(|d| (d, None))
+    design.map(|d| (d, fold::WrittenAt::Nowhere))
 }
 
 /// What [`read_design`] reads a path as.

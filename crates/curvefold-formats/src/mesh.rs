@@ -118,6 +118,12 @@ pub struct Solid {
     /// Directed edges of `triangles` without their reverse (0 for a closed solid): where
     /// the model's faces do not meet edge to edge (a torn, invalid model).
     pub open_edges: usize,
+    /// Where a side's triangle faces against its face, if one does: the triangle's centre
+    /// (mm). A face narrower than the thickness at a sharp fold has mitred offsets that
+    /// cross over it, and its offset triangle on one side is turned over: the solid is
+    /// inside out there (its triangles share their corners, so [`Solid::self_piercing`]
+    /// does not see it).
+    pub inverted: Option<curvefold_engine::DVec3>,
 }
 
 /// Thickest paper the exports take (the CLI's `--thickness`, the GUI's Export menu), mm:
@@ -187,12 +193,27 @@ pub fn solid(model: &Model, thickness: f64) -> Solid {
     let nn = n as u32;
     let mut triangles = Vec::new();
     let mut directed: std::collections::HashSet<(u32, u32)> = std::collections::HashSet::new();
+    let mut inverted = None;
     for f in &model.faces {
         let v = &f.vertices;
+        let nf = f.placement.normal().normalize_or_zero();
         for i in 1..v.len().saturating_sub(1) {
             // Counter-clockwise on the flat sheet: the back's outward normal is the face's.
-            triangles.push([v[0], v[i], v[i + 1]]);
-            triangles.push([nn + v[0], nn + v[i + 1], nn + v[i]]);
+            let back = [v[0], v[i], v[i + 1]];
+            let front = [nn + v[0], nn + v[i + 1], nn + v[i]];
+            // Turned over: its area along its face's outward normal is negative, beyond
+            // the rounding of a triangle of the fan over collinear corners (of no area on
+            // the surface itself; 1e-9 of the thickness squared).
+            for (t, out) in [(back, nf), (front, -nf)] {
+                let [a, b, c] = t.map(|k| positions[k as usize]);
+                if inverted.is_none()
+                    && (b - a).cross(c - a).dot(out) < -1e-9 * thickness * thickness
+                {
+                    inverted = Some((a + b + c) / 3.0);
+                }
+            }
+            triangles.push(back);
+            triangles.push(front);
         }
         for (i, &a) in v.iter().enumerate() {
             directed.insert((a, v[(i + 1) % v.len()]));
@@ -227,6 +248,7 @@ pub fn solid(model: &Model, thickness: f64) -> Solid {
         triangles,
         boundary,
         open_edges,
+        inverted,
     }
 }
 

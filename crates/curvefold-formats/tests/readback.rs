@@ -902,11 +902,33 @@ fn an_export_opened_as_a_design_says_what_it_is() {
             }
         }
     }
+    // Prose is not a P.txt gone wrong ("line 1: file type "hello" is not a number"); a
+    // P.txt with a bad number is.
+    for name in ["notes.txt", "notes"] {
+        let path = tmp(name);
+        std::fs::write(&path, "hello world\nsome notes\n").unwrap();
+        let e = curvefold_formats::read_design(&path)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("not a design: curvefold opens a design JSON"),
+            "{e}"
+        );
+    }
+    let path = tmp("P.txt");
+    std::fs::write(&path, "10 0\n7\n0.01 x\n").unwrap();
+    let e = curvefold_formats::read_design(&path)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 3: tau \"x\" is not a number"), "{e}");
 }
 
-/// A thick solid that passes through itself is said so in the export's notes (it was
-/// written without a word): fig10d at 1 mm, where its two sides cross near the primary
-/// crease's start; at 0.3 mm it does not, and no note is made.
+/// A thick solid that passes through itself, or is turned inside out, is said so in the
+/// export's notes (it was written without a word): fig10d at 1 mm, where its two sides
+/// cross near the primary crease's start; at 0.3 mm they do not, but two faces of about
+/// 0.24 mm² at the first two crease vertices (5 and 10 mm from the corner) are narrower
+/// than the thickness where the crease folds sharply, and the offset triangle on one side of
+/// each is turned over; at 0.1 mm neither, and no note is made.
 #[test]
 fn a_thick_solid_that_passes_through_itself_is_noted() {
     use curvefold_formats::export::{ExportOptions, Format, to_bytes};
@@ -926,7 +948,34 @@ fn a_thick_solid_that_passes_through_itself_is_noted() {
             .any(|n| n.contains("the 1 mm solid passes through itself near (10.1, 0.5, 0.6) mm")),
         "{thick:?}"
     );
-    assert!(notes(0.3).is_empty(), "{:?}", notes(0.3));
+    let thinner = notes(0.3);
+    assert_eq!(thinner.len(), 1, "{thinner:?}");
+    assert!(
+        thinner[0].contains("the 0.3 mm solid is turned inside out near (3.4, 0.1, 0.2) mm"),
+        "{thinner:?}"
+    );
+    let solid = |t: f64| {
+        let s = mesh::solid(&m, t);
+        let x = s.inverted.map(|x| x.truncate());
+        (s.self_piercing().is_some(), x)
+    };
+    let (through, at) = solid(0.3);
+    assert!(
+        !through && at.is_some_and(|x| x.x < 10.0 && x.y < 1.0),
+        "{at:?}"
+    );
+    assert_eq!(solid(0.1), (false, None));
+    assert!(notes(0.1).is_empty(), "{:?}", notes(0.1));
+    // The export's reason, which `--require-valid` refuses.
+    let reason = |t: f64| {
+        let opt = ExportOptions {
+            thickness_mm: t,
+            ..Default::default()
+        };
+        to_bytes(Format::Gltf, &d, &m, &opt).unwrap().solid_defect
+    };
+    assert_eq!(reason(0.3).as_deref(), Some(thinner[0].as_str()));
+    assert_eq!(reason(0.1), None);
     // The test itself: two triangles of a solid, one through the other, and apart.
     let mut s = mesh::solid(&m, 0.3);
     assert_eq!(s.self_piercing(), None);

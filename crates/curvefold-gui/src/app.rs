@@ -208,6 +208,9 @@ pub struct CurvefoldApp {
     /// The folder of the last export, where the next export's dialog starts (it started in
     /// the document's folder every time).
     pub last_export_dir: Option<PathBuf>,
+    /// The folder of the last file opened, saved or exported, where a dialog starts when the
+    /// document has no file (after File → New it started in the working directory).
+    pub last_dir: Option<PathBuf>,
     /// The built-in file dialog while it is open, and what it is for.
     file_dialog: Option<(FilePurpose, FileDialog)>,
     /// Whether the built-in file dialog was drawn this frame (a PNG export waits for a
@@ -254,6 +257,7 @@ impl CurvefoldApp {
             dialogs: FileDialogs::Scripted,
             next_save_path: None,
             last_export_dir: None,
+            last_dir: None,
             file_dialog: None,
             dialog_drawn: false,
             deferred_shortcut: None,
@@ -614,17 +618,34 @@ impl CurvefoldApp {
     /// when the file was a design JSON it starts as unsaved work (so quitting asks first).
     ///
     /// A FOLD export opens at the folding position T `fold` it was written at, so that it
-    /// shows what the file holds; anything else at T = 0.
-    pub fn opened(&mut self, d: Design, fold: Option<f64>, path: PathBuf, creases: Option<&Path>) {
+    /// shows what the file holds; anything else at T = 0 (a FOLD animation says so: it
+    /// holds many positions).
+    pub fn opened(
+        &mut self,
+        d: Design,
+        written: curvefold_formats::fold::WrittenAt,
+        path: PathBuf,
+        creases: Option<&Path>,
+    ) {
         let json = files::saves_back(&path);
         let own = (json && creases.is_none()).then(|| path.clone());
         let mut info = match creases {
             Some(b) => format!("Opened {} with {}", path.display(), b.display()),
             None => format!("Opened {}", path.display()),
         };
-        let fold = fold.filter(|&t| t != 0.0);
+        let fold = written.position().filter(|&t| t != 0.0);
         if let Some(t) = fold {
             info += &format!(" at T = {t:.4}, where it was exported");
+        }
+        if let curvefold_formats::fold::WrittenAt::Motion {
+            frames,
+            first,
+            last,
+        } = written
+        {
+            info += &format!(
+                ", a folding motion of {frames} frames (T = {first:.4} .. {last:.4}): its design, at T = 0"
+            );
         }
         self.state.load(d, own, info);
         if let Some(t) = fold {
@@ -632,6 +653,9 @@ impl CurvefoldApp {
             self.state.refresh();
         }
         self.state.source = Some(path.clone());
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            self.last_dir = Some(dir.to_path_buf());
+        }
         if json && creases.is_some() {
             self.state.mark_unsaved();
         }
@@ -725,7 +749,7 @@ impl CurvefoldApp {
             (FilePurpose::Export(_) | FilePurpose::Screenshot, Some(last)) if last.is_dir() => {
                 Some(last.clone())
             }
-            _ => dir,
+            _ => dir.or_else(|| self.last_dir.clone().filter(|d| d.is_dir())),
         };
         let filters = purpose.filters();
         let path = match &self.dialogs {
@@ -786,6 +810,9 @@ impl CurvefoldApp {
     /// Completes the request for `purpose` with the chosen `path`; whether it worked (a
     /// save followed by its action only if it was saved).
     fn complete(&mut self, purpose: FilePurpose, path: PathBuf) -> bool {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            self.last_dir = Some(dir.to_path_buf());
+        }
         match purpose {
             FilePurpose::Open => {
                 self.open_path(path);
@@ -1372,6 +1399,19 @@ impl CurvefoldApp {
             ui.label(RichText::new("metrics and costs: updating when the edit pauses").small());
         }
         if let Some(m) = &st.metrics {
+            // The additional creases whose far sides are not closed exactly (their warnings
+            // say where).
+            let open: Vec<&str> = (st.model.iter())
+                .flat_map(|model| &model.creases)
+                .filter(|c| !c.closed)
+                .map(|c| c.id.as_str())
+                .collect();
+            let far_sides = match (open.is_empty(), st.model.as_ref()) {
+                (_, None) => "—".to_string(),
+                (_, Some(model)) if model.creases.is_empty() => "no additional crease".into(),
+                (true, _) => "all closed exactly".into(),
+                (false, _) => format!("open: {}", open.join(", ")),
+            };
             egui::Grid::new("metrics")
                 .num_columns(2)
                 .striped(true)
@@ -1397,10 +1437,14 @@ impl CurvefoldApp {
                             "crease deviation",
                             format!("{:.3e} mm", m.crease_deviation_mm),
                         ),
+                        // (The primary crease's: "closure miss 0°" beside the warning that
+                        // an additional crease's far side cannot be closed read as a
+                        // contradiction.)
                         (
-                            "closure miss",
+                            "primary closure miss",
                             format!("{:.3e}°", m.closure_miss_rad.to_degrees()),
                         ),
+                        ("far sides", far_sides.clone()),
                         (
                             "self-intersection",
                             match m.self_intersection_at {
@@ -1416,6 +1460,7 @@ impl CurvefoldApp {
                     for (k, v) in rows {
                         ui.label(k);
                         let warn = (k == "crossed area" && m.crossed_area_mm2 > 1e-3)
+                            || (k == "far sides" && !open.is_empty())
                             || (k == "self-intersection" && m.self_intersection_at.is_some());
                         if warn {
                             ui.colored_label(Color32::from_rgb(255, 140, 60), v);
@@ -1699,7 +1744,15 @@ impl CurvefoldApp {
         let modal = egui::Modal::new(egui::Id::unique("unsaved")).show(ctx, |ui| {
             if dirty {
                 ui.heading("Unsaved changes");
-                ui.label("The design has changes that are not saved.");
+                // What happens after the choice (the three prompts read alike).
+                let then = match &action {
+                    PendingAction::New => "before a new design is started",
+                    PendingAction::Quit => "before quitting",
+                    _ => "before another design is opened",
+                };
+                ui.label(format!(
+                    "The design has changes that are not saved. Save them {then}?"
+                ));
             } else {
                 ui.heading("OPTIMIZE is running");
             }

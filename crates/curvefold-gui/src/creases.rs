@@ -469,9 +469,10 @@ impl AppState {
         let k = self.crease_ui.selected;
         if k < self.design.creases.len() {
             self.commit();
-            self.design.creases.remove(k);
+            let id = self.design.creases.remove(k).id;
             self.commit();
             self.fix_crease_selection();
+            self.last_info = Some(format!("REMOVE: crease {id} removed (Undo puts it back)"));
         }
     }
 

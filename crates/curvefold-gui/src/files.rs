@@ -16,7 +16,10 @@ pub fn load_design(path: &Path) -> Result<Design> {
 /// `bspline.txt` at `creases`, when given (as `curvefold import P.txt bspline.txt`), and
 /// the folding position T a FOLD export was written at, where the file says
 /// (`curvefold_formats::read_design_and_fold`).
-pub fn load_design_with(path: &Path, creases: Option<&Path>) -> Result<(Design, Option<f64>)> {
+pub fn load_design_with(
+    path: &Path,
+    creases: Option<&Path>,
+) -> Result<(Design, curvefold_formats::fold::WrittenAt)> {
     let (d, fold) = curvefold_formats::read_design_and_fold(path)?;
     Ok(match creases {
         Some(b) => (curvefold_formats::with_bspline(d, b)?, fold),

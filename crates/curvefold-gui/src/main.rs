@@ -117,11 +117,11 @@ fn main() -> Result<()> {
         match files::load_design_with(p, args.creases.as_deref()) {
             Ok((d, fold)) => app.opened(d, fold, p.clone(), args.creases.as_deref()),
             Err(e) if args.screenshot.is_some() => return Err(e),
-            // The window shows a new design (the paper's example, untitled): say so, as
-            // it looks like the file's.
+            // The window shows the paper's example, untitled: say so, as it looks like the
+            // file's (and "a new design" read as File → New's, which is another).
             Err(e) => {
                 app.state.last_error = Some(format!(
-                    "{e:#}; it was not opened: this is a new design, untitled"
+                    "{e:#}; it was not opened: this is the paper's example (Fig. 10 d), untitled"
                 ))
             }
         }

@@ -4,22 +4,45 @@ use crate::state::{AppState, interp};
 use egui::Color32;
 use egui_plot::{Line, MarkerShape, Plot, PlotPoints, Points, VLine};
 
-/// One plotted series: name, colour and values at the crease vertices.
+/// One plotted series: name, colour, values at arc lengths `xs` and the marks of the
+/// control points.
 struct Series {
     name: &'static str,
     color: Color32,
+    xs: Vec<f64>,
     ys: Vec<f64>,
+    marks: Vec<[f64; 2]>,
 }
 
-/// Draws the four graphs side by side in the remaining space of `ui`.
-pub fn show(ui: &mut egui::Ui, st: &AppState) {
-    let Some(model) = &st.model else {
-        ui.label("No model to plot.");
-        return;
-    };
-    let s = &model.primary.s;
-    let smp = &model.primary.samples;
+/// Arc lengths at which [`show`] draws the crease's parameters where the crease leaves the
+/// sheet (its vertices are only on the sheet): this many over the whole crease, with them.
+const WHOLE_CREASE_POINTS: usize = 400;
+
+/// The four graphs of [`show`]: id, title and series each.
+fn graphs(
+    st: &AppState,
+    model: &curvefold_engine::Model,
+) -> [(&'static str, &'static str, Vec<Series>); 4] {
+    let vertex_s = &model.primary.s;
     let beta = &model.primary.beta;
+    let f = curvefold_engine::crease::CreaseFunctions::new(&st.design.primary);
+    let length = st.design.primary.length;
+    let clipped =
+        vertex_s.first().is_some_and(|&a| a > 0.0) || vertex_s.last().is_some_and(|&b| b < length);
+    let whole: Vec<f64>;
+    let s: &[f64] = if clipped {
+        let n = WHOLE_CREASE_POINTS;
+        let mut all: Vec<f64> = (0..=n).map(|i| length * i as f64 / n as f64).collect();
+        all.extend(vertex_s);
+        all.sort_by(f64::total_cmp);
+        all.dedup();
+        whole = all;
+        &whole
+    } else {
+        vertex_s
+    };
+    let smp: Vec<curvefold_engine::crease::Sample> =
+        s.iter().map(|&x| f.sample(x, model.fold)).collect();
     let k: Vec<f64> = smp.iter().map(|x| x.k).collect();
     let k2d: Vec<f64> = smp.iter().map(|x| x.k2d).collect();
     let tau: Vec<f64> = smp.iter().map(|x| x.tau).collect();
@@ -27,69 +50,89 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
     let alpha: Vec<f64> = smp.iter().map(|x| x.alpha.to_degrees()).collect();
     let bl: Vec<f64> = beta.iter().map(|b| b.left.to_degrees()).collect();
     let br: Vec<f64> = beta.iter().map(|b| b.right.to_degrees()).collect();
+    // The control points' values: the parameters' own (at the folding position).
+    let cps: Vec<f64> = (0..st.design.primary.control_points.len())
+        .map(|i| st.control_s(i))
+        .collect();
+    let series =
+        |name, color, ys: Vec<f64>, g: fn(&curvefold_engine::crease::Sample) -> f64| Series {
+            name,
+            color,
+            xs: s.to_vec(),
+            ys,
+            marks: (cps.iter())
+                .map(|&x| [x, g(&f.sample(x, model.fold))])
+                .collect(),
+        };
+    // (The ruling angles' marks where the control point is among the vertices.)
+    let inside = |x: f64| {
+        vertex_s.first().is_some_and(|&a| x >= a) && vertex_s.last().is_some_and(|&b| x <= b)
+    };
+    let ruling_series = |name, color, ys: Vec<f64>| {
+        let marks = (cps.iter().copied())
+            .filter(|&x| inside(x))
+            .map(|x| [x, interp(vertex_s, &ys, x)])
+            .collect();
+        Series {
+            name,
+            color,
+            xs: vertex_s.to_vec(),
+            ys,
+            marks,
+        }
+    };
 
-    let graphs: [(&str, &str, Vec<Series>); 4] = [
+    [
         (
             "plot_k",
             "curvature (1/mm):",
             vec![
-                Series {
-                    name: "k",
-                    color: Color32::from_rgb(230, 90, 60),
-                    ys: k,
-                },
-                Series {
-                    name: "k2D",
-                    color: Color32::from_rgb(80, 160, 240),
-                    ys: k2d,
-                },
+                series("k", Color32::from_rgb(230, 90, 60), k, |x| x.k),
+                series("k2D", Color32::from_rgb(80, 160, 240), k2d, |x| x.k2d),
             ],
         ),
         (
             "plot_tau",
             "torsion (1/mm), rate (rad/mm):",
             vec![
-                Series {
-                    name: "τ",
-                    color: Color32::from_rgb(200, 120, 230),
-                    ys: tau,
-                },
-                Series {
-                    name: "dα/ds",
-                    color: Color32::from_rgb(120, 200, 120),
-                    ys: dalpha,
-                },
+                series("τ", Color32::from_rgb(200, 120, 230), tau, |x| x.tau),
+                series("dα/ds", Color32::from_rgb(120, 200, 120), dalpha, |x| {
+                    x.dalpha
+                }),
             ],
         ),
         (
             "plot_alpha",
             "fold angle (°):",
-            vec![Series {
-                name: "α",
-                color: Color32::from_rgb(240, 200, 60),
-                ys: alpha,
-            }],
+            vec![series("α", Color32::from_rgb(240, 200, 60), alpha, |x| {
+                x.alpha.to_degrees()
+            })],
         ),
         (
             "plot_beta",
             "ruling angle (°):",
             vec![
-                Series {
-                    name: "β left",
-                    color: crate::view2d::RULING_LEFT,
-                    ys: bl,
-                },
-                Series {
-                    name: "β right",
-                    color: crate::view2d::RULING_RIGHT,
-                    ys: br,
-                },
+                ruling_series("β left", crate::view2d::RULING_LEFT, bl),
+                ruling_series("β right", crate::view2d::RULING_RIGHT, br),
             ],
         ),
-    ];
+    ]
+}
 
-    let n_cp = st.design.primary.control_points.len();
-    let cps: Vec<f64> = (0..n_cp).map(|i| st.control_s(i)).collect();
+/// Draws the four graphs side by side in the remaining space of `ui`.
+///
+/// The parameters (k, k2D, τ, dα/ds, α at the folding position) are drawn along the whole
+/// crease, with a mark at each control point at its value; where the crease leaves the sheet
+/// the model's vertices are only on its part on the sheet, and the parameters are sampled
+/// over the rest too (the marks beyond it sat on the last vertex's value). The ruling angles
+/// exist at the vertices only: their marks are drawn where the control point is among them.
+pub fn show(ui: &mut egui::Ui, st: &AppState) {
+    let Some(model) = &st.model else {
+        ui.label("No model to plot.");
+        return;
+    };
+    let graphs = graphs(st, model);
+
     let sel_s = st.control_s(st.selected_cp);
     let group = egui::Id::unique("plots_s_axis");
     let height = ui.available_height() - 4.0;
@@ -142,10 +185,9 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                                 .color(Color32::from_rgba_unmultiplied(255, 210, 0, 120)),
                         );
                         for ser in series {
-                            let pts = PlotPoints::new(envelope(s, &ser.ys, max_points));
+                            let pts = PlotPoints::new(envelope(&ser.xs, &ser.ys, max_points));
                             pui.line(Line::new(ser.name, pts).color(ser.color).width(1.5));
-                            let marks: PlotPoints =
-                                cps.iter().map(|&x| [x, interp(s, &ser.ys, x)]).collect();
+                            let marks: PlotPoints = ser.marks.into_iter().collect();
                             pui.points(
                                 Points::new("", marks)
                                     .shape(MarkerShape::Circle)
@@ -287,7 +329,43 @@ fn y_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) ->
 
 #[cfg(test)]
 mod tests {
-    use super::{envelope, steps_125, y_label};
+    use super::{envelope, graphs, steps_125, y_label};
+    use crate::state::AppState;
+
+    /// A crease that leaves the sheet: each control point's mark is at its own value, on the
+    /// curve drawn over the whole crease (the marks past the sheet sat on the last vertex's
+    /// value, τ 0.0017 where the point says 0.004); the ruling angles', which exist at the
+    /// vertices only, where the control point is among them.
+    #[test]
+    fn marks_are_at_the_control_points_values_where_the_crease_leaves_the_sheet() {
+        let mut d = crate::state::default_design();
+        d.primary.length = 2000.0;
+        let st = AppState::new(d.clone());
+        let model = st.model.as_ref().expect("it builds");
+        let last = *model.primary.s.last().unwrap();
+        assert!(last < 400.0, "premise: clipped at {last} mm");
+        let g = graphs(&st, model);
+        let (tau, alpha, beta) = (&g[1].2[0], &g[2].2[0], &g[3].2[0]);
+        assert_eq!((tau.name, alpha.name, beta.name), ("τ", "α", "β left"));
+        let n = d.primary.control_points.len();
+        assert_eq!((tau.marks.len(), alpha.marks.len()), (n, n));
+        for (i, cp) in d.primary.control_points.iter().enumerate() {
+            let s = d.primary.control_s(i);
+            assert_eq!(tau.marks[i][0], s);
+            assert!(
+                (tau.marks[i][1] - cp.tau).abs() < 1e-12,
+                "{i}: {:?}",
+                tau.marks[i]
+            );
+            assert!((alpha.marks[i][1] - cp.alpha.to_degrees()).abs() < 1e-9);
+        }
+        // The curves run over the whole crease, the ruling angles' over the vertices.
+        assert_eq!(tau.xs.last(), Some(&2000.0));
+        assert_eq!(beta.xs.last(), Some(&last));
+        let on_sheet = (0..n).filter(|&i| d.primary.control_s(i) <= last).count();
+        assert!(on_sheet < n);
+        assert_eq!(beta.marks.len(), on_sheet);
+    }
 
     #[test]
     fn envelope_keeps_short_lines_and_the_extremes_of_long_ones() {

@@ -124,6 +124,12 @@ impl AppState {
         self.refresh();
         if let Some(e) = &self.build_error {
             self.last_error = Some(format!("{TRIM_FAILED}: {e} (Undo removes it)"));
+        } else {
+            // (As a FOLD stroke says what it added; a trim said nothing.)
+            self.last_info = Some(format!(
+                "TRIM: trim {} added; the part of the sheet away from the primary crease's middle is cut off",
+                self.design.trims.len()
+            ));
         }
         true
     }
@@ -142,6 +148,7 @@ impl AppState {
             self.design.trims.remove(i);
             self.commit();
             self.refresh();
+            self.last_info = Some(format!("Trim {} removed (Undo puts it back)", i + 1));
         }
     }
 }

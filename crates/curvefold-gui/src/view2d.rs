@@ -843,9 +843,9 @@ fn additional_creases(
     // In TRIM mode a drag draws the cut, wherever it starts; in FOLD mode a drag that
     // starts on a control point moves it (the points' widgets lie over the canvas and take
     // the drag), anywhere else it draws a crease: reshaping the crease just drawn used to
-    // draw a tiny new one. While OPTIMIZE runs the creases are not edited (its result would
-    // be discarded).
-    let sense = if st.crease_ui.trim_mode || st.crease_ui.optimizing() {
+    // draw a tiny new one. While OPTIMIZE runs a drag on a point is an edit like any other:
+    // it stops the search and is kept (with the points deaf to it, it panned the view).
+    let sense = if st.crease_ui.trim_mode {
         Sense::hover()
     } else {
         Sense::click_and_drag()

@@ -545,6 +545,10 @@ fn remove_then_undo_restores_the_crease_exactly() {
     assert_eq!(st.design.creases.len(), 1);
     assert_eq!(st.design.creases[0], original.creases[0]);
     assert_eq!(st.crease_ui.selected, 0);
+    assert_eq!(
+        st.last_info.as_deref(),
+        Some("REMOVE: crease R1 removed (Undo puts it back)")
+    );
     h.get_by_label("Undo").click();
     h.run();
     assert_eq!(h.state().state.design, original);
@@ -754,6 +758,28 @@ fn an_edit_stops_a_running_optimize_and_is_kept() {
         st.design.primary.control_points[0].tau,
         state::TEST_EDIT_TAU
     );
+}
+
+/// A drag on a crease's point while OPTIMIZE runs is such an edit: it stops the search and
+/// moves the point. (The points were deaf to it, and the drag panned the view instead.)
+#[test]
+fn dragging_a_point_while_optimize_runs_stops_it_and_moves_the_point() {
+    let mut h = harness_with(state::default_design(), false);
+    h.state_mut().state.crease_ui.max_evals = 100_000;
+    let (stop, _) = start_optimize(&mut h);
+    let original = h.state().state.design.creases[1].control_points[2];
+    let pan = h.state().state.view.pattern_pan;
+    let c = h.get_by_label(&crease_point_label("R1", 2)).rect().center();
+    let steps: Vec<egui::Pos2> = (0..=4)
+        .map(|k| c + egui::vec2(5.0 * k as f32, 0.0))
+        .collect();
+    drag_through(&mut h, &steps);
+    let st = &h.state().state;
+    assert!(stop.load(Ordering::Relaxed), "asked to stop");
+    assert!(!st.crease_ui.optimizing());
+    let moved = st.design.creases[1].control_points[2];
+    assert!(moved[0] > original[0] + 1.0, "{original:?} → {moved:?}");
+    assert_eq!(st.view.pattern_pan, pan, "the view did not pan");
 }
 
 /// Ctrl+Z while OPTIMIZE runs takes back the search, not the edit before it (it used to

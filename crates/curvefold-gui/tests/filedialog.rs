@@ -288,6 +288,13 @@ fn open_by_typed_name_then_from_the_documents_folder() {
         h.state().state.path.as_deref(),
         Some(examples.join("fig10d.json").as_path())
     );
+
+    // After File → New (no file) the dialog starts in the folder last used, not in the
+    // working directory.
+    menu(&mut h, &["File", "New"]);
+    assert_eq!(h.state().state.path, None);
+    menu(&mut h, &["File", "Open… Ctrl+O"]);
+    assert_eq!(h.state().file_dialog().expect("open").1.dir, examples);
 }
 
 /// (d) A file that does not exist: an error in the dialog, which stays open; nothing opens.

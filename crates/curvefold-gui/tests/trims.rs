@@ -68,6 +68,12 @@ fn a_stroke_across_a_corner_cuts_it_off_and_remove_trim_and_undo_restore_it() {
     assert_eq!(st.design.primary, design.primary);
     assert!(st.build_error.is_none(), "{:?}", st.build_error);
     assert!(st.last_error.is_none(), "{:?}", st.last_error);
+    // It says so, as a FOLD stroke does.
+    assert!(
+        (st.last_info.as_deref()).is_some_and(|i| i.starts_with("TRIM: trim 1 added")),
+        "{:?}",
+        st.last_info
+    );
     assert_eq!(st.undo_stack.len(), 1, "one undo step");
     assert!(st.crease_ui.stroke.is_empty());
     let cut = area(&h);
@@ -97,6 +103,10 @@ fn a_stroke_across_a_corner_cuts_it_off_and_remove_trim_and_undo_restore_it() {
     h.get_by_label(REMOVE_TRIM).click();
     h.run();
     assert!(h.state().state.design.trims.is_empty());
+    assert_eq!(
+        h.state().state.last_info.as_deref(),
+        Some("Trim 1 removed (Undo puts it back)")
+    );
     assert_eq!(h.state().state.design, design);
     assert!((area(&h) - full).abs() < 1e-9);
     h.get_by_label("Undo").click();
