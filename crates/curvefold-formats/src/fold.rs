@@ -86,8 +86,9 @@ pub fn to_value(design: &Design, model: &Model) -> Value {
     let mut bend = Vec::new();
     let mut ids = Vec::new();
     for e in &model.edges {
-        // + valley as seen from the front ([`Assignment`]): the engine's angle negated.
-        let deg = -e.fold_angle.to_degrees();
+        // + valley as seen from the front ([`Assignment`]): the engine's angle negated (and
+        // the flat sheet's 0 negated is 0, not "-0.0": 96 of fig10d's 317 angles at T = −1).
+        let deg = -e.fold_angle.to_degrees() + 0.0;
         ev.push(json!([e.v[0], e.v[1]]));
         ea.push(json!(assignment(e)));
         // FOLD: "zero for flat, unassigned, and border folds": a ruling's small bend (the
@@ -376,6 +377,25 @@ pub fn animation(design: &Design, models: &[Model]) -> Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The flat sheet's fold angles are written 0, not "-0.0" (the engine's 0 negated: 96
+    /// of fig10d's 317 at T = −1).
+    #[test]
+    fn flat_fold_angles_are_written_as_zero() {
+        let d: Design = crate::design_json::from_str(
+            "fig10d.json",
+            include_str!("../../../examples/fig10d.json"),
+        )
+        .unwrap();
+        let m = curvefold_engine::build(&d, -1.0).unwrap();
+        let text = to_string(&d, &m);
+        let v: Value = serde_json::from_str(&text).unwrap();
+        let angles = v["edges_foldAngle"].as_array().unwrap();
+        assert!(
+            (angles.iter()).all(|a| a.as_f64().is_some_and(|x| x == 0.0 && x.is_sign_positive())),
+            "a negative zero is written"
+        );
+    }
 
     /// The design's fields are named by their path in the FOLD file, under
     /// `curvefold:design`, as a design JSON's are in that file.

@@ -146,11 +146,15 @@ pub fn show(ui: &mut egui::Ui, st: &AppState) {
                 let header = ui.horizontal_wrapped(|ui| {
                     ui.label(egui::RichText::new(title).small().strong());
                     for ser in &series {
-                        ui.label(
-                            egui::RichText::new(ser.name)
-                                .small()
-                                .strong()
-                                .color(ser.color),
+                        // (Whole on a line: "β left" is two words.)
+                        ui.add(
+                            egui::Label::new(
+                                egui::RichText::new(ser.name)
+                                    .small()
+                                    .strong()
+                                    .color(ser.color),
+                            )
+                            .extend(),
                         );
                     }
                 });
@@ -256,18 +260,13 @@ fn crease_cost_plot(ui: &mut egui::Ui, st: &AppState, width: f32, height: f32) {
             None => "cost along a crease:".to_string(),
         };
         ui.label(egui::RichText::new(title).small().strong());
-        ui.label(
-            egui::RichText::new("|Δτ| ×1000 (1/mm)")
-                .small()
-                .strong()
-                .color(DTAU_COLOR),
-        );
-        ui.label(
-            egui::RichText::new("|Δβ| (°)")
-                .small()
-                .strong()
-                .color(DBETA_COLOR),
-        );
+        // Each series' name whole on a line: wrapped inside, "(°)" was left on a line of
+        // its own.
+        for (name, color) in [("|Δτ| ×1000 (1/mm)", DTAU_COLOR), ("|Δβ| (°)", DBETA_COLOR)] {
+            ui.add(
+                egui::Label::new(egui::RichText::new(name).small().strong().color(color)).extend(),
+            );
+        }
     });
     let along = st.crease_ui.costs_of(k).map(|c| c.along.as_slice());
     let plot_h = plot_height(height, header.response.rect.height());

@@ -404,10 +404,19 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     // model cannot be built).
     let n = st.design.primary.control_points.len();
     {
+        // Those beyond the model's crease, where it leaves the sheet, where the crease runs
+        // off it (they all sat on its last vertex on the sheet): integrated there.
+        let beyond: Vec<(f64, [f64; 2])> = match &st.model {
+            Some(model) => off_sheet_points(&st.design, model, (0..n).map(|i| st.control_s(i))),
+            None => Vec::new(),
+        };
         let mut clicked = None;
         for i in 0..n {
             let s = st.control_s(i);
             let at = match &st.model {
+                Some(_) if beyond.iter().any(|b| b.0 == s) => {
+                    beyond.iter().find(|b| b.0 == s).map(|b| b.1)
+                }
                 Some(model) => crease_point_at(model, s),
                 None => point_at(&fallback, s),
             };
@@ -522,35 +531,16 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         band(Pos2::new(rect.left() + 6.0, y), &galley, color, false);
         y += galley.size().y + 4.0;
     }
-    // The error and warnings take at most [`BOTTOM_TEXTS_SHARE`] of the canvas: beyond
-    // that each is one line, cut with "…" (at 800 × 600 fig12's four covered 80 % of the
-    // sheet); the pointer on any of them fades them all, so the sheet under them shows.
-    let layout = |t: &str, color: Color32, one_line: bool| {
-        let mut job = egui::text::LayoutJob::simple(
-            t.to_string(),
-            egui::FontId::proportional(TEXT_SIZE),
-            color,
-            wrap,
-        );
-        if one_line {
-            job.wrap.max_rows = 1;
-            job.wrap.break_anywhere = true;
-            job.wrap.overflow_character = Some('…');
-        }
-        painter.layout_job(job)
-    };
-    let mut galleys: Vec<_> = (bottom_texts.iter())
-        .map(|(t, c)| (layout(t, *c, false), *c))
-        .collect();
-    let height = |g: &[(std::sync::Arc<egui::Galley>, Color32)]| -> f32 {
-        g.iter().map(|(g, _)| g.size().y + 4.0).sum()
-    };
-    if height(&galleys) > BOTTOM_TEXTS_SHARE * rect.height() {
-        galleys = (bottom_texts.iter())
-            .map(|(t, c)| (layout(t, *c, true), *c))
-            .collect();
-    }
-    let total = height(&galleys);
+    // The error and warnings ([`bottom_galleys`]) up from the bottom, in at most
+    // [`BOTTOM_TEXTS_SHARE`] of the canvas; the pointer on any of them fades them all, so the
+    // sheet under them shows.
+    let galleys = bottom_galleys(
+        &painter,
+        &bottom_texts,
+        wrap,
+        BOTTOM_TEXTS_SHARE * rect.height(),
+    );
+    let total: f32 = galleys.iter().map(|(g, _)| g.size().y + 4.0).sum();
     let area = Rect::from_min_max(
         Pos2::new(rect.left(), rect.bottom() - 4.0 - total),
         rect.right_bottom(),
@@ -568,12 +558,58 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
     }
 }
 
+/// The crease pattern's error and warnings `texts`, laid out `wrap` points wide: wrapped,
+/// unless they would take more than `room` points of height; then each is one line, cut
+/// with "…" (at 800 × 600 fig12's four covered 80 % of the sheet), and where any is cut a
+/// last line says where to read them whole.
+fn bottom_galleys(
+    painter: &egui::Painter,
+    texts: &[(String, Color32)],
+    wrap: f32,
+    room: f32,
+) -> Vec<(std::sync::Arc<egui::Galley>, Color32)> {
+    let layout = |t: &str, color: Color32, one_line: bool| {
+        let mut job = egui::text::LayoutJob::simple(
+            t.to_string(),
+            egui::FontId::proportional(TEXT_SIZE),
+            color,
+            wrap,
+        );
+        if one_line {
+            job.wrap.max_rows = 1;
+            job.wrap.break_anywhere = true;
+            job.wrap.overflow_character = Some('…');
+        }
+        painter.layout_job(job)
+    };
+    let mut galleys: Vec<_> = (texts.iter())
+        .map(|(t, c)| (layout(t, *c, false), *c))
+        .collect();
+    let height = |g: &[(std::sync::Arc<egui::Galley>, Color32)]| -> f32 {
+        g.iter().map(|(g, _)| g.size().y + 4.0).sum()
+    };
+    if height(&galleys) > room {
+        galleys = (texts.iter())
+            .map(|(t, c)| (layout(t, *c, true), *c))
+            .collect();
+        // Where they are cut, where to read them whole (the texts are painted: hovering
+        // them shows no tooltip).
+        if galleys.iter().any(|(g, _)| g.elided) {
+            galleys.push((layout(TEXTS_IN_FULL, NOTE, false), NOTE));
+        }
+    }
+    galleys
+}
+
 /// `a` (> 0) with three significant digits, at most four decimals: a crossing of 0.04 mm²
 /// read "0.0 mm²", in red.
 pub fn three_digits(a: f64) -> String {
     let digits = (2 - a.log10().floor() as i32).clamp(0, 4) as usize;
     format!("{a:.digits$}")
 }
+
+/// Under the crease pattern's warnings where they are cut to a line each.
+pub const TEXTS_IN_FULL: &str = "(each cut to a line: in full under Diagnostics, left)";
 
 /// How far (points) around a text on the crease-pattern view the pointer fades it: a
 /// handle's half width, so that one partly under the text is seen before it is reached.
@@ -704,6 +740,35 @@ pub fn primary_from_design(design: &curvefold_engine::Design) -> Vec<(f64, [f64;
         .zip(&at)
         .filter(|(q, _)| q.pos.is_finite())
         .map(|(q, &s)| (s, [q.pos.x, q.pos.y]))
+        .collect()
+}
+
+/// The points of the design's primary crease at the arc lengths `s` that lie beyond the
+/// ends of `model`'s crease (where it leaves the sheet): (s, point), by integrating the 2D
+/// crease there; none where all lie on the model's crease.
+pub fn off_sheet_points(
+    design: &curvefold_engine::Design,
+    model: &curvefold_engine::Model,
+    s: impl Iterator<Item = f64>,
+) -> Vec<(f64, [f64; 2])> {
+    use curvefold_engine::crease::{CreaseFunctions, integrate_2d};
+    let ss = &model.primary.s;
+    let (Some(&a), Some(&b)) = (ss.first(), ss.last()) else {
+        return Vec::new();
+    };
+    let mut at: Vec<f64> = s.filter(|&x| x < a || x > b).collect();
+    if at.is_empty() {
+        return Vec::new();
+    }
+    at.sort_by(f64::total_cmp);
+    let p = &design.primary;
+    let f = CreaseFunctions::new(p);
+    let start = curvefold_engine::DVec2::from(p.start);
+    integrate_2d(&f, start, p.direction, &at)
+        .into_iter()
+        .zip(at)
+        .filter(|(q, _)| q.pos.is_finite())
+        .map(|(q, s)| (s, [q.pos.x, q.pos.y]))
         .collect()
 }
 
@@ -1014,6 +1079,46 @@ fn fold_stroke(ui: &egui::Ui, st: &mut AppState, canvas: &egui::Response, tf: &S
 mod tests {
     use super::*;
 
+    /// Control points beyond where the crease leaves the sheet are placed on the crease
+    /// continued off it (they all sat on its last vertex on the sheet), the others not.
+    #[test]
+    fn control_points_off_the_sheet_are_on_the_crease_continued() {
+        let mut d = crate::state::default_design();
+        d.primary.length = 2000.0;
+        let model = curvefold_engine::build(&d, 0.0).expect("it builds");
+        let last = *model.primary.s.last().unwrap();
+        let s: Vec<f64> = (0..7).map(|i| d.primary.control_s(i)).collect();
+        let off = off_sheet_points(&d, &model, s.iter().copied());
+        let beyond: Vec<f64> = s.iter().copied().filter(|&x| x > last).collect();
+        assert!(
+            !beyond.is_empty() && beyond.len() < 7,
+            "premise: {beyond:?}"
+        );
+        assert_eq!(off.iter().map(|o| o.0).collect::<Vec<_>>(), beyond);
+        // (A 2 000 mm crease of radius about 100 mm winds back over the sheet: the model's is
+        // its longest stretch on it.)
+        let whole = primary_from_design(&d);
+        let end = model.primary.points_2d.last().unwrap();
+        for (x, p) in off {
+            assert!(
+                (p[0] - end.x).hypot(p[1] - end.y) > 1.0,
+                "{x}: at the last vertex"
+            );
+            // The same as the whole crease integrated (at 1 mm steps, interpolated).
+            let q = point_at(&whole, x).unwrap();
+            assert!(
+                (p[0] - q[0]).hypot(p[1] - q[1]) < 0.01,
+                "{x}: {p:?} vs {q:?}"
+            );
+        }
+        // A crease on the sheet has none.
+        let fig10d = crate::state::default_design();
+        let m = curvefold_engine::build(&fig10d, 0.0).unwrap();
+        assert!(
+            off_sheet_points(&fig10d, &m, (0..7).map(|i| fig10d.primary.control_s(i))).is_empty()
+        );
+    }
+
     #[test]
     fn pointer_positions_become_whole_micrometres() {
         let tf = SheetTransform::fit(
@@ -1061,6 +1166,8 @@ mod tests {
 
 #[cfg(test)]
 mod digit_tests {
+    use super::{Color32, TEXTS_IN_FULL, WARNING, bottom_galleys};
+
     #[test]
     fn small_areas_keep_their_digits() {
         let cases = [
@@ -1073,5 +1180,33 @@ mod digit_tests {
         for (a, want) in cases {
             assert_eq!(super::three_digits(a), want);
         }
+    }
+
+    /// Warnings that would take more than their room are cut to a line each, and a last
+    /// line says where they are whole (they are painted: no tooltip shows them); those that
+    /// fit are wrapped whole, with no such line.
+    #[test]
+    fn warnings_cut_to_a_line_say_where_they_are_whole() {
+        let ctx = egui::Context::default();
+        let long = "Crease L1: folds as straight chords between the 39 ruling(s) that reach it, up to 3.6 mm from its drawn curve near (21.7, 164.1) mm: move it across more rulings".to_string();
+        let texts: Vec<(String, Color32)> = (0..6).map(|_| (long.clone(), WARNING)).collect();
+        let mut seen = Vec::new();
+        let _ = ctx.run_ui(egui::RawInput::default(), |ui| {
+            let painter = ui.painter().clone();
+            for room in [60.0, 10_000.0] {
+                let g = bottom_galleys(&painter, &texts, 300.0, room);
+                seen.push((
+                    g.len(),
+                    g.iter().filter(|(g, _)| g.elided).count(),
+                    g.last().map(|(g, _)| g.text().to_string()),
+                    g.iter().all(|(g, _)| g.rows.len() == 1),
+                ));
+            }
+        });
+        let (n, cut, last, _) = seen[0].clone();
+        assert_eq!((n, cut), (7, 6));
+        assert_eq!(last.as_deref(), Some(TEXTS_IN_FULL));
+        let (n, cut, _, one_row) = seen[1].clone();
+        assert_eq!((n, cut, one_row), (6, 0, false));
     }
 }
