@@ -636,10 +636,12 @@ pub enum Method {
     /// paper's search and 0.000379 by this, fig10e-trimmed's L1 torsion cost at 0.002144
     /// and 0.001905 1/mm (30 000 evaluations).
     /// The paper's search runs first, so that the result is never worse than its, whatever
-    /// the budget; the pattern search is skipped where the paper's leaves it nothing to
-    /// better (no crossings, and a design that unfolds to the flat sheet). Of two ends
-    /// equally good on the cost, one that unfolds to the flat sheet is kept, else the
-    /// paper's.
+    /// the budget (with a small one, Best is the paper's search cut short: fig10d-perturbed's
+    /// crossings took 93 evaluations when the pattern search ran first, the paper's search
+    /// takes 289); for the crossed area the pattern search is skipped where the paper's
+    /// leaves it nothing to better (no crossings, and a design that unfolds to the flat
+    /// sheet). Of two ends equally good on the cost, one that unfolds to the flat sheet is
+    /// kept, else the paper's.
     Best,
 }
 
@@ -802,20 +804,26 @@ pub fn optimize_with(
     // 128 (a design that unfolds is checked at 16 positions, 9 of them near the flat end;
     // 3.6 ms for fig10d-perturbed's R1 optimised, 8.0 ms in 16 steps).
     let unfolds = |d: &Design| crate::motion::unfolds_to_flat(d, 8);
-    // Each search's design, and its part of the trail.
-    let mut found: Vec<(Design, std::ops::Range<usize>)> = Vec::new();
+    // Each search's design, its part of the trail, and (for the area cost, once found) the
+    // design with the least exact crossed area on its way and the moves to it.
+    type Found = (Design, std::ops::Range<usize>, Option<(Design, usize)>);
+    let mut found: Vec<Found> = Vec::new();
     for &plan in plans {
         // (A stop asked for in the first plan ends the search: `progress` answers it again,
         // its best cost unchanged by an infinite one.)
         if !found.is_empty() && (evals >= max_evals || !progress(evals, f64::INFINITY)) {
             break;
         }
+        // The area cost: nothing left to better after the paper's search when its end has
+        // no crossings and unfolds (the torsion and angle costs are never that low).
         if kind == CostKind::Area
-            && let Some((_, way)) = found.first()
+            && let Some((_, way, least)) = found.first_mut()
         {
-            let (d, _) =
-                least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail[way.clone()]);
-            if reported_cost(&mut rebuilder.borrow_mut(), &d, k, kind) == 0.0 && unfolds(&d) {
+            let end = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail[way.clone()]);
+            let done = reported_cost(&mut rebuilder.borrow_mut(), &end.0, k, kind) == 0.0
+                && unfolds(&end.0);
+            *least = Some(end);
+            if done {
                 break;
             }
         }
@@ -828,21 +836,25 @@ pub fn optimize_with(
             (start.as_ref(), range.as_ref()),
             (&mut evals, &mut trail),
         );
-        found.push((d, from..trail.len()));
+        found.push((d, from..trail.len(), None));
     }
     // The design a search found, settled: the moves on the way to it, for the area cost
     // the least exact area on that search's way, and with the range kept the last design
     // on the way that keeps it whole (or the start).
-    let settle = |found: Design,
-                  way: std::ops::Range<usize>|
-     -> (Design, usize, Option<RangeKept>) {
-        let mut d = found;
+    // (Each search's way is its own part of the trail: a design both searches reached is
+    // followed back along the search that returned it.)
+    let settle = |(found, way, least): &Found| -> (Design, usize, Option<RangeKept>) {
+        let trail = &trail[way.clone()];
+        let mut d = found.clone();
         debug_assert!(d == *design || trail.iter().any(|s| s.design == d));
         // The moves reported are those on the way to the design returned (a search that
         // ends back at its start, or at a design on its way, made others too).
         let mut moves = (trail.iter().rposition(|s| s.design == d)).map_or(0, |i| trail[i].depth);
         if kind == CostKind::Area {
-            (d, moves) = least_exact_area(&mut rebuilder.borrow_mut(), k, design, &trail[way]);
+            (d, moves) = match least {
+                Some(end) => end.clone(),
+                None => least_exact_area(&mut rebuilder.borrow_mut(), k, design, trail),
+            };
         }
         // The range checked whole: where the design found does not keep it, the last design
         // on the way to it that does (or the start).
@@ -851,7 +863,7 @@ pub fn optimize_with(
             let mut after = [keep.lo, keep.hi];
             if d != *design {
                 let mut found = None;
-                for s in way_to(&trail, &d).into_iter().take(MAX_WHOLE_CHECKS) {
+                for s in way_to(trail, &d).into_iter().take(MAX_WHOLE_CHECKS) {
                     if let Some(r) = keep.whole(&s.design) {
                         found = Some((s.design.clone(), s.depth, r));
                         break;
@@ -879,8 +891,8 @@ pub fn optimize_with(
         (d, moves, kept)
     };
     let (d, moves, kept) = match &found[..] {
-        [(one, way)] => settle(one.clone(), way.clone()),
-        [(paper, paper_way), (other, other_way)] => {
+        [one] => settle(one),
+        [paper, other] => {
             // Each settled (with the range kept, what is left of it once the range is checked
             // whole), then the lower cost as reported: the chosen cost, with the penalties of
             // an open far side and of a sheet that passes through itself anywhere; of equals
@@ -889,16 +901,16 @@ pub fn optimize_with(
             // a design that unfolds only to T = -0.5006, the paper's search with one that
             // unfolds whole.)
             let score = |d: &Design| reported_cost(&mut rebuilder.borrow_mut(), d, k, kind);
-            let paper = settle(paper.clone(), paper_way.clone());
-            let other = settle(other.clone(), other_way.clone());
+            let (paper, other) = (settle(paper), settle(other));
             let (sp, so) = (score(&paper.0), score(&other.0));
-            if so < sp || (so == sp && !unfolds(&paper.0) && unfolds(&other.0)) {
+            let ends = [&paper.0, &other.0];
+            if second_is_better(sp, so, |i| unfolds(ends[i])) {
                 other
             } else {
                 paper
             }
         }
-        _ => settle(design.clone(), 0..0),
+        _ => settle(&(design.clone(), 0..0, None)),
     };
     let end = rebuilder.borrow_mut().build(&d, 0.0).ok();
     let after = end.as_ref().and_then(|m| costs(m, k));
@@ -915,6 +927,14 @@ pub fn optimize_with(
             range: kept,
         },
     )
+}
+
+/// Whether OPTIMIZE's second search's end (the pattern search's) is kept over the first's
+/// (the paper's), of reported costs `first` and `second`: a lower cost, or an equal one where
+/// only it unfolds to the flat sheet (`unfolds(0)` of the first end, `unfolds(1)` of the
+/// second; asked only of equal costs, the first's first).
+fn second_is_better(first: f64, second: f64, mut unfolds: impl FnMut(usize) -> bool) -> bool {
+    second < first || (second == first && !unfolds(0) && unfolds(1))
 }
 
 /// The designs on the way from OPTIMIZE's start to `d` (one of `trail`'s), `d` first, back
@@ -1461,6 +1481,20 @@ mod tests {
     use crate::test_util::example;
 
     const KINDS: [CostKind; 3] = [CostKind::Torsion, CostKind::Angle, CostKind::Area];
+
+    /// Best's choice of end: the lower cost; of equal ones, the second only where it alone
+    /// unfolds, which is asked only of equal costs.
+    #[test]
+    fn the_second_end_is_kept_where_lower_or_where_only_it_unfolds() {
+        let never = |_: usize| -> bool { panic!("asked of unequal costs") };
+        assert!(second_is_better(2.0, 1.0, never));
+        assert!(!second_is_better(1.0, 2.0, never));
+        let unfolds = |first: bool, second: bool| move |i: usize| [first, second][i];
+        assert!(second_is_better(0.0, 0.0, unfolds(false, true)));
+        assert!(!second_is_better(0.0, 0.0, unfolds(true, true)));
+        assert!(!second_is_better(0.0, 0.0, unfolds(true, false)));
+        assert!(!second_is_better(0.0, 0.0, unfolds(false, false)));
+    }
 
     /// Crease `k`'s cost seen before the join, where the rebuilder lets it be seen there.
     fn early_cost(

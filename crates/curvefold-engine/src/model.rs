@@ -2789,6 +2789,45 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
+    /// The note that a crease folds as long chords advises a finer sampling only where that
+    /// adds rulings: not on a stretch from the crease's end on the sheet's edge that no
+    /// ruling reaches (a crease down the left of File → New's design, past the end of the
+    /// primary crease's left rulings: 1 596 rulings at 0.1 mm left its 3.7 mm chord), but on
+    /// fig12's L1, whose long chord lies between two rulings.
+    #[test]
+    fn the_chord_note_advises_finer_sampling_only_where_it_adds_rulings() {
+        let chords = |d: &Design| -> Option<String> {
+            build(d, 0.0)
+                .unwrap()
+                .diagnostics
+                .into_iter()
+                .find(|x| x.code == "crease_chords")
+                .map(|x| x.message)
+        };
+        let mut d = Design::default();
+        d.creases.push(crate::design::AdditionalCrease {
+            id: "L1".into(),
+            side: Side::Left,
+            control_points: [
+                [-5.0, 40.0],
+                [3.881233, 54.903174],
+                [30.297949, 78.051352],
+                [21.055037, 169.238660],
+                [21.886307, 159.896550],
+                [20.0, 205.0],
+            ],
+        });
+        let end = chords(&d).expect("a chord note");
+        assert!(
+            end.contains("no ruling reaches it from there to the sheet's edge")
+                && !end.contains("sample finer"),
+            "{end}"
+        );
+        let fig12 = crate::test_util::example("fig12-two-creases-one-side");
+        let mid = chords(&fig12).expect("fig12's chord note");
+        assert!(mid.contains("or sample finer"), "{mid}");
+    }
+
     /// A crease chain 0–1–…–n of edges with the fold angles `angles` (radians).
     fn chain(angles: &[f64]) -> (Vec<Edge>, Vec<DVec2>) {
         let edges = (angles.iter().enumerate())

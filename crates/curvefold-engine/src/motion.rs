@@ -348,8 +348,8 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
             limited_max: l,
         };
     }
-    let (fold_max, limited_max) = range_end(&check, 1.0, RANGE_STEPS, tol);
-    let (fold_min, limited_min) = range_end(&check, -1.0, RANGE_STEPS, tol);
+    let (fold_max, limited_max) = range_end(&check, 1.0, tol);
+    let (fold_min, limited_min) = range_end(&check, -1.0, tol);
     FoldRange {
         fold_min,
         fold_max,
@@ -361,36 +361,36 @@ pub fn foldable_range(design: &Design, tol: f64) -> FoldRange {
 /// Steps of [`foldable_range`]'s scan from T = 0 to either end.
 const RANGE_STEPS: usize = 128;
 
-/// Whether `design` unfolds to the flat sheet: valid at T = 0 and on the way to T = −1, as
-/// [`foldable_range`] finds it ([`FoldRange::unfolds_to_flat`]) with its scan in `steps`
-/// steps instead of 128 (an invalid stretch shorter than a step may be missed); it does not
-/// search the folding end, and stops at the first invalid position.
+/// Whether `design` unfolds to the flat sheet: valid at T = 0 and at the positions of
+/// [`foldable_range`]'s scan towards T = −1 ([`FoldRange::unfolds_to_flat`]), in `steps`
+/// steps (at least 2) instead of 128, so an invalid stretch shorter than a step may be
+/// missed; it does not search the folding end, and stops at the first invalid position.
 pub fn unfolds_to_flat(design: &Design, steps: usize) -> bool {
     let Ok(prep) = Prepared::new(design) else {
         return false;
     };
-    let check = |t: f64| check_prepared(&prep, t);
-    check(0.0).is_ok() && range_end(&check, -1.0, steps.max(2), RANGE_TOL).0 <= -1.0
+    let check = |t: f64| check_prepared(&prep, t).is_ok();
+    check(0.0) && scan_positions(steps.max(2)).all(|t| check(-t))
+}
+
+/// The positions (in (0, 1], to be signed by the direction) of the scan from T = 0 to an
+/// end in `steps` steps: evenly, then ever closer to the end, where near the flat and the
+/// fully folded states the geometry degenerates and a short invalid stretch can sit inside
+/// the last step.
+fn scan_positions(steps: usize) -> impl Iterator<Item = f64> {
+    let last = 1.0 - 1.0 / steps as f64;
+    (1..steps).map(move |k| k as f64 / steps as f64).chain(
+        [0.5, 0.25, 0.1, 0.03, 0.01, 0.003, 0.001, 0.0003, 0.0].map(|f| 1.0 - f * (1.0 - last)),
+    )
 }
 
 /// The end of the foldable range in the direction `dir` (+1: folding, −1: unfolding) of a
-/// design valid at T = 0, to within `tol`, scanned in `steps` (at least 2) steps, and what
+/// design valid at T = 0, to within `tol`, scanned in [`RANGE_STEPS`] steps, and what
 /// limits it ([`foldable_range`]); `check` validates the design at a position.
-fn range_end(
-    check: &dyn Fn(f64) -> Result<Model, Limit>,
-    dir: f64,
-    steps: usize,
-    tol: f64,
-) -> (f64, Limit) {
+fn range_end(check: &dyn Fn(f64) -> Result<Model, Limit>, dir: f64, tol: f64) -> (f64, Limit) {
     {
         let mut good = 0.0;
-        // Evenly, then ever closer to the end: near the flat and the fully folded states the
-        // geometry degenerates and a short invalid stretch can sit inside the last step.
-        let last = 1.0 - 1.0 / steps as f64;
-        let ts = (1..steps).map(|k| k as f64 / steps as f64).chain(
-            [0.5, 0.25, 0.1, 0.03, 0.01, 0.003, 0.001, 0.0003, 0.0].map(|f| 1.0 - f * (1.0 - last)),
-        );
-        for t in ts {
+        for t in scan_positions(RANGE_STEPS) {
             let t = dir * t;
             if let Err(mut bad_limit) = check(t) {
                 let mut bad = t;

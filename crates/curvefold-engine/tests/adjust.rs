@@ -861,17 +861,25 @@ fn fig10d_with_a_crease_before_l1() -> Design {
 /// former, which ran first, before).
 #[test]
 fn optimize_best_for_area_keeps_an_end_that_unfolds() {
-    use curvefold_engine::motion::{RANGE_TOL, foldable_range};
+    use curvefold_engine::motion::{RANGE_TOL, foldable_range, unfolds_to_flat};
     let d = perturbed();
     let r1 = d.creases.iter().position(|c| c.id == "R1").unwrap();
     let (out, r) = optimize(&d, r1, CostKind::Area, Options::new(Method::Best, 4000));
     assert_eq!(r.after.unwrap().area, 0.0);
     let range = foldable_range(&out, RANGE_TOL);
     assert!(range.unfolds_to_flat(), "{range:?}");
-    // The example made by the pattern search does not.
+    // The example made by the pattern search does not. The coarse check Best makes says
+    // the same of both.
     let pattern: Design = serde_json::from_str(include_str!(
         "../../../examples/fig10d-perturbed-optimized.json"
     ))
     .unwrap();
     assert!(!foldable_range(&pattern, RANGE_TOL).unfolds_to_flat());
+    assert!(unfolds_to_flat(&out, 8));
+    assert!(!unfolds_to_flat(&pattern, 8));
+    // And of a design not valid at T = 0, and of one that unfolds whole.
+    assert!(!unfolds_to_flat(&d, 8));
+    let fig10d: Design =
+        serde_json::from_str(include_str!("../../../examples/fig10d.json")).unwrap();
+    assert!(unfolds_to_flat(&fig10d, 8));
 }

@@ -229,7 +229,7 @@ mod tests {
         // And why ("expected value" said nothing of it); Python's json.dump writes these.
         assert_eq!(
             e.reason,
-            "NaN is not a number JSON can hold: each number of a design is finite"
+            "NaN is not a number JSON can hold (its numbers are finite)"
         );
         for word in ["Infinity", "-Infinity"] {
             let t = text.replacen("\"length\": 195.0", &format!("\"length\": {word}"), 1);

@@ -149,7 +149,7 @@ pub(crate) fn not_a_design(kind: &str) -> String {
 pub(crate) fn json_reason(e: &serde_json::Error, text: &str) -> String {
     if let Some(word) = non_finite_at(text, e.line(), e.column()) {
         // ("expected value" said nothing of why: Python's json.dump writes NaN.)
-        return format!("{word} is not a number JSON can hold: each number of a design is finite");
+        return format!("{word} is not a number JSON can hold (its numbers are finite)");
     }
     let full = e.to_string();
     let place = format!(" at line {} column {}", e.line(), e.column());
@@ -159,24 +159,22 @@ pub(crate) fn json_reason(e: &serde_json::Error, text: &str) -> String {
     }
 }
 
-/// The word of `text` at `line` and `column` (1-based, as serde_json counts) where it is one
-/// of the non-finite numbers some writers put in JSON (NaN, Infinity, -Infinity, …).
+/// The word of `text` at `line` and `column` (1-based, in bytes, as serde_json counts) where
+/// it is one of the non-finite numbers some writers put in JSON (NaN, Infinity, -Infinity,
+/// …). (The word is ASCII: scanning bytes finds it whatever precedes it on the line.)
 fn non_finite_at(text: &str, line: usize, column: usize) -> Option<String> {
-    let l = text.lines().nth(line.checked_sub(1)?)?;
-    let chars: Vec<char> = l.chars().collect();
-    let in_word = |c: char| c.is_ascii_alphanumeric() || c == '-' || c == '+' || c == '.';
-    // serde_json's column is at or just after the word's first character.
-    let at = (column.saturating_sub(1)..=column)
-        .find(|&i| chars.get(i.saturating_sub(1)).is_some_and(|&c| in_word(c)))?
-        .saturating_sub(1);
-    let start = (0..=at).rev().take_while(|&i| in_word(chars[i])).last()?;
-    let end = (at..chars.len())
-        .take_while(|&i| in_word(chars[i]))
-        .last()?
-        + 1;
-    let word: String = chars[start..end].iter().collect();
+    let l = text.lines().nth(line.checked_sub(1)?)?.as_bytes();
+    let in_word = |c: u8| c.is_ascii_alphanumeric() || matches!(c, b'-' | b'+' | b'.');
+    // serde_json's column is at or just after the word's first byte.
+    let at = [column.checked_sub(1)?, column]
+        .into_iter()
+        .find(|&i| i >= 1 && l.get(i - 1).is_some_and(|&c| in_word(c)))?
+        - 1;
+    let start = (0..=at).rev().take_while(|&i| in_word(l[i])).last()?;
+    let end = (at..l.len()).take_while(|&i| in_word(l[i])).last()? + 1;
+    let word = std::str::from_utf8(&l[start..end]).ok()?;
     let bare = word.trim_start_matches(['-', '+']).to_ascii_lowercase();
-    matches!(bare.as_str(), "nan" | "infinity" | "inf").then_some(word)
+    matches!(bare.as_str(), "nan" | "infinity" | "inf").then(|| word.to_string())
 }
 
 /// The sheet's flat outline after its trims (`curvefold_engine::trim::outline`): what a
@@ -326,7 +324,7 @@ fn read_design_text(
                     "",
                     "this is the original system's bspline.txt (additional creases), not a design: it needs its P.txt (`curvefold import P.txt bspline.txt -o design.json`, or give the folder holding both)",
                 )
-            } else if (text.split_whitespace().next()).is_some_and(|w| w.parse::<f64>().is_err()) {
+            } else if original::first_token(text).is_some_and(|w| w.parse::<f64>().is_err()) {
                 // Prose, or any other file that is not a P.txt at all: ("line 1: file type
                 // "hello" is not a number" read as a P.txt that went wrong).
                 FormatError::new(
@@ -635,6 +633,27 @@ pub fn resolve_links(path: &Path) -> std::io::Result<PathBuf> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The non-finite word where serde_json stops, whatever precedes it on the line (its
+    /// columns count bytes: "ττ" is four), and nothing for other words or out of range.
+    #[test]
+    fn non_finite_numbers_are_found_where_json_stops() {
+        for (text, want) in [
+            ("{\"x\": NaN}", Some("NaN")),
+            ("{\"id\": \"ττ\", \"x\": -Infinity}", Some("-Infinity")),
+            ("{\"x\": [1, inf]}", Some("inf")),
+            ("{\"x\": tru}", None),
+            ("{\"x\": 1.5e999}", None),
+        ] {
+            let e = serde_json::from_str::<serde_json::Value>(text).unwrap_err();
+            let got = non_finite_at(text, e.line(), e.column());
+            assert_eq!(got.as_deref(), want, "{text}: {e}");
+        }
+        assert_eq!(non_finite_at("NaN", 1, 0), None);
+        assert_eq!(non_finite_at("NaN", 1, 99), None);
+        assert_eq!(non_finite_at("NaN", 2, 1), None);
+        assert_eq!(non_finite_at("", 0, 0), None);
+    }
 
     #[test]
     fn a_file_without_a_known_extension_is_told_by_its_content() {

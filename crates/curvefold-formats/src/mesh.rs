@@ -201,9 +201,18 @@ pub fn solid(model: &Model, thickness: f64) -> Solid {
             // Counter-clockwise on the flat sheet: the back's outward normal is the face's.
             let back = [v[0], v[i], v[i + 1]];
             let front = [nn + v[0], nn + v[i + 1], nn + v[i]];
-            // Turned over: its area along its face's outward normal is negative, beyond
-            // the rounding of a triangle of the fan over collinear corners (of no area on
-            // the surface itself; 1e-9 of the thickness squared).
+            // Turned over: its area along its face's outward normal is negative (beyond
+            // rounding: 1e-9 of the thickness squared). A triangle of the fan over collinear
+            // corners has no area on the surface itself, and its offsets' differing mitres
+            // give it one of either sign: it is not counted (1e-9 of its longest edge
+            // squared).
+            let [p, q, r] = back.map(|k| model.vertices_2d[k as usize]);
+            let longest = (q - p).length().max((r - q).length()).max((p - r).length());
+            if (q - p).perp_dot(r - p).abs() <= 1e-9 * longest * longest {
+                triangles.push(back);
+                triangles.push(front);
+                continue;
+            }
             for (t, out) in [(back, nf), (front, -nf)] {
                 let [a, b, c] = t.map(|k| positions[k as usize]);
                 if inverted.is_none()

@@ -20,6 +20,12 @@ fn tokens(line: &str) -> Vec<&str> {
     body.split_whitespace().collect()
 }
 
+/// The first word of `text` as the original's readers see it: comments (`#`, `//`) and
+/// lines without words skipped.
+pub(crate) fn first_token(text: &str) -> Option<&str> {
+    text.lines().find_map(|l| tokens(l).first().copied())
+}
+
 /// What a text file of the original system holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OriginalFile {

@@ -921,6 +921,12 @@ fn an_export_opened_as_a_design_says_what_it_is() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("line 3: tau \"x\" is not a number"), "{e}");
+    // (Its comments are not its first word.)
+    std::fs::write(&path, "# my notes\n10 0\n7\n0.01 x\n").unwrap();
+    let e = curvefold_formats::read_design(&path)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 4: tau \"x\" is not a number"), "{e}");
 }
 
 /// A thick solid that passes through itself, or is turned inside out, is said so in the

@@ -770,6 +770,10 @@ impl CurvefoldApp {
                 for (name, ext) in &filters {
                     d = d.add_filter(*name, ext);
                 }
+                // (The document's folder, or the last one used, as the built-in dialog's.)
+                if let Some(dir) = dir {
+                    d = d.set_directory(dir);
+                }
                 d.pick_file()
             }
             FileDialogs::Builtin => {

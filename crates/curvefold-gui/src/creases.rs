@@ -697,7 +697,14 @@ impl AppState {
         } else {
             ""
         };
-        let message = if report.moves == 0 {
+        let message = if report.moves == 0 && before == Some(0.0) {
+            // (Nothing a move could lower: "no move lowered 0 mm²" read as a search that
+            // failed.)
+            format!(
+                "OPTIMIZE ({}): the cost is already 0; the design is unchanged{open}{through}",
+                cost_label(kind)
+            )
+        } else if report.moves == 0 {
             let with = if report.range.is_some() {
                 " and kept the foldable range"
             } else {

@@ -609,7 +609,7 @@ pub fn three_digits(a: f64) -> String {
 }
 
 /// Under the crease pattern's warnings where they are cut to a line each.
-pub const TEXTS_IN_FULL: &str = "(each cut to a line: in full under Diagnostics, left)";
+pub const TEXTS_IN_FULL: &str = "(each cut to a line: in full in the panel on the left)";
 
 /// How far (points) around a text on the crease-pattern view the pointer fades it: a
 /// handle's half width, so that one partly under the text is seen before it is reached.

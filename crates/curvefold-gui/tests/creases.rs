@@ -584,6 +584,25 @@ fn wait_for(h: &mut Harness<'static, CurvefoldApp>, done: impl Fn(&CurvefoldApp)
     h.run();
 }
 
+/// OPTIMIZE of a cost that is already 0 says so (it said "no move lowered 0 mm² … in 1
+/// evaluation", as if the search had failed).
+#[test]
+fn optimize_of_a_cost_already_zero_says_so() {
+    let design = state::default_design();
+    let mut h = harness_with(design.clone(), false);
+    h.state_mut().state.crease_ui.cost_kind = CostKind::Area;
+    assert_eq!(adjust::cost(&design, 0, CostKind::Area), 0.0, "premise");
+    h.get_by_label(OPTIMIZE).click();
+    h.step();
+    wait_for(&mut h, |a| !a.state.crease_ui.optimizing());
+    let st = &h.state().state;
+    assert_eq!(st.design, design);
+    assert_eq!(
+        st.last_info.as_deref(),
+        Some("OPTIMIZE (area): the cost is already 0; the design is unchanged")
+    );
+}
+
 #[test]
 fn optimize_runs_in_the_background_lowers_the_cost_and_is_one_undo_step() {
     let design = state::default_design();

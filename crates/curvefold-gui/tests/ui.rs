@@ -1008,6 +1008,26 @@ fn a_fold_export_opens_at_the_folding_position_it_was_written_at() {
     );
     let info = st.last_info.as_deref().unwrap_or("");
     assert!(info.contains("T = -0.2500"), "{info}");
+    // An animation holds many positions: its design opens at T = 0, and the message says
+    // what the file is.
+    let models: Vec<_> = [-1.0, -0.5, 0.0]
+        .iter()
+        .map(|&t| curvefold_engine::build(&design, t).expect("builds"))
+        .collect();
+    let anim = dir.join("motion.fold");
+    let text =
+        serde_json::to_string(&curvefold_formats::fold::animation(&design, &models)).unwrap();
+    std::fs::write(&anim, text).expect("write");
+    h.state_mut().open_path(anim);
+    h.run();
+    let st = &h.state().state;
+    assert_eq!(st.last_error, None);
+    assert_eq!(st.fold_t, 0.0);
+    let info = st.last_info.as_deref().unwrap_or("");
+    assert!(
+        info.contains("a folding motion of 3 frames (T = -1.0000 .. 0.0000): its design, at T = 0"),
+        "{info}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
