@@ -1191,7 +1191,7 @@ mod digit_tests {
         let long = "Crease L1: folds as straight chords between the 39 ruling(s) that reach it, up to 3.6 mm from its drawn curve near (21.7, 164.1) mm: move it across more rulings".to_string();
         let texts: Vec<(String, Color32)> = (0..6).map(|_| (long.clone(), WARNING)).collect();
         let mut seen = Vec::new();
-        let _ = ctx.run_ui(egui::RawInput::default(), |ui| {
+        let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
             let painter = ui.painter().clone();
             for room in [60.0, 10_000.0] {
                 let g = bottom_galleys(&painter, &texts, 300.0, room);
@@ -1203,6 +1203,8 @@ mod digit_tests {
                 ));
             }
         });
+        // (Fonts were made: their texture is not uploaded anywhere here.)
+        out.textures_delta.clear();
         let (n, cut, last, _) = seen[0].clone();
         assert_eq!((n, cut), (7, 6));
         assert_eq!(last.as_deref(), Some(TEXTS_IN_FULL));
