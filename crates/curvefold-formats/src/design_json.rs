@@ -30,6 +30,18 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
             "empty file; a design file is a JSON object starting with \"format\": \"curvefold-design\"",
         ));
     }
+    // Not JSON at all (prose saved as .json: "line 1 column 1: expected value").
+    let first = text.trim_start().chars().next();
+    if !matches!(
+        first,
+        Some('{' | '[' | '"' | '-' | '0'..='9' | 't' | 'f' | 'n' | 'N' | 'I')
+    ) {
+        return Err(FormatError::new(
+            file,
+            "",
+            "not a design: this is not JSON; a design file is a JSON object starting with \"format\": \"curvefold-design\"",
+        ));
+    }
     let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
         // The field being read where the text stops being JSON (a NaN, a number out of
         // range), as the design's own reading sees it: the line alone named no field.
@@ -181,6 +193,22 @@ mod tests {
     }
 
     /// A file cut short inside an object names that object, not "(field ?)".
+    /// Prose saved as .json is not JSON, and says so ("line 1 column 1: expected value").
+    #[test]
+    fn a_file_that_is_not_json_says_so() {
+        for text in ["hello world\nsome notes", "<svg>", "# a comment"] {
+            let e = from_str("prose.json", text).unwrap_err();
+            assert_eq!(e.location, "", "{e}");
+            assert!(
+                e.reason.starts_with("not a design: this is not JSON"),
+                "{e}"
+            );
+        }
+        // JSON that starts otherwise keeps its own error (a bare number, NaN).
+        let e = from_str("n.json", "12").unwrap_err();
+        assert!(!e.reason.contains("this is not JSON"), "{e}");
+    }
+
     #[test]
     fn a_truncated_file_names_the_object_it_stops_in() {
         let e = from_str(
