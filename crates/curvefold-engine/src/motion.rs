@@ -388,54 +388,52 @@ fn scan_positions(steps: usize) -> impl Iterator<Item = f64> {
 /// design valid at T = 0, to within `tol`, scanned in [`RANGE_STEPS`] steps, and what
 /// limits it ([`foldable_range`]); `check` validates the design at a position.
 fn range_end(check: &dyn Fn(f64) -> Result<Model, Limit>, dir: f64, tol: f64) -> (f64, Limit) {
-    {
-        let mut good = 0.0;
-        for t in scan_positions(RANGE_STEPS) {
-            let t = dir * t;
-            if let Err(mut bad_limit) = check(t) {
-                let mut bad = t;
-                loop {
-                    let (mut lo, mut hi) = (good, bad);
-                    while (hi - lo).abs() > tol {
-                        let mid = 0.5 * (lo + hi);
-                        match check(mid) {
-                            Ok(_) => lo = mid,
-                            Err(l) => {
-                                hi = mid;
-                                bad_limit = l;
-                            }
+    let mut good = 0.0;
+    for t in scan_positions(RANGE_STEPS) {
+        let t = dir * t;
+        if let Err(mut bad_limit) = check(t) {
+            let mut bad = t;
+            loop {
+                let (mut lo, mut hi) = (good, bad);
+                while (hi - lo).abs() > tol {
+                    let mid = 0.5 * (lo + hi);
+                    match check(mid) {
+                        Ok(_) => lo = mid,
+                        Err(l) => {
+                            hi = mid;
+                            bad_limit = l;
                         }
                     }
-                    // The bisection finds a change from valid to invalid, not the first one:
-                    // validity can flicker just before the end (fig11b was valid at
-                    // T = −0.0755 and invalid at −0.0750, by 5e-6 mm² of crossed rulings,
-                    // inside its range then). The stretch from the last valid step to the
-                    // end found is probed at VERIFY_POINTS positions; an invalid one becomes
-                    // the invalid end of a new bisection.
-                    if (lo - good).abs() <= tol {
-                        return (lo, bad_limit);
-                    }
-                    let probe = (1..=VERIFY_POINTS)
-                        .map(|k| good + (lo - good) * k as f64 / (VERIFY_POINTS + 1) as f64)
-                        .find_map(|p| check(p).err().map(|l| (p, l)));
-                    match probe {
-                        Some((p, l)) => (bad, bad_limit) = (p, l),
-                        None => return (lo, bad_limit),
-                    }
+                }
+                // The bisection finds a change from valid to invalid, not the first one:
+                // validity can flicker just before the end (fig11b was valid at
+                // T = −0.0755 and invalid at −0.0750, by 5e-6 mm² of crossed rulings,
+                // inside its range then). The stretch from the last valid step to the
+                // end found is probed at VERIFY_POINTS positions; an invalid one becomes
+                // the invalid end of a new bisection.
+                if (lo - good).abs() <= tol {
+                    return (lo, bad_limit);
+                }
+                let probe = (1..=VERIFY_POINTS)
+                    .map(|k| good + (lo - good) * k as f64 / (VERIFY_POINTS + 1) as f64)
+                    .find_map(|p| check(p).err().map(|l| (p, l)));
+                match probe {
+                    Some((p, l)) => (bad, bad_limit) = (p, l),
+                    None => return (lo, bad_limit),
                 }
             }
-            good = t;
         }
-        (
-            dir,
-            Limit {
-                crease: "P".into(),
-                reason: "end".into(),
-                at: None,
-                fold: dir,
-            },
-        )
+        good = t;
     }
+    (
+        dir,
+        Limit {
+            crease: "P".into(),
+            reason: "end".into(),
+            at: None,
+            fold: dir,
+        },
+    )
 }
 
 /// `n` evenly spaced positions from `t0` to `t1` (both included; one position when n = 1).

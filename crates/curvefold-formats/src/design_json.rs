@@ -30,7 +30,14 @@ pub fn from_str(file: &str, text: &str) -> Result<Design, FormatError> {
             "empty file; a design file is a JSON object starting with \"format\": \"curvefold-design\"",
         ));
     }
-    // Not JSON at all (prose saved as .json: "line 1 column 1: expected value").
+    // Not JSON at all: an export saved as .json says what it is, as it does under any other
+    // name ([`crate::export_kind_of_text`]), and prose that it is not JSON (both said "line
+    // 1 column 1: expected value").
+    if !text.trim_start().starts_with(['{', '['])
+        && let Some(kind) = crate::export_kind_of_text(text)
+    {
+        return Err(FormatError::new(file, "", crate::not_a_design(kind)));
+    }
     let first = text.trim_start().chars().next();
     if !matches!(
         first,
@@ -196,11 +203,21 @@ mod tests {
     /// Prose saved as .json is not JSON, and says so ("line 1 column 1: expected value").
     #[test]
     fn a_file_that_is_not_json_says_so() {
-        for text in ["hello world\nsome notes", "<svg>", "# a comment"] {
+        for text in ["hello world\nsome notes", "# a comment"] {
             let e = from_str("prose.json", text).unwrap_err();
             assert_eq!(e.location, "", "{e}");
             assert!(
                 e.reason.starts_with("not a design: this is not JSON"),
+                "{e}"
+            );
+        }
+        // An export says what it is, as under its own name.
+        for (text, kind) in [("<svg>", "an SVG"), ("0\nSECTION\n", "a DXF file")] {
+            let e = from_str("x.json", text).unwrap_err();
+            assert_eq!(e.location, "", "{e}");
+            assert!(
+                e.reason.starts_with(&format!("this is {kind}"))
+                    && e.reason.contains("which curvefold writes as an export"),
                 "{e}"
             );
         }

@@ -208,14 +208,11 @@ pub fn solid(model: &Model, thickness: f64) -> Solid {
             // squared).
             let [p, q, r] = back.map(|k| model.vertices_2d[k as usize]);
             let longest = (q - p).length().max((r - q).length()).max((p - r).length());
-            if (q - p).perp_dot(r - p).abs() <= 1e-9 * longest * longest {
-                triangles.push(back);
-                triangles.push(front);
-                continue;
-            }
+            let flat_area = (q - p).perp_dot(r - p).abs() > 1e-9 * longest * longest;
             for (t, out) in [(back, nf), (front, -nf)] {
                 let [a, b, c] = t.map(|k| positions[k as usize]);
                 if inverted.is_none()
+                    && flat_area
                     && (b - a).cross(c - a).dot(out) < -1e-9 * thickness * thickness
                 {
                     inverted = Some((a + b + c) / 3.0);

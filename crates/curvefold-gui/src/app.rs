@@ -653,9 +653,7 @@ impl CurvefoldApp {
             self.state.refresh();
         }
         self.state.source = Some(path.clone());
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            self.last_dir = Some(dir.to_path_buf());
-        }
+        self.remember_folder(&path);
         if json && creases.is_some() {
             self.state.mark_unsaved();
         }
@@ -738,6 +736,13 @@ impl CurvefoldApp {
         }
     }
 
+    /// Keeps `path`'s folder as [`CurvefoldApp::last_dir`] (a bare file name has none).
+    fn remember_folder(&mut self, path: &Path) {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            self.last_dir = Some(dir.to_path_buf());
+        }
+    }
+
     /// Asks for the file of `purpose` and completes the request with it: at once with the
     /// system dialog or in scripted mode (`Some(completed)`: false when none was chosen or
     /// the action failed), later with the built-in dialog (`None`; see [`Self::complete`]).
@@ -814,9 +819,7 @@ impl CurvefoldApp {
     /// Completes the request for `purpose` with the chosen `path`; whether it worked (a
     /// save followed by its action only if it was saved).
     fn complete(&mut self, purpose: FilePurpose, path: PathBuf) -> bool {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            self.last_dir = Some(dir.to_path_buf());
-        }
+        self.remember_folder(&path);
         match purpose {
             FilePurpose::Open => {
                 self.open_path(path);

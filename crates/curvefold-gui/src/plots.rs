@@ -43,27 +43,22 @@ fn graphs(
     };
     let smp: Vec<curvefold_engine::crease::Sample> =
         s.iter().map(|&x| f.sample(x, model.fold)).collect();
-    let k: Vec<f64> = smp.iter().map(|x| x.k).collect();
-    let k2d: Vec<f64> = smp.iter().map(|x| x.k2d).collect();
-    let tau: Vec<f64> = smp.iter().map(|x| x.tau).collect();
-    let dalpha: Vec<f64> = smp.iter().map(|x| x.dalpha).collect();
-    let alpha: Vec<f64> = smp.iter().map(|x| x.alpha.to_degrees()).collect();
     let bl: Vec<f64> = beta.iter().map(|b| b.left.to_degrees()).collect();
     let br: Vec<f64> = beta.iter().map(|b| b.right.to_degrees()).collect();
-    // The control points' values: the parameters' own (at the folding position).
     let cps: Vec<f64> = (0..st.design.primary.control_points.len())
         .map(|i| st.control_s(i))
         .collect();
-    let series =
-        |name, color, ys: Vec<f64>, g: fn(&curvefold_engine::crease::Sample) -> f64| Series {
-            name,
-            color,
-            xs: s.to_vec(),
-            ys,
-            marks: (cps.iter())
-                .map(|&x| [x, g(&f.sample(x, model.fold))])
-                .collect(),
-        };
+    // A parameter `g` of the samples along the crease, and at the control points their own
+    // values (at the folding position).
+    let series = |name, color, g: fn(&curvefold_engine::crease::Sample) -> f64| Series {
+        name,
+        color,
+        xs: s.to_vec(),
+        ys: smp.iter().map(g).collect(),
+        marks: (cps.iter())
+            .map(|&x| [x, g(&f.sample(x, model.fold))])
+            .collect(),
+    };
     // (The ruling angles' marks where the control point is among the vertices.)
     let inside = |x: f64| {
         vertex_s.first().is_some_and(|&a| x >= a) && vertex_s.last().is_some_and(|&b| x <= b)
@@ -87,24 +82,22 @@ fn graphs(
             "plot_k",
             "curvature (1/mm):",
             vec![
-                series("k", Color32::from_rgb(230, 90, 60), k, |x| x.k),
-                series("k2D", Color32::from_rgb(80, 160, 240), k2d, |x| x.k2d),
+                series("k", Color32::from_rgb(230, 90, 60), |x| x.k),
+                series("k2D", Color32::from_rgb(80, 160, 240), |x| x.k2d),
             ],
         ),
         (
             "plot_tau",
             "torsion (1/mm), rate (rad/mm):",
             vec![
-                series("τ", Color32::from_rgb(200, 120, 230), tau, |x| x.tau),
-                series("dα/ds", Color32::from_rgb(120, 200, 120), dalpha, |x| {
-                    x.dalpha
-                }),
+                series("τ", Color32::from_rgb(200, 120, 230), |x| x.tau),
+                series("dα/ds", Color32::from_rgb(120, 200, 120), |x| x.dalpha),
             ],
         ),
         (
             "plot_alpha",
             "fold angle (°):",
-            vec![series("α", Color32::from_rgb(240, 200, 60), alpha, |x| {
+            vec![series("α", Color32::from_rgb(240, 200, 60), |x| {
                 x.alpha.to_degrees()
             })],
         ),

@@ -413,12 +413,10 @@ pub fn show(ui: &mut egui::Ui, st: &mut AppState) {
         let mut clicked = None;
         for i in 0..n {
             let s = st.control_s(i);
-            let at = match &st.model {
-                Some(_) if beyond.iter().any(|b| b.0 == s) => {
-                    beyond.iter().find(|b| b.0 == s).map(|b| b.1)
-                }
-                Some(model) => crease_point_at(model, s),
-                None => point_at(&fallback, s),
+            let at = match (&st.model, beyond.iter().find(|b| b.0 == s)) {
+                (Some(_), Some(b)) => Some(b.1),
+                (Some(model), None) => crease_point_at(model, s),
+                (None, _) => point_at(&fallback, s),
             };
             let Some(p) = at else {
                 continue;
